@@ -10,10 +10,14 @@
 
 #![warn(missing_docs)]
 
+pub mod arm;
+pub mod control;
 pub mod error;
 pub mod force;
 pub mod geometry;
 pub mod presets;
+pub mod recruitment;
+pub mod reference;
 pub mod units;
 
 pub use error::{ModelError, Result};

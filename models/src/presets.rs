@@ -47,7 +47,7 @@ impl Quantity {
 }
 
 /// Names and texts of the presets compiled into the crate.
-pub const PRESETS: &[(&str, &str)] = &[];
+pub const PRESETS: &[(&str, &str)] = &[("arm_rig", include_str!("../presets/arm_rig.toml"))];
 
 /// Text of the compiled-in preset `name` (file stem), if it exists.
 pub fn preset_text(name: &str) -> Option<&'static str> {

@@ -64,7 +64,9 @@ pub fn cv_to_lpm_per_v_sqrt_bar(cv: f64) -> f64 {
 /// Known units: `m`, `mm`, `cm`, `in`; `m3`, `mL`, `L`; `Pa`, `kPa`, `MPa`, `bar`, `psi`;
 /// `N`, `lbf`; `kg`, `lb`, `g`; `rad`, `deg`; `s`, `ms`; `Hz`; `V`; `m3/s`, `Lpm`;
 /// `m3/s/V/sqrt(Pa)`, `Lpm/V/sqrt(bar)`; `1` (dimensionless); `1/Pa`, `1/bar`;
-/// `kg*m2`; `N*m*s/rad`; `N*m`.
+/// `kg*m2`; `N*m*s/rad`; `N*m`; `rad/s`, `deg/s`; `N*m/rad`; controller gains `V/rad`,
+/// `V/deg`, `V/rad/s`, `V/deg/s`, `Pa/rad`, `bar/deg`, `Pa/rad/s`, `bar/deg/s`, `V/Pa`,
+/// `V/bar`; `m/s2`.
 pub fn to_si(value: f64, unit: &str, si_unit: &str) -> Option<f64> {
     let (factor, si) = match unit {
         "m" => (1.0, "m"),
@@ -104,6 +106,20 @@ pub fn to_si(value: f64, unit: &str, si_unit: &str) -> Option<f64> {
         "N/m" => (1.0, "N/m"),
         "N*s/m" => (1.0, "N*s/m"),
         "m3/s/Pa" => (1.0, "m3/s/Pa"),
+        "rad/s" => (1.0, "rad/s"),
+        "deg/s" => (std::f64::consts::PI / 180.0, "rad/s"),
+        "N*m/rad" => (1.0, "N*m/rad"),
+        "V/rad" => (1.0, "V/rad"),
+        "V/deg" => (180.0 / std::f64::consts::PI, "V/rad"),
+        "V/rad/s" => (1.0, "V/rad/s"),
+        "V/deg/s" => (180.0 / std::f64::consts::PI, "V/rad/s"),
+        "Pa/rad" => (1.0, "Pa/rad"),
+        "bar/deg" => (PA_PER_BAR * 180.0 / std::f64::consts::PI, "Pa/rad"),
+        "Pa/rad/s" => (1.0, "Pa/rad/s"),
+        "bar/deg/s" => (PA_PER_BAR * 180.0 / std::f64::consts::PI, "Pa/rad/s"),
+        "V/Pa" => (1.0, "V/Pa"),
+        "V/bar" => (1.0 / PA_PER_BAR, "V/Pa"),
+        "m/s2" => (1.0, "m/s2"),
         _ => return None,
     };
     (si == si_unit).then_some(value * factor)

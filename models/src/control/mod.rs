@@ -1,0 +1,232 @@
+//! Angle controllers of the arm (sec 2.5.2-2.5.3, 3.3): PI, PI with model-based
+//! feedforward, cascaded PI-P with feedforward; per-recruitment-level gain tables and
+//! Tyreus-Luyben tuning.
+//!
+//! A [`Controller`] runs at a fixed sample period (1 kHz on the rig, sec 3.2); the
+//! [`crate::system::System`] holds its output constant between samples (zero-order
+//! hold). Every output is saturated to the valve's +-10 V input range.
+
+pub mod cascade;
+pub mod feedforward;
+pub mod gain_table;
+pub mod pi;
+pub mod tuning;
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::{self, Result};
+use crate::reference::ReferenceSample;
+
+pub use cascade::CascadeParams;
+pub use feedforward::FeedforwardParams;
+pub use gain_table::GainTable;
+pub use pi::{PiGains, PiState};
+
+/// Valve input saturation, V (sec 3.4.2: the valve is driven from -10 to 10 V).
+pub const VALVE_COMMAND_LIMIT: f64 = 10.0;
+
+/// Controller architecture and gains.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum ControllerParams {
+    /// PI on the angle error, output the valve voltage (sec 3.3.1, 2.5.3).
+    Pi {
+        /// Gains per level: `kp` V/rad, `ki` V/(rad s).
+        gains: GainTable<PiGains>,
+    },
+    /// PI plus the model-based feedforward `u_ff = Q_m / K_q0` (sec 3.3.2, Eq 3.7).
+    PiFeedforward {
+        /// Gains per level: `kp` V/rad, `ki` V/(rad s).
+        gains: GainTable<PiGains>,
+        /// Feedforward model.
+        feedforward: FeedforwardParams,
+    },
+    /// Cascaded PI-P plus feedforward (sec 3.3.3).
+    PiPFeedforward(CascadeParams),
+}
+
+impl ControllerParams {
+    /// Checks gains and models; errors name the entry.
+    pub fn validate(&self) -> Result<()> {
+        match self {
+            Self::Pi { gains } => validate_pi_table(gains),
+            Self::PiFeedforward { gains, feedforward } => {
+                validate_pi_table(gains)?;
+                feedforward.validate()
+            }
+            Self::PiPFeedforward(c) => c.validate(),
+        }
+    }
+
+    /// Short name: `pi`, `pi_ff` or `pi_p_ff`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::Pi { .. } => "pi",
+            Self::PiFeedforward { .. } => "pi_ff",
+            Self::PiPFeedforward(_) => "pi_p_ff",
+        }
+    }
+}
+
+fn validate_pi_table(gains: &GainTable<PiGains>) -> Result<()> {
+    gains.validate_len("controller.gains")?;
+    for (i, g) in gains.levels.iter().enumerate() {
+        g.validate(&format!("controller.gains[{i}]"))?;
+    }
+    Ok(())
+}
+
+/// What the controller measures at a sample.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ControlInputs {
+    /// Desired angle and rate.
+    pub reference: ReferenceSample,
+    /// Measured arm angle, rad.
+    pub angle: f64,
+    /// Measured effective level pressure (mean of the active units), Pa: used by the
+    /// inner loop of the cascade.
+    pub pressure: f64,
+    /// Gain-table index (recruitment level - 1, or 0 for the SEM).
+    pub gain_index: usize,
+    /// Number of fibers in the active motor units (for the feedforward flow demand).
+    pub active_fibers: usize,
+}
+
+/// What the controller commands at a sample.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct ControlOutput {
+    /// Valve voltage for the active units after saturation, V.
+    pub command: f64,
+    /// Feedforward part (Eq 3.7), V (0 without feedforward).
+    pub feedforward: f64,
+    /// Feedback part before saturation, V.
+    pub feedback: f64,
+    /// Pressure reference of the cascade's outer loop, Pa (0 for the other modes).
+    pub pressure_reference: f64,
+    /// Angle error `theta_d - theta`, rad.
+    pub error: f64,
+}
+
+/// A discrete controller with its state.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Controller {
+    params: ControllerParams,
+    period: f64,
+    pi: PiState,
+    last: ControlOutput,
+}
+
+impl Controller {
+    /// A controller sampled every `period` s, with zero integral.
+    pub fn new(params: ControllerParams, period: f64) -> Result<Self> {
+        params.validate()?;
+        error::in_closed_range(
+            "control_period",
+            period,
+            1e-5,
+            0.1,
+            "must lie in [10 us, 100 ms]",
+        )?;
+        Ok(Self {
+            params,
+            period,
+            pi: PiState::default(),
+            last: ControlOutput::default(),
+        })
+    }
+
+    /// Parameters.
+    pub fn params(&self) -> &ControllerParams {
+        &self.params
+    }
+
+    /// Sample period, s.
+    pub fn period(&self) -> f64 {
+        self.period
+    }
+
+    /// The error integral of the (outer) PI loop, rad s.
+    pub fn integral(&self) -> f64 {
+        self.pi.integral
+    }
+
+    /// Sets the error integral (to start from a steady operating point).
+    pub fn set_integral(&mut self, integral: f64) -> Result<()> {
+        self.pi.integral = error::finite("controller.integral", integral)?;
+        Ok(())
+    }
+
+    /// Output of the latest sample.
+    pub fn last_output(&self) -> ControlOutput {
+        self.last
+    }
+
+    /// One sample: computes and returns the saturated valve voltage.
+    pub fn sample(&mut self, inp: &ControlInputs) -> ControlOutput {
+        let e = inp.reference.angle - inp.angle;
+        let lim = VALVE_COMMAND_LIMIT;
+        let out = match &self.params {
+            ControllerParams::Pi { gains } => {
+                let g = gains.lookup(inp.gain_index);
+                let (fb, i) = self.pi.propose(g, e, self.period);
+                let u = fb.clamp(-lim, lim);
+                self.pi.commit(i, e, sat_dir(fb, -lim, lim));
+                ControlOutput {
+                    command: u,
+                    feedforward: 0.0,
+                    feedback: fb,
+                    pressure_reference: 0.0,
+                    error: e,
+                }
+            }
+            ControllerParams::PiFeedforward { gains, feedforward } => {
+                let g = gains.lookup(inp.gain_index);
+                let ff = feedforward.voltage(inp.reference, inp.active_fibers);
+                let (fb, i) = self.pi.propose(g, e, self.period);
+                let raw = fb + ff;
+                self.pi.commit(i, e, sat_dir(raw, -lim, lim));
+                ControlOutput {
+                    command: raw.clamp(-lim, lim),
+                    feedforward: ff,
+                    feedback: fb,
+                    pressure_reference: 0.0,
+                    error: e,
+                }
+            }
+            ControllerParams::PiPFeedforward(c) => {
+                let g = c.outer.lookup(inp.gain_index);
+                let k_in = *c.inner.lookup(inp.gain_index);
+                let ff = c.feedforward.voltage(inp.reference, inp.active_fibers);
+                let (p_raw, i) = self.pi.propose(g, e, self.period);
+                let p_ref = p_raw.clamp(0.0, c.max_pressure_reference);
+                let fb = k_in * (p_ref - inp.pressure);
+                let raw = fb + ff;
+                let dir = match sat_dir(p_raw, 0.0, c.max_pressure_reference) {
+                    0.0 => sat_dir(raw, -lim, lim),
+                    d => d,
+                };
+                self.pi.commit(i, e, dir);
+                ControlOutput {
+                    command: raw.clamp(-lim, lim),
+                    feedforward: ff,
+                    feedback: fb,
+                    pressure_reference: p_ref,
+                    error: e,
+                }
+            }
+        };
+        self.last = out;
+        out
+    }
+}
+
+/// +1 above `hi`, -1 below `lo`, 0 inside.
+fn sat_dir(v: f64, lo: f64, hi: f64) -> f64 {
+    if v > hi {
+        1.0
+    } else if v < lo {
+        -1.0
+    } else {
+        0.0
+    }
+}

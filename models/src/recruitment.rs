@@ -1,0 +1,286 @@
+//! Orderly recruitment state machine (sec 2.5.3-2.5.4, Fig 2.14, Table 2.1).
+//!
+//! Recruitment level `i` (RL`i`, 1-based) activates motor units `1..=i`; the others
+//! vent to the reservoir (Table 2.1: commanded -5 V). The machine starts in RL1. The
+//! *effective level pressure* is the mean of the active units' measured pressures. It
+//! shifts up from RL`i` when that pressure reaches the upshift threshold (90 % of the
+//! supply pressure `P_S` in the seed), and down from RL`i` when it falls to the
+//! downshift threshold, chosen so that the ideal pressure after the shift is 80 % of
+//! `P_S`: with tension proportional to the number of active fibers times pressure, the
+//! pressure in RL`i-1` after the shift is `P i/(i-1)`, so the threshold is
+//! `0.8 (i-1)/i P_S` (40 % for RL2 -> RL1 and 53.3 % for RL3 -> RL2, as in the seed).
+//! The gap between the post-upshift pressure (`0.9 i/(i+1) P_S`) and the downshift
+//! threshold of the new level is the hysteresis that prevents chatter.
+//!
+//! The single equivalent muscle (SEM, sec 2.5.2) has one level with every unit active.
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::{self, ModelError, Result};
+
+/// Valve command that vents an inactive motor unit to the reservoir, V (Table 2.1).
+pub const VENT_COMMAND: f64 = -5.0;
+
+/// Upshift threshold of the seed, fraction of `P_S` (sec 2.5.4).
+pub const SEED_UPSHIFT_FRACTION: f64 = 0.9;
+
+/// Ideal post-downshift pressure of the seed, fraction of `P_S` (sec 2.5.4).
+pub const SEED_POST_DOWNSHIFT_FRACTION: f64 = 0.8;
+
+/// Pressure thresholds of an `n`-level orderly recruitment machine, as fractions of the
+/// measured supply pressure.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RecruitmentThresholds {
+    /// `upshift[k]`: shift RL`k+1` -> RL`k+2` when the effective pressure is `>=` this
+    /// (length `n - 1`).
+    pub upshift: Vec<f64>,
+    /// `downshift[k]`: shift RL`k+2` -> RL`k+1` when the effective pressure is `<=` this
+    /// (length `n - 1`).
+    pub downshift: Vec<f64>,
+    /// Minimum time between two shifts, s. The seed uses none (0); a positive value is
+    /// an optional extra guard against chatter.
+    pub min_dwell: f64,
+}
+
+impl RecruitmentThresholds {
+    /// Thresholds by the seed's rule for `n_levels` levels: upshift at
+    /// `upshift_fraction` of `P_S`, downshift from RL`i` at
+    /// `post_downshift_fraction (i-1)/i` of `P_S`.
+    pub fn orderly(n_levels: usize, upshift_fraction: f64, post_downshift_fraction: f64) -> Self {
+        let m = n_levels.saturating_sub(1);
+        Self {
+            upshift: vec![upshift_fraction; m],
+            downshift: (2..=n_levels)
+                .map(|i| post_downshift_fraction * (i - 1) as f64 / i as f64)
+                .collect(),
+            min_dwell: 0.0,
+        }
+    }
+
+    /// The seed's thresholds (90 % up, 80 % post-downshift) for `n_levels` levels.
+    pub fn seed(n_levels: usize) -> Self {
+        Self::orderly(
+            n_levels,
+            SEED_UPSHIFT_FRACTION,
+            SEED_POST_DOWNSHIFT_FRACTION,
+        )
+    }
+
+    /// Number of recruitment levels these thresholds serve.
+    pub fn level_count(&self) -> usize {
+        self.upshift.len() + 1
+    }
+
+    /// Checks lengths and ranges: every threshold in `(0, 1]`, and in each level the
+    /// downshift threshold lies below the upshift threshold.
+    pub fn validate(&self, n_levels: usize) -> Result<()> {
+        let m = n_levels.saturating_sub(1);
+        for (name, v) in [
+            ("recruitment.upshift", &self.upshift),
+            ("recruitment.downshift", &self.downshift),
+        ] {
+            error::finite_slice(name, v, m)?;
+            for (k, &x) in v.iter().enumerate() {
+                error::in_closed_range(
+                    &format!("{name}[{k}]"),
+                    x,
+                    f64::MIN_POSITIVE,
+                    1.0,
+                    "must lie in (0, 1] (fraction of the supply pressure)",
+                )?;
+            }
+        }
+        // Level i (0-based k = i - 1) can shift down at downshift[k-1] and up at
+        // upshift[k]: the interval must be open.
+        for k in 1..m {
+            if self.downshift[k - 1] >= self.upshift[k] {
+                return Err(error::out_of_range(
+                    &format!("recruitment.downshift[{}]", k - 1),
+                    self.downshift[k - 1],
+                    &format!(
+                        "must lie below recruitment.upshift[{k}] = {} (no hysteresis band)",
+                        self.upshift[k]
+                    ),
+                ));
+            }
+        }
+        error::non_negative("recruitment.min_dwell", self.min_dwell)?;
+        Ok(())
+    }
+}
+
+/// How motor units are recruited.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "mode", rename_all = "snake_case")]
+pub enum RecruitmentParams {
+    /// Single equivalent muscle: one level, every motor unit always active (sec 2.5.2).
+    Sem,
+    /// Online orderly recruitment with hysteretic pressure thresholds (sec 2.5.4).
+    Variable(RecruitmentThresholds),
+    /// A fixed recruitment level (1-based): used to tune the gains of each level
+    /// (sec 2.5.3) and to hold a level in experiments.
+    Fixed {
+        /// The level, `1..=n`.
+        level: usize,
+    },
+}
+
+impl RecruitmentParams {
+    /// The seed's variable recruitment for `n_levels` levels.
+    pub fn seed_variable(n_levels: usize) -> Self {
+        Self::Variable(RecruitmentThresholds::seed(n_levels))
+    }
+
+    /// Checks the parameters for a bundle of `n_units` motor units.
+    pub fn validate(&self, n_units: usize) -> Result<()> {
+        if n_units == 0 {
+            return Err(error::out_of_range(
+                "bundle.units",
+                0.0,
+                "needs at least one motor unit",
+            ));
+        }
+        match self {
+            Self::Sem => Ok(()),
+            Self::Variable(t) => t.validate(n_units),
+            Self::Fixed { level } => {
+                if (1..=n_units).contains(level) {
+                    Ok(())
+                } else {
+                    Err(error::out_of_range(
+                        "recruitment.level",
+                        *level as f64,
+                        &format!("must lie in 1..={n_units}"),
+                    ))
+                }
+            }
+        }
+    }
+}
+
+/// A change of recruitment level.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ShiftEvent {
+    /// Time of the controller sample that shifted, s.
+    pub time: f64,
+    /// Level before.
+    pub from: usize,
+    /// Level after.
+    pub to: usize,
+    /// Effective level pressure that triggered the shift, Pa.
+    pub effective_pressure: f64,
+    /// Supply pressure at the shift, Pa.
+    pub supply_pressure: f64,
+}
+
+/// The state machine of Fig 2.14(a).
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct RecruitmentMachine {
+    params: RecruitmentParams,
+    n_units: usize,
+    level: usize,
+    last_shift: f64,
+}
+
+impl RecruitmentMachine {
+    /// A machine for `n_units` motor units in its startup state (RL1 for variable
+    /// recruitment; all units for SEM).
+    pub fn new(params: RecruitmentParams, n_units: usize) -> Result<Self> {
+        params.validate(n_units)?;
+        let level = match &params {
+            RecruitmentParams::Sem => n_units,
+            RecruitmentParams::Variable(_) => 1,
+            RecruitmentParams::Fixed { level } => *level,
+        };
+        Ok(Self {
+            params,
+            n_units,
+            level,
+            last_shift: f64::NEG_INFINITY,
+        })
+    }
+
+    /// Parameters.
+    pub fn params(&self) -> &RecruitmentParams {
+        &self.params
+    }
+
+    /// Current recruitment level (number of active motor units), `1..=n`.
+    pub fn level(&self) -> usize {
+        self.level
+    }
+
+    /// Number of motor units served.
+    pub fn unit_count(&self) -> usize {
+        self.n_units
+    }
+
+    /// Index of the gain set in a per-level gain table: `level - 1` for variable and
+    /// fixed recruitment; 0 for SEM (one gain set).
+    pub fn gain_index(&self) -> usize {
+        match self.params {
+            RecruitmentParams::Sem => 0,
+            _ => self.level - 1,
+        }
+    }
+
+    /// Effective level pressure: mean of the active units' pressures, Pa.
+    pub fn effective_pressure(&self, unit_pressures: &[f64]) -> f64 {
+        let n = self.level.min(unit_pressures.len()).max(1);
+        unit_pressures[..n].iter().sum::<f64>() / n as f64
+    }
+
+    /// One controller sample at time `t`: updates the level from the measured unit
+    /// pressures and supply pressure (Pa); returns the shift, if any (at most one level
+    /// per sample).
+    pub fn update(
+        &mut self,
+        t: f64,
+        unit_pressures: &[f64],
+        supply_pressure: f64,
+    ) -> Result<Option<ShiftEvent>> {
+        error::finite_slice("unit_pressures", unit_pressures, self.n_units)?;
+        error::finite("supply_pressure", supply_pressure)?;
+        let RecruitmentParams::Variable(th) = &self.params else {
+            return Ok(None);
+        };
+        if t - self.last_shift < th.min_dwell {
+            return Ok(None);
+        }
+        let p = self.effective_pressure(unit_pressures);
+        let k = self.level - 1;
+        let to = if self.level < self.n_units && p >= th.upshift[k] * supply_pressure {
+            self.level + 1
+        } else if self.level > 1 && p <= th.downshift[k - 1] * supply_pressure {
+            self.level - 1
+        } else {
+            return Ok(None);
+        };
+        let ev = ShiftEvent {
+            time: t,
+            from: self.level,
+            to,
+            effective_pressure: p,
+            supply_pressure,
+        };
+        self.level = to;
+        self.last_shift = t;
+        Ok(Some(ev))
+    }
+
+    /// Valve commands of Table 2.1: the active units get the controller's voltage `u`,
+    /// the inactive ones [`VENT_COMMAND`].
+    pub fn valve_commands(&self, u: f64, out: &mut [f64]) -> Result<()> {
+        if out.len() != self.n_units {
+            return Err(ModelError::WrongLength {
+                name: "valve_commands".to_string(),
+                expected: self.n_units,
+                got: out.len(),
+            });
+        }
+        for (i, c) in out.iter_mut().enumerate() {
+            *c = if i < self.level { u } else { VENT_COMMAND };
+        }
+        Ok(())
+    }
+}
