@@ -10,10 +10,12 @@
 
 #![warn(missing_docs)]
 
+pub mod calibration;
 pub mod error;
 pub mod force;
 pub mod geometry;
 pub mod presets;
+pub mod recruitment_statics;
 pub mod units;
 
 pub use error::{ModelError, Result};
