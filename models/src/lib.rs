@@ -15,6 +15,7 @@ pub mod error;
 pub mod force;
 pub mod geometry;
 pub mod presets;
+pub mod recruitment_efficiency;
 pub mod recruitment_statics;
 pub mod units;
 

@@ -1,0 +1,196 @@
+//! The quasi-static variable-recruitment studies of chapter 2 with the calibrated
+//! silicone bundle: Fig 2.10 (Eq 2.16-2.18) and the simple model of sec 2.6.2
+//! (Eq 2.21, Fig 2.16). The seed gives these as curves, so the tests check their shape
+//! and the exact ratios the thesis derives (VR = 3x SEM in RL1, 1.5x in RL2, equal in RL3).
+
+use hydromuscle_models::calibration::silicone_bundle_force;
+use hydromuscle_models::recruitment_efficiency::{Actuation, LiftEfficiency, RecruitmentStudy};
+use hydromuscle_models::recruitment_statics::{RecruitmentLevelStatics, RigLever};
+use hydromuscle_models::units::{deg, psi};
+
+fn study(threshold_fraction: f64) -> RecruitmentStudy {
+    let (g, f) = silicone_bundle_force().unwrap();
+    let statics = RecruitmentLevelStatics::new(g, f, 2).unwrap();
+    RecruitmentStudy::new(statics, 3, psi(120.0), threshold_fraction).unwrap()
+}
+
+fn loads_0_to_204_kg() -> Vec<f64> {
+    (0..=102).map(|k| 2.0 * f64::from(k)).collect()
+}
+
+fn pairs(
+    s: &RecruitmentStudy,
+    masses: &[f64],
+) -> Vec<(f64, Option<LiftEfficiency>, Option<LiftEfficiency>)> {
+    let vr = s
+        .efficiency_vs_load(masses, 0.05, Actuation::VariableRecruitment)
+        .unwrap();
+    let sem = s
+        .efficiency_vs_load(masses, 0.05, Actuation::SingleEquivalentMuscle)
+        .unwrap();
+    masses
+        .iter()
+        .zip(vr)
+        .zip(sem)
+        .map(|((&m, v), s)| (m, v, s))
+        .collect()
+}
+
+#[test]
+fn fig_2_10a_full_bundle_lifts_204_kg_to_5_percent_at_827_kpa() {
+    // The study's load axis ends at 204 kg (450 lb).
+    let s = study(1.0);
+    let r = s
+        .vertical_lift(204.0, 0.0, 0.05, Actuation::SingleEquivalentMuscle)
+        .unwrap()
+        .expect("204 kg within the bundle's capacity");
+    assert_eq!(r.level, 3);
+    assert!(r.pressure <= psi(120.0));
+}
+
+#[test]
+fn fig_2_10a_variable_recruitment_is_3x_1_5x_1x_sem_per_level() {
+    let s = study(1.0);
+    let mut seen = [false; 3];
+    for (m, vr, sem) in pairs(&s, &loads_0_to_204_kg()) {
+        let (Some(vr), Some(sem)) = (vr, sem) else {
+            continue;
+        };
+        if m == 0.0 {
+            continue;
+        }
+        seen[vr.level - 1] = true;
+        let ratio = vr.efficiency / sem.efficiency;
+        let want = 3.0 / vr.level as f64;
+        assert!((ratio - want).abs() < 1e-9, "{m} kg: ratio {ratio}");
+        assert!(vr.efficiency >= sem.efficiency);
+    }
+    assert_eq!(seen, [true, true, true], "all three levels on the path");
+}
+
+#[test]
+fn fig_2_10a_levels_rise_with_load_and_efficiency_is_a_sawtooth() {
+    let s = study(1.0);
+    let rows = pairs(&s, &loads_0_to_204_kg());
+    let mut last_level = 1;
+    let mut last_eta = 0.0;
+    let mut drops = 0;
+    for (m, vr, _) in &rows {
+        let Some(vr) = vr else { continue };
+        assert!(vr.efficiency >= 0.0 && vr.efficiency < 1.0, "{m} kg");
+        assert!(vr.level >= last_level, "level falls at {m} kg");
+        if vr.level > last_level {
+            assert!(
+                vr.efficiency < last_eta,
+                "upshift at {m} kg must cost efficiency"
+            );
+            drops += 1;
+        } else {
+            assert!(
+                vr.efficiency >= last_eta,
+                "within a level efficiency rises with load"
+            );
+        }
+        last_level = vr.level;
+        last_eta = vr.efficiency;
+    }
+    assert_eq!(drops, 2);
+    // At the highest loads variable recruitment converges to the SEM.
+    let (_, vr, sem) = rows.last().unwrap();
+    let (vr, sem) = (vr.as_ref().unwrap(), sem.as_ref().unwrap());
+    assert_eq!(vr.level, 3);
+    assert!((vr.efficiency - sem.efficiency).abs() < 1e-12);
+}
+
+#[test]
+fn fig_2_10b_lower_strains_are_more_efficient_at_80_kg() {
+    // Caption of Fig 2.10 (b): 80 kg (the text says 102 kg; with this bundle one
+    // motor unit cannot hold 102 kg at any strain, see below).
+    let s = study(1.0);
+    let strains: Vec<f64> = (1..=50).map(|k| 0.005 * f64::from(k)).collect();
+    let vr = s
+        .efficiency_vs_strain(80.0, &strains, Actuation::VariableRecruitment)
+        .unwrap();
+    let sem = s
+        .efficiency_vs_strain(80.0, &strains, Actuation::SingleEquivalentMuscle)
+        .unwrap();
+    let mut best = [0.0_f64; 3];
+    let mut last_level = 1;
+    for (v, m) in vr.iter().zip(&sem) {
+        let (Some(v), Some(m)) = (v, m) else { continue };
+        assert!(v.level >= last_level);
+        last_level = v.level;
+        best[v.level - 1] = best[v.level - 1].max(v.efficiency);
+        assert!(v.efficiency >= m.efficiency - 1e-15);
+    }
+    assert!(best[0] > best[1] && best[1] > best[2], "{best:?}");
+    assert!(
+        s.lift_at_level(1, 102.0 * 9.806_65, 0.0, 0.01, 1.0)
+            .unwrap()
+            .is_none(),
+        "one unit's blocked force at 827 kPa is below 102 kg"
+    );
+}
+
+#[test]
+fn sec_2_6_2_simple_model_levels_and_ratios() {
+    // Table 2.2 levels at +5 deg with the 90 % threshold; VR/SEM = 3, 1.5, 1.
+    let s = study(0.9);
+    let lever = RigLever::thesis_arm();
+    let (th1, th2) = (deg(-25.0), deg(5.0));
+    let want = [(2.27, 1), (4.54, 2), (6.80, 3), (9.07, 3)];
+    for (mass, level) in want {
+        let vr = s
+            .arm_lift(&lever, mass, th1, th2, Actuation::VariableRecruitment)
+            .unwrap()
+            .unwrap();
+        let sem = s
+            .arm_lift(&lever, mass, th1, th2, Actuation::SingleEquivalentMuscle)
+            .unwrap()
+            .unwrap();
+        assert_eq!(vr.level, level, "{mass} kg");
+        assert_eq!(sem.level, 3);
+        let ratio = vr.efficiency / sem.efficiency;
+        assert!(
+            (ratio - 3.0 / level as f64).abs() < 1e-9,
+            "{mass} kg: {ratio}"
+        );
+        assert!(vr.efficiency > 0.0 && vr.efficiency < 1.0);
+        // Eq 2.21 equals Eq 2.17 here: F R (sin th2 - sin th1) = F l0 (eps2 - eps1).
+        let l0 = s.statics.geometry.l0;
+        let w17 =
+            lever.tension_for_load(mass) * l0 * (lever.strain(l0, th2) - lever.strain(l0, th1));
+        assert!((vr.work - w17).abs() < 1e-9 * w17);
+    }
+    let zero = s
+        .arm_lift(&lever, 0.0, th1, th2, Actuation::VariableRecruitment)
+        .unwrap()
+        .unwrap();
+    assert_eq!((zero.level, zero.efficiency), (1, 0.0));
+}
+
+#[test]
+fn bad_lifts_are_errors() {
+    let s = study(1.0);
+    assert!(
+        s.vertical_lift(10.0, 0.1, 0.05, Actuation::VariableRecruitment)
+            .is_err()
+    );
+    assert!(
+        s.vertical_lift(-1.0, 0.0, 0.05, Actuation::VariableRecruitment)
+            .is_err()
+    );
+    assert!(
+        s.vertical_lift(10.0, 0.0, 0.5, Actuation::VariableRecruitment)
+            .is_err()
+    );
+    assert!(s.lift_at_level(4, 10.0, 0.0, 0.05, 1.0).is_err());
+    assert!(
+        s.efficiency_vs_load(&[f64::NAN], 0.05, Actuation::VariableRecruitment)
+            .is_err()
+    );
+    let (g, f) = silicone_bundle_force().unwrap();
+    let st = RecruitmentLevelStatics::new(g, f, 2).unwrap();
+    assert!(RecruitmentStudy::new(st.clone(), 0, 8e5, 0.9).is_err());
+    assert!(RecruitmentStudy::new(st, 3, 8e5, 1.2).is_err());
+}
