@@ -11,12 +11,15 @@
 #![warn(missing_docs)]
 
 pub mod arm;
+pub mod calibration;
 pub mod control;
 pub mod error;
 pub mod force;
 pub mod geometry;
 pub mod presets;
 pub mod recruitment;
+pub mod recruitment_efficiency;
+pub mod recruitment_statics;
 pub mod reference;
 pub mod units;
 
