@@ -10,12 +10,20 @@
 
 #![warn(missing_docs)]
 
+pub mod bundle;
+pub mod bundle_preset;
 pub mod calibration;
+pub mod energy;
 pub mod error;
+pub mod fiber;
+pub mod fluid;
 pub mod force;
 pub mod geometry;
+pub mod motor_unit;
 pub mod presets;
 pub mod recruitment_statics;
+pub mod supply;
 pub mod units;
+pub mod valve;
 
 pub use error::{ModelError, Result};

@@ -47,10 +47,16 @@ impl Quantity {
 }
 
 /// Names and texts of the presets compiled into the crate.
-pub const PRESETS: &[(&str, &str)] = &[(
-    "silicone_bundle_force",
-    include_str!("../presets/silicone_bundle_force.toml"),
-)];
+pub const PRESETS: &[(&str, &str)] = &[
+    (
+        "silicone_bundle_force",
+        include_str!("../presets/silicone_bundle_force.toml"),
+    ),
+    (
+        "silicone_bundle",
+        include_str!("../presets/silicone_bundle.toml"),
+    ),
+];
 
 /// Text of the compiled-in preset `name` (file stem), if it exists.
 pub fn preset_text(name: &str) -> Option<&'static str> {

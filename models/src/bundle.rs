@@ -1,0 +1,546 @@
+//! The muscle bundle (sec 2.2-2.4): `N` motor units of `k` fibers, each unit on its
+//! own servovalve, all valves on one supply rail. The single equivalent muscle (SEM,
+//! sec 2.5.2) is a bundle of one unit holding every fiber.
+//!
+//! Fibers are numbered unit by unit: fiber `i` belongs to unit `i / fibers_per_unit`.
+//!
+//! One [`Bundle::step`] of length `dt` (any positive length; the thesis's rig runs 1 ms):
+//! 1. the inputs are checked (lengths, finite, chords inside the braid's range);
+//! 2. the step is split into `n = ceil(dt / max_internal_step)` internal steps; over
+//!    the step each chord moves as `c(t) = c + c_dot (t - t0)` (first-order hold of
+//!    the chord inputs), the valve commands are held;
+//! 3. per internal step: every spool moves exactly ([`crate::valve`]); the rail pressure
+//!    is fixed (ideal, load sensing) or solved together with the valve flows
+//!    (droop, fixed pump; safeguarded Newton on `P_S`, [`crate::supply`]); every unit's
+//!    pressure comes from its backward Euler solve ([`crate::motor_unit`]); fibers
+//!    take their new own length, slack state and tension ([`crate::fiber`]); the energy
+//!    ledger is updated ([`crate::energy`]).
+//!
+//! The hot path does not allocate.
+
+use serde::{Deserialize, Serialize};
+
+use crate::energy::EnergyLedger;
+use crate::error::{self, ModelError, Result};
+use crate::fiber::{FiberModel, FiberParams, FiberState, min_chord_strain};
+use crate::fluid::{FluidParams, HoseParams};
+use crate::force::MuscleForceModel;
+use crate::geometry::MuscleGeometry;
+use crate::motor_unit::{MotorUnitModel, MotorUnitState, UnitSolution};
+use crate::supply::{SupplyParams, SupplyPoint};
+use crate::valve::{ValveFlows, ValveParams};
+
+/// Parameters of a bundle.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct BundleParams {
+    /// Geometry of every fiber (identical fibers, sec 2.2.3).
+    pub geometry: MuscleGeometry,
+    /// Force model of every fiber (Eq 2.13-2.14, contraction and extension branches).
+    pub force: MuscleForceModel,
+    /// Activation, post-buckling and rate-blend parameters of every fiber.
+    pub fiber: FiberParams,
+    /// Number of motor units `N` (>= 1).
+    pub units: usize,
+    /// Fibers per motor unit `k` (>= 1).
+    pub fibers_per_unit: usize,
+    /// Working fluid.
+    pub fluid: FluidParams,
+    /// Hoses and manifold of each unit.
+    pub hose: HoseParams,
+    /// Servovalve of each unit.
+    pub valve: ValveParams,
+    /// Supply rail and tank.
+    pub supply: SupplyParams,
+    /// Longest internal step, s (outer steps are split; default 1 ms).
+    pub max_internal_step: f64,
+}
+
+impl BundleParams {
+    /// The chapter 2 / 3 silicone bundle (preset `silicone_bundle`): 3 motor units of 2
+    /// fibers, force constants from preset `silicone_bundle_force`.
+    pub fn silicone_bundle() -> Self {
+        // The compiled-in presets are checked by the test suite; an error here is a
+        // build defect, not user input.
+        crate::bundle_preset::silicone_bundle()
+            .expect("compiled-in preset `silicone_bundle` is valid (tested)")
+    }
+
+    /// Like [`silicone_bundle`](Self::silicone_bundle), returning preset errors.
+    pub fn try_silicone_bundle() -> Result<Self> {
+        crate::bundle_preset::silicone_bundle()
+    }
+
+    /// The single equivalent muscle (sec 2.5.2): the same six fibers all on one valve.
+    pub fn single_equivalent_muscle() -> Self {
+        let p = Self::silicone_bundle();
+        let n = p.units * p.fibers_per_unit;
+        p.with_layout(1, n)
+    }
+
+    /// The same parameters with `units` motor units of `fibers_per_unit` fibers.
+    pub fn with_layout(mut self, units: usize, fibers_per_unit: usize) -> Self {
+        self.units = units;
+        self.fibers_per_unit = fibers_per_unit;
+        self
+    }
+
+    /// Total number of fibers.
+    pub fn fiber_count(&self) -> usize {
+        self.units * self.fibers_per_unit
+    }
+
+    /// Fiber physics view.
+    pub fn fiber_model(&self) -> FiberModel<'_> {
+        FiberModel {
+            geometry: &self.geometry,
+            force: &self.force,
+            params: &self.fiber,
+        }
+    }
+
+    /// Motor unit physics view.
+    pub fn unit_model(&self) -> MotorUnitModel<'_> {
+        MotorUnitModel {
+            fiber: self.fiber_model(),
+            fluid: &self.fluid,
+            hose: &self.hose,
+            valve: &self.valve,
+        }
+    }
+
+    /// Shortest and longest chord a fiber may have, m: `(1e-3 l0, l0 / cos alpha0)`
+    /// (the braid fully stretched bounds it above).
+    pub fn chord_range(&self) -> (f64, f64) {
+        let l0 = self.geometry.l0;
+        (1e-3 * l0, l0 * (1.0 - min_chord_strain(&self.geometry)))
+    }
+
+    /// Checks every parameter; errors name it (`bundle.<field>...`).
+    pub fn validate(&self) -> Result<()> {
+        if self.units == 0 {
+            return Err(error::out_of_range(
+                "bundle.units",
+                0.0,
+                "a bundle needs at least one motor unit",
+            ));
+        }
+        if self.fibers_per_unit == 0 {
+            return Err(error::out_of_range(
+                "bundle.fibers_per_unit",
+                0.0,
+                "a motor unit needs at least one fiber",
+            ));
+        }
+        self.supply.validate("bundle.supply")?;
+        self.fluid.validate("bundle.fluid")?;
+        self.hose.validate("bundle.hose")?;
+        self.valve.validate("bundle.valve")?;
+        error::positive("bundle.max_internal_step", self.max_internal_step)?;
+        let p_max = 2.0 * self.supply.pressure_ceiling().max(self.supply.pressure);
+        self.fiber_model().validate("bundle", p_max)?;
+        Ok(())
+    }
+}
+
+/// Inputs of one step.
+#[derive(Clone, Copy, Debug)]
+pub struct BundleInputs<'a> {
+    /// Valve command per unit, V (saturated at the valve's limit; -5 V vents).
+    pub valve_commands: &'a [f64],
+    /// Chord length per fiber at the start of the step, m.
+    pub chords: &'a [f64],
+    /// Chord rate per fiber, m/s (negative: the fiber's ends approach).
+    pub chord_rates: &'a [f64],
+}
+
+/// Preallocated buffers of the step (not part of the state).
+#[derive(Clone, Debug, Default)]
+struct Scratch {
+    chords: Vec<f64>,
+    spools: Vec<f64>,
+    solutions: Vec<UnitSolution>,
+    h: f64,
+}
+
+/// A bundle's state: units, fibers, supply operating point and energy ledger.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Bundle {
+    params: BundleParams,
+    units: Vec<MotorUnitState>,
+    fibers: Vec<FiberState>,
+    supply: SupplyPoint,
+    ledger: EnergyLedger,
+    time: f64,
+    #[serde(skip)]
+    scratch: Scratch,
+}
+
+impl Bundle {
+    /// A bundle at rest: every fiber at full length `l0`, every unit vented (`P = 0`),
+    /// spools centred.
+    pub fn new(params: BundleParams) -> Result<Self> {
+        let chords = vec![params.geometry.l0; params.fiber_count()];
+        Self::at_rest(params, &chords)
+    }
+
+    /// A bundle at rest (`P = 0`, spools centred) with the given chords (m, per fiber).
+    pub fn at_rest(params: BundleParams, chords: &[f64]) -> Result<Self> {
+        params.validate()?;
+        let n = params.fiber_count();
+        check_chords(&params, chords, "chords")?;
+        let fm = params.fiber_model();
+        let um = params.unit_model();
+        let (fs, _) = fm.free_strain(0.0);
+        let fibers: Vec<FiberState> = chords.iter().map(|&c| fm.state(c, 0.0, 0.0, fs)).collect();
+        let k = params.fibers_per_unit;
+        let units = (0..params.units)
+            .map(|u| {
+                let (v, _) = um.volume(0.0, &chords[u * k..(u + 1) * k]);
+                let content = v / params.fluid.specific_volume(0.0);
+                MotorUnitState {
+                    pressure: 0.0,
+                    content,
+                    volume: v,
+                    spool: 0.0,
+                    flows: ValveFlows::default(),
+                    fluid_energy: content * params.fluid.compression_energy(0.0),
+                }
+            })
+            .collect::<Vec<_>>();
+        let stored: f64 = units.iter().map(|u| u.fluid_energy).sum();
+        let supply = SupplyPoint {
+            pressure: params
+                .supply
+                .fixed_pressure(0.0)
+                .unwrap_or(params.supply.pressure),
+            ..SupplyPoint::default()
+        };
+        debug_assert_eq!(fibers.len(), n);
+        Ok(Self {
+            scratch: Scratch {
+                chords: vec![0.0; n],
+                spools: vec![0.0; params.units],
+                solutions: vec![UnitSolution::default(); params.units],
+                h: 0.0,
+            },
+            params,
+            units,
+            fibers,
+            supply,
+            ledger: EnergyLedger::new(stored),
+            time: 0.0,
+        })
+    }
+
+    /// Advances the bundle by `dt` seconds (module docs). Errors name the offending
+    /// input (`dt`, `valve_commands[u]`, `chords[i]`, `chord_rates[i]`); on error the
+    /// state is unchanged.
+    pub fn step(&mut self, dt: f64, inputs: &BundleInputs) -> Result<()> {
+        error::positive("dt", dt)?;
+        let n_f = self.params.fiber_count();
+        let n_u = self.params.units;
+        error::finite_slice("valve_commands", inputs.valve_commands, n_u)?;
+        check_chords(&self.params, inputs.chords, "chords")?;
+        error::finite_slice("chord_rates", inputs.chord_rates, n_f)?;
+        if self.scratch.chords.len() != n_f {
+            self.scratch.chords = vec![0.0; n_f];
+        }
+        if self.scratch.spools.len() != n_u {
+            self.scratch.spools = vec![0.0; n_u];
+            self.scratch.solutions = vec![UnitSolution::default(); n_u];
+        }
+        let n_sub = (dt / self.params.max_internal_step - 1e-9).ceil().max(1.0);
+        if n_sub > 1e9 {
+            return Err(error::out_of_range(
+                "dt",
+                dt,
+                "too many internal steps (more than 1e9): raise max_internal_step",
+            ));
+        }
+        let n_sub = n_sub as usize;
+        let h = dt / n_sub as f64;
+        // Work on a copy of the mutable state so that an error leaves `self` unchanged.
+        let backup = (
+            self.units.clone(),
+            self.fibers.clone(),
+            self.supply,
+            self.ledger.clone(),
+        );
+        for k in 1..=n_sub {
+            if let Err(e) = self.internal_step(h, k as f64 * h, inputs) {
+                (self.units, self.fibers, self.supply, self.ledger) = backup;
+                return Err(e);
+            }
+        }
+        self.time += dt;
+        Ok(())
+    }
+
+    fn solve_units(&mut self, p_s: f64) -> Result<(f64, f64)> {
+        let p = &self.params;
+        let um = p.unit_model();
+        let k = p.fibers_per_unit;
+        let (mut q, mut dq) = (0.0, 0.0);
+        for u in 0..p.units {
+            let s = um.solve(
+                &self.scratch.chords[u * k..(u + 1) * k],
+                self.units[u].content,
+                self.scratch.spools[u],
+                p_s,
+                p.supply.tank_pressure,
+                self.scratch.h,
+                self.scratch.solutions[u].pressure,
+            )?;
+            q += s.flows.from_supply;
+            dq += s.dsupply_flow_dps;
+            self.scratch.solutions[u] = s;
+        }
+        Ok((q, dq))
+    }
+
+    fn internal_step(&mut self, h: f64, tau: f64, inputs: &BundleInputs) -> Result<()> {
+        let (c_lo, c_hi) = self.params.chord_range();
+        for (i, c) in self.scratch.chords.iter_mut().enumerate() {
+            *c = (inputs.chords[i] + inputs.chord_rates[i] * tau).clamp(c_lo, c_hi);
+        }
+        for u in 0..self.params.units {
+            self.scratch.spools[u] =
+                self.params
+                    .valve
+                    .spool_step(self.units[u].spool, inputs.valve_commands[u], h);
+            self.scratch.solutions[u].pressure = self.units[u].pressure;
+        }
+        self.scratch.h = h;
+        let p_max_unit = self
+            .units
+            .iter()
+            .map(|u| u.pressure)
+            .fold(f64::NEG_INFINITY, f64::max);
+        let p_s = match self.params.supply.fixed_pressure(p_max_unit) {
+            Some(ps) => {
+                self.solve_units(ps)?;
+                ps
+            }
+            None => self.solve_rail()?,
+        };
+        self.commit(h, p_s, inputs);
+        Ok(())
+    }
+
+    /// Safeguarded Newton on the rail pressure of a characteristic supply model.
+    fn solve_rail(&mut self) -> Result<f64> {
+        let supply = self.params.supply.clone();
+        let scale = (supply.pressure - supply.tank_pressure).abs();
+        let mut ps = self.supply.pressure;
+        let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
+        for it in 0..200 {
+            let (q, dq) = self.solve_units(ps)?;
+            let (g, dg) = supply.characteristic_residual(ps, q, dq);
+            if g == 0.0 {
+                return Ok(ps);
+            }
+            if g > 0.0 {
+                hi = ps;
+            } else {
+                lo = ps;
+            }
+            let bracketed = lo.is_finite() && hi.is_finite();
+            let mut next = if it < 40 && dg > 0.0 {
+                ps - g / dg
+            } else {
+                f64::NAN
+            };
+            if bracketed {
+                if !(next > lo && next < hi) {
+                    next = 0.5 * (lo + hi);
+                }
+            } else if !next.is_finite() {
+                next = if g > 0.0 {
+                    ps - 0.5 * scale
+                } else {
+                    ps + 0.5 * scale
+                };
+            } else {
+                next = next.clamp(ps - scale, ps + scale);
+            }
+            let tol = 1e-12 * (ps.abs() + scale);
+            if (next - ps).abs() <= tol || (bracketed && hi - lo <= tol) {
+                self.solve_units(next)?;
+                return Ok(next);
+            }
+            ps = next;
+        }
+        Err(ModelError::Convergence {
+            solver: "supply rail pressure".into(),
+            reason: format!("no root after 200 iterations near {ps} Pa"),
+        })
+    }
+
+    /// Takes the solved pressures: contents, fibers, supply point and ledger.
+    fn commit(&mut self, h: f64, p_s: f64, inputs: &BundleInputs) {
+        let p = &self.params;
+        let fluid = &p.fluid;
+        let fm = p.fiber_model();
+        let k = p.fibers_per_unit;
+        let p_t = p.supply.tank_pressure;
+        let hs = fluid.flow_energy(p_s);
+        let ht = fluid.flow_energy(p_t);
+        let led = &mut self.ledger;
+        let mut step_work = 0.0;
+        let mut q_supply = 0.0;
+        let mut stored = 0.0;
+        for u in 0..p.units {
+            let sol = self.scratch.solutions[u];
+            let unit = &mut self.units[u];
+            let pu = sol.pressure;
+            let q = sol.flows;
+            let dm = h * q.net();
+            let m_new = unit.content + dm;
+            let hp = fluid.flow_energy(pu);
+            led.supply_energy += hs * q.from_supply * h;
+            led.tank_energy += ht * q.to_tank * h;
+            led.throttling_loss += ((hs - hp) * q.from_supply + (hp - ht) * q.to_tank) * h;
+            led.supplied_volume += q.from_supply * h;
+            led.returned_volume += q.to_tank * h;
+            q_supply += q.from_supply;
+            let (fs, _) = fm.free_strain(pu);
+            let mut v_fibers = 0.0;
+            for i in u * k..(u + 1) * k {
+                let old = &self.fibers[i];
+                let new = fm.state(self.scratch.chords[i], inputs.chord_rates[i], pu, fs);
+                let w = new.tension * (old.chord - new.chord);
+                step_work += w;
+                led.mechanical_work += w;
+                led.transduction_loss += pu * (new.volume - old.volume) - w;
+                v_fibers += new.volume;
+                self.fibers[i] = new;
+            }
+            let v_new = v_fibers + p.hose.volume(pu);
+            let e_new = m_new * fluid.compression_energy(pu);
+            let d_fluid = unit.fluid_energy - e_new + hp * dm - pu * (v_new - unit.volume);
+            let dp = pu - unit.pressure;
+            let d_hose = 0.5 * p.hose.dead_volume * p.hose.compliance * dp * dp;
+            led.numerical_dissipation += d_fluid + d_hose;
+            unit.pressure = pu;
+            unit.content = m_new;
+            unit.volume = v_new;
+            unit.spool = self.scratch.spools[u];
+            unit.flows = q;
+            unit.fluid_energy = e_new;
+            stored += e_new + p.hose.stored_energy(pu);
+        }
+        led.stored_energy = stored;
+        led.positive_work += step_work.max(0.0);
+        let op = p.supply.operating_point(p_s, q_supply);
+        led.pump_energy += hs * op.pump_flow * h;
+        led.relief_loss += (hs - ht) * op.relief_flow * h;
+        led.relief_tank_energy += ht * op.relief_flow * h;
+        self.supply = op;
+    }
+
+    /// Parameters.
+    pub fn params(&self) -> &BundleParams {
+        &self.params
+    }
+    /// Number of motor units.
+    pub fn unit_count(&self) -> usize {
+        self.params.units
+    }
+    /// Number of fibers.
+    pub fn fiber_count(&self) -> usize {
+        self.fibers.len()
+    }
+    /// Simulated time since [`Bundle::new`], s.
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+    /// Gauge pressure of unit `u`, Pa (NaN for an index out of range).
+    pub fn unit_pressure(&self, u: usize) -> f64 {
+        self.units.get(u).map_or(f64::NAN, |s| s.pressure)
+    }
+    /// Spool position of unit `u`'s valve, V equivalent (NaN out of range).
+    pub fn spool_position(&self, u: usize) -> f64 {
+        self.units.get(u).map_or(f64::NAN, |s| s.spool)
+    }
+    /// Net flow into unit `u` over the last internal step, m^3/s (NaN out of range).
+    pub fn unit_flow(&self, u: usize) -> f64 {
+        self.units.get(u).map_or(f64::NAN, |s| s.flows.net())
+    }
+    /// Fluid content of unit `u` (reference volume), m^3 (NaN out of range).
+    pub fn unit_content(&self, u: usize) -> f64 {
+        self.units.get(u).map_or(f64::NAN, |s| s.content)
+    }
+    /// State of unit `u`.
+    pub fn unit(&self, u: usize) -> Option<&MotorUnitState> {
+        self.units.get(u)
+    }
+    /// Tension of fiber `i`, N (negative: a slack fiber's post-buckling push; NaN out of range).
+    pub fn fiber_tension(&self, i: usize) -> f64 {
+        self.fibers.get(i).map_or(f64::NAN, |f| f.tension)
+    }
+    /// Own length of fiber `i`, m (NaN out of range).
+    pub fn fiber_own_length(&self, i: usize) -> f64 {
+        self.fibers.get(i).map_or(f64::NAN, |f| f.own_length)
+    }
+    /// Whether fiber `i` is slack (buckled); false out of range.
+    pub fn fiber_is_slack(&self, i: usize) -> bool {
+        self.fibers.get(i).is_some_and(|f| f.slack)
+    }
+    /// State of fiber `i`.
+    pub fn fiber(&self, i: usize) -> Option<&FiberState> {
+        self.fibers.get(i)
+    }
+    /// Sum of the fiber tensions, N.
+    pub fn total_tension(&self) -> f64 {
+        self.fibers.iter().map(|f| f.tension).sum()
+    }
+    /// Rail pressure of the last internal step, Pa.
+    pub fn supply_pressure(&self) -> f64 {
+        self.supply.pressure
+    }
+    /// Flow the valves took from the rail over the last internal step, m^3/s.
+    pub fn supply_flow(&self) -> f64 {
+        self.supply.valve_flow
+    }
+    /// Supply operating point of the last internal step.
+    pub fn supply_point(&self) -> &SupplyPoint {
+        &self.supply
+    }
+    /// Energy ledger.
+    pub fn ledger(&self) -> &EnergyLedger {
+        &self.ledger
+    }
+    /// Fluid power from the rail of the last internal step, `h(P_S) Q_S`, W.
+    pub fn fluid_power(&self) -> f64 {
+        self.params.fluid.flow_energy(self.supply.pressure) * self.supply.valve_flow
+    }
+    /// Mechanical power of the fibers, `sum_i F_i (-dc_i/dt)`, W (from the chord rates
+    /// of the last step).
+    pub fn mechanical_power(&self) -> f64 {
+        self.fibers.iter().map(|f| -f.tension * f.chord_rate).sum()
+    }
+}
+
+fn check_chords(params: &BundleParams, chords: &[f64], name: &str) -> Result<()> {
+    error::finite_slice(name, chords, params.fiber_count())?;
+    let (lo, hi) = params.chord_range();
+    for (i, &c) in chords.iter().enumerate() {
+        if c <= 0.0 {
+            return Err(error::out_of_range(
+                &format!("{name}[{i}]"),
+                c,
+                "a chord length must be > 0",
+            ));
+        }
+        if c < lo || c > hi {
+            return Err(error::out_of_range(
+                &format!("{name}[{i}]"),
+                c,
+                &format!(
+                    "must lie in [{lo}, {hi}] m (the braid is fully stretched at l0/cos(alpha0))"
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
