@@ -11,16 +11,25 @@
 #![warn(missing_docs)]
 
 pub mod arm;
+pub mod bundle;
+pub mod bundle_preset;
 pub mod calibration;
 pub mod control;
+pub mod energy;
 pub mod error;
+pub mod fiber;
+pub mod fluid;
 pub mod force;
 pub mod geometry;
+pub mod motor_unit;
 pub mod presets;
 pub mod recruitment;
 pub mod recruitment_efficiency;
 pub mod recruitment_statics;
 pub mod reference;
+pub mod supply;
+pub mod system;
 pub mod units;
+pub mod valve;
 
 pub use error::{ModelError, Result};

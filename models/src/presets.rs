@@ -53,6 +53,10 @@ pub const PRESETS: &[(&str, &str)] = &[
         "silicone_bundle_force",
         include_str!("../presets/silicone_bundle_force.toml"),
     ),
+    (
+        "silicone_bundle",
+        include_str!("../presets/silicone_bundle.toml"),
+    ),
 ];
 
 /// Text of the compiled-in preset `name` (file stem), if it exists.
