@@ -50,6 +50,10 @@ impl Quantity {
 pub const PRESETS: &[(&str, &str)] = &[
     ("arm_rig", include_str!("../presets/arm_rig.toml")),
     (
+        "controller_gains",
+        include_str!("../presets/controller_gains.toml"),
+    ),
+    (
         "silicone_bundle_force",
         include_str!("../presets/silicone_bundle_force.toml"),
     ),

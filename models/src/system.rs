@@ -33,10 +33,24 @@ use crate::control::{ControlInputs, ControlOutput, Controller, ControllerParams}
 use crate::energy::EnergyLedger;
 use crate::error::{self, ModelError, Result};
 use crate::recruitment::{RecruitmentMachine, RecruitmentParams, ShiftEvent};
-use crate::reference::{ReferenceParams, ReferenceSample};
+use crate::reference::{ReferenceParams, ReferenceSample, SineReference};
+use crate::supply::SupplyParams;
+use crate::units;
 
 /// Smallest plant step, s (the bundle's lower limit).
 pub const MIN_STEP: f64 = 1e-5;
+
+/// The three controllers of chapter 3.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ControllerKind {
+    /// PI (sec 3.3.1).
+    Pi,
+    /// PI + model-based feedforward (sec 3.3.2).
+    PiFeedforward,
+    /// Cascaded PI-P + feedforward (sec 3.3.3).
+    PiPFeedforward,
+}
 
 /// Where the arm's motion comes from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -70,6 +84,51 @@ pub struct SystemParams {
 }
 
 impl SystemParams {
+    /// The chapter 2 lift (sec 2.6.1): silicone bundle of 3 motor units x 2 fibers on
+    /// the 827 kPa rig pump (SEM: the same six fibers on one valve), the arm with
+    /// `load_mass` kg, the 1/4 Hz sine from -25 to +5 deg, PI with the preset's
+    /// Tyreus-Luyben gains for this load and recruitment ([`crate::control::rig_gains`]).
+    pub fn chapter2_lift(load_mass: f64, recruitment: RecruitmentParams) -> Result<Self> {
+        let bundle = match recruitment {
+            RecruitmentParams::Sem => BundleParams::try_silicone_bundle().map(|p| {
+                let n = p.fiber_count();
+                p.with_layout(1, n)
+            })?,
+            _ => BundleParams::try_silicone_bundle()?,
+        };
+        let gains = crate::control::rig_gains::chapter2_pi(load_mass, &recruitment)?;
+        Ok(Self {
+            bundle,
+            arm: ArmParams::rig(load_mass)?,
+            recruitment,
+            controller: ControllerParams::Pi { gains },
+            reference: ReferenceParams::Sine(SineReference::chapter2_lift()),
+            plant: PlantMode::BuiltInArm,
+            control_period: 1e-3,
+        })
+    }
+
+    /// The chapter 3 rig (sec 3.2): the six fibers on one valve (SEM), an ideal 7.6 bar
+    /// supply (sec 3.3.2: "averaged 7.6 bar"), 4.54 kg, the controller `kind` with the
+    /// preset's tuned gains ([`crate::control::rig_gains`]), tracking `reference`.
+    pub fn chapter3(kind: ControllerKind, reference: ReferenceParams) -> Result<Self> {
+        let mut bundle = BundleParams::try_silicone_bundle()?;
+        let n = bundle.fiber_count();
+        bundle = bundle.with_layout(1, n);
+        bundle.supply = SupplyParams::ideal(units::bar(7.6));
+        let arm = ArmParams::rig(4.54)?;
+        let controller = crate::control::rig_gains::chapter3_controller(kind, &bundle, &arm)?;
+        Ok(Self {
+            bundle,
+            arm,
+            recruitment: RecruitmentParams::Sem,
+            controller,
+            reference,
+            plant: PlantMode::BuiltInArm,
+            control_period: 1e-3,
+        })
+    }
+
     /// Checks every part; errors name the parameter.
     pub fn validate(&self) -> Result<()> {
         self.bundle.validate()?;
@@ -206,10 +265,7 @@ impl System {
             next_sample: 0,
             commands: vec![0.0; n_units],
             reference: ReferenceSample::default(),
-            external_reference: ReferenceSample {
-                angle,
-                rate: 0.0,
-            },
+            external_reference: ReferenceSample { angle, rate: 0.0 },
             measured_angle: angle,
             measured_rate: rate,
             chords: vec![l0 - x; n_fibers],
@@ -223,10 +279,7 @@ impl System {
             arm,
             params,
         };
-        s.reference = s
-            .params
-            .reference
-            .sample(0.0, s.external_reference);
+        s.reference = s.params.reference.sample(0.0, s.external_reference);
         s.recruitment.valve_commands(0.0, &mut s.commands)?;
         Ok(s)
     }
@@ -425,7 +478,8 @@ impl System {
             active_fibers: level * fibers_per_unit,
         };
         let out = self.controller.sample(&inputs);
-        self.recruitment.valve_commands(out.command, &mut self.commands)?;
+        self.recruitment
+            .valve_commands(out.command, &mut self.commands)?;
         Ok(())
     }
 
@@ -528,7 +582,8 @@ impl System {
         o.valve_command.clear();
         o.valve_command.extend_from_slice(&self.commands);
         o.spool_position.clear();
-        o.spool_position.extend((0..nu).map(|u| b.spool_position(u)));
+        o.spool_position
+            .extend((0..nu).map(|u| b.spool_position(u)));
         o.unit_flow.clear();
         o.unit_flow.extend((0..nu).map(|u| b.unit_flow(u)));
         o.total_tension = b.total_tension();

@@ -10,6 +10,7 @@ pub mod cascade;
 pub mod feedforward;
 pub mod gain_table;
 pub mod pi;
+pub mod rig_gains;
 pub mod tuning;
 
 use serde::{Deserialize, Serialize};

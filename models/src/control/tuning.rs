@@ -241,7 +241,10 @@ pub struct ClosedLoopTuning {
     /// Reference step that disturbs the P-only loop, rad (small: the growth of a small
     /// oscillation decides stability, before valve saturation limits it).
     pub step: f64,
-    /// Time to settle at the operating angle under the lowest trial gain, s.
+    /// Proportional gain the loop settles at the operating angle with (stable), in the
+    /// trial controller's unit.
+    pub settle_gain: f64,
+    /// Time to settle at the operating angle, s.
     pub settle_time: f64,
     /// Duration of each trial after the step, s.
     pub test_time: f64,
@@ -260,7 +263,7 @@ pub struct ClosedLoopTuningResult {
 
 /// Tyreus-Luyben tuning of a loop of `base` (its bundle, arm, recruitment, supply) from
 /// a simulated ultimate-gain test with the built-in arm: the system settles at
-/// `setup.operating_angle` under `trial(setup.search.lower)`, then for each trial gain
+/// `setup.operating_angle` under `trial(setup.settle_gain)`, then for each trial gain
 /// `k` a copy of that settled state runs `trial(k)` (a proportional-only controller:
 /// `Pi` with `ki = 0`, or the cascade's outer loop with `ki = 0` around the fixed inner
 /// P loop) after a reference step of `setup.step`; the angle error sampled at the
@@ -280,7 +283,7 @@ where
     params.reference = ReferenceParams::Constant {
         angle: setup.operating_angle,
     };
-    params.controller = trial(setup.search.lower);
+    params.controller = trial(setup.settle_gain);
     let period = params.control_period;
     let mut settled = System::new(params)?;
     settled.advance(setup.settle_time)?;
@@ -302,4 +305,12 @@ where
         gains: tyreus_luyben_pi(test.ultimate),
         test,
     })
+}
+
+/// A proportional-only angle controller with gain `k` (V/rad): the trial controller of
+/// the ultimate-gain test for the PI loops.
+pub fn p_only(k: f64) -> super::ControllerParams {
+    super::ControllerParams::Pi {
+        gains: super::GainTable::uniform(PiGains { kp: k, ki: 0.0 }),
+    }
 }
