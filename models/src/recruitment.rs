@@ -179,7 +179,8 @@ pub struct RecruitmentMachine {
     params: RecruitmentParams,
     n_units: usize,
     level: usize,
-    last_shift: f64,
+    /// Time of the latest shift (`None` before the first).
+    last_shift: Option<f64>,
 }
 
 impl RecruitmentMachine {
@@ -196,7 +197,7 @@ impl RecruitmentMachine {
             params,
             n_units,
             level,
-            last_shift: f64::NEG_INFINITY,
+            last_shift: None,
         })
     }
 
@@ -244,7 +245,7 @@ impl RecruitmentMachine {
         let RecruitmentParams::Variable(th) = &self.params else {
             return Ok(None);
         };
-        if t - self.last_shift < th.min_dwell {
+        if self.last_shift.is_some_and(|ls| t - ls < th.min_dwell) {
             return Ok(None);
         }
         let p = self.effective_pressure(unit_pressures);
@@ -264,7 +265,7 @@ impl RecruitmentMachine {
             supply_pressure,
         };
         self.level = to;
-        self.last_shift = t;
+        self.last_shift = Some(t);
         Ok(Some(ev))
     }
 

@@ -142,6 +142,18 @@ pub enum ReferenceParams {
     /// Angle and rate supplied from outside at every communication point (held
     /// constant between them).
     External,
+    /// A start-up ramp from `from` to the main reference's value at `duration`, with zero
+    /// rate at both ends (`theta = a + (b - a)(1 - cos(pi t / T))/2`), then the main
+    /// reference. The rig's arm starts at rest on its stop; ramping to the start of a
+    /// test keeps the valve out of saturation (an experimenter does the same).
+    Ramped {
+        /// Angle at `t = 0`, rad.
+        from: f64,
+        /// Ramp duration `T`, s.
+        duration: f64,
+        /// Reference after the ramp.
+        main: Box<ReferenceParams>,
+    },
 }
 
 impl ReferenceParams {
@@ -164,6 +176,15 @@ impl ReferenceParams {
                 error::positive("reference.rise_time", s.rise_time)?;
             }
             Self::External => {}
+            Self::Ramped {
+                from,
+                duration,
+                main,
+            } => {
+                error::finite("reference.from", *from)?;
+                error::positive("reference.duration", *duration)?;
+                main.validate()?;
+            }
         }
         Ok(())
     }
@@ -179,6 +200,31 @@ impl ReferenceParams {
             Self::Sine(s) => s.sample(t),
             Self::SmoothStep(s) => s.sample(t),
             Self::External => external,
+            Self::Ramped {
+                from,
+                duration,
+                main,
+            } => {
+                if t >= *duration {
+                    main.sample(t, external)
+                } else {
+                    let b = main.sample(*duration, external).angle;
+                    let x = std::f64::consts::PI * t.max(0.0) / duration;
+                    ReferenceSample {
+                        angle: from + (b - from) * 0.5 * (1.0 - x.cos()),
+                        rate: (b - from) * 0.5 * std::f64::consts::PI / duration * x.sin(),
+                    }
+                }
+            }
+        }
+    }
+
+    /// This reference preceded by a start-up ramp from `from` lasting `duration` s.
+    pub fn ramped_from(self, from: f64, duration: f64) -> Self {
+        Self::Ramped {
+            from,
+            duration,
+            main: Box::new(self),
         }
     }
 }

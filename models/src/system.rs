@@ -37,6 +37,10 @@ use crate::reference::{ReferenceParams, ReferenceSample, SineReference};
 use crate::supply::SupplyParams;
 use crate::units;
 
+/// Duration of the start-up ramp of the rig scenarios, s: one period of the 1/4 Hz
+/// tests, so that sines starting at the bottom continue smoothly.
+pub const STARTUP_RAMP: f64 = 4.0;
+
 /// Smallest plant step, s (the bundle's lower limit).
 pub const MIN_STEP: f64 = 1e-5;
 
@@ -84,7 +88,8 @@ pub struct SystemParams {
 }
 
 impl SystemParams {
-    /// The chapter 2 lift (sec 2.6.1): silicone bundle of 3 motor units x 2 fibers on
+    /// The chapter 2 lift (sec 2.6.1), starting from rest on the lower stop with a
+    /// [`STARTUP_RAMP`] to the bottom of the lift: silicone bundle of 3 motor units x 2 fibers on
     /// the 827 kPa rig pump (SEM: the same six fibers on one valve), the arm with
     /// `load_mass` kg, the 1/4 Hz sine from -25 to +5 deg, PI with the preset's
     /// Tyreus-Luyben gains for this load and recruitment ([`crate::control::rig_gains`]).
@@ -97,12 +102,15 @@ impl SystemParams {
             _ => BundleParams::try_silicone_bundle()?,
         };
         let gains = crate::control::rig_gains::chapter2_pi(load_mass, &recruitment)?;
+        let arm = ArmParams::rig(load_mass)?;
+        let start = arm.initial_angle;
         Ok(Self {
             bundle,
-            arm: ArmParams::rig(load_mass)?,
+            arm,
             recruitment,
             controller: ControllerParams::Pi { gains },
-            reference: ReferenceParams::Sine(SineReference::chapter2_lift()),
+            reference: ReferenceParams::Sine(SineReference::chapter2_lift())
+                .ramped_from(start, STARTUP_RAMP),
             plant: PlantMode::BuiltInArm,
             control_period: 1e-3,
         })
@@ -110,7 +118,8 @@ impl SystemParams {
 
     /// The chapter 3 rig (sec 3.2): the six fibers on one valve (SEM), an ideal 7.6 bar
     /// supply (sec 3.3.2: "averaged 7.6 bar"), 4.54 kg, the controller `kind` with the
-    /// preset's tuned gains ([`crate::control::rig_gains`]), tracking `reference`.
+    /// preset's tuned gains ([`crate::control::rig_gains`]), tracking `reference` after a
+    /// [`STARTUP_RAMP`] from rest on the lower stop (an external reference is not ramped).
     pub fn chapter3(kind: ControllerKind, reference: ReferenceParams) -> Result<Self> {
         let mut bundle = BundleParams::try_silicone_bundle()?;
         let n = bundle.fiber_count();
@@ -118,6 +127,10 @@ impl SystemParams {
         bundle.supply = SupplyParams::ideal(units::bar(7.6));
         let arm = ArmParams::rig(4.54)?;
         let controller = crate::control::rig_gains::chapter3_controller(kind, &bundle, &arm)?;
+        let reference = match reference {
+            ReferenceParams::External => reference,
+            r => r.ramped_from(arm.initial_angle, STARTUP_RAMP),
+        };
         Ok(Self {
             bundle,
             arm,
