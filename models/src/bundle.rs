@@ -159,6 +159,8 @@ struct Scratch {
     chords: Vec<f64>,
     spools: Vec<f64>,
     solutions: Vec<UnitSolution>,
+    backup_units: Vec<MotorUnitState>,
+    backup_fibers: Vec<FiberState>,
     h: f64,
 }
 
@@ -221,6 +223,8 @@ impl Bundle {
                 chords: vec![0.0; n],
                 spools: vec![0.0; params.units],
                 solutions: vec![UnitSolution::default(); params.units],
+                backup_units: units.clone(),
+                backup_fibers: fibers.clone(),
                 h: 0.0,
             },
             params,
@@ -259,16 +263,16 @@ impl Bundle {
         }
         let n_sub = n_sub as usize;
         let h = dt / n_sub as f64;
-        // Work on a copy of the mutable state so that an error leaves `self` unchanged.
-        let backup = (
-            self.units.clone(),
-            self.fibers.clone(),
-            self.supply,
-            self.ledger.clone(),
-        );
+        // Keep a copy of the mutable state (in preallocated buffers) so that an error
+        // leaves `self` unchanged.
+        self.scratch.backup_units.clone_from(&self.units);
+        self.scratch.backup_fibers.clone_from(&self.fibers);
+        let (supply, ledger) = (self.supply, self.ledger);
         for k in 1..=n_sub {
             if let Err(e) = self.internal_step(h, k as f64 * h, inputs) {
-                (self.units, self.fibers, self.supply, self.ledger) = backup;
+                self.units.clone_from(&self.scratch.backup_units);
+                self.fibers.clone_from(&self.scratch.backup_fibers);
+                (self.supply, self.ledger) = (supply, ledger);
                 return Err(e);
             }
         }

@@ -87,7 +87,7 @@ impl FiberParams {
 }
 
 /// State of one fiber after a step.
-#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, Default, Serialize, Deserialize)]
 pub struct FiberState {
     /// Chord length `c` (distance between its attachment points), m.
     pub chord: f64,

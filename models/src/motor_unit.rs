@@ -39,7 +39,7 @@ use crate::fluid::{FluidParams, HoseParams};
 use crate::valve::{ValveFlows, ValveParams};
 
 /// State of one motor unit.
-#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, Default, Serialize, Deserialize)]
 pub struct MotorUnitState {
     /// Gauge pressure `P`, Pa.
     pub pressure: f64,

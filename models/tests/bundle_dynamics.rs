@@ -49,3 +49,399 @@ fn blocked_unit_at_constant_command_reaches_supply_pressure_and_the_force_law() 
     assert!(!b.fiber_is_slack(0) && b.fiber_is_slack(2));
     assert!(b.fiber_tension(2) <= 0.0);
 }
+
+/// Chord lengths and rates at a time, written into the two slices.
+type ChordFn<'a> = &'a dyn Fn(f64, &mut [f64], &mut [f64]);
+
+/// Runs `bundle` for `t_end` seconds with outer step `dt`, commands `cmd(t)` held over
+/// each step and chords `chord(t)` (with their rates) sampled at each step's start.
+fn run(b: &mut Bundle, dt: f64, t_end: f64, cmd: &dyn Fn(f64, &mut [f64]), chord: ChordFn) {
+    let (nu, nf) = (b.unit_count(), b.fiber_count());
+    let (mut u, mut c, mut r) = (vec![0.0; nu], vec![0.0; nf], vec![0.0; nf]);
+    let n = (t_end / dt).round() as usize;
+    for k in 0..n {
+        let t = k as f64 * dt;
+        cmd(t, &mut u);
+        chord(t, &mut c, &mut r);
+        b.step(
+            dt,
+            &BundleInputs {
+                valve_commands: &u,
+                chords: &c,
+                chord_rates: &r,
+            },
+        )
+        .unwrap();
+    }
+}
+
+fn fixed_chords(l: f64) -> impl Fn(f64, &mut [f64], &mut [f64]) {
+    move |_t, c: &mut [f64], r: &mut [f64]| {
+        c.fill(l);
+        r.fill(0.0);
+    }
+}
+
+/// Time for unit 0, recruited from vented at `P = 0` with 1 V, to pull `threshold` N
+/// with its chord held at strain `eps`; also the fluid taken when its fibers went taut.
+fn recruitment_lag(eps: f64, threshold: f64) -> (f64, f64, f64) {
+    let p = ideal(BundleParams::silicone_bundle());
+    let l = p.geometry.l0 * (1.0 - eps);
+    let chords = vec![l; p.fiber_count()];
+    let rates = vec![0.0; p.fiber_count()];
+    let mut b = Bundle::at_rest(p.clone(), &chords).unwrap();
+    let m0 = b.unit_content(0);
+    let cmds = [1.0, -5.0, -5.0];
+    let dt = 1e-4;
+    let mut fill = f64::NAN;
+    for k in 1..=40_000 {
+        b.step(
+            dt,
+            &BundleInputs {
+                valve_commands: &cmds,
+                chords: &chords,
+                chord_rates: &rates,
+            },
+        )
+        .unwrap();
+        if fill.is_nan() && !b.fiber_is_slack(0) {
+            fill = b.unit_content(0) - m0;
+        }
+        if b.fiber_tension(0) + b.fiber_tension(1) >= threshold {
+            let g = &p.geometry;
+            return (k as f64 * dt, fill, 2.0 * (g.volume(eps) - g.volume(0.0)));
+        }
+    }
+    panic!("unit never pulled {threshold} N at strain {eps}");
+}
+
+#[test]
+fn upshift_lag_grows_with_the_strain_at_which_a_unit_is_recruited() {
+    // sec 2.6.1: a motor unit recruited at a contracted state "is in a largely buckled
+    // state and requires even more oil volume to be delivered before it starts
+    // generating tension". Arm at -25 deg: 4.4 % strain; at +5 deg: 14.6 %.
+    let (t_low, fill_low, geo_low) = recruitment_lag(0.044, 100.0);
+    let (t_high, fill_high, geo_high) = recruitment_lag(0.146, 100.0);
+    assert!(
+        t_high > 2.0 * t_low,
+        "lag {t_high} s at 14.6 % vs {t_low} s at 4.4 %"
+    );
+    // the fluid taken before the fibers pull is the geometric fill volume V(eps) - V(0)
+    // of both fibers (plus a little compression of the oil and hoses at low pressure)
+    for (fill, geo) in [(fill_low, geo_low), (fill_high, geo_high)] {
+        assert!(
+            fill >= geo && (fill - geo) < 0.02 * geo,
+            "fill {fill} vs geometric {geo}"
+        );
+    }
+    assert!(fill_high > 2.5 * fill_low);
+}
+
+fn moving_scenario(b: &mut Bundle, dt: f64) {
+    let l0 = b.params().geometry.l0;
+    run(
+        b,
+        dt,
+        1.0,
+        &|t, u| {
+            u[0] = 4.0 * (2.0 * std::f64::consts::PI * 1.3 * t).sin() + 1.0;
+            for (j, v) in u.iter_mut().enumerate().skip(1) {
+                *v = if t > 0.3 * j as f64 { 2.0 } else { -5.0 };
+            }
+        },
+        &move |t, c, r| {
+            let w = 2.0 * std::f64::consts::PI * 0.5;
+            for x in c.iter_mut() {
+                *x = l0 * (1.0 - 0.09 - 0.05 * (w * t).sin());
+            }
+            for x in r.iter_mut() {
+                *x = -l0 * 0.05 * w * (w * t).cos();
+            }
+        },
+    );
+}
+
+fn unsubstepped(p: BundleParams) -> BundleParams {
+    BundleParams {
+        max_internal_step: 1.0,
+        ..p
+    }
+}
+
+#[test]
+fn results_converge_with_step_size() {
+    let p = unsubstepped(ideal(BundleParams::silicone_bundle()));
+    let mut runs = Vec::new();
+    for dt in [1e-2, 1e-3, 1e-4, 1e-5] {
+        let mut b = Bundle::new(p.clone()).unwrap();
+        moving_scenario(&mut b, dt);
+        runs.push(b);
+    }
+    let reference = &runs[3];
+    let err = |b: &Bundle| {
+        (0..3)
+            .map(|u| (b.unit_pressure(u) - reference.unit_pressure(u)).abs())
+            .fold(0.0, f64::max)
+            / p.supply.pressure
+            + (b.total_tension() - reference.total_tension()).abs() / reference.total_tension()
+    };
+    let (e2, e3, e4) = (err(&runs[0]), err(&runs[1]), err(&runs[2]));
+    assert!(e2 < 0.1, "dt 1e-2 differs by {e2}");
+    assert!(
+        e3 < 0.5 * e2 && e4 < 0.5 * e3,
+        "errors {e2} {e3} {e4} must shrink"
+    );
+    assert!(e4 < 1e-3, "{e4}");
+}
+
+#[test]
+fn sub_stepping_makes_long_outer_steps_agree_with_the_internal_step() {
+    let p = ideal(BundleParams::silicone_bundle());
+    let mut fine = Bundle::new(p.clone()).unwrap();
+    let mut coarse = Bundle::new(p.clone()).unwrap();
+    moving_scenario(&mut fine, 1e-3);
+    moving_scenario(&mut coarse, 1e-2);
+    for u in 0..3 {
+        let d = (fine.unit_pressure(u) - coarse.unit_pressure(u)).abs();
+        assert!(d < 0.02 * p.supply.pressure, "unit {u}: {d} Pa");
+    }
+}
+
+#[test]
+fn stable_at_the_longest_and_shortest_outer_steps() {
+    for dt in [0.1, 1e-5] {
+        let p = unsubstepped(ideal(BundleParams::silicone_bundle()));
+        let ps = p.supply.pressure;
+        let mut b = Bundle::new(p.clone()).unwrap();
+        let t_end = if dt > 1e-3 { 3.0 } else { 0.2 };
+        moving_scenario(&mut b, dt);
+        let l = p.geometry.l0 * 0.9;
+        run(&mut b, dt, t_end, &|_t, u| u.fill(10.0), &fixed_chords(l));
+        for u in 0..3 {
+            let pu = b.unit_pressure(u);
+            assert!(
+                pu.is_finite() && pu > -1e3 && pu <= ps * (1.0 + 1e-9),
+                "dt {dt}: {pu}"
+            );
+        }
+        if dt > 1e-3 {
+            // a blocked unit at full opening settles at the supply pressure
+            assert!((b.unit_pressure(0) - ps).abs() < 1e-6 * ps);
+        }
+        assert!(b.total_tension().is_finite());
+    }
+}
+
+#[test]
+fn valve_flow_integral_equals_the_change_of_fluid_content() {
+    let p = ideal(BundleParams::silicone_bundle());
+    let mut b = Bundle::new(p).unwrap();
+    let m0: f64 = (0..3).map(|u| b.unit_content(u)).sum();
+    moving_scenario(&mut b, 1e-3);
+    let m1: f64 = (0..3).map(|u| b.unit_content(u)).sum();
+    let l = b.ledger();
+    let net = l.supplied_volume - l.returned_volume;
+    assert!(((m1 - m0) - net).abs() < 1e-12 * m0, "{} vs {net}", m1 - m0);
+    assert!(l.supplied_volume > 1e-5, "the scenario moves fluid");
+}
+
+#[test]
+fn single_equivalent_muscle_holds_six_fibers_on_one_valve() {
+    let p = ideal(BundleParams::single_equivalent_muscle());
+    assert_eq!((p.units, p.fibers_per_unit), (1, 6));
+    let l = p.geometry.l0 * (1.0 - 0.146);
+    let mut b = Bundle::at_rest(p.clone(), &[l; 6]).unwrap();
+    run(&mut b, 1e-3, 3.0, &|_t, u| u[0] = 3.0, &fixed_chords(l));
+    let ps = p.supply.pressure;
+    let f = p
+        .force
+        .tension_at_rate(&p.geometry, ps, 0.146, 0.0, p.fiber.rate_scale);
+    assert!((b.total_tension() - 6.0 * f).abs() < 1e-6 * f);
+    assert!((0..6).all(|i| !b.fiber_is_slack(i)));
+}
+
+#[test]
+fn n_units_of_k_fibers_generalise_the_bundle() {
+    let p = ideal(BundleParams::silicone_bundle()).with_layout(4, 3);
+    let l = p.geometry.l0 * 0.92;
+    let mut b = Bundle::at_rest(p.clone(), &[l; 12]).unwrap();
+    run(
+        &mut b,
+        1e-3,
+        2.0,
+        &|_t, u| {
+            u.fill(-5.0);
+            u[0] = 3.0;
+            u[2] = 3.0;
+        },
+        &fixed_chords(l),
+    );
+    assert_eq!((b.unit_count(), b.fiber_count()), (4, 12));
+    for i in 0..12 {
+        let active = i / 3 == 0 || i / 3 == 2;
+        assert_eq!(b.fiber_is_slack(i), !active, "fiber {i}");
+    }
+}
+
+#[test]
+fn droop_supply_follows_its_characteristic_and_drops_10_percent_at_rated_flow() {
+    let p = BundleParams::single_equivalent_muscle();
+    let hydromuscle_models::supply::SupplyModel::Droop { rated_flow, .. } = p.supply.model else {
+        panic!("preset supply is the drooping rig pump");
+    };
+    let mut b = Bundle::new(p.clone()).unwrap();
+    let l0 = p.geometry.l0;
+    // contract the chords so the unit takes flow while the rail droops
+    run(&mut b, 1e-3, 0.6, &|_t, u| u[0] = 0.9, &move |t, c, r| {
+        c.fill(l0 * (1.0 - 0.02 - 0.2 * t));
+        r.fill(-0.2 * l0);
+    });
+    let (ps, q) = (b.supply_pressure(), b.supply_flow());
+    assert!(q > 0.0);
+    let expected = p.supply.pressure * (1.0 - 0.1 * (q / rated_flow).powi(2));
+    assert!((ps - expected).abs() < 1e-6 * ps, "{ps} vs {expected}");
+    assert!((p.supply.droop_pressure(rated_flow) / p.supply.pressure - 0.9).abs() < 1e-12);
+}
+
+#[test]
+fn fixed_pump_bleeds_excess_over_the_relief() {
+    use hydromuscle_models::supply::SupplyModel;
+    use hydromuscle_models::units::{bar, lpm};
+    let mut p = BundleParams::silicone_bundle();
+    p.supply = SupplyParams {
+        pressure: bar(8.0),
+        tank_pressure: 0.0,
+        model: SupplyModel::FixedPumpRelief {
+            pump_flow: lpm(3.0),
+            relief_resistance: bar(0.5) / lpm(3.0),
+        },
+    };
+    let l = p.geometry.l0 * 0.9;
+    let mut b = Bundle::at_rest(p.clone(), &[l; 6]).unwrap();
+    // a wide-open valve asks for more than 3 Lpm: the rail falls below cracking
+    run(&mut b, 1e-3, 0.002, &|_t, u| u.fill(10.0), &fixed_chords(l));
+    let sp = *b.supply_point();
+    assert!(sp.pressure < bar(8.0) && sp.relief_flow == 0.0);
+    assert!((sp.valve_flow - lpm(3.0)).abs() < 1e-6 * lpm(3.0), "{sp:?}");
+    // blocked units: all pump flow goes over the relief
+    run(&mut b, 1e-3, 3.0, &|_t, u| u.fill(10.0), &fixed_chords(l));
+    let sp = *b.supply_point();
+    assert!(sp.valve_flow.abs() < 1e-9 && (sp.relief_flow - lpm(3.0)).abs() < 1e-6 * lpm(3.0));
+    assert!((sp.pressure - bar(8.5)).abs() < 10.0, "{}", sp.pressure);
+    let l = b.ledger();
+    assert!(l.relief_loss > 0.0 && l.pump_closure_error().abs() < 1e-6 * l.pump_energy);
+}
+
+#[test]
+fn load_sensing_supply_rides_a_margin_above_the_highest_unit() {
+    use hydromuscle_models::supply::SupplyModel;
+    use hydromuscle_models::units::bar;
+    let mut p = BundleParams::silicone_bundle();
+    p.supply = SupplyParams {
+        pressure: bar(8.27),
+        tank_pressure: 0.0,
+        model: SupplyModel::LoadSensing { margin: bar(1.0) },
+    };
+    let l0 = p.geometry.l0;
+    let mut b = Bundle::new(p).unwrap();
+    moving_scenario(&mut b, 1e-3);
+    let pmax = (0..3).map(|u| b.unit_pressure(u)).fold(f64::MIN, f64::max);
+    assert!(b.supply_pressure() <= bar(8.27) + 1e-9);
+    assert!(b.supply_pressure() >= bar(1.0));
+    assert!((b.supply_pressure() - (pmax + bar(1.0)).min(bar(8.27))).abs() < bar(0.5));
+    let _ = l0;
+}
+
+#[test]
+fn bad_inputs_name_the_input_and_leave_the_state_unchanged() {
+    let p = BundleParams::silicone_bundle();
+    let mut b = Bundle::new(p.clone()).unwrap();
+    let l = p.geometry.l0;
+    let ok_c = vec![l; 6];
+    let r = vec![0.0; 6];
+    let u = [1.0, 1.0, 1.0];
+    let mut bad = ok_c.clone();
+    bad[3] = f64::NAN;
+    let step = |b: &mut Bundle, dt: f64, u: &[f64], c: &[f64], r: &[f64]| {
+        b.step(
+            dt,
+            &BundleInputs {
+                valve_commands: u,
+                chords: c,
+                chord_rates: r,
+            },
+        )
+        .unwrap_err()
+        .to_string()
+    };
+    let e = step(&mut b, 1e-3, &u, &bad, &r);
+    assert!(e.contains("chords[3]"), "{e}");
+    bad[3] = -0.1;
+    assert!(step(&mut b, 1e-3, &u, &bad, &r).contains("chords[3]"));
+    bad[3] = 2.0 * l;
+    assert!(step(&mut b, 1e-3, &u, &bad, &r).contains("chords[3]"));
+    let e = step(&mut b, 1e-3, &u, &ok_c[..5], &r);
+    assert!(e.contains("chords") && e.contains("expected 6"), "{e}");
+    let e = step(&mut b, 1e-3, &[1.0, f64::INFINITY, 1.0], &ok_c, &r);
+    assert!(e.contains("valve_commands[1]"), "{e}");
+    let mut br = r.clone();
+    br[5] = f64::NAN;
+    assert!(step(&mut b, 1e-3, &u, &ok_c, &br).contains("chord_rates[5]"));
+    for dt in [0.0, -1e-3, f64::NAN] {
+        assert!(step(&mut b, dt, &u, &ok_c, &r).contains("dt"));
+    }
+    assert_eq!(b.time(), 0.0);
+    assert_eq!(b.unit_pressure(0), 0.0);
+    assert!(b.unit_pressure(7).is_nan());
+}
+
+#[test]
+fn invalid_parameters_name_the_parameter() {
+    use hydromuscle_models::units::deg;
+    let base = BundleParams::silicone_bundle();
+    let check = |p: BundleParams, name: &str| {
+        let e = Bundle::new(p).unwrap_err().to_string();
+        assert!(e.contains(name), "expected `{name}` in: {e}");
+    };
+    let mut p = base.clone();
+    p.geometry.r0 = 0.0;
+    check(p, "geometry.r0");
+    let mut p = base.clone();
+    p.geometry.alpha0 = deg(60.0);
+    check(p, "geometry.alpha0");
+    let mut p = base.clone();
+    p.geometry.alpha0 = 0.0;
+    check(p, "geometry.alpha0");
+    let mut p = base.clone();
+    p.supply.tank_pressure = p.supply.pressure;
+    check(p, "supply.pressure");
+    check(base.clone().with_layout(0, 2), "bundle.units");
+    check(base.clone().with_layout(3, 0), "bundle.fibers_per_unit");
+    let mut p = base.clone();
+    p.fluid.liquid_bulk_modulus = f64::NAN;
+    check(p, "fluid.liquid_bulk_modulus");
+    let mut p = base.clone();
+    p.valve.cv = f64::NAN;
+    check(p, "valve.cv");
+    let mut p = base.clone();
+    p.max_internal_step = 0.0;
+    check(p, "max_internal_step");
+    let mut p = base.clone();
+    p.hose.dead_volume = f64::NAN;
+    check(p, "hose.dead_volume");
+    let mut p = base;
+    p.fiber.activation_pressure = -1.0;
+    check(p, "fiber.activation_pressure");
+}
+
+#[test]
+fn a_cloned_bundle_continues_identically() {
+    let p = BundleParams::silicone_bundle();
+    let mut a = Bundle::new(p).unwrap();
+    moving_scenario(&mut a, 1e-3);
+    let mut b = a.clone();
+    moving_scenario(&mut a, 1e-3);
+    moving_scenario(&mut b, 1e-3);
+    assert_eq!(a.unit_pressure(0), b.unit_pressure(0));
+    assert_eq!(a.ledger(), b.ledger());
+}
