@@ -122,6 +122,9 @@ fn upshift_lag_grows_with_the_strain_at_which_a_unit_is_recruited() {
     // generating tension". Arm at -25 deg: 4.4 % strain; at +5 deg: 14.6 %.
     let (t_low, fill_low, geo_low) = recruitment_lag(0.044, 100.0);
     let (t_high, fill_high, geo_high) = recruitment_lag(0.146, 100.0);
+    eprintln!(
+        "recruitment lag at 1 V: {t_low:.3} s at 4.4 % (fill {fill_low:.3e} m3, geometric {geo_low:.3e}), {t_high:.3} s at 14.6 % (fill {fill_high:.3e}, geometric {geo_high:.3e})"
+    );
     assert!(
         t_high > 2.0 * t_low,
         "lag {t_high} s at 14.6 % vs {t_low} s at 4.4 %"
@@ -186,6 +189,7 @@ fn results_converge_with_step_size() {
             + (b.total_tension() - reference.total_tension()).abs() / reference.total_tension()
     };
     let (e2, e3, e4) = (err(&runs[0]), err(&runs[1]), err(&runs[2]));
+    eprintln!("relative error vs dt 1e-5: dt 1e-2 {e2:.2e}, 1e-3 {e3:.2e}, 1e-4 {e4:.2e}");
     assert!(e2 < 0.1, "dt 1e-2 differs by {e2}");
     assert!(
         e3 < 0.5 * e2 && e4 < 0.5 * e3,
@@ -444,4 +448,42 @@ fn a_cloned_bundle_continues_identically() {
     moving_scenario(&mut b, 1e-3);
     assert_eq!(a.unit_pressure(0), b.unit_pressure(0));
     assert_eq!(a.ledger(), b.ledger());
+}
+
+#[test]
+fn a_serialized_bundle_restores_and_continues_identically() {
+    let mut a = Bundle::new(BundleParams::silicone_bundle()).unwrap();
+    moving_scenario(&mut a, 1e-3);
+    let text = toml::to_string(&a).unwrap();
+    let mut b: Bundle = toml::from_str(&text).unwrap();
+    moving_scenario(&mut a, 1e-3);
+    moving_scenario(&mut b, 1e-3);
+    assert_eq!(a.unit_pressure(2), b.unit_pressure(2));
+    assert_eq!(a.fiber_own_length(5), b.fiber_own_length(5));
+    assert_eq!(a.ledger(), b.ledger());
+}
+
+#[test]
+fn preset_loads_with_units_and_names_bad_entries() {
+    use hydromuscle_models::bundle_preset::BundlePreset;
+    use hydromuscle_models::presets;
+    let p = BundleParams::try_silicone_bundle().unwrap();
+    assert_eq!((p.units, p.fibers_per_unit), (3, 2));
+    assert!((p.supply.pressure - 827_370.9).abs() < 1.0);
+    assert!((hydromuscle_models::units::cv_to_lpm_per_v_sqrt_bar(p.valve.cv) - 1.34).abs() < 1e-12);
+    assert!((p.geometry.alpha0.to_degrees() - 29.7).abs() < 1e-12);
+    let text = presets::preset_text("silicone_bundle").unwrap();
+    let bad = text.replacen("unit = \"Lpm/V/sqrt(bar)\"", "unit = \"bar\"", 1);
+    let preset: BundlePreset = presets::parse("probe", &bad).unwrap();
+    let e = preset.to_params().unwrap_err().to_string();
+    assert!(e.contains("valve.cv"), "{e}");
+    let bad = text.replacen("kind = \"droop\"", "kind = \"magic\"", 1);
+    let preset: BundlePreset = presets::parse("probe", &bad).unwrap();
+    assert!(
+        preset
+            .to_params()
+            .unwrap_err()
+            .to_string()
+            .contains("supply.kind")
+    );
 }
