@@ -15,6 +15,8 @@ pub mod error;
 pub mod force;
 pub mod geometry;
 pub mod presets;
+pub mod quadrature;
+pub mod quasi_static;
 pub mod recruitment_efficiency;
 pub mod recruitment_statics;
 pub mod units;

@@ -47,10 +47,15 @@ impl Quantity {
 }
 
 /// Names and texts of the presets compiled into the crate.
-pub const PRESETS: &[(&str, &str)] = &[(
-    "silicone_bundle_force",
-    include_str!("../presets/silicone_bundle_force.toml"),
-)];
+pub const PRESETS: &[(&str, &str)] = &[
+    ("latex", include_str!("../presets/latex.toml")),
+    ("viton", include_str!("../presets/viton.toml")),
+    ("ldpe", include_str!("../presets/ldpe.toml")),
+    (
+        "silicone_bundle_force",
+        include_str!("../presets/silicone_bundle_force.toml"),
+    ),
+];
 
 /// Text of the compiled-in preset `name` (file stem), if it exists.
 pub fn preset_text(name: &str) -> Option<&'static str> {

@@ -110,6 +110,10 @@ pub struct MusclePreset {
     /// Slack (swelling) volume `V_P` delivered while the muscle is pressurised at full
     /// length (Eq 1.12).
     pub slack_volume: Quantity,
+    /// Pressure scale over which the slack is taken out at full length (A -> B of the
+    /// quasi-static cycle); absent: all at once (no energy).
+    #[serde(default)]
+    pub swelling_pressure: Option<Quantity>,
     /// Contraction (lower) branch.
     pub contraction: LawPreset,
     /// Extension (upper) branch.
@@ -245,6 +249,8 @@ pub struct CalibratedMuscle {
     pub geometry: MuscleGeometry,
     /// Slack volume `V_P`, m^3 (Eq 1.12).
     pub slack_volume: f64,
+    /// Pressure scale `p_sw` of the slack swelling, Pa (0: taken out at once).
+    pub swelling_pressure: f64,
     /// Contraction and extension branches.
     pub force: MuscleForceModel,
 }
@@ -266,10 +272,21 @@ impl MusclePreset {
         if slack_volume < 0.0 {
             return Err(preset_error(p, "`slack_volume` must be >= 0".to_string()));
         }
+        let swelling_pressure = match &self.swelling_pressure {
+            Some(q) => q.si(p, "swelling_pressure", "Pa")?,
+            None => 0.0,
+        };
+        if swelling_pressure < 0.0 {
+            return Err(preset_error(
+                p,
+                "`swelling_pressure` must be >= 0".to_string(),
+            ));
+        }
         Ok(CalibratedMuscle {
             name: self.name.clone(),
             geometry,
             slack_volume,
+            swelling_pressure,
             force: MuscleForceModel {
                 contraction: self.contraction.to_law(p, "contraction")?,
                 extension: self.extension.to_law(p, "extension")?,
