@@ -14,6 +14,7 @@ pub mod calibration;
 pub mod error;
 pub mod force;
 pub mod geometry;
+pub mod identification;
 pub mod operating_efficiency;
 pub mod presets;
 pub mod quadrature;
