@@ -209,3 +209,12 @@ fn bad_inputs_are_errors() {
     assert!(b.minimum_level(3, 100.0, 0.1, 9e5, 8e5).is_err());
     assert_eq!(b.pressure_to_hold(1, 100.0, 0.4).unwrap(), None);
 }
+
+#[test]
+fn fiber_maximum_hysteresis_at_965_kpa_is_8_2_percent_fso_as_documented() {
+    use hydromuscle_models::quasi_static::{QuasiStaticMuscle, SlackSwelling};
+    let (g, f) = silicone_bundle_force().unwrap();
+    let m = QuasiStaticMuscle::new(g, f, SlackSwelling::none()).unwrap();
+    let h = m.max_hysteresis(psi(140.0)).unwrap().fraction_fso;
+    assert!((h - 0.082).abs() < 0.001, "{h}");
+}
