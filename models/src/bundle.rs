@@ -22,7 +22,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::energy::EnergyLedger;
 use crate::error::{self, ModelError, Result};
-use crate::fiber::{FiberModel, FiberParams, FiberState, min_chord_strain};
+use crate::fiber::{FiberModel, FiberParams, FiberState, GeometryConstants, min_chord_strain};
 use crate::fluid::{FluidParams, HoseParams};
 use crate::force::MuscleForceModel;
 use crate::geometry::MuscleGeometry;
@@ -91,17 +91,27 @@ impl BundleParams {
 
     /// Fiber physics view.
     pub fn fiber_model(&self) -> FiberModel<'_> {
+        FiberModel::new(&self.geometry, &self.force, &self.fiber)
+    }
+
+    /// Fiber physics view with precomputed geometry constants.
+    fn fiber_model_with(&self, consts: GeometryConstants) -> FiberModel<'_> {
         FiberModel {
             geometry: &self.geometry,
             force: &self.force,
             params: &self.fiber,
+            consts,
         }
     }
 
     /// Motor unit physics view.
     pub fn unit_model(&self) -> MotorUnitModel<'_> {
+        self.unit_model_with(self.fiber_model())
+    }
+
+    fn unit_model_with<'a>(&'a self, fiber: FiberModel<'a>) -> MotorUnitModel<'a> {
         MotorUnitModel {
-            fiber: self.fiber_model(),
+            fiber,
             fluid: &self.fluid,
             hose: &self.hose,
             valve: &self.valve,
@@ -173,6 +183,10 @@ pub struct Bundle {
     supply: SupplyPoint,
     ledger: EnergyLedger,
     time: f64,
+    /// Geometry constants (derived from the parameters).
+    consts: GeometryConstants,
+    /// Chord range (derived from the parameters), m.
+    chord_range: (f64, f64),
     #[serde(skip)]
     scratch: Scratch,
 }
@@ -189,7 +203,7 @@ impl Bundle {
     pub fn at_rest(params: BundleParams, chords: &[f64]) -> Result<Self> {
         params.validate()?;
         let n = params.fiber_count();
-        check_chords(&params, chords, "chords")?;
+        check_chords(n, params.chord_range(), chords, "chords")?;
         let fm = params.fiber_model();
         let um = params.unit_model();
         let (fs, _) = fm.free_strain(0.0);
@@ -227,12 +241,14 @@ impl Bundle {
                 backup_fibers: fibers.clone(),
                 h: 0.0,
             },
-            params,
             units,
             fibers,
             supply,
             ledger: EnergyLedger::new(stored),
             time: 0.0,
+            consts: GeometryConstants::new(&params.geometry),
+            chord_range: params.chord_range(),
+            params,
         })
     }
 
@@ -244,7 +260,7 @@ impl Bundle {
         let n_f = self.params.fiber_count();
         let n_u = self.params.units;
         error::finite_slice("valve_commands", inputs.valve_commands, n_u)?;
-        check_chords(&self.params, inputs.chords, "chords")?;
+        check_chords(n_f, self.chord_range, inputs.chords, "chords")?;
         error::finite_slice("chord_rates", inputs.chord_rates, n_f)?;
         if self.scratch.chords.len() != n_f {
             self.scratch.chords = vec![0.0; n_f];
@@ -282,7 +298,7 @@ impl Bundle {
 
     fn solve_units(&mut self, p_s: f64) -> Result<(f64, f64)> {
         let p = &self.params;
-        let um = p.unit_model();
+        let um = p.unit_model_with(p.fiber_model_with(self.consts));
         let k = p.fibers_per_unit;
         let (mut q, mut dq) = (0.0, 0.0);
         for u in 0..p.units {
@@ -303,7 +319,7 @@ impl Bundle {
     }
 
     fn internal_step(&mut self, h: f64, tau: f64, inputs: &BundleInputs) -> Result<()> {
-        let (c_lo, c_hi) = self.params.chord_range();
+        let (c_lo, c_hi) = self.chord_range;
         for (i, c) in self.scratch.chords.iter_mut().enumerate() {
             *c = (inputs.chords[i] + inputs.chord_rates[i] * tau).clamp(c_lo, c_hi);
         }
@@ -384,7 +400,7 @@ impl Bundle {
     fn commit(&mut self, h: f64, p_s: f64, inputs: &BundleInputs) {
         let p = &self.params;
         let fluid = &p.fluid;
-        let fm = p.fiber_model();
+        let fm = p.fiber_model_with(self.consts);
         let k = p.fibers_per_unit;
         let p_t = p.supply.tank_pressure;
         let hs = fluid.flow_energy(p_s);
@@ -525,9 +541,8 @@ impl Bundle {
     }
 }
 
-fn check_chords(params: &BundleParams, chords: &[f64], name: &str) -> Result<()> {
-    error::finite_slice(name, chords, params.fiber_count())?;
-    let (lo, hi) = params.chord_range();
+fn check_chords(n: usize, (lo, hi): (f64, f64), chords: &[f64], name: &str) -> Result<()> {
+    error::finite_slice(name, chords, n)?;
     for (i, &c) in chords.iter().enumerate() {
         if c <= 0.0 {
             return Err(error::out_of_range(

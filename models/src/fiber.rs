@@ -105,6 +105,47 @@ pub struct FiberState {
     pub slack: bool,
 }
 
+/// Constants of a fiber's geometry, computed once (the trigonometry of `alpha0` is the
+/// costliest part of a volume evaluation otherwise).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct GeometryConstants {
+    /// `a = 3 / tan^2(alpha0)` (Eq 2.12).
+    pub a: f64,
+    /// `b = 1 / sin^2(alpha0)` (Eq 2.12).
+    pub b: f64,
+    /// Initial volume `pi r0^2 l0`, m^3.
+    pub v0: f64,
+    /// Ideal maximum strain `1 - 1/(sqrt 3 cos alpha0)`.
+    pub max_strain: f64,
+    /// Initial length `l0`, m.
+    pub l0: f64,
+}
+
+impl GeometryConstants {
+    /// Constants of `g`.
+    pub fn new(g: &MuscleGeometry) -> Self {
+        Self {
+            a: g.a(),
+            b: g.b(),
+            v0: g.initial_volume(),
+            max_strain: g.max_strain(),
+            l0: g.l0,
+        }
+    }
+
+    /// Volume at strain `eps` (Eq 2.7), m^3; equals [`MuscleGeometry::volume`].
+    pub fn volume(&self, eps: f64) -> f64 {
+        let s = 1.0 - eps;
+        self.v0 * (s * self.b - s * s * s * self.a / 3.0)
+    }
+
+    /// `dV/d(eps)`, m^3; equals [`MuscleGeometry::dvolume_dstrain`].
+    pub fn dvolume_dstrain(&self, eps: f64) -> f64 {
+        let s = 1.0 - eps;
+        self.v0 * (self.a * s * s - self.b)
+    }
+}
+
 /// Geometry, force model and fiber parameters: everything a fiber's physics needs
 /// (a borrowed view into [`crate::bundle::BundleParams`]).
 #[derive(Clone, Copy, Debug)]
@@ -115,11 +156,12 @@ pub struct FiberModel<'a> {
     pub force: &'a MuscleForceModel,
     /// Activation, post-buckling and rate-blend parameters.
     pub params: &'a FiberParams,
+    /// Geometry constants of `geometry`.
+    pub consts: GeometryConstants,
 }
 
 /// Free strain of one force-law branch and its pressure derivative.
-fn law_free_strain(law: &ForceLaw, g: &MuscleGeometry, p: f64) -> (f64, f64) {
-    let e_max = g.max_strain();
+fn law_free_strain(law: &ForceLaw, e_max: f64, p: f64) -> (f64, f64) {
     match &law.kappa_eps {
         StrainCorrection::None => (e_max, 0.0),
         StrainCorrection::Constant { kappa } => {
@@ -155,7 +197,21 @@ pub fn min_chord_strain(g: &MuscleGeometry) -> f64 {
     1.0 - 1.0 / g.alpha0.cos()
 }
 
-impl FiberModel<'_> {
+impl<'a> FiberModel<'a> {
+    /// A view computing the geometry constants.
+    pub fn new(
+        geometry: &'a MuscleGeometry,
+        force: &'a MuscleForceModel,
+        params: &'a FiberParams,
+    ) -> Self {
+        Self {
+            geometry,
+            force,
+            params,
+            consts: GeometryConstants::new(geometry),
+        }
+    }
+
     /// Checks geometry, fiber parameters and that the free strain does not decrease
     /// with pressure over `[0, p_max]` (Pa); errors name the parameter under `prefix`.
     pub fn validate(&self, prefix: &str, p_max: f64) -> Result<()> {
@@ -179,6 +235,25 @@ impl FiberModel<'_> {
         let mut last = 0.0;
         for k in 0..=n {
             let p = p_max * k as f64 / n as f64;
+            for (branch, law) in [
+                ("contraction", &self.force.contraction),
+                ("extension", &self.force.extension),
+            ] {
+                if !law.kappa_f(g, p).is_finite() {
+                    return Err(error::out_of_range(
+                        &format!("{prefix}.force.{branch}.kappa_f"),
+                        p,
+                        "kappa_F is not finite at this pressure (Pa): check the force law's constants",
+                    ));
+                }
+                if law.kappa_eps(g, p).is_nan() {
+                    return Err(error::out_of_range(
+                        &format!("{prefix}.force.{branch}.kappa_eps"),
+                        p,
+                        "kappa_eps is NaN at this pressure (Pa): check the force law's constants",
+                    ));
+                }
+            }
             let (e, _) = self.free_strain(p);
             if !e.is_finite() || e < last - 1e-12 {
                 return Err(error::out_of_range(
@@ -207,11 +282,10 @@ impl FiberModel<'_> {
     /// Free (zero-tension) strain `eps_free(P)` with the activation ramp (module docs)
     /// and its derivative with respect to pressure, (1, 1/Pa).
     pub fn free_strain(&self, p: f64) -> (f64, f64) {
-        let g = self.geometry;
-        let (ec, dc) = law_free_strain(&self.force.contraction, g, p);
-        let (ee, de) = law_free_strain(&self.force.extension, g, p);
+        let e_max = self.consts.max_strain;
+        let (ec, dc) = law_free_strain(&self.force.contraction, e_max, p);
+        let (ee, de) = law_free_strain(&self.force.extension, e_max, p);
         let (mut e, mut d) = if ee > ec { (ee, de) } else { (ec, dc) };
-        let e_max = g.max_strain();
         if e >= e_max {
             e = e_max;
             d = 0.0;
@@ -243,7 +317,7 @@ impl FiberModel<'_> {
                 chord_rate,
                 strain: ec,
                 own_length: chord,
-                volume: g.volume(ec),
+                volume: self.consts.volume(ec),
                 tension,
                 slack: false,
             }
@@ -256,7 +330,7 @@ impl FiberModel<'_> {
                 chord_rate,
                 strain: free_strain,
                 own_length: own,
-                volume: g.volume(free_strain),
+                volume: self.consts.volume(free_strain),
                 tension: -push,
                 slack: true,
             }
@@ -266,14 +340,14 @@ impl FiberModel<'_> {
     /// Volume of the fiber (m^3) and its derivative with respect to pressure at fixed
     /// chord (m^3/Pa): zero when taut, `V'(eps_free) d eps_free/dP` when slack.
     pub fn volume_and_slope(&self, chord: f64, free_strain: (f64, f64)) -> (f64, f64) {
-        let g = self.geometry;
-        let ec = (g.l0 - chord) / g.l0;
+        let k = &self.consts;
+        let ec = (k.l0 - chord) / k.l0;
         if ec <= free_strain.0 {
-            (g.volume(ec), 0.0)
+            (k.volume(ec), 0.0)
         } else {
             (
-                g.volume(free_strain.0),
-                g.dvolume_dstrain(free_strain.0) * free_strain.1,
+                k.volume(free_strain.0),
+                k.dvolume_dstrain(free_strain.0) * free_strain.1,
             )
         }
     }
@@ -314,11 +388,7 @@ mod tests {
 
     impl Owned {
         fn view(&self) -> FiberModel<'_> {
-            FiberModel {
-                geometry: &self.geometry,
-                force: &self.force,
-                params: &self.params,
-            }
+            FiberModel::new(&self.geometry, &self.force, &self.params)
         }
     }
 
@@ -367,6 +437,16 @@ mod tests {
     }
 
     #[test]
+    fn cached_constants_match_the_geometry() {
+        let o = owned();
+        let m = o.view();
+        for &e in &[-0.1, 0.0, 0.146, 0.3] {
+            assert!((m.consts.volume(e) - o.geometry.volume(e)).abs() < 1e-15);
+            assert!((m.consts.dvolume_dstrain(e) - o.geometry.dvolume_dstrain(e)).abs() < 1e-15);
+        }
+    }
+
+    #[test]
     fn free_strain_slope_matches_finite_difference() {
         let mut o = owned();
         o.force = MuscleForceModel::without_hysteresis(ForceLaw {
@@ -380,6 +460,24 @@ mod tests {
             assert!((fd - m.free_strain(p).1).abs() < 1e-6 * fd.abs(), "{p}");
         }
         m.validate("bundle", bar(20.0)).unwrap();
+    }
+
+    #[test]
+    fn nan_in_a_force_trend_is_rejected() {
+        use crate::force::{ForceCorrection, PressureTrend};
+        let mut o = owned();
+        o.force.extension.kappa_f = ForceCorrection::Effectiveness {
+            eff: PressureTrend::Polynomial {
+                c: vec![0.9, f64::NAN],
+                p_ref: 1e5,
+            },
+        };
+        let e = o
+            .view()
+            .validate("bundle", bar(10.0))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("bundle.force.extension.kappa_f"), "{e}");
     }
 
     #[test]

@@ -487,3 +487,74 @@ fn preset_loads_with_units_and_names_bad_entries() {
             .contains("supply.kind")
     );
 }
+
+#[test]
+fn pressure_rises_by_the_delivered_volume_over_the_unit_compliance() {
+    // Blocked, taut fibers (chord = l0): the only compliance is the fluid's
+    // (V / beta_eff, sec 2.2.2) and the hose wall's (V_dead C_h), so a small delivered
+    // volume dm raises the pressure by dm / C. 1 % entrained air makes C ~40x larger.
+    use hydromuscle_models::fluid::FluidParams;
+    let mut rises = Vec::new();
+    for fluid in [
+        FluidParams::hydraulic_oil(),
+        FluidParams::hydraulic_oil_with_air(0.01),
+    ] {
+        let mut p = ideal(BundleParams::silicone_bundle());
+        p.fluid = fluid.clone();
+        let l0 = p.geometry.l0;
+        let mut b = Bundle::new(p.clone()).unwrap();
+        let m0 = b.unit_content(0);
+        b.step(
+            1e-4,
+            &BundleInputs {
+                valve_commands: &[10.0, 0.0, 0.0],
+                chords: &[l0; 6],
+                chord_rates: &[0.0; 6],
+            },
+        )
+        .unwrap();
+        let dm = b.unit_content(0) - m0;
+        let v_total = 2.0 * p.geometry.initial_volume() + p.hose.dead_volume;
+        let c =
+            v_total / fluid.effective_bulk_modulus(0.0) + p.hose.dead_volume * p.hose.compliance;
+        let dp = b.unit_pressure(0);
+        assert!(
+            dm > 0.0 && (dp - dm / c).abs() < 0.02 * dp,
+            "{dp} vs {}",
+            dm / c
+        );
+        rises.push(dp);
+    }
+    assert!(rises[1] < rises[0] / 20.0, "{rises:?}");
+}
+
+#[test]
+fn load_sensing_rail_is_the_highest_unit_pressure_plus_the_margin() {
+    use hydromuscle_models::supply::SupplyModel;
+    use hydromuscle_models::units::bar;
+    let mut p = BundleParams::silicone_bundle();
+    p.supply = SupplyParams {
+        pressure: bar(8.27),
+        tank_pressure: 0.0,
+        model: SupplyModel::LoadSensing { margin: bar(1.0) },
+    };
+    let l = p.geometry.l0 * 0.93;
+    let mut b = Bundle::at_rest(p, &[l; 6]).unwrap();
+    for k in 0..800 {
+        let before = (0..3).map(|u| b.unit_pressure(u)).fold(f64::MIN, f64::max);
+        let cmd = if k < 400 { 2.0 } else { -1.0 };
+        b.step(
+            1e-3,
+            &BundleInputs {
+                valve_commands: &[cmd, 0.5 * cmd, -5.0],
+                chords: &[l; 6],
+                chord_rates: &[0.0; 6],
+            },
+        )
+        .unwrap();
+        let expected = (before + bar(1.0)).clamp(bar(1.0), bar(8.27));
+        assert!((b.supply_pressure() - expected).abs() < 1e-6, "step {k}");
+    }
+    // the rail stays a margin above the loaded unit, below its maximum
+    assert!(b.unit_pressure(0) < bar(8.27) - bar(1.0) + 1.0);
+}

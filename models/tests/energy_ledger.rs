@@ -74,16 +74,19 @@ proptest! {
     fn ledger_closes_for_random_command_sequences(
         segments in segments_strategy(3),
         supply in 0usize..4,
-        aerated in any::<bool>(),
+        fluid in 0usize..3,
         dt_exp in -4.0f64..-1.5,
         amp in 0.0f64..0.06,
         freq in 0.1f64..2.0,
     ) {
         let mut p = BundleParams::silicone_bundle();
         p.supply = supplies()[supply].clone();
-        if aerated {
-            p.fluid = FluidParams::hydraulic_oil_with_air(0.01);
-        }
+        p.fluid = match fluid {
+            0 => FluidParams::hydraulic_oil(),
+            1 => FluidParams::hydraulic_oil_with_air(0.01),
+            // a pneumatic bundle (isothermal air, Eq 1.4), for completeness
+            _ => FluidParams::air_isothermal(),
+        };
         let mut b = Bundle::new(p).unwrap();
         drive(&mut b, 10f64.powf(dt_exp), &segments, amp, freq, 0.3);
         let l = b.ledger();
