@@ -558,3 +558,86 @@ fn load_sensing_rail_is_the_highest_unit_pressure_plus_the_margin() {
     // the rail stays a margin above the loaded unit, below its maximum
     assert!(b.unit_pressure(0) < bar(8.27) - bar(1.0) + 1.0);
 }
+
+#[test]
+fn feedforward_lift_holds_half_supply_pressure_and_the_rig_pump_droops_10_percent_at_peak_flow() {
+    // The SEM lifts along the 1/4 Hz sine from -25 to +5 deg (sec 2.6.1) with the arm
+    // kinematics x = R (sin th - sin th0) (Eq 3.2, R = 35.6 mm, th0 = -40 deg) prescribed
+    // on every fiber's chord, and the valve commanded with the model-based feedforward
+    // u = Q_m(x, x_dot) / K_q0 (Eq 3.3, 3.5, 3.7). The linearisation of Eq 3.5 is about
+    // the actuator at half supply pressure, so the muscles must sit near P_S / 2 while
+    // they move; the rig pump's droop (sec 2.6.2) brings the rail 10 % down at peak flow.
+    use hydromuscle_models::geometry::bundle_flow_demand;
+    use hydromuscle_models::units::deg;
+    use std::f64::consts::PI;
+    let p = BundleParams::single_equivalent_muscle();
+    let g = p.geometry;
+    let (r, th0) = (0.0356, deg(-40.0));
+    let kq0 = p.valve.flow_gain(p.supply.pressure);
+    let arm = |t: f64| {
+        let th = deg(-10.0) + deg(15.0) * (2.0 * PI * 0.25 * t - PI / 2.0).sin();
+        let thd = deg(15.0) * 2.0 * PI * 0.25 * (2.0 * PI * 0.25 * t - PI / 2.0).cos();
+        (r * (th.sin() - th0.sin()), r * th.cos() * thd)
+    };
+    let (x0, _) = arm(0.0);
+    let c0 = [g.l0 - x0; 6];
+    let mut b = Bundle::at_rest(p.clone(), &c0).unwrap();
+    let hold = |b: &mut Bundle, u: f64| {
+        b.step(
+            1e-3,
+            &BundleInputs {
+                valve_commands: &[u],
+                chords: &c0,
+                chord_rates: &[0.0; 6],
+            },
+        )
+        .unwrap()
+    };
+    // fill the slack fibers, then vent down to half supply pressure and hold
+    for _ in 0..1000 {
+        hold(&mut b, 1.0);
+    }
+    while b.unit_pressure(0) > 0.5 * p.supply.pressure {
+        hold(&mut b, -0.2);
+    }
+    for _ in 0..200 {
+        hold(&mut b, 0.0);
+    }
+    let (mut p_min, mut p_max, mut ps_min, mut q_max) = (f64::MAX, f64::MIN, f64::MAX, 0.0f64);
+    let dt = 1e-3;
+    for k in 0..8000 {
+        let t = k as f64 * dt;
+        let (x, xd) = arm(t);
+        let u = bundle_flow_demand(&g, 6, x, xd) / kq0;
+        b.step(
+            dt,
+            &BundleInputs {
+                valve_commands: &[u],
+                chords: &[g.l0 - x; 6],
+                chord_rates: &[-xd; 6],
+            },
+        )
+        .unwrap();
+        let phase = (t * 0.25).fract();
+        if t >= 4.0 && (0.15..0.35).contains(&phase) {
+            // mid-stroke of the second cycle's lift
+            p_min = p_min.min(b.unit_pressure(0));
+            p_max = p_max.max(b.unit_pressure(0));
+        }
+        if t >= 4.0 {
+            ps_min = ps_min.min(b.supply_pressure());
+            q_max = q_max.max(b.supply_flow());
+        }
+    }
+    let ps = p.supply.pressure;
+    eprintln!(
+        "feedforward SEM lift: P/P_S in [{:.3}, {:.3}] mid-stroke, rail min {:.3} P_S at peak flow {:.2} Lpm",
+        p_min / ps,
+        p_max / ps,
+        ps_min / ps,
+        q_max / hydromuscle_models::units::lpm(1.0)
+    );
+    assert!(p_min > 0.35 * ps && p_max < 0.55 * ps, "{p_min} {p_max}");
+    assert!((ps_min / ps - 0.9).abs() < 0.01, "{}", ps_min / ps);
+    assert!((b.fiber_is_slack(0), b.fiber_is_slack(5)) == (false, false));
+}
