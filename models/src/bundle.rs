@@ -283,7 +283,7 @@ impl Bundle {
         // leaves `self` unchanged.
         self.scratch.backup_units.clone_from(&self.units);
         self.scratch.backup_fibers.clone_from(&self.fibers);
-        let (supply, ledger) = (self.supply, self.ledger);
+        let (supply, ledger) = (self.supply, self.ledger.clone());
         for k in 1..=n_sub {
             if let Err(e) = self.internal_step(h, k as f64 * h, inputs) {
                 self.units.clone_from(&self.scratch.backup_units);

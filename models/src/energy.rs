@@ -28,7 +28,7 @@
 use serde::{Deserialize, Serialize};
 
 /// Accumulated energies of a bundle since it was built, J.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct EnergyLedger {
     /// Fluid energy taken from the supply rail by the valves, `int h(P_S) Q_S dt` (Eq 2.20).
     pub supply_energy: f64,

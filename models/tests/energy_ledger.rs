@@ -111,7 +111,7 @@ fn numerical_dissipation_vanishes_with_the_step() {
         p.max_internal_step = h;
         let mut b = Bundle::new(p).unwrap();
         drive(&mut b, 1e-3, &segments, 0.04, 0.7, 0.3);
-        let l = *b.ledger();
+        let l = b.ledger().clone();
         assert!(l.relative_closure_error() < 1e-6);
         // relative to the throttling loss (positive; the supply energy can be negative
         // when the moving chords pump oil back into the rail)
@@ -163,7 +163,7 @@ fn ideal_muscle_transduces_without_loss_while_taut() {
         0.25,
         0.0,
     );
-    let before = *b.ledger();
+    let before = b.ledger().clone();
     drive(
         &mut b,
         1e-3,
