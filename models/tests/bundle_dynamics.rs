@@ -641,3 +641,29 @@ fn feedforward_lift_holds_half_supply_pressure_and_the_rig_pump_droops_10_percen
     assert!((ps_min / ps - 0.9).abs() < 0.01, "{}", ps_min / ps);
     assert!((b.fiber_is_slack(0), b.fiber_is_slack(5)) == (false, false));
 }
+
+#[test]
+fn a_leaking_null_valve_settles_its_unit_midway_between_supply_and_tank() {
+    // critically centred spool with laminar land leakage (sec 3.3.2): at x_v = 0 the
+    // two lands leak equally at P = (P_S + P_T) / 2
+    let mut p = ideal(BundleParams::silicone_bundle());
+    p.valve.leakage = 1e-11;
+    let l = p.geometry.l0 * 0.95;
+    let mut b = Bundle::at_rest(p.clone(), &[l; 6]).unwrap();
+    run(&mut b, 1e-3, 1.0, &|_t, u| u.fill(1.0), &fixed_chords(l));
+    run(&mut b, 1e-2, 60.0, &|_t, u| u.fill(0.0), &fixed_chords(l));
+    let mid = 0.5 * (p.supply.pressure + p.supply.tank_pressure);
+    assert!(
+        (b.unit_pressure(0) - mid).abs() < 1e-3 * mid,
+        "{}",
+        b.unit_pressure(0)
+    );
+    assert!(b.spool_position(0).abs() < 1e-9);
+}
+
+#[test]
+fn bundles_can_move_between_threads() {
+    fn assert_send_sync<T: Send + Sync>() {}
+    assert_send_sync::<Bundle>();
+    assert_send_sync::<BundleParams>();
+}
