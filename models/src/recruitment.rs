@@ -39,7 +39,14 @@ pub struct RecruitmentThresholds {
     pub downshift: Vec<f64>,
     /// Minimum time between two shifts, s. The seed uses none (0); a positive value is
     /// an optional extra guard against chatter.
+    #[serde(default)]
     pub min_dwell: f64,
+    /// Time constant of a first-order low-pass filter on the measured unit pressures the
+    /// machine compares with the thresholds, s (0: unfiltered, as the seed describes).
+    /// Filtering keeps millisecond pressure spikes, e.g. a unit catching the falling arm,
+    /// from triggering a shift.
+    #[serde(default)]
+    pub pressure_filter: f64,
 }
 
 impl RecruitmentThresholds {
@@ -54,6 +61,7 @@ impl RecruitmentThresholds {
                 .map(|i| post_downshift_fraction * (i - 1) as f64 / i as f64)
                 .collect(),
             min_dwell: 0.0,
+            pressure_filter: 0.0,
         }
     }
 
@@ -105,6 +113,7 @@ impl RecruitmentThresholds {
             }
         }
         error::non_negative("recruitment.min_dwell", self.min_dwell)?;
+        error::non_negative("recruitment.pressure_filter", self.pressure_filter)?;
         Ok(())
     }
 }
@@ -181,6 +190,9 @@ pub struct RecruitmentMachine {
     level: usize,
     /// Time of the latest shift (`None` before the first).
     last_shift: Option<f64>,
+    /// Filtered unit pressures and the time of the latest update.
+    filtered: Vec<f64>,
+    last_update: Option<f64>,
 }
 
 impl RecruitmentMachine {
@@ -198,6 +210,8 @@ impl RecruitmentMachine {
             n_units,
             level,
             last_shift: None,
+            filtered: vec![0.0; n_units],
+            last_update: None,
         })
     }
 
@@ -245,10 +259,21 @@ impl RecruitmentMachine {
         let RecruitmentParams::Variable(th) = &self.params else {
             return Ok(None);
         };
+        let a = match self.last_update {
+            Some(t0) if th.pressure_filter > 0.0 => {
+                1.0 - (-(t - t0).max(0.0) / th.pressure_filter).exp()
+            }
+            _ => 1.0,
+        };
+        for (f, &p) in self.filtered.iter_mut().zip(unit_pressures) {
+            *f += a * (p - *f);
+        }
+        self.last_update = Some(t);
         if self.last_shift.is_some_and(|ls| t - ls < th.min_dwell) {
             return Ok(None);
         }
-        let p = self.effective_pressure(unit_pressures);
+        let n = self.level;
+        let p = self.filtered[..n].iter().sum::<f64>() / n as f64;
         let k = self.level - 1;
         let to = if self.level < self.n_units && p >= th.upshift[k] * supply_pressure {
             self.level + 1

@@ -245,6 +245,57 @@ mod tests {
     }
 
     #[test]
+    fn startup_ramp_joins_the_main_reference_smoothly() {
+        let main = ReferenceParams::Sine(SineReference::chapter2_lift());
+        let r = main.clone().ramped_from(deg(-40.0), 4.0);
+        r.validate().unwrap();
+        let z = ReferenceSample::default();
+        assert!((r.sample(0.0, z).angle - deg(-40.0)).abs() < 1e-12);
+        assert_eq!(r.sample(0.0, z).rate, 0.0);
+        let end = r.sample(4.0 - 1e-9, z);
+        assert!((end.angle - main.sample(4.0, z).angle).abs() < 1e-9);
+        assert!(end.rate.abs() < 1e-6);
+        assert_eq!(r.sample(5.0, z), main.sample(5.0, z));
+        for &t in &[0.5, 2.0, 3.5] {
+            let h = 1e-6;
+            let fd = (r.sample(t + h, z).angle - r.sample(t - h, z).angle) / (2.0 * h);
+            assert!((fd - r.sample(t, z).rate).abs() < 1e-6);
+        }
+        let bad = main.ramped_from(f64::NAN, 4.0);
+        assert!(
+            bad.validate()
+                .unwrap_err()
+                .to_string()
+                .contains("reference.from")
+        );
+    }
+
+    #[test]
+    fn smooth_step_rise_time_is_0_088_s() {
+        // sec 3.5.3: "a 10 degree step with a 10 to 90% rise time of 0.088 s".
+        let st = SmoothStepReference::eq_3_9();
+        let r = ReferenceParams::SmoothStep(st.clone());
+        let z = ReferenceSample::default();
+        let (lo, hi) = (deg(-4.0), deg(4.0)); // 10 % and 90 % of -5 .. +5 deg
+        let (mut t10, mut t90) = (None, None);
+        for i in 0..400_000 {
+            let t = 5.2 + i as f64 * 1e-6;
+            let a = r.sample(t, z).angle;
+            if t10.is_none() && a >= lo {
+                t10 = Some(t);
+            }
+            if t90.is_none() && a >= hi {
+                t90 = Some(t);
+            }
+        }
+        let rise = t90.unwrap() - t10.unwrap();
+        assert!((rise - 0.088).abs() < 5e-4, "{rise}");
+        assert!((st.rise_time - rise).abs() < 2e-6);
+        assert_eq!(st.initial_angle(), deg(-5.0));
+        assert_eq!(st.final_angle(), deg(5.0));
+    }
+
+    #[test]
     fn sine_rate_is_the_derivative() {
         let r = ReferenceParams::Sine(SineReference::chapter2_lift());
         let z = ReferenceSample::default();

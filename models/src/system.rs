@@ -242,6 +242,8 @@ pub struct System {
     /// Index of the next controller sample (`t = k T`).
     next_sample: u64,
     commands: Vec<f64>,
+    /// Unit pressures read at the latest sample (buffer), Pa.
+    pressures: Vec<f64>,
     reference: ReferenceSample,
     external_reference: ReferenceSample,
     measured_angle: f64,
@@ -277,6 +279,7 @@ impl System {
             time: 0.0,
             next_sample: 0,
             commands: vec![0.0; n_units],
+            pressures: vec![0.0; n_units],
             reference: ReferenceSample::default(),
             external_reference: ReferenceSample { angle, rate: 0.0 },
             measured_angle: angle,
@@ -461,19 +464,14 @@ impl System {
     fn control_sample(&mut self, t: f64) -> Result<()> {
         self.reference = self.params.reference.sample(t, self.external_reference);
         let n_units = self.bundle.unit_count();
-        let mut pressures = [0.0f64; 16];
-        let mut heap;
-        let p: &mut [f64] = if n_units <= 16 {
-            &mut pressures[..n_units]
-        } else {
-            heap = vec![0.0; n_units];
-            &mut heap
-        };
-        for (u, v) in p.iter_mut().enumerate() {
-            *v = self.bundle.unit_pressure(u);
-        }
+        let mut p = std::mem::take(&mut self.pressures);
+        p.clear();
+        p.extend((0..n_units).map(|u| self.bundle.unit_pressure(u)));
         let ps = self.bundle.supply_pressure();
-        if let Some(ev) = self.recruitment.update(t, p, ps)? {
+        let shift = self.recruitment.update(t, &p, ps);
+        self.pressures = p;
+        let p = &self.pressures;
+        if let Some(ev) = shift? {
             self.shift_count += 1;
             self.shift_events.push(ev);
         }

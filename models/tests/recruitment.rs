@@ -200,3 +200,33 @@ proptest! {
         }
     }
 }
+
+/// The optional pressure filter (not in the seed, default off) keeps a 2 ms pressure
+/// spike from shifting, while a sustained pressure still shifts.
+#[test]
+fn pressure_filter_ignores_millisecond_spikes() {
+    let mut th = RecruitmentThresholds::seed(3);
+    let mut raw = RecruitmentMachine::new(RecruitmentParams::Variable(th.clone()), 3).unwrap();
+    th.pressure_filter = 0.02;
+    let mut filt = RecruitmentMachine::new(RecruitmentParams::Variable(th), 3).unwrap();
+    let mut t = 0.0;
+    let (mut n_raw, mut n_filt) = (0, 0);
+    for k in 0..100 {
+        let p = if (50..52).contains(&k) {
+            1.2 * PS
+        } else {
+            0.6 * PS
+        };
+        n_raw += raw.update(t, &[p, 0.0, 0.0], PS).unwrap().is_some() as usize;
+        n_filt += filt.update(t, &[p, 0.0, 0.0], PS).unwrap().is_some() as usize;
+        t += 1e-3;
+    }
+    // Unfiltered: up on the spike, and straight back down (the new unit is empty).
+    assert_eq!(n_raw, 2, "unfiltered: the spike shifts");
+    assert_eq!((n_filt, filt.level()), (0, 1), "filtered: it does not");
+    for _ in 0..200 {
+        filt.update(t, &[0.95 * PS, 0.0, 0.0], PS).unwrap();
+        t += 1e-3;
+    }
+    assert_eq!(filt.level(), 2, "a sustained 95 % shifts");
+}

@@ -130,10 +130,10 @@ fn variable_recruitment_beats_sem_efficiency_at_2_27_kg() {
 }
 
 /// Sec 3.5.1-3.5.2, Fig 3.8-3.11: the PI loop lags the reference and the feedforward
-/// removes (most of) the lag. Shortfall: with Tyreus-Luyben gains from the simulated
-/// ultimate-gain test the simulated PI loop is far faster than the rig's (the seed: 67 deg
-/// lag at 1/4 Hz, -3 dB at 3/8 Hz), so the lag is compared at 1 Hz, where it is
-/// measurable, and only printed at 1/4 Hz.
+/// removes (most of) the lag. Shortfall, quantitative: with Tyreus-Luyben gains from the
+/// simulated ultimate-gain test the simulated PI loop is much faster than the rig's (the
+/// seed: 67 deg lag at 1/4 Hz, -3 dB at 3/8 Hz; here about 2 deg at 1/4 Hz and 20 deg at
+/// 1 Hz), so only the ordering is checked.
 #[test]
 fn feedforward_reduces_the_phase_lag_of_pi_qualitatively() {
     for (f, t0, t1) in [(0.25, 4.0, 12.0), (1.0, 5.0, 9.0)] {
@@ -201,11 +201,12 @@ fn pi_removes_steady_state_error_on_the_built_in_arm() {
     )
     .unwrap();
     let mut s = System::new(p).unwrap();
-    run(&mut s, 5.0, |_| {});
+    run(&mut s, 8.0, |_| {});
     let mut worst: f64 = 0.0;
     run(&mut s, 1.0, |s| {
         worst = worst.max((s.arm().angle() - deg(-3.0)).abs())
     });
+    eprintln!("steady-state error {} deg", worst.to_degrees());
     assert!(worst < deg(0.01), "error {} deg", worst.to_degrees());
     assert!(s.controller().integral().abs() > 0.0);
 }

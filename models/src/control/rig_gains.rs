@@ -201,13 +201,19 @@ pub fn tuning_angle(level: Option<usize>) -> f64 {
     })
 }
 
-/// The ultimate-gain test setup used for the rig's PI loops (settle under a stable
-/// P gain, then a 0.1 deg reference step; the small step keeps the loop in its
-/// small-signal regime, below valve saturation and fiber slackening).
+/// The ultimate-gain test setup used for the rig's PI loops: settle under a stable P
+/// gain, then a 3 deg reference step. The loop is strongly amplitude dependent (valve
+/// saturation, fibers that go slack when a unit vents, branch-switching hysteresis): a
+/// 0.1 deg step gives an ultimate gain about twice as high (197 vs 105 V/rad for the
+/// chapter 3 SEM), whose Tyreus-Luyben gains then throw the arm into a ballistic limit
+/// cycle on the Eq 3.9 step. On the rig the oscillation has to be seen on a 2500
+/// count/rev encoder (0.144 deg, sec 2.5.1) while tracking +-5 deg (sec 3.5), so the test
+/// amplitude is taken at the scale of the tasks: the ultimate gain is the describing-
+/// function ultimate gain at a few degrees.
 pub fn pi_tuning_setup(operating_angle: f64) -> super::tuning::ClosedLoopTuning {
     super::tuning::ClosedLoopTuning {
         operating_angle,
-        step: crate::units::deg(0.1),
+        step: crate::units::deg(3.0),
         settle_gain: 20.0,
         settle_time: 4.0,
         test_time: 3.0,
@@ -282,6 +288,11 @@ pub fn retune_chapter3_cascade() -> Result<(Retuned, f64)> {
     };
     // The same loop in pressure units: a V/rad gain k corresponds to k / k_in Pa/rad.
     let mut setup = pi_tuning_setup(CHAPTER3_TUNING_ANGLE);
+    // With a few-degree step the outer loop's pressure reference saturates at 0 and P_S,
+    // which bounds the oscillation: no gain makes it grow. The inner pressure loop keeps
+    // the units from venting slack, so the small-signal test (0.1 deg) is the one
+    // that finds the outer loop's ultimate gain.
+    setup.step = crate::units::deg(0.1);
     setup.settle_gain /= k_in;
     setup.search.lower /= k_in;
     setup.search.upper /= k_in;
