@@ -296,3 +296,44 @@ fn invalid_controller_parameters_name_the_entry() {
     .to_string();
     assert!(e.contains("control_period"), "{e}");
 }
+
+proptest::proptest! {
+    /// Whatever the (finite) measurements, every controller's command is finite and
+    /// within the valve's +-10 V, and the cascade's pressure reference within [0, P_S].
+    #[test]
+    fn commands_stay_within_the_valve_range(
+        angle_ref in -1.0f64..1.0, rate in -5.0f64..5.0, angle in -1.0f64..1.0,
+        p in 0.0f64..2e6, level in 0usize..3, steps in 1usize..50,
+    ) {
+        let ff = ff_params();
+        let kin = inner_gain(datasheet_pressure_sensitivity(bar(7.6), 0.3, 1.0, 10.0));
+        let all = [
+            ControllerParams::Pi { gains: GainTable::uniform(PiGains { kp: 60.0, ki: 400.0 }) },
+            ControllerParams::PiFeedforward {
+                gains: GainTable::uniform(PiGains { kp: 60.0, ki: 400.0 }),
+                feedforward: ff.clone(),
+            },
+            ControllerParams::PiPFeedforward(hydromuscle_models::control::CascadeParams {
+                outer: GainTable::uniform(PiGains { kp: 2.7e8, ki: 2e9 }),
+                inner: GainTable::uniform(kin),
+                feedforward: ff,
+                max_pressure_reference: bar(7.6),
+            }),
+        ];
+        for params in all {
+            let mut c = Controller::new(params, 1e-3).unwrap();
+            for _ in 0..steps {
+                let o = c.sample(&ControlInputs {
+                    reference: ReferenceSample { angle: angle_ref, rate },
+                    angle,
+                    pressure: p,
+                    gain_index: level,
+                    active_fibers: 2 * (level + 1),
+                });
+                proptest::prop_assert!(o.command.is_finite());
+                proptest::prop_assert!(o.command.abs() <= VALVE_COMMAND_LIMIT);
+                proptest::prop_assert!((0.0..=bar(7.6)).contains(&o.pressure_reference));
+            }
+        }
+    }
+}

@@ -398,3 +398,11 @@ fn retuning_reproduces_the_preset_gains() {
         .unwrap();
     assert!((k_in / k_in_stored - 1.0).abs() < 1e-6);
 }
+
+/// The FMU keeps instances on separate threads and saves state by clone.
+#[test]
+fn system_is_send_sync_and_clone() {
+    fn check<T: Send + Sync + Clone + serde::Serialize + serde::de::DeserializeOwned>() {}
+    check::<System>();
+    check::<SystemParams>();
+}
