@@ -406,3 +406,32 @@ fn system_is_send_sync_and_clone() {
     check::<System>();
     check::<SystemParams>();
 }
+
+/// Energy consistency of the arm-bundle coupling over a lift: the work the tendon does on
+/// the arm equals the bundle's mechanical work in its ledger (the staggered coupling
+/// neither creates nor loses energy beyond a small discretisation error), the
+/// arm's energy balance closes, and the bundle's ledger closes.
+#[test]
+fn arm_bundle_coupling_conserves_energy_over_a_lift() {
+    let p = SystemParams::chapter2_lift(4.54, RecruitmentParams::Sem).unwrap();
+    let mut s = System::new(p).unwrap();
+    let e0 = s.arm().mechanical_energy();
+    run(&mut s, 12.0, |_| {});
+    let arm = s.arm();
+    let l = s.bundle().ledger();
+    let scale = l.positive_work;
+    eprintln!(
+        "tendon work on arm {:.3} J, bundle mechanical work {:.3} J, positive work {:.3} J, ledger closure {:.2e}",
+        arm.tendon_work(),
+        l.mechanical_work,
+        l.positive_work,
+        l.relative_closure_error()
+    );
+    assert!((arm.tendon_work() - l.mechanical_work).abs() < 0.02 * scale);
+    let arm_balance = arm.mechanical_energy() - e0 - arm.tendon_work() + arm.dissipated_energy();
+    assert!(
+        arm_balance.abs() < 0.01 * scale,
+        "arm balance {arm_balance} J"
+    );
+    assert!(l.relative_closure_error().abs() < 0.01);
+}
