@@ -15,6 +15,10 @@
 //! gas fraction `x_g(P) = x0 (P_atm/(P+P_atm))^(1/n)`. A pneumatic muscle (chapter 1)
 //! is `x0 = 1`: the content is then the free-air volume and Eq 1.6 follows.
 //!
+//! Below the cavitation pressure ([`CAVITATION_PRESSURE`], absolute) a vapour / released
+//! air cavity opens: `v` gains `(P_cav - P) / K_cav` ([`CAVITATION_STIFFNESS`]), so
+//! pressures stay near `P_cav` whatever volume the fluid must fill.
+//!
 //! For the energy ledger the fluid supplies two specific energies per reference volume
 //! (J/m^3), both zero at `P = 0`:
 //! - compression energy `u(P) = int_0^P p (-dv/dp) dp`, stored reversibly in the
@@ -39,8 +43,20 @@ use crate::error::{self, Result};
 use crate::units::P_ATM;
 
 /// Lowest absolute pressure the gas law is evaluated at, Pa (0.1 % of an atmosphere:
-/// below it the gas phase is treated as at this pressure; vapour cavitation is not modelled).
+/// below it the gas volume is held; cavitation has taken over before, see below).
 const MIN_ABSOLUTE_PRESSURE: f64 = 1e-3 * P_ATM;
+
+/// Absolute pressure at which the fluid cavitates, Pa: vapour and released air fill any
+/// volume the liquid cannot (2 kPa, about the vapour pressure of water at 20 C; oil
+/// releases dissolved air near it).
+pub const CAVITATION_PRESSURE: f64 = 2.0e3;
+
+/// Pressure drop below [`CAVITATION_PRESSURE`] per unit cavity volume (per reference
+/// volume of fluid), Pa: a cavity as large as the fluid itself costs 1 kPa more suction.
+/// This regularises the cavitation plateau (a vertical `v(P)`) into a steep, strictly
+/// monotone branch, so a unit emptied by lengthening fibers or a sucking valve stays near
+/// `CAVITATION_PRESSURE` instead of putting the liquid in tension.
+pub const CAVITATION_STIFFNESS: f64 = 1.0e3;
 
 /// Which fluid a parameter set describes (informative; the physics is in the numbers).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -171,7 +187,31 @@ impl FluidParams {
         } else {
             0.0
         };
-        liquid + self.gas_volume(p)
+        liquid + self.gas_volume(p) + self.cavity_volume(p)
+    }
+
+    /// Cavitation pressure as a gauge pressure, Pa.
+    pub fn cavitation_gauge_pressure(&self) -> f64 {
+        CAVITATION_PRESSURE - self.atmospheric_pressure
+    }
+
+    /// Cavity volume per reference volume at gauge pressure `p`.
+    fn cavity_volume(&self, p: f64) -> f64 {
+        (self.cavitation_gauge_pressure() - p).max(0.0) / CAVITATION_STIFFNESS
+    }
+
+    /// Cavity contributions to `(h, u)`, J per m^3 of reference volume.
+    fn cavity_energies(&self, p: f64) -> (f64, f64) {
+        let pc = self.cavitation_gauge_pressure();
+        if p < pc {
+            let d = pc - p;
+            (
+                -d * d / (2.0 * CAVITATION_STIFFNESS),
+                (p * p - pc * pc) / (2.0 * CAVITATION_STIFFNESS),
+            )
+        } else {
+            (0.0, 0.0)
+        }
     }
 
     /// `dv/dP`, 1/Pa (negative).
@@ -188,7 +228,12 @@ impl FluidParams {
             } else {
                 0.0
             };
-        liquid + gas
+        let cavity = if p < self.cavitation_gauge_pressure() {
+            -1.0 / CAVITATION_STIFFNESS
+        } else {
+            0.0
+        };
+        liquid + gas + cavity
     }
 
     /// Both `v(P)` and `dv/dP` (one evaluation of the gas power law).
@@ -205,6 +250,10 @@ impl FluidParams {
             if p + self.atmospheric_pressure > MIN_ABSOLUTE_PRESSURE {
                 dv -= g / (self.polytropic_exponent * self.abs_pressure(p));
             }
+        }
+        if p < self.cavitation_gauge_pressure() {
+            v += self.cavity_volume(p);
+            dv -= 1.0 / CAVITATION_STIFFNESS;
         }
         (v, dv)
     }
@@ -227,7 +276,7 @@ impl FluidParams {
         if self.air_fraction > 0.0 {
             h += self.gas_flow_energy(p);
         }
-        h
+        h + self.cavity_energies(p).0
     }
 
     /// `int_0^P x_g(p) dp` with the floor of the gas law.
@@ -266,7 +315,7 @@ impl FluidParams {
         if self.air_fraction > 0.0 {
             u += self.gas_flow_energy(p) - p * self.gas_volume(p);
         }
-        u
+        u + self.cavity_energies(p).1
     }
 }
 
@@ -365,28 +414,38 @@ mod tests {
                 ..FluidParams::air_isothermal()
             },
         ] {
-            let p_end = bar(8.27);
-            let n = 20_000;
-            let (mut h, mut u) = (0.0, 0.0);
-            for k in 0..n {
-                // midpoint rule
-                let p = (k as f64 + 0.5) / n as f64 * p_end;
-                h += f.specific_volume(p) * p_end / n as f64;
-                u += p * (-f.dspecific_volume_dp(p)) * p_end / n as f64;
+            for p_end in [bar(8.27), -bar(1.0)] {
+                // midpoint rule, split at the cavitation kink
+                let pc = f.cavitation_gauge_pressure();
+                let nodes: Vec<f64> = if p_end < pc {
+                    vec![0.0, pc, p_end]
+                } else {
+                    vec![0.0, p_end]
+                };
+                let n = 200_000;
+                let (mut h, mut u) = (0.0, 0.0);
+                for w in nodes.windows(2) {
+                    let dp = (w[1] - w[0]) / n as f64;
+                    for k in 0..n {
+                        let p = w[0] + (k as f64 + 0.5) * dp;
+                        h += f.specific_volume(p) * dp;
+                        u += p * (-f.dspecific_volume_dp(p)) * dp;
+                    }
+                }
+                let scale = (p_end.abs() * f.specific_volume(0.0)).max(u.abs());
+                assert!((f.flow_energy(p_end) - h).abs() < 1e-7 * scale, "{f:?}");
+                assert!(
+                    (f.compression_energy(p_end) - u).abs() < 1e-7 * scale,
+                    "{f:?}: {} vs {u}",
+                    f.compression_energy(p_end)
+                );
+                let hv = f.flow_energy(p_end) - p_end * f.specific_volume(p_end);
+                assert!((hv - f.compression_energy(p_end)).abs() < 1e-9 * scale);
+                // slope matches a finite difference
+                let d = 0.1;
+                let fd = (f.specific_volume(p_end + d) - f.specific_volume(p_end - d)) / (2.0 * d);
+                assert!((fd - f.dspecific_volume_dp(p_end)).abs() < 1e-6 * fd.abs());
             }
-            let scale = p_end * f.specific_volume(0.0);
-            assert!((f.flow_energy(p_end) - h).abs() < 1e-7 * scale, "{f:?}");
-            assert!(
-                (f.compression_energy(p_end) - u).abs() < 1e-7 * scale,
-                "{f:?}: {} vs {u}",
-                f.compression_energy(p_end)
-            );
-            let hv = f.flow_energy(p_end) - p_end * f.specific_volume(p_end);
-            assert!((hv - f.compression_energy(p_end)).abs() < 1e-9 * scale);
-            // slope matches a finite difference
-            let d = 10.0;
-            let fd = (f.specific_volume(p_end + d) - f.specific_volume(p_end - d)) / (2.0 * d);
-            assert!((fd - f.dspecific_volume_dp(p_end)).abs() < 1e-6 * fd.abs());
         }
     }
 

@@ -123,6 +123,9 @@ impl MotorUnitModel<'_> {
         let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
         let mut p = guess;
         let mut found = None;
+        // until the root is bracketed, steps may grow geometrically (a unit squeezed
+        // shut or emptied by extreme chords can sit far from the supply range)
+        let mut reach = 4.0 * scale;
         for it in 0..200 {
             let (r, dr) = residual(p);
             if r == 0.0 {
@@ -144,10 +147,13 @@ impl MotorUnitModel<'_> {
                 if !(next > lo && next < hi) {
                     next = 0.5 * (lo + hi);
                 }
-            } else if !next.is_finite() {
-                next = if r > 0.0 { p - scale } else { p + scale };
             } else {
-                next = next.clamp(p - 4.0 * scale, p + 4.0 * scale);
+                if !next.is_finite() {
+                    next = if r > 0.0 { p - reach } else { p + reach };
+                } else {
+                    next = next.clamp(p - reach, p + reach);
+                }
+                reach *= 2.0;
             }
             let tol = 1e-13 * (p.abs() + scale);
             if (next - p).abs() <= tol || (bracketed && hi - lo <= tol) {

@@ -667,3 +667,31 @@ fn bundles_can_move_between_threads() {
     assert_send_sync::<Bundle>();
     assert_send_sync::<BundleParams>();
 }
+
+#[test]
+fn a_sucking_valve_cavitates_the_unit_instead_of_stretching_the_liquid() {
+    // blocked units whose fibers, stretched beyond l0, are released to l0: their volume
+    // grows with no fluid to fill it; the pressure stops near the cavitation pressure
+    // (2 kPa absolute) instead of putting the oil in tension
+    let mut p = ideal(BundleParams::silicone_bundle());
+    p.hose.compliance = 0.0;
+    let (_, c_hi) = p.chord_range();
+    let stretched = 0.5 * (p.geometry.l0 + c_hi);
+    let mut b = Bundle::at_rest(p.clone(), &[stretched; 6]).unwrap();
+    // closed valves; the chords shorten to l0 in one 10 ms step, enlarging the fibers
+    b.step(
+        1e-2,
+        &BundleInputs {
+            valve_commands: &[0.0; 3],
+            chords: &[p.geometry.l0; 6],
+            chord_rates: &[0.0; 6],
+        },
+    )
+    .unwrap();
+    let pc = p.fluid.cavitation_gauge_pressure();
+    for u in 0..3 {
+        let pu = b.unit_pressure(u);
+        assert!(pu < 0.0 && pu > pc - 1e4, "{pu} Pa (cavitation at {pc} Pa)");
+    }
+    assert!(b.ledger().relative_closure_error() < 1e-9);
+}

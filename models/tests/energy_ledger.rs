@@ -78,8 +78,10 @@ proptest! {
         dt_exp in -4.0f64..-1.5,
         amp in 0.0f64..0.06,
         freq in 0.1f64..2.0,
+        internal_exp in -4.0f64..-1.0,
     ) {
         let mut p = BundleParams::silicone_bundle();
+        p.max_internal_step = 10f64.powf(internal_exp);
         p.supply = supplies()[supply].clone();
         p.fluid = match fluid {
             0 => FluidParams::hydraulic_oil(),
@@ -181,4 +183,49 @@ fn ideal_muscle_transduces_without_loss_while_taut() {
         loss.abs() < 1e-3 * moved,
         "loss {loss} J of {moved} J (net {work})"
     );
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    /// Any valid input sequence, however violent (chords jumping across the whole braid
+    /// range, commands beyond saturation, steps from 1e-5 to 0.1 s unsubstepped), is
+    /// integrated without a solver failure, with finite pressures and a closed ledger.
+    #[test]
+    fn step_never_fails_on_valid_inputs(
+        steps in prop::collection::vec(
+            (
+                -5.0f64..-1.0,
+                prop::collection::vec(-20.0f64..20.0, 3),
+                prop::collection::vec(0.0f64..1.0, 6),
+                prop::collection::vec(-2.0f64..2.0, 6),
+            ),
+            1..40,
+        ),
+        supply in 0usize..4,
+        internal_exp in -4.0f64..0.0,
+    ) {
+        let mut p = BundleParams::silicone_bundle();
+        p.supply = supplies()[supply].clone();
+        p.max_internal_step = 10f64.powf(internal_exp);
+        let (lo, hi) = p.chord_range();
+        let mut b = Bundle::new(p).unwrap();
+        for (dt_exp, u, c01, rates) in &steps {
+            let c: Vec<f64> = c01.iter().map(|x| lo + (hi - lo) * x).collect();
+            b.step(
+                10f64.powf(*dt_exp),
+                &BundleInputs {
+                    valve_commands: u,
+                    chords: &c,
+                    chord_rates: rates,
+                },
+            )
+            .unwrap();
+            for k in 0..3 {
+                prop_assert!(b.unit_pressure(k).is_finite());
+            }
+            prop_assert!(b.total_tension().is_finite());
+        }
+        prop_assert!(b.ledger().relative_closure_error() < 1e-6, "{:?}", b.ledger());
+    }
 }
