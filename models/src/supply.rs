@@ -14,7 +14,7 @@
 //!   take bleeds over the relief to tank (a loss); when the valves ask for more than
 //!   `Q_p` the rail pressure falls until they take exactly `Q_p`;
 //! - [`SupplyModel::LoadSensing`]: a load-sensing pump (future direction 5): the rail
-//!   follows the highest motor-unit pressure plus a margin, between the margin (standby)
+//!   follows the highest motor-unit pressure plus a margin, between `P_T` + margin (standby)
 //!   and `pressure` (maximum), and the pump delivers exactly what the valves take.
 //!
 //! With a pressure-flow characteristic (droop, fixed pump) the rail pressure and the
