@@ -80,7 +80,12 @@ fn main() {
                 Err(e) => {
                     eprintln!("{load} kg RL{level}: {e}");
                     if let Some(s) = &last {
-                        println!("  {s},");
+                        let why = format!(
+                            "source = \"RL{}'s gains reused: RL{level}'s test failed ({}); Tyreus",
+                            level - 1,
+                            e.to_string().replace('"', "'")
+                        );
+                        println!("  {},", s.replace("source = \"Tyreus", &why));
                     } else {
                         pending += 1;
                     }

@@ -5,9 +5,17 @@
 //! - [`SupplyModel::Ideal`]: constant pressure `P_S` whatever the flow (the seed's
 //!   efficiency model, Eq 2.18);
 //! - [`SupplyModel::Droop`]: the rig's pump, whose pressure "would drop by about 10 % at
-//!   peak flow conditions" (sec 2.6.2): `P_S = P_nom (1 - k (Q_S / Q_rated)^2)` for
-//!   `Q_S > 0`, `P_nom` otherwise, with `k = 0.1` and `Q_rated` the peak flow of the lift
-//!   ([`SupplyParams::rig_pump`]);
+//!   peak flow conditions" (sec 2.6.2): `P_S = P_nom (1 - k min(1, (Q_S / Q_rated)^2))`
+//!   for `Q_S > 0`, `P_nom` otherwise, with `k = 0.1` and `Q_rated` the peak flow of the
+//!   lift ([`SupplyParams::rig_pump`]). The sag is bounded: 10 % is the largest drop the
+//!   seed measured, and a rail fed by a pump with an accumulator (or a
+//!   pressure-compensated pump working below its displacement flow) sags by a bounded
+//!   amount, it does not fall without limit as flow rises. Above `Q_rated` the rail holds
+//!   `(1 - k) P_nom`. (An unbounded quadratic let a filling, buckled motor unit pull the
+//!   rail down to 40-60 % of nominal at 2-3x rated flow, which collapsed the recruitment
+//!   thresholds, relative to the measured supply pressure, and made the state machine
+//!   chatter; regression test `supply_droop_is_bounded_at_high_flow`.) A pump that
+//!   cannot deliver more than its displacement flow is [`SupplyModel::FixedPumpRelief`];
 //! - [`SupplyModel::FixedPumpRelief`]: a fixed-displacement pump delivering `Q_p` into
 //!   the rail, a relief valve cracking at `P_crack` (= `pressure`) with override
 //!   resistance `r`: relief flow `max(0, P_S - P_crack) / r`. Flow the valves do not
@@ -34,9 +42,11 @@ use crate::error::{self, Result};
 pub enum SupplyModel {
     /// `P_S = pressure` for any flow.
     Ideal,
-    /// `P_S = pressure (1 - droop (Q_S / rated_flow)^2)` for `Q_S > 0`.
+    /// `P_S = pressure (1 - droop min(1, (Q_S / rated_flow)^2))` for `Q_S > 0`: quadratic
+    /// sag up to `rated_flow`, bounded at `droop` above it.
     Droop {
-        /// Relative pressure drop `k` at `rated_flow`, dimensionless (sec 2.6.2: 0.1).
+        /// Relative pressure drop `k` at and above `rated_flow`, dimensionless (sec 2.6.2:
+        /// 0.1, the largest drop measured).
         droop: f64,
         /// Flow at which the drop is `k`, m^3/s.
         rated_flow: f64,
@@ -167,14 +177,18 @@ impl SupplyParams {
 
     /// Flow the supply makes available to the valves at rail pressure `p_s`, m^3/s
     /// (non-increasing in `p_s`); `None` for the fixed-pressure models.
-    /// Droop: `Q_rated sqrt((1 - p_s/P_nom)/k)` below `P_nom`, `-inf` above (the pump's
-    /// compensator holds `P_nom` when the valves return flow).
+    /// Droop: `Q_rated sqrt((1 - p_s/P_nom)/k)` between `(1 - k) P_nom` and `P_nom`,
+    /// `+inf` below `(1 - k) P_nom` (the sag is bounded: the rail never falls that low),
+    /// `-inf` above `P_nom` (the pump's compensator holds `P_nom` when the valves return
+    /// flow).
     pub fn available_flow(&self, p_s: f64) -> Option<f64> {
         match &self.model {
-            SupplyModel::Droop { droop, rated_flow } => Some(if p_s <= self.pressure {
-                rated_flow * ((1.0 - p_s / self.pressure) / droop).sqrt()
-            } else {
+            SupplyModel::Droop { droop, rated_flow } => Some(if p_s > self.pressure {
                 f64::NEG_INFINITY
+            } else if p_s < self.pressure * (1.0 - droop) {
+                f64::INFINITY
+            } else {
+                rated_flow * ((1.0 - p_s / self.pressure) / droop).sqrt()
             }),
             SupplyModel::FixedPumpRelief {
                 pump_flow,
@@ -193,7 +207,9 @@ impl SupplyParams {
     pub fn characteristic_residual(&self, p_s: f64, q_d: f64, dq_d: f64) -> (f64, f64) {
         match &self.model {
             SupplyModel::Droop { droop, rated_flow } => {
-                let (p, dp) = if q_d > 0.0 {
+                let (p, dp) = if q_d >= *rated_flow {
+                    (self.pressure * (1.0 - droop), 0.0)
+                } else if q_d > 0.0 {
                     let r = q_d / rated_flow;
                     (
                         self.pressure * (1.0 - droop * r * r),
@@ -225,7 +241,7 @@ impl SupplyParams {
     pub fn droop_pressure(&self, q_s: f64) -> f64 {
         match &self.model {
             SupplyModel::Droop { droop, rated_flow } if q_s > 0.0 => {
-                self.pressure * (1.0 - droop * (q_s / rated_flow).powi(2))
+                self.pressure * (1.0 - droop * (q_s / rated_flow).powi(2).min(1.0))
             }
             _ => self.pressure,
         }
@@ -306,6 +322,25 @@ mod tests {
         let p = s.droop_pressure(0.5 * q);
         assert!((s.available_flow(p).unwrap() - 0.5 * q).abs() < 1e-12 * q);
         assert_eq!(s.available_flow(s.pressure * 1.01), Some(f64::NEG_INFINITY));
+    }
+
+    /// Regression: the quadratic droop was unbounded, so at 2-3x rated flow (a buckled
+    /// unit filling through a wide-open valve) the rail fell to 40-60 % of nominal.
+    #[test]
+    fn supply_droop_is_bounded_at_high_flow() {
+        let q = lpm(2.34);
+        let s = SupplyParams::rig_pump(q);
+        for m in [1.0, 1.5, 2.0, 3.0, 10.0, 1e3] {
+            let p = s.droop_pressure(m * q);
+            assert!((p / s.pressure - 0.9).abs() < 1e-12, "{m} x rated: {p}");
+        }
+        // the rail equation stays monotone with a unique root above rated flow
+        let (g, dg) = s.characteristic_residual(0.9 * s.pressure, 3.0 * q, 1e-9);
+        assert!(g.abs() < 1e-9 * s.pressure && dg > 0.0);
+        let (g, _) = s.characteristic_residual(0.8 * s.pressure, 3.0 * q, 1e-9);
+        assert!(g < 0.0, "below the bounded sag the residual is negative");
+        assert_eq!(s.available_flow(0.85 * s.pressure), Some(f64::INFINITY));
+        assert!((s.available_flow(0.9 * s.pressure).unwrap() - q).abs() < 1e-12 * q);
     }
 
     #[test]

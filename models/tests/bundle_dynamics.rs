@@ -302,7 +302,8 @@ fn droop_supply_follows_its_characteristic_and_drops_10_percent_at_rated_flow() 
     });
     let (ps, q) = (b.supply_pressure(), b.supply_flow());
     assert!(q > 0.0);
-    let expected = p.supply.pressure * (1.0 - 0.1 * (q / rated_flow).powi(2));
+    // bounded droop: quadratic up to rated flow, 10 % at and above it (sec 2.6.2)
+    let expected = p.supply.pressure * (1.0 - 0.1 * (q / rated_flow).powi(2).min(1.0));
     assert!((ps - expected).abs() < 1e-6 * ps, "{ps} vs {expected}");
     assert!((p.supply.droop_pressure(rated_flow) / p.supply.pressure - 0.9).abs() < 1e-12);
 }
