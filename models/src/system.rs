@@ -41,6 +41,15 @@ use crate::units;
 /// tests, so that sines starting at the bottom continue smoothly.
 pub const STARTUP_RAMP: f64 = 4.0;
 
+/// An active motor unit whose measured pressure is at least this fraction of the
+/// measured supply pressure is saturated: its valve has (almost) no pressure drop left
+/// to drive more flow (the orifice flow `~ sqrt(P_S - P)` is 20 % of the flow at
+/// `P_S / 2` here), so the angle controller's integral stops winding up
+/// ([`crate::control::ControlInputs::pressure_saturated`]). Without it the integral
+/// grows while a newly recruited, buckled unit fills (the upshift lag of sec 2.6.1) and
+/// throws the arm up when that unit pulls.
+pub const PRESSURE_SATURATION_FRACTION: f64 = 0.98;
+
 /// Smallest plant step, s (the bundle's lower limit).
 pub const MIN_STEP: f64 = 1e-5;
 
@@ -487,6 +496,9 @@ impl System {
             pressure: self.recruitment.effective_pressure(p),
             gain_index: self.recruitment.gain_index(),
             active_fibers: level * fibers_per_unit,
+            pressure_saturated: p[..level]
+                .iter()
+                .any(|&pu| pu >= PRESSURE_SATURATION_FRACTION * ps),
         };
         let out = self.controller.sample(&inputs);
         self.recruitment

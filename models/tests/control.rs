@@ -93,6 +93,7 @@ fn inputs(angle_ref: f64, angle: f64, pressure: f64) -> ControlInputs {
         pressure,
         gain_index: 0,
         active_fibers: 6,
+        pressure_saturated: false,
     }
 }
 
@@ -329,6 +330,7 @@ proptest::proptest! {
                     pressure: p,
                     gain_index: level,
                     active_fibers: 2 * (level + 1),
+                    pressure_saturated: false,
                 });
                 proptest::prop_assert!(o.command.is_finite());
                 proptest::prop_assert!(o.command.abs() <= VALVE_COMMAND_LIMIT);
@@ -336,4 +338,29 @@ proptest::proptest! {
             }
         }
     }
+}
+
+/// Regression: while an active unit sits at the supply pressure its valve cannot
+/// raise the force further, so the integral stops growing (anti-windup); it integrates
+/// again once the unit leaves saturation.
+#[test]
+fn integral_holds_while_the_pressure_is_saturated() {
+    use hydromuscle_models::control::{GainTable, PiGains};
+    let gains = GainTable::uniform(PiGains { kp: 10.0, ki: 20.0 });
+    let mut c = Controller::new(ControllerParams::Pi { gains }, 1e-3).unwrap();
+    let mut inp = inputs(deg(3.0), 0.0, bar(8.0));
+    inp.pressure_saturated = true;
+    for _ in 0..100 {
+        c.sample(&inp);
+    }
+    assert_eq!(c.integral(), 0.0);
+    // a negative error (less force) still integrates while saturated
+    let mut down = inp;
+    down.reference.angle = -deg(3.0);
+    c.sample(&down);
+    assert!(c.integral() < 0.0);
+    inp.pressure_saturated = false;
+    let i0 = c.integral();
+    c.sample(&inp);
+    assert!(c.integral() > i0);
 }

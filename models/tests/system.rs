@@ -56,47 +56,58 @@ fn lag_and_gain(s: &mut System, f: f64, t0: f64, t1: f64) -> (f64, f64) {
     (lag, a_y / a_r)
 }
 
-/// Sec 2.6.1, Table 2.2: lifting 4.54 kg the variable-recruitment bundle shifts between
-/// RL1 and RL2 (seed: 27 % RL1, 73 % RL2, never RL3). Qualitatively reproduced: RL1 at
-/// the bottom of the lift, RL2 higher up. Shortfall, stated rather than hidden: the
-/// simulated lift also visits RL3 near the top, when the newly recruited, buckled unit
-/// has not filled yet and the first unit's pressure spikes as it catches the arm
-/// (the upshift lag of sec 2.6.1, stronger here than on the rig).
+/// Sec 2.6.1, Table 2.2 and Fig 2.16 over every load: after the start-up ramp and one
+/// cycle, one steady cycle of the 1/4 Hz lift. What holds (asserted): 0 and 2.27 kg stay
+/// in RL1; at 4.54 kg the lift shifts between RL1 and RL2 and spends most of the cycle
+/// there; at 6.80 and 9.07 kg RL2 and RL3 carry most of the cycle; variable recruitment
+/// is more efficient than the SEM at every load below the top one, and every efficiency
+/// is below 1 (the rail is not credited with more than it gave).
+/// Shortfall, stated rather than hidden (the model, not the seed): the simulated
+/// shifting chatters (about 50-60 shifts per cycle at 4.54-9.07 kg, seed: about two) and
+/// still visits RL3 at 4.54 kg (~20 %, seed 0 %) and RL1 at 6.80-9.07 kg (~17-30 %, seed
+/// 0 %). Mechanism (examples/lift_trace): a unit vented a few tens of ms earlier is
+/// still nearly full, so re-recruiting it pressurises it to the rail within a few ms;
+/// the level's mean pressure then crosses the 90 % upshift threshold while the arm is
+/// still accelerating, and the overshoot drops it below the downshift thresholds.
 #[test]
-fn lift_at_4_54_kg_shifts_between_rl1_and_rl2_and_visits_rl3_unlike_table_2_2() {
-    let p = SystemParams::chapter2_lift(4.54, RecruitmentParams::seed_variable(3)).unwrap();
-    let mut s = System::new(p).unwrap();
-    run(&mut s, 4.0, |_| {}); // start-up ramp to the bottom of the lift
-    let _ = s.take_shift_events();
-    let mut time_in = [0usize; 3];
-    let mut bottom_level = 0;
-    run(&mut s, 8.0, |s| {
-        time_in[s.recruitment().level() - 1] += 1;
-        if (s.time() - 8.0).abs() < 5e-4 {
-            bottom_level = s.recruitment().level();
+fn lift_recruitment_pattern_by_load_qualitatively_as_table_2_2_but_chatters() {
+    let mut eta = Vec::new();
+    for load in [0.0, 2.27, 4.54, 6.80, 9.07] {
+        let (e_sem, _, _) = lift_cycle(load, RecruitmentParams::Sem);
+        let (e_vr, lv, shifts) = lift_cycle(load, RecruitmentParams::seed_variable(3));
+        eprintln!("{load} kg: SEM {e_sem:.3}, VR {e_vr:.3}, levels {lv:?}, {shifts} shifts");
+        if load < 3.0 {
+            assert!(lv[0] > 0.999 && shifts == 0, "{load} kg: RL1 only: {lv:?}");
+        } else if load < 5.0 {
+            assert!(lv[0] > 0.2 && lv[1] > 0.2, "{load} kg: RL1 and RL2: {lv:?}");
+            assert!(lv[0] + lv[1] > 0.7, "{load} kg: mostly RL1/RL2: {lv:?}");
+        } else {
+            assert!(lv[1] + lv[2] > 0.6, "{load} kg: mostly RL2/RL3: {lv:?}");
         }
+        if load > 0.0 {
+            assert!(e_sem > 0.0 && e_sem < 1.0 && e_vr > 0.0 && e_vr < 1.0);
+        }
+        eta.push((load, e_sem, e_vr));
+    }
+    for &(load, e_sem, e_vr) in &eta[1..4] {
+        assert!(e_vr > e_sem, "{load} kg: VR {e_vr} vs SEM {e_sem}");
+    }
+}
+
+/// Efficiency (Eq 2.16, 2.19, 2.20 with the system's integrals), fraction of the cycle
+/// in each level and shift count over one steady cycle after the ramp and one cycle.
+fn lift_cycle(load: f64, rec: RecruitmentParams) -> (f64, [f64; 3], usize) {
+    let p = SystemParams::chapter2_lift(load, rec).unwrap();
+    let mut s = System::new(p).unwrap();
+    run(&mut s, 8.0, |_| {});
+    let _ = s.take_shift_events();
+    let (w0, e0) = (s.positive_mechanical_work(), s.supply_energy());
+    let mut lv = [0.0; 3];
+    run(&mut s, 4.0, |s| {
+        lv[(s.recruitment().level() - 1).min(2)] += 1.0 / 4000.0
     });
-    let ev = s.take_shift_events();
-    let total: usize = time_in.iter().sum();
-    let frac: Vec<f64> = time_in.iter().map(|&n| n as f64 / total as f64).collect();
-    eprintln!("4.54 kg: time in RL1..3 = {frac:?}, {} shifts", ev.len());
-    assert!(
-        ev.iter().any(|e| e.from == 1 && e.to == 2),
-        "upshifts RL1 -> RL2"
-    );
-    assert!(
-        ev.iter().any(|e| e.from == 2 && e.to == 1),
-        "downshifts RL2 -> RL1"
-    );
-    assert_eq!(bottom_level, 1, "RL1 at the bottom of the lift (-25 deg)");
-    assert!(
-        frac[0] > 0.1 && frac[0] < 0.8,
-        "RL1 part of the cycle: {frac:?}"
-    );
-    assert!(
-        frac[1] + frac[2] > 0.2,
-        "higher levels for the top: {frac:?}"
-    );
+    let eta = (s.positive_mechanical_work() - w0) / (s.supply_energy() - e0);
+    (eta, lv, s.take_shift_events().len())
 }
 
 /// Positive work over fluid energy from the rail (Eq 2.16, 2.19, 2.20) over

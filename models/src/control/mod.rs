@@ -91,6 +91,11 @@ pub struct ControlInputs {
     pub gain_index: usize,
     /// Number of fibers in the active motor units (for the feedforward flow demand).
     pub active_fibers: usize,
+    /// The actuator is saturated in pressure: an active motor unit sits at the measured
+    /// supply pressure, so opening its valve further cannot raise its force. The
+    /// integral then stops growing in the direction that asks for more force
+    /// (conditional-integration anti-windup, as for valve-command saturation).
+    pub pressure_saturated: bool,
 }
 
 /// What the controller commands at a sample.
@@ -166,12 +171,13 @@ impl Controller {
     pub fn sample(&mut self, inp: &ControlInputs) -> ControlOutput {
         let e = inp.reference.angle - inp.angle;
         let lim = VALVE_COMMAND_LIMIT;
+        let psat = if inp.pressure_saturated { 1.0 } else { 0.0 };
         let out = match &self.params {
             ControllerParams::Pi { gains } => {
                 let g = gains.lookup(inp.gain_index);
                 let (fb, i) = self.pi.propose(g, e, self.period);
                 let u = fb.clamp(-lim, lim);
-                self.pi.commit(i, e, sat_dir(fb, -lim, lim));
+                self.pi.commit(i, e, sat_dir(fb, -lim, lim).max(psat));
                 ControlOutput {
                     command: u,
                     feedforward: 0.0,
@@ -185,7 +191,7 @@ impl Controller {
                 let ff = feedforward.voltage(inp.reference, inp.active_fibers);
                 let (fb, i) = self.pi.propose(g, e, self.period);
                 let raw = fb + ff;
-                self.pi.commit(i, e, sat_dir(raw, -lim, lim));
+                self.pi.commit(i, e, sat_dir(raw, -lim, lim).max(psat));
                 ControlOutput {
                     command: raw.clamp(-lim, lim),
                     feedforward: ff,
@@ -203,7 +209,7 @@ impl Controller {
                 let fb = k_in * (p_ref - inp.pressure);
                 let raw = fb + ff;
                 let dir = match sat_dir(p_raw, 0.0, c.max_pressure_reference) {
-                    0.0 => sat_dir(raw, -lim, lim),
+                    0.0 => sat_dir(raw, -lim, lim).max(psat),
                     d => d,
                 };
                 self.pi.commit(i, e, dir);
