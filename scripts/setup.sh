@@ -1,6 +1,33 @@
 #!/usr/bin/env bash
 # Installs what building and testing need on a fresh machine of this kind
-# (Rust, gcc, Python 3.11 and pip are there already). Idempotent.
+# (Rust, gcc, Python 3.11 and pip are there already). Idempotent, and quick when
+# everything is already in place.
+#  - Debian: libclang-dev (bindgen in fmi-sys, under the `fmi` importer crate the FMU
+#    and testbed tests use).
+#  - Python: .venv with the FMI tools pinned in tests/requirements.txt (fmpy,
+#    fmu-manipulation-toolbox, libcosimpy, pytest).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-echo "setup: nothing beyond the Rust toolchain is needed yet"
+
+debs=(libclang-dev)
+missing=()
+for p in "${debs[@]}"; do
+    if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+        missing+=("$p")
+    fi
+done
+if [ ${#missing[@]} -gt 0 ]; then
+    sudo=""
+    [ "$(id -u)" -ne 0 ] && sudo="sudo"
+    echo "setup: installing Debian packages: ${missing[*]}"
+    $sudo apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+if [ ! -x .venv/bin/python ] || ! cmp -s tests/requirements.txt .venv/requirements.installed; then
+    echo "setup: creating .venv from tests/requirements.txt"
+    python3 -m venv .venv
+    .venv/bin/pip install -q -r tests/requirements.txt
+    cp tests/requirements.txt .venv/requirements.installed
+fi
+echo "setup: ok"

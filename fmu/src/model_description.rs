@@ -1,0 +1,352 @@
+//! modelDescription.xml for FMI 2.0 and 3.0 and the instantiation token, generated from
+//! the variable table so that neither can drift from the code.
+//!
+//! Units are carried by declared types in both versions (`<SimpleType><Real unit=..>`
+//! in FMI 2, `<Float64Type unit=..>` in FMI 3): the `fmi` crate's FMI 3 parser rejects a
+//! `unit` attribute on `<Float64>` itself.
+
+use std::fmt::Write;
+
+use crate::instance::LOG_CATEGORIES;
+use crate::model::{DEFAULT_EXPERIMENT, MODEL_DESCRIPTION, MODEL_NAME};
+use crate::variables::{Causality, UnitDef, Value, VarType, Variable, VariableTable};
+
+/// Which FMI version a description is for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FmiVersion {
+    /// FMI 2.0.
+    Fmi2,
+    /// FMI 3.0.
+    Fmi3,
+}
+
+/// The instantiation token (FMI 2 `guid`, FMI 3 `instantiationToken`): a hash of every
+/// row of the table that an importer relies on (name, value reference, causality,
+/// variability, type, unit), so an archive whose XML does not match the binary is refused.
+pub fn instantiation_token(table: &VariableTable) -> String {
+    let mut canon = String::from(MODEL_NAME);
+    for v in table.variables() {
+        let _ = write!(
+            canon,
+            "|{}:{}:{}:{}:{}",
+            v.name,
+            v.vr,
+            v.causality.as_str(),
+            v.variability.as_str(),
+            match v.ty {
+                VarType::Real { unit } => unit,
+                VarType::Integer => "Integer",
+                VarType::Boolean => "Boolean",
+            }
+        );
+    }
+    let a = fnv1a(canon.as_bytes(), 0xcbf2_9ce4_8422_2325);
+    let b = fnv1a(canon.as_bytes(), 0x6c62_272e_07bb_0142);
+    format!(
+        "{{{:08x}-{:04x}-{:04x}-{:04x}-{:012x}}}",
+        (a >> 32) as u32,
+        (a >> 16) as u16,
+        a as u16,
+        (b >> 48) as u16,
+        b & 0xffff_ffff_ffff
+    )
+}
+
+fn fnv1a(bytes: &[u8], offset: u64) -> u64 {
+    bytes.iter().fold(offset, |h, &c| {
+        (h ^ c as u64).wrapping_mul(0x0100_0000_01b3)
+    })
+}
+
+/// Escapes text for an XML attribute.
+pub fn xml_escape(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    for c in s.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\'' => out.push_str("&apos;"),
+            _ => out.push(c),
+        }
+    }
+    out
+}
+
+fn fmt_f64(v: f64) -> String {
+    // Rust's `{:?}` is the shortest text that parses back to the same bits.
+    let s = format!("{v:?}");
+    if s.ends_with(".0") {
+        s[..s.len() - 2].to_string()
+    } else {
+        s
+    }
+}
+
+fn start_text(v: &Value, version: FmiVersion) -> String {
+    match *v {
+        Value::Real(x) => fmt_f64(x),
+        Value::Integer(i) => i.to_string(),
+        Value::Boolean(b) => match (version, b) {
+            (_, true) => "true".into(),
+            (_, false) => "false".into(),
+        },
+    }
+}
+
+fn unit_definitions(units: &[&UnitDef]) -> String {
+    let mut s = String::from("  <UnitDefinitions>\n");
+    for u in units {
+        let _ = write!(s, "    <Unit name=\"{}\">", xml_escape(u.name));
+        let names = ["kg", "m", "s", "A", "rad"];
+        let mut base = String::new();
+        for (n, e) in names.iter().zip(u.base) {
+            if e != 0 {
+                let _ = write!(base, " {n}=\"{e}\"");
+            }
+        }
+        if !base.is_empty() {
+            let _ = write!(s, "<BaseUnit{base}/>");
+        }
+        for (name, factor) in u.display {
+            let _ = write!(
+                s,
+                "<DisplayUnit name=\"{}\" factor=\"{}\"/>",
+                xml_escape(name),
+                fmt_f64(*factor)
+            );
+        }
+        s.push_str("</Unit>\n");
+    }
+    s.push_str("  </UnitDefinitions>\n");
+    s
+}
+
+fn display_attr(u: &UnitDef) -> String {
+    u.display
+        .first()
+        .map(|(d, _)| format!(" displayUnit=\"{}\"", xml_escape(d)))
+        .unwrap_or_default()
+}
+
+fn log_categories() -> String {
+    let mut s = String::from("  <LogCategories>\n");
+    for (name, descr) in LOG_CATEGORIES {
+        let _ = writeln!(
+            s,
+            "    <Category name=\"{name}\" description=\"{}\"/>",
+            xml_escape(descr)
+        );
+    }
+    s.push_str("  </LogCategories>\n");
+    s
+}
+
+fn default_experiment() -> String {
+    let (start, stop, step) = DEFAULT_EXPERIMENT;
+    format!(
+        "  <DefaultExperiment startTime=\"{}\" stopTime=\"{}\" stepSize=\"{}\"/>\n",
+        fmt_f64(start),
+        fmt_f64(stop),
+        fmt_f64(step)
+    )
+}
+
+fn common_attrs(v: &Variable) -> String {
+    let mut s = format!(
+        "name=\"{}\" valueReference=\"{}\" causality=\"{}\" variability=\"{}\"",
+        xml_escape(&v.name),
+        v.vr,
+        v.causality.as_str(),
+        v.variability.as_str()
+    );
+    if v.causality == Causality::Output {
+        s.push_str(" initial=\"calculated\"");
+    } else if v.causality == Causality::Parameter {
+        s.push_str(" initial=\"exact\"");
+    }
+    let _ = write!(s, " description=\"{}\"", xml_escape(&v.description));
+    s
+}
+
+fn range_attrs(v: &Variable) -> String {
+    let mut s = String::new();
+    let int = matches!(v.ty, VarType::Integer);
+    for (attr, val) in [("min", v.min), ("max", v.max)] {
+        if let Some(x) = val {
+            if int {
+                let _ = write!(s, " {attr}=\"{}\"", x as i64);
+            } else {
+                let _ = write!(s, " {attr}=\"{}\"", fmt_f64(x));
+            }
+        }
+    }
+    s
+}
+
+/// modelDescription.xml for FMI 2.0 co-simulation.
+pub fn fmi2_model_description(table: &VariableTable) -> String {
+    let units = table.used_units();
+    let mut x = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+    let _ = writeln!(
+        x,
+        "<fmiModelDescription fmiVersion=\"2.0\" modelName=\"{MODEL_NAME}\" guid=\"{}\" description=\"{}\" author=\"hydromuscle\" version=\"{}\" generationTool=\"hydromuscle-fmu {}\" variableNamingConvention=\"structured\" numberOfEventIndicators=\"0\">",
+        instantiation_token(table),
+        xml_escape(MODEL_DESCRIPTION),
+        env!("CARGO_PKG_VERSION"),
+        env!("CARGO_PKG_VERSION"),
+    );
+    let _ = writeln!(
+        x,
+        "  <CoSimulation modelIdentifier=\"{MODEL_NAME}\" canHandleVariableCommunicationStepSize=\"true\" canInterpolateInputs=\"false\" maxOutputDerivativeOrder=\"0\" canRunAsynchronuously=\"false\" canBeInstantiatedOnlyOncePerProcess=\"false\" canNotUseMemoryManagementFunctions=\"true\" canGetAndSetFMUstate=\"true\" canSerializeFMUstate=\"true\" providesDirectionalDerivative=\"false\"/>"
+    );
+    x.push_str(&unit_definitions(&units));
+    x.push_str("  <TypeDefinitions>\n");
+    for u in &units {
+        let _ = writeln!(
+            x,
+            "    <SimpleType name=\"{}\"><Real quantity=\"{}\" unit=\"{}\"{}/></SimpleType>",
+            u.type_name,
+            u.quantity,
+            xml_escape(u.name),
+            display_attr(u)
+        );
+    }
+    x.push_str("  </TypeDefinitions>\n");
+    x.push_str(&log_categories());
+    x.push_str(&default_experiment());
+    x.push_str("  <ModelVariables>\n");
+    // FMI 2 needs no independent variable, and FMI Library (libcosim) rejects one
+    // without a start value: `time` is only in the FMI 3 description.
+    let vars: Vec<&Variable> = table
+        .variables()
+        .iter()
+        .filter(|v| v.causality != Causality::Independent)
+        .collect();
+    for (i, v) in vars.iter().enumerate() {
+        let _ = writeln!(x, "    <!-- index {} -->", i + 1);
+        let _ = write!(x, "    <ScalarVariable {}>", common_attrs(v));
+        let start = v
+            .start
+            .map(|s| format!(" start=\"{}\"", start_text(&s, FmiVersion::Fmi2)))
+            .unwrap_or_default();
+        match v.ty {
+            VarType::Real { unit } => {
+                let u = crate::variables::unit(unit).expect("unit in UNITS");
+                let _ = write!(
+                    x,
+                    "<Real declaredType=\"{}\"{}{}/>",
+                    u.type_name,
+                    start,
+                    range_attrs(v)
+                );
+            }
+            VarType::Integer => {
+                let _ = write!(x, "<Integer{}{}/>", start, range_attrs(v));
+            }
+            VarType::Boolean => {
+                let _ = write!(x, "<Boolean{start}/>");
+            }
+        }
+        x.push_str("</ScalarVariable>\n");
+    }
+    x.push_str("  </ModelVariables>\n  <ModelStructure>\n    <Outputs>\n");
+    let outputs: Vec<usize> = vars
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.causality == Causality::Output)
+        .map(|(i, _)| i + 1)
+        .collect();
+    for i in &outputs {
+        let _ = writeln!(x, "      <Unknown index=\"{i}\"/>");
+    }
+    x.push_str("    </Outputs>\n    <InitialUnknowns>\n");
+    for i in &outputs {
+        let _ = writeln!(x, "      <Unknown index=\"{i}\"/>");
+    }
+    x.push_str("    </InitialUnknowns>\n  </ModelStructure>\n</fmiModelDescription>\n");
+    x
+}
+
+/// modelDescription.xml for FMI 3.0 co-simulation.
+pub fn fmi3_model_description(table: &VariableTable) -> String {
+    let units = table.used_units();
+    let mut x = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+    let _ = writeln!(
+        x,
+        "<fmiModelDescription fmiVersion=\"3.0\" modelName=\"{MODEL_NAME}\" instantiationToken=\"{}\" description=\"{}\" author=\"hydromuscle\" version=\"{}\" generationTool=\"hydromuscle-fmu {}\" variableNamingConvention=\"structured\">",
+        instantiation_token(table),
+        xml_escape(MODEL_DESCRIPTION),
+        env!("CARGO_PKG_VERSION"),
+        env!("CARGO_PKG_VERSION"),
+    );
+    let _ = writeln!(
+        x,
+        "  <CoSimulation modelIdentifier=\"{MODEL_NAME}\" canHandleVariableCommunicationStepSize=\"true\" canBeInstantiatedOnlyOncePerProcess=\"false\" canGetAndSetFMUState=\"true\" canSerializeFMUState=\"true\" providesDirectionalDerivatives=\"false\" providesAdjointDerivatives=\"false\" hasEventMode=\"false\" providesIntermediateUpdate=\"false\" canReturnEarlyAfterIntermediateUpdate=\"false\"/>"
+    );
+    x.push_str(&unit_definitions(&units));
+    x.push_str("  <TypeDefinitions>\n");
+    for u in &units {
+        let _ = writeln!(
+            x,
+            "    <Float64Type name=\"{}\" quantity=\"{}\" unit=\"{}\"{}/>",
+            u.type_name,
+            u.quantity,
+            xml_escape(u.name),
+            display_attr(u)
+        );
+    }
+    x.push_str("  </TypeDefinitions>\n");
+    x.push_str(&log_categories());
+    x.push_str(&default_experiment());
+    x.push_str("  <ModelVariables>\n");
+    for v in table.variables() {
+        let start = v
+            .start
+            .map(|s| format!(" start=\"{}\"", start_text(&s, FmiVersion::Fmi3)))
+            .unwrap_or_default();
+        match v.ty {
+            VarType::Real { unit } => {
+                let u = crate::variables::unit(unit).expect("unit in UNITS");
+                let _ = writeln!(
+                    x,
+                    "    <Float64 {} declaredType=\"{}\"{}{}/>",
+                    common_attrs(v),
+                    u.type_name,
+                    start,
+                    range_attrs(v)
+                );
+            }
+            VarType::Integer => {
+                let _ = writeln!(
+                    x,
+                    "    <Int32 {}{}{}/>",
+                    common_attrs(v),
+                    start,
+                    range_attrs(v)
+                );
+            }
+            VarType::Boolean => {
+                let _ = writeln!(x, "    <Boolean {}{}/>", common_attrs(v), start);
+            }
+        }
+    }
+    x.push_str("  </ModelVariables>\n  <ModelStructure>\n");
+    for v in table
+        .variables()
+        .iter()
+        .filter(|v| v.causality == Causality::Output)
+    {
+        let _ = writeln!(x, "    <Output valueReference=\"{}\"/>", v.vr);
+    }
+    for v in table
+        .variables()
+        .iter()
+        .filter(|v| v.causality == Causality::Output)
+    {
+        let _ = writeln!(x, "    <InitialUnknown valueReference=\"{}\"/>", v.vr);
+    }
+    x.push_str("  </ModelStructure>\n</fmiModelDescription>\n");
+    x
+}

@@ -1,0 +1,123 @@
+//! Writes the `.fmu` archives: modelDescription.xml at the root, the shared library under
+//! `binaries/<platform>/`, `documentation/index.html`, and the reference results of the
+//! default experiment under `documentation/`.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use zip::write::SimpleFileOptions;
+
+use crate::model::MODEL_NAME;
+use crate::model_description::{FmiVersion, fmi2_model_description, fmi3_model_description};
+
+/// The platform folder under `binaries/` for this build's target.
+pub fn platform_dir(version: FmiVersion) -> &'static str {
+    match version {
+        FmiVersion::Fmi2 => "linux64",
+        FmiVersion::Fmi3 => "x86_64-linux",
+    }
+}
+
+/// File name of an archive.
+pub fn archive_name(version: FmiVersion) -> String {
+    match version {
+        FmiVersion::Fmi2 => format!("{MODEL_NAME}-fmi2.fmu"),
+        FmiVersion::Fmi3 => format!("{MODEL_NAME}-fmi3.fmu"),
+    }
+}
+
+/// The modelDescription.xml text for `version`.
+pub fn model_description(version: FmiVersion) -> String {
+    let t = crate::model::HmbModel::table();
+    match version {
+        FmiVersion::Fmi2 => fmi2_model_description(t),
+        FmiVersion::Fmi3 => fmi3_model_description(t),
+    }
+}
+
+/// Writes the archive for `version` into `out_dir`, with the shared library `library`,
+/// the documentation page and the reference results (`reference_csv`). Returns its path.
+pub fn write_archive(
+    version: FmiVersion,
+    library: &Path,
+    out_dir: &Path,
+    documentation_html: &str,
+    reference_csv: &str,
+) -> std::io::Result<PathBuf> {
+    std::fs::create_dir_all(out_dir)?;
+    let path = out_dir.join(archive_name(version));
+    let lib = std::fs::read(library)?;
+    let file = std::fs::File::create(&path)?;
+    let mut z = zip::ZipWriter::new(file);
+    let opts = SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
+    z.start_file("modelDescription.xml", opts)?;
+    z.write_all(model_description(version).as_bytes())?;
+    z.start_file(
+        format!("binaries/{}/{MODEL_NAME}.so", platform_dir(version)),
+        opts,
+    )?;
+    z.write_all(&lib)?;
+    z.start_file("documentation/index.html", opts)?;
+    z.write_all(documentation_html.as_bytes())?;
+    z.start_file("documentation/reference_results.csv", opts)?;
+    z.write_all(reference_csv.as_bytes())?;
+    z.finish()?;
+    Ok(path)
+}
+
+/// documentation/index.html: the modes and every variable of the table.
+pub fn documentation_html() -> String {
+    use crate::model_description::xml_escape as esc;
+    use crate::variables::{Value, VarType};
+    let t = crate::model::HmbModel::table();
+    let mut s = format!(
+        "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>{MODEL_NAME}</title>\
+         <style>body{{font-family:sans-serif;max-width:70em}}td,th{{border:1px solid #ccc;padding:2px 6px}}table{{border-collapse:collapse}}</style>\
+         </head><body>\n<h1>{MODEL_NAME}</h1>\n{}\n<h2>Variables</h2>\n<table><tr><th>vr</th><th>name</th><th>causality</th>\
+         <th>variability</th><th>type</th><th>unit (display)</th><th>start</th><th>range</th><th>description</th></tr>\n",
+        crate::model::DOCUMENTATION_HTML
+    );
+    for v in t.variables() {
+        let (ty, unit) = match v.ty {
+            VarType::Real { unit } => {
+                let u = crate::variables::unit(unit).expect("unit");
+                let d: Vec<&str> = u.display.iter().map(|(n, _)| *n).collect();
+                (
+                    "Real",
+                    if d.is_empty() {
+                        unit.to_string()
+                    } else {
+                        format!("{unit} ({})", d.join(", "))
+                    },
+                )
+            }
+            VarType::Integer => ("Integer", String::new()),
+            VarType::Boolean => ("Boolean", String::new()),
+        };
+        let start = match v.start {
+            Some(Value::Real(x)) => format!("{x}"),
+            Some(Value::Integer(i)) => i.to_string(),
+            Some(Value::Boolean(b)) => b.to_string(),
+            None => String::new(),
+        };
+        let range = match (v.min, v.max) {
+            (None, None) => String::new(),
+            (a, b) => format!(
+                "[{}, {}]",
+                a.map(|x| x.to_string()).unwrap_or("-inf".into()),
+                b.map(|x| x.to_string()).unwrap_or("inf".into())
+            ),
+        };
+        s.push_str(&format!(
+            "<tr><td>{}</td><td><code>{}</code></td><td>{}</td><td>{}</td><td>{ty}</td><td>{}</td><td>{start}</td><td>{range}</td><td>{}</td></tr>\n",
+            v.vr,
+            esc(&v.name),
+            v.causality.as_str(),
+            v.variability.as_str(),
+            esc(&unit),
+            esc(&v.description)
+        ));
+    }
+    s.push_str("</table>\n<p>Reference results of the default experiment: <code>reference_results.csv</code> (every output, 10 ms interval, 1 ms communication step).</p>\n</body></html>\n");
+    s
+}

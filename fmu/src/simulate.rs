@@ -1,0 +1,151 @@
+//! An in-process FMI 2 master loop over this library's own exports: used to write the
+//! reference results shipped in the archives and by the Rust tests and benchmark.
+
+use std::ffi::CString;
+
+use crate::fmi2::*;
+use crate::model::{DEFAULT_EXPERIMENT, HmbModel};
+use crate::model_description::instantiation_token;
+use crate::types::*;
+use crate::variables::{Causality, VarType};
+
+/// A time series: column names (first is `time`) and rows.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Series {
+    /// Column names.
+    pub names: Vec<String>,
+    /// Rows of values (booleans and integers as reals).
+    pub rows: Vec<Vec<f64>>,
+}
+
+impl Series {
+    /// CSV text with a header line (the format `fmpy.util.read_csv` reads).
+    pub fn to_csv(&self) -> String {
+        let mut s = self
+            .names
+            .iter()
+            .map(|n| format!("\"{n}\""))
+            .collect::<Vec<_>>()
+            .join(",");
+        s.push('\n');
+        for r in &self.rows {
+            let line: Vec<String> = r.iter().map(|x| format!("{x:?}")).collect();
+            s.push_str(&line.join(","));
+            s.push('\n');
+        }
+        s
+    }
+
+    /// The column called `name`.
+    pub fn column(&self, name: &str) -> Option<Vec<f64>> {
+        let i = self.names.iter().position(|n| n == name)?;
+        Some(self.rows.iter().map(|r| r[i]).collect())
+    }
+}
+
+/// Runs the default experiment (or `stop` seconds of it) with communication step `step`,
+/// recording every output each `record_every` steps. Parameters keep their start values
+/// except those in `params` (name, value) which are set before initialisation.
+pub fn run(
+    stop: f64,
+    step: f64,
+    record_every: usize,
+    params: &[(&str, f64)],
+) -> Result<Series, String> {
+    let table = HmbModel::table();
+    let name = CString::new("reference").unwrap();
+    let token = CString::new(instantiation_token(table)).unwrap();
+    let callbacks = fmi2CallbackFunctions {
+        logger: None,
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: std::ptr::null_mut(),
+    };
+    unsafe {
+        let c = fmi2Instantiate(
+            name.as_ptr(),
+            FMI2_CO_SIMULATION,
+            token.as_ptr(),
+            std::ptr::null(),
+            &callbacks,
+            0,
+            0,
+        );
+        if c.is_null() {
+            return Err("fmi2Instantiate failed".into());
+        }
+        let inst = &mut *(c as *mut crate::instance::Instance);
+        let check = |s: fmi2Status, what: &str, inst: &crate::instance::Instance| {
+            if s == FMI2_OK {
+                Ok(())
+            } else {
+                Err(format!("{what}: {}", inst.last_error))
+            }
+        };
+        let result = (|| {
+            for (n, v) in params {
+                let var = table.by_name(n).ok_or(format!("no variable {n}"))?;
+                let s = match var.ty {
+                    VarType::Real { .. } => fmi2SetReal(c, &var.vr, 1, v),
+                    VarType::Integer => fmi2SetInteger(c, &var.vr, 1, &(*v as i32)),
+                    VarType::Boolean => fmi2SetBoolean(c, &var.vr, 1, &((*v != 0.0) as i32)),
+                };
+                check(s, n, inst)?;
+            }
+            check(
+                fmi2SetupExperiment(c, 0, 0.0, DEFAULT_EXPERIMENT.0, 1, stop),
+                "setup",
+                inst,
+            )?;
+            check(fmi2EnterInitializationMode(c), "enter init", inst)?;
+            check(fmi2ExitInitializationMode(c), "exit init", inst)?;
+            let outs: Vec<_> = table
+                .variables()
+                .iter()
+                .filter(|v| v.causality == Causality::Output)
+                .collect();
+            let mut names = vec!["time".to_string()];
+            names.extend(outs.iter().map(|v| v.name.clone()));
+            let mut rows = Vec::new();
+            let record = |t: f64, rows: &mut Vec<Vec<f64>>| -> Result<(), String> {
+                let mut row = vec![t];
+                for v in &outs {
+                    let x = match v.ty {
+                        VarType::Real { .. } => {
+                            let mut x = 0.0;
+                            check(fmi2GetReal(c, &v.vr, 1, &mut x), &v.name, inst)?;
+                            x
+                        }
+                        VarType::Integer => {
+                            let mut x = 0;
+                            check(fmi2GetInteger(c, &v.vr, 1, &mut x), &v.name, inst)?;
+                            x as f64
+                        }
+                        VarType::Boolean => {
+                            let mut x = 0;
+                            check(fmi2GetBoolean(c, &v.vr, 1, &mut x), &v.name, inst)?;
+                            x as f64
+                        }
+                    };
+                    row.push(x);
+                }
+                rows.push(row);
+                Ok(())
+            };
+            let n = ((stop - DEFAULT_EXPERIMENT.0) / step).round() as usize;
+            record(DEFAULT_EXPERIMENT.0, &mut rows)?;
+            for k in 0..n {
+                let t = DEFAULT_EXPERIMENT.0 + k as f64 * step;
+                check(fmi2DoStep(c, t, step, 1), "doStep", inst)?;
+                if (k + 1) % record_every == 0 {
+                    record(DEFAULT_EXPERIMENT.0 + (k + 1) as f64 * step, &mut rows)?;
+                }
+            }
+            check(fmi2Terminate(c), "terminate", inst)?;
+            Ok(Series { names, rows })
+        })();
+        fmi2FreeInstance(c);
+        result
+    }
+}
