@@ -675,4 +675,3 @@ pub unsafe extern "C" fn fmi2GetStringStatus(
 ) -> fmi2Status {
     unsupported(c, "fmi2GetStringStatus")
 }
-
