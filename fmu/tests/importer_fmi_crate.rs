@@ -41,9 +41,9 @@ fn fmi2_archive_runs_in_the_fmi_crate_and_matches_the_reference_loop() {
     let mut inst = import
         .instantiate_cs("fmi-crate-2", false, true)
         .expect("instantiate");
-    inst.setup_experiment(None, 0.0, None).ok().expect("setup");
-    inst.enter_initialization_mode().ok().expect("enter init");
-    inst.exit_initialization_mode().ok().expect("exit init");
+    inst.setup_experiment(None, 0.0, None).expect("setup");
+    inst.enter_initialization_mode().expect("enter init");
+    inst.exit_initialization_mode().expect("exit init");
     for k in 0..STEPS {
         inst.do_step(k as f64 * STEP, STEP, true)
             .ok()
@@ -55,17 +55,17 @@ fn fmi2_archive_runs_in_the_fmi_crate_and_matches_the_reference_loop() {
         let got = match v.ty {
             VarType::Real { .. } => {
                 let mut x = [0.0];
-                inst.get_real(&[v.vr], &mut x).ok().expect("getReal");
+                inst.get_real(&[v.vr], &mut x).expect("getReal");
                 x[0]
             }
             VarType::Integer => {
                 let mut x = [0];
-                inst.get_integer(&[v.vr], &mut x).ok().expect("getInteger");
+                inst.get_integer(&[v.vr], &mut x).expect("getInteger");
                 x[0] as f64
             }
             VarType::Boolean => {
                 let mut x = [0];
-                inst.get_boolean(&[v.vr], &mut x).ok().expect("getBoolean");
+                inst.get_boolean(&[v.vr], &mut x).expect("getBoolean");
                 x[0] as f64
             }
         };
@@ -77,7 +77,7 @@ fn fmi2_archive_runs_in_the_fmi_crate_and_matches_the_reference_loop() {
             last[i + 1]
         );
     }
-    inst.terminate().ok().expect("terminate");
+    inst.terminate().expect("terminate");
 }
 
 #[test]
@@ -97,7 +97,7 @@ fn fmi3_archive_runs_in_the_fmi_crate_and_matches_the_reference_loop() {
     inst.enter_initialization_mode(None, 0.0, None)
         .ok()
         .expect("enter init");
-    inst.exit_initialization_mode().ok().expect("exit init");
+    inst.exit_initialization_mode().expect("exit init");
     let (mut ev, mut term, mut early, mut last_t) = (false, false, false, 0.0);
     for k in 0..STEPS {
         inst.do_step(
@@ -120,17 +120,17 @@ fn fmi3_archive_runs_in_the_fmi_crate_and_matches_the_reference_loop() {
         let got = match v.ty {
             VarType::Real { .. } => {
                 let mut x = [0.0];
-                inst.get_float64(&[v.vr], &mut x).ok().expect("getFloat64");
+                inst.get_float64(&[v.vr], &mut x).expect("getFloat64");
                 x[0]
             }
             VarType::Integer => {
                 let mut x = [0];
-                inst.get_int32(&[v.vr], &mut x).ok().expect("getInt32");
+                inst.get_int32(&[v.vr], &mut x).expect("getInt32");
                 x[0] as f64
             }
             VarType::Boolean => {
                 let mut x = [false];
-                inst.get_boolean(&[v.vr], &mut x).ok().expect("getBoolean");
+                inst.get_boolean(&[v.vr], &mut x).expect("getBoolean");
                 x[0] as u8 as f64
             }
         };
@@ -142,5 +142,5 @@ fn fmi3_archive_runs_in_the_fmi_crate_and_matches_the_reference_loop() {
             last[i + 1]
         );
     }
-    inst.terminate().ok().expect("terminate");
+    inst.terminate().expect("terminate");
 }
