@@ -45,9 +45,7 @@ fn fmi2_archive_runs_in_the_fmi_crate_and_matches_the_reference_loop() {
     inst.enter_initialization_mode().expect("enter init");
     inst.exit_initialization_mode().expect("exit init");
     for k in 0..STEPS {
-        inst.do_step(k as f64 * STEP, STEP, true)
-            .ok()
-            .expect("doStep");
+        inst.do_step(k as f64 * STEP, STEP, true).expect("doStep");
     }
     let reference = simulate::run(STEPS as f64 * STEP, STEP, STEPS, &[]).expect("reference loop");
     let last = reference.rows.last().unwrap();
@@ -95,7 +93,6 @@ fn fmi3_archive_runs_in_the_fmi_crate_and_matches_the_reference_loop() {
         .instantiate_cs("fmi-crate-3", false, true, false, false, &[])
         .expect("instantiate");
     inst.enter_initialization_mode(None, 0.0, None)
-        .ok()
         .expect("enter init");
     inst.exit_initialization_mode().expect("exit init");
     let (mut ev, mut term, mut early, mut last_t) = (false, false, false, 0.0);
@@ -109,7 +106,6 @@ fn fmi3_archive_runs_in_the_fmi_crate_and_matches_the_reference_loop() {
             &mut early,
             &mut last_t,
         )
-        .ok()
         .expect("doStep");
         assert!(!ev && !term && !early);
     }
