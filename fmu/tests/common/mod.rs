@@ -30,3 +30,219 @@ pub fn package(tag: &str) -> (PathBuf, PathBuf) {
     let a3 = write_archive(FmiVersion::Fmi3, &lib, &dir, &doc, "time\n0\n").expect("fmi3 archive");
     (a2, a3)
 }
+
+use std::ffi::{CStr, CString, c_char, c_void};
+use std::sync::Mutex;
+
+use hydromuscle_fmu::fmi3::*;
+use hydromuscle_fmu::model::HmbModel;
+use hydromuscle_fmu::model_description::instantiation_token;
+use hydromuscle_fmu::types::*;
+use hydromuscle_fmu::variables::{Causality, VarType, Variability, Variable};
+
+/// Log records: (status, category, message).
+pub type Log = Mutex<Vec<(u32, String, String)>>;
+
+/// FMI 3 logger that appends to the `Log` behind the environment pointer.
+pub unsafe extern "C" fn log3(
+    env: *mut c_void,
+    status: fmi3Status,
+    category: fmi3String,
+    message: fmi3String,
+) {
+    let log = unsafe { &*(env as *const Log) };
+    let c = unsafe { CStr::from_ptr(category) }
+        .to_string_lossy()
+        .into_owned();
+    let m = unsafe { CStr::from_ptr(message) }
+        .to_string_lossy()
+        .into_owned();
+    log.lock().unwrap().push((status, c, m));
+}
+
+/// An FMI 3 instance driven through the library's exports in-process, with its log.
+pub struct Fmu3 {
+    /// Instance handle.
+    pub c: fmi3Instance,
+    /// What the FMU logged.
+    pub log: Box<Log>,
+}
+
+impl Fmu3 {
+    /// Instantiates with the right token and logging on.
+    pub fn new(name: &str) -> Self {
+        Self::with_token(name, &instantiation_token(HmbModel::table())).expect("instantiate")
+    }
+
+    /// Instantiates with `token`; returns the log on failure.
+    pub fn with_token(name: &str, token: &str) -> Result<Self, Box<Log>> {
+        let log: Box<Log> = Box::default();
+        let n = CString::new(name).unwrap();
+        let t = CString::new(token).unwrap();
+        let c = unsafe {
+            fmi3InstantiateCoSimulation(
+                n.as_ptr(),
+                t.as_ptr(),
+                std::ptr::null(),
+                false,
+                true,
+                false,
+                false,
+                std::ptr::null(),
+                0,
+                &*log as *const Log as *mut c_void,
+                Some(log3),
+                None,
+            )
+        };
+        if c.is_null() {
+            Err(log)
+        } else {
+            Ok(Self { c, log })
+        }
+    }
+
+    /// Enter and exit initialisation at t = 0.
+    pub fn init(&mut self) {
+        unsafe {
+            assert_eq!(
+                fmi3EnterInitializationMode(self.c, false, 0.0, 0.0, false, 0.0),
+                FMI3_OK,
+                "{:?}",
+                self.messages()
+            );
+            assert_eq!(
+                fmi3ExitInitializationMode(self.c),
+                FMI3_OK,
+                "{:?}",
+                self.messages()
+            );
+        }
+    }
+
+    /// One doStep; returns the status.
+    pub fn step(&mut self, t: f64, h: f64) -> fmi3Status {
+        let (mut a, mut b, mut e, mut l) = (false, false, false, 0.0);
+        unsafe { fmi3DoStep(self.c, t, h, true, &mut a, &mut b, &mut e, &mut l) }
+    }
+
+    /// Sets one real.
+    pub fn set_real(&mut self, vr: u32, x: f64) -> fmi3Status {
+        unsafe { fmi3SetFloat64(self.c, &vr, 1, &x, 1) }
+    }
+
+    /// Sets one integer.
+    pub fn set_int(&mut self, vr: u32, x: i32) -> fmi3Status {
+        unsafe { fmi3SetInt32(self.c, &vr, 1, &x, 1) }
+    }
+
+    /// Gets one real (panics on error).
+    pub fn real(&mut self, vr: u32) -> f64 {
+        let mut x = f64::NAN;
+        assert_eq!(
+            unsafe { fmi3GetFloat64(self.c, &vr, 1, &mut x, 1) },
+            FMI3_OK,
+            "{:?}",
+            self.messages()
+        );
+        x
+    }
+
+    /// Every output as bits (reals, integers and booleans), in table order.
+    pub fn output_bits(&mut self) -> Vec<u64> {
+        let mut out = Vec::new();
+        for v in outputs() {
+            match v.ty {
+                VarType::Real { .. } => out.push(self.real(v.vr).to_bits()),
+                VarType::Integer => {
+                    let mut x = 0;
+                    assert_eq!(
+                        unsafe { fmi3GetInt32(self.c, &v.vr, 1, &mut x, 1) },
+                        FMI3_OK
+                    );
+                    out.push(x as u64);
+                }
+                VarType::Boolean => {
+                    let mut x = false;
+                    assert_eq!(
+                        unsafe { fmi3GetBoolean(self.c, &v.vr, 1, &mut x, 1) },
+                        FMI3_OK
+                    );
+                    out.push(x as u64);
+                }
+            }
+        }
+        out
+    }
+
+    /// The logged messages.
+    pub fn messages(&self) -> Vec<String> {
+        self.log
+            .lock()
+            .unwrap()
+            .iter()
+            .map(|(_, _, m)| m.clone())
+            .collect()
+    }
+
+    /// The last logged error message.
+    pub fn last_error(&self) -> String {
+        self.log
+            .lock()
+            .unwrap()
+            .iter()
+            .rev()
+            .find(|(s, _, _)| *s >= FMI3_ERROR)
+            .map(|(_, _, m)| m.clone())
+            .unwrap_or_default()
+    }
+}
+
+impl Drop for Fmu3 {
+    fn drop(&mut self) {
+        unsafe { fmi3FreeInstance(self.c) }
+    }
+}
+
+/// All outputs.
+pub fn outputs() -> Vec<&'static Variable> {
+    HmbModel::table()
+        .variables()
+        .iter()
+        .filter(|v| v.causality == Causality::Output)
+        .collect()
+}
+
+/// The first variable matching `f`.
+pub fn find(f: impl Fn(&Variable) -> bool) -> &'static Variable {
+    HmbModel::table()
+        .variables()
+        .iter()
+        .find(|v| f(v))
+        .expect("a matching variable")
+}
+
+/// A real input.
+pub fn real_input() -> &'static Variable {
+    find(|v| v.causality == Causality::Input && matches!(v.ty, VarType::Real { .. }))
+}
+
+/// A fixed real parameter with a minimum.
+pub fn fixed_real_with_min() -> &'static Variable {
+    find(|v| {
+        v.causality == Causality::Parameter
+            && v.variability == Variability::Fixed
+            && matches!(v.ty, VarType::Real { .. })
+            && v.min.is_some()
+    })
+}
+
+/// A real output.
+pub fn real_output() -> &'static Variable {
+    find(|v| v.causality == Causality::Output && matches!(v.ty, VarType::Real { .. }))
+}
+
+/// Converts a C string.
+pub fn s(p: *const c_char) -> String {
+    unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
+}
