@@ -458,14 +458,15 @@ unsafe extern "C" fn log2(
 fn fmi2_callbacks(log: &Log2) -> fmi2CallbackFunctions {
     type Variadic =
         unsafe extern "C" fn(*mut c_void, fmi2String, fmi2Status, fmi2String, fmi2String, ...);
-    let f: unsafe extern "C" fn(
+    type Fixed = unsafe extern "C" fn(
         *mut c_void,
         *const c_char,
         u32,
         *const c_char,
         *const c_char,
         *const c_char,
-    ) = log2;
+    );
+    let f: Fixed = log2;
     fmi2CallbackFunctions {
         logger: Some(unsafe { std::mem::transmute::<Fixed, Variadic>(f) }),
         allocateMemory: None,
