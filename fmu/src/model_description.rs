@@ -95,7 +95,7 @@ fn start_text(v: &Value, version: FmiVersion) -> String {
     }
 }
 
-fn unit_definitions(units: &[&UnitDef]) -> String {
+fn unit_definitions(units: &[&UnitDef], version: FmiVersion) -> String {
     let mut s = String::from("  <UnitDefinitions>\n");
     for u in units {
         let _ = write!(s, "    <Unit name=\"{}\">", xml_escape(u.name));
@@ -106,7 +106,11 @@ fn unit_definitions(units: &[&UnitDef]) -> String {
                 let _ = write!(base, " {n}=\"{e}\"");
             }
         }
-        if !base.is_empty() {
+        // The `fmi` crate 0.8 FMI 3 schema spells the ampere exponent `a` (the standard:
+        // `A`) and rejects the correct attribute; BaseUnit is optional, so FMI 3 units
+        // with a current dimension (the volt-based gains) carry none.
+        let skip = version == FmiVersion::Fmi3 && u.base[3] != 0;
+        if !base.is_empty() && !skip {
             let _ = write!(s, "<BaseUnit{base}/>");
         }
         for (name, factor) in u.display {
@@ -201,7 +205,7 @@ pub fn fmi2_model_description(table: &VariableTable) -> String {
         x,
         "  <CoSimulation modelIdentifier=\"{MODEL_NAME}\" canHandleVariableCommunicationStepSize=\"true\" canInterpolateInputs=\"false\" maxOutputDerivativeOrder=\"0\" canRunAsynchronuously=\"false\" canBeInstantiatedOnlyOncePerProcess=\"false\" canNotUseMemoryManagementFunctions=\"true\" canGetAndSetFMUstate=\"true\" canSerializeFMUstate=\"true\" providesDirectionalDerivative=\"false\"/>"
     );
-    x.push_str(&unit_definitions(&units));
+    x.push_str(&unit_definitions(&units, FmiVersion::Fmi2));
     x.push_str("  <TypeDefinitions>\n");
     for u in &units {
         let _ = writeln!(
@@ -285,7 +289,7 @@ pub fn fmi3_model_description(table: &VariableTable) -> String {
         x,
         "  <CoSimulation modelIdentifier=\"{MODEL_NAME}\" canHandleVariableCommunicationStepSize=\"true\" canBeInstantiatedOnlyOncePerProcess=\"false\" canGetAndSetFMUState=\"true\" canSerializeFMUState=\"true\" providesDirectionalDerivatives=\"false\" providesAdjointDerivatives=\"false\" hasEventMode=\"false\" providesIntermediateUpdate=\"false\" canReturnEarlyAfterIntermediateUpdate=\"false\"/>"
     );
-    x.push_str(&unit_definitions(&units));
+    x.push_str(&unit_definitions(&units, FmiVersion::Fmi3));
     x.push_str("  <TypeDefinitions>\n");
     for u in &units {
         let _ = writeln!(

@@ -1,5 +1,6 @@
 //! FMU state: get / set / free by cloning the model, serialize / deserialize with serde
-//! (bincode: every `f64` is stored as its bits, so a restored state redoes a step with
+//! (MessagePack: self-describing, so the models' internally tagged enums round-trip, and
+//! every `f64` is stored as its 8 bytes, so a restored state redoes a step with
 //! bit-identical outputs).
 
 use serde::{Deserialize, Serialize};
@@ -59,19 +60,16 @@ impl Instance {
 
 /// Serializes a snapshot.
 pub fn serialize(s: &Snapshot) -> Result<Vec<u8>, String> {
-    bincode::serde::encode_to_vec(s, bincode::config::standard()).map_err(|e| e.to_string())
+    rmp_serde::to_vec_named(s).map_err(|e| e.to_string())
 }
 
 /// Deserializes a snapshot written by [`serialize`].
 pub fn deserialize(bytes: &[u8]) -> Result<Snapshot, String> {
-    let (s, used): (Snapshot, usize) =
-        bincode::serde::decode_from_slice(bytes, bincode::config::standard())
-            .map_err(|e| e.to_string())?;
-    if used != bytes.len() {
-        return Err(format!(
-            "{} trailing bytes after the state",
-            bytes.len() - used
-        ));
+    let mut de = rmp_serde::Deserializer::new(bytes);
+    let s: Snapshot = serde::Deserialize::deserialize(&mut de).map_err(|e| e.to_string())?;
+    let rest = de.into_inner().len();
+    if rest != 0 {
+        return Err(format!("{rest} trailing bytes after the state"));
     }
     Ok(s)
 }

@@ -240,6 +240,27 @@ pub const UNITS: &[UnitDef] = &[
         base: [0, 0, 0, 0, 0],
         display: &[("L/(min.V.bar0.5)", 6e4 * 316.227_766_016_837_94)],
     },
+    UnitDef {
+        name: "1/Pa",
+        type_name: "PerPressure",
+        quantity: "PerPressure",
+        base: [-1, 1, 2, 0, 0],
+        display: &[("1/bar", 1e5)],
+    },
+    UnitDef {
+        name: "Pa/(m3/s)",
+        type_name: "FlowResistance",
+        quantity: "FlowResistance",
+        base: [1, -4, -1, 0, 0],
+        display: &[],
+    },
+    UnitDef {
+        name: "m3/(s.Pa)",
+        type_name: "LeakageCoefficient",
+        quantity: "LeakageCoefficient",
+        base: [-1, 4, 1, 0, 0],
+        display: &[],
+    },
 ];
 
 /// Looks up a unit by name.
@@ -345,5 +366,27 @@ impl VariableTable {
                     .any(|v| matches!(v.ty, VarType::Real { unit } if unit == u.name))
             })
             .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_real_has_a_known_unit_and_names_are_unique() {
+        let t = crate::model::HmbModel::table();
+        let mut names = std::collections::HashSet::new();
+        for v in t.variables() {
+            if let VarType::Real { unit: u } = v.ty {
+                assert!(unit(u).is_some(), "{}: unit {u} not in UNITS", v.name);
+            }
+            assert!(names.insert(v.name.clone()), "duplicate name {}", v.name);
+            if v.settable() {
+                assert!(v.start.is_some(), "{} needs a start value", v.name);
+            }
+        }
+        let types: std::collections::HashSet<_> = UNITS.iter().map(|u| u.type_name).collect();
+        assert_eq!(types.len(), UNITS.len(), "declared type names are unique");
     }
 }

@@ -206,10 +206,7 @@ impl System {
             next_sample: 0,
             commands: vec![0.0; n_units],
             reference: ReferenceSample::default(),
-            external_reference: ReferenceSample {
-                angle,
-                rate: 0.0,
-            },
+            external_reference: ReferenceSample { angle, rate: 0.0 },
             measured_angle: angle,
             measured_rate: rate,
             chords: vec![l0 - x; n_fibers],
@@ -223,10 +220,7 @@ impl System {
             arm,
             params,
         };
-        s.reference = s
-            .params
-            .reference
-            .sample(0.0, s.external_reference);
+        s.reference = s.params.reference.sample(0.0, s.external_reference);
         s.recruitment.valve_commands(0.0, &mut s.commands)?;
         Ok(s)
     }
@@ -425,7 +419,8 @@ impl System {
             active_fibers: level * fibers_per_unit,
         };
         let out = self.controller.sample(&inputs);
-        self.recruitment.valve_commands(out.command, &mut self.commands)?;
+        self.recruitment
+            .valve_commands(out.command, &mut self.commands)?;
         Ok(())
     }
 
@@ -528,7 +523,8 @@ impl System {
         o.valve_command.clear();
         o.valve_command.extend_from_slice(&self.commands);
         o.spool_position.clear();
-        o.spool_position.extend((0..nu).map(|u| b.spool_position(u)));
+        o.spool_position
+            .extend((0..nu).map(|u| b.spool_position(u)));
         o.unit_flow.clear();
         o.unit_flow.extend((0..nu).map(|u| b.unit_flow(u)));
         o.total_tension = b.total_tension();
