@@ -135,11 +135,15 @@ pub fn run(
             };
             let n = ((stop - DEFAULT_EXPERIMENT.0) / step).round() as usize;
             record(DEFAULT_EXPERIMENT.0, &mut rows)?;
+            // Communication points t_k = t_0 + k step and steps h_k = t_(k+1) - t_k, as
+            // fmpy computes them (h_k differs from `step` in the last bits): the model's
+            // iterative solves make results depend on those bits.
             for k in 0..n {
                 let t = DEFAULT_EXPERIMENT.0 + k as f64 * step;
-                check(fmi2DoStep(c, t, step, 1), "doStep", inst)?;
+                let t_next = DEFAULT_EXPERIMENT.0 + (k + 1) as f64 * step;
+                check(fmi2DoStep(c, t, t_next - t, 1), "doStep", inst)?;
                 if (k + 1) % record_every == 0 {
-                    record(DEFAULT_EXPERIMENT.0 + (k + 1) as f64 * step, &mut rows)?;
+                    record(t_next, &mut rows)?;
                 }
             }
             check(fmi2Terminate(c), "terminate", inst)?;

@@ -45,7 +45,12 @@ fn fmi2_archive_runs_in_the_fmi_crate_and_matches_the_reference_loop() {
     inst.enter_initialization_mode().expect("enter init");
     inst.exit_initialization_mode().expect("exit init");
     for k in 0..STEPS {
-        inst.do_step(k as f64 * STEP, STEP, true).expect("doStep");
+        inst.do_step(
+            k as f64 * STEP,
+            (k + 1) as f64 * STEP - k as f64 * STEP,
+            true,
+        )
+        .expect("doStep");
     }
     let reference = simulate::run(STEPS as f64 * STEP, STEP, STEPS, &[]).expect("reference loop");
     let last = reference.rows.last().unwrap();
@@ -99,7 +104,7 @@ fn fmi3_archive_runs_in_the_fmi_crate_and_matches_the_reference_loop() {
     for k in 0..STEPS {
         inst.do_step(
             k as f64 * STEP,
-            STEP,
+            (k + 1) as f64 * STEP - k as f64 * STEP,
             true,
             &mut ev,
             &mut term,
