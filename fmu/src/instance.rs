@@ -128,6 +128,8 @@ pub struct Instance {
     pub time: f64,
     /// Start time from SetupExperiment / EnterInitializationMode, s.
     pub start_time: f64,
+    /// The model's clock, integer nanoseconds (see [`Instance::do_step`]).
+    pub clock_ns: i64,
     /// The last message logged with status Error or worse (for tests and diagnostics).
     pub last_error: String,
 }
@@ -150,6 +152,7 @@ impl Instance {
             model: HmbModel::new(),
             time: 0.0,
             start_time: 0.0,
+            clock_ns: 0,
             last_error: String::new(),
         }
     }
@@ -261,6 +264,7 @@ impl Instance {
         }
         self.start_time = start;
         self.time = start;
+        self.clock_ns = to_ns(start);
         Ok(())
     }
 
@@ -303,6 +307,7 @@ impl Instance {
         self.state = ModelState::Instantiated;
         self.time = 0.0;
         self.start_time = 0.0;
+        self.clock_ns = 0;
         Ok(())
     }
 
@@ -494,9 +499,22 @@ impl Instance {
                 format!("currentCommunicationPoint = {t} does not match the instance time {now}"),
             );
         }
-        match self.model.advance(h) {
+        // The model's clock counts nanoseconds: it advances to round((t + h) 1e9) ns.
+        // Importers compute the same communication grid with different floating-point
+        // rounding (fmpy: h = t_(k+1) - t_k; libcosim: integer ns; others: constant h),
+        // and the model's iterative solves would carry those last-bit differences into
+        // its results; on the ns grid all of them give bit-identical runs, and the model
+        // time never drifts more than 0.5 ns from the importer's.
+        let target = to_ns(t + h);
+        if target <= self.clock_ns {
+            let now = self.clock_ns;
+            return self.fail(call, format!("communicationStepSize = {h} is below the FMU's 1 ns clock resolution (clock at {now} ns)"));
+        }
+        let h_model = (target - self.clock_ns) as f64 * 1e-9;
+        match self.model.advance(h_model) {
             Ok(events) => {
                 self.time = t + h;
+                self.clock_ns = target;
                 for e in events {
                     let m = format!("t = {:.6} s: {e}", self.time);
                     self.log(Status::Ok, "logEvents", &m);
@@ -514,6 +532,11 @@ impl Instance {
             }
         }
     }
+}
+
+/// Seconds to the nearest integer nanosecond (times up to 292 years).
+pub fn to_ns(t: f64) -> i64 {
+    (t * 1e9).round() as i64
 }
 
 /// Converts a C string to Rust (None for null); invalid UTF-8 is replaced.

@@ -45,7 +45,7 @@ pub const DOCUMENTATION_HTML: &str = r#"<p>A bundle of hydraulic McKibben fibers
 4-way servovalve (B port blocked) fed by one supply rail, with the orderly recruitment
 state machine of the thesis (sec 2.5.4) and an angle controller running at
 <code>control_period</code> (1 ms) with zero-order hold. Any communication step
-&ge; 10 &micro;s is accepted (variable step).</p>
+&ge; 10 &micro;s is accepted (variable step); the model clock counts integer nanoseconds, so importers that compute the same communication grid with different floating-point rounding get bit-identical results.</p>
 <h2>Modes</h2>
 <ul>
 <li><b>plant.mode</b>: 0 = external plant (inputs <code>angle</code>, <code>angular_rate</code>,

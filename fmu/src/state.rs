@@ -20,6 +20,8 @@ pub struct Snapshot {
     pub time: f64,
     /// Start time, s.
     pub start_time: f64,
+    /// Model clock, ns.
+    pub clock_ns: i64,
     /// The model.
     pub model: HmbModel,
 }
@@ -33,6 +35,7 @@ impl Instance {
             state: self.state,
             time: self.time,
             start_time: self.start_time,
+            clock_ns: self.clock_ns,
             model: self.model.clone(),
         })
     }
@@ -46,6 +49,7 @@ impl Instance {
         self.state = s.state;
         self.time = s.time;
         self.start_time = s.start_time;
+        self.clock_ns = s.clock_ns;
         self.model = s.model.clone();
         Ok(())
     }

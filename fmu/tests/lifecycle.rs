@@ -620,3 +620,29 @@ fn model_description_and_token_come_from_one_table() {
             .all(|l| !l.contains(" unit="))
     );
 }
+
+/// Regression: importers compute the same 1 ms grid with different last bits (fmpy:
+/// `t_(k+1) - t_k`; libcosim: integer ns; constant `h`); the model's iterative solves
+/// amplified those bits into different recruitment timing until the FMU's clock moved to
+/// integer nanoseconds.
+#[test]
+fn communication_grid_rounding_does_not_change_results() {
+    let mut a = Fmu3::new("const");
+    let mut b = Fmu3::new("diff");
+    a.init();
+    b.init();
+    for k in 0..3000 {
+        let t = k as f64 * H;
+        assert_eq!(a.step(t, H), FMI3_OK);
+        let (t0, t1) = (k as f64 * 1e-3, (k + 1) as f64 * 1e-3);
+        assert_eq!(b.step(t0, t1 - t0), FMI3_OK);
+    }
+    assert_eq!(a.output_bits(), b.output_bits());
+    // Steps below the 1 ns clock resolution are refused by name.
+    assert_eq!(a.step(3.0, 1e-10), FMI3_ERROR);
+    assert!(
+        a.last_error().contains("1 ns clock resolution"),
+        "{}",
+        a.last_error()
+    );
+}
