@@ -614,7 +614,7 @@ pub struct HmbModel {
     outputs: SystemOutputs,
     params_dirty: bool,
     inputs_dirty: bool,
-    level: usize,
+    outputs_stale: bool,
 }
 
 impl Default for HmbModel {
@@ -1516,7 +1516,7 @@ impl HmbModel {
             outputs: SystemOutputs::default(),
             params_dirty: true,
             inputs_dirty: true,
-            level: 0,
+            outputs_stale: false,
         }
     }
 
@@ -1673,7 +1673,7 @@ impl HmbModel {
         self.apply_inputs()?;
         let s = self.system.as_ref().expect("just built");
         s.outputs_into(&mut self.outputs);
-        self.level = self.outputs.recruitment_level;
+        self.outputs_stale = false;
         Ok(())
     }
 
@@ -1682,10 +1682,13 @@ impl HmbModel {
     pub fn ensure_outputs(&mut self) -> Result<()> {
         if self.system.is_none() || self.params_dirty {
             self.initialize()?;
-        } else if self.inputs_dirty {
-            self.apply_inputs()?;
+        } else if self.inputs_dirty || self.outputs_stale {
+            if self.inputs_dirty {
+                self.apply_inputs()?;
+            }
             let s = self.system.as_ref().expect("built");
             s.outputs_into(&mut self.outputs);
+            self.outputs_stale = false;
         }
         Ok(())
     }
@@ -1720,7 +1723,9 @@ impl HmbModel {
         }
         let s = self.system.as_mut().expect("initialised");
         s.advance(h)?;
-        s.outputs_into(&mut self.outputs);
+        // Outputs are copied out lazily, on the next get: a master that reads only a few
+        // variables every step does not pay for all of them.
+        self.outputs_stale = true;
         let events = s.take_shift_events();
         let mut msgs = Vec::with_capacity(events.len());
         for e in events {
@@ -1729,7 +1734,6 @@ impl HmbModel {
                 e.from, e.to, e.time, e.effective_pressure, e.supply_pressure
             ));
         }
-        self.level = self.outputs.recruitment_level;
         Ok(msgs)
     }
 }

@@ -1,0 +1,129 @@
+//! Cost of one 1 ms `fmi2DoStep` of the default configuration (3 motor units of 2
+//! fibers, variable recruitment, PI-P+FF, built-in arm at 4.54 kg, the sec 2.6.1 lift),
+//! from a Rust importer loop over the built shared library (loaded with dlopen, as an
+//! importer would). Warms up for 2 s of simulated time, saves the FMU state, then times
+//! batches of 1000 steps, each from the saved state. Prints figures; asserts nothing.
+
+use std::ffi::{CString, c_void};
+use std::time::Instant;
+
+use hydromuscle_fmu::model::HmbModel;
+use hydromuscle_fmu::model_description::instantiation_token;
+use hydromuscle_fmu::types::*;
+
+type Instantiate = unsafe extern "C" fn(
+    fmi2String,
+    fmi2Type,
+    fmi2String,
+    fmi2String,
+    *const fmi2CallbackFunctions,
+    fmi2Boolean,
+    fmi2Boolean,
+) -> fmi2Component;
+type Setup =
+    unsafe extern "C" fn(fmi2Component, fmi2Boolean, f64, f64, fmi2Boolean, f64) -> fmi2Status;
+type Unary = unsafe extern "C" fn(fmi2Component) -> fmi2Status;
+type DoStep = unsafe extern "C" fn(fmi2Component, f64, f64, fmi2Boolean) -> fmi2Status;
+type StateFn = unsafe extern "C" fn(fmi2Component, *mut fmi2FMUstate) -> fmi2Status;
+type SetState = unsafe extern "C" fn(fmi2Component, fmi2FMUstate) -> fmi2Status;
+type Free = unsafe extern "C" fn(fmi2Component);
+
+fn main() {
+    let exe = std::env::current_exe().unwrap();
+    let lib_path = exe
+        .parent()
+        .unwrap()
+        .parent()
+        .unwrap()
+        .join("libhydromuscle_fmu.so");
+    let lib = unsafe { libloading::Library::new(&lib_path) }.expect("dlopen the FMU library");
+    unsafe {
+        let instantiate: libloading::Symbol<Instantiate> = lib.get(b"fmi2Instantiate").unwrap();
+        let setup: libloading::Symbol<Setup> = lib.get(b"fmi2SetupExperiment").unwrap();
+        let enter: libloading::Symbol<Unary> = lib.get(b"fmi2EnterInitializationMode").unwrap();
+        let exit: libloading::Symbol<Unary> = lib.get(b"fmi2ExitInitializationMode").unwrap();
+        let do_step: libloading::Symbol<DoStep> = lib.get(b"fmi2DoStep").unwrap();
+        let get_state: libloading::Symbol<StateFn> = lib.get(b"fmi2GetFMUstate").unwrap();
+        let set_state: libloading::Symbol<SetState> = lib.get(b"fmi2SetFMUstate").unwrap();
+        let free_state: libloading::Symbol<StateFn> = lib.get(b"fmi2FreeFMUstate").unwrap();
+        let free: libloading::Symbol<Free> = lib.get(b"fmi2FreeInstance").unwrap();
+        let cb = fmi2CallbackFunctions {
+            logger: None,
+            allocateMemory: None,
+            freeMemory: None,
+            stepFinished: None,
+            componentEnvironment: std::ptr::null_mut::<c_void>(),
+        };
+        let name = CString::new("bench").unwrap();
+        let token = CString::new(instantiation_token(HmbModel::table())).unwrap();
+        let c = instantiate(
+            name.as_ptr(),
+            FMI2_CO_SIMULATION,
+            token.as_ptr(),
+            std::ptr::null(),
+            &cb,
+            0,
+            0,
+        );
+        assert!(!c.is_null());
+        assert_eq!(setup(c, 0, 0.0, 0.0, 0, 0.0), FMI2_OK);
+        assert_eq!(enter(c), FMI2_OK);
+        assert_eq!(exit(c), FMI2_OK);
+        let h = 1e-3;
+        let warm = 2000;
+        for k in 0..warm {
+            assert_eq!(do_step(c, k as f64 * h, h, 1), FMI2_OK);
+        }
+        let mut saved: fmi2FMUstate = std::ptr::null_mut();
+        assert_eq!(get_state(c, &mut saved), FMI2_OK);
+        let batch = 1000;
+        let mut per_step = Vec::new();
+        for _ in 0..12 {
+            assert_eq!(set_state(c, saved), FMI2_OK);
+            let t0 = Instant::now();
+            for k in 0..batch {
+                do_step(c, (warm + k) as f64 * h, h, 1);
+            }
+            per_step.push(t0.elapsed().as_secs_f64() / batch as f64);
+        }
+        per_step.sort_by(|a, b| a.partial_cmp(b).unwrap());
+        let median = per_step[per_step.len() / 2];
+        println!(
+            "fmi2DoStep, 1 ms, 3 units x 2 fibers, variable recruitment, PI-P+FF, built-in arm: median {:.3} us/step (min {:.3}, max {:.3}) over {} batches of {batch} steps from t = {} s; {:.0}x real time",
+            median * 1e6,
+            per_step[0] * 1e6,
+            per_step[per_step.len() - 1] * 1e6,
+            per_step.len(),
+            warm as f64 * h,
+            h / median
+        );
+        assert_eq!(free_state(c, &mut saved), FMI2_OK);
+        free(c);
+
+        // The same run on the bare model (no FMI layer), to split the cost.
+        let params = hydromuscle_fmu::model::FmuParams::default()
+            .system_params()
+            .unwrap();
+        let mut sys = hydromuscle_models::system::System::new(params).unwrap();
+        for _ in 0..warm {
+            sys.advance(h).unwrap();
+        }
+        let saved = sys.clone();
+        let mut bare = Vec::new();
+        for _ in 0..12 {
+            sys = saved.clone();
+            let t0 = Instant::now();
+            for _ in 0..batch {
+                sys.advance(h).unwrap();
+            }
+            bare.push(t0.elapsed().as_secs_f64() / batch as f64);
+        }
+        bare.sort_by(|a, b| a.partial_cmp(b).unwrap());
+        let m = bare[bare.len() / 2];
+        println!(
+            "of which System::advance (models crate, no FMI): median {:.3} us/step; FMI layer {:.3} us/step",
+            m * 1e6,
+            (median - m) * 1e6
+        );
+    }
+}
