@@ -1722,7 +1722,8 @@ impl HmbModel {
             self.apply_inputs()?;
         }
         let s = self.system.as_mut().expect("initialised");
-        s.advance(h)?;
+        let n = s.bundle().fiber_count();
+        s.advance(h).map_err(|e| rename_input(e, n))?;
         // Outputs are copied out lazily, on the next get: a master that reads only a few
         // variables every step does not pay for all of them.
         self.outputs_stale = true;
@@ -1738,7 +1739,8 @@ impl HmbModel {
     }
 }
 
-/// Renames the model's input names (`chords[3]`) to the FMI variable names.
+/// Renames the model's per-fiber input names (`chords[3]`, 0-based) to the FMI
+/// variable names (`fiber[4].chord_input`, 1-based).
 fn rename_input(e: ModelError, _n: usize) -> ModelError {
     let map = |name: &str| -> String {
         if let Some(rest) = name.strip_prefix("chords[")

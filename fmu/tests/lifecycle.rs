@@ -646,3 +646,107 @@ fn communication_grid_rounding_does_not_change_results() {
         a.last_error()
     );
 }
+
+fn vr(name: &str) -> u32 {
+    HmbModel::table()
+        .by_name(name)
+        .unwrap_or_else(|| panic!("no variable {name}"))
+        .vr
+}
+
+#[test]
+fn tunable_reference_takes_effect_while_stepping() {
+    let mut a = Fmu3::new("tune-a");
+    let mut b = Fmu3::new("tune-b");
+    a.init();
+    b.init();
+    run_steps(&mut a, 0, 500);
+    run_steps(&mut b, 0, 500);
+    assert_eq!(
+        b.set_real(vr("reference.sine.amplitude"), 0.0),
+        FMI3_OK,
+        "{}",
+        b.last_error()
+    );
+    assert_eq!(
+        b.set_real(vr("reference.sine.offset"), (-20.0f64).to_radians()),
+        FMI3_OK
+    );
+    assert_eq!(
+        b.set_real(vr("controller.level[1].outer.kp"), 2.0e6),
+        FMI3_OK
+    );
+    run_steps(&mut a, 500, 10);
+    run_steps(&mut b, 500, 10);
+    let ra = a.real(vr("reference.angle"));
+    let rb = b.real(vr("reference.angle"));
+    assert!(
+        (rb - (-20.0f64).to_radians()).abs() < 1e-12,
+        "new constant reference: {rb}"
+    );
+    assert!(
+        (ra - rb).abs() > 1e-3,
+        "the untouched instance still follows the sine: {ra}"
+    );
+    // A fixed parameter is refused while stepping, naming it.
+    assert_eq!(b.set_real(vr("arm.load_mass"), 2.27), FMI3_ERROR);
+    assert!(
+        b.last_error().contains("arm.load_mass"),
+        "{}",
+        b.last_error()
+    );
+}
+
+#[test]
+fn invalid_parameter_combination_is_reported_at_initialisation_by_name() {
+    let mut f = Fmu3::new("combo");
+    // 6 units x 3 fibers = 18 > 12 fibers the FMU has variables for.
+    assert_eq!(f.set_int(vr("bundle.units"), 6), FMI3_OK);
+    assert_eq!(f.set_int(vr("bundle.fibers_per_unit"), 3), FMI3_OK);
+    unsafe {
+        assert_eq!(
+            fmi3EnterInitializationMode(f.c, false, 0.0, 0.0, false, 0.0),
+            FMI3_OK
+        );
+        assert_eq!(fmi3ExitInitializationMode(f.c), FMI3_ERROR);
+    }
+    assert!(
+        f.last_error().contains("bundle.fibers_per_unit"),
+        "{}",
+        f.last_error()
+    );
+    // Fix it and carry on: the instance stayed usable.
+    assert_eq!(f.set_int(vr("bundle.fibers_per_unit"), 2), FMI3_OK);
+    assert_eq!(
+        unsafe { fmi3ExitInitializationMode(f.c) },
+        FMI3_OK,
+        "{}",
+        f.last_error()
+    );
+    run_steps(&mut f, 0, 20);
+    // Fibers beyond the configured 12 read 0; fiber 12 exists (6 x 2).
+    assert!(f.real(vr("fiber[12].own_length")) > 0.0);
+}
+
+#[test]
+fn model_error_during_a_step_needs_reset() {
+    let mut f = Fmu3::new("model-error");
+    assert_eq!(f.set_int(vr("plant.mode"), 0), FMI3_OK);
+    let p = vr("plant.external_chords");
+    assert_eq!(unsafe { fmi3SetBoolean(f.c, &p, 1, &true, 1) }, FMI3_OK);
+    f.init();
+    run_steps(&mut f, 0, 10);
+    // A chord of 10 m cannot be reached by a 17.78 cm fiber.
+    assert_eq!(f.set_real(vr("fiber[1].chord_input"), 10.0), FMI3_OK);
+    assert_eq!(f.step(0.01, H), FMI3_ERROR);
+    let e = f.last_error();
+    assert!(
+        e.contains("fiber[1].chord_input") && e.contains("needs Reset"),
+        "{e}"
+    );
+    assert!(f.real(vr("arm.angle")).is_finite(), "getters still work");
+    assert_eq!(f.step(0.01, H), FMI3_ERROR, "no step in the error state");
+    assert_eq!(unsafe { fmi3Reset(f.c) }, FMI3_OK);
+    f.init();
+    run_steps(&mut f, 0, 10);
+}
