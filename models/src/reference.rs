@@ -142,6 +142,18 @@ pub enum ReferenceParams {
     /// Angle and rate supplied from outside at every communication point (held
     /// constant between them).
     External,
+    /// A start-up ramp from `from` to the main reference's value at `duration`, with zero
+    /// rate at both ends (`theta = a + (b - a)(1 - cos(pi t / T))/2`), then the main
+    /// reference. The rig's arm starts at rest on its stop; ramping to the start of a
+    /// test keeps the valve out of saturation (an experimenter does the same).
+    Ramped {
+        /// Angle at `t = 0`, rad.
+        from: f64,
+        /// Ramp duration `T`, s.
+        duration: f64,
+        /// Reference after the ramp.
+        main: Box<ReferenceParams>,
+    },
 }
 
 impl ReferenceParams {
@@ -164,6 +176,15 @@ impl ReferenceParams {
                 error::positive("reference.rise_time", s.rise_time)?;
             }
             Self::External => {}
+            Self::Ramped {
+                from,
+                duration,
+                main,
+            } => {
+                error::finite("reference.from", *from)?;
+                error::positive("reference.duration", *duration)?;
+                main.validate()?;
+            }
         }
         Ok(())
     }
@@ -179,6 +200,31 @@ impl ReferenceParams {
             Self::Sine(s) => s.sample(t),
             Self::SmoothStep(s) => s.sample(t),
             Self::External => external,
+            Self::Ramped {
+                from,
+                duration,
+                main,
+            } => {
+                if t >= *duration {
+                    main.sample(t, external)
+                } else {
+                    let b = main.sample(*duration, external).angle;
+                    let x = std::f64::consts::PI * t.max(0.0) / duration;
+                    ReferenceSample {
+                        angle: from + (b - from) * 0.5 * (1.0 - x.cos()),
+                        rate: (b - from) * 0.5 * std::f64::consts::PI / duration * x.sin(),
+                    }
+                }
+            }
+        }
+    }
+
+    /// This reference preceded by a start-up ramp from `from` lasting `duration` s.
+    pub fn ramped_from(self, from: f64, duration: f64) -> Self {
+        Self::Ramped {
+            from,
+            duration,
+            main: Box::new(self),
         }
     }
 }
@@ -196,6 +242,57 @@ mod tests {
             let got = r.sample(t, ReferenceSample::default()).angle.to_degrees();
             assert!((got - seed).abs() < 1e-9, "t {t}: {got} vs {seed}");
         }
+    }
+
+    #[test]
+    fn startup_ramp_joins_the_main_reference_smoothly() {
+        let main = ReferenceParams::Sine(SineReference::chapter2_lift());
+        let r = main.clone().ramped_from(deg(-40.0), 4.0);
+        r.validate().unwrap();
+        let z = ReferenceSample::default();
+        assert!((r.sample(0.0, z).angle - deg(-40.0)).abs() < 1e-12);
+        assert_eq!(r.sample(0.0, z).rate, 0.0);
+        let end = r.sample(4.0 - 1e-9, z);
+        assert!((end.angle - main.sample(4.0, z).angle).abs() < 1e-9);
+        assert!(end.rate.abs() < 1e-6);
+        assert_eq!(r.sample(5.0, z), main.sample(5.0, z));
+        for &t in &[0.5, 2.0, 3.5] {
+            let h = 1e-6;
+            let fd = (r.sample(t + h, z).angle - r.sample(t - h, z).angle) / (2.0 * h);
+            assert!((fd - r.sample(t, z).rate).abs() < 1e-6);
+        }
+        let bad = main.ramped_from(f64::NAN, 4.0);
+        assert!(
+            bad.validate()
+                .unwrap_err()
+                .to_string()
+                .contains("reference.from")
+        );
+    }
+
+    #[test]
+    fn smooth_step_rise_time_is_0_088_s() {
+        // sec 3.5.3: "a 10 degree step with a 10 to 90% rise time of 0.088 s".
+        let st = SmoothStepReference::eq_3_9();
+        let r = ReferenceParams::SmoothStep(st.clone());
+        let z = ReferenceSample::default();
+        let (lo, hi) = (deg(-4.0), deg(4.0)); // 10 % and 90 % of -5 .. +5 deg
+        let (mut t10, mut t90) = (None, None);
+        for i in 0..400_000 {
+            let t = 5.2 + i as f64 * 1e-6;
+            let a = r.sample(t, z).angle;
+            if t10.is_none() && a >= lo {
+                t10 = Some(t);
+            }
+            if t90.is_none() && a >= hi {
+                t90 = Some(t);
+            }
+        }
+        let rise = t90.unwrap() - t10.unwrap();
+        assert!((rise - 0.088).abs() < 5e-4, "{rise}");
+        assert!((st.rise_time - rise).abs() < 2e-6);
+        assert_eq!(st.initial_angle(), deg(-5.0));
+        assert_eq!(st.final_angle(), deg(5.0));
     }
 
     #[test]

@@ -33,10 +33,28 @@ use crate::control::{ControlInputs, ControlOutput, Controller, ControllerParams}
 use crate::energy::EnergyLedger;
 use crate::error::{self, ModelError, Result};
 use crate::recruitment::{RecruitmentMachine, RecruitmentParams, ShiftEvent};
-use crate::reference::{ReferenceParams, ReferenceSample};
+use crate::reference::{ReferenceParams, ReferenceSample, SineReference};
+use crate::supply::SupplyParams;
+use crate::units;
+
+/// Duration of the start-up ramp of the rig scenarios, s: one period of the 1/4 Hz
+/// tests, so that sines starting at the bottom continue smoothly.
+pub const STARTUP_RAMP: f64 = 4.0;
 
 /// Smallest plant step, s (the bundle's lower limit).
 pub const MIN_STEP: f64 = 1e-5;
+
+/// The three controllers of chapter 3.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ControllerKind {
+    /// PI (sec 3.3.1).
+    Pi,
+    /// PI + model-based feedforward (sec 3.3.2).
+    PiFeedforward,
+    /// Cascaded PI-P + feedforward (sec 3.3.3).
+    PiPFeedforward,
+}
 
 /// Where the arm's motion comes from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -70,6 +88,60 @@ pub struct SystemParams {
 }
 
 impl SystemParams {
+    /// The chapter 2 lift (sec 2.6.1), starting from rest on the lower stop with a
+    /// [`STARTUP_RAMP`] to the bottom of the lift: silicone bundle of 3 motor units x 2 fibers on
+    /// the 827 kPa rig pump (SEM: the same six fibers on one valve), the arm with
+    /// `load_mass` kg, the 1/4 Hz sine from -25 to +5 deg, PI with the preset's
+    /// Tyreus-Luyben gains for this load and recruitment ([`crate::control::rig_gains`]).
+    pub fn chapter2_lift(load_mass: f64, recruitment: RecruitmentParams) -> Result<Self> {
+        let bundle = match recruitment {
+            RecruitmentParams::Sem => BundleParams::try_silicone_bundle().map(|p| {
+                let n = p.fiber_count();
+                p.with_layout(1, n)
+            })?,
+            _ => BundleParams::try_silicone_bundle()?,
+        };
+        let gains = crate::control::rig_gains::chapter2_pi(load_mass, &recruitment)?;
+        let arm = ArmParams::rig(load_mass)?;
+        let start = arm.initial_angle;
+        Ok(Self {
+            bundle,
+            arm,
+            recruitment,
+            controller: ControllerParams::Pi { gains },
+            reference: ReferenceParams::Sine(SineReference::chapter2_lift())
+                .ramped_from(start, STARTUP_RAMP),
+            plant: PlantMode::BuiltInArm,
+            control_period: 1e-3,
+        })
+    }
+
+    /// The chapter 3 rig (sec 3.2): the six fibers on one valve (SEM), an ideal 7.6 bar
+    /// supply (sec 3.3.2: "averaged 7.6 bar"), 4.54 kg, the controller `kind` with the
+    /// preset's tuned gains ([`crate::control::rig_gains`]), tracking `reference` after a
+    /// [`STARTUP_RAMP`] from rest on the lower stop (an external reference is not ramped).
+    pub fn chapter3(kind: ControllerKind, reference: ReferenceParams) -> Result<Self> {
+        let mut bundle = BundleParams::try_silicone_bundle()?;
+        let n = bundle.fiber_count();
+        bundle = bundle.with_layout(1, n);
+        bundle.supply = SupplyParams::ideal(units::bar(7.6));
+        let arm = ArmParams::rig(4.54)?;
+        let controller = crate::control::rig_gains::chapter3_controller(kind, &bundle, &arm)?;
+        let reference = match reference {
+            ReferenceParams::External => reference,
+            r => r.ramped_from(arm.initial_angle, STARTUP_RAMP),
+        };
+        Ok(Self {
+            bundle,
+            arm,
+            recruitment: RecruitmentParams::Sem,
+            controller,
+            reference,
+            plant: PlantMode::BuiltInArm,
+            control_period: 1e-3,
+        })
+    }
+
     /// Checks every part; errors name the parameter.
     pub fn validate(&self) -> Result<()> {
         self.bundle.validate()?;
@@ -170,6 +242,8 @@ pub struct System {
     /// Index of the next controller sample (`t = k T`).
     next_sample: u64,
     commands: Vec<f64>,
+    /// Unit pressures read at the latest sample (buffer), Pa.
+    pressures: Vec<f64>,
     reference: ReferenceSample,
     external_reference: ReferenceSample,
     measured_angle: f64,
@@ -205,6 +279,7 @@ impl System {
             time: 0.0,
             next_sample: 0,
             commands: vec![0.0; n_units],
+            pressures: vec![0.0; n_units],
             reference: ReferenceSample::default(),
             external_reference: ReferenceSample { angle, rate: 0.0 },
             measured_angle: angle,
@@ -389,19 +464,14 @@ impl System {
     fn control_sample(&mut self, t: f64) -> Result<()> {
         self.reference = self.params.reference.sample(t, self.external_reference);
         let n_units = self.bundle.unit_count();
-        let mut pressures = [0.0f64; 16];
-        let mut heap;
-        let p: &mut [f64] = if n_units <= 16 {
-            &mut pressures[..n_units]
-        } else {
-            heap = vec![0.0; n_units];
-            &mut heap
-        };
-        for (u, v) in p.iter_mut().enumerate() {
-            *v = self.bundle.unit_pressure(u);
-        }
+        let mut p = std::mem::take(&mut self.pressures);
+        p.clear();
+        p.extend((0..n_units).map(|u| self.bundle.unit_pressure(u)));
         let ps = self.bundle.supply_pressure();
-        if let Some(ev) = self.recruitment.update(t, p, ps)? {
+        let shift = self.recruitment.update(t, &p, ps);
+        self.pressures = p;
+        let p = &self.pressures;
+        if let Some(ev) = shift? {
             self.shift_count += 1;
             self.shift_events.push(ev);
         }
