@@ -27,6 +27,12 @@ type DoStep = unsafe extern "C" fn(fmi2Component, f64, f64, fmi2Boolean) -> fmi2
 type StateFn = unsafe extern "C" fn(fmi2Component, *mut fmi2FMUstate) -> fmi2Status;
 type SetState = unsafe extern "C" fn(fmi2Component, fmi2FMUstate) -> fmi2Status;
 type Free = unsafe extern "C" fn(fmi2Component);
+type SetInteger = unsafe extern "C" fn(
+    fmi2Component,
+    *const fmi2ValueReference,
+    usize,
+    *const fmi2Integer,
+) -> fmi2Status;
 
 fn main() {
     let exe = std::env::current_exe().unwrap();
@@ -47,6 +53,7 @@ fn main() {
         let set_state: libloading::Symbol<SetState> = lib.get(b"fmi2SetFMUstate").unwrap();
         let free_state: libloading::Symbol<StateFn> = lib.get(b"fmi2FreeFMUstate").unwrap();
         let free: libloading::Symbol<Free> = lib.get(b"fmi2FreeInstance").unwrap();
+        let set_integer: libloading::Symbol<SetInteger> = lib.get(b"fmi2SetInteger").unwrap();
         let cb = fmi2CallbackFunctions {
             logger: None,
             allocateMemory: None,
@@ -66,11 +73,14 @@ fn main() {
             0,
         );
         assert!(!c.is_null());
+        // controller.mode = 2: cascaded PI-P + feedforward (the default is PI).
+        let mode_vr = HmbModel::table().by_name("controller.mode").unwrap().vr;
+        assert_eq!(set_integer(c, &mode_vr, 1, &2), FMI2_OK);
         assert_eq!(setup(c, 0, 0.0, 0.0, 0, 0.0), FMI2_OK);
         assert_eq!(enter(c), FMI2_OK);
         assert_eq!(exit(c), FMI2_OK);
         let h = 1e-3;
-        let warm = 2000;
+        let warm = 6000; // past the 4 s start-up ramp, into the lift
         for k in 0..warm {
             assert_eq!(do_step(c, k as f64 * h, h, 1), FMI2_OK);
         }

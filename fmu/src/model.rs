@@ -17,6 +17,7 @@ use hydromuscle_models::control::cascade::CascadeParams;
 use hydromuscle_models::control::feedforward::FeedforwardParams;
 use hydromuscle_models::control::gain_table::GainTable;
 use hydromuscle_models::control::pi::PiGains;
+use hydromuscle_models::control::rig_gains;
 use hydromuscle_models::error::{self, ModelError, Result};
 use hydromuscle_models::fluid::FluidKind;
 use hydromuscle_models::force::{ForceCorrection, ForceLaw, StrainCorrection};
@@ -32,9 +33,10 @@ use crate::variables::{Causality, Value, VarType, Variability, Variable, Variabl
 pub const MODEL_NAME: &str = "HydraulicMuscleBundle";
 /// Description in modelDescription.xml.
 pub const MODEL_DESCRIPTION: &str = "Variable-recruitment bundle of hydraulic McKibben muscles with servovalves, supply, orderly recruitment state machine and PI / PI+FF / PI-P+FF angle control; optional built-in 1-DOF arm";
-/// Default experiment: start, stop, step (s): three periods of the 1/4 Hz lift of
-/// sec 2.6 at 4.54 kg with variable recruitment, 1 ms communication step.
-pub const DEFAULT_EXPERIMENT: (f64, f64, f64) = (0.0, 12.0, 0.001);
+/// Default experiment: start, stop, step (s): the 4 s start-up ramp from rest, then
+/// three periods of the 1/4 Hz lift of sec 2.6 at 4.54 kg with variable recruitment and
+/// the per-level PI gains; 1 ms communication step.
+pub const DEFAULT_EXPERIMENT: (f64, f64, f64) = (0.0, 16.0, 0.001);
 /// Most motor units the table has variables for.
 pub const MAX_UNITS: usize = 6;
 /// Most fibers the table has variables for.
@@ -287,6 +289,8 @@ pub struct FmuParams {
     pub step_rise_time: f64,
     /// Constant reference, rad.
     pub constant_angle: f64,
+    /// Start-up ramp from the initial arm angle to the reference, s (0: none).
+    pub startup_ramp: f64,
     /// Plant mode (0 external, 1 built-in arm).
     pub plant_mode: i32,
     /// Whether chords come from the inputs (external plant).
@@ -326,7 +330,34 @@ impl Default for FmuParams {
         let (ckf, ca, cb) = law_constants(&b.force.contraction);
         let (ekf, ea, eb) = law_constants(&b.force.extension);
         let sine = SineReference::chapter2_lift();
-        let (droop, rated, pump, relief, margin) = (0.1, 1.0e-4, 1.0e-4, 1.0e9, 1.0e5);
+        let (mut droop, mut rated, mut pump, mut relief, mut margin) =
+            (0.1, 1.0e-4, 1.0e-4, 1.0e9, 1.0e5);
+        match b.supply.model {
+            SupplyModel::Droop {
+                droop: d,
+                rated_flow,
+            } => (droop, rated) = (d, rated_flow),
+            SupplyModel::FixedPumpRelief {
+                pump_flow,
+                relief_resistance,
+            } => (pump, relief) = (pump_flow, relief_resistance),
+            SupplyModel::LoadSensing { margin: m } => margin = m,
+            SupplyModel::Ideal => {}
+        }
+        // Gains: the rig's tuned preset (models `control::rig_gains`): chapter 2 PI per
+        // recruitment level at 4.54 kg (Tyreus-Luyben from simulated ultimate-gain tests),
+        // chapter 3 cascade outer loop, inner gain from the valve's pressure sensitivity.
+        let pi = rig_gains::chapter2_pi(4.54, &RecruitmentParams::seed_variable(b.units))
+            .expect("compiled-in gains preset is valid (tested)");
+        let g3 = rig_gains::rig_gains()
+            .expect("compiled-in gains preset is valid (tested)")
+            .chapter3;
+        let outer = g3
+            .cascade_outer
+            .gains("Pa/rad", "Pa/rad/s")
+            .expect("compiled-in gains preset is valid (tested)");
+        let inner = rig_gains::rig_inner_gain(&b);
+        let level = |i: usize| pi.levels[i.min(pi.levels.len() - 1)];
         Self {
             units: b.units as i32,
             fibers_per_unit: b.fibers_per_unit as i32,
@@ -368,14 +399,12 @@ impl Default for FmuParams {
             upshift_fraction: hydromuscle_models::recruitment::SEED_UPSHIFT_FRACTION,
             post_downshift_fraction: hydromuscle_models::recruitment::SEED_POST_DOWNSHIFT_FRACTION,
             min_dwell: 0.0,
-            controller_mode: 2,
-            // Chosen by closed-loop simulation of the default lift (not the thesis's
-            // Tyreus-Luyben tables, which the seed gives only for its own rig).
-            pi_kp: [50.0; MAX_UNITS],
-            pi_ki: [20.0; MAX_UNITS],
-            outer_kp: [3.0e6; MAX_UNITS],
-            outer_ki: [3.0e6; MAX_UNITS],
-            inner: [1.0e-5; MAX_UNITS],
+            controller_mode: 0,
+            pi_kp: std::array::from_fn(|i| level(i).kp),
+            pi_ki: std::array::from_fn(|i| level(i).ki),
+            outer_kp: [outer.kp; MAX_UNITS],
+            outer_ki: [outer.ki; MAX_UNITS],
+            inner: [inner; MAX_UNITS],
             control_period: 1e-3,
             reference_mode: 1,
             sine_offset: sine.offset,
@@ -387,6 +416,7 @@ impl Default for FmuParams {
             step_time: 2.0,
             step_rise_time: 0.25,
             constant_angle: (-10.0f64).to_radians(),
+            startup_ramp: hydromuscle_models::system::STARTUP_RAMP,
             plant_mode: 1,
             external_chords: false,
             load_mass: arm.load_mass,
@@ -534,8 +564,17 @@ impl FmuParams {
         }
     }
 
-    /// The reference from the mode.
+    /// The reference from the mode, after the start-up ramp (not for an external one).
     pub fn reference(&self) -> ReferenceParams {
+        let main = self.main_reference();
+        if self.startup_ramp > 0.0 && self.reference_mode != 0 {
+            main.ramped_from(self.initial_angle, self.startup_ramp)
+        } else {
+            main
+        }
+    }
+
+    fn main_reference(&self) -> ReferenceParams {
         match self.reference_mode {
             0 => ReferenceParams::External,
             1 => ReferenceParams::Sine(SineReference {
@@ -1096,6 +1135,15 @@ fn build_table() -> VariableTable {
             None,
             None,
             "Constant reference angle (mode 3)",
+        ),
+        (
+            "reference.startup_ramp",
+            Tunable,
+            "s",
+            rp!(startup_ramp),
+            Some(0.0),
+            None,
+            "Start-up ramp from arm.initial_angle to the reference (zero rate at both ends), s; 0: none; not applied to an external reference",
         ),
         (
             "plant.mode",

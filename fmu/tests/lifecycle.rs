@@ -676,6 +676,7 @@ fn tunable_reference_takes_effect_while_stepping() {
         b.set_real(vr("controller.level[1].outer.kp"), 2.0e6),
         FMI3_OK
     );
+    assert_eq!(b.set_real(vr("reference.startup_ramp"), 0.0), FMI3_OK);
     run_steps(&mut a, 500, 10);
     run_steps(&mut b, 500, 10);
     let ra = a.real(vr("reference.angle"));

@@ -11,7 +11,7 @@ from libcosimpy.CosimSlave import CosimLocalSlave
 from conftest import vr_by_name
 
 STEP_NS = 1_000_000  # 1 ms
-T_END_NS = 3_000_000_000  # 3 s
+T_END_NS = 6_000_000_000  # 6 s: the 4 s start-up ramp and half a lift
 NAMES = ["arm.angle", "reference.angle", "bundle.tension", "unit[1].pressure", "supply.flow", "energy.supply"]
 
 

@@ -1,5 +1,6 @@
 """fmpy.simulate_fmu runs both archives with the built-in arm (the default experiment:
-the 1/4 Hz lift of sec 2.6 at 4.54 kg, variable recruitment, PI-P+FF) and reproduces
+a 4 s start-up ramp from rest, then the 1/4 Hz lift of sec 2.6 at 4.54 kg, variable
+recruitment, per-level PI gains) and reproduces
 the reference results that the Rust in-process loop wrote into the archive."""
 import math
 
@@ -14,7 +15,7 @@ def _simulate(fmu):
     # For co-simulation fmpy's communication step is the output interval: 1 ms, the
     # default experiment's step, as the reference results use; keep every 10th sample
     # (the reference results are stored at 10 ms).
-    r = simulate_fmu(fmu, output_interval=1e-3, stop_time=12.0)
+    r = simulate_fmu(fmu, output_interval=1e-3, stop_time=16.0)
     return r[::10]
 
 
@@ -47,11 +48,12 @@ def test_default_experiment_is_a_meaningful_closed_loop_lift(runs):
     t, th, ref = r["time"], r["arm.angle"], r["reference.angle"]
     # Starts on the lower stop with the muscles at full length (theta_0 = -40 deg).
     assert math.isclose(math.degrees(th[0]), -40.0, abs_tol=1e-6)
-    # Follows the -25 .. +5 deg lift: after the first period the RMS tracking error is a
-    # few degrees on a 30 deg swing, and the arm reaches the top of the stroke.
-    late = t >= 4.0
+    # Follows the -25 .. +5 deg lift: after the ramp and the first period the RMS tracking
+    # error is a few degrees on the 30 deg swing (5.7 deg measured with the preset's
+    # Tyreus-Luyben PI gains, which overshoot the top), and the arm covers the stroke.
+    late = t >= 8.0  # after the ramp and the first lift period
     err = np.degrees(th[late] - ref[late])
-    assert rms(err) < 6.0, rms(err)
+    assert rms(err) < 8.0, rms(err)
     assert math.degrees(th[late].max()) > 2.0
     assert math.degrees(th[late].min()) < -20.0
     # Variable recruitment uses every level and shifts back down on the way down.

@@ -16,7 +16,7 @@ def test_fmpy_validate_reports_no_problem(version, fmu2, fmu3):
     md = read_model_description(fmu)
     assert md.fmiVersion == ("2.0" if version == 2 else "3.0")
     assert md.coSimulation.canHandleVariableCommunicationStepSize
-    assert float(md.defaultExperiment.stopTime) == 12.0
+    assert float(md.defaultExperiment.stopTime) == 16.0
 
 
 @pytest.mark.parametrize("version", [2, 3])
