@@ -88,14 +88,18 @@ fn main() {
         assert_eq!(get_state(c, &mut saved), FMI2_OK);
         let batch = 1000;
         let mut per_step = Vec::new();
+        let mut failures = 0usize;
         for _ in 0..12 {
             assert_eq!(set_state(c, saved), FMI2_OK);
             let t0 = Instant::now();
             for k in 0..batch {
-                do_step(c, (warm + k) as f64 * h, h, 1);
+                let s = do_step(c, (warm + k) as f64 * h, h, 1);
+                debug_assert_eq!(s, FMI2_OK);
+                failures += (s != FMI2_OK) as usize;
             }
             per_step.push(t0.elapsed().as_secs_f64() / batch as f64);
         }
+        assert_eq!(failures, 0, "every timed fmi2DoStep returned fmi2OK");
         per_step.sort_by(|a, b| a.partial_cmp(b).unwrap());
         let median = per_step[per_step.len() / 2];
         println!(
@@ -131,9 +135,8 @@ fn main() {
         bare.sort_by(|a, b| a.partial_cmp(b).unwrap());
         let m = bare[bare.len() / 2];
         println!(
-            "of which System::advance (models crate, no FMI): median {:.3} us/step; FMI layer {:.3} us/step",
-            m * 1e6,
-            (median - m) * 1e6
+            "the bare System::advance (models crate linked into this benchmark, no FMI layer): median {:.3} us/step",
+            m * 1e6
         );
     }
 }

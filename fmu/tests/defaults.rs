@@ -26,3 +26,43 @@ fn sem_mode_puts_all_fibers_on_one_valve_like_the_models_sem() {
     assert_eq!(ours.bundle, theirs.bundle);
     assert_eq!(ours.recruitment, theirs.recruitment);
 }
+
+/// The FMI layer adds nothing to the physics: a run through the exports equals the bare
+/// `System` stepped with the same parameters (here PI-P+FF), output for output.
+#[test]
+fn fmu_run_equals_the_bare_system_run() {
+    use hydromuscle_fmu::simulate;
+    use hydromuscle_models::system::System;
+    let steps = 7000;
+    let run = simulate::run(
+        steps as f64 * 1e-3,
+        1e-3,
+        steps,
+        &[("controller.mode", 2.0)],
+    )
+    .unwrap();
+    let last = run.rows.last().unwrap();
+    let col = |n: &str| last[run.names.iter().position(|c| c == n).unwrap()];
+    let p = FmuParams {
+        controller_mode: 2,
+        ..FmuParams::default()
+    };
+    let mut s = System::new(p.system_params().unwrap()).unwrap();
+    for _ in 0..steps {
+        s.advance(1e-3).unwrap();
+    }
+    let o = s.outputs();
+    assert_eq!(
+        col("arm.angle").to_bits(),
+        o.angle.to_bits(),
+        "{} vs {}",
+        col("arm.angle"),
+        o.angle
+    );
+    assert_eq!(col("bundle.tension").to_bits(), o.total_tension.to_bits());
+    assert_eq!(
+        col("unit[1].pressure").to_bits(),
+        o.unit_pressure[0].to_bits()
+    );
+    assert_eq!(col("recruitment.shift_count") as usize, o.shift_count);
+}
