@@ -51,8 +51,8 @@ state machine of the thesis (sec 2.5.4) and an angle controller running at
 <h2>Modes</h2>
 <ul>
 <li><b>plant.mode</b>: 0 = external plant (inputs <code>angle</code>, <code>angular_rate</code>,
-and, with <code>plant.external_chords</code>, each fiber's <code>fiber[k].chord</code> and
-<code>fiber[k].chord_rate</code> from a 3D plant; without it the chords follow the angle by
+and, with <code>plant.external_chords</code>, each fiber's <code>fiber[k].chord_input</code> and
+<code>fiber[k].chord_rate_input</code> from a 3D plant; without it the chords follow the angle by
 Eq 3.2), 1 = built-in reduced 1-DOF arm (Eq 3.2) loaded with <code>arm.load_mass</code>:
 <code>fmpy simulate</code> alone gives a closed-loop run.</li>
 <li><b>recruitment.mode</b>: 0 = single equivalent muscle (all fibers on one valve,
