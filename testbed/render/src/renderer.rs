@@ -1,0 +1,538 @@
+//! The off-screen renderer: draws a [`Scene`] into a multisampled texture, resolves
+//! it, copies it into a mapped buffer (rows padded to 256 bytes) and reads back RGBA8.
+//! All GPU buffers and textures are created once per resolution and reused; vertex and
+//! index buffers grow (doubling) only when a scene needs more room, so a long render
+//! does not allocate per frame (see [`RenderStats`]).
+
+use std::sync::Arc;
+use std::sync::atomic::{AtomicU8, Ordering};
+
+use glam::Vec3;
+use wgpu::util::DeviceExt;
+
+use crate::camera::Camera;
+use crate::colormap::pressure_colour;
+use crate::error::{RenderError, Result, invalid};
+use crate::gpu::GpuContext;
+use crate::image::Image;
+use crate::mesh::{MeshBuilder, Vertex};
+use crate::overlay::OverlayPainter;
+use crate::scene::{FiberColour, Scene};
+
+/// Colour format of the render target: 8-bit sRGB, so lighting is done in linear
+/// light and the read-back bytes are ready for PNG and video.
+pub const COLOUR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+
+/// Image size and anti-aliasing.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct RenderSettings {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// MSAA sample count (1 or 4; 4 falls back to 1 where the adapter lacks it).
+    pub msaa_samples: u32,
+}
+
+impl RenderSettings {
+    /// 1280 x 720 with 4x MSAA.
+    pub const HD: RenderSettings = RenderSettings {
+        width: 1280,
+        height: 720,
+        msaa_samples: 4,
+    };
+}
+
+/// Counters that show whether rendering reuses its resources.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct RenderStats {
+    /// Frames rendered.
+    pub frames: u64,
+    /// GPU buffers created since the renderer was made (uniform, readback, vertex and
+    /// index buffers, including regrowth).
+    pub buffer_allocations: u64,
+    /// Triangles drawn in the last frame.
+    pub last_triangles: u64,
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+struct Globals {
+    view_proj: [[f32; 4]; 4],
+    light_dir: [f32; 4],
+    eye: [f32; 4],
+}
+
+struct Growable {
+    buffer: wgpu::Buffer,
+    capacity: u64,
+    usage: wgpu::BufferUsages,
+    label: &'static str,
+}
+
+impl Growable {
+    fn new(
+        device: &wgpu::Device,
+        label: &'static str,
+        usage: wgpu::BufferUsages,
+        capacity: u64,
+        stats: &mut RenderStats,
+    ) -> Growable {
+        stats.buffer_allocations += 1;
+        let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some(label),
+            size: capacity,
+            usage: usage | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        Growable {
+            buffer,
+            capacity,
+            usage,
+            label,
+        }
+    }
+
+    fn write(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        bytes: &[u8],
+        stats: &mut RenderStats,
+    ) {
+        let needed = (bytes.len() as u64).max(4).next_multiple_of(4);
+        if needed > self.capacity {
+            *self = Growable::new(
+                device,
+                self.label,
+                self.usage,
+                needed.next_power_of_two(),
+                stats,
+            );
+        }
+        if !bytes.is_empty() {
+            queue.write_buffer(&self.buffer, 0, bytes);
+        }
+    }
+}
+
+/// Renders scenes off-screen at one resolution.
+pub struct Renderer {
+    gpu: GpuContext,
+    settings: RenderSettings,
+    pipeline: wgpu::RenderPipeline,
+    globals: wgpu::Buffer,
+    bind_group: wgpu::BindGroup,
+    msaa_view: Option<wgpu::TextureView>,
+    resolve: wgpu::Texture,
+    resolve_view: wgpu::TextureView,
+    depth_view: wgpu::TextureView,
+    readback: wgpu::Buffer,
+    padded_row: u32,
+    vertices: Growable,
+    indices: Growable,
+    mesh: MeshBuilder,
+    overlay: OverlayPainter,
+    stats: RenderStats,
+}
+
+impl std::fmt::Debug for Renderer {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Renderer")
+            .field("adapter", &self.gpu.describe())
+            .field("settings", &self.settings)
+            .field("stats", &self.stats)
+            .finish()
+    }
+}
+
+impl Renderer {
+    /// Opens the headless device ([`GpuContext::new`]) and sets up a renderer.
+    pub fn new(settings: RenderSettings) -> Result<Renderer> {
+        Renderer::with_context(GpuContext::new()?, settings)
+    }
+
+    /// Sets up a renderer on an existing device.
+    pub fn with_context(gpu: GpuContext, mut settings: RenderSettings) -> Result<Renderer> {
+        let max = gpu.device.limits().max_texture_dimension_2d;
+        for (name, v) in [("width", settings.width), ("height", settings.height)] {
+            if v == 0 || v > max {
+                return Err(invalid(name, format!("must be 1..={max} pixels, got {v}")));
+            }
+        }
+        if !matches!(settings.msaa_samples, 1 | 4) {
+            return Err(invalid(
+                "msaa_samples",
+                format!("must be 1 or 4, got {}", settings.msaa_samples),
+            ));
+        }
+        let features = gpu.adapter.get_texture_format_features(COLOUR_FORMAT);
+        if settings.msaa_samples > 1
+            && !features.flags.sample_count_supported(settings.msaa_samples)
+        {
+            settings.msaa_samples = 1;
+        }
+        let device = &gpu.device;
+        let mut stats = RenderStats::default();
+
+        let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("scene shader"),
+            source: wgpu::ShaderSource::Wgsl(include_str!("shader.wgsl").into()),
+        });
+        let bgl = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("globals layout"),
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: false,
+                    min_binding_size: None,
+                },
+                count: None,
+            }],
+        });
+        stats.buffer_allocations += 1;
+        let globals = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("globals"),
+            contents: bytemuck::bytes_of(&Globals::zeroed_value()),
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+        });
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("globals"),
+            layout: &bgl,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: globals.as_entire_binding(),
+            }],
+        });
+        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("scene layout"),
+            bind_group_layouts: &[Some(&bgl)],
+            immediate_size: 0,
+        });
+        let attributes = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x4];
+        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("scene pipeline"),
+            layout: Some(&layout),
+            vertex: wgpu::VertexState {
+                module: &shader,
+                entry_point: Some("vs_main"),
+                compilation_options: Default::default(),
+                buffers: &[Some(wgpu::VertexBufferLayout {
+                    array_stride: std::mem::size_of::<Vertex>() as u64,
+                    step_mode: wgpu::VertexStepMode::Vertex,
+                    attributes: &attributes,
+                })],
+            },
+            primitive: wgpu::PrimitiveState {
+                topology: wgpu::PrimitiveTopology::TriangleList,
+                front_face: wgpu::FrontFace::Ccw,
+                cull_mode: Some(wgpu::Face::Back),
+                ..Default::default()
+            },
+            depth_stencil: Some(wgpu::DepthStencilState {
+                format: DEPTH_FORMAT,
+                depth_write_enabled: Some(true),
+                depth_compare: Some(wgpu::CompareFunction::Less),
+                stencil: Default::default(),
+                bias: Default::default(),
+            }),
+            multisample: wgpu::MultisampleState {
+                count: settings.msaa_samples,
+                mask: !0,
+                alpha_to_coverage_enabled: false,
+            },
+            fragment: Some(wgpu::FragmentState {
+                module: &shader,
+                entry_point: Some("fs_main"),
+                compilation_options: Default::default(),
+                targets: &[Some(wgpu::ColorTargetState {
+                    format: COLOUR_FORMAT,
+                    blend: None,
+                    write_mask: wgpu::ColorWrites::ALL,
+                })],
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+
+        let size = wgpu::Extent3d {
+            width: settings.width,
+            height: settings.height,
+            depth_or_array_layers: 1,
+        };
+        let texture = |label, samples, format, usage| {
+            device.create_texture(&wgpu::TextureDescriptor {
+                label: Some(label),
+                size,
+                mip_level_count: 1,
+                sample_count: samples,
+                dimension: wgpu::TextureDimension::D2,
+                format,
+                usage,
+                view_formats: &[],
+            })
+        };
+        let msaa_view = (settings.msaa_samples > 1).then(|| {
+            texture(
+                "msaa colour",
+                settings.msaa_samples,
+                COLOUR_FORMAT,
+                wgpu::TextureUsages::RENDER_ATTACHMENT,
+            )
+            .create_view(&Default::default())
+        });
+        let resolve = texture(
+            "resolved colour",
+            1,
+            COLOUR_FORMAT,
+            wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+        );
+        let resolve_view = resolve.create_view(&Default::default());
+        let depth_view = texture(
+            "depth",
+            settings.msaa_samples,
+            DEPTH_FORMAT,
+            wgpu::TextureUsages::RENDER_ATTACHMENT,
+        )
+        .create_view(&Default::default());
+        let padded_row = (settings.width * 4).next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
+        stats.buffer_allocations += 1;
+        let readback = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("readback"),
+            size: padded_row as u64 * settings.height as u64,
+            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let vertices = Growable::new(
+            device,
+            "vertices",
+            wgpu::BufferUsages::VERTEX,
+            1 << 20,
+            &mut stats,
+        );
+        let indices = Growable::new(
+            device,
+            "indices",
+            wgpu::BufferUsages::INDEX,
+            1 << 19,
+            &mut stats,
+        );
+        let overlay = OverlayPainter::new(settings.height);
+        Ok(Renderer {
+            gpu,
+            settings,
+            pipeline,
+            globals,
+            bind_group,
+            msaa_view,
+            resolve,
+            resolve_view,
+            depth_view,
+            readback,
+            padded_row,
+            vertices,
+            indices,
+            mesh: MeshBuilder::default(),
+            overlay,
+            stats,
+        })
+    }
+
+    /// The settings in use (MSAA may have fallen back to 1).
+    pub fn settings(&self) -> RenderSettings {
+        self.settings
+    }
+
+    /// Resource counters.
+    pub fn stats(&self) -> RenderStats {
+        self.stats
+    }
+
+    /// The adapter in words.
+    pub fn adapter(&self) -> String {
+        self.gpu.describe()
+    }
+
+    /// The backend in use.
+    pub fn backend(&self) -> wgpu::Backend {
+        self.gpu.info.backend
+    }
+
+    /// Renders a new image.
+    pub fn render(&mut self, scene: &Scene, camera: &Camera) -> Result<Image> {
+        let mut img = Image::new(self.settings.width, self.settings.height);
+        self.render_into(scene, camera, &mut img)?;
+        Ok(img)
+    }
+
+    /// Renders into `out`, reusing its allocation (resized to the renderer's size).
+    pub fn render_into(&mut self, scene: &Scene, camera: &Camera, out: &mut Image) -> Result<()> {
+        scene.validate()?;
+        camera.validate()?;
+        self.build_mesh(scene);
+        let (w, h) = (self.settings.width, self.settings.height);
+        let device = &self.gpu.device;
+        let queue = &self.gpu.queue;
+
+        let eye = Vec3::from(camera.eye);
+        let globals = Globals {
+            view_proj: camera.view_proj(w as f32 / h as f32).to_cols_array_2d(),
+            light_dir: Vec3::new(0.45, 0.75, -0.6)
+                .normalize()
+                .extend(0.0)
+                .to_array(),
+            eye: eye.extend(1.0).to_array(),
+        };
+        queue.write_buffer(&self.globals, 0, bytemuck::bytes_of(&globals));
+        self.vertices.write(
+            device,
+            queue,
+            bytemuck::cast_slice(&self.mesh.vertices),
+            &mut self.stats,
+        );
+        self.indices.write(
+            device,
+            queue,
+            bytemuck::cast_slice(&self.mesh.indices),
+            &mut self.stats,
+        );
+
+        let lin = |c: f32| crate::mesh::srgb_to_linear(c) as f64;
+        let bg = scene.background;
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("frame"),
+        });
+        {
+            let (view, resolve_target) = match &self.msaa_view {
+                Some(m) => (m, Some(&self.resolve_view)),
+                None => (&self.resolve_view, None),
+            };
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("scene"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view,
+                    depth_slice: None,
+                    resolve_target,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color {
+                            r: lin(bg[0]),
+                            g: lin(bg[1]),
+                            b: lin(bg[2]),
+                            a: 1.0,
+                        }),
+                        // with MSAA the samples are resolved and need not be kept;
+                        // without it the pass draws straight into the read-back texture
+                        store: if self.msaa_view.is_some() {
+                            wgpu::StoreOp::Discard
+                        } else {
+                            wgpu::StoreOp::Store
+                        },
+                    },
+                })],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &self.depth_view,
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(1.0),
+                        store: wgpu::StoreOp::Discard,
+                    }),
+                    stencil_ops: None,
+                }),
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            if !self.mesh.indices.is_empty() {
+                pass.set_pipeline(&self.pipeline);
+                pass.set_bind_group(0, &self.bind_group, &[]);
+                pass.set_vertex_buffer(0, self.vertices.buffer.slice(..));
+                pass.set_index_buffer(self.indices.buffer.slice(..), wgpu::IndexFormat::Uint32);
+                pass.draw_indexed(0..self.mesh.indices.len() as u32, 0, 0..1);
+            }
+        }
+        encoder.copy_texture_to_buffer(
+            wgpu::TexelCopyTextureInfo {
+                texture: &self.resolve,
+                mip_level: 0,
+                origin: wgpu::Origin3d::ZERO,
+                aspect: wgpu::TextureAspect::All,
+            },
+            wgpu::TexelCopyBufferInfo {
+                buffer: &self.readback,
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(self.padded_row),
+                    rows_per_image: Some(h),
+                },
+            },
+            wgpu::Extent3d {
+                width: w,
+                height: h,
+                depth_or_array_layers: 1,
+            },
+        );
+        let index = queue.submit(Some(encoder.finish()));
+
+        // 0 pending, 1 mapped, 2 failed
+        let state = Arc::new(AtomicU8::new(0));
+        let s2 = state.clone();
+        let slice = self.readback.slice(..);
+        slice.map_async(wgpu::MapMode::Read, move |r| {
+            s2.store(if r.is_ok() { 1 } else { 2 }, Ordering::SeqCst)
+        });
+        device
+            .poll(wgpu::PollType::Wait {
+                submission_index: Some(index),
+                timeout: None,
+            })
+            .map_err(|e| RenderError::Gpu(format!("poll: {e}")))?;
+        if state.load(Ordering::SeqCst) != 1 {
+            return Err(RenderError::Gpu(
+                "readback buffer could not be mapped".into(),
+            ));
+        }
+        out.resize(w, h);
+        {
+            let data = slice
+                .get_mapped_range()
+                .map_err(|e| RenderError::Gpu(format!("readback mapping: {e:?}")))?;
+            let row = (w * 4) as usize;
+            for (y, dst) in out.rgba.chunks_exact_mut(row).enumerate() {
+                let start = y * self.padded_row as usize;
+                dst.copy_from_slice(&data[start..start + row]);
+            }
+        }
+        self.readback.unmap();
+        self.overlay
+            .paint(out, &scene.overlay, scene.pressure_scale.max_pa);
+        self.stats.frames += 1;
+        self.stats.last_triangles = (self.mesh.indices.len() / 3) as u64;
+        Ok(())
+    }
+
+    fn build_mesh(&mut self, scene: &Scene) {
+        let m = &mut self.mesh;
+        m.clear();
+        if let Some(f) = &scene.floor {
+            m.add_floor(f.height, f.half_size, f.colour);
+        }
+        for b in &scene.bodies {
+            m.add_shape(&b.shape, &b.pose, b.colour);
+        }
+        for f in &scene.fibers {
+            let colour = match f.colour {
+                FiberColour::Pressure(p) => pressure_colour(p, scene.pressure_scale.max_pa),
+                FiberColour::Fixed(c) => c,
+            };
+            m.add_tube(&f.polyline, |i| f.radius_at(i), colour);
+        }
+    }
+}
+
+impl Globals {
+    fn zeroed_value() -> Globals {
+        bytemuck::Zeroable::zeroed()
+    }
+}

@@ -1,0 +1,58 @@
+// Lit, vertex-coloured triangles: one directional light (a key light from the upper
+// front left), hemispherical ambient and a weak specular; the floor (flag 2) gets a
+// 5 cm checker so depth and motion read easily.
+
+struct Globals {
+    view_proj: mat4x4<f32>,
+    light_dir: vec4<f32>,   // direction the light travels, world space
+    eye: vec4<f32>,         // camera position
+};
+
+@group(0) @binding(0) var<uniform> g: Globals;
+
+struct VsIn {
+    @location(0) position: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) colour: vec4<f32>,
+};
+
+struct VsOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) world: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) colour: vec4<f32>,
+};
+
+@vertex
+fn vs_main(v: VsIn) -> VsOut {
+    var o: VsOut;
+    o.clip = g.view_proj * vec4<f32>(v.position, 1.0);
+    o.world = v.position;
+    o.normal = v.normal;
+    o.colour = v.colour;
+    return o;
+}
+
+@fragment
+fn fs_main(i: VsOut) -> @location(0) vec4<f32> {
+    var n = normalize(i.normal);
+    let v = normalize(g.eye.xyz - i.world);
+    // two-sided lighting: a face seen from behind is lit as its front
+    if (dot(n, v) < 0.0) {
+        n = -n;
+    }
+    var base = i.colour.rgb;
+    if (i.colour.a > 1.5) {
+        let c = floor(i.world.x / 0.05) + floor(i.world.y / 0.05);
+        let odd = c - 2.0 * floor(c / 2.0);
+        base = base * mix(1.0, 0.78, odd);
+    }
+    let l = normalize(-g.light_dir.xyz);
+    let diffuse = max(dot(n, l), 0.0);
+    let hemi = 0.5 + 0.5 * n.z;
+    let ambient = mix(0.16, 0.32, hemi);
+    let h = normalize(l + v);
+    let spec = pow(max(dot(n, h), 0.0), 40.0) * 0.18;
+    let rgb = base * (ambient + 0.78 * diffuse) + vec3<f32>(spec);
+    return vec4<f32>(rgb, 1.0);
+}
