@@ -356,6 +356,13 @@ impl Renderer {
         self.gpu.describe()
     }
 
+    /// Where the overlay box of `overlay` lands in this renderer's images (x, y, w, h),
+    /// `None` when the overlay is empty.
+    pub fn overlay_rect(&self, overlay: &crate::scene::Overlay) -> Option<[u32; 4]> {
+        self.overlay
+            .layout(overlay, self.settings.width, self.settings.height)
+    }
+
     /// The backend in use.
     pub fn backend(&self) -> wgpu::Backend {
         self.gpu.info.backend

@@ -1,0 +1,460 @@
+//! Renders the demo rig headless and checks the pictures as a person would: the load is
+//! where the arm angle puts it, a fiber's colour follows its pressure, a slack fiber
+//! bows out beyond its chord, the overlay carries text, a long render does not grow,
+//! and the MP4 decodes in ffprobe/ffmpeg. The PNGs are written under
+//! `target/tmp/render-tests/` so they can be opened.
+
+use std::path::PathBuf;
+use std::sync::{Mutex, MutexGuard, OnceLock};
+
+use glam::Vec3;
+use hydromuscle_render::demo::{self, DemoState, RIG, colours};
+use hydromuscle_render::{
+    Camera, Image, Overlay, RenderError, RenderSettings, Renderer, VideoSettings, VideoWriter,
+};
+
+const W: u32 = 1280;
+const H: u32 = 720;
+
+/// One renderer for all tests, used one test at a time (memory measurements stay clean).
+fn renderer() -> MutexGuard<'static, Renderer> {
+    static R: OnceLock<Mutex<Renderer>> = OnceLock::new();
+    R.get_or_init(|| {
+        let r = Renderer::new(RenderSettings::HD)
+            .expect("headless adapter (see the error for the package to install)");
+        eprintln!("adapter: {}", r.adapter());
+        Mutex::new(r)
+    })
+    .lock()
+    .unwrap_or_else(|e| e.into_inner())
+}
+
+fn out_dir() -> PathBuf {
+    let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("render-tests");
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn save(img: &Image, name: &str) {
+    let p = out_dir().join(name);
+    img.write_png(&p).unwrap();
+    eprintln!("wrote {}", p.display());
+}
+
+fn px(img: &Image, p: [f32; 2]) -> [u8; 4] {
+    img.pixel(p[0] as u32, p[1] as u32)
+        .expect("projected point inside the image")
+}
+
+fn is_background(c: [u8; 4]) -> bool {
+    let bg = colours::BACKGROUND.map(|v| (v * 255.0).round() as i32);
+    (0..3).all(|k| (c[k] as i32 - bg[k]).abs() <= 4)
+}
+
+fn is_load_red(c: [u8; 4]) -> bool {
+    c[0] > 120 && (c[1] as u32) * 3 < c[0] as u32 && (c[2] as u32) * 3 < c[0] as u32
+}
+
+/// Looking straight at the bundle from -y.
+fn front_of_bundle() -> Camera {
+    let c = RIG.bundle_centre();
+    Camera {
+        eye: [c[0], c[1] - 0.45, c[2]],
+        target: c,
+        ..Camera::bundle_close_up()
+    }
+}
+
+#[test]
+fn the_load_is_where_the_arm_angle_puts_it() {
+    let mut r = renderer();
+    let cam = Camera::side_view();
+    for deg in [-35.0f32, -15.0, 5.0] {
+        let th = deg.to_radians();
+        let state = DemoState {
+            arm_angle: th,
+            reference_angle: th,
+            ..DemoState::default()
+        };
+        let img = r.render(&demo::demo_scene(&state), &cam).unwrap();
+        save(&img, &format!("load_at_{deg:+.0}deg.png"));
+        let here = cam.project(RIG.load_centre(th), W, H).unwrap();
+        let c = px(&img, here);
+        assert!(
+            is_load_red(c),
+            "at {deg} deg the load centre pixel {here:?} is {c:?}, not the load's red"
+        );
+        // and the load is not where another angle would put it
+        let there = cam
+            .project(RIG.load_centre(th + 20f32.to_radians()), W, H)
+            .unwrap();
+        let c = px(&img, there);
+        assert!(
+            !is_load_red(c),
+            "at {deg} deg the pixel for {} deg is red too: {c:?}",
+            deg + 20.0
+        );
+    }
+}
+
+#[test]
+fn a_fibers_colour_follows_its_units_pressure() {
+    let mut r = renderer();
+    let cam = front_of_bundle();
+    // fiber 4 (unit 1) faces the camera; all units recruited so nothing bows in front
+    let (a, b) = RIG.fiber_anchors(4, 0.0);
+    let mid = ((Vec3::from(a) + Vec3::from(b)) * 0.5).to_array();
+    let at = cam.project(mid, W, H).unwrap();
+    let mut colour_at = |p_unit1: f32, name: &str| {
+        let state = DemoState {
+            arm_angle: 0.0,
+            reference_angle: 0.0,
+            unit_pressures: [5e5, p_unit1, 5e5],
+            recruited_units: 3,
+            ..DemoState::default()
+        };
+        let img = r.render(&demo::demo_scene(&state), &cam).unwrap();
+        save(&img, name);
+        px(&img, at)
+    };
+    let low = colour_at(0.5e5, "fiber_low_pressure.png");
+    let high = colour_at(8.0e5, "fiber_high_pressure.png");
+    // viridis: low pressure is violet-blue (blue over green), high is yellow-green
+    assert!(
+        low[2] > low[1] && low[0] < 120,
+        "0.5 bar fiber pixel {low:?} is not violet-blue"
+    );
+    assert!(
+        high[1] > high[2] + 40 && high[1] > 150,
+        "8 bar fiber pixel {high:?} is not yellow-green"
+    );
+    let lum = |c: [u8; 4]| 0.2126 * c[0] as f32 + 0.7152 * c[1] as f32 + 0.0722 * c[2] as f32;
+    assert!(
+        lum(high) > lum(low) + 60.0,
+        "luminance {} vs {}",
+        lum(high),
+        lum(low)
+    );
+}
+
+#[test]
+fn a_slack_fiber_bows_out_beyond_its_chord() {
+    let mut r = renderer();
+    let cam = front_of_bundle();
+    let th = 0.0;
+    // fiber 5 (unit 2) points to +x, -y: seen from -y its bow goes to the right of its
+    // chord, in front of fiber 0 which lies behind it at the same x
+    let (a, b) = RIG.fiber_anchors(5, th);
+    let chord_mid = (Vec3::from(a) + Vec3::from(b)) * 0.5;
+    let chord_px = cam.project(chord_mid.to_array(), W, H).unwrap();
+    let radius_px = {
+        let edge = cam
+            .project(
+                (chord_mid + Vec3::X * RIG.fiber_radius(RIG.strain(th))).to_array(),
+                W,
+                H,
+            )
+            .unwrap();
+        edge[0] - chord_px[0]
+    };
+    let row = chord_px[1] as u32;
+    let rightmost = |img: &Image| {
+        (0..W)
+            .rev()
+            .find(|&x| !is_background(img.pixel(x, row).unwrap()))
+    };
+    let slack = DemoState {
+        arm_angle: th,
+        reference_angle: th,
+        unit_pressures: [6e5, 6e5, 0.2e5],
+        recruited_units: 2, // units 0 and 1 recruited (taut), unit 2 slack
+        ..DemoState::default()
+    };
+    let taut = DemoState {
+        recruited_units: 3,
+        ..slack
+    };
+    let img_slack = r.render(&demo::demo_scene(&slack), &cam).unwrap();
+    save(&img_slack, "slack_bundle_front.png");
+    let img_taut = r.render(&demo::demo_scene(&taut), &cam).unwrap();
+    save(&img_taut, "taut_bundle_front.png");
+    let x_taut = rightmost(&img_taut).unwrap() as f32;
+    let x_slack = rightmost(&img_slack).unwrap() as f32;
+    // taut: nothing beyond the chord plus the swollen radius (2 px of anti-aliasing)
+    assert!(
+        x_taut <= chord_px[0] + radius_px + 2.0,
+        "taut edge {x_taut} vs chord {} + r {radius_px}",
+        chord_px[0]
+    );
+    // slack: the fiber's pixels reach well beyond its chord line
+    assert!(
+        x_slack > chord_px[0] + radius_px + 20.0,
+        "slack edge {x_slack} px is not beyond chord {} + r {radius_px}",
+        chord_px[0]
+    );
+    // and those outer pixels are the slack fiber's low-pressure violet, not the rig
+    let c = img_slack.pixel(x_slack as u32 - 3, row).unwrap();
+    assert!(
+        c[2] > c[1] && c[0] < 150,
+        "outer bow pixel {c:?} is not the slack fiber's colour"
+    );
+}
+
+#[test]
+fn the_overlay_has_crisp_text_in_its_box() {
+    let mut r = renderer();
+    let cam = Camera::side_view();
+    let with = demo::demo_scene(&DemoState::default());
+    let without = hydromuscle_render::Scene {
+        overlay: Overlay::default(),
+        ..with.clone()
+    };
+    let rect = r
+        .overlay_rect(&with.overlay)
+        .expect("the demo has an overlay");
+    assert!(r.overlay_rect(&without.overlay).is_none());
+    let img = r.render(&with, &cam).unwrap();
+    save(&img, "overlay_side_view.png");
+    let bare = r.render(&without, &cam).unwrap();
+    let [x0, y0, w, h] = rect;
+    let (mut text, mut full) = (0, 0);
+    for y in y0..y0 + h {
+        for x in x0..x0 + w {
+            let c = img.pixel(x, y).unwrap();
+            if c[0] > 160 && c[1] > 160 && c[2] > 160 {
+                text += 1;
+            }
+            if c[0] >= 230 {
+                full += 1;
+            }
+        }
+    }
+    assert!(
+        text > 2000,
+        "only {text} light text pixels in the overlay box"
+    );
+    // crisp: many glyph pixels reach (near) full coverage
+    assert!(full > 500, "only {full} fully covered glyph pixels");
+    // outside the box the overlay changes nothing
+    for (x, y) in [(x0 + w + 2, y0 + 5), (x0 + 5, y0 + h + 2), (W - 5, H - 5)] {
+        assert_eq!(
+            img.pixel(x, y),
+            bare.pixel(x, y),
+            "pixel ({x}, {y}) outside the box changed"
+        );
+    }
+}
+
+fn rss_bytes() -> u64 {
+    let s = std::fs::read_to_string("/proc/self/statm").unwrap();
+    s.split_whitespace().nth(1).unwrap().parse::<u64>().unwrap() * 4096
+}
+
+#[test]
+fn a_long_render_reuses_its_buffers_and_does_not_grow() {
+    let mut r = renderer();
+    let cam = Camera::orbit(0.4);
+    let mut frame = Image::default();
+    let n = 400;
+    let (mut allocs_after_warmup, mut rss_after_warmup) = (0, 0);
+    for k in 0..n {
+        let scene = demo::demo_scene(&demo::demo_animation(k as f32 / 30.0, n as f32 / 30.0));
+        r.render_into(&scene, &cam, &mut frame).unwrap();
+        if k == 49 {
+            allocs_after_warmup = r.stats().buffer_allocations;
+            rss_after_warmup = rss_bytes();
+        }
+    }
+    let stats = r.stats();
+    assert_eq!(
+        stats.buffer_allocations, allocs_after_warmup,
+        "GPU buffers were created during the render"
+    );
+    let growth = rss_bytes() as i64 - rss_after_warmup as i64;
+    eprintln!(
+        "{n} frames: {} GPU buffers, RSS {} MiB, growth over the last {} frames {} KiB",
+        stats.buffer_allocations,
+        rss_bytes() >> 20,
+        n - 50,
+        growth / 1024
+    );
+    assert!(
+        growth < 16 << 20,
+        "RSS grew by {} KiB over {} frames",
+        growth / 1024,
+        n - 50
+    );
+}
+
+fn ffprobe(args: &[&str], file: &std::path::Path) -> String {
+    let out = std::process::Command::new("ffprobe")
+        .args(["-v", "error"])
+        .args(args)
+        .arg(file)
+        .output()
+        .unwrap_or_else(|e| {
+            panic!(
+                "ffprobe could not be run ({e}): the video test needs Debian's ffmpeg package \
+                 (`apt-get install -y ffmpeg`, in scripts/setup.sh)"
+            )
+        });
+    assert!(
+        out.status.success(),
+        "ffprobe failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).unwrap()
+}
+
+#[test]
+fn the_mp4_is_h264_with_every_frame_and_decodes() {
+    let mut r = renderer();
+    let path = out_dir().join("arm_lift_test.mp4");
+    let fps = 30.0;
+    let n = 45;
+    let mut video = VideoWriter::create(&path, VideoSettings::hd(fps)).unwrap();
+    let mut frame = Image::default();
+    for k in 0..n {
+        let scene = demo::demo_scene(&demo::demo_animation(k as f32 / fps, n as f32 / fps));
+        r.render_into(&scene, &Camera::side_view(), &mut frame)
+            .unwrap();
+        video.push(&frame).unwrap();
+    }
+    let stats = video.finish().unwrap();
+    eprintln!("wrote {}: {stats:?}", path.display());
+    assert_eq!(stats.frames, n);
+    let info = ffprobe(
+        &[
+            "-select_streams",
+            "v:0",
+            "-count_frames",
+            "-show_entries",
+            "stream=codec_name,width,height,nb_read_frames,avg_frame_rate:format=duration",
+            "-of",
+            "default=noprint_wrappers=1",
+        ],
+        &path,
+    );
+    let field = |k: &str| {
+        info.lines()
+            .find_map(|l| l.strip_prefix(&format!("{k}=")))
+            .unwrap_or_else(|| panic!("ffprobe gave no {k}: {info}"))
+            .to_string()
+    };
+    assert_eq!(field("codec_name"), "h264");
+    assert_eq!(field("width"), "1280");
+    assert_eq!(field("height"), "720");
+    assert_eq!(field("nb_read_frames"), n.to_string());
+    assert_eq!(field("avg_frame_rate"), "30/1");
+    let duration: f64 = field("duration").parse().unwrap();
+    assert!(
+        (duration - n as f64 / fps as f64).abs() < 0.05,
+        "duration {duration} s"
+    );
+    // a full decode reports no errors
+    let dec = std::process::Command::new("ffmpeg")
+        .args(["-v", "error", "-i"])
+        .arg(&path)
+        .args(["-f", "null", "-"])
+        .output()
+        .expect("ffmpeg (Debian package ffmpeg) runs");
+    assert!(
+        dec.status.success() && dec.stderr.is_empty(),
+        "decode errors: {}",
+        String::from_utf8_lossy(&dec.stderr)
+    );
+}
+
+#[test]
+fn bad_input_is_a_typed_error_naming_the_parameter() {
+    let mut r = renderer();
+    let mut scene = demo::demo_scene(&DemoState::default());
+    scene.fibers[2].polyline[5][1] = f32::NAN;
+    match r.render(&scene, &Camera::side_view()) {
+        Err(RenderError::InvalidParameter { parameter, .. }) => {
+            assert_eq!(parameter, "fibers[2].polyline[5][1]")
+        }
+        other => panic!("expected InvalidParameter, got {other:?}"),
+    }
+    let mut scene = demo::demo_scene(&DemoState::default());
+    scene.fibers[0].radius = hydromuscle_render::FiberRadius::PerPoint(vec![0.006; 3]);
+    let e = r.render(&scene, &Camera::side_view()).unwrap_err();
+    assert!(e.to_string().contains("fibers[0].radius"), "{e}");
+    let cam = Camera {
+        up: [0.0, 1.0, 0.0],
+        eye: [0.0, -1.0, 0.0],
+        target: [0.0, 0.0, 0.0],
+        ..Camera::side_view()
+    };
+    let e = r
+        .render(&demo::demo_scene(&DemoState::default()), &cam)
+        .unwrap_err();
+    assert!(e.to_string().contains("camera.up"), "{e}");
+    let e = VideoWriter::create(
+        out_dir().join("odd.mp4"),
+        VideoSettings {
+            width: 641,
+            ..VideoSettings::hd(30.0)
+        },
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("video width"), "{e}");
+    let mut v = VideoWriter::create(
+        out_dir().join("mismatch.mp4"),
+        VideoSettings {
+            width: 640,
+            height: 360,
+            ..VideoSettings::hd(30.0)
+        },
+    )
+    .unwrap();
+    let e = v.push(&Image::new(1280, 720)).unwrap_err();
+    assert!(e.to_string().contains("frame size"), "{e}");
+}
+
+/// Run in a child process by the test below, with `WGPU_BACKEND` set.
+#[test]
+#[ignore = "run by backend_selection_follows_wgpu_backend in a child process"]
+fn child_backend_probe() {
+    match Renderer::new(RenderSettings {
+        width: 64,
+        height: 64,
+        msaa_samples: 4,
+    }) {
+        Ok(r) => println!("PROBE backend={:?}", r.backend()),
+        Err(e) => println!("PROBE error={e}"),
+    }
+}
+
+fn probe(backend: &str) -> String {
+    let out = std::process::Command::new(std::env::current_exe().unwrap())
+        .args(["--ignored", "--exact", "child_backend_probe", "--nocapture"])
+        .env("WGPU_BACKEND", backend)
+        .output()
+        .unwrap();
+    let s = String::from_utf8_lossy(&out.stdout).to_string();
+    s.lines()
+        .find_map(|l| l.strip_prefix("PROBE ").map(str::to_string))
+        .unwrap_or_else(|| panic!("child printed no probe line: {s}"))
+}
+
+#[test]
+fn backend_selection_follows_wgpu_backend() {
+    assert_eq!(probe("gl"), "backend=Gl");
+    // a backend this build does not have: no adapter, and the error names the packages
+    let e = probe("metal");
+    assert!(e.starts_with("error=no graphics adapter"), "{e}");
+    assert!(
+        e.contains("mesa-vulkan-drivers libvulkan1") && e.contains("libgl1-mesa-dri"),
+        "{e}"
+    );
+    // Vulkan works where lavapipe is installed; say so rather than fail where it is not
+    let vk = probe("vulkan");
+    if vk.starts_with("error=") {
+        eprintln!(
+            "NOTE: no Vulkan adapter here ({vk}); install mesa-vulkan-drivers libvulkan1 to cover it"
+        );
+    } else {
+        assert_eq!(vk, "backend=Vulkan");
+    }
+}
