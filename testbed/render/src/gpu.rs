@@ -45,8 +45,14 @@ fn score(info: &wgpu::AdapterInfo) -> u32 {
 impl GpuContext {
     /// Opens the best adapter (see the module docs) and a device with default limits.
     pub fn new() -> Result<GpuContext> {
+        GpuContext::with_backends(wgpu::Backends::from_env().unwrap_or(BUILD_BACKENDS))
+    }
+
+    /// Opens the best adapter among `backends` (intersected with [`BUILD_BACKENDS`]),
+    /// ignoring `WGPU_BACKEND`.
+    pub fn with_backends(backends: wgpu::Backends) -> Result<GpuContext> {
         let env = std::env::var("WGPU_BACKEND").unwrap_or_else(|_| "unset".to_string());
-        let backends = wgpu::Backends::from_env().unwrap_or(BUILD_BACKENDS) & BUILD_BACKENDS;
+        let backends = backends & BUILD_BACKENDS;
         let mut desc = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
         desc.backends = backends;
         let instance = wgpu::Instance::new(desc);

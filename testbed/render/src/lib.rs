@@ -42,3 +42,5 @@ pub use scene::{
     Body, Fiber, FiberColour, FiberRadius, Floor, Overlay, Pose, PressureScale, Scene, Shape, Srgb,
 };
 pub use video::{VideoSettings, VideoStats, VideoWriter};
+/// The wgpu version this crate renders with (for callers that pick backends).
+pub use wgpu;

@@ -189,6 +189,7 @@ fn encode_loop(
         .rate_control_mode(RateControlMode::Bitrate)
         .usage_type(UsageType::CameraVideoRealTime)
         .skip_frames(false)
+        .num_threads(1)
         .intra_frame_period(IntraFramePeriod::from_num_frames(
             (2.0 * s.fps).round().max(1.0) as u32,
         ));
