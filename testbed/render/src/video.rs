@@ -186,10 +186,11 @@ fn encode_loop(
     let config = EncoderConfig::new()
         .bitrate(BitRate::from_bps(s.bitrate))
         .max_frame_rate(FrameRate::from_hz(s.fps))
-        .rate_control_mode(RateControlMode::Bitrate)
+        .rate_control_mode(RateControlMode::Bufferbased)
         .usage_type(UsageType::CameraVideoRealTime)
         .skip_frames(false)
         .num_threads(1)
+        .background_detection(false)
         .intra_frame_period(IntraFramePeriod::from_num_frames(
             (2.0 * s.fps).round().max(1.0) as u32,
         ));

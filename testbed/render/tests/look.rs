@@ -314,11 +314,15 @@ fn the_mp4_is_h264_with_every_frame_and_decodes() {
     let n = 45;
     let mut video = VideoWriter::create(&path, VideoSettings::hd(fps)).unwrap();
     let mut frame = Image::default();
+    let mut frame_30 = Image::default();
     for k in 0..n {
         let scene = demo::demo_scene(&demo::demo_animation(k as f32 / fps, n as f32 / fps));
         r.render_into(&scene, &Camera::side_view(), &mut frame)
             .unwrap();
         video.push(&frame).unwrap();
+        if k == 30 {
+            frame_30 = frame.clone();
+        }
     }
     let stats = video.finish().unwrap();
     eprintln!("wrote {}: {stats:?}", path.display());
@@ -362,6 +366,73 @@ fn the_mp4_is_h264_with_every_frame_and_decodes() {
         dec.status.success() && dec.stderr.is_empty(),
         "decode errors: {}",
         String::from_utf8_lossy(&dec.stderr)
+    );
+    // frame 30 (mid-motion, a P frame) decodes to what was rendered: no colour shift,
+    // no blocks left behind by the moving arm
+    let raw = std::process::Command::new("ffmpeg")
+        .args(["-v", "error", "-i"])
+        .arg(&path)
+        .args([
+            "-vf",
+            "select=eq(n\\,30)",
+            "-frames:v",
+            "1",
+            "-f",
+            "rawvideo",
+            "-pix_fmt",
+            "rgb24",
+            "-",
+        ])
+        .output()
+        .expect("ffmpeg runs");
+    assert_eq!(
+        raw.stdout.len(),
+        (W * H * 3) as usize,
+        "{}",
+        String::from_utf8_lossy(&raw.stderr)
+    );
+    let mut worst_block = 0.0f64;
+    let mut sq = 0.0f64;
+    // pixels of the plain background (far from any edge in the render) that decode
+    // visibly off: leftovers of skipped blocks show up here
+    let mut background_off = 0;
+    for by in 0..H / 16 {
+        for bx in 0..W / 16 {
+            let mut err = 0.0f64;
+            for y in by * 16..by * 16 + 16 {
+                for x in bx * 16..bx * 16 + 16 {
+                    let a = frame_30.pixel(x, y).unwrap();
+                    let i = ((y * W + x) * 3) as usize;
+                    let flat = (x.saturating_sub(3)..(x + 4).min(W)).all(|xx| {
+                        (y.saturating_sub(3)..(y + 4).min(H))
+                            .all(|yy| is_background(frame_30.pixel(xx, yy).unwrap()))
+                    });
+                    if flat && (0..3).any(|k| (a[k] as i32 - raw.stdout[i + k] as i32).abs() > 24) {
+                        background_off += 1;
+                    }
+                    for (k, &ak) in a.iter().take(3).enumerate() {
+                        let d = ak as f64 - raw.stdout[i + k] as f64;
+                        err += d * d;
+                    }
+                }
+            }
+            sq += err;
+            worst_block = worst_block.max((err / (16.0 * 16.0 * 3.0)).sqrt());
+        }
+    }
+    let psnr = 10.0 * (255.0f64.powi(2) / (sq / (W * H * 3) as f64)).log10();
+    eprintln!(
+        "decoded frame 30: PSNR {psnr:.1} dB, worst 16x16 block RMS error {worst_block:.1}, \
+         {background_off} background pixels off by more than 24"
+    );
+    assert!(
+        background_off < 20,
+        "{background_off} background pixels decode visibly off (speckles)"
+    );
+    assert!(psnr > 35.0, "PSNR {psnr:.1} dB");
+    assert!(
+        worst_block < 20.0,
+        "a 16x16 block is off by RMS {worst_block:.1}"
     );
 }
 
