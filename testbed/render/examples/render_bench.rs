@@ -129,6 +129,24 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             v.finish()?;
             Ok(())
         })?;
+        // the same without anti-aliasing, for comparison
+        let gpu = GpuContext::with_backends(backends)?;
+        let mut r1 = Renderer::with_context(
+            gpu,
+            RenderSettings {
+                msaa_samples: 1,
+                ..RenderSettings::HD
+            },
+        )?;
+        for k in 0..5 {
+            r1.render_into(&scene_at(k), &cam, &mut frame)?;
+        }
+        measure("render, no AA:", n, || {
+            for k in 0..n {
+                r1.render_into(&scene_at(k), &cam, &mut frame)?;
+            }
+            Ok(())
+        })?;
     }
     Ok(())
 }

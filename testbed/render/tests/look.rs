@@ -245,6 +245,56 @@ fn the_overlay_has_crisp_text_in_its_box() {
     }
 }
 
+/// Hard steps: vertically or horizontally adjacent pixel pairs whose colours differ by
+/// more than 150 (sum over RGB). An aliased silhouette is all hard steps; anti-aliasing
+/// spreads each step over intermediate pixels. (The floor's checker steps are smaller.)
+fn hard_steps(img: &Image) -> u64 {
+    let d = |a: [u8; 4], b: [u8; 4]| {
+        (0..3)
+            .map(|k| (a[k] as i32 - b[k] as i32).abs())
+            .sum::<i32>()
+    };
+    let mut n = 0;
+    for y in 1..img.height {
+        for x in 1..img.width {
+            let p = img.pixel(x, y).unwrap();
+            n += (d(p, img.pixel(x - 1, y).unwrap()) > 150) as u64;
+            n += (d(p, img.pixel(x, y - 1).unwrap()) > 150) as u64;
+        }
+    }
+    n
+}
+
+#[test]
+fn msaa_smooths_the_edges() {
+    let _one_at_a_time = renderer();
+    let scene = hydromuscle_render::Scene {
+        overlay: Overlay::default(),
+        ..demo::demo_scene(&DemoState::default())
+    };
+    let cam = Camera::side_view();
+    let render = |settings: RenderSettings, name: &str| {
+        let mut r = Renderer::new(settings).unwrap();
+        let img = r.render(&scene, &cam).unwrap();
+        save(&img, name);
+        hard_steps(&img)
+    };
+    let no_aa = RenderSettings {
+        msaa_samples: 1,
+        ..RenderSettings::HD
+    };
+    let none = render(no_aa, "aa_none.png");
+    let msaa = render(RenderSettings::HD, "aa_msaa4.png");
+    eprintln!("hard edge steps: none {none}, MSAA 4x {msaa}");
+    assert!(
+        none > 1000,
+        "the test scene has {none} hard steps, too few to judge"
+    );
+    assert!(
+        (msaa as f64) < 0.85 * none as f64,
+        "MSAA {msaa} vs none {none}"
+    );
+}
 fn rss_bytes() -> u64 {
     let s = std::fs::read_to_string("/proc/self/statm").unwrap();
     s.split_whitespace().nth(1).unwrap().parse::<u64>().unwrap() * 4096
