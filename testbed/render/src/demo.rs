@@ -12,7 +12,7 @@
 use glam::Vec3;
 
 use crate::scene::{
-    Body, Fiber, FiberColour, FiberRadius, Floor, Overlay, Pose, PressureScale, Scene, Shape,
+    Body, FIBER_POINTS, Fiber, FiberColour, Floor, Overlay, Pose, PressureScale, Scene, Shape,
 };
 
 /// Dimensions of the rig (m, rad); see the module docs for their sources.
@@ -181,8 +181,6 @@ impl Rig {
 
 /// How far the load's centre hangs below the arm's centre line (m).
 const LOAD_DROP: f32 = 0.012 + 0.035;
-/// Points along each fiber's centre line.
-const FIBER_POINTS: usize = 33;
 
 /// Centre line of a fiber of own length `length` between `a` and `b`: straight when
 /// taut, else a half-sine bow in direction `out` whose arc length equals `length`.
@@ -191,6 +189,13 @@ pub fn fiber_centre_line(a: [f32; 3], b: [f32; 3], length: f32, out: Vec3) -> Ve
     let line = |h: f32| -> Vec<Vec3> {
         (0..FIBER_POINTS)
             .map(|k| {
+                // the ends sit exactly on the attachment points
+                if k == 0 {
+                    return a;
+                }
+                if k == FIBER_POINTS - 1 {
+                    return b;
+                }
                 let s = k as f32 / (FIBER_POINTS - 1) as f32;
                 a + (b - a) * s + out * h * (std::f32::consts::PI * s).sin()
             })
@@ -358,29 +363,18 @@ pub fn demo_scene(state: &DemoState) -> Scene {
             let unit = unit_of_fiber(i);
             let (a, b) = rig.fiber_anchors(i, th);
             let taut = unit < state.recruited_units;
-            let (points, radius) = if taut {
-                // straight, swollen in the middle, held at r0 by the fittings
-                let pts = fiber_centre_line(a, b, 0.0, Vec3::ZERO);
-                let n = pts.len();
-                let radii = (0..n)
-                    .map(|k| {
-                        let s = k as f32 / (n - 1) as f32;
-                        let e = (s.min(1.0 - s) / 0.12).min(1.0);
-                        let blend = e * e * (3.0 - 2.0 * e);
-                        rig.r0 + (r_taut - rig.r0) * blend
-                    })
-                    .collect();
-                (pts, FiberRadius::PerPoint(radii))
+            let colour = FiberColour::Pressure(state.unit_pressures[unit]);
+            if taut {
+                Fiber::taut(a, b, r_taut, rig.r0, colour)
             } else {
-                (
-                    fiber_centre_line(a, b, rig.l0, rig.fiber_direction(i)),
-                    FiberRadius::Uniform(rig.r0),
+                Fiber::buckled(
+                    a,
+                    b,
+                    rig.l0,
+                    rig.fiber_direction(i).to_array(),
+                    rig.r0,
+                    colour,
                 )
-            };
-            Fiber {
-                polyline: points,
-                radius,
-                colour: FiberColour::Pressure(state.unit_pressures[unit]),
             }
         })
         .collect();

@@ -138,7 +138,57 @@ pub struct Fiber {
     pub colour: FiberColour,
 }
 
+/// Points along the centre line of fibers made by [`Fiber::taut`] and [`Fiber::buckled`].
+pub const FIBER_POINTS: usize = 33;
+
 impl Fiber {
+    /// A taut fiber: straight from `a` to `b`, of radius `r_mid` (e.g. the cylinder
+    /// model's swollen radius at the current strain) blending smoothly down to
+    /// `r_fitting` over the last 12 % of its length at each end, where the fittings
+    /// hold it.
+    pub fn taut(
+        a: [f32; 3],
+        b: [f32; 3],
+        r_mid: f32,
+        r_fitting: f32,
+        colour: FiberColour,
+    ) -> Fiber {
+        let polyline = crate::demo::fiber_centre_line(a, b, 0.0, glam::Vec3::ZERO);
+        let n = polyline.len();
+        let radii = (0..n)
+            .map(|k| {
+                let s = k as f32 / (n - 1) as f32;
+                let e = (s.min(1.0 - s) / 0.12).min(1.0);
+                r_fitting + (r_mid - r_fitting) * e * e * (3.0 - 2.0 * e)
+            })
+            .collect();
+        Fiber {
+            polyline,
+            radius: FiberRadius::PerPoint(radii),
+            colour,
+        }
+    }
+
+    /// A slack (buckled) fiber of own length `own_length` between attachment points
+    /// closer than that: a half-sine bow in direction `outward` (e.g. radially away from
+    /// the bundle axis) whose arc length is `own_length`; straight if it is not longer
+    /// than the chord.
+    pub fn buckled(
+        a: [f32; 3],
+        b: [f32; 3],
+        own_length: f32,
+        outward: [f32; 3],
+        radius: f32,
+        colour: FiberColour,
+    ) -> Fiber {
+        let out = glam::Vec3::from(outward).normalize_or_zero();
+        Fiber {
+            polyline: crate::demo::fiber_centre_line(a, b, own_length, out),
+            radius: FiberRadius::Uniform(radius),
+            colour,
+        }
+    }
+
     /// The radius at polyline point `i`.
     pub fn radius_at(&self, i: usize) -> f32 {
         match &self.radius {
@@ -287,5 +337,60 @@ impl Scene {
             check_colour("floor.colour", fl.colour)?;
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn taut_fiber_is_straight_swollen_in_the_middle_and_held_at_the_fittings() {
+        let f = Fiber::taut(
+            [0.0, 0.0, 0.3],
+            [0.0, 0.0, 0.1],
+            0.0085,
+            0.00635,
+            FiberColour::Pressure(6e5),
+        );
+        let n = f.polyline.len();
+        assert_eq!(n, FIBER_POINTS);
+        assert!(f.polyline.iter().all(|p| p[0] == 0.0 && p[1] == 0.0));
+        assert_eq!(f.radius_at(0), 0.00635);
+        assert_eq!(f.radius_at(n - 1), 0.00635);
+        assert!((f.radius_at(n / 2) - 0.0085).abs() < 1e-7);
+    }
+
+    #[test]
+    fn buckled_fiber_bows_outward_with_its_own_length() {
+        let (a, b) = ([0.0, 0.0, 0.3], [0.0, 0.0, 0.15]);
+        let f = Fiber::buckled(
+            a,
+            b,
+            0.1778,
+            [2.0, 0.0, 0.0],
+            0.00635,
+            FiberColour::Pressure(0.0),
+        );
+        let len: f32 = f
+            .polyline
+            .windows(2)
+            .map(|w| (glam::Vec3::from(w[1]) - glam::Vec3::from(w[0])).length())
+            .sum();
+        assert!((len - 0.1778).abs() < 1e-5, "{len}");
+        assert!(
+            f.polyline.iter().all(|p| p[0] >= 0.0 && p[1].abs() < 1e-7),
+            "bows only along +x"
+        );
+        // a fiber no longer than its chord stays straight
+        let g = Fiber::buckled(
+            a,
+            b,
+            0.1,
+            [1.0, 0.0, 0.0],
+            0.00635,
+            FiberColour::Pressure(0.0),
+        );
+        assert!(g.polyline.iter().all(|p| p[0] == 0.0));
     }
 }
