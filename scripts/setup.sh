@@ -3,13 +3,14 @@
 # (Rust, gcc, Python 3.11 and pip are there already). Idempotent, and quick when
 # everything is already in place.
 #  - Debian: libclang-dev (bindgen in fmi-sys, under the `fmi` importer crate the FMU
-#    and testbed tests use).
+#    and testbed tests use); nasm (openh264's assembly, 2-3x faster encoding); ffmpeg
+#    (ffprobe/ffmpeg check the MP4 files in the renderer's tests).
 #  - Python: .venv with the FMI tools pinned in tests/requirements.txt (fmpy,
 #    fmu-manipulation-toolbox, libcosimpy, pytest).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-debs=(libclang-dev)
+debs=(libclang-dev nasm ffmpeg)
 missing=()
 for p in "${debs[@]}"; do
     if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
