@@ -1,0 +1,488 @@
+//! Buckled shapes of slack fibers (sec 2.2-2.4, 2.6.1; Fig 2.6): pure geometry.
+//!
+//! A slack fiber keeps its own length l (a driver output) between attachment points a, b
+//! closer than that (chord c = |b - a| < l). Its ends are threaded into the end caps
+//! (clamped), so its shape is the first clamped-clamped buckling mode in a plane through
+//! the chord: p(u) = a + u (b - a) + n (A / 2) (1 - cos 2 pi u), u in [0, 1], with n the
+//! bow direction (perpendicular to the chord). The polyline of N segments sampled at equal
+//! u has its amplitude A solved (Newton) so that the polyline's own length equals l; the
+//! continuous curve's arc length then agrees with l to well below 0.1 % (tested).
+//!
+//! The bow direction starts radially outward from the bundle axis and turns about the
+//! chord in steps until the fiber clears the other fibers (tubes of the braid radius at
+//! their own length), the end caps (the centre line stays outside them) and the rest of the
+//! rig (tendon, frame, arm: tube clearance), checked with parry3d distance queries behind
+//! an AABB filter. Shapes do not feed back into the physics (the driver models slackness);
+//! they are data the renderer draws, evaluated when asked for.
+
+use crate::driver::FiberOutput;
+use crate::error::{Result, TestbedError, positive};
+use crate::rig::{Chord, Rig};
+use rapier3d::glamx::DVec3;
+use rapier3d::parry::bounding_volume::{Aabb, BoundingVolume};
+use rapier3d::parry::query;
+use rapier3d::parry::shape::{Segment, Shape};
+use rapier3d::prelude::*;
+
+/// Parameters of the shape model.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BucklingParams {
+    /// Polyline segments per fiber.
+    pub segments: usize,
+    /// Extra clearance kept from other fibers and rig parts, m.
+    pub clearance: f64,
+    /// Step of the bow-plane search about the chord, deg.
+    pub plane_step_deg: f64,
+    /// Largest turn of the bow plane away from radial, deg.
+    pub max_plane_deg: f64,
+}
+
+impl Default for BucklingParams {
+    fn default() -> Self {
+        Self {
+            segments: 32,
+            clearance: 0.5e-3,
+            plane_step_deg: 15.0,
+            max_plane_deg: 90.0,
+        }
+    }
+}
+
+/// Shape of one fiber.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FiberShape {
+    /// Centre line from the upper to the lower attachment point, world, m.
+    pub points: Vec<DVec3>,
+    /// Own length the shape conserves, m.
+    pub own_length: f64,
+    /// Bow amplitude A (largest distance from the chord), m; 0 when taut.
+    pub amplitude: f64,
+    /// Unit bow direction (perpendicular to the chord).
+    pub bow_direction: DVec3,
+    /// Tube radius (braid radius at the own length), m.
+    pub radius: f64,
+    /// The fiber is slack (bowed).
+    pub slack: bool,
+    /// Smallest clearance found to other fibers and the rig, m (negative: interference).
+    pub min_clearance: f64,
+}
+
+/// Length of a polyline, m.
+pub fn polyline_length(points: &[DVec3]) -> f64 {
+    points.windows(2).map(|w| (w[1] - w[0]).length()).sum()
+}
+
+/// Arc length of the continuous first-mode curve of chord `c` and amplitude `a`
+/// (composite Simpson, `intervals` even), m.
+pub fn mode_arc_length(c: f64, a: f64, intervals: usize) -> f64 {
+    let n = intervals.max(2) & !1;
+    let f = |u: f64| {
+        let dw = a * std::f64::consts::PI * (2.0 * std::f64::consts::PI * u).sin();
+        (c * c + dw * dw).sqrt()
+    };
+    let h = 1.0 / n as f64;
+    let mut s = f(0.0) + f(1.0);
+    for k in 1..n {
+        s += if k % 2 == 1 { 4.0 } else { 2.0 } * f(k as f64 * h);
+    }
+    s * h / 3.0
+}
+
+/// Braid radius of a fiber at own length `l` (McKibben kinematics, Eq 1.8-1.9): with
+/// cos alpha = (l / l0) cos alpha0, r = r0 sin alpha / sin alpha0 (r0 for l >= l0).
+pub fn braid_radius(l: f64, l0: f64, r0: f64, alpha0: f64) -> f64 {
+    let c = (l / l0).min(1.0) * alpha0.cos();
+    r0 * (1.0 - c * c).max(0.0).sqrt() / alpha0.sin()
+}
+
+fn mode_offset(u: f64) -> f64 {
+    0.5 * (1.0 - (2.0 * std::f64::consts::PI * u).cos())
+}
+
+/// Polyline of the first clamped-clamped mode from `a` to `b` bowed along unit `n`
+/// (perpendicular to b - a) whose own length is `own_length`; returns the points and A.
+/// A chord at least as long as `own_length` gives the straight chord (A = 0).
+pub fn bowed_polyline(
+    a: DVec3,
+    b: DVec3,
+    own_length: f64,
+    n: DVec3,
+    segments: usize,
+) -> Result<(Vec<DVec3>, f64)> {
+    positive("own_length", own_length)?;
+    if segments < 4 {
+        return Err(TestbedError::invalid("segments", segments, "must be >= 4"));
+    }
+    let chord = b - a;
+    let c = chord.length();
+    if c.is_nan() || c <= 1e-9 {
+        return Err(TestbedError::invalid(
+            "chord",
+            c,
+            "attachment points coincide",
+        ));
+    }
+    let ns = segments as f64;
+    let dg: Vec<f64> = (0..segments)
+        .map(|k| mode_offset((k + 1) as f64 / ns) - mode_offset(k as f64 / ns))
+        .collect();
+    let h = c / ns;
+    let mut amp = 0.0;
+    if own_length > c {
+        // Newton on L(A) = sum sqrt(h^2 + A^2 dg^2) = l, from the small-amplitude estimate
+        // l - c = pi^2 A^2 / (4 c); L is convex and increasing, so Newton from either side
+        // converges monotonically after one step.
+        amp = 2.0 / std::f64::consts::PI * (c * (own_length - c)).sqrt();
+        for _ in 0..60 {
+            let (mut l, mut dl) = (0.0, 0.0);
+            for g in &dg {
+                let s = (h * h + amp * amp * g * g).sqrt();
+                l += s;
+                dl += amp * g * g / s;
+            }
+            let step = (l - own_length) / dl.max(1e-12);
+            amp -= step;
+            amp = amp.max(0.0);
+            if step.abs() < 1e-13 * own_length {
+                break;
+            }
+        }
+    }
+    let points = (0..=segments)
+        .map(|k| {
+            let u = k as f64 / ns;
+            a + chord * u + n * (amp * mode_offset(u))
+        })
+        .collect();
+    Ok((points, amp))
+}
+
+fn rotate_about(v: DVec3, axis: DVec3, angle: f64) -> DVec3 {
+    let (s, c) = angle.sin_cos();
+    v * c + axis.cross(v) * s + axis * axis.dot(v) * (1.0 - c)
+}
+
+fn any_perpendicular(e: DVec3) -> DVec3 {
+    let t = if e.x.abs() < 0.9 { DVec3::X } else { DVec3::Y };
+    (t - e * e.dot(t)).normalize()
+}
+
+/// Distance between segments [p0, p1] and [q0, q1] (closest points, clamped), m.
+pub fn segment_distance(p0: DVec3, p1: DVec3, q0: DVec3, q1: DVec3) -> f64 {
+    let d1 = p1 - p0;
+    let d2 = q1 - q0;
+    let r = p0 - q0;
+    let a = d1.dot(d1);
+    let e = d2.dot(d2);
+    let f = d2.dot(r);
+    let (s, t);
+    if a <= 1e-18 && e <= 1e-18 {
+        return r.length();
+    }
+    if a <= 1e-18 {
+        s = 0.0;
+        t = (f / e).clamp(0.0, 1.0);
+    } else {
+        let c = d1.dot(r);
+        if e <= 1e-18 {
+            t = 0.0;
+            s = (-c / a).clamp(0.0, 1.0);
+        } else {
+            let b = d1.dot(d2);
+            let denom = a * e - b * b;
+            let mut s0 = if denom > 1e-18 {
+                ((b * f - c * e) / denom).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            let mut t0 = (b * s0 + f) / e;
+            if t0 < 0.0 {
+                t0 = 0.0;
+                s0 = (-c / a).clamp(0.0, 1.0);
+            } else if t0 > 1.0 {
+                t0 = 1.0;
+                s0 = ((b - c) / a).clamp(0.0, 1.0);
+            }
+            s = s0;
+            t = t0;
+        }
+    }
+    ((p0 + d1 * s) - (q0 + d2 * t)).length()
+}
+
+/// A rig part a fiber must clear.
+struct Obstacle {
+    shape: SharedShape,
+    pose: Pose,
+    aabb: Aabb,
+    /// An end cap: only the fiber's centre line must stay outside (its ends sit on it).
+    is_cap: bool,
+}
+
+fn f32v(v: DVec3) -> Vector {
+    Vector::new(v.x as Real, v.y as Real, v.z as Real)
+}
+
+/// Computes the shapes of all fibers of a rig.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BundleShaper {
+    /// Shape parameters.
+    pub params: BucklingParams,
+    rest_length: f64,
+    rest_radius: f64,
+    alpha0: f64,
+}
+
+impl BundleShaper {
+    /// A shaper for `rig`'s bundle (dimensions from its sidecar).
+    pub fn new(rig: &Rig, params: BucklingParams) -> Result<Self> {
+        if params.segments < 4 {
+            return Err(TestbedError::invalid(
+                "segments",
+                params.segments,
+                "must be >= 4",
+            ));
+        }
+        crate::error::non_negative("clearance", params.clearance)?;
+        positive("plane_step_deg", params.plane_step_deg)?;
+        crate::error::non_negative("max_plane_deg", params.max_plane_deg)?;
+        let b = &rig.sidecar().bundle;
+        Ok(Self {
+            params,
+            rest_length: b.active_length,
+            rest_radius: b.rest_radius,
+            alpha0: b.rest_braid_angle_deg.to_radians(),
+        })
+    }
+
+    fn obstacles(rig: &Rig) -> Vec<Obstacle> {
+        let bodies = rig.bodies();
+        rig.world
+            .colliders
+            .iter()
+            .map(|(_, c)| {
+                let parent = c.parent();
+                let is_cap = parent == Some(bodies.upper_cap) || parent == Some(bodies.lower_cap);
+                Obstacle {
+                    shape: c.shared_shape().clone(),
+                    pose: *c.position(),
+                    aabb: c.compute_aabb(),
+                    is_cap,
+                }
+            })
+            .collect()
+    }
+
+    /// Shapes of every fiber from this step's chords and driver outputs (same order).
+    pub fn shapes(
+        &self,
+        rig: &Rig,
+        chords: &[Chord],
+        outputs: &[FiberOutput],
+    ) -> Result<Vec<FiberShape>> {
+        if chords.len() != outputs.len() {
+            return Err(TestbedError::invalid(
+                "outputs",
+                outputs.len(),
+                format!("need {} fibers", chords.len()),
+            ));
+        }
+        let obstacles = Self::obstacles(rig);
+        self.shapes_with(chords, outputs, &obstacles)
+    }
+
+    fn shapes_with(
+        &self,
+        chords: &[Chord],
+        outputs: &[FiberOutput],
+        obstacles: &[Obstacle],
+    ) -> Result<Vec<FiberShape>> {
+        let n = chords.len();
+        let mid = |f: fn(&Chord) -> DVec3| {
+            chords.iter().map(f).fold(DVec3::ZERO, |s, p| s + p) / n.max(1) as f64
+        };
+        let (axis_top, axis_bottom) = (mid(|c| c.upper), mid(|c| c.lower));
+        let axis_dir = (axis_bottom - axis_top).normalize_or_zero();
+        let p = &self.params;
+        // taut fibers first: straight tubes at their own length
+        let mut shapes: Vec<Option<FiberShape>> = vec![None; n];
+        for (i, (c, o)) in chords.iter().zip(outputs).enumerate() {
+            if !(o.slack && o.own_length > c.length) {
+                let radius =
+                    braid_radius(c.length, self.rest_length, self.rest_radius, self.alpha0);
+                let (points, _) = bowed_polyline(
+                    c.upper,
+                    c.lower,
+                    c.length,
+                    any_perpendicular((c.lower - c.upper).normalize()),
+                    p.segments,
+                )?;
+                shapes[i] = Some(FiberShape {
+                    points,
+                    own_length: c.length,
+                    amplitude: 0.0,
+                    bow_direction: DVec3::ZERO,
+                    radius,
+                    slack: false,
+                    min_clearance: f64::INFINITY,
+                });
+            }
+        }
+        for (i, (c, o)) in chords.iter().zip(outputs).enumerate() {
+            if shapes[i].is_some() {
+                continue;
+            }
+            crate::error::finite(&format!("fiber[{i}] own length"), o.own_length)?;
+            let e = (c.lower - c.upper).normalize();
+            let m = (c.upper + c.lower) * 0.5;
+            let rel = m - axis_top;
+            let radial = rel - axis_dir * axis_dir.dot(rel);
+            let radial = radial - e * e.dot(radial);
+            let n0 = if radial.length() > 1e-9 {
+                radial.normalize()
+            } else {
+                any_perpendicular(e)
+            };
+            let radius = braid_radius(
+                o.own_length,
+                self.rest_length,
+                self.rest_radius,
+                self.alpha0,
+            );
+            let steps = (p.max_plane_deg / p.plane_step_deg).floor() as i64;
+            let mut best: Option<FiberShape> = None;
+            for k in 0..=(2 * steps) {
+                let sign = if k % 2 == 1 { 1.0 } else { -1.0 };
+                let turn = sign * ((k + 1) / 2) as f64 * p.plane_step_deg.to_radians();
+                let dir = rotate_about(n0, e, turn);
+                let (points, amplitude) =
+                    bowed_polyline(c.upper, c.lower, o.own_length, dir, p.segments)?;
+                let margin = self.clearance(&points, radius, &shapes, obstacles);
+                let candidate = FiberShape {
+                    points,
+                    own_length: o.own_length,
+                    amplitude,
+                    bow_direction: dir,
+                    radius,
+                    slack: true,
+                    min_clearance: margin,
+                };
+                let done = margin >= 0.0;
+                if best.as_ref().is_none_or(|b| margin > b.min_clearance) {
+                    best = Some(candidate);
+                }
+                if done {
+                    break;
+                }
+            }
+            shapes[i] = best;
+        }
+        Ok(shapes
+            .into_iter()
+            .map(|s| s.expect("every fiber shaped"))
+            .collect())
+    }
+
+    /// Smallest clearance margin (m) of a candidate centre line against the fibers shaped
+    /// so far and the rig's parts; >= 0 means clear.
+    fn clearance(
+        &self,
+        points: &[DVec3],
+        radius: f64,
+        others: &[Option<FiberShape>],
+        obstacles: &[Obstacle],
+    ) -> f64 {
+        let p = &self.params;
+        let mut margin = f64::INFINITY;
+        let (mut lo, mut hi) = (points[0], points[0]);
+        for q in points {
+            lo = lo.min(*q);
+            hi = hi.max(*q);
+        }
+        for other in others.iter().flatten() {
+            let need = radius + other.radius + p.clearance;
+            for s in points.windows(2) {
+                for t in other.points.windows(2) {
+                    // cheap reject: segment bounding boxes apart by more than `need`
+                    let (a0, a1) = (s[0].min(s[1]), s[0].max(s[1]));
+                    let (b0, b1) = (t[0].min(t[1]), t[0].max(t[1]));
+                    let gap = (b0 - a1).max(a0 - b1).max(DVec3::ZERO).length();
+                    if gap >= need {
+                        margin = margin.min(gap - need);
+                        continue;
+                    }
+                    margin = margin.min(segment_distance(s[0], s[1], t[0], t[1]) - need);
+                }
+            }
+        }
+        let fiber_aabb = Aabb::new(f32v(lo), f32v(hi)).loosened((radius + p.clearance) as Real);
+        let last = points.len() - 1;
+        for obstacle in obstacles {
+            if !obstacle.aabb.intersects(&fiber_aabb) {
+                continue;
+            }
+            for (k, s) in points.windows(2).enumerate() {
+                // the first and last segments meet the end caps they are threaded into
+                if obstacle.is_cap && (k == 0 || k + 1 == last) {
+                    continue;
+                }
+                let need = if obstacle.is_cap {
+                    0.0
+                } else {
+                    radius + p.clearance
+                };
+                let seg = Segment::new(f32v(s[0]), f32v(s[1]));
+                let d = query::distance(
+                    &Pose::IDENTITY,
+                    &seg as &dyn Shape,
+                    &obstacle.pose,
+                    obstacle.shape.as_ref(),
+                )
+                .map(|d| d.distance as f64)
+                .unwrap_or(0.0);
+                margin = margin.min(d - need);
+            }
+        }
+        margin
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn segment_distance_matches_known_cases() {
+        let d = segment_distance(
+            DVec3::ZERO,
+            DVec3::X,
+            DVec3::new(0.5, 1.0, 0.0),
+            DVec3::new(0.5, 1.0, 1.0),
+        );
+        assert!((d - 1.0).abs() < 1e-12);
+        let d = segment_distance(
+            DVec3::ZERO,
+            DVec3::X,
+            DVec3::new(2.0, 0.0, 0.0),
+            DVec3::new(3.0, 0.0, 0.0),
+        );
+        assert!((d - 1.0).abs() < 1e-12);
+        let d = segment_distance(
+            DVec3::new(-1.0, 0.0, 0.0),
+            DVec3::X,
+            DVec3::new(0.0, -1.0, 0.5),
+            DVec3::new(0.0, 1.0, 0.5),
+        );
+        assert!((d - 0.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn braid_radius_grows_as_the_fiber_shortens() {
+        let (l0, r0, a0) = (0.1778, 0.00635, 29.7f64.to_radians());
+        assert!((braid_radius(l0, l0, r0, a0) - r0).abs() < 1e-15);
+        assert!((braid_radius(1.2 * l0, l0, r0, a0) - r0).abs() < 1e-15);
+        let r = braid_radius(0.854 * l0, l0, r0, a0);
+        // cos a = 0.854 cos 29.7 deg -> a = 42.1 deg, r = 6.35 sin 42.1 / sin 29.7 = 8.6 mm
+        assert!((r - 8.6e-3).abs() < 0.05e-3, "{r}");
+    }
+}

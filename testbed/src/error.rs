@@ -1,0 +1,94 @@
+//! Errors of the testbed: every variant names the file, link, joint or parameter at fault.
+
+use std::path::PathBuf;
+
+/// Result alias of the testbed.
+pub type Result<T> = std::result::Result<T, TestbedError>;
+
+/// What went wrong while loading or running the rig.
+#[derive(Debug, thiserror::Error)]
+pub enum TestbedError {
+    /// A file could not be read.
+    #[error("cannot read {path}: {source}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The underlying error.
+        source: std::io::Error,
+    },
+    /// The URDF file does not parse or lacks what the rig needs.
+    #[error("URDF {path}: {message}")]
+    Urdf {
+        /// The URDF file (or `<string>`).
+        path: PathBuf,
+        /// What is wrong.
+        message: String,
+    },
+    /// The muscle sidecar file does not parse (the message carries the line and column).
+    #[error("muscle sidecar {path}: {message}")]
+    Sidecar {
+        /// The sidecar file (or `<string>`).
+        path: PathBuf,
+        /// What is wrong.
+        message: String,
+    },
+    /// A parameter or input value is out of its domain.
+    #[error("invalid {name} = {value}: {reason}")]
+    Invalid {
+        /// The parameter.
+        name: String,
+        /// Its value, printed.
+        value: String,
+        /// The domain it violates.
+        reason: String,
+    },
+    /// A muscle driver failed (an FMU error, a driver that saw bad input).
+    #[error("muscle driver: {0}")]
+    Driver(String),
+}
+
+impl TestbedError {
+    /// An [`TestbedError::Invalid`] for `name`.
+    pub fn invalid(
+        name: impl Into<String>,
+        value: impl std::fmt::Display,
+        reason: impl Into<String>,
+    ) -> Self {
+        Self::Invalid {
+            name: name.into(),
+            value: value.to_string(),
+            reason: reason.into(),
+        }
+    }
+}
+
+/// `value` if finite, else an error naming `name`.
+pub fn finite(name: &str, value: f64) -> Result<f64> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(TestbedError::invalid(name, value, "must be finite"))
+    }
+}
+
+/// `value` if finite and > 0, else an error naming `name`.
+pub fn positive(name: &str, value: f64) -> Result<f64> {
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(TestbedError::invalid(name, value, "must be finite and > 0"))
+    }
+}
+
+/// `value` if finite and >= 0, else an error naming `name`.
+pub fn non_negative(name: &str, value: f64) -> Result<f64> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(value)
+    } else {
+        Err(TestbedError::invalid(
+            name,
+            value,
+            "must be finite and >= 0",
+        ))
+    }
+}

@@ -1,0 +1,22 @@
+//! # hydromuscle-testbed
+//!
+//! The robot-arm rig of the thesis (sec 2.5, 3.2) in rapier3d: loaded from `urdf/arm.urdf`
+//! and its muscle sidecar `urdf/muscles.toml`, driven per step by a [`driver::MuscleDriver`]
+//! (the `HydraulicMuscleBundle` FMU, or constant tensions for physics checks), with the
+//! buckled shapes of slack fibers computed as polylines for the renderer.
+
+#![warn(missing_docs)]
+
+pub mod buckling;
+pub mod driver;
+pub mod error;
+pub mod reduced_arm;
+pub mod rig;
+pub mod sidecar;
+pub mod testbed;
+
+pub use driver::{ConstantTension, DriverInputs, FiberOutput, MuscleDriver};
+pub use error::{Result, TestbedError};
+pub use rig::{Chord, Rig, RigOptions};
+pub use sidecar::MuscleSidecar;
+pub use testbed::Testbed;
