@@ -426,8 +426,10 @@ impl BundleShaper {
                 if obstacle.is_cap && (k == 0 || k + 1 == last) {
                     continue;
                 }
+                // parry reports 0 for touching and for penetrating shapes alike, so the
+                // centre line must stay a hair (1 um) off the caps
                 let need = if obstacle.is_cap {
-                    0.0
+                    1e-6
                 } else {
                     radius + p.clearance
                 };

@@ -408,6 +408,11 @@ impl Rig {
             rig.carriage_dynamics.friction = f;
         }
         rig.apply_joint_dynamics();
+        // rapier computes mass properties lazily at the first step; do it now so that the
+        // rig's masses can be read before stepping
+        for (_, body) in rig.world.bodies.iter_mut() {
+            body.recompute_mass_properties_from_colliders(&rig.world.colliders);
+        }
         let urdf_load = urdf_robot
             .links
             .iter()
@@ -588,7 +593,20 @@ impl Rig {
         }
         mb.forward_kinematics(&self.world.bodies, false);
         mb.update_rigid_bodies(&mut self.world.bodies, false);
+        self.sync_colliders();
         Ok(())
+    }
+
+    /// Moves every attached collider to its body's pose (rapier does it only while stepping),
+    /// so that geometry queries see a pose set by [`Rig::set_arm_state`].
+    fn sync_colliders(&mut self) {
+        let bodies = &self.world.bodies;
+        for (_, c) in self.world.colliders.iter_mut() {
+            if let (Some(parent), Some(rel)) = (c.parent(), c.position_wrt_parent().copied()) {
+                let pose = *bodies[parent].position() * rel;
+                c.set_position(pose);
+            }
+        }
     }
 
     /// Clamps the arm at `target` rad with a stiff position motor whose torque is limited to

@@ -1,0 +1,207 @@
+//! Dynamics against the analytic reduced arm: with a constant tension the rig follows the
+//! 1-DOF Lagrange equation of `ReducedArm` (a pendulum with the carriage's inertia
+//! R^2 cos^2 theta), conserves T + V - F R sin theta without damping, loses it with damping,
+//! and keeps its pivot and yoke closed.
+
+use hydromuscle_testbed::reduced_arm::ReducedArm;
+use hydromuscle_testbed::*;
+
+struct Run {
+    max_angle_error: f64,
+    max_energy_drift: f64,
+    max_pivot_error: f64,
+    max_yoke_error: f64,
+    final_angle: f64,
+}
+
+fn compare(
+    load: f64,
+    theta0_deg: f64,
+    tension_fraction: f64,
+    dt: f64,
+    seconds: f64,
+    options: RigOptions,
+) -> Run {
+    let rig = Rig::thesis(RigOptions {
+        load_mass: Some(load),
+        initial_angle: Some(theta0_deg.to_radians()),
+        dt,
+        ..options
+    })
+    .unwrap();
+    let model = ReducedArm::from_rig(&rig);
+    let f = tension_fraction * 9.81 * load * 0.46 / 0.0356;
+    let mut tb =
+        Testbed::new(rig, ConstantTension::recruited(f, 6, 2, 3, 0.1778).unwrap()).unwrap();
+    let (mut th, mut w) = (theta0_deg.to_radians(), 0.0);
+    let e0 = model.energy(th, w, f);
+    let scale = (model.potential(th) - model.potential(th - 0.3))
+        .abs()
+        .max(1.0);
+    let mut run = Run {
+        max_angle_error: 0.0,
+        max_energy_drift: 0.0,
+        max_pivot_error: 0.0,
+        max_yoke_error: 0.0,
+        final_angle: th,
+    };
+    let steps = (seconds / dt).round() as usize;
+    for _ in 0..steps {
+        tb.step().unwrap();
+        // reference: RK4 with 10 substeps per physics step
+        for _ in 0..10 {
+            (th, w) = model.rk4_step(th, w, f, dt / 10.0);
+        }
+        let r = tb.rig();
+        run.max_angle_error = run.max_angle_error.max((r.arm_angle() - th).abs());
+        run.max_energy_drift = run
+            .max_energy_drift
+            .max((model.energy(r.arm_angle(), r.arm_rate(), f) - e0).abs() / scale);
+        run.max_pivot_error = run.max_pivot_error.max(r.pivot_error());
+        run.max_yoke_error = run.max_yoke_error.max(r.yoke_error().abs());
+        run.final_angle = r.arm_angle();
+    }
+    eprintln!(
+        "load {load} theta0 {theta0_deg} frac {tension_fraction} dt {dt}: angle err {:.3e} rad, energy drift {:.3e}, pivot {:.1e} m, yoke {:.1e} m, final {:.2} deg",
+        run.max_angle_error,
+        run.max_energy_drift,
+        run.max_pivot_error,
+        run.max_yoke_error,
+        run.final_angle.to_degrees()
+    );
+    run
+}
+
+#[test]
+fn reduced_model_is_balanced_like_the_urdf_says() {
+    let rig = Rig::thesis(RigOptions {
+        load_mass: Some(0.0),
+        ..RigOptions::default()
+    })
+    .unwrap();
+    let m = ReducedArm::from_rig(&rig);
+    // counterweight balances the arm and the carriage: M_a x_a + m_c R = 0
+    assert!(
+        (m.arm_mass * m.arm_com_x + m.carriage_mass * m.lever_arm).abs() < 1e-5,
+        "{m:?}"
+    );
+    assert!((m.carriage_mass - 0.420156).abs() < 1e-4);
+}
+
+#[test]
+fn falling_arm_follows_the_analytic_pendulum() {
+    // 90 % of the static tension at 4.54 kg from +5 deg: the arm sinks under 10 % of the load
+    let run = compare(4.54, 5.0, 0.9, 1e-3, 0.6, RigOptions::frictionless());
+    assert!(
+        run.final_angle < 0.0,
+        "the arm must fall: {}",
+        run.final_angle
+    );
+    assert!(
+        run.max_angle_error < 1e-3,
+        "angle error {} rad",
+        run.max_angle_error
+    );
+    assert!(
+        run.max_energy_drift < 2e-3,
+        "energy drift {}",
+        run.max_energy_drift
+    );
+    assert!(
+        run.max_pivot_error < 1e-6,
+        "pivot error {}",
+        run.max_pivot_error
+    );
+    assert!(
+        run.max_yoke_error < 1e-5,
+        "yoke error {}",
+        run.max_yoke_error
+    );
+}
+
+#[test]
+fn free_fall_without_tension_matches_and_conserves_energy() {
+    let run = compare(2.27, 5.0, 0.0, 1e-3, 0.25, RigOptions::frictionless());
+    assert!(run.final_angle < (-10f64).to_radians());
+    assert!(
+        run.max_angle_error < 1.5e-3,
+        "angle error {} rad",
+        run.max_angle_error
+    );
+    assert!(
+        run.max_energy_drift < 5e-3,
+        "energy drift {}",
+        run.max_energy_drift
+    );
+    assert!(
+        run.max_yoke_error < 1e-5,
+        "yoke error {}",
+        run.max_yoke_error
+    );
+}
+
+#[test]
+fn lifting_arm_follows_the_analytic_pendulum() {
+    let run = compare(9.07, -35.0, 1.1, 1e-3, 0.5, RigOptions::frictionless());
+    assert!(run.final_angle > (-35f64).to_radians());
+    assert!(
+        run.max_angle_error < 1e-3,
+        "angle error {} rad",
+        run.max_angle_error
+    );
+    assert!(
+        run.max_yoke_error < 1e-5,
+        "yoke error {}",
+        run.max_yoke_error
+    );
+}
+
+#[test]
+fn error_converges_at_first_order_in_the_step() {
+    let coarse = compare(4.54, 5.0, 0.8, 2e-3, 0.4, RigOptions::frictionless());
+    let fine = compare(4.54, 5.0, 0.8, 0.5e-3, 0.4, RigOptions::frictionless());
+    // rapier's symplectic Euler is first order: a 4x smaller step cuts the error ~4x
+    let ratio = coarse.max_angle_error / fine.max_angle_error;
+    assert!(
+        ratio > 2.5,
+        "{} vs {}: ratio {ratio}",
+        coarse.max_angle_error,
+        fine.max_angle_error
+    );
+}
+
+#[test]
+fn joint_damping_dissipates_energy() {
+    let options = RigOptions {
+        elbow_damping_friction: Some((0.5, 0.0)),
+        carriage_damping_friction: Some((0.0, 0.0)),
+        ..RigOptions::default()
+    };
+    let rig = Rig::thesis(RigOptions {
+        load_mass: Some(4.54),
+        initial_angle: Some(5f64.to_radians()),
+        ..options
+    })
+    .unwrap();
+    let model = ReducedArm::from_rig(&rig);
+    assert_eq!(model.damping, 0.5);
+    let f = 0.9 * 9.81 * 4.54 * 0.46 / 0.0356;
+    let mut tb =
+        Testbed::new(rig, ConstantTension::recruited(f, 6, 2, 3, 0.1778).unwrap()).unwrap();
+    let (mut th, mut w) = (5f64.to_radians(), 0.0);
+    let e0 = model.energy(th, w, f);
+    let mut max_err: f64 = 0.0;
+    for _ in 0..400 {
+        tb.step().unwrap();
+        for _ in 0..10 {
+            (th, w) = model.rk4_step(th, w, f, 1e-4);
+        }
+        max_err = max_err.max((tb.rig().arm_angle() - th).abs());
+    }
+    let r = tb.rig();
+    assert!(
+        model.energy(r.arm_angle(), r.arm_rate(), f) < e0 - 1e-3,
+        "damping must remove energy"
+    );
+    assert!(max_err < 2e-3, "damped angle error {max_err}");
+}
