@@ -18,7 +18,7 @@ fn f32v(v: DVec3) -> Vector {
 
 proptest! {
     #[test]
-    fn polyline_and_curve_keep_the_own_length(c in 0.05f64..0.3, ratio in 1.0f64..1.5, az in 0.0f64..6.28) {
+    fn polyline_and_curve_keep_the_own_length(c in 0.05f64..0.3, ratio in 1.0f64..1.5, az in 0.0f64..std::f64::consts::TAU) {
         let a = DVec3::new(0.01, -0.02, 0.3);
         let b = a - DVec3::Z * c;
         let n = DVec3::new(az.cos(), az.sin(), 0.0);
