@@ -210,6 +210,41 @@ pub fn segment_distance(p0: DVec3, p1: DVec3, q0: DVec3, q1: DVec3) -> f64 {
     ((p0 + d1 * s) - (q0 + d2 * t)).length()
 }
 
+/// Bounding box of a run of polyline points `first..=last`.
+struct ChunkBox {
+    lo: DVec3,
+    hi: DVec3,
+    first: usize,
+    last: usize,
+}
+
+/// Boxes of chunks of 4 segments along a polyline.
+fn chunk_boxes(points: &[DVec3]) -> Vec<ChunkBox> {
+    let mut out = Vec::with_capacity(points.len() / 4 + 1);
+    let mut first = 0;
+    while first + 1 < points.len() {
+        let last = (first + 4).min(points.len() - 1);
+        let (mut lo, mut hi) = (points[first], points[first]);
+        for q in &points[first..=last] {
+            lo = lo.min(*q);
+            hi = hi.max(*q);
+        }
+        out.push(ChunkBox {
+            lo,
+            hi,
+            first,
+            last,
+        });
+        first = last;
+    }
+    out
+}
+
+/// Distance between two axis-aligned boxes (0 when they overlap), m.
+fn box_gap(a_lo: DVec3, a_hi: DVec3, b_lo: DVec3, b_hi: DVec3) -> f64 {
+    (b_lo - a_hi).max(a_lo - b_hi).max(DVec3::ZERO).length()
+}
+
 /// A rig part a fiber must clear.
 struct Obstacle {
     shape: SharedShape,
@@ -399,19 +434,23 @@ impl BundleShaper {
             lo = lo.min(*q);
             hi = hi.max(*q);
         }
+        let mine = chunk_boxes(points);
         for other in others.iter().flatten() {
             let need = radius + other.radius + p.clearance;
-            for s in points.windows(2) {
-                for t in other.points.windows(2) {
-                    // cheap reject: segment bounding boxes apart by more than `need`
-                    let (a0, a1) = (s[0].min(s[1]), s[0].max(s[1]));
-                    let (b0, b1) = (t[0].min(t[1]), t[0].max(t[1]));
-                    let gap = (b0 - a1).max(a0 - b1).max(DVec3::ZERO).length();
+            let theirs = chunk_boxes(&other.points);
+            for a in &mine {
+                for b in &theirs {
+                    // cheap reject: chunk bounding boxes apart by at least `need`
+                    let gap = box_gap(a.lo, a.hi, b.lo, b.hi);
                     if gap >= need {
                         margin = margin.min(gap - need);
                         continue;
                     }
-                    margin = margin.min(segment_distance(s[0], s[1], t[0], t[1]) - need);
+                    for s in points[a.first..=a.last].windows(2) {
+                        for t in other.points[b.first..=b.last].windows(2) {
+                            margin = margin.min(segment_distance(s[0], s[1], t[0], t[1]) - need);
+                        }
+                    }
                 }
             }
         }
@@ -421,18 +460,23 @@ impl BundleShaper {
             if !obstacle.aabb.intersects(&fiber_aabb) {
                 continue;
             }
+            // parry reports 0 for touching and for penetrating shapes alike, so the centre
+            // line must stay a hair (1 um) off the caps
+            let need = if obstacle.is_cap {
+                1e-6
+            } else {
+                radius + p.clearance
+            };
             for (k, s) in points.windows(2).enumerate() {
                 // the first and last segments meet the end caps they are threaded into
                 if obstacle.is_cap && (k == 0 || k + 1 == last) {
                     continue;
                 }
-                // parry reports 0 for touching and for penetrating shapes alike, so the
-                // centre line must stay a hair (1 um) off the caps
-                let need = if obstacle.is_cap {
-                    1e-6
-                } else {
-                    radius + p.clearance
-                };
+                let seg_box =
+                    Aabb::new(f32v(s[0].min(s[1])), f32v(s[0].max(s[1]))).loosened(need as Real);
+                if !obstacle.aabb.intersects(&seg_box) {
+                    continue;
+                }
                 let seg = Segment::new(f32v(s[0]), f32v(s[1]));
                 let d = query::distance(
                     &Pose::IDENTITY,

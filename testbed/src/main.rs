@@ -1,0 +1,148 @@
+//! `hydromuscle-testbed`: command line of the rapier rig.
+//!
+//! - `bench`: steps per second of the full rig (six fibers, constant tensions, buckled
+//!   shapes of the slack fibers), headless on one core;
+//! - `hold`: the equilibrium tension at each thesis load and angle against m g L / R.
+
+use clap::{Parser, Subcommand};
+use hydromuscle_testbed::buckling::{BucklingParams, BundleShaper, polyline_length};
+use hydromuscle_testbed::*;
+use std::process::ExitCode;
+use std::time::Instant;
+
+#[derive(Parser)]
+#[command(
+    name = "hydromuscle-testbed",
+    about = "rapier3d testbed of the thesis's robot-arm rig"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Print steps per second of the full rig with constant tensions.
+    Bench {
+        /// Timed steps (after as many warm-up steps).
+        #[arg(long, default_value_t = 20_000)]
+        steps: usize,
+        /// Physics step, s.
+        #[arg(long, default_value_t = 1e-3)]
+        dt: f64,
+    },
+    /// Find the equilibrium bundle tension at each load and angle (bisection) and compare it
+    /// with m g L / R.
+    Hold,
+}
+
+fn bench(steps: usize, dt: f64) -> Result<()> {
+    // 2.27 kg held by unit 0 alone at +5 deg: units 1 and 2 slack and buckled
+    let load = 2.27;
+    let rig = Rig::thesis(RigOptions {
+        dt,
+        load_mass: Some(load),
+        initial_angle: Some(5f64.to_radians()),
+        ..RigOptions::default()
+    })?;
+    let f = rig.sidecar().static_tension(load, rig.gravity());
+    let driver = ConstantTension::recruited(f, 6, 2, 1, rig.sidecar().bundle.active_length)?;
+    let mut tb = Testbed::new(rig, driver)?;
+    let shaper = BundleShaper::new(tb.rig(), BucklingParams::default())?;
+    tb.run(steps)?;
+    let start = Instant::now();
+    tb.run(steps)?;
+    let physics = start.elapsed().as_secs_f64() / steps as f64;
+    let shape_calls = (steps / 10).max(100);
+    let start = Instant::now();
+    let mut arc_err: f64 = 0.0;
+    let mut slack = 0;
+    for _ in 0..shape_calls {
+        let shapes = shaper.shapes(tb.rig(), tb.chords(), tb.outputs())?;
+        for s in shapes.iter().filter(|s| s.slack) {
+            arc_err = arc_err.max((polyline_length(&s.points) / s.own_length - 1.0).abs());
+        }
+        slack = shapes.iter().filter(|s| s.slack).count();
+    }
+    let shape = start.elapsed().as_secs_f64() / shape_calls as f64;
+    let both = physics + shape;
+    println!(
+        "rig: 6 fibers ({slack} slack), dt = {} ms, constant tensions, one core",
+        dt * 1e3
+    );
+    println!(
+        "physics step:             {:8.2} us  ({:9.0} steps/s, {:6.1}x real time)",
+        physics * 1e6,
+        1.0 / physics,
+        dt / physics
+    );
+    println!(
+        "buckled shapes (all 6):   {:8.2} us per evaluation (max arc-length error {:.2e})",
+        shape * 1e6,
+        arc_err
+    );
+    println!(
+        "physics + shapes each step: {:6.2} us  ({:9.0} steps/s, {:6.1}x real time)",
+        both * 1e6,
+        1.0 / both,
+        dt / both
+    );
+    println!(
+        "angle after {:.1} s: {:.4} deg",
+        tb.time(),
+        tb.rig().arm_angle().to_degrees()
+    );
+    Ok(())
+}
+
+fn drift(load: f64, theta: f64, tension: f64) -> Result<f64> {
+    let rig = Rig::thesis(RigOptions {
+        load_mass: Some(load),
+        initial_angle: Some(theta),
+        ..RigOptions::frictionless()
+    })?;
+    let mut tb = Testbed::new(rig, ConstantTension::recruited(tension, 6, 2, 3, 0.1778)?)?;
+    tb.run(200)?;
+    Ok(tb.rig().arm_angle() - theta)
+}
+
+fn hold() -> Result<()> {
+    println!("load kg  angle deg   m g L / R N   equilibrium N   error %");
+    let mut worst: f64 = 0.0;
+    for load in [2.27, 4.54, 6.80, 9.07] {
+        for deg in [-25.0, -10.0, 5.0] {
+            let theta = f64::to_radians(deg);
+            let f0 = load * 9.81 * 0.46 / 0.0356;
+            let (mut lo, mut hi) = (0.95 * f0, 1.05 * f0);
+            for _ in 0..30 {
+                let mid = 0.5 * (lo + hi);
+                if drift(load, theta, mid)? > 0.0 {
+                    hi = mid;
+                } else {
+                    lo = mid;
+                }
+            }
+            let eq = 0.5 * (lo + hi);
+            let err = (eq / f0 - 1.0) * 100.0;
+            worst = worst.max(err.abs());
+            println!("{load:7.2}  {deg:9.1}   {f0:11.2}   {eq:13.3}   {err:+8.4}");
+        }
+    }
+    println!("largest error: {worst:.4} % (must be < 1 %)");
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Bench { steps, dt } => bench(steps, dt),
+        Command::Hold => hold(),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
