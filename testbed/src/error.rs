@@ -42,6 +42,14 @@ pub enum TestbedError {
         /// The domain it violates.
         reason: String,
     },
+    /// An FMU archive is unsafe, incomplete or lacks a binary for this platform.
+    #[error("FMU {path}: {message}")]
+    Fmu {
+        /// The archive (or the folder it was unpacked into).
+        path: PathBuf,
+        /// What is wrong.
+        message: String,
+    },
     /// A muscle driver failed (an FMU error, a driver that saw bad input).
     #[error("muscle driver: {0}")]
     Driver(String),

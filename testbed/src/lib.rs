@@ -10,6 +10,7 @@
 pub mod buckling;
 pub mod driver;
 pub mod error;
+pub mod fmu_archive;
 pub mod reduced_arm;
 pub mod rig;
 pub mod sidecar;
