@@ -25,7 +25,7 @@ pub struct DriverInputs<'a> {
 /// One fiber's driver output.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct FiberOutput {
-    /// Tension, N (>= 0).
+    /// Tension, N (negative: the slack fiber pushes, post-buckling).
     pub tension: f64,
     /// Own (arc) length of the fiber, m: equal to the chord when taut, longer when slack.
     pub own_length: f64,

@@ -11,6 +11,7 @@ pub mod buckling;
 pub mod driver;
 pub mod error;
 pub mod fmu_archive;
+pub mod fmu_driver;
 pub mod reduced_arm;
 pub mod rig;
 pub mod sidecar;

@@ -677,9 +677,10 @@ impl Rig {
         }
     }
 
-    /// Applies tension `tensions[i]` (N, >= 0) of fiber `i` at both of its attachment
-    /// points along the chord: the lower cap is pulled up towards the upper cap and the
-    /// upper cap down. `chords` must come from [`Rig::chords`] of this step.
+    /// Applies tension `tensions[i]` (N) of fiber `i` at both of its attachment points
+    /// along the chord: the lower cap is pulled up towards the upper cap and the upper cap
+    /// down. A negative value pushes the caps apart (the post-buckling resistive force of
+    /// a slack fiber, if the driver models one). `chords` must come from [`Rig::chords`] of this step.
     pub fn apply_tensions(&mut self, chords: &[Chord], tensions: &[f64]) -> Result<()> {
         if chords.len() != self.fiber_count() || tensions.len() != self.fiber_count() {
             return Err(TestbedError::invalid(
@@ -689,11 +690,11 @@ impl Rig {
             ));
         }
         for (i, (c, &t)) in chords.iter().zip(tensions).enumerate() {
-            if !(t.is_finite() && t >= 0.0) {
+            if !t.is_finite() {
                 return Err(TestbedError::invalid(
                     format!("fiber[{i}] tension"),
                     t,
-                    "must be finite and >= 0 N",
+                    "must be finite",
                 ));
             }
             if c.length <= 0.0 || t == 0.0 {

@@ -1,0 +1,318 @@
+//! [`FmuDriver`]: the `HydraulicMuscleBundle` FMU as a [`MuscleDriver`], imported through
+//! the `fmi` crate 0.8 (FMI 3.0 by default, FMI 2.0 selectable), in external-plant mode.
+//!
+//! The archive is unpacked by [`crate::fmu_archive::unpack`] (which rejects escaping
+//! entries and missing binaries) into a temporary folder the import owns. Per step the
+//! driver writes `angle`, `angular_rate`, `fiber[k].chord_input` and
+//! `fiber[k].chord_rate_input`, calls `doStep`, and reads `fiber[k].tension`,
+//! `fiber[k].own_length` and `fiber[k].slack` (names are looked up in the model
+//! description, so a renamed variable is an error naming it). Instances of the `fmi` crate
+//! are not `Send`: a driver lives on the thread that made it.
+
+use crate::driver::{DriverInputs, FiberOutput, MuscleDriver};
+use crate::error::{Result, TestbedError};
+use crate::fmu_archive::{FmiVersion, unpack};
+use fmi::fmi2::import::Fmi2Import;
+use fmi::fmi2::instance::{CoSimulation as _, Common as _};
+use fmi::fmi3::import::Fmi3Import;
+use fmi::fmi3::{CoSimulation as _, Common as _, Fmi3Model as _, GetSet as _};
+use fmi::traits::FmiImport;
+use std::path::{Path, PathBuf};
+
+/// A start value for an FMU parameter.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ParamValue {
+    /// Real / Float64.
+    Real(f64),
+    /// Integer / Int32 (modes, counts).
+    Integer(i32),
+    /// Boolean.
+    Boolean(bool),
+}
+
+/// How to import the FMU.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FmuDriverOptions {
+    /// FMI version the archive must have.
+    pub version: FmiVersion,
+    /// Parameters set before initialisation (e.g. `arm.load_mass`, `controller.mode`).
+    /// `plant.mode = 0` and `plant.external_chords = true` are always set.
+    pub parameters: Vec<(String, ParamValue)>,
+    /// Instance name for the FMU's log.
+    pub instance_name: String,
+}
+
+impl Default for FmuDriverOptions {
+    fn default() -> Self {
+        Self {
+            version: FmiVersion::Fmi3,
+            parameters: Vec::new(),
+            instance_name: "hydromuscle-testbed".into(),
+        }
+    }
+}
+
+enum Backend {
+    Fmi2 {
+        inst: Box<fmi::fmi2::instance::InstanceCS>,
+        _import: Box<Fmi2Import>,
+    },
+    Fmi3 {
+        inst: Box<fmi::fmi3::instance::InstanceCS>,
+        _import: Box<Fmi3Import>,
+    },
+}
+
+struct Refs {
+    angle: u32,
+    rate: u32,
+    chord: Vec<u32>,
+    chord_rate: Vec<u32>,
+    tension: Vec<u32>,
+    own_length: Vec<u32>,
+    slack: Vec<u32>,
+}
+
+/// The FMU as a muscle driver.
+pub struct FmuDriver {
+    backend: Backend,
+    refs: Refs,
+    archive: PathBuf,
+    time: f64,
+    real_in: Vec<f64>,
+    real_in_refs: Vec<u32>,
+    real_out: Vec<f64>,
+    real_out_refs: Vec<u32>,
+}
+
+fn err(archive: &Path, message: impl Into<String>) -> TestbedError {
+    TestbedError::Fmu {
+        path: archive.to_path_buf(),
+        message: message.into(),
+    }
+}
+
+impl FmuDriver {
+    /// Unpacks, imports and initialises `archive` for a bundle of `fibers` fibers.
+    pub fn open(archive: &Path, fibers: usize, options: &FmuDriverOptions) -> Result<Self> {
+        let dir = tempfile::Builder::new()
+            .prefix("hydromuscle-fmu")
+            .tempdir()
+            .map_err(|source| TestbedError::Io {
+                path: std::env::temp_dir(),
+                source,
+            })?;
+        let unpacked = unpack(archive, dir.path())?;
+        if unpacked.version != options.version {
+            return Err(err(
+                archive,
+                format!(
+                    "is {:?}, {:?} was asked for",
+                    unpacked.version, options.version
+                ),
+            ));
+        }
+        let xml =
+            std::fs::read_to_string(dir.path().join("modelDescription.xml")).map_err(|source| {
+                TestbedError::Io {
+                    path: dir.path().join("modelDescription.xml"),
+                    source,
+                }
+            })?;
+        let mut params = vec![
+            ("plant.mode".to_string(), ParamValue::Integer(0)),
+            (
+                "plant.external_chords".to_string(),
+                ParamValue::Boolean(true),
+            ),
+        ];
+        params.extend(options.parameters.iter().cloned());
+        let fmi_err = |what: &str, e: &dyn std::fmt::Display| err(archive, format!("{what}: {e}"));
+        let (backend, refs) = match options.version {
+            FmiVersion::Fmi2 => {
+                let import = Fmi2Import::new(dir, &xml)
+                    .map_err(|e| fmi_err("parsing the FMI 2 model description", &e))?;
+                let md = import.model_description();
+                let vr = |name: &str| -> Result<u32> {
+                    md.model_variables
+                        .variables
+                        .iter()
+                        .find(|v| v.name == name)
+                        .map(|v| v.value_reference)
+                        .ok_or_else(|| err(archive, format!("no variable `{name}`")))
+                };
+                let refs = Self::refs(fibers, &vr)?;
+                let typed: Vec<(u32, ParamValue)> = params
+                    .iter()
+                    .map(|(n, v)| vr(n).map(|r| (r, v.clone())))
+                    .collect::<Result<_>>()?;
+                let mut inst = import
+                    .instantiate_cs(&options.instance_name, false, false)
+                    .map_err(|e| fmi_err("instantiating", &e))?;
+                for ((r, v), (name, _)) in typed.iter().zip(&params) {
+                    let status = match v {
+                        ParamValue::Real(x) => inst.set_real(&[*r], &[*x]).map(|_| ()),
+                        ParamValue::Integer(x) => inst.set_integer(&[*r], &[*x]).map(|_| ()),
+                        ParamValue::Boolean(x) => inst.set_boolean(&[*r], &[*x as i32]).map(|_| ()),
+                    };
+                    status.map_err(|e| fmi_err(&format!("setting `{name}`"), &format!("{e:?}")))?;
+                }
+                inst.setup_experiment(None, 0.0, None)
+                    .map_err(|e| fmi_err("setupExperiment", &format!("{e:?}")))?;
+                inst.enter_initialization_mode()
+                    .map_err(|e| fmi_err("enterInitializationMode", &format!("{e:?}")))?;
+                inst.exit_initialization_mode()
+                    .map_err(|e| fmi_err("exitInitializationMode", &format!("{e:?}")))?;
+                (
+                    Backend::Fmi2 {
+                        inst: Box::new(inst),
+                        _import: Box::new(import),
+                    },
+                    refs,
+                )
+            }
+            FmiVersion::Fmi3 => {
+                let import = Fmi3Import::new(dir, &xml)
+                    .map_err(|e| fmi_err("parsing the FMI 3 model description", &e))?;
+                let md = import.model_description();
+                let vr = |name: &str| -> Result<u32> {
+                    md.model_variables
+                        .find_by_name(name)
+                        .map(|v| v.value_reference())
+                        .ok_or_else(|| err(archive, format!("no variable `{name}`")))
+                };
+                let refs = Self::refs(fibers, &vr)?;
+                let typed: Vec<(u32, ParamValue)> = params
+                    .iter()
+                    .map(|(n, v)| vr(n).map(|r| (r, v.clone())))
+                    .collect::<Result<_>>()?;
+                let mut inst = import
+                    .instantiate_cs(&options.instance_name, false, false, false, false, &[])
+                    .map_err(|e| fmi_err("instantiating", &e))?;
+                for ((r, v), (name, _)) in typed.iter().zip(&params) {
+                    let status = match v {
+                        ParamValue::Real(x) => inst.set_float64(&[*r], &[*x]).map(|_| ()),
+                        ParamValue::Integer(x) => inst.set_int32(&[*r], &[*x]).map(|_| ()),
+                        ParamValue::Boolean(x) => inst.set_boolean(&[*r], &[*x]).map(|_| ()),
+                    };
+                    status.map_err(|e| fmi_err(&format!("setting `{name}`"), &format!("{e:?}")))?;
+                }
+                inst.enter_initialization_mode(None, 0.0, None)
+                    .map_err(|e| fmi_err("enterInitializationMode", &format!("{e:?}")))?;
+                inst.exit_initialization_mode()
+                    .map_err(|e| fmi_err("exitInitializationMode", &format!("{e:?}")))?;
+                (
+                    Backend::Fmi3 {
+                        inst: Box::new(inst),
+                        _import: Box::new(import),
+                    },
+                    refs,
+                )
+            }
+        };
+        let mut real_in_refs = vec![refs.angle, refs.rate];
+        real_in_refs.extend(&refs.chord);
+        real_in_refs.extend(&refs.chord_rate);
+        let mut real_out_refs = refs.tension.clone();
+        real_out_refs.extend(&refs.own_length);
+        Ok(Self {
+            backend,
+            archive: archive.to_path_buf(),
+            time: 0.0,
+            real_in: vec![0.0; real_in_refs.len()],
+            real_in_refs,
+            real_out: vec![0.0; real_out_refs.len()],
+            real_out_refs,
+            refs,
+        })
+    }
+
+    fn refs(fibers: usize, vr: &dyn Fn(&str) -> Result<u32>) -> Result<Refs> {
+        let per = |f: &str| {
+            (1..=fibers)
+                .map(|k| vr(&format!("fiber[{k}].{f}")))
+                .collect::<Result<Vec<_>>>()
+        };
+        Ok(Refs {
+            angle: vr("angle")?,
+            rate: vr("angular_rate")?,
+            chord: per("chord_input")?,
+            chord_rate: per("chord_rate_input")?,
+            tension: per("tension")?,
+            own_length: per("own_length")?,
+            slack: per("slack")?,
+        })
+    }
+
+    /// FMU time, s.
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+}
+
+impl MuscleDriver for FmuDriver {
+    fn fiber_count(&self) -> usize {
+        self.refs.tension.len()
+    }
+
+    fn step(&mut self, inputs: &DriverInputs<'_>, out: &mut [FiberOutput]) -> Result<()> {
+        let n = self.fiber_count();
+        if inputs.chords.len() != n || inputs.chord_rates.len() != n || out.len() != n {
+            return Err(TestbedError::invalid(
+                "chords",
+                inputs.chords.len(),
+                format!("the FMU drives {n} fibers"),
+            ));
+        }
+        self.real_in[0] = inputs.joint_angle;
+        self.real_in[1] = inputs.joint_rate;
+        self.real_in[2..2 + n].copy_from_slice(inputs.chords);
+        self.real_in[2 + n..].copy_from_slice(inputs.chord_rates);
+        let archive = self.archive.clone();
+        let e = |what: &str, x: &dyn std::fmt::Debug| {
+            err(&archive, format!("{what} at t = {} s: {x:?}", self.time))
+        };
+        let mut slack = vec![false; n];
+        match &mut self.backend {
+            Backend::Fmi2 { inst, .. } => {
+                inst.set_real(&self.real_in_refs, &self.real_in)
+                    .map_err(|x| e("setReal", &x))?;
+                inst.do_step(self.time, inputs.dt, true)
+                    .map_err(|x| e("doStep", &x))?;
+                inst.get_real(&self.real_out_refs, &mut self.real_out)
+                    .map_err(|x| e("getReal", &x))?;
+                let mut b = vec![0; n];
+                inst.get_boolean(&self.refs.slack, &mut b)
+                    .map_err(|x| e("getBoolean", &x))?;
+                for (s, v) in slack.iter_mut().zip(b) {
+                    *s = v != 0;
+                }
+            }
+            Backend::Fmi3 { inst, .. } => {
+                inst.set_float64(&self.real_in_refs, &self.real_in)
+                    .map_err(|x| e("setFloat64", &x))?;
+                let (mut ev, mut term, mut early, mut last) = (false, false, false, 0.0);
+                inst.do_step(
+                    self.time, inputs.dt, true, &mut ev, &mut term, &mut early, &mut last,
+                )
+                .map_err(|x| e("doStep", &x))?;
+                if term {
+                    return Err(e("doStep", &"the FMU asked to terminate"));
+                }
+                inst.get_float64(&self.real_out_refs, &mut self.real_out)
+                    .map_err(|x| e("getFloat64", &x))?;
+                inst.get_boolean(&self.refs.slack, &mut slack)
+                    .map_err(|x| e("getBoolean", &x))?;
+            }
+        }
+        self.time += inputs.dt;
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = FiberOutput {
+                tension: self.real_out[i],
+                own_length: self.real_out[n + i],
+                slack: slack[i],
+            };
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,117 @@
+//! End to end through the real `HydraulicMuscleBundle` archives (FMI 3 and FMI 2) in
+//! external-plant mode: the testbed feeds angle, rate, chords and chord rates from the
+//! rapier rig, applies the FMU's fiber tensions, and the arm lifts the chapter 3 load.
+//!
+//! The archives are built by the fmu crate (`scripts/build-fmu.sh` writes
+//! `build/fmu/HydraulicMuscleBundle-fmi{2,3}.fmu`; `HYDROMUSCLE_FMU_DIR` overrides the
+//! folder). Without them these tests fail with that instruction, so they are ignored by
+//! default: run `cargo test -p hydromuscle-testbed -- --ignored` after building the FMU.
+
+use hydromuscle_testbed::fmu_archive::FmiVersion;
+use hydromuscle_testbed::fmu_driver::{FmuDriver, FmuDriverOptions, ParamValue};
+use hydromuscle_testbed::*;
+use std::path::PathBuf;
+
+fn archive(version: FmiVersion) -> PathBuf {
+    let dir = std::env::var_os("HYDROMUSCLE_FMU_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../build/fmu"));
+    let name = match version {
+        FmiVersion::Fmi2 => "HydraulicMuscleBundle-fmi2.fmu",
+        FmiVersion::Fmi3 => "HydraulicMuscleBundle-fmi3.fmu",
+    };
+    let path = dir.join(name);
+    assert!(
+        path.is_file(),
+        "missing {}: run scripts/build-fmu.sh (or set HYDROMUSCLE_FMU_DIR)",
+        path.display()
+    );
+    path
+}
+
+fn lift(version: FmiVersion, seconds: f64) -> (Vec<(f64, f64, f64)>, f64) {
+    let load = 4.54;
+    let rig = Rig::thesis(RigOptions {
+        load_mass: Some(load),
+        ..RigOptions::default()
+    })
+    .unwrap();
+    let options = FmuDriverOptions {
+        version,
+        parameters: vec![("arm.load_mass".into(), ParamValue::Real(load))],
+        ..FmuDriverOptions::default()
+    };
+    let driver = FmuDriver::open(&archive(version), rig.fiber_count(), &options).unwrap();
+    let static_tension = rig.sidecar().static_tension(load, rig.gravity());
+    let mut tb = Testbed::new(rig, driver).unwrap();
+    let steps = (seconds / tb.rig().dt()).round() as usize;
+    let mut trace = Vec::with_capacity(steps);
+    for _ in 0..steps {
+        tb.step().unwrap();
+        let total: f64 = tb.outputs().iter().map(|o| o.tension).sum();
+        trace.push((tb.time(), tb.rig().arm_angle(), total));
+    }
+    (trace, static_tension)
+}
+
+fn check(version: FmiVersion) {
+    let (trace, static_tension) = lift(version, 4.0);
+    let lo = (-40f64).to_radians() - 1e-3;
+    let hi = 20f64.to_radians() + 1e-3;
+    assert!(
+        trace
+            .iter()
+            .all(|(_, th, f)| th.is_finite() && *th >= lo && *th <= hi && f.is_finite())
+    );
+    let (min, max) = trace
+        .iter()
+        .fold((f64::MAX, f64::MIN), |(a, b), (_, th, _)| {
+            (a.min(*th), b.max(*th))
+        });
+    let last_second: Vec<_> = trace.iter().filter(|(t, _, _)| *t > 3.0).collect();
+    let mean_f = last_second.iter().map(|(_, _, f)| f).sum::<f64>() / last_second.len() as f64;
+    eprintln!(
+        "{version:?}: angle {:.1} .. {:.1} deg, mean tension over the last second {mean_f:.0} N (m g L / R = {static_tension:.0} N)",
+        min.to_degrees(),
+        max.to_degrees()
+    );
+    // the FMU's controller lifts the arm off its stop and carries the load: the mean
+    // tension over a second of tracking is the static tension within the dynamic part
+    assert!(
+        max > (-30f64).to_radians(),
+        "the arm never lifted: max {max}"
+    );
+    assert!(
+        (mean_f / static_tension - 1.0).abs() < 0.3,
+        "mean tension {mean_f} vs {static_tension}"
+    );
+}
+
+#[test]
+#[ignore = "needs the packaged archives (scripts/build-fmu.sh)"]
+fn fmi3_archive_lifts_the_arm_in_the_rapier_rig() {
+    check(FmiVersion::Fmi3);
+}
+
+#[test]
+#[ignore = "needs the packaged archives (scripts/build-fmu.sh)"]
+fn fmi2_archive_lifts_the_arm_in_the_rapier_rig() {
+    check(FmiVersion::Fmi2);
+}
+
+#[test]
+#[ignore = "needs the packaged archives (scripts/build-fmu.sh)"]
+fn wrong_version_and_unknown_parameter_are_named() {
+    let e = FmuDriver::open(&archive(FmiVersion::Fmi2), 6, &FmuDriverOptions::default())
+        .err()
+        .unwrap();
+    assert!(e.to_string().contains("Fmi3"), "{e}");
+    let options = FmuDriverOptions {
+        parameters: vec![("no.such".into(), ParamValue::Real(1.0))],
+        ..FmuDriverOptions::default()
+    };
+    let e = FmuDriver::open(&archive(FmiVersion::Fmi3), 6, &options)
+        .err()
+        .unwrap();
+    assert!(e.to_string().contains("no.such"), "{e}");
+}
