@@ -298,10 +298,15 @@ impl BundleShaper {
             .map(|(_, c)| {
                 let parent = c.parent();
                 let is_cap = parent == Some(bodies.upper_cap) || parent == Some(bodies.lower_cap);
+                // the pose from the parent body: rapier moves colliders only while stepping
+                let pose = match (parent, c.position_wrt_parent()) {
+                    (Some(p), Some(rel)) => *rig.world.bodies[p].position() * *rel,
+                    _ => *c.position(),
+                };
                 Obstacle {
                     shape: c.shared_shape().clone(),
-                    pose: *c.position(),
-                    aabb: c.compute_aabb(),
+                    pose,
+                    aabb: c.shape().compute_aabb(&pose),
                     is_cap,
                 }
             })

@@ -6,6 +6,8 @@
 
 use clap::{Parser, Subcommand};
 use hydromuscle_testbed::buckling::{BucklingParams, BundleShaper, polyline_length};
+use hydromuscle_testbed::fmu_archive::FmiVersion;
+use hydromuscle_testbed::fmu_driver::{FmuDriver, FmuDriverOptions, ParamValue};
 use hydromuscle_testbed::*;
 use std::process::ExitCode;
 use std::time::Instant;
@@ -30,24 +32,64 @@ enum Command {
         /// Physics step, s.
         #[arg(long, default_value_t = 1e-3)]
         dt: f64,
+        /// Drive the rig with this FMU archive (the default experiment in external-plant
+        /// mode) instead of constant tensions.
+        #[arg(long)]
+        fmu: Option<std::path::PathBuf>,
+        /// FMI version of `--fmu` (2 or 3).
+        #[arg(long, default_value_t = 3)]
+        fmi: u8,
     },
     /// Find the equilibrium bundle tension at each load and angle (bisection) and compare it
     /// with m g L / R.
     Hold,
 }
 
-fn bench(steps: usize, dt: f64) -> Result<()> {
-    // 2.27 kg held by unit 0 alone at +5 deg: units 1 and 2 slack and buckled
-    let load = 2.27;
-    let rig = Rig::thesis(RigOptions {
-        dt,
-        load_mass: Some(load),
-        initial_angle: Some(5f64.to_radians()),
-        ..RigOptions::default()
-    })?;
-    let f = rig.sidecar().static_tension(load, rig.gravity());
-    let driver = ConstantTension::recruited(f, 6, 2, 1, rig.sidecar().bundle.active_length)?;
-    let mut tb = Testbed::new(rig, driver)?;
+fn bench(steps: usize, dt: f64, fmu: Option<std::path::PathBuf>, fmi: u8) -> Result<()> {
+    match fmu {
+        None => {
+            // 2.27 kg held by unit 0 alone at +5 deg: units 1 and 2 slack and buckled
+            let load = 2.27;
+            let rig = Rig::thesis(RigOptions {
+                dt,
+                load_mass: Some(load),
+                initial_angle: Some(5f64.to_radians()),
+                ..RigOptions::default()
+            })?;
+            let f = rig.sidecar().static_tension(load, rig.gravity());
+            let driver =
+                ConstantTension::recruited(f, 6, 2, 1, rig.sidecar().bundle.active_length)?;
+            bench_with(Testbed::new(rig, driver)?, steps, "constant tensions")
+        }
+        Some(path) => {
+            let version = match fmi {
+                2 => FmiVersion::Fmi2,
+                3 => FmiVersion::Fmi3,
+                v => return Err(TestbedError::invalid("fmi", v, "must be 2 or 3")),
+            };
+            let load = 4.54;
+            let rig = Rig::thesis(RigOptions {
+                dt,
+                load_mass: Some(load),
+                ..RigOptions::default()
+            })?;
+            let options = FmuDriverOptions {
+                version,
+                parameters: vec![("arm.load_mass".into(), ParamValue::Real(load))],
+                ..FmuDriverOptions::default()
+            };
+            let driver = FmuDriver::open(&path, rig.fiber_count(), &options)?;
+            bench_with(
+                Testbed::new(rig, driver)?,
+                steps,
+                &format!("{} (FMI {fmi}, its default experiment)", path.display()),
+            )
+        }
+    }
+}
+
+fn bench_with<D: MuscleDriver>(mut tb: Testbed<D>, steps: usize, what: &str) -> Result<()> {
+    let dt = tb.rig().dt();
     let shaper = BundleShaper::new(tb.rig(), BucklingParams::default())?;
     tb.run(steps)?;
     let start = Instant::now();
@@ -67,11 +109,11 @@ fn bench(steps: usize, dt: f64) -> Result<()> {
     let shape = start.elapsed().as_secs_f64() / shape_calls as f64;
     let both = physics + shape;
     println!(
-        "rig: 6 fibers ({slack} slack), dt = {} ms, constant tensions, one core",
+        "rig: 6 fibers ({slack} slack at the end), dt = {:.3} ms, driver: {what}, one core",
         dt * 1e3
     );
     println!(
-        "physics step:             {:8.2} us  ({:9.0} steps/s, {:6.1}x real time)",
+        "driver + physics step:    {:8.2} us  ({:9.0} steps/s, {:6.1}x real time)",
         physics * 1e6,
         1.0 / physics,
         dt / physics
@@ -82,7 +124,7 @@ fn bench(steps: usize, dt: f64) -> Result<()> {
         arc_err
     );
     println!(
-        "physics + shapes each step: {:6.2} us  ({:9.0} steps/s, {:6.1}x real time)",
+        "+ shapes every step:        {:6.2} us  ({:9.0} steps/s, {:6.1}x real time)",
         both * 1e6,
         1.0 / both,
         dt / both
@@ -135,7 +177,12 @@ fn hold() -> Result<()> {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Bench { steps, dt } => bench(steps, dt),
+        Command::Bench {
+            steps,
+            dt,
+            fmu,
+            fmi,
+        } => bench(steps, dt, fmu, fmi),
         Command::Hold => hold(),
     };
     match result {

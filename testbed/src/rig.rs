@@ -57,6 +57,9 @@ pub struct RigOptions {
     pub carriage_damping_friction: Option<(f64, f64)>,
     /// Solver iterations per step (rapier's default is 4).
     pub solver_iterations: usize,
+    /// Keep the rig's colliders in the contact pipeline (default false: they are geometry
+    /// only; the links never touch).
+    pub collide: bool,
 }
 
 impl Default for RigOptions {
@@ -69,6 +72,7 @@ impl Default for RigOptions {
             elbow_damping_friction: None,
             carriage_damping_friction: None,
             solver_iterations: 4,
+            collide: false,
         }
     }
 }
@@ -383,6 +387,14 @@ impl Rig {
             .impulse_joints
             .insert(bodies.tendon, pin_body, yoke_joint, true);
 
+        // The rig's colliders are geometry (buckling obstacles, rendering), not contact
+        // bodies: the links never touch in the thesis rig. Disabled, they stay out of the
+        // broad and narrow phases.
+        if !options.collide {
+            for (_, c) in world.colliders.iter_mut() {
+                c.set_enabled(false);
+            }
+        }
         let upper_points = sidecar.fibers.iter().map(|f| v3(f.upper)).collect();
         let lower_points = sidecar.fibers.iter().map(|f| v3(f.lower)).collect();
         let mut rig = Self {
