@@ -14,6 +14,7 @@ pub mod fmu_archive;
 pub mod fmu_driver;
 pub mod reduced_arm;
 pub mod rig;
+pub mod scenario;
 pub mod sidecar;
 pub mod testbed;
 

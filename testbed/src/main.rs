@@ -40,6 +40,20 @@ enum Command {
         #[arg(long, default_value_t = 3)]
         fmi: u8,
     },
+    /// Run one scenario file; results go to `<out>/<name>/` (timeseries.csv, summary.json).
+    Run {
+        /// The scenario (TOML).
+        scenario: std::path::PathBuf,
+        /// Folder for run folders.
+        #[arg(long, default_value = "runs")]
+        out: std::path::PathBuf,
+    },
+    /// List the scenario files in a folder.
+    List {
+        /// Folder of scenario files.
+        #[arg(default_value = "scenarios")]
+        dir: std::path::PathBuf,
+    },
     /// Find the equilibrium bundle tension at each load and angle (bisection) and compare it
     /// with m g L / R.
     Hold,
@@ -184,6 +198,22 @@ fn main() -> ExitCode {
             fmi,
         } => bench(steps, dt, fmu, fmi),
         Command::Hold => hold(),
+        Command::Run { scenario, out } => scenario::Scenario::from_file(&scenario).and_then(|s| {
+            let summary = s.run(&out)?;
+            println!(
+                "{}",
+                serde_json::to_string_pretty(&summary).unwrap_or_default()
+            );
+            Ok(())
+        }),
+        Command::List { dir } => scenario::list(&dir).map(|files| {
+            for f in files {
+                match scenario::Scenario::from_file(&f) {
+                    Ok(s) => println!("{:40} {}", s.name, s.description),
+                    Err(e) => println!("{:40} INVALID: {e}", f.display()),
+                }
+            }
+        }),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -167,6 +167,7 @@ pub struct Rig {
     lower_points: Vec<Vector>,
     load_mass: f64,
     clamp: Option<f64>,
+    dt: f64,
 }
 
 fn urdf_err(path: &Path, message: impl Into<String>) -> TestbedError {
@@ -410,6 +411,7 @@ impl Rig {
             lower_points,
             load_mass: 0.0,
             clamp: None,
+            dt: options.dt,
         };
         if let Some((d, f)) = options.elbow_damping_friction {
             rig.elbow_dynamics.damping = d;
@@ -479,7 +481,7 @@ impl Rig {
 
     /// Physics step, s.
     pub fn dt(&self) -> f64 {
-        self.world.integration_parameters.dt as f64
+        self.dt
     }
 
     /// Gravitational acceleration magnitude, m/s^2.

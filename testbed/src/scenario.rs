@@ -1,0 +1,351 @@
+//! Scenarios: one TOML file per experiment (load, initial pose, duration, step, driver) and
+//! a run that writes a folder with `timeseries.csv` and `summary.json`.
+//!
+//! ```toml
+//! name = "ch2_lift_4.54kg_sem"
+//! description = "sec 2.6.1 ..."
+//! duration = 28.0            # s
+//! dt = 0.001                 # s
+//! load_mass = 4.54           # kg
+//! initial_angle_deg = -25.0
+//! output_every = 10          # steps per CSV row
+//!
+//! [driver]
+//! kind = "fmu"               # or "constant"
+//! archive = "../build/fmu/HydraulicMuscleBundle-fmi3.fmu"  # relative to this file
+//! fmi_version = 3
+//! [driver.parameters]        # FMU start values: float -> Real, integer -> Integer, bool -> Boolean
+//! "recruitment.mode" = 0
+//! ```
+//!
+//! A `constant` driver takes `tension_fraction` (of m g L / R) and `active_units`.
+
+use crate::driver::{ConstantTension, MuscleDriver};
+use crate::error::{Result, TestbedError, non_negative, positive};
+use crate::fmu_archive::FmiVersion;
+use crate::fmu_driver::{FmuDriver, FmuDriverOptions, ParamValue};
+use crate::rig::{Rig, RigOptions};
+use crate::testbed::Testbed;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// What drives the fibers in a scenario.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "lowercase", deny_unknown_fields)]
+pub enum DriverSpec {
+    /// Constant tensions.
+    Constant {
+        /// Bundle tension as a fraction of m g L / R.
+        tension_fraction: f64,
+        /// Motor units sharing it (the others are slack).
+        active_units: usize,
+    },
+    /// The `HydraulicMuscleBundle` FMU.
+    Fmu {
+        /// Archive path, relative to the scenario file.
+        archive: PathBuf,
+        /// FMI version, 2 or 3.
+        #[serde(default = "default_fmi")]
+        fmi_version: u8,
+        /// Parameter start values by FMU variable name.
+        #[serde(default)]
+        parameters: BTreeMap<String, toml::Value>,
+    },
+}
+
+fn default_fmi() -> u8 {
+    3
+}
+
+fn default_dt() -> f64 {
+    1e-3
+}
+
+fn default_every() -> usize {
+    10
+}
+
+/// One experiment.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// Name (the run folder's name).
+    pub name: String,
+    /// What the experiment reproduces.
+    #[serde(default)]
+    pub description: String,
+    /// Simulated time, s.
+    pub duration: f64,
+    /// Step, s.
+    #[serde(default = "default_dt")]
+    pub dt: f64,
+    /// Load at L, kg.
+    pub load_mass: f64,
+    /// Initial elbow angle, deg.
+    pub initial_angle_deg: f64,
+    /// Steps between CSV rows.
+    #[serde(default = "default_every")]
+    pub output_every: usize,
+    /// The driver.
+    pub driver: DriverSpec,
+    /// Folder of the scenario file (archive paths are relative to it).
+    #[serde(skip)]
+    pub base_dir: PathBuf,
+}
+
+/// What a run measured.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RunSummary {
+    /// Scenario name.
+    pub name: String,
+    /// Steps taken.
+    pub steps: usize,
+    /// Simulated time, s.
+    pub simulated_time: f64,
+    /// Wall-clock time, s.
+    pub wall_time: f64,
+    /// Steps per wall-clock second.
+    pub steps_per_second: f64,
+    /// Smallest and largest elbow angle, deg.
+    pub angle_range_deg: [f64; 2],
+    /// Mean bundle tension, N.
+    pub mean_tension: f64,
+    /// Static tension m g L / R of the load, N.
+    pub static_tension: f64,
+    /// Largest yoke residual |q - R sin theta|, m.
+    pub max_yoke_error: f64,
+    /// Largest pivot drift, m.
+    pub max_pivot_error: f64,
+}
+
+impl Scenario {
+    /// Reads and validates a scenario file (errors carry the path and the line).
+    pub fn from_file(path: &Path) -> Result<Self> {
+        let text = std::fs::read_to_string(path).map_err(|source| TestbedError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        let mut s: Self = toml::from_str(&text).map_err(|e| TestbedError::Sidecar {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        })?;
+        s.base_dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+        s.validate().map_err(|e| TestbedError::Sidecar {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        })?;
+        Ok(s)
+    }
+
+    /// Checks every value's domain.
+    pub fn validate(&self) -> Result<()> {
+        positive("duration", self.duration)?;
+        positive("dt", self.dt)?;
+        non_negative("load_mass", self.load_mass)?;
+        crate::error::finite("initial_angle_deg", self.initial_angle_deg)?;
+        if self.output_every == 0 {
+            return Err(TestbedError::invalid("output_every", 0, "must be >= 1"));
+        }
+        if self.name.is_empty() || self.name.contains(['/', '\\']) || self.name.starts_with('.') {
+            return Err(TestbedError::invalid(
+                "name",
+                &self.name,
+                "must be a plain folder name",
+            ));
+        }
+        match &self.driver {
+            DriverSpec::Constant {
+                tension_fraction,
+                active_units,
+            } => {
+                non_negative("driver.tension_fraction", *tension_fraction)?;
+                if *active_units == 0 && *tension_fraction > 0.0 {
+                    return Err(TestbedError::invalid(
+                        "driver.active_units",
+                        0,
+                        "a tension needs an active unit",
+                    ));
+                }
+            }
+            DriverSpec::Fmu {
+                fmi_version,
+                parameters,
+                ..
+            } => {
+                if *fmi_version != 2 && *fmi_version != 3 {
+                    return Err(TestbedError::invalid(
+                        "driver.fmi_version",
+                        fmi_version,
+                        "must be 2 or 3",
+                    ));
+                }
+                for (k, v) in parameters {
+                    param_value(k, v)?;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Runs the scenario and writes `<out>/<name>/timeseries.csv` and `summary.json`.
+    pub fn run(&self, out: &Path) -> Result<RunSummary> {
+        let rig = Rig::thesis(RigOptions {
+            dt: self.dt,
+            load_mass: Some(self.load_mass),
+            initial_angle: Some(self.initial_angle_deg.to_radians()),
+            ..RigOptions::default()
+        })?;
+        let static_tension = rig.sidecar().static_tension(self.load_mass, rig.gravity());
+        let dir = out.join(&self.name);
+        std::fs::create_dir_all(&dir).map_err(|source| TestbedError::Io {
+            path: dir.clone(),
+            source,
+        })?;
+        match &self.driver {
+            DriverSpec::Constant {
+                tension_fraction,
+                active_units,
+            } => {
+                let s = rig.sidecar();
+                let driver = ConstantTension::recruited(
+                    tension_fraction * static_tension,
+                    s.fiber_count(),
+                    s.bundle.fibers_per_unit,
+                    *active_units,
+                    s.bundle.active_length,
+                )?;
+                self.run_with(Testbed::new(rig, driver)?, &dir, static_tension)
+            }
+            DriverSpec::Fmu {
+                archive,
+                fmi_version,
+                parameters,
+            } => {
+                let version = if *fmi_version == 2 {
+                    FmiVersion::Fmi2
+                } else {
+                    FmiVersion::Fmi3
+                };
+                let parameters = parameters
+                    .iter()
+                    .map(|(k, v)| param_value(k, v).map(|p| (k.clone(), p)))
+                    .collect::<Result<Vec<_>>>()?;
+                let options = FmuDriverOptions {
+                    version,
+                    parameters,
+                    instance_name: self.name.clone(),
+                };
+                let driver =
+                    FmuDriver::open(&self.base_dir.join(archive), rig.fiber_count(), &options)?;
+                self.run_with(Testbed::new(rig, driver)?, &dir, static_tension)
+            }
+        }
+    }
+
+    fn run_with<D: MuscleDriver>(
+        &self,
+        mut tb: Testbed<D>,
+        dir: &Path,
+        static_tension: f64,
+    ) -> Result<RunSummary> {
+        let n = tb.rig().fiber_count();
+        let csv_path = dir.join("timeseries.csv");
+        let io = |source| TestbedError::Io {
+            path: csv_path.clone(),
+            source,
+        };
+        let mut csv = std::io::BufWriter::new(std::fs::File::create(&csv_path).map_err(io)?);
+        let mut header = String::from("time_s,angle_deg,rate_deg_s,bundle_tension_N");
+        for k in 1..=n {
+            header.push_str(&format!(
+                ",fiber{k}_tension_N,fiber{k}_own_length_m,fiber{k}_chord_m,fiber{k}_slack"
+            ));
+        }
+        writeln!(csv, "{header}").map_err(io)?;
+        let steps = (self.duration / tb.rig().dt()).round() as usize;
+        let (mut lo, mut hi, mut sum_f, mut yoke, mut pivot) =
+            (f64::MAX, f64::MIN, 0.0, 0.0f64, 0.0f64);
+        let start = std::time::Instant::now();
+        for k in 0..steps {
+            tb.step()?;
+            let r = tb.rig();
+            let th = r.arm_angle().to_degrees();
+            lo = lo.min(th);
+            hi = hi.max(th);
+            let total: f64 = tb.outputs().iter().map(|o| o.tension).sum();
+            sum_f += total;
+            yoke = yoke.max(r.yoke_error().abs());
+            pivot = pivot.max(r.pivot_error());
+            if (k + 1) % self.output_every == 0 {
+                let mut row = format!(
+                    "{:.6},{:.6},{:.6},{:.4}",
+                    tb.time(),
+                    th,
+                    r.arm_rate().to_degrees(),
+                    total
+                );
+                for (o, c) in tb.outputs().iter().zip(tb.chords()) {
+                    row.push_str(&format!(
+                        ",{:.4},{:.7},{:.7},{}",
+                        o.tension, o.own_length, c.length, o.slack as u8
+                    ));
+                }
+                writeln!(csv, "{row}").map_err(io)?;
+            }
+        }
+        csv.flush().map_err(io)?;
+        let wall = start.elapsed().as_secs_f64();
+        let summary = RunSummary {
+            name: self.name.clone(),
+            steps,
+            simulated_time: tb.time(),
+            wall_time: wall,
+            steps_per_second: steps as f64 / wall.max(1e-12),
+            angle_range_deg: [lo, hi],
+            mean_tension: sum_f / steps.max(1) as f64,
+            static_tension,
+            max_yoke_error: yoke,
+            max_pivot_error: pivot,
+        };
+        let json_path = dir.join("summary.json");
+        let json = serde_json::to_string_pretty(&summary)
+            .map_err(|e| TestbedError::invalid("summary", e, "cannot serialise"))?;
+        std::fs::write(&json_path, json).map_err(|source| TestbedError::Io {
+            path: json_path,
+            source,
+        })?;
+        Ok(summary)
+    }
+}
+
+fn param_value(name: &str, v: &toml::Value) -> Result<ParamValue> {
+    match v {
+        toml::Value::Float(x) if x.is_finite() => Ok(ParamValue::Real(*x)),
+        toml::Value::Integer(i) => i32::try_from(*i).map(ParamValue::Integer).map_err(|_| {
+            TestbedError::invalid(format!("driver.parameters.{name}"), i, "out of Int32 range")
+        }),
+        toml::Value::Boolean(b) => Ok(ParamValue::Boolean(*b)),
+        other => Err(TestbedError::invalid(
+            format!("driver.parameters.{name}"),
+            other,
+            "must be a finite float, an integer or a boolean",
+        )),
+    }
+}
+
+/// Scenario files (`*.toml`) in `dir`, sorted by name.
+pub fn list(dir: &Path) -> Result<Vec<PathBuf>> {
+    let rd = std::fs::read_dir(dir).map_err(|source| TestbedError::Io {
+        path: dir.to_path_buf(),
+        source,
+    })?;
+    let mut v: Vec<PathBuf> = rd
+        .filter_map(|e| e.ok())
+        .map(|e| e.path())
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    v.sort();
+    Ok(v)
+}

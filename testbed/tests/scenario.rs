@@ -1,0 +1,80 @@
+//! Scenario files: every shipped file parses and validates; a constant-tension scenario
+//! runs and writes its CSV and JSON; malformed files name the path and the line.
+
+use hydromuscle_testbed::scenario::{DriverSpec, Scenario, list};
+use std::path::{Path, PathBuf};
+
+fn scenarios_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios")
+}
+
+#[test]
+fn shipped_scenarios_are_valid() {
+    let files = list(&scenarios_dir()).unwrap();
+    assert!(files.len() >= 11, "{files:?}");
+    let mut lifts = 0;
+    for f in &files {
+        let s = Scenario::from_file(f).unwrap_or_else(|e| panic!("{e}"));
+        if let DriverSpec::Fmu { parameters, .. } = &s.driver {
+            lifts += 1;
+            // sec 2.6.1: 827 kPa, 1/4 Hz, -25 .. +5 deg
+            assert_eq!(parameters["supply.pressure"].as_float(), Some(827370.0));
+            assert_eq!(
+                parameters["reference.sine.frequency"].as_float(),
+                Some(0.25)
+            );
+            let off = parameters["reference.sine.offset"]
+                .as_float()
+                .unwrap()
+                .to_degrees();
+            let amp = parameters["reference.sine.amplitude"]
+                .as_float()
+                .unwrap()
+                .to_degrees();
+            assert!(((off - amp) - -25.0).abs() < 1e-6 && ((off + amp) - 5.0).abs() < 1e-6);
+        }
+    }
+    assert_eq!(lifts, 10, "five loads x (SEM, VR)");
+}
+
+#[test]
+fn constant_scenario_runs_and_writes_its_folder() {
+    let s = Scenario::from_file(&scenarios_dir().join("buckling_demo_constant.toml")).unwrap();
+    let out = std::env::temp_dir().join(format!("hydromuscle-scenario-{}", std::process::id()));
+    let summary = s.run(&out).unwrap();
+    assert_eq!(summary.steps, 2000);
+    assert!((summary.simulated_time - 2.0).abs() < 1e-9);
+    assert!((summary.mean_tension / summary.static_tension - 1.0).abs() < 1e-12);
+    assert!(
+        (summary.angle_range_deg[0] - 5.0).abs() < 0.01
+            && (summary.angle_range_deg[1] - 5.0).abs() < 0.01
+    );
+    let csv = std::fs::read_to_string(out.join(&s.name).join("timeseries.csv")).unwrap();
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(lines.len(), 1 + 200);
+    assert_eq!(lines[0].split(',').count(), 4 + 4 * 6);
+    // units 2 and 3 slack: the last four slack flags are 1
+    let last: Vec<&str> = lines[200].split(',').collect();
+    let flags: Vec<&str> = (0..6).map(|i| last[4 + 4 * i + 3]).collect();
+    assert_eq!(flags, ["0", "0", "1", "1", "1", "1"]);
+    let json: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(out.join(&s.name).join("summary.json")).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(json["steps"], 2000);
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn malformed_scenario_names_path_and_line() {
+    let dir = std::env::temp_dir().join(format!("hydromuscle-bad-scenario-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("bad.toml");
+    std::fs::write(&path, "name = \"x\"\nduration = 1.0\nload_mass = \"heavy\"\ninitial_angle_deg = 0.0\n[driver]\nkind = \"constant\"\ntension_fraction = 1.0\nactive_units = 3\n").unwrap();
+    let msg = Scenario::from_file(&path).unwrap_err().to_string();
+    assert!(msg.contains("bad.toml") && msg.contains("line 3"), "{msg}");
+    std::fs::write(&path, "name = \"x\"\nduration = -1.0\nload_mass = 1.0\ninitial_angle_deg = 0.0\n[driver]\nkind = \"constant\"\ntension_fraction = 1.0\nactive_units = 3\n").unwrap();
+    let msg = Scenario::from_file(&path).unwrap_err().to_string();
+    assert!(msg.contains("duration"), "{msg}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
