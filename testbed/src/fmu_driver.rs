@@ -36,10 +36,14 @@ pub struct FmuDriverOptions {
     /// FMI version the archive must have.
     pub version: FmiVersion,
     /// Parameters set before initialisation (e.g. `arm.load_mass`, `controller.mode`).
-    /// `plant.mode = 0` and `plant.external_chords = true` are always set.
+    /// `plant.mode` and `plant.external_chords` are set from `external_plant`.
     pub parameters: Vec<(String, ParamValue)>,
     /// Instance name for the FMU's log.
     pub instance_name: String,
+    /// External plant (default): angle, rate and chords come from the rig. `false` runs
+    /// the FMU's built-in 1-DOF arm (`plant.mode = 1`), for comparisons; the inputs are
+    /// then ignored by the FMU.
+    pub external_plant: bool,
 }
 
 impl Default for FmuDriverOptions {
@@ -48,6 +52,7 @@ impl Default for FmuDriverOptions {
             version: FmiVersion::Fmi3,
             parameters: Vec::new(),
             instance_name: "hydromuscle-testbed".into(),
+            external_plant: true,
         }
     }
 }
@@ -83,6 +88,7 @@ pub struct FmuDriver {
     real_in_refs: Vec<u32>,
     real_out: Vec<f64>,
     real_out_refs: Vec<u32>,
+    names: std::collections::HashMap<String, u32>,
 }
 
 fn err(archive: &Path, message: impl Into<String>) -> TestbedError {
@@ -119,15 +125,20 @@ impl FmuDriver {
                     source,
                 }
             })?;
+        let external = options.external_plant;
         let mut params = vec![
-            ("plant.mode".to_string(), ParamValue::Integer(0)),
+            (
+                "plant.mode".to_string(),
+                ParamValue::Integer(if external { 0 } else { 1 }),
+            ),
             (
                 "plant.external_chords".to_string(),
-                ParamValue::Boolean(true),
+                ParamValue::Boolean(external),
             ),
         ];
         params.extend(options.parameters.iter().cloned());
         let fmi_err = |what: &str, e: &dyn std::fmt::Display| err(archive, format!("{what}: {e}"));
+        let names: std::collections::HashMap<String, u32>;
         let (backend, refs) = match options.version {
             FmiVersion::Fmi2 => {
                 let import = Fmi2Import::new(dir, &xml)
@@ -142,6 +153,12 @@ impl FmuDriver {
                         .ok_or_else(|| err(archive, format!("no variable `{name}`")))
                 };
                 let refs = Self::refs(fibers, &vr)?;
+                names = md
+                    .model_variables
+                    .variables
+                    .iter()
+                    .map(|v| (v.name.clone(), v.value_reference))
+                    .collect();
                 let typed: Vec<(u32, ParamValue)> = params
                     .iter()
                     .map(|(n, v)| vr(n).map(|r| (r, v.clone())))
@@ -182,6 +199,11 @@ impl FmuDriver {
                         .ok_or_else(|| err(archive, format!("no variable `{name}`")))
                 };
                 let refs = Self::refs(fibers, &vr)?;
+                names = md
+                    .model_variables
+                    .iter_abstract()
+                    .map(|v| (v.name().to_string(), v.value_reference()))
+                    .collect();
                 let typed: Vec<(u32, ParamValue)> = params
                     .iter()
                     .map(|(n, v)| vr(n).map(|r| (r, v.clone())))
@@ -224,6 +246,7 @@ impl FmuDriver {
             real_out: vec![0.0; real_out_refs.len()],
             real_out_refs,
             refs,
+            names,
         })
     }
 
@@ -242,6 +265,27 @@ impl FmuDriver {
             own_length: per("own_length")?,
             slack: per("slack")?,
         })
+    }
+
+    /// Current value of the FMU's real variable `name` (an output such as `arm.angle`).
+    pub fn real(&mut self, name: &str) -> Result<f64> {
+        let vr = *self
+            .names
+            .get(name)
+            .ok_or_else(|| err(&self.archive, format!("no variable `{name}`")))?;
+        let mut x = [0.0];
+        let status = match &mut self.backend {
+            Backend::Fmi2 { inst, .. } => inst
+                .get_real(&[vr], &mut x)
+                .map(|_| ())
+                .map_err(|e| format!("{e:?}")),
+            Backend::Fmi3 { inst, .. } => inst
+                .get_float64(&[vr], &mut x)
+                .map(|_| ())
+                .map_err(|e| format!("{e:?}")),
+        };
+        status.map_err(|e| err(&self.archive, format!("reading `{name}`: {e}")))?;
+        Ok(x[0])
     }
 
     /// FMU time, s.

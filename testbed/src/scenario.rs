@@ -236,6 +236,7 @@ impl Scenario {
                     version,
                     parameters,
                     instance_name: self.name.clone(),
+                    external_plant: true,
                 };
                 let driver =
                     FmuDriver::open(&self.base_dir.join(archive), rig.fiber_count(), &options)?;

@@ -115,3 +115,68 @@ fn wrong_version_and_unknown_parameter_are_named() {
         .unwrap();
     assert!(e.to_string().contains("no.such"), "{e}");
 }
+
+/// The rapier rig under the FMU against the FMU's built-in 1-DOF arm (Eq 3.2) on the same
+/// experiment: the built-in arm's inertia is set to the rig's (ReducedArm at theta = -10
+/// deg, minus the m L^2 the FMU adds itself). Reports the angle RMS difference.
+#[test]
+#[ignore = "needs the packaged archives (scripts/build-fmu.sh)"]
+fn rig_agrees_with_the_fmu_built_in_arm() {
+    use hydromuscle_testbed::reduced_arm::ReducedArm;
+    let load = 4.54;
+    let seconds = 8.0;
+    let rig = Rig::thesis(RigOptions {
+        load_mass: Some(load),
+        ..RigOptions::default()
+    })
+    .unwrap();
+    let model = ReducedArm::from_rig(&rig);
+    let arm_inertia = model.inertia((-10f64).to_radians()) - load * 0.46 * 0.46;
+    let parameters = vec![
+        ("arm.load_mass".to_string(), ParamValue::Real(load)),
+        ("arm.arm_inertia".to_string(), ParamValue::Real(arm_inertia)),
+        (
+            "arm.initial_angle".to_string(),
+            ParamValue::Real((-25f64).to_radians()),
+        ),
+    ];
+    let external = FmuDriverOptions {
+        parameters: parameters.clone(),
+        ..FmuDriverOptions::default()
+    };
+    let builtin = FmuDriverOptions {
+        parameters,
+        external_plant: false,
+        instance_name: "builtin".into(),
+        ..FmuDriverOptions::default()
+    };
+    let path = archive(FmiVersion::Fmi3);
+    let mut tb = Testbed::new(rig, FmuDriver::open(&path, 6, &external).unwrap()).unwrap();
+    let mut plant = FmuDriver::open(&path, 6, &builtin).unwrap();
+    let (chords, rates) = (vec![0.17; 6], vec![0.0; 6]);
+    let mut out = vec![FiberOutput::default(); 6];
+    let steps = (seconds / 1e-3) as usize;
+    let (mut sum2, mut max_diff) = (0.0, 0.0f64);
+    for _ in 0..steps {
+        tb.step().unwrap();
+        let inputs = DriverInputs {
+            time: plant.time(),
+            dt: 1e-3,
+            joint_angle: 0.0,
+            joint_rate: 0.0,
+            chords: &chords,
+            chord_rates: &rates,
+        };
+        plant.step(&inputs, &mut out).unwrap();
+        let d = tb.rig().arm_angle() - plant.real("arm.angle").unwrap();
+        sum2 += d * d;
+        max_diff = max_diff.max(d.abs());
+    }
+    let rms = (sum2 / steps as f64).sqrt();
+    eprintln!(
+        "rig vs built-in arm over {seconds} s: angle RMS difference {:.3} deg, max {:.3} deg",
+        rms.to_degrees(),
+        max_diff.to_degrees()
+    );
+    assert!(rms.to_degrees() < 2.0, "RMS {} deg", rms.to_degrees());
+}
