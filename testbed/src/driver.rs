@@ -40,6 +40,15 @@ pub trait MuscleDriver {
     /// Advances the driver over `inputs.dt` and writes each fiber's output into `out`
     /// (`out.len() == fiber_count()`).
     fn step(&mut self, inputs: &DriverInputs<'_>, out: &mut [FiberOutput]) -> Result<()>;
+    /// Names (with units) of extra signals the driver can report (reference, recruitment
+    /// level, supply pressure and flow, ...); none by default.
+    fn channels(&self) -> Vec<String> {
+        Vec::new()
+    }
+    /// Current values of [`MuscleDriver::channels`], in that order.
+    fn read_channels(&mut self, _out: &mut [f64]) -> Result<()> {
+        Ok(())
+    }
 }
 
 /// Constant per-fiber tensions: a fiber with a positive tension is taut (its own length is

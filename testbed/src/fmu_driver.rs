@@ -288,15 +288,84 @@ impl FmuDriver {
         Ok(x[0])
     }
 
+    /// Current value of the FMU's integer variable `name` (e.g. `recruitment.level`).
+    pub fn integer(&mut self, name: &str) -> Result<i32> {
+        let vr = *self
+            .names
+            .get(name)
+            .ok_or_else(|| err(&self.archive, format!("no variable `{name}`")))?;
+        let mut x = [0];
+        let status = match &mut self.backend {
+            Backend::Fmi2 { inst, .. } => inst
+                .get_integer(&[vr], &mut x)
+                .map(|_| ())
+                .map_err(|e| format!("{e:?}")),
+            Backend::Fmi3 { inst, .. } => inst
+                .get_int32(&[vr], &mut x)
+                .map(|_| ())
+                .map_err(|e| format!("{e:?}")),
+        };
+        status.map_err(|e| err(&self.archive, format!("reading `{name}`: {e}")))?;
+        Ok(x[0])
+    }
+
     /// FMU time, s.
     pub fn time(&self) -> f64 {
         self.time
     }
 }
 
+/// FMU outputs reported as channels when the archive has them: (FMU name, channel name).
+pub const FMU_CHANNELS: [(&str, &str); 6] = [
+    ("reference.angle", "reference_rad"),
+    ("recruitment.level", "recruitment_level"),
+    ("supply.rail_pressure", "supply_pressure_Pa"),
+    ("supply.flow", "supply_flow_m3_s"),
+    ("power.fluid", "fluid_power_W"),
+    ("power.mechanical", "mechanical_power_W"),
+];
+
+impl FmuDriver {
+    fn channel_names(&self) -> Vec<(String, String)> {
+        let mut v: Vec<(String, String)> = FMU_CHANNELS
+            .iter()
+            .filter(|(n, _)| self.names.contains_key(*n))
+            .map(|(n, c)| (n.to_string(), c.to_string()))
+            .collect();
+        for k in 1..=12 {
+            for (f, c) in [
+                ("pressure", "pressure_Pa"),
+                ("valve_command", "valve_command_V"),
+            ] {
+                let name = format!("unit[{k}].{f}");
+                if self.names.contains_key(&name) {
+                    v.push((name, format!("unit{k}_{c}")));
+                }
+            }
+        }
+        v
+    }
+}
+
 impl MuscleDriver for FmuDriver {
     fn fiber_count(&self) -> usize {
         self.refs.tension.len()
+    }
+
+    fn channels(&self) -> Vec<String> {
+        self.channel_names().into_iter().map(|(_, c)| c).collect()
+    }
+
+    fn read_channels(&mut self, out: &mut [f64]) -> Result<()> {
+        // recruitment.level is an integer variable; read it as such
+        for (o, (name, _)) in out.iter_mut().zip(self.channel_names()) {
+            *o = if name == "recruitment.level" {
+                self.integer(&name)? as f64
+            } else {
+                self.real(&name)?
+            };
+        }
+        Ok(())
     }
 
     fn step(&mut self, inputs: &DriverInputs<'_>, out: &mut [FiberOutput]) -> Result<()> {

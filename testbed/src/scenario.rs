@@ -88,6 +88,10 @@ pub struct Scenario {
     /// Steps between CSV rows.
     #[serde(default = "default_every")]
     pub output_every: usize,
+    /// Start of the measured window (after warm-up), s: the summary's work, energy,
+    /// efficiency, tracking error and level times cover `measure_from .. duration`.
+    #[serde(default)]
+    pub measure_from: f64,
     /// The driver.
     pub driver: DriverSpec,
     /// Folder of the scenario file (archive paths are relative to it).
@@ -118,6 +122,20 @@ pub struct RunSummary {
     pub max_yoke_error: f64,
     /// Largest pivot drift, m.
     pub max_pivot_error: f64,
+    /// Start of the measured window, s.
+    pub measure_from: f64,
+    /// Positive mechanical work over the window, W_mech = integral of F R cos(theta)
+    /// theta' dt where theta' > 0 (Eq 2.19), J.
+    pub positive_work: f64,
+    /// Fluid energy from the supply rail over the window, integral of P_S Q_S dt
+    /// (Eq 2.20), J (when the driver reports supply pressure and flow).
+    pub fluid_energy: Option<f64>,
+    /// Efficiency W_mech / E_fluid (Eq 2.16).
+    pub efficiency: Option<f64>,
+    /// RMS of reference minus angle over the window, deg (when the driver reports it).
+    pub rms_tracking_error_deg: Option<f64>,
+    /// Share of the window spent in each recruitment level, % (index = level).
+    pub time_in_level_percent: Option<Vec<f64>>,
 }
 
 impl Scenario {
@@ -145,6 +163,13 @@ impl Scenario {
         positive("dt", self.dt)?;
         non_negative("load_mass", self.load_mass)?;
         crate::error::finite("initial_angle_deg", self.initial_angle_deg)?;
+        if !(self.measure_from >= 0.0 && self.measure_from < self.duration) {
+            return Err(TestbedError::invalid(
+                "measure_from",
+                self.measure_from,
+                "must lie in [0, duration)",
+            ));
+        }
         if self.output_every == 0 {
             return Err(TestbedError::invalid("output_every", 0, "must be >= 1"));
         }
@@ -264,27 +289,67 @@ impl Scenario {
                 ",fiber{k}_tension_N,fiber{k}_own_length_m,fiber{k}_chord_m,fiber{k}_slack"
             ));
         }
+        let channels = tb.driver().channels();
+        for c in &channels {
+            header.push(',');
+            header.push_str(c);
+        }
         writeln!(csv, "{header}").map_err(io)?;
-        let steps = (self.duration / tb.rig().dt()).round() as usize;
+        let find = |name: &str| channels.iter().position(|c| c == name);
+        let (i_ref, i_level, i_ps, i_qs) = (
+            find("reference_rad"),
+            find("recruitment_level"),
+            find("supply_pressure_Pa"),
+            find("supply_flow_m3_s"),
+        );
+        let mut values = vec![0.0; channels.len()];
+        let lever = tb.rig().sidecar().arm.lever_arm;
+        let dt = tb.rig().dt();
+        let steps = (self.duration / dt).round() as usize;
         let (mut lo, mut hi, mut sum_f, mut yoke, mut pivot) =
             (f64::MAX, f64::MIN, 0.0, 0.0f64, 0.0f64);
+        let (mut work, mut fluid, mut err2, mut measured) = (0.0, 0.0, 0.0, 0usize);
+        let mut levels: Vec<usize> = Vec::new();
         let start = std::time::Instant::now();
         for k in 0..steps {
             tb.step()?;
+            if !channels.is_empty() {
+                tb.driver_mut().read_channels(&mut values)?;
+            }
             let r = tb.rig();
-            let th = r.arm_angle().to_degrees();
+            let (theta, rate) = (r.arm_angle(), r.arm_rate());
+            let th = theta.to_degrees();
             lo = lo.min(th);
             hi = hi.max(th);
             let total: f64 = tb.outputs().iter().map(|o| o.tension).sum();
             sum_f += total;
             yoke = yoke.max(r.yoke_error().abs());
             pivot = pivot.max(r.pivot_error());
+            if tb.time() > self.measure_from + 0.5 * dt {
+                measured += 1;
+                if rate > 0.0 {
+                    work += total * lever * theta.cos() * rate * dt;
+                }
+                if let (Some(p), Some(q)) = (i_ps, i_qs) {
+                    fluid += values[p] * values[q] * dt;
+                }
+                if let Some(i) = i_ref {
+                    err2 += (values[i] - theta).powi(2);
+                }
+                if let Some(i) = i_level {
+                    let l = values[i].max(0.0).round() as usize;
+                    if levels.len() <= l {
+                        levels.resize(l + 1, 0);
+                    }
+                    levels[l] += 1;
+                }
+            }
             if (k + 1) % self.output_every == 0 {
                 let mut row = format!(
                     "{:.6},{:.6},{:.6},{:.4}",
                     tb.time(),
                     th,
-                    r.arm_rate().to_degrees(),
+                    rate.to_degrees(),
                     total
                 );
                 for (o, c) in tb.outputs().iter().zip(tb.chords()) {
@@ -293,11 +358,15 @@ impl Scenario {
                         o.tension, o.own_length, c.length, o.slack as u8
                     ));
                 }
+                for v in &values {
+                    row.push_str(&format!(",{v:.8e}"));
+                }
                 writeln!(csv, "{row}").map_err(io)?;
             }
         }
         csv.flush().map_err(io)?;
         let wall = start.elapsed().as_secs_f64();
+        let has_fluid = i_ps.is_some() && i_qs.is_some();
         let summary = RunSummary {
             name: self.name.clone(),
             steps,
@@ -309,6 +378,18 @@ impl Scenario {
             static_tension,
             max_yoke_error: yoke,
             max_pivot_error: pivot,
+            measure_from: self.measure_from,
+            positive_work: work,
+            fluid_energy: has_fluid.then_some(fluid),
+            efficiency: (has_fluid && fluid > 0.0).then(|| work / fluid),
+            rms_tracking_error_deg: i_ref
+                .map(|_| (err2 / measured.max(1) as f64).sqrt().to_degrees()),
+            time_in_level_percent: i_level.map(|_| {
+                levels
+                    .iter()
+                    .map(|&c| 100.0 * c as f64 / measured.max(1) as f64)
+                    .collect()
+            }),
         };
         let json_path = dir.join("summary.json");
         let json = serde_json::to_string_pretty(&summary)
