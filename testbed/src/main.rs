@@ -42,11 +42,15 @@ enum Command {
     },
     /// Run one scenario file; results go to `<out>/<name>/` (timeseries.csv, summary.json).
     Run {
-        /// The scenario (TOML).
-        scenario: std::path::PathBuf,
+        /// Scenario files (TOML); several run in parallel.
+        #[arg(required = true)]
+        scenarios: Vec<std::path::PathBuf>,
         /// Folder for run folders.
         #[arg(long, default_value = "runs")]
         out: std::path::PathBuf,
+        /// Parallel runs (default: the available cores).
+        #[arg(long)]
+        jobs: Option<usize>,
     },
     /// List the scenario files in a folder.
     List {
@@ -188,6 +192,73 @@ fn hold() -> Result<()> {
     Ok(())
 }
 
+/// Runs scenario files on `jobs` threads (each makes its own driver: FMU instances are not
+/// `Send`), printing one line per finished run; a single run prints its summary.
+fn run_set(files: &[std::path::PathBuf], out: &std::path::Path, jobs: Option<usize>) -> Result<()> {
+    // parse everything first: a malformed file stops the set before any run
+    let list = files
+        .iter()
+        .map(|f| scenario::Scenario::from_file(f))
+        .collect::<Result<Vec<_>>>()?;
+    if list.len() == 1 {
+        let summary = list[0].run(out)?;
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&summary).unwrap_or_default()
+        );
+        return Ok(());
+    }
+    let jobs = jobs
+        .unwrap_or_else(|| {
+            std::thread::available_parallelism()
+                .map(|n| n.get())
+                .unwrap_or(1)
+        })
+        .clamp(1, list.len());
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let failures = std::sync::Mutex::new(Vec::new());
+    std::thread::scope(|scope| {
+        for _ in 0..jobs {
+            scope.spawn(|| {
+                loop {
+                    let i = next.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+                    let Some(s) = list.get(i) else { break };
+                    let result = s.run(out);
+                    let k = done.fetch_add(1, std::sync::atomic::Ordering::SeqCst) + 1;
+                    match result {
+                        Ok(r) => println!(
+                            "[{k}/{}] {}: {:.1} s in {:.2} s, angle {:.1} .. {:.1} deg, efficiency {}",
+                            list.len(),
+                            r.name,
+                            r.simulated_time,
+                            r.wall_time,
+                            r.angle_range_deg[0],
+                            r.angle_range_deg[1],
+                            r.efficiency.map(|e| format!("{:.1} %", 100.0 * e)).unwrap_or_else(|| "-".into())
+                        ),
+                        Err(e) => {
+                            println!("[{k}/{}] {}: FAILED: {e}", list.len(), s.name);
+                            failures.lock().map(|mut f| f.push(s.name.clone())).ok();
+                        }
+                    }
+                }
+            });
+        }
+    });
+    let failures = failures.into_inner().unwrap_or_default();
+    if failures.is_empty() {
+        Ok(())
+    } else {
+        Err(TestbedError::Driver(format!(
+            "{} of {} runs failed: {}",
+            failures.len(),
+            list.len(),
+            failures.join(", ")
+        )))
+    }
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
@@ -198,14 +269,11 @@ fn main() -> ExitCode {
             fmi,
         } => bench(steps, dt, fmu, fmi),
         Command::Hold => hold(),
-        Command::Run { scenario, out } => scenario::Scenario::from_file(&scenario).and_then(|s| {
-            let summary = s.run(&out)?;
-            println!(
-                "{}",
-                serde_json::to_string_pretty(&summary).unwrap_or_default()
-            );
-            Ok(())
-        }),
+        Command::Run {
+            scenarios,
+            out,
+            jobs,
+        } => run_set(&scenarios, &out, jobs),
         Command::List { dir } => scenario::list(&dir).map(|files| {
             for f in files {
                 match scenario::Scenario::from_file(&f) {
