@@ -11,30 +11,37 @@ fn scenarios_dir() -> PathBuf {
 #[test]
 fn shipped_scenarios_are_valid() {
     let files = list(&scenarios_dir()).unwrap();
-    assert!(files.len() >= 11, "{files:?}");
-    let mut lifts = 0;
+    assert!(files.len() >= 35, "{files:?}");
+    let (mut lifts, mut sines) = (0, 0);
     for f in &files {
         let s = Scenario::from_file(f).unwrap_or_else(|e| panic!("{e}"));
-        if let DriverSpec::Fmu { parameters, .. } = &s.driver {
+        let DriverSpec::Fmu { parameters, .. } = &s.driver else {
+            continue;
+        };
+        let p = |k: &str| parameters[k].as_float().unwrap();
+        let (off, amp) = (
+            p("reference.sine.offset").to_degrees(),
+            p("reference.sine.amplitude").to_degrees(),
+        );
+        if s.name.starts_with("ch2_") {
             lifts += 1;
             // sec 2.6.1: 827 kPa, 1/4 Hz, -25 .. +5 deg
-            assert_eq!(parameters["supply.pressure"].as_float(), Some(827370.0));
-            assert_eq!(
-                parameters["reference.sine.frequency"].as_float(),
-                Some(0.25)
-            );
-            let off = parameters["reference.sine.offset"]
-                .as_float()
-                .unwrap()
-                .to_degrees();
-            let amp = parameters["reference.sine.amplitude"]
-                .as_float()
-                .unwrap()
-                .to_degrees();
+            assert_eq!(p("supply.pressure"), 827370.0);
+            assert_eq!(p("reference.sine.frequency"), 0.25);
             assert!(((off - amp) - -25.0).abs() < 1e-6 && ((off + amp) - 5.0).abs() < 1e-6);
+        } else if s.name.starts_with("ch3_sine_") {
+            sines += 1;
+            // sec 3.2, 3.5: 7.6 bar, 4.54 kg, 10 deg peak to peak, 1/8 .. 1 Hz
+            assert_eq!(p("supply.pressure"), 760000.0);
+            assert_eq!(s.load_mass, 4.54);
+            assert!((2.0 * amp - 10.0).abs() < 1e-6);
+            let f = p("reference.sine.frequency");
+            assert!((8.0 * f - (8.0 * f).round()).abs() < 1e-12 && (0.125..=1.0).contains(&f));
+            assert!((s.duration * f - 7.0).abs() < 1e-5 && (s.measure_from * f - 2.0).abs() < 1e-5);
         }
     }
     assert_eq!(lifts, 10, "five loads x (SEM, VR)");
+    assert_eq!(sines, 24, "eight frequencies x three controllers");
 }
 
 #[test]
