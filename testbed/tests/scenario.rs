@@ -11,26 +11,36 @@ fn scenarios_dir() -> PathBuf {
 #[test]
 fn shipped_scenarios_are_valid() {
     let files = list(&scenarios_dir()).unwrap();
-    assert!(files.len() >= 35, "{files:?}");
-    let (mut lifts, mut sines) = (0, 0);
+    assert!(files.len() >= 38, "{files:?}");
+    let (mut lifts, mut sines, mut steps) = (0, 0, 0);
     for f in &files {
         let s = Scenario::from_file(f).unwrap_or_else(|e| panic!("{e}"));
         let DriverSpec::Fmu { parameters, .. } = &s.driver else {
             continue;
         };
         let p = |k: &str| parameters[k].as_float().unwrap();
-        let (off, amp) = (
-            p("reference.sine.offset").to_degrees(),
-            p("reference.sine.amplitude").to_degrees(),
-        );
+        let sine = || {
+            (
+                p("reference.sine.offset").to_degrees(),
+                p("reference.sine.amplitude").to_degrees(),
+            )
+        };
         if s.name.starts_with("ch2_") {
             lifts += 1;
+            let (off, amp) = sine();
             // sec 2.6.1: 827 kPa, 1/4 Hz, -25 .. +5 deg
             assert_eq!(p("supply.pressure"), 827370.0);
             assert_eq!(p("reference.sine.frequency"), 0.25);
             assert!(((off - amp) - -25.0).abs() < 1e-6 && ((off + amp) - 5.0).abs() < 1e-6);
+        } else if s.name.starts_with("ch3_step_") {
+            steps += 1;
+            // Eq 3.9: 10 deg about 0 deg at 5.4 s, tau = 0.04 s
+            assert_eq!(p("reference.step.height").to_degrees().round(), 10.0);
+            assert_eq!(p("reference.step.time"), 5.4);
+            assert!((p("reference.step.rise_time") - 2.0 * 0.8f64.atanh() * 0.04).abs() < 1e-9);
         } else if s.name.starts_with("ch3_sine_") {
             sines += 1;
+            let (_, amp) = sine();
             // sec 3.2, 3.5: 7.6 bar, 4.54 kg, 10 deg peak to peak, 1/8 .. 1 Hz
             assert_eq!(p("supply.pressure"), 760000.0);
             assert_eq!(s.load_mass, 4.54);
@@ -42,6 +52,7 @@ fn shipped_scenarios_are_valid() {
     }
     assert_eq!(lifts, 10, "five loads x (SEM, VR)");
     assert_eq!(sines, 24, "eight frequencies x three controllers");
+    assert_eq!(steps, 3, "the Eq 3.9 step for each controller");
 }
 
 #[test]
