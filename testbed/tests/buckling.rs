@@ -212,3 +212,59 @@ fn bow_plane_turns_away_from_an_obstacle() {
     assert!((polyline_length(&blocked[2].points) / 0.1778 - 1.0).abs() < 1e-3);
     assert_clear(&rig, &blocked);
 }
+
+/// Regression: after `Rig::set_arm_state` the colliders kept the pose of the previous
+/// state (rapier moves colliders only while stepping), so the lower cap's obstacle sat
+/// 15 mm off and a bowed fiber could pass through it unnoticed.
+#[test]
+fn regression_obstacles_follow_a_pose_set_without_stepping() {
+    let mut rig = Rig::thesis(RigOptions::default()).unwrap();
+    rig.set_arm_state(10f64.to_radians(), 0.0).unwrap();
+    let b = rig.bodies();
+    let cap = rig.world.bodies[b.lower_cap].position().translation;
+    for (_, c) in rig
+        .world
+        .colliders
+        .iter()
+        .filter(|(_, c)| c.parent() == Some(b.lower_cap))
+    {
+        let rel = c.position_wrt_parent().unwrap().translation;
+        assert!((c.position().translation - (cap + rel)).length() < 1e-6);
+    }
+    let mut chords = Vec::new();
+    rig.chords(&mut chords);
+    let out = outputs(&chords, &[true; 6], 0.1778);
+    let shapes = BundleShaper::new(&rig, BucklingParams::default())
+        .unwrap()
+        .shapes(&rig, &chords, &out)
+        .unwrap();
+    assert_clear(&rig, &shapes);
+}
+
+/// Regression: parry reports distance 0 both for touching and for penetrating shapes, so
+/// a centre line inside an end cap counted as clear; caps now need a positive distance.
+#[test]
+fn regression_a_centre_line_inside_a_cap_is_not_clear() {
+    let rig = Rig::thesis(RigOptions {
+        initial_angle: Some(5f64.to_radians()),
+        ..RigOptions::default()
+    })
+    .unwrap();
+    let mut chords = Vec::new();
+    rig.chords(&mut chords);
+    // a fiber whose attachment points lie inside the lower cap's disc cannot bow clear of it
+    let mut c = chords[0];
+    c.lower.z -= 0.02;
+    c.upper = c.lower + DVec3::new(0.0, 0.0, 0.005);
+    c.length = 0.005;
+    let out = [FiberOutput {
+        tension: 0.0,
+        own_length: 0.02,
+        slack: true,
+    }];
+    let shapes = BundleShaper::new(&rig, BucklingParams::default())
+        .unwrap()
+        .shapes(&rig, &[c], &out)
+        .unwrap();
+    assert!(shapes[0].min_clearance < 0.0, "{}", shapes[0].min_clearance);
+}
