@@ -1,0 +1,293 @@
+//! `hydromuscle-testbed`: command line of the rapier rig.
+//!
+//! - `bench`: steps per second of the full rig (six fibers, constant tensions, buckled
+//!   shapes of the slack fibers), headless on one core;
+//! - `hold`: the equilibrium tension at each thesis load and angle against m g L / R.
+
+use clap::{Parser, Subcommand};
+use hydromuscle_testbed::buckling::{BucklingParams, BundleShaper, polyline_length};
+use hydromuscle_testbed::fmu_archive::FmiVersion;
+use hydromuscle_testbed::fmu_driver::{FmuDriver, FmuDriverOptions, ParamValue};
+use hydromuscle_testbed::*;
+use std::process::ExitCode;
+use std::time::Instant;
+
+#[derive(Parser)]
+#[command(
+    name = "hydromuscle-testbed",
+    about = "rapier3d testbed of the thesis's robot-arm rig"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Print steps per second of the full rig with constant tensions.
+    Bench {
+        /// Timed steps (after as many warm-up steps).
+        #[arg(long, default_value_t = 20_000)]
+        steps: usize,
+        /// Physics step, s.
+        #[arg(long, default_value_t = 1e-3)]
+        dt: f64,
+        /// Drive the rig with this FMU archive (the default experiment in external-plant
+        /// mode) instead of constant tensions.
+        #[arg(long)]
+        fmu: Option<std::path::PathBuf>,
+        /// FMI version of `--fmu` (2 or 3).
+        #[arg(long, default_value_t = 3)]
+        fmi: u8,
+    },
+    /// Run one scenario file; results go to `<out>/<name>/` (timeseries.csv, summary.json).
+    Run {
+        /// Scenario files (TOML); several run in parallel.
+        #[arg(required = true)]
+        scenarios: Vec<std::path::PathBuf>,
+        /// Folder for run folders.
+        #[arg(long, default_value = "runs")]
+        out: std::path::PathBuf,
+        /// Parallel runs (default: the available cores).
+        #[arg(long)]
+        jobs: Option<usize>,
+    },
+    /// List the scenario files in a folder.
+    List {
+        /// Folder of scenario files.
+        #[arg(default_value = "scenarios")]
+        dir: std::path::PathBuf,
+    },
+    /// Find the equilibrium bundle tension at each load and angle (bisection) and compare it
+    /// with m g L / R.
+    Hold,
+}
+
+fn bench(steps: usize, dt: f64, fmu: Option<std::path::PathBuf>, fmi: u8) -> Result<()> {
+    match fmu {
+        None => {
+            // 2.27 kg held by unit 0 alone at +5 deg: units 1 and 2 slack and buckled
+            let load = 2.27;
+            let rig = Rig::thesis(RigOptions {
+                dt,
+                load_mass: Some(load),
+                initial_angle: Some(5f64.to_radians()),
+                ..RigOptions::default()
+            })?;
+            let f = rig.sidecar().static_tension(load, rig.gravity());
+            let driver =
+                ConstantTension::recruited(f, 6, 2, 1, rig.sidecar().bundle.active_length)?;
+            bench_with(Testbed::new(rig, driver)?, steps, "constant tensions")
+        }
+        Some(path) => {
+            let version = match fmi {
+                2 => FmiVersion::Fmi2,
+                3 => FmiVersion::Fmi3,
+                v => return Err(TestbedError::invalid("fmi", v, "must be 2 or 3")),
+            };
+            let load = 4.54;
+            let rig = Rig::thesis(RigOptions {
+                dt,
+                load_mass: Some(load),
+                ..RigOptions::default()
+            })?;
+            let options = FmuDriverOptions {
+                version,
+                parameters: vec![("arm.load_mass".into(), ParamValue::Real(load))],
+                ..FmuDriverOptions::default()
+            };
+            let driver = FmuDriver::open(&path, rig.fiber_count(), &options)?;
+            bench_with(
+                Testbed::new(rig, driver)?,
+                steps,
+                &format!("{} (FMI {fmi}, its default experiment)", path.display()),
+            )
+        }
+    }
+}
+
+fn bench_with<D: MuscleDriver>(mut tb: Testbed<D>, steps: usize, what: &str) -> Result<()> {
+    let dt = tb.rig().dt();
+    let shaper = BundleShaper::new(tb.rig(), BucklingParams::default())?;
+    tb.run(steps)?;
+    let start = Instant::now();
+    tb.run(steps)?;
+    let physics = start.elapsed().as_secs_f64() / steps as f64;
+    let shape_calls = (steps / 10).max(100);
+    let start = Instant::now();
+    let mut arc_err: f64 = 0.0;
+    let mut slack = 0;
+    for _ in 0..shape_calls {
+        let shapes = shaper.shapes(tb.rig(), tb.chords(), tb.outputs())?;
+        for s in shapes.iter().filter(|s| s.slack) {
+            arc_err = arc_err.max((polyline_length(&s.points) / s.own_length - 1.0).abs());
+        }
+        slack = shapes.iter().filter(|s| s.slack).count();
+    }
+    let shape = start.elapsed().as_secs_f64() / shape_calls as f64;
+    let both = physics + shape;
+    println!(
+        "rig: 6 fibers ({slack} slack at the end), dt = {:.3} ms, driver: {what}, one core",
+        dt * 1e3
+    );
+    println!(
+        "driver + physics step:    {:8.2} us  ({:9.0} steps/s, {:6.1}x real time)",
+        physics * 1e6,
+        1.0 / physics,
+        dt / physics
+    );
+    println!(
+        "buckled shapes (all 6):   {:8.2} us per evaluation (max arc-length error {:.2e})",
+        shape * 1e6,
+        arc_err
+    );
+    println!(
+        "+ shapes every step:        {:6.2} us  ({:9.0} steps/s, {:6.1}x real time)",
+        both * 1e6,
+        1.0 / both,
+        dt / both
+    );
+    println!(
+        "angle after {:.1} s: {:.4} deg",
+        tb.time(),
+        tb.rig().arm_angle().to_degrees()
+    );
+    Ok(())
+}
+
+fn drift(load: f64, theta: f64, tension: f64) -> Result<f64> {
+    let rig = Rig::thesis(RigOptions {
+        load_mass: Some(load),
+        initial_angle: Some(theta),
+        ..RigOptions::frictionless()
+    })?;
+    let mut tb = Testbed::new(rig, ConstantTension::recruited(tension, 6, 2, 3, 0.1778)?)?;
+    tb.run(200)?;
+    Ok(tb.rig().arm_angle() - theta)
+}
+
+fn hold() -> Result<()> {
+    println!("load kg  angle deg   m g L / R N   equilibrium N   error %");
+    let mut worst: f64 = 0.0;
+    for load in [2.27, 4.54, 6.80, 9.07] {
+        for deg in [-25.0, -10.0, 5.0] {
+            let theta = f64::to_radians(deg);
+            let f0 = load * 9.81 * 0.46 / 0.0356;
+            let (mut lo, mut hi) = (0.95 * f0, 1.05 * f0);
+            for _ in 0..30 {
+                let mid = 0.5 * (lo + hi);
+                if drift(load, theta, mid)? > 0.0 {
+                    hi = mid;
+                } else {
+                    lo = mid;
+                }
+            }
+            let eq = 0.5 * (lo + hi);
+            let err = (eq / f0 - 1.0) * 100.0;
+            worst = worst.max(err.abs());
+            println!("{load:7.2}  {deg:9.1}   {f0:11.2}   {eq:13.3}   {err:+8.4}");
+        }
+    }
+    println!("largest error: {worst:.4} % (must be < 1 %)");
+    Ok(())
+}
+
+/// Runs scenario files on `jobs` threads (each makes its own driver: FMU instances are not
+/// `Send`), printing one line per finished run; a single run prints its summary.
+fn run_set(files: &[std::path::PathBuf], out: &std::path::Path, jobs: Option<usize>) -> Result<()> {
+    // parse everything first: a malformed file stops the set before any run
+    let list = files
+        .iter()
+        .map(|f| scenario::Scenario::from_file(f))
+        .collect::<Result<Vec<_>>>()?;
+    if list.len() == 1 {
+        let summary = list[0].run(out)?;
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&summary).unwrap_or_default()
+        );
+        return Ok(());
+    }
+    let jobs = jobs
+        .unwrap_or_else(|| {
+            std::thread::available_parallelism()
+                .map(|n| n.get())
+                .unwrap_or(1)
+        })
+        .clamp(1, list.len());
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let failures = std::sync::Mutex::new(Vec::new());
+    std::thread::scope(|scope| {
+        for _ in 0..jobs {
+            scope.spawn(|| {
+                loop {
+                    let i = next.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+                    let Some(s) = list.get(i) else { break };
+                    let result = s.run(out);
+                    let k = done.fetch_add(1, std::sync::atomic::Ordering::SeqCst) + 1;
+                    match result {
+                        Ok(r) => println!(
+                            "[{k}/{}] {}: {:.1} s in {:.2} s, angle {:.1} .. {:.1} deg, efficiency {}",
+                            list.len(),
+                            r.name,
+                            r.simulated_time,
+                            r.wall_time,
+                            r.angle_range_deg[0],
+                            r.angle_range_deg[1],
+                            r.efficiency.map(|e| format!("{:.1} %", 100.0 * e)).unwrap_or_else(|| "-".into())
+                        ),
+                        Err(e) => {
+                            println!("[{k}/{}] {}: FAILED: {e}", list.len(), s.name);
+                            failures.lock().map(|mut f| f.push(s.name.clone())).ok();
+                        }
+                    }
+                }
+            });
+        }
+    });
+    let failures = failures.into_inner().unwrap_or_default();
+    if failures.is_empty() {
+        Ok(())
+    } else {
+        Err(TestbedError::Driver(format!(
+            "{} of {} runs failed: {}",
+            failures.len(),
+            list.len(),
+            failures.join(", ")
+        )))
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Bench {
+            steps,
+            dt,
+            fmu,
+            fmi,
+        } => bench(steps, dt, fmu, fmi),
+        Command::Hold => hold(),
+        Command::Run {
+            scenarios,
+            out,
+            jobs,
+        } => run_set(&scenarios, &out, jobs),
+        Command::List { dir } => scenario::list(&dir).map(|files| {
+            for f in files {
+                match scenario::Scenario::from_file(&f) {
+                    Ok(s) => println!("{:40} {}", s.name, s.description),
+                    Err(e) => println!("{:40} INVALID: {e}", f.display()),
+                }
+            }
+        }),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}

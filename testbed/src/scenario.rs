@@ -1,0 +1,642 @@
+//! Scenarios: one TOML file per experiment (load, initial pose, duration, step, driver) and
+//! a run that writes a folder with `timeseries.csv` and `summary.json`.
+//!
+//! ```toml
+//! name = "ch2_lift_4.54kg_sem"
+//! description = "sec 2.6.1 ..."
+//! duration = 28.0            # s
+//! dt = 0.001                 # s
+//! load_mass = 4.54           # kg
+//! initial_angle_deg = -25.0
+//! output_every = 10          # steps per CSV row
+//!
+//! [driver]
+//! kind = "fmu"               # or "constant"
+//! archive = "../build/fmu/HydraulicMuscleBundle-fmi3.fmu"  # relative to this file
+//! fmi_version = 3
+//! [driver.parameters]        # FMU start values: float -> Real, integer -> Integer, bool -> Boolean
+//! "recruitment.mode" = 0
+//! ```
+//!
+//! A `constant` driver takes `tension_fraction` (of m g L / R) and `active_units`.
+
+use crate::driver::{ConstantTension, MuscleDriver};
+use crate::error::{Result, TestbedError, non_negative, positive};
+use crate::fmu_archive::FmiVersion;
+use crate::fmu_driver::{FmuDriver, FmuDriverOptions, ParamValue};
+use crate::rig::{Rig, RigOptions};
+use crate::testbed::Testbed;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// What drives the fibers in a scenario.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "lowercase", deny_unknown_fields)]
+pub enum DriverSpec {
+    /// Constant tensions.
+    Constant {
+        /// Bundle tension as a fraction of m g L / R.
+        tension_fraction: f64,
+        /// Motor units sharing it (the others are slack).
+        active_units: usize,
+    },
+    /// The `HydraulicMuscleBundle` FMU.
+    Fmu {
+        /// Archive path, relative to the scenario file.
+        archive: PathBuf,
+        /// FMI version, 2 or 3.
+        #[serde(default = "default_fmi")]
+        fmi_version: u8,
+        /// Parameter start values by FMU variable name.
+        #[serde(default)]
+        parameters: BTreeMap<String, toml::Value>,
+    },
+}
+
+fn default_fmi() -> u8 {
+    3
+}
+
+fn default_dt() -> f64 {
+    1e-3
+}
+
+fn default_every() -> usize {
+    10
+}
+
+/// One experiment.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// Name (the run folder's name).
+    pub name: String,
+    /// What the experiment reproduces.
+    #[serde(default)]
+    pub description: String,
+    /// Simulated time, s.
+    pub duration: f64,
+    /// Step, s.
+    #[serde(default = "default_dt")]
+    pub dt: f64,
+    /// Load at L, kg.
+    pub load_mass: f64,
+    /// Initial elbow angle, deg.
+    pub initial_angle_deg: f64,
+    /// Steps between CSV rows.
+    #[serde(default = "default_every")]
+    pub output_every: usize,
+    /// Start of the measured window (after warm-up), s: the summary's work, energy,
+    /// efficiency, tracking error and level times cover `measure_from .. duration`.
+    #[serde(default)]
+    pub measure_from: f64,
+    /// The driver.
+    pub driver: DriverSpec,
+    /// Folder of the scenario file (archive paths are relative to it).
+    #[serde(skip)]
+    pub base_dir: PathBuf,
+}
+
+/// What a run measured.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RunSummary {
+    /// Scenario name.
+    pub name: String,
+    /// Steps taken.
+    pub steps: usize,
+    /// Simulated time, s.
+    pub simulated_time: f64,
+    /// Wall-clock time, s.
+    pub wall_time: f64,
+    /// Steps per wall-clock second.
+    pub steps_per_second: f64,
+    /// Smallest and largest elbow angle, deg.
+    pub angle_range_deg: [f64; 2],
+    /// Mean bundle tension, N.
+    pub mean_tension: f64,
+    /// Static tension m g L / R of the load, N.
+    pub static_tension: f64,
+    /// Largest yoke residual |q - R sin theta|, m.
+    pub max_yoke_error: f64,
+    /// Largest pivot drift, m.
+    pub max_pivot_error: f64,
+    /// Start of the measured window, s.
+    pub measure_from: f64,
+    /// Positive mechanical work over the window, W_mech = integral of F R cos(theta)
+    /// theta' dt where theta' > 0 (Eq 2.19), J.
+    pub positive_work: f64,
+    /// Fluid energy from the supply rail over the window, integral of P_S Q_S dt
+    /// (Eq 2.20), J (when the driver reports supply pressure and flow).
+    pub fluid_energy: Option<f64>,
+    /// Efficiency W_mech / E_fluid (Eq 2.16).
+    pub efficiency: Option<f64>,
+    /// RMS of reference minus angle over the window, deg (when the driver reports it).
+    pub rms_tracking_error_deg: Option<f64>,
+    /// Share of the window spent in each recruitment level, % (index = level).
+    pub time_in_level_percent: Option<Vec<f64>>,
+    /// Sine tracking over the window (when the reference is a sine): amplitude ratio and
+    /// phase lag of the angle against the reference at the reference frequency.
+    pub sine_response: Option<SineResponse>,
+    /// Step metrics over the window (when the reference steps by more than 1 deg).
+    pub step_response: Option<StepResponse>,
+}
+
+/// Amplitude ratio and phase lag from least-squares fits of `a sin wt + b cos wt + c`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SineResponse {
+    /// Reference frequency, Hz.
+    pub frequency: f64,
+    /// Angle amplitude over reference amplitude.
+    pub amplitude_ratio: f64,
+    /// The same in dB.
+    pub magnitude_db: f64,
+    /// Phase lag of the angle behind the reference, deg (positive: lagging).
+    pub phase_lag_deg: f64,
+}
+
+/// Step response metrics (classical definitions, relative to the reference's step).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct StepResponse {
+    /// Step height of the reference, deg.
+    pub height_deg: f64,
+    /// 10-90 % rise time of the angle, s.
+    pub rise_time: Option<f64>,
+    /// Time from the reference's 50 % crossing to the angle's, s.
+    pub delay_time: Option<f64>,
+    /// Time after the reference's 50 % crossing until the angle stays within 2 % of the
+    /// step height of the final reference, s.
+    pub settling_time: Option<f64>,
+    /// Largest excursion beyond the final reference, % of the step height.
+    pub overshoot_percent: f64,
+}
+
+/// Least-squares `a sin wt + b cos wt + c` of `y(t)`; returns (amplitude, phase rad).
+fn fit_sine(t: &[f64], y: &[f64], w: f64) -> Option<(f64, f64)> {
+    // normal equations of the 3x3 problem, solved by Cramer's rule
+    let mut m = [[0.0f64; 3]; 3];
+    let mut r = [0.0f64; 3];
+    for (&ti, &yi) in t.iter().zip(y) {
+        let phi = [(w * ti).sin(), (w * ti).cos(), 1.0];
+        for i in 0..3 {
+            r[i] += phi[i] * yi;
+            for j in 0..3 {
+                m[i][j] += phi[i] * phi[j];
+            }
+        }
+    }
+    let det = |a: &[[f64; 3]; 3]| {
+        a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1])
+            - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0])
+            + a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0])
+    };
+    let d = det(&m);
+    if d.abs() < 1e-300 {
+        return None;
+    }
+    let solve = |k: usize| {
+        let mut a = m;
+        for i in 0..3 {
+            a[i][k] = r[i];
+        }
+        det(&a) / d
+    };
+    let (a, b) = (solve(0), solve(1));
+    Some(((a * a + b * b).sqrt(), b.atan2(a)))
+}
+
+fn sine_response(
+    t: &[f64],
+    angle: &[f64],
+    reference: &[f64],
+    frequency: f64,
+) -> Option<SineResponse> {
+    let w = 2.0 * std::f64::consts::PI * frequency;
+    let (ay, py) = fit_sine(t, angle, w)?;
+    let (ar, pr) = fit_sine(t, reference, w)?;
+    if ar <= 0.0 {
+        return None;
+    }
+    let mut lag = (pr - py).to_degrees();
+    while lag > 180.0 {
+        lag -= 360.0;
+    }
+    while lag <= -180.0 {
+        lag += 360.0;
+    }
+    let ratio = ay / ar;
+    Some(SineResponse {
+        frequency,
+        amplitude_ratio: ratio,
+        magnitude_db: 20.0 * ratio.log10(),
+        phase_lag_deg: lag,
+    })
+}
+
+fn step_response(t: &[f64], angle: &[f64], reference: &[f64]) -> Option<StepResponse> {
+    let (r0, r1) = (*reference.first()?, *reference.last()?);
+    let h = r1 - r0;
+    if h.abs() < 1f64.to_radians() {
+        return None;
+    }
+    let frac = |x: f64| (x - r0) / h;
+    let cross = |y: &[f64], level: f64| {
+        t.iter()
+            .zip(y)
+            .find(|(_, v)| frac(**v) >= level)
+            .map(|(ti, _)| *ti)
+    };
+    let t_ref50 = cross(reference, 0.5)?;
+    let (t10, t90, t50) = (cross(angle, 0.1), cross(angle, 0.9), cross(angle, 0.5));
+    let band = 0.02 * h.abs();
+    let last_out = t
+        .iter()
+        .zip(angle)
+        .filter(|(ti, v)| **ti >= t_ref50 && (**v - r1).abs() > band)
+        .map(|(ti, _)| *ti)
+        .next_back();
+    let settling_time = match last_out {
+        Some(tl) if tl >= *t.last()? => None,
+        Some(tl) => Some(tl - t_ref50),
+        None => Some(0.0),
+    };
+    let peak = angle
+        .iter()
+        .zip(t)
+        .filter(|(_, ti)| **ti >= t_ref50)
+        .map(|(v, _)| frac(*v))
+        .fold(f64::MIN, f64::max);
+    Some(StepResponse {
+        height_deg: h.to_degrees(),
+        rise_time: t10.zip(t90).map(|(a, b)| b - a),
+        delay_time: t50.map(|x| x - t_ref50),
+        settling_time,
+        overshoot_percent: 100.0 * (peak - 1.0).max(0.0),
+    })
+}
+
+impl Scenario {
+    /// Reads and validates a scenario file (errors carry the path and the line).
+    pub fn from_file(path: &Path) -> Result<Self> {
+        let text = std::fs::read_to_string(path).map_err(|source| TestbedError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        let mut s: Self = toml::from_str(&text).map_err(|e| TestbedError::Sidecar {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        })?;
+        s.base_dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+        s.validate().map_err(|e| TestbedError::Sidecar {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        })?;
+        Ok(s)
+    }
+
+    /// Checks every value's domain.
+    pub fn validate(&self) -> Result<()> {
+        positive("duration", self.duration)?;
+        positive("dt", self.dt)?;
+        non_negative("load_mass", self.load_mass)?;
+        crate::error::finite("initial_angle_deg", self.initial_angle_deg)?;
+        if !(self.measure_from >= 0.0 && self.measure_from < self.duration) {
+            return Err(TestbedError::invalid(
+                "measure_from",
+                self.measure_from,
+                "must lie in [0, duration)",
+            ));
+        }
+        if self.output_every == 0 {
+            return Err(TestbedError::invalid("output_every", 0, "must be >= 1"));
+        }
+        if self.name.is_empty() || self.name.contains(['/', '\\']) || self.name.starts_with('.') {
+            return Err(TestbedError::invalid(
+                "name",
+                &self.name,
+                "must be a plain folder name",
+            ));
+        }
+        match &self.driver {
+            DriverSpec::Constant {
+                tension_fraction,
+                active_units,
+            } => {
+                non_negative("driver.tension_fraction", *tension_fraction)?;
+                if *active_units == 0 && *tension_fraction > 0.0 {
+                    return Err(TestbedError::invalid(
+                        "driver.active_units",
+                        0,
+                        "a tension needs an active unit",
+                    ));
+                }
+            }
+            DriverSpec::Fmu {
+                fmi_version,
+                parameters,
+                ..
+            } => {
+                if *fmi_version != 2 && *fmi_version != 3 {
+                    return Err(TestbedError::invalid(
+                        "driver.fmi_version",
+                        fmi_version,
+                        "must be 2 or 3",
+                    ));
+                }
+                for (k, v) in parameters {
+                    param_value(k, v)?;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Runs the scenario and writes `<out>/<name>/timeseries.csv` and `summary.json`.
+    pub fn run(&self, out: &Path) -> Result<RunSummary> {
+        let rig = Rig::thesis(RigOptions {
+            dt: self.dt,
+            load_mass: Some(self.load_mass),
+            initial_angle: Some(self.initial_angle_deg.to_radians()),
+            ..RigOptions::default()
+        })?;
+        let static_tension = rig.sidecar().static_tension(self.load_mass, rig.gravity());
+        let dir = out.join(&self.name);
+        std::fs::create_dir_all(&dir).map_err(|source| TestbedError::Io {
+            path: dir.clone(),
+            source,
+        })?;
+        match &self.driver {
+            DriverSpec::Constant {
+                tension_fraction,
+                active_units,
+            } => {
+                let s = rig.sidecar();
+                let driver = ConstantTension::recruited(
+                    tension_fraction * static_tension,
+                    s.fiber_count(),
+                    s.bundle.fibers_per_unit,
+                    *active_units,
+                    s.bundle.active_length,
+                )?;
+                self.run_with(Testbed::new(rig, driver)?, &dir, static_tension)
+            }
+            DriverSpec::Fmu {
+                archive,
+                fmi_version,
+                parameters,
+            } => {
+                let version = if *fmi_version == 2 {
+                    FmiVersion::Fmi2
+                } else {
+                    FmiVersion::Fmi3
+                };
+                let parameters = parameters
+                    .iter()
+                    .map(|(k, v)| param_value(k, v).map(|p| (k.clone(), p)))
+                    .collect::<Result<Vec<_>>>()?;
+                let options = FmuDriverOptions {
+                    version,
+                    parameters,
+                    instance_name: self.name.clone(),
+                    external_plant: true,
+                };
+                let driver =
+                    FmuDriver::open(&self.base_dir.join(archive), rig.fiber_count(), &options)?;
+                self.run_with(Testbed::new(rig, driver)?, &dir, static_tension)
+            }
+        }
+    }
+
+    fn run_with<D: MuscleDriver>(
+        &self,
+        mut tb: Testbed<D>,
+        dir: &Path,
+        static_tension: f64,
+    ) -> Result<RunSummary> {
+        let n = tb.rig().fiber_count();
+        let csv_path = dir.join("timeseries.csv");
+        let io = |source| TestbedError::Io {
+            path: csv_path.clone(),
+            source,
+        };
+        let mut csv = std::io::BufWriter::new(std::fs::File::create(&csv_path).map_err(io)?);
+        let mut header = String::from("time_s,angle_deg,rate_deg_s,bundle_tension_N");
+        for k in 1..=n {
+            header.push_str(&format!(
+                ",fiber{k}_tension_N,fiber{k}_own_length_m,fiber{k}_chord_m,fiber{k}_slack"
+            ));
+        }
+        let channels = tb.driver().channels();
+        for c in &channels {
+            header.push(',');
+            header.push_str(c);
+        }
+        writeln!(csv, "{header}").map_err(io)?;
+        let find = |name: &str| channels.iter().position(|c| c == name);
+        let (i_ref, i_level, i_ps, i_qs) = (
+            find("reference_rad"),
+            find("recruitment_level"),
+            find("supply_pressure_Pa"),
+            find("supply_flow_m3_s"),
+        );
+        let mut values = vec![0.0; channels.len()];
+        let lever = tb.rig().sidecar().arm.lever_arm;
+        let dt = tb.rig().dt();
+        let steps = (self.duration / dt).round() as usize;
+        let (mut lo, mut hi, mut sum_f, mut yoke, mut pivot) =
+            (f64::MAX, f64::MIN, 0.0, 0.0f64, 0.0f64);
+        let (mut work, mut fluid, mut err2, mut measured) = (0.0, 0.0, 0.0, 0usize);
+        let mut levels: Vec<usize> = Vec::new();
+        let (mut win_t, mut win_angle, mut win_ref) = (Vec::new(), Vec::new(), Vec::new());
+        let start = std::time::Instant::now();
+        for k in 0..steps {
+            tb.step()?;
+            if !channels.is_empty() {
+                tb.driver_mut().read_channels(&mut values)?;
+            }
+            let r = tb.rig();
+            let (theta, rate) = (r.arm_angle(), r.arm_rate());
+            let th = theta.to_degrees();
+            lo = lo.min(th);
+            hi = hi.max(th);
+            let total: f64 = tb.outputs().iter().map(|o| o.tension).sum();
+            sum_f += total;
+            yoke = yoke.max(r.yoke_error().abs());
+            pivot = pivot.max(r.pivot_error());
+            if tb.time() > self.measure_from + 0.5 * dt {
+                measured += 1;
+                if rate > 0.0 {
+                    work += total * lever * theta.cos() * rate * dt;
+                }
+                if let (Some(p), Some(q)) = (i_ps, i_qs) {
+                    fluid += values[p] * values[q] * dt;
+                }
+                if let Some(i) = i_ref {
+                    err2 += (values[i] - theta).powi(2);
+                    win_t.push(tb.time());
+                    win_angle.push(theta);
+                    win_ref.push(values[i]);
+                }
+                if let Some(i) = i_level {
+                    let l = values[i].max(0.0).round() as usize;
+                    if levels.len() <= l {
+                        levels.resize(l + 1, 0);
+                    }
+                    levels[l] += 1;
+                }
+            }
+            if (k + 1) % self.output_every == 0 {
+                let mut row = format!(
+                    "{:.6},{:.6},{:.6},{:.4}",
+                    tb.time(),
+                    th,
+                    rate.to_degrees(),
+                    total
+                );
+                for (o, c) in tb.outputs().iter().zip(tb.chords()) {
+                    row.push_str(&format!(
+                        ",{:.4},{:.7},{:.7},{}",
+                        o.tension, o.own_length, c.length, o.slack as u8
+                    ));
+                }
+                for v in &values {
+                    row.push_str(&format!(",{v:.8e}"));
+                }
+                writeln!(csv, "{row}").map_err(io)?;
+            }
+        }
+        csv.flush().map_err(io)?;
+        let wall = start.elapsed().as_secs_f64();
+        let has_fluid = i_ps.is_some() && i_qs.is_some();
+        let summary = RunSummary {
+            name: self.name.clone(),
+            steps,
+            simulated_time: tb.time(),
+            wall_time: wall,
+            steps_per_second: steps as f64 / wall.max(1e-12),
+            angle_range_deg: [lo, hi],
+            mean_tension: sum_f / steps.max(1) as f64,
+            static_tension,
+            max_yoke_error: yoke,
+            max_pivot_error: pivot,
+            measure_from: self.measure_from,
+            positive_work: work,
+            fluid_energy: has_fluid.then_some(fluid),
+            efficiency: (has_fluid && fluid > 0.0).then(|| work / fluid),
+            rms_tracking_error_deg: i_ref
+                .map(|_| (err2 / measured.max(1) as f64).sqrt().to_degrees()),
+            time_in_level_percent: i_level.map(|_| {
+                levels
+                    .iter()
+                    .map(|&c| 100.0 * c as f64 / measured.max(1) as f64)
+                    .collect()
+            }),
+            sine_response: self
+                .sine_frequency()
+                .and_then(|f| sine_response(&win_t, &win_angle, &win_ref, f)),
+            step_response: step_response(&win_t, &win_angle, &win_ref),
+        };
+        let json_path = dir.join("summary.json");
+        let json = serde_json::to_string_pretty(&summary)
+            .map_err(|e| TestbedError::invalid("summary", e, "cannot serialise"))?;
+        std::fs::write(&json_path, json).map_err(|source| TestbedError::Io {
+            path: json_path,
+            source,
+        })?;
+        Ok(summary)
+    }
+}
+
+impl Scenario {
+    /// The FMU reference's sine frequency, Hz, when the scenario sets a sine reference.
+    fn sine_frequency(&self) -> Option<f64> {
+        let DriverSpec::Fmu { parameters, .. } = &self.driver else {
+            return None;
+        };
+        (parameters.get("reference.mode")?.as_integer()? == 1).then_some(())?;
+        parameters.get("reference.sine.frequency")?.as_float()
+    }
+}
+
+fn param_value(name: &str, v: &toml::Value) -> Result<ParamValue> {
+    match v {
+        toml::Value::Float(x) if x.is_finite() => Ok(ParamValue::Real(*x)),
+        toml::Value::Integer(i) => i32::try_from(*i).map(ParamValue::Integer).map_err(|_| {
+            TestbedError::invalid(format!("driver.parameters.{name}"), i, "out of Int32 range")
+        }),
+        toml::Value::Boolean(b) => Ok(ParamValue::Boolean(*b)),
+        other => Err(TestbedError::invalid(
+            format!("driver.parameters.{name}"),
+            other,
+            "must be a finite float, an integer or a boolean",
+        )),
+    }
+}
+
+/// Scenario files (`*.toml`) in `dir`, sorted by name.
+pub fn list(dir: &Path) -> Result<Vec<PathBuf>> {
+    let rd = std::fs::read_dir(dir).map_err(|source| TestbedError::Io {
+        path: dir.to_path_buf(),
+        source,
+    })?;
+    let mut v: Vec<PathBuf> = rd
+        .filter_map(|e| e.ok())
+        .map(|e| e.path())
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    v.sort();
+    Ok(v)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sine_fit_recovers_ratio_and_lag() {
+        let f = 0.5;
+        let w = 2.0 * std::f64::consts::PI * f;
+        let t: Vec<f64> = (0..4000).map(|k| k as f64 * 1e-3).collect();
+        let r: Vec<f64> = t.iter().map(|t| 0.1 * (w * t).sin() - 0.2).collect();
+        let y: Vec<f64> = t
+            .iter()
+            .map(|t| 0.07 * (w * t - 30f64.to_radians()).sin() - 0.2)
+            .collect();
+        let s = sine_response(&t, &y, &r, f).unwrap();
+        assert!(
+            (s.amplitude_ratio - 0.7).abs() < 1e-9 && (s.phase_lag_deg - 30.0).abs() < 1e-6,
+            "{s:?}"
+        );
+    }
+
+    #[test]
+    fn step_metrics_of_a_first_order_response() {
+        // reference steps 0 -> 1 at t = 1 s; y = 1 - exp(-(t - 1)/tau) after it
+        let tau = 0.1;
+        let t: Vec<f64> = (0..5000).map(|k| k as f64 * 1e-3).collect();
+        let r: Vec<f64> = t
+            .iter()
+            .map(|&t| if t >= 1.0 { 1.0 } else { 0.0 })
+            .collect();
+        let y: Vec<f64> = t
+            .iter()
+            .map(|&t| {
+                if t >= 1.0 {
+                    1.0 - (-(t - 1.0) / tau).exp()
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        let s = step_response(&t, &y, &r).unwrap();
+        // rise 10-90 %: tau ln 9; delay (50 %): tau ln 2; 2 % settling: tau ln 50
+        assert!(
+            (s.rise_time.unwrap() - tau * 9f64.ln()).abs() < 2e-3,
+            "{s:?}"
+        );
+        assert!((s.delay_time.unwrap() - tau * 2f64.ln()).abs() < 2e-3);
+        assert!((s.settling_time.unwrap() - tau * 50f64.ln()).abs() < 2e-3);
+        assert_eq!(s.overshoot_percent, 0.0);
+    }
+}
