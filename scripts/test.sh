@@ -1,9 +1,12 @@
 #!/usr/bin/env bash
 # The project's test command (README): installs what the tests need, builds the FMUs,
-# then runs every Rust test and the importer tests under tests/.
+# then runs every Rust test, the testbed's end-to-end runs through the archives, and
+# the importer tests under tests/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/setup.sh
 ./scripts/build-fmu.sh
 cargo test --workspace --locked --release
+# End-to-end: the rapier rig co-simulating the packaged archives (need build/fmu/).
+HYDROMUSCLE_FMU_DIR="$PWD/build/fmu" cargo test -p hydromuscle-testbed --locked --release -- --ignored
 .venv/bin/python -m pytest tests -q
