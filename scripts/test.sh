@@ -8,5 +8,5 @@ cd "$(dirname "$0")/.."
 ./scripts/build-fmu.sh
 cargo test --workspace --locked --release
 # End-to-end: the rapier rig co-simulating the packaged archives (need build/fmu/).
-HYDROMUSCLE_FMU_DIR="$PWD/build/fmu" cargo test -p hydromuscle-testbed --locked --release -- --ignored
+HYDROMUSCLE_FMU_DIR="$PWD/build/fmu" cargo test --workspace --locked --release --test fmu_end_to_end -- --ignored
 .venv/bin/python -m pytest tests -q
