@@ -342,6 +342,8 @@ impl Arm {
         let inv_i = 1.0 / p.total_inertia();
         let (mut th, mut w) = (self.angle, self.rate);
         let (mut diss, mut work) = (0.0, 0.0);
+        // sin of the substep's start angle (the previous substep's end angle)
+        let mut sin_th = th.sin();
         for _ in 0..n {
             let c = th.cos();
             let conservative = (tension * p.lever_arm - p.load_mass * p.gravity * p.load_distance)
@@ -352,9 +354,11 @@ impl Arm {
             let th_new = th + h * w;
             // Work and dissipation over the substep, with the rate at its end (the rate
             // symplectic Euler moves the angle with).
-            work += tension * p.lever_arm * (th_new.sin() - th.sin());
+            let sin_new = th_new.sin();
+            work += tension * p.lever_arm * (sin_new - sin_th);
             diss -= dissipative * h * w;
             th = th_new;
+            sin_th = sin_new;
         }
         if !(th.is_finite() && w.is_finite()) {
             return Err(ModelError::Convergence {

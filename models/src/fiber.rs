@@ -172,13 +172,7 @@ fn law_free_strain(law: &ForceLaw, e_max: f64, p: f64) -> (f64, f64) {
             }
         }
         StrainCorrection::Exponential { a, b } => {
-            let ex = (-b * p).exp();
-            let k = 1.0 + a * ex;
-            if k > 0.0 {
-                (e_max / k, e_max * a * b * ex / (k * k))
-            } else {
-                (0.0, 0.0)
-            }
+            exponential_free_strain(*a, *b, (-b * p).exp(), e_max)
         }
         StrainCorrection::FreeStrainTrend { free_strain } => {
             let e = free_strain.eval(p);
@@ -188,6 +182,17 @@ fn law_free_strain(law: &ForceLaw, e_max: f64, p: f64) -> (f64, f64) {
                 (0.0, 0.0)
             }
         }
+    }
+}
+
+/// Free strain `e_max / (1 + a e^(-b P))` of an exponential `kappa_eps` (Eq 2.14) and
+/// its pressure derivative, given `ex = e^(-b P)`.
+fn exponential_free_strain(a: f64, b: f64, ex: f64, e_max: f64) -> (f64, f64) {
+    let k = 1.0 + a * ex;
+    if k > 0.0 {
+        (e_max / k, e_max * a * b * ex / (k * k))
+    } else {
+        (0.0, 0.0)
     }
 }
 
@@ -283,8 +288,27 @@ impl<'a> FiberModel<'a> {
     /// and its derivative with respect to pressure, (1, 1/Pa).
     pub fn free_strain(&self, p: f64) -> (f64, f64) {
         let e_max = self.consts.max_strain;
-        let (ec, dc) = law_free_strain(&self.force.contraction, e_max, p);
-        let (ee, de) = law_free_strain(&self.force.extension, e_max, p);
+        let ((ec, dc), (ee, de)) = match (
+            &self.force.contraction.kappa_eps,
+            &self.force.extension.kappa_eps,
+        ) {
+            // Both branches with the same decay pressure (the presets' case): one
+            // exponential serves both (the same value `law_free_strain` computes).
+            (
+                StrainCorrection::Exponential { a: ac, b: bc },
+                StrainCorrection::Exponential { a: ae, b: be },
+            ) if bc.to_bits() == be.to_bits() => {
+                let ex = (-bc * p).exp();
+                (
+                    exponential_free_strain(*ac, *bc, ex, e_max),
+                    exponential_free_strain(*ae, *be, ex, e_max),
+                )
+            }
+            _ => (
+                law_free_strain(&self.force.contraction, e_max, p),
+                law_free_strain(&self.force.extension, e_max, p),
+            ),
+        };
         let (mut e, mut d) = if ee > ec { (ee, de) } else { (ec, dc) };
         if e >= e_max {
             e = e_max;
