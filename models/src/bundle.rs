@@ -385,8 +385,9 @@ impl Bundle {
             }
             let tol = 1e-12 * (ps.abs() + scale);
             if (next - ps).abs() <= tol || (bracketed && hi - lo <= tol) {
-                self.solve_units(next)?;
-                return Ok(next);
+                // `ps` lies within `tol` of the root and every unit has just been
+                // solved at it: take it rather than solving all units again at `next`.
+                return Ok(ps);
             }
             ps = next;
         }

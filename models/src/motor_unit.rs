@@ -157,8 +157,12 @@ impl MotorUnitModel<'_> {
             }
             let tol = 1e-13 * (p.abs() + scale);
             if (next - p).abs() <= tol || (bracketed && hi - lo <= tol) {
-                let (_, dr) = residual(next);
-                found = Some((next, dr));
+                // `p` lies within `tol` of the root (of `next`, or of the bracket's
+                // ends); it is taken with the slope just evaluated there, which saves
+                // a further evaluation of `M` (the fiber volumes and the fluid's
+                // specific volume) per solve. The content update uses the flow at
+                // this same `p`, so fluid volume stays conserved to rounding.
+                found = Some((p, dr));
                 break;
             }
             p = next;
