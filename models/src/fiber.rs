@@ -331,8 +331,7 @@ impl<'a> FiberModel<'a> {
                 ec
             };
             let tension = if e_law.is_finite() {
-                self.force
-                    .tension_at_rate(g, p, e_law, -chord_rate / g.l0, self.params.rate_scale)
+                self.tension_at_rate(p, e_law, -chord_rate / g.l0)
             } else {
                 0.0
             };
@@ -361,6 +360,29 @@ impl<'a> FiberModel<'a> {
         }
     }
 
+    /// [`MuscleForceModel::tension_at_rate`] at pressure `p` (Pa), law strain `eps` and
+    /// strain rate `eps_dot` (1/s), N: the same arithmetic, with the geometry's
+    /// trigonometry taken from [`GeometryConstants`] and `kappa_eps(P)` of each branch
+    /// evaluated once (it enters both the free strain and the force), sharing the
+    /// exponential when both branches decay with the same pressure.
+    fn tension_at_rate(&self, p: f64, eps: f64, eps_dot: f64) -> f64 {
+        let (g, f) = (self.geometry, self.force);
+        let w = 0.5 * (1.0 - (eps_dot / self.params.rate_scale).tanh());
+        let (kc, ke) = match (&f.contraction.kappa_eps, &f.extension.kappa_eps) {
+            (
+                StrainCorrection::Exponential { a: ac, b: bc },
+                StrainCorrection::Exponential { a: ae, b: be },
+            ) if bc.to_bits() == be.to_bits() => {
+                let ex = (-bc * p).exp();
+                (1.0 + ac * ex, 1.0 + ae * ex)
+            }
+            _ => (f.contraction.kappa_eps(g, p), f.extension.kappa_eps(g, p)),
+        };
+        let fc = law_tension(&f.contraction, g, &self.consts, p, eps, kc);
+        let fe = law_tension(&f.extension, g, &self.consts, p, eps, ke);
+        fc + w * (fe - fc)
+    }
+
     /// Volume of the fiber (m^3) and its derivative with respect to pressure at fixed
     /// chord (m^3/Pa): zero when taut, `V'(eps_free) d eps_free/dP` when slack.
     pub fn volume_and_slope(&self, chord: f64, free_strain: (f64, f64)) -> (f64, f64) {
@@ -375,6 +397,36 @@ impl<'a> FiberModel<'a> {
             )
         }
     }
+}
+
+/// [`ForceLaw::tension`] (Eq 1.17 / 2.13) given the geometry constants `k` of `g` and
+/// `kappa = law.kappa_eps(g, p)`, N: the same operations in the same order.
+fn law_tension(
+    law: &ForceLaw,
+    g: &MuscleGeometry,
+    k: &GeometryConstants,
+    p: f64,
+    eps: f64,
+    kappa: f64,
+) -> f64 {
+    if p <= 0.0 {
+        return 0.0;
+    }
+    let free_strain = if kappa.is_finite() && kappa > 0.0 {
+        k.max_strain / kappa
+    } else {
+        0.0
+    };
+    if eps > 0.0 && eps >= free_strain {
+        return 0.0;
+    }
+    let s = if kappa.is_finite() {
+        1.0 - kappa * eps
+    } else {
+        1.0
+    };
+    let f = law.kappa_f(g, p) * g.area0() * p * (k.a * s * s - k.b);
+    f.max(0.0)
 }
 
 fn check_law(law: &ForceLaw, prefix: &str) -> Result<()> {
