@@ -431,8 +431,13 @@ impl System {
     }
 
     fn chords_from_angle(&mut self, angle: f64, rate: f64) {
-        let l0 = Self::rest_length(&self.params.bundle);
         let x = self.params.arm.stroke(angle);
+        self.chords_at_stroke(x, angle, rate);
+    }
+
+    /// Chords `l0 - x` and chord rates at the stroke `x = stroke(angle)` (m).
+    fn chords_at_stroke(&mut self, x: f64, angle: f64, rate: f64) {
+        let l0 = Self::rest_length(&self.params.bundle);
         let xd = self.params.arm.stroke_rate(angle, rate);
         self.chords.fill(l0 - x);
         self.chord_rates.fill(-xd);
@@ -515,10 +520,13 @@ impl System {
                 let x0 = self.arm.stroke();
                 self.arm.step(dt, f)?;
                 let (angle, rate) = (self.arm.angle(), self.arm.rate());
-                self.chords_from_angle(angle, rate);
+                // the arm's stroke at its new angle (Eq 3.2), evaluated once for the
+                // chords and the work
+                let x = self.arm.stroke();
+                self.chords_at_stroke(x, angle, rate);
                 self.measured_angle = angle;
                 self.measured_rate = rate;
-                let work = f * (self.arm.stroke() - x0);
+                let work = f * (x - x0);
                 self.mechanical_power = work / dt;
                 if work > 0.0 {
                     self.positive_work += work;
