@@ -424,7 +424,8 @@ impl Bundle {
             led.supplied_volume += q.from_supply * h;
             led.returned_volume += q.to_tank * h;
             q_supply += q.from_supply;
-            let (fs, _) = fm.free_strain(pu);
+            // the free strain at `pu`, from the pressure solve's last evaluation
+            let fs = sol.free_strain;
             let mut v_fibers = 0.0;
             for i in u * k..(u + 1) * k {
                 let old = &self.fibers[i];

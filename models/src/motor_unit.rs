@@ -64,6 +64,9 @@ pub struct UnitSolution {
     pub flows: ValveFlows,
     /// `d(from_supply)/dP_S` including the pressure's response, m^3/s/Pa.
     pub dsupply_flow_dps: f64,
+    /// The fibers' free strain `eps_free(P)` at the new pressure
+    /// ([`FiberModel::free_strain`]), dimensionless.
+    pub free_strain: f64,
 }
 
 /// Everything the pressure solve of a unit needs (borrowed from the bundle parameters).
@@ -83,7 +86,11 @@ impl MotorUnitModel<'_> {
     /// Geometric volume `V(P)` (m^3) and `dV/dP` (m^3/Pa) of a unit whose fibers have
     /// the chords `chords` (m).
     pub fn volume(&self, p: f64, chords: &[f64]) -> (f64, f64) {
-        let fs = self.fiber.free_strain(p);
+        self.volume_at(p, chords, self.fiber.free_strain(p))
+    }
+
+    /// [`volume`](Self::volume) given the free strain and its slope `fs` at `p`.
+    fn volume_at(&self, p: f64, chords: &[f64], fs: (f64, f64)) -> (f64, f64) {
         let (mut v, mut dv) = (self.hose.volume(p), self.hose.dvolume_dp());
         for &c in chords {
             let (vi, dvi) = self.fiber.volume_and_slope(c, fs);
@@ -95,7 +102,12 @@ impl MotorUnitModel<'_> {
 
     /// Fluid content `M(P) = V(P)/v(P)` (m^3) and `dM/dP` (m^3/Pa, > 0).
     pub fn content(&self, p: f64, chords: &[f64]) -> (f64, f64) {
-        let (v, dv) = self.volume(p, chords);
+        self.content_at(p, chords, self.fiber.free_strain(p))
+    }
+
+    /// [`content`](Self::content) given the free strain and its slope `fs` at `p`.
+    fn content_at(&self, p: f64, chords: &[f64], fs: (f64, f64)) -> (f64, f64) {
+        let (v, dv) = self.volume_at(p, chords, fs);
         let (s, ds) = self.fluid.specific_volume_and_slope(p);
         (v / s, dv / s - v * ds / (s * s))
     }
@@ -115,10 +127,12 @@ impl MotorUnitModel<'_> {
         guess: f64,
     ) -> Result<UnitSolution> {
         let scale = (p_s - p_t).abs().max(1e5);
+        // residual, its slope and the free strain at `p` (kept for the fibers' update)
         let residual = |p: f64| {
-            let (m, dm) = self.content(p, chords);
+            let fs = self.fiber.free_strain(p);
+            let (m, dm) = self.content_at(p, chords, fs);
             let (q, dq) = self.valve.flow_and_slope(spool, p, p_s, p_t);
-            (m - content_old - dt * q, dm - dt * dq)
+            (m - content_old - dt * q, dm - dt * dq, fs.0)
         };
         let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
         let mut p = guess;
@@ -127,9 +141,9 @@ impl MotorUnitModel<'_> {
         // shut or emptied by extreme chords can sit far from the supply range)
         let mut reach = 4.0 * scale;
         for it in 0..200 {
-            let (r, dr) = residual(p);
+            let (r, dr, fs) = residual(p);
             if r == 0.0 {
-                found = Some((p, dr));
+                found = Some((p, dr, fs));
                 break;
             }
             if r > 0.0 {
@@ -162,12 +176,12 @@ impl MotorUnitModel<'_> {
                 // a further evaluation of `M` (the fiber volumes and the fluid's
                 // specific volume) per solve. The content update uses the flow at
                 // this same `p`, so fluid volume stays conserved to rounding.
-                found = Some((p, dr));
+                found = Some((p, dr, fs));
                 break;
             }
             p = next;
         }
-        let (p, dr) = found.ok_or_else(|| ModelError::Convergence {
+        let (p, dr, free_strain) = found.ok_or_else(|| ModelError::Convergence {
             solver: "motor unit pressure (backward Euler)".into(),
             reason: format!("no root after 200 iterations near {p} Pa"),
         })?;
@@ -183,6 +197,7 @@ impl MotorUnitModel<'_> {
             pressure: p,
             flows,
             dsupply_flow_dps: a * (1.0 - dp_dps),
+            free_strain,
         })
     }
 }
