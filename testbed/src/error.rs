@@ -53,6 +53,9 @@ pub enum TestbedError {
     /// A muscle driver failed (an FMU error, a driver that saw bad input).
     #[error("muscle driver: {0}")]
     Driver(String),
+    /// Rendering or video encoding failed (no adapter: the message names the packages).
+    #[error("render: {0}")]
+    Render(#[from] hydromuscle_render::RenderError),
 }
 
 impl TestbedError {

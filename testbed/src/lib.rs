@@ -15,8 +15,10 @@ pub mod fmu_driver;
 pub mod reduced_arm;
 pub mod rig;
 pub mod scenario;
+pub mod scene;
 pub mod sidecar;
 pub mod testbed;
+pub mod video;
 
 pub use driver::{ConstantTension, DriverInputs, FiberOutput, MuscleDriver};
 pub use error::{Result, TestbedError};

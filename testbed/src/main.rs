@@ -8,6 +8,7 @@ use clap::{Parser, Subcommand};
 use hydromuscle_testbed::buckling::{BucklingParams, BundleShaper, polyline_length};
 use hydromuscle_testbed::fmu_archive::FmiVersion;
 use hydromuscle_testbed::fmu_driver::{FmuDriver, FmuDriverOptions, ParamValue};
+use hydromuscle_testbed::video::{VideoOptions, VideoRecorder};
 use hydromuscle_testbed::*;
 use std::process::ExitCode;
 use std::time::Instant;
@@ -51,6 +52,31 @@ enum Command {
         /// Parallel runs (default: the available cores).
         #[arg(long)]
         jobs: Option<usize>,
+        /// Render the run to this H.264 MP4 (one scenario only).
+        #[arg(long)]
+        video: Option<std::path::PathBuf>,
+        /// Video frames per second of simulated time.
+        #[arg(long, default_value_t = 30.0)]
+        fps: f64,
+        /// Frame width, pixels.
+        #[arg(long, default_value_t = 1280)]
+        width: u32,
+        /// Frame height, pixels.
+        #[arg(long, default_value_t = 720)]
+        height: u32,
+        /// Anti-aliasing samples, 1 or 4.
+        #[arg(long, default_value_t = 4)]
+        msaa: u32,
+        /// Camera: side, bundle or orbit.
+        #[arg(long, default_value = "side")]
+        camera: String,
+        /// Write PNG frames into this folder (every frame, or every --png-every s).
+        #[arg(long)]
+        frames_dir: Option<std::path::PathBuf>,
+        /// Simulated time between PNG snapshots, s (default folder: the run folder's
+        /// `frames/`).
+        #[arg(long)]
+        png_every: Option<f64>,
     },
     /// List the scenario files in a folder.
     List {
@@ -259,6 +285,60 @@ fn run_set(files: &[std::path::PathBuf], out: &std::path::Path, jobs: Option<usi
     }
 }
 
+/// One scenario rendered while it runs; prints the run summary and the render figures.
+fn run_video(
+    files: &[std::path::PathBuf],
+    out: &std::path::Path,
+    mut options: VideoOptions,
+) -> Result<()> {
+    if files.len() != 1 {
+        return Err(TestbedError::invalid(
+            "scenarios",
+            files.len(),
+            "--video / --frames-dir / --png-every render one scenario at a time",
+        ));
+    }
+    let s = scenario::Scenario::from_file(&files[0])?;
+    if options.frames_dir.is_none() && options.png_every.is_some() {
+        options.frames_dir = Some(out.join(&s.name).join("frames"));
+    }
+    let mut rec = VideoRecorder::new(options, s.supply_pressure())?;
+    eprintln!("rendering {} on {}", s.name, rec.adapter());
+    let summary = s.run_observed(out, Some(&mut rec))?;
+    let v = rec.finish()?;
+    println!(
+        "{}",
+        serde_json::to_string_pretty(&summary).unwrap_or_default()
+    );
+    println!(
+        "video: {} frames {}x{} MSAA {} on {}: {:.1} s wall, {:.1} frames/s for the whole \
+         pipeline (physics + FMU + render + encode), render {:.1} ms/frame, encoder hand-off \
+         and PNGs {:.1} ms/frame",
+        v.frames,
+        v.width,
+        v.height,
+        v.msaa,
+        v.adapter,
+        v.wall_s,
+        v.pipeline_fps,
+        1e3 * v.render_s / v.frames.max(1) as f64,
+        1e3 * v.output_s / v.frames.max(1) as f64,
+    );
+    if let Some(p) = &v.video {
+        println!(
+            "  {}: {} frames, {:.2} s, {:.1} MB",
+            p.display(),
+            v.video_frames,
+            v.video_duration_s,
+            v.video_bytes as f64 / 1e6
+        );
+    }
+    if let Some(first) = v.pngs.first() {
+        println!("  {} PNG frames, first {}", v.pngs.len(), first.display());
+    }
+    Ok(())
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
@@ -273,7 +353,33 @@ fn main() -> ExitCode {
             scenarios,
             out,
             jobs,
-        } => run_set(&scenarios, &out, jobs),
+            video,
+            fps,
+            width,
+            height,
+            msaa,
+            camera,
+            frames_dir,
+            png_every,
+        } => {
+            if video.is_some() || frames_dir.is_some() || png_every.is_some() {
+                camera.parse().and_then(|camera| {
+                    let options = VideoOptions {
+                        video,
+                        fps,
+                        width,
+                        height,
+                        msaa,
+                        camera,
+                        frames_dir,
+                        png_every,
+                    };
+                    run_video(&scenarios, &out, options)
+                })
+            } else {
+                run_set(&scenarios, &out, jobs)
+            }
+        }
         Command::List { dir } => scenario::list(&dir).map(|files| {
             for f in files {
                 match scenario::Scenario::from_file(&f) {

@@ -55,6 +55,9 @@ pub enum DriverSpec {
     },
 }
 
+/// Supply pressure of the chapter 2 lifts, 827 kPa (120 psi), Pa.
+pub const SUPPLY_PRESSURE_CH2: f64 = 827_370.0;
+
 fn default_fmi() -> u8 {
     3
 }
@@ -65,6 +68,45 @@ fn default_dt() -> f64 {
 
 fn default_every() -> usize {
     10
+}
+
+/// What a run shows an observer after each step (e.g. the video recorder).
+#[derive(Clone, Copy)]
+pub struct StepView<'a> {
+    /// Scenario name.
+    pub name: &'a str,
+    /// Simulated time at the end of the step, s.
+    pub time: f64,
+    /// The rig after the step.
+    pub rig: &'a Rig,
+    /// Chords measured at the start of the step.
+    pub chords: &'a [crate::rig::Chord],
+    /// The driver's outputs of the step.
+    pub outputs: &'a [crate::driver::FiberOutput],
+    /// Names of the driver's channels.
+    pub channels: &'a [String],
+    /// Their values after the step.
+    pub values: &'a [f64],
+    /// Positive mechanical work since t = 0 (Eq 2.19), J.
+    pub work_so_far: f64,
+    /// Supplied fluid energy since t = 0 (Eq 2.20), J (0 when the driver reports none).
+    pub fluid_energy_so_far: f64,
+}
+
+impl StepView<'_> {
+    /// The value of channel `name`, if the driver reports it.
+    pub fn channel(&self, name: &str) -> Option<f64> {
+        self.channels
+            .iter()
+            .position(|c| c == name)
+            .and_then(|i| self.values.get(i).copied())
+    }
+}
+
+/// Something that watches a run step by step.
+pub trait RunObserver {
+    /// Called after every step.
+    fn after_step(&mut self, view: &StepView<'_>) -> Result<()>;
 }
 
 /// One experiment.
@@ -354,6 +396,28 @@ impl Scenario {
 
     /// Runs the scenario and writes `<out>/<name>/timeseries.csv` and `summary.json`.
     pub fn run(&self, out: &Path) -> Result<RunSummary> {
+        self.run_observed(out, None)
+    }
+
+    /// The supply pressure P_S the scenario sets (`supply.pressure`), Pa, else the
+    /// chapter 2 value of 827 kPa (120 psi).
+    pub fn supply_pressure(&self) -> f64 {
+        match &self.driver {
+            DriverSpec::Fmu { parameters, .. } => parameters
+                .get("supply.pressure")
+                .and_then(toml::Value::as_float)
+                .filter(|p| p.is_finite() && *p > 0.0)
+                .unwrap_or(SUPPLY_PRESSURE_CH2),
+            DriverSpec::Constant { .. } => SUPPLY_PRESSURE_CH2,
+        }
+    }
+
+    /// As [`Scenario::run`], showing every step to `observer`.
+    pub fn run_observed(
+        &self,
+        out: &Path,
+        observer: Option<&mut dyn RunObserver>,
+    ) -> Result<RunSummary> {
         let rig = Rig::thesis(RigOptions {
             dt: self.dt,
             load_mass: Some(self.load_mass),
@@ -379,7 +443,7 @@ impl Scenario {
                     *active_units,
                     s.bundle.active_length,
                 )?;
-                self.run_with(Testbed::new(rig, driver)?, &dir, static_tension)
+                self.run_with(Testbed::new(rig, driver)?, &dir, static_tension, observer)
             }
             DriverSpec::Fmu {
                 archive,
@@ -403,7 +467,7 @@ impl Scenario {
                 };
                 let driver =
                     FmuDriver::open(&self.base_dir.join(archive), rig.fiber_count(), &options)?;
-                self.run_with(Testbed::new(rig, driver)?, &dir, static_tension)
+                self.run_with(Testbed::new(rig, driver)?, &dir, static_tension, observer)
             }
         }
     }
@@ -413,6 +477,7 @@ impl Scenario {
         mut tb: Testbed<D>,
         dir: &Path,
         static_tension: f64,
+        mut observer: Option<&mut dyn RunObserver>,
     ) -> Result<RunSummary> {
         let n = tb.rig().fiber_count();
         let csv_path = dir.join("timeseries.csv");
@@ -447,6 +512,7 @@ impl Scenario {
         let (mut lo, mut hi, mut sum_f, mut yoke, mut pivot) =
             (f64::MAX, f64::MIN, 0.0, 0.0f64, 0.0f64);
         let (mut work, mut fluid, mut err2, mut measured) = (0.0, 0.0, 0.0, 0usize);
+        let (mut work_all, mut fluid_all) = (0.0, 0.0);
         let mut levels: Vec<usize> = Vec::new();
         let (mut win_t, mut win_angle, mut win_ref) = (Vec::new(), Vec::new(), Vec::new());
         let start = std::time::Instant::now();
@@ -464,6 +530,25 @@ impl Scenario {
             sum_f += total;
             yoke = yoke.max(r.yoke_error().abs());
             pivot = pivot.max(r.pivot_error());
+            if rate > 0.0 {
+                work_all += total * lever * theta.cos() * rate * dt;
+            }
+            if let (Some(p), Some(q)) = (i_ps, i_qs) {
+                fluid_all += values[p] * values[q] * dt;
+            }
+            if let Some(obs) = observer.as_deref_mut() {
+                obs.after_step(&StepView {
+                    name: &self.name,
+                    time: tb.time(),
+                    rig: r,
+                    chords: tb.chords(),
+                    outputs: tb.outputs(),
+                    channels: &channels,
+                    values: &values,
+                    work_so_far: work_all,
+                    fluid_energy_so_far: fluid_all,
+                })?;
+            }
             if tb.time() > self.measure_from + 0.5 * dt {
                 measured += 1;
                 if rate > 0.0 {

@@ -1,0 +1,317 @@
+//! Rendering a run while it goes: [`VideoRecorder`] watches a scenario run
+//! ([`crate::scenario::RunObserver`]) and, once every 1/fps s of simulated time, builds the
+//! scene of the rig ([`crate::scene::SceneBuilder`]), renders it off-screen and pushes it
+//! to an H.264 MP4 (encoded on its own thread) and/or writes PNG snapshots.
+
+use crate::error::{Result, TestbedError};
+use crate::rig::Rig;
+use crate::scenario::{RunObserver, StepView};
+use crate::scene::{CameraPreset, FrameInfo, SceneBuilder};
+use hydromuscle_render::{Image, RenderSettings, Renderer, VideoSettings, VideoStats, VideoWriter};
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+/// What to render during a run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct VideoOptions {
+    /// MP4 file to write (none: PNG snapshots only).
+    pub video: Option<PathBuf>,
+    /// Frames per second of simulated time.
+    pub fps: f64,
+    /// Image width, pixels (even).
+    pub width: u32,
+    /// Image height, pixels (even).
+    pub height: u32,
+    /// MSAA samples, 1 or 4.
+    pub msaa: u32,
+    /// Camera.
+    pub camera: CameraPreset,
+    /// Folder for PNG snapshots `frame_<k>.png` (k: frame number).
+    pub frames_dir: Option<PathBuf>,
+    /// Simulated time between PNG snapshots, s (none: every frame when `frames_dir` is
+    /// set). The first frame is always written.
+    pub png_every: Option<f64>,
+}
+
+impl Default for VideoOptions {
+    fn default() -> Self {
+        Self {
+            video: None,
+            fps: 30.0,
+            width: 1280,
+            height: 720,
+            msaa: 4,
+            camera: CameraPreset::Side,
+            frames_dir: None,
+            png_every: None,
+        }
+    }
+}
+
+impl VideoOptions {
+    /// Checks the options' domains.
+    pub fn validate(&self) -> Result<()> {
+        if !(self.fps.is_finite() && self.fps > 0.0 && self.fps <= 240.0) {
+            return Err(TestbedError::invalid(
+                "fps",
+                self.fps,
+                "must be in (0, 240]",
+            ));
+        }
+        for (name, v) in [("width", self.width), ("height", self.height)] {
+            if !(16..=4096).contains(&v) || v % 2 != 0 {
+                return Err(TestbedError::invalid(
+                    name,
+                    v,
+                    "must be even and in 16..=4096 pixels",
+                ));
+            }
+        }
+        if self.msaa != 1 && self.msaa != 4 {
+            return Err(TestbedError::invalid("msaa", self.msaa, "must be 1 or 4"));
+        }
+        if let Some(e) = self.png_every {
+            crate::error::positive("png_every", e)?;
+        }
+        if self.video.is_none() && self.frames_dir.is_none() {
+            return Err(TestbedError::invalid(
+                "video",
+                "none",
+                "give a video file or a frames folder",
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// Timings and counts of a recorded run.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct VideoSummary {
+    /// Frames rendered.
+    pub frames: u64,
+    /// PNG snapshots written.
+    pub pngs: Vec<PathBuf>,
+    /// The MP4 file, frames and duration the encoder reports.
+    pub video: Option<PathBuf>,
+    /// Frames in the MP4.
+    pub video_frames: u64,
+    /// MP4 duration, s.
+    pub video_duration_s: f64,
+    /// MP4 size, bytes.
+    pub video_bytes: u64,
+    /// Image size and MSAA.
+    pub width: u32,
+    /// Image height, pixels.
+    pub height: u32,
+    /// MSAA samples.
+    pub msaa: u32,
+    /// Graphics adapter used.
+    pub adapter: String,
+    /// Wall time of the whole run (physics + FMU + render + encode), s.
+    pub wall_s: f64,
+    /// Frames per wall second of the whole pipeline.
+    pub pipeline_fps: f64,
+    /// Wall time spent building scenes and rendering, s.
+    pub render_s: f64,
+    /// Wall time spent handing frames to the encoder (blocks while it is behind) and
+    /// writing PNGs, s.
+    pub output_s: f64,
+}
+
+/// Renders frames of a run (see the module docs).
+pub struct VideoRecorder {
+    options: VideoOptions,
+    renderer: Renderer,
+    builder: Option<SceneBuilder>,
+    supply_pa: f64,
+    writer: Option<VideoWriter>,
+    image: Image,
+    next_frame: f64,
+    next_png: f64,
+    frames: u64,
+    pngs: Vec<PathBuf>,
+    started: Instant,
+    render: Duration,
+    output: Duration,
+}
+
+fn io(path: &Path) -> impl FnOnce(std::io::Error) -> TestbedError + '_ {
+    move |source| TestbedError::Io {
+        path: path.to_path_buf(),
+        source,
+    }
+}
+
+impl VideoRecorder {
+    /// Opens the renderer (and the MP4 file) for a run whose colour map tops out at the
+    /// supply pressure `supply_pa` (Pa).
+    pub fn new(options: VideoOptions, supply_pa: f64) -> Result<Self> {
+        options.validate()?;
+        crate::error::positive("supply pressure", supply_pa)?;
+        let renderer = Renderer::new(RenderSettings {
+            width: options.width,
+            height: options.height,
+            msaa_samples: options.msaa,
+        })?;
+        if let Some(dir) = &options.frames_dir {
+            std::fs::create_dir_all(dir).map_err(io(dir))?;
+        }
+        let writer = match &options.video {
+            Some(path) => {
+                if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+                    std::fs::create_dir_all(dir).map_err(io(dir))?;
+                }
+                Some(VideoWriter::create(
+                    path,
+                    VideoSettings {
+                        width: options.width,
+                        height: options.height,
+                        fps: options.fps as f32,
+                        // ~6.5 Mbit/s at 720p30, scaled with the pixel rate
+                        bitrate: ((options.width * options.height) as f64 * options.fps * 0.24)
+                            .max(100e3) as u32,
+                    },
+                )?)
+            }
+            None => None,
+        };
+        Ok(Self {
+            image: Image::new(options.width, options.height),
+            options,
+            renderer,
+            builder: None,
+            supply_pa,
+            writer,
+            next_frame: 0.0,
+            next_png: 0.0,
+            frames: 0,
+            pngs: Vec::new(),
+            started: Instant::now(),
+            render: Duration::ZERO,
+            output: Duration::ZERO,
+        })
+    }
+
+    /// The adapter the renderer uses (name and backend).
+    pub fn adapter(&self) -> String {
+        self.renderer.adapter()
+    }
+
+    /// The last rendered frame.
+    pub fn last_frame(&self) -> &Image {
+        &self.image
+    }
+
+    /// Renders the rig now (bypassing the frame clock), e.g. before a run.
+    pub fn render_frame(
+        &mut self,
+        rig: &Rig,
+        chords: &[crate::rig::Chord],
+        outputs: &[crate::driver::FiberOutput],
+        info: &FrameInfo,
+    ) -> Result<&Image> {
+        if self.builder.is_none() {
+            self.builder = Some(SceneBuilder::new(rig, self.supply_pa)?);
+        }
+        let builder = self.builder.as_ref().expect("set above");
+        let scene = builder.scene(rig, chords, outputs, info)?;
+        let aspect = self.options.width as f32 / self.options.height as f32;
+        let camera = builder.camera(self.options.camera, info.time, aspect);
+        self.renderer
+            .render_into(&scene, &camera, &mut self.image)?;
+        Ok(&self.image)
+    }
+
+    /// Finishes the MP4 and returns what was written.
+    pub fn finish(mut self) -> Result<VideoSummary> {
+        let stats: Option<VideoStats> = match self.writer.take() {
+            Some(w) => Some(w.finish()?),
+            None => None,
+        };
+        let wall = self.started.elapsed().as_secs_f64();
+        Ok(VideoSummary {
+            frames: self.frames,
+            pngs: self.pngs,
+            video: self.options.video.clone(),
+            video_frames: stats.map(|s| s.frames).unwrap_or(0),
+            video_duration_s: stats.map(|s| s.duration_s).unwrap_or(0.0),
+            video_bytes: stats.map(|s| s.bytes).unwrap_or(0),
+            width: self.options.width,
+            height: self.options.height,
+            msaa: self.options.msaa,
+            adapter: self.renderer.adapter(),
+            wall_s: wall,
+            pipeline_fps: self.frames as f64 / wall.max(1e-9),
+            render_s: self.render.as_secs_f64(),
+            output_s: self.output.as_secs_f64(),
+        })
+    }
+}
+
+/// The overlay's figures from a step view.
+pub fn frame_info(view: &StepView<'_>, units: usize) -> FrameInfo {
+    let unit_pressures: Vec<f64> = (1..=units)
+        .map_while(|k| view.channel(&format!("unit{k}_pressure_Pa")))
+        .collect();
+    let supply_power = match (
+        view.channel("supply_pressure_Pa"),
+        view.channel("supply_flow_m3_s"),
+    ) {
+        (Some(p), Some(q)) => Some(p * q),
+        _ => view.channel("fluid_power_W"),
+    };
+    FrameInfo {
+        title: view.name.to_string(),
+        time: view.time,
+        reference: view.channel("reference_rad"),
+        recruitment_level: view.channel("recruitment_level"),
+        unit_pressures,
+        supply_power,
+        efficiency: (view.fluid_energy_so_far > 0.0)
+            .then(|| view.work_so_far / view.fluid_energy_so_far),
+    }
+}
+
+impl RunObserver for VideoRecorder {
+    fn after_step(&mut self, view: &StepView<'_>) -> Result<()> {
+        // frame k shows the state at t = k / fps (the step that reaches it)
+        let half_step = 0.5 * view.rig.dt();
+        if view.time + half_step < self.next_frame {
+            return Ok(());
+        }
+        let t0 = Instant::now();
+        let bundle = &view.rig.sidecar().bundle;
+        let units = view
+            .rig
+            .fiber_count()
+            .div_ceil(bundle.fibers_per_unit.max(1));
+        let info = frame_info(view, units);
+        self.render_frame(view.rig, view.chords, view.outputs, &info)?;
+        let t1 = Instant::now();
+        self.render += t1 - t0;
+        if let Some(w) = &mut self.writer {
+            w.push(&self.image)?;
+        }
+        if let Some(dir) = &self.options.frames_dir {
+            let due = match self.options.png_every {
+                None => true,
+                Some(_) => view.time + half_step >= self.next_png,
+            };
+            if due {
+                let path = dir.join(format!("frame_{:05}.png", self.frames));
+                self.image.write_png(&path)?;
+                self.pngs.push(path);
+                if let Some(e) = self.options.png_every {
+                    while self.next_png <= view.time + half_step {
+                        self.next_png += e;
+                    }
+                }
+            }
+        }
+        self.output += t1.elapsed();
+        self.frames += 1;
+        self.next_frame = self.frames as f64 / self.options.fps;
+        Ok(())
+    }
+}

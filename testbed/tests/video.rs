@@ -1,0 +1,189 @@
+//! Rendering during a run: a scenario run with `VideoRecorder` writes an H.264 MP4 that
+//! ffprobe reads back with every frame, and PNG frames that show the rig where the
+//! physics put it (the load's centre, projected through the run's camera, is the load's
+//! red). The PNGs and MP4s land in `target/tmp/testbed-video/` so they can be opened.
+//!
+//! The FMU test needs the packaged archive (`scripts/build-fmu.sh`, or
+//! `HYDROMUSCLE_FMU_DIR`) and is ignored by default like the other end-to-end tests.
+
+use hydromuscle_render::Image;
+use hydromuscle_testbed::rig::{Rig, RigOptions};
+use hydromuscle_testbed::scenario::Scenario;
+use hydromuscle_testbed::scene::{CameraPreset, SceneBuilder};
+use hydromuscle_testbed::video::{VideoOptions, VideoRecorder};
+use std::path::{Path, PathBuf};
+
+fn out_dir(name: &str) -> PathBuf {
+    let d = Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join("testbed-video")
+        .join(name);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn last_angle_deg(run_dir: &Path) -> f64 {
+    let csv = std::fs::read_to_string(run_dir.join("timeseries.csv")).unwrap();
+    let last = csv.lines().last().unwrap();
+    last.split(',').nth(1).unwrap().parse().unwrap()
+}
+
+/// The load's red at the projected load centre of a rig at `angle_deg`.
+fn assert_load_where_the_angle_says(frame: &Image, angle_deg: f64, load: f64, time: f64) {
+    let rig = Rig::thesis(RigOptions {
+        load_mass: Some(load),
+        initial_angle: Some(angle_deg.to_radians()),
+        ..RigOptions::default()
+    })
+    .unwrap();
+    let builder = SceneBuilder::new(&rig, 827e3).unwrap();
+    let cam = builder.camera(
+        CameraPreset::Side,
+        time,
+        frame.width as f32 / frame.height as f32,
+    );
+    let p = rig.world.bodies[rig.bodies().load].translation();
+    let px = cam
+        .project(p.to_array(), frame.width, frame.height)
+        .expect("load centre inside the image");
+    let c = frame.pixel(px[0] as u32, px[1] as u32).unwrap();
+    assert!(
+        c[0] > 150 && c[1] < 80 && c[2] < 80,
+        "pixel {px:?} at the load centre (arm at {angle_deg:.2} deg) is {c:?}, not the load's red"
+    );
+    // and 15 deg higher the arm's load would sit somewhere else: not red there
+    let rig_up = Rig::thesis(RigOptions {
+        load_mass: Some(load),
+        initial_angle: Some((angle_deg + 15.0).to_radians()),
+        ..RigOptions::default()
+    })
+    .unwrap();
+    let q = rig_up.world.bodies[rig_up.bodies().load].translation();
+    let qx = cam
+        .project(q.to_array(), frame.width, frame.height)
+        .unwrap();
+    let d = frame.pixel(qx[0] as u32, qx[1] as u32).unwrap();
+    assert!(
+        !(d[0] > 150 && d[1] < 80 && d[2] < 80),
+        "pixel {qx:?} 15 deg above the arm is red too ({d:?}): the check cannot tell"
+    );
+}
+
+fn ffprobe(file: &Path) -> String {
+    let out = std::process::Command::new("ffprobe")
+        .args(["-v", "error", "-select_streams", "v:0", "-count_frames"])
+        .args([
+            "-show_entries",
+            "stream=codec_name,width,height,nb_read_frames",
+            "-of",
+            "default=noprint_wrappers=1",
+        ])
+        .arg(file)
+        .output()
+        .unwrap_or_else(|e| {
+            panic!(
+                "ffprobe could not be run ({e}): install Debian's ffmpeg package \
+                 (`apt-get install -y ffmpeg`, in scripts/setup.sh)"
+            )
+        });
+    assert!(
+        out.status.success(),
+        "ffprobe failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).unwrap()
+}
+
+fn field(info: &str, k: &str) -> String {
+    info.lines()
+        .find_map(|l| l.strip_prefix(&format!("{k}=")))
+        .unwrap_or_else(|| panic!("ffprobe gave no {k}: {info}"))
+        .to_string()
+}
+
+#[test]
+fn buckling_demo_frames_show_the_arm_where_the_physics_put_it() {
+    let dir = out_dir("buckling_demo");
+    let mut s = Scenario::from_file(
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios/buckling_demo_constant.toml"),
+    )
+    .unwrap();
+    s.duration = 0.3;
+    let options = VideoOptions {
+        video: Some(dir.join("video.mp4")),
+        fps: 10.0,
+        width: 320,
+        height: 240,
+        msaa: 1,
+        frames_dir: Some(dir.join("frames")),
+        png_every: Some(0.1),
+        ..VideoOptions::default()
+    };
+    let mut rec = VideoRecorder::new(options, s.supply_pressure()).unwrap();
+    s.run_observed(&dir, Some(&mut rec)).unwrap();
+    let frame = rec.last_frame().clone();
+    let v = rec.finish().unwrap();
+    // frames at t = 0, 0.1, 0.2, 0.3 s; PNGs at the same times
+    assert_eq!(v.frames, 4);
+    assert_eq!(v.video_frames, 4);
+    assert_eq!(v.pngs.len(), 4, "{:?}", v.pngs);
+    assert!(v.pngs.iter().all(|p| p.is_file()));
+    let angle = last_angle_deg(&dir.join(&s.name));
+    assert_load_where_the_angle_says(&frame, angle, s.load_mass, s.duration);
+    let info = ffprobe(&dir.join("video.mp4"));
+    assert_eq!(field(&info, "codec_name"), "h264");
+    assert_eq!(field(&info, "nb_read_frames"), "4");
+}
+
+fn fmu_archive() -> PathBuf {
+    let dir = std::env::var_os("HYDROMUSCLE_FMU_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../build/fmu"));
+    let path = dir.join("HydraulicMuscleBundle-fmi3.fmu");
+    assert!(
+        path.is_file(),
+        "missing {}: run scripts/build-fmu.sh (or set HYDROMUSCLE_FMU_DIR)",
+        path.display()
+    );
+    path
+}
+
+#[test]
+#[ignore = "needs the packaged archives (scripts/build-fmu.sh)"]
+fn lift_through_the_fmu_renders_an_mp4_and_frames() {
+    let dir = out_dir("ch2_lift_short");
+    let mut s = Scenario::from_file(
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios/ch2_lift_4.54kg_vr.toml"),
+    )
+    .unwrap();
+    s.duration = 0.5;
+    s.measure_from = 0.0;
+    if let hydromuscle_testbed::scenario::DriverSpec::Fmu { archive, .. } = &mut s.driver {
+        *archive = fmu_archive();
+    }
+    let options = VideoOptions {
+        video: Some(dir.join("video.mp4")),
+        fps: 20.0,
+        width: 320,
+        height: 240,
+        msaa: 4,
+        frames_dir: Some(dir.join("frames")),
+        png_every: Some(0.25),
+        ..VideoOptions::default()
+    };
+    let mut rec = VideoRecorder::new(options, s.supply_pressure()).unwrap();
+    s.run_observed(&dir, Some(&mut rec)).unwrap();
+    let frame = rec.last_frame().clone();
+    let v = rec.finish().unwrap();
+    eprintln!("{v:?}");
+    // frames at t = 0, 0.05, ..., 0.5 s
+    assert_eq!(v.frames, 11);
+    assert_eq!(v.video_frames, 11);
+    assert_eq!(v.pngs.len(), 3, "{:?}", v.pngs);
+    let angle = last_angle_deg(&dir.join(&s.name));
+    assert_load_where_the_angle_says(&frame, angle, s.load_mass, s.duration);
+    let info = ffprobe(&dir.join("video.mp4"));
+    assert_eq!(field(&info, "codec_name"), "h264");
+    assert_eq!(field(&info, "width"), "320");
+    assert_eq!(field(&info, "height"), "240");
+    assert_eq!(field(&info, "nb_read_frames"), "11");
+}
