@@ -11,6 +11,6 @@ mkdir -p run
 cargo run --release --locked -p hydromuscle-models --example chapter1
 # The default scenario in the rapier rig through the FMI 3 archive (chapter 2 lift, 4.54 kg,
 # variable recruitment), rendered while it runs: run/ch2_lift_4.54kg_vr/ holds the
-# timeseries, the summary, video.mp4 (1280x720, 30 fps, 4x MSAA) and a PNG every 4 s.
+# timeseries, the summary, video.mp4 (1280x720, 30 fps, 4x MSAA) and a PNG every 3 s.
 cargo run --release --locked -p hydromuscle-testbed -- run scenarios/ch2_lift_4.54kg_vr.toml \
-  --out run --video run/ch2_lift_4.54kg_vr/video.mp4 --png-every 4
+  --out run --video run/ch2_lift_4.54kg_vr/video.mp4 --png-every 3
