@@ -198,6 +198,11 @@ impl VideoRecorder {
         self.renderer.adapter()
     }
 
+    /// The renderer (for its settings, statistics and overlay placement).
+    pub fn renderer(&self) -> &Renderer {
+        &self.renderer
+    }
+
     /// The last rendered frame.
     pub fn last_frame(&self) -> &Image {
         &self.image

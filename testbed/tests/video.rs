@@ -187,3 +187,95 @@ fn lift_through_the_fmu_renders_an_mp4_and_frames() {
     assert_eq!(field(&info, "height"), "240");
     assert_eq!(field(&info, "nb_read_frames"), "11");
 }
+
+#[test]
+fn a_unit_s_fibers_change_colour_with_its_pressure_and_only_there() {
+    use hydromuscle_testbed::scene::FrameInfo;
+    use hydromuscle_testbed::{ConstantTension, Testbed};
+    let load = 2.27;
+    let rig = Rig::thesis(RigOptions {
+        load_mass: Some(load),
+        initial_angle: Some(5f64.to_radians()),
+        ..RigOptions::default()
+    })
+    .unwrap();
+    let f = rig.sidecar().static_tension(load, rig.gravity());
+    let driver = ConstantTension::recruited(f, 6, 2, 1, 0.1778).unwrap();
+    let mut tb = Testbed::new(rig, driver).unwrap();
+    tb.run(5).unwrap();
+    let options = VideoOptions {
+        frames_dir: Some(out_dir("pressure_colour")),
+        width: 480,
+        height: 360,
+        msaa: 1,
+        camera: CameraPreset::Bundle,
+        ..VideoOptions::default()
+    };
+    let mut rec = VideoRecorder::new(options, 827e3).unwrap();
+    let mut info = FrameInfo {
+        unit_pressures: vec![0.0, 0.0, 0.0],
+        ..FrameInfo::default()
+    };
+    let low = rec
+        .render_frame(tb.rig(), tb.chords(), tb.outputs(), &info)
+        .unwrap()
+        .clone();
+    info.unit_pressures[0] = 827e3;
+    let high = rec
+        .render_frame(tb.rig(), tb.chords(), tb.outputs(), &info)
+        .unwrap()
+        .clone();
+    let dir = out_dir("pressure_colour");
+    low.write_png(dir.join("unit1_0bar.png")).unwrap();
+    high.write_png(dir.join("unit1_8.27bar.png")).unwrap();
+    // the pixels that changed are unit 1's fibers (0 and 1): inside their projected
+    // bounding box, and yellow (the top of viridis) at the supply pressure
+    let builder = SceneBuilder::new(tb.rig(), 827e3).unwrap();
+    let cam = builder.camera(CameraPreset::Bundle, 0.0, 480.0 / 360.0);
+    // the overlay prints the pressures too: its box is left out
+    let overlay = builder
+        .scene(tb.rig(), tb.chords(), tb.outputs(), &info)
+        .unwrap()
+        .overlay;
+    let [ox, oy, ow, oh] = rec.renderer().overlay_rect(&overlay).unwrap();
+    let in_overlay = |x: u32, y: u32| x >= ox && x < ox + ow && y >= oy && y < oy + oh;
+    let (mut x0, mut x1, mut y0, mut y1) = (f32::MAX, f32::MIN, f32::MAX, f32::MIN);
+    for c in &tb.chords()[0..2] {
+        for p in [c.upper, c.lower] {
+            let q = cam
+                .project([p.x as f32, p.y as f32, p.z as f32], 480, 360)
+                .unwrap();
+            (x0, x1, y0, y1) = (x0.min(q[0]), x1.max(q[0]), y0.min(q[1]), y1.max(q[1]));
+        }
+    }
+    let margin = 16.0;
+    let (mut changed, mut outside, mut yellow) = (0, 0, 0);
+    for y in 0..360 {
+        for x in 0..480 {
+            let (a, b) = (low.pixel(x, y).unwrap(), high.pixel(x, y).unwrap());
+            let d: i32 = (0..3).map(|k| (a[k] as i32 - b[k] as i32).abs()).sum();
+            if d > 30 && !in_overlay(x, y) {
+                changed += 1;
+                let (xf, yf) = (x as f32, y as f32);
+                if xf < x0 - margin || xf > x1 + margin || yf < y0 - margin || yf > y1 + margin {
+                    outside += 1;
+                }
+                if b[0] > 150 && b[1] > 150 && b[2] < 110 {
+                    yellow += 1;
+                }
+            }
+        }
+    }
+    assert!(
+        changed > 400,
+        "only {changed} pixels changed with the pressure"
+    );
+    assert_eq!(
+        outside, 0,
+        "{outside} changed pixels lie outside unit 1's fibers"
+    );
+    assert!(
+        yellow * 2 > changed,
+        "{yellow} of {changed} changed pixels are yellow at the supply pressure"
+    );
+}
