@@ -25,6 +25,56 @@ fn count(inst: &mut Instance, call: &str, nvr: usize, n_values: usize) -> FmiRes
     Ok(())
 }
 
+/// Shared body of `fmi3GetFloat64` / `Int32` / `Boolean`: checks the counts and the
+/// pointers (naming the null one), then lets `get` fill `values`.
+unsafe fn get_scalars<T>(
+    instance: fmi3Instance,
+    call: &'static str,
+    vrs: *const fmi3ValueReference,
+    nvr: usize,
+    values: *mut T,
+    n_values: usize,
+    get: impl FnOnce(&mut Instance, &[fmi3ValueReference], &mut [T]) -> FmiResult,
+) -> fmi3Status {
+    unsafe {
+        with_instance(instance, call, |inst| {
+            count(inst, call, nvr, n_values)?;
+            let Some(vrs) = slice(vrs, nvr) else {
+                return null(inst, call, "valueReferences");
+            };
+            let Some(out) = slice_mut(values, n_values) else {
+                return null(inst, call, "values");
+            };
+            get(inst, vrs, out)
+        })
+    }
+}
+
+/// Shared body of `fmi3SetFloat64` / `Int32` / `Boolean`: checks the counts and the
+/// pointers (naming the null one), then sets each value converted by `to_value`.
+unsafe fn set_scalars<T: Copy>(
+    instance: fmi3Instance,
+    call: &'static str,
+    vrs: *const fmi3ValueReference,
+    nvr: usize,
+    values: *const T,
+    n_values: usize,
+    to_value: impl Fn(T) -> Value,
+) -> fmi3Status {
+    unsafe {
+        with_instance(instance, call, |inst| {
+            count(inst, call, nvr, n_values)?;
+            let Some(vrs) = slice(vrs, nvr) else {
+                return null(inst, call, "valueReferences");
+            };
+            let Some(vals) = slice(values, n_values) else {
+                return null(inst, call, "values");
+            };
+            inst.set_values(call, vrs, vals.iter().map(|&x| to_value(x)))
+        })
+    }
+}
+
 /// Logs that `call` is not supported and returns `fmi3Error`.
 pub(crate) fn unsupported(instance: fmi3Instance, call: &'static str) -> fmi3Status {
     unsafe {
@@ -292,18 +342,16 @@ pub unsafe extern "C" fn fmi3GetFloat64(
     values: *mut fmi3Float64,
     nValues: usize,
 ) -> fmi3Status {
-    let call = "fmi3GetFloat64";
     unsafe {
-        with_instance(instance, call, |inst| {
-            count(inst, call, nValueReferences, nValues)?;
-            let Some(vrs) = slice(valueReferences, nValueReferences) else {
-                return null(inst, call, "valueReferences");
-            };
-            let Some(out) = slice_mut(values, nValues) else {
-                return null(inst, call, "values");
-            };
-            inst.get_reals(call, vrs, out)
-        })
+        get_scalars(
+            instance,
+            "fmi3GetFloat64",
+            valueReferences,
+            nValueReferences,
+            values,
+            nValues,
+            |inst, vrs, out| inst.get_reals("fmi3GetFloat64", vrs, out),
+        )
     }
 }
 
@@ -316,18 +364,16 @@ pub unsafe extern "C" fn fmi3GetInt32(
     values: *mut fmi3Int32,
     nValues: usize,
 ) -> fmi3Status {
-    let call = "fmi3GetInt32";
     unsafe {
-        with_instance(instance, call, |inst| {
-            count(inst, call, nValueReferences, nValues)?;
-            let Some(vrs) = slice(valueReferences, nValueReferences) else {
-                return null(inst, call, "valueReferences");
-            };
-            let Some(out) = slice_mut(values, nValues) else {
-                return null(inst, call, "values");
-            };
-            inst.get_integers(call, vrs, out)
-        })
+        get_scalars(
+            instance,
+            "fmi3GetInt32",
+            valueReferences,
+            nValueReferences,
+            values,
+            nValues,
+            |inst, vrs, out| inst.get_integers("fmi3GetInt32", vrs, out),
+        )
     }
 }
 
@@ -340,18 +386,16 @@ pub unsafe extern "C" fn fmi3GetBoolean(
     values: *mut fmi3Boolean,
     nValues: usize,
 ) -> fmi3Status {
-    let call = "fmi3GetBoolean";
     unsafe {
-        with_instance(instance, call, |inst| {
-            count(inst, call, nValueReferences, nValues)?;
-            let Some(vrs) = slice(valueReferences, nValueReferences) else {
-                return null(inst, call, "valueReferences");
-            };
-            let Some(out) = slice_mut(values, nValues) else {
-                return null(inst, call, "values");
-            };
-            inst.get_booleans(call, vrs, out)
-        })
+        get_scalars(
+            instance,
+            "fmi3GetBoolean",
+            valueReferences,
+            nValueReferences,
+            values,
+            nValues,
+            |inst, vrs, out| inst.get_booleans("fmi3GetBoolean", vrs, out),
+        )
     }
 }
 
@@ -364,18 +408,16 @@ pub unsafe extern "C" fn fmi3SetFloat64(
     values: *const fmi3Float64,
     nValues: usize,
 ) -> fmi3Status {
-    let call = "fmi3SetFloat64";
     unsafe {
-        with_instance(instance, call, |inst| {
-            count(inst, call, nValueReferences, nValues)?;
-            let Some(vrs) = slice(valueReferences, nValueReferences) else {
-                return null(inst, call, "valueReferences");
-            };
-            let Some(vals) = slice(values, nValues) else {
-                return null(inst, call, "values");
-            };
-            inst.set_values(call, vrs, vals.iter().map(|&x| Value::Real(x)))
-        })
+        set_scalars(
+            instance,
+            "fmi3SetFloat64",
+            valueReferences,
+            nValueReferences,
+            values,
+            nValues,
+            Value::Real,
+        )
     }
 }
 
@@ -388,18 +430,16 @@ pub unsafe extern "C" fn fmi3SetInt32(
     values: *const fmi3Int32,
     nValues: usize,
 ) -> fmi3Status {
-    let call = "fmi3SetInt32";
     unsafe {
-        with_instance(instance, call, |inst| {
-            count(inst, call, nValueReferences, nValues)?;
-            let Some(vrs) = slice(valueReferences, nValueReferences) else {
-                return null(inst, call, "valueReferences");
-            };
-            let Some(vals) = slice(values, nValues) else {
-                return null(inst, call, "values");
-            };
-            inst.set_values(call, vrs, vals.iter().map(|&x| Value::Integer(x)))
-        })
+        set_scalars(
+            instance,
+            "fmi3SetInt32",
+            valueReferences,
+            nValueReferences,
+            values,
+            nValues,
+            Value::Integer,
+        )
     }
 }
 
@@ -412,19 +452,17 @@ pub unsafe extern "C" fn fmi3SetBoolean(
     values: *const fmi3Boolean,
     nValues: usize,
 ) -> fmi3Status {
-    let call = "fmi3SetBoolean";
     unsafe {
-        with_instance(instance, call, |inst| {
-            count(inst, call, nValueReferences, nValues)?;
-            let Some(vrs) = slice(valueReferences, nValueReferences) else {
-                return null(inst, call, "valueReferences");
-            };
-            let Some(vals) = slice(values as *const u8, nValues) else {
-                return null(inst, call, "values");
-            };
+        set_scalars(
+            instance,
+            "fmi3SetBoolean",
+            valueReferences,
+            nValueReferences,
             // Read as bytes: a C `bool` other than 0/1 is not a valid Rust bool.
-            inst.set_values(call, vrs, vals.iter().map(|&x| Value::Boolean(x != 0)))
-        })
+            values as *const u8,
+            nValues,
+            |x: u8| Value::Boolean(x != 0),
+        )
     }
 }
 
