@@ -345,58 +345,54 @@ impl Instance {
         Ok(self.model.get(v.access))
     }
 
-    /// Reads reals (FMI 2 GetReal, FMI 3 GetFloat64).
-    pub fn get_reals(&mut self, call: &str, vrs: &[u32], out: &mut [f64]) -> FmiResult {
+    /// Reads values of one type into `out`: `extract` takes the wanted variant of a
+    /// [`Value`]; any other variant is a type error naming the variable and `type_name`.
+    fn get_typed<T>(
+        &mut self,
+        call: &str,
+        vrs: &[u32],
+        out: &mut [T],
+        type_name: &str,
+        extract: impl Fn(Value) -> Option<T>,
+    ) -> FmiResult {
         self.check_state(call, mask::GET)?;
         self.model
             .ensure_outputs()
             .or_else(|e| self.fail(call, e.to_string()))?;
         for (vr, o) in vrs.iter().zip(out.iter_mut()) {
-            match self.get_value(call, *vr)? {
-                Value::Real(x) => *o = x,
-                _ => {
+            match extract(self.get_value(call, *vr)?) {
+                Some(x) => *o = x,
+                None => {
                     let v = self.variable(call, *vr)?;
-                    return self.type_error(call, v, "Real/Float64");
+                    return self.type_error(call, v, type_name);
                 }
             }
         }
         Ok(())
+    }
+
+    /// Reads reals (FMI 2 GetReal, FMI 3 GetFloat64).
+    pub fn get_reals(&mut self, call: &str, vrs: &[u32], out: &mut [f64]) -> FmiResult {
+        self.get_typed(call, vrs, out, "Real/Float64", |v| match v {
+            Value::Real(x) => Some(x),
+            _ => None,
+        })
     }
 
     /// Reads integers (FMI 2 GetInteger, FMI 3 GetInt32).
     pub fn get_integers(&mut self, call: &str, vrs: &[u32], out: &mut [i32]) -> FmiResult {
-        self.check_state(call, mask::GET)?;
-        self.model
-            .ensure_outputs()
-            .or_else(|e| self.fail(call, e.to_string()))?;
-        for (vr, o) in vrs.iter().zip(out.iter_mut()) {
-            match self.get_value(call, *vr)? {
-                Value::Integer(x) => *o = x,
-                _ => {
-                    let v = self.variable(call, *vr)?;
-                    return self.type_error(call, v, "Integer/Int32");
-                }
-            }
-        }
-        Ok(())
+        self.get_typed(call, vrs, out, "Integer/Int32", |v| match v {
+            Value::Integer(x) => Some(x),
+            _ => None,
+        })
     }
 
     /// Reads booleans.
     pub fn get_booleans(&mut self, call: &str, vrs: &[u32], out: &mut [bool]) -> FmiResult {
-        self.check_state(call, mask::GET)?;
-        self.model
-            .ensure_outputs()
-            .or_else(|e| self.fail(call, e.to_string()))?;
-        for (vr, o) in vrs.iter().zip(out.iter_mut()) {
-            match self.get_value(call, *vr)? {
-                Value::Boolean(x) => *o = x,
-                _ => {
-                    let v = self.variable(call, *vr)?;
-                    return self.type_error(call, v, "Boolean");
-                }
-            }
-        }
-        Ok(())
+        self.get_typed(call, vrs, out, "Boolean", |v| match v {
+            Value::Boolean(x) => Some(x),
+            _ => None,
+        })
     }
 
     /// Checks that variable `v` may be set now to `value`, then sets it.
