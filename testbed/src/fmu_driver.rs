@@ -267,12 +267,17 @@ impl FmuDriver {
         })
     }
 
+    /// Value reference of the FMU variable `name`, or an error naming it and the archive.
+    fn value_reference(&self, name: &str) -> Result<u32> {
+        self.names
+            .get(name)
+            .copied()
+            .ok_or_else(|| err(&self.archive, format!("no variable `{name}`")))
+    }
+
     /// Current value of the FMU's real variable `name` (an output such as `arm.angle`).
     pub fn real(&mut self, name: &str) -> Result<f64> {
-        let vr = *self
-            .names
-            .get(name)
-            .ok_or_else(|| err(&self.archive, format!("no variable `{name}`")))?;
+        let vr = self.value_reference(name)?;
         let mut x = [0.0];
         let status = match &mut self.backend {
             Backend::Fmi2 { inst, .. } => inst
@@ -290,10 +295,7 @@ impl FmuDriver {
 
     /// Current value of the FMU's integer variable `name` (e.g. `recruitment.level`).
     pub fn integer(&mut self, name: &str) -> Result<i32> {
-        let vr = *self
-            .names
-            .get(name)
-            .ok_or_else(|| err(&self.archive, format!("no variable `{name}`")))?;
+        let vr = self.value_reference(name)?;
         let mut x = [0];
         let status = match &mut self.backend {
             Backend::Fmi2 { inst, .. } => inst
