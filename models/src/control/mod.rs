@@ -8,9 +8,11 @@
 
 pub mod cascade;
 pub mod feedforward;
+pub mod frequency_response;
 pub mod gain_table;
 pub mod pi;
 pub mod rig_gains;
+pub mod step_metrics;
 pub mod tuning;
 
 use serde::{Deserialize, Serialize};
