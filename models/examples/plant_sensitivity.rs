@@ -4,11 +4,16 @@
 //! reruns the simulated Tyreus-Luyben test (`rig_gains::pi_tuning_setup`) and prints
 //! `K_u`, `P_u`, the PI loop's lag and amplitude at 1/4 and 1 Hz and its Eq 3.9 step.
 //! The seed's PI: 67 deg lag at 1/4 Hz, -11 dB at 1 Hz, rise 0.88 s, settling 7.52 s.
+//! The last row imposes the ultimate gain the thesis's PI implies (~10 V/rad) with the
+//! simulated period: the plant then gives the thesis's PI response (see
+//! `tests/chapter3_closed_loop.rs`).
 //! `cargo run --release -p hydromuscle-models --example plant_sensitivity`
 use hydromuscle_models::control::frequency_response::tracking_point;
 use hydromuscle_models::control::rig_gains::pi_tuning_setup;
 use hydromuscle_models::control::step_metrics::smooth_step_response;
-use hydromuscle_models::control::tuning::{p_only, tune_closed_loop};
+use hydromuscle_models::control::tuning::{
+    UltimateGain, p_only, tune_closed_loop, tyreus_luyben_pi,
+};
 use hydromuscle_models::control::{ControllerParams, GainTable};
 use hydromuscle_models::reference::{ReferenceParams, SineReference, SmoothStepReference};
 use hydromuscle_models::supply::{SupplyModel, SupplyParams};
@@ -18,21 +23,21 @@ use hydromuscle_models::units::{bar, deg, lpm};
 type Change = (&'static str, fn(&mut SystemParams));
 
 fn report(name: &str, base: &SystemParams) {
-    let r = match tune_closed_loop(base, p_only, &pi_tuning_setup(0.0)) {
-        Ok(r) => r,
-        Err(e) => {
-            println!("{name:34} | tuning failed: {e}");
-            return;
-        }
-    };
+    match tune_closed_loop(base, p_only, &pi_tuning_setup(0.0)) {
+        Ok(r) => report_with(name, base, r.test.ultimate),
+        Err(e) => println!("{name:34} | tuning failed: {e}"),
+    }
+}
+
+fn report_with(name: &str, base: &SystemParams, u: UltimateGain) {
+    let gains = tyreus_luyben_pi(u);
     let mut pi = base.clone();
     pi.controller = ControllerParams::Pi {
-        gains: GainTable::uniform(r.gains),
+        gains: GainTable::uniform(gains),
     };
     let q = tracking_point(&pi, SineReference::chapter3_tracking(0.0, 0.25), 12.0, 2).unwrap();
     let h = tracking_point(&pi, SineReference::chapter3_tracking(0.0, 1.0), 6.0, 2).unwrap();
     let s = smooth_step_response(&pi, SmoothStepReference::eq_3_9(), 9.0).unwrap();
-    let u = r.test.ultimate;
     println!(
         "{name:34} | {:6.1} | {:5.3} | {:5.1} {:5.2} | {:5.1} {:6.2} | {:5.2} {:5.2} {:5.1}",
         u.gain,
@@ -102,4 +107,12 @@ fn main() {
         }
         report(name, &p);
     }
+    report_with(
+        "presets, Ku 10 V/rad imposed (seed-implied)",
+        &base,
+        UltimateGain {
+            gain: 10.0,
+            period: 0.25,
+        },
+    );
 }

@@ -201,3 +201,44 @@ fn pi_step_is_faster_than_the_thesis_0_88_s_rise() {
     assert!(m.rise_time < 0.5 && m.settling_time < 2.0, "{m:?}");
     assert!(m.overshoot > 5.0 && m.overshoot < 40.0, "{m:?}");
 }
+
+/// Where the shortfall lies: the plant, not the tuning rule. With the PI gains that
+/// Tyreus-Luyben gives for an ultimate gain near 10 V/rad (the thesis's implied value:
+/// its 28 % amplitude at 1 Hz needs `K kp` ~ 1.7 rad/s, i.e. `Kc` ~ 3.1 V/rad) and the
+/// simulated `P_u` = 0.25 s, the simulated loop shows the thesis's PI (Fig 3.11, Table
+/// 3.2): overshoot at 1/8 Hz, about -11 dB at 1 Hz, RMS error near 4 deg, a 0.8 s rise
+/// and ~29 % overshoot. Its 1/4 Hz lag (~38 deg) is still below the seed's 67 deg and its
+/// settling (~2.5 s) shorter than 7.52 s. So the simulated plant's dynamics are
+/// consistent with the rig's closed loop; what the simulation does not reproduce is the
+/// rig's ultimate-gain test (10x lower `K_u` in hardware; see `control::frequency_response`).
+#[test]
+fn thesis_pi_response_follows_from_the_plant_with_ku_near_10_v_per_rad() {
+    use hydromuscle_models::control::tuning::{UltimateGain, tyreus_luyben_pi};
+    use hydromuscle_models::control::{ControllerParams, GainTable};
+    let gains = tyreus_luyben_pi(UltimateGain {
+        gain: 10.0,
+        period: 0.25,
+    });
+    let mut p = chapter3(ControllerKind::Pi);
+    p.controller = ControllerParams::Pi {
+        gains: GainTable::uniform(gains),
+    };
+    let at = |f: f64| {
+        let sine = SineReference::chapter3_tracking(deg(0.0), f);
+        tracking_point(&p, sine, 4.0 + 2.0 / f.min(1.0), 2).unwrap()
+    };
+    let (e, q, h) = (at(0.125), at(0.25), at(1.0));
+    eprintln!("1/8 Hz {e:?}\n1/4 Hz {q:?}\n1 Hz {h:?}");
+    assert!(
+        e.amplitude_ratio_db > 0.5,
+        "overshoot at 1/8 Hz: {}",
+        e.amplitude_ratio_db
+    );
+    assert!(h.amplitude_ratio_db > -14.0 && h.amplitude_ratio_db < -8.0);
+    assert!(q.phase_lag > 25.0 && q.phase_lag < 80.0, "{}", q.phase_lag);
+    assert!(h.rms_error > deg(3.0), "{}", h.rms_error.to_degrees());
+    let m = smooth_step_response(&p, SmoothStepReference::eq_3_9(), 9.0).unwrap();
+    eprintln!("{m:?}");
+    assert!(m.rise_time > 0.5 && m.rise_time < 1.2, "{m:?}");
+    assert!(m.overshoot > 15.0 && m.overshoot < 40.0, "{m:?}");
+}

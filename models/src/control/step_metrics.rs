@@ -5,7 +5,7 @@
 //! instant, and the thesis's delay times (0.13-0.26 s) are shorter than the
 //! reference's own 0 -> 50 % time counted from its start at 5 s (0.4 s), so its clock
 //! cannot start there. With `y0`, `y1` the initial and final angles:
-//! - delay time: first time the angle reaches 50 % of the step;
+//! - delay time: first time at or after the event the angle is at 50 % of the step or above;
 //! - rise time (0 -> 100 %): first time it reaches the final angle (the response
 //!   overshoots; if it never reaches it, the time it comes within 1 % of the step);
 //! - settling time (5 %): last time it is outside `y1 +- 5 %` of the step;
@@ -33,10 +33,12 @@ pub fn step_metrics(step: &SmoothStepReference, trace: &[(f64, f64)]) -> StepMet
     let (y0, y1) = (step.initial_angle(), step.final_angle());
     let h = y1 - y0;
     let frac = |y: f64| (y - y0) / h;
+    // First upward crossing of `level` at or after the step event (a response that is
+    // already above it then counts from the event).
     let first = |level: f64| {
         trace
             .iter()
-            .find(|(t, y)| *t >= step.time - 0.5 && frac(*y) >= level)
+            .find(|(t, y)| *t >= step.time && frac(*y) >= level)
             .map(|(t, _)| t - step.time)
     };
     let delay_time = first(0.5).unwrap_or(f64::NAN);
