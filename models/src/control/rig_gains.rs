@@ -209,7 +209,12 @@ pub fn tuning_angle(level: Option<usize>) -> f64 {
 /// cycle on the Eq 3.9 step. On the rig the oscillation has to be seen on a 2500
 /// count/rev encoder (0.144 deg, sec 2.5.1) while tracking +-5 deg (sec 3.5), so the test
 /// amplitude is taken at the scale of the tasks: the ultimate gain is the describing-
-/// function ultimate gain at a few degrees.
+/// function ultimate gain at a few degrees. At that amplitude the 4 Hz oscillation is
+/// bounded by the arm's gravity return (the muscles only pull; the arm falls at most at
+/// `m g L / I`), not by a linear lag: the plant is an integrator with the 10 Hz spool lag
+/// up to ~20 Hz (`control::frequency_response`). The rig's PI implies an ultimate gain
+/// near 10 V/rad, ten times lower; no plausible value of the unstated plant parameters
+/// gets the simulated test there (`examples/plant_sensitivity`).
 pub fn pi_tuning_setup(operating_angle: f64) -> super::tuning::ClosedLoopTuning {
     super::tuning::ClosedLoopTuning {
         operating_angle,
