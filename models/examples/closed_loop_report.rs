@@ -80,7 +80,9 @@ fn main() {
     println!(
         "Fig 3.11 (seed): PI -3 dB at 3/8 Hz, overshoot at 1/8 Hz, -11 dB at 1 Hz, lag 67 deg at 1/4 Hz, RMS error > 4 deg; FF and PI-P+FF near 0 dB, RMS < 1 deg"
     );
-    println!("controller | f Hz | amplitude dB | lag deg | RMS err deg | max |u| V | P/P_S range");
+    println!(
+        "controller     | f Hz | amplitude dB | lag deg | RMS err deg | max |u| V | P/P_S range"
+    );
     for kind in KINDS {
         let base = chapter3(kind);
         let mut bw: Option<f64> = None;
@@ -92,7 +94,7 @@ fn main() {
                 bw = Some(f);
             }
             println!(
-                "{:10} | {f:5.3} | {:12.2} | {:7.1} | {:11.2} | {:9.2} | {:.2}..{:.2}",
+                "{:14} | {f:5.3} | {:12.2} | {:7.1} | {:11.2} | {:9.2} | {:.2}..{:.2}",
                 format!("{kind:?}"),
                 t.amplitude_ratio_db,
                 t.phase_lag,
@@ -112,7 +114,7 @@ fn main() {
     );
 
     println!("\nTable 3.2, smooth step of Eq 3.9 (times after the step's midpoint, 5.4 s)");
-    println!("controller | rise 0->100 % s | delay s | settling 5 % s | overshoot % | seed");
+    println!("controller     | rise 0->100 % s | delay s | settling 5 % s | overshoot % | seed");
     let seed = [
         "0.88 / 0.26 / 7.52 / 22.8",
         "0.61 / 0.13 / 7.38 / 13.8",
@@ -121,7 +123,7 @@ fn main() {
     for (kind, seed) in KINDS.into_iter().zip(seed) {
         let m = smooth_step_response(&chapter3(kind), SmoothStepReference::eq_3_9(), 9.0).unwrap();
         println!(
-            "{:10} | {:15.3} | {:7.3} | {:14.3} | {:11.1} | {seed}",
+            "{:14} | {:15.3} | {:7.3} | {:14.3} | {:11.1} | {seed}",
             format!("{kind:?}"),
             m.rise_time,
             m.delay_time,
