@@ -418,7 +418,6 @@ impl Bundle {
             let dm = h * q.net();
             let m_new = unit.content + dm;
             let hp = fluid.flow_energy(pu);
-            led.supply_energy += hs * q.from_supply * h;
             led.tank_energy += ht * q.to_tank * h;
             led.throttling_loss += ((hs - hp) * q.from_supply + (hp - ht) * q.to_tank) * h;
             led.supplied_volume += q.from_supply * h;
@@ -453,6 +452,11 @@ impl Bundle {
         }
         led.stored_energy = stored;
         led.positive_work += step_work.max(0.0);
+        // Check valve at the pump outlet (crate::supply): the rail's net flow to the
+        // valves counts in Eq 2.20 only when positive; flow the valves push back into the
+        // rail leaves over the relief valve, its energy is not given back to the pump.
+        led.supply_energy += hs * q_supply.max(0.0) * h;
+        led.returned_to_rail_energy += hs * (-q_supply).max(0.0) * h;
         let op = p.supply.operating_point(p_s, q_supply);
         led.pump_energy += hs * op.pump_flow * h;
         led.relief_loss += (hs - ht) * op.relief_flow * h;

@@ -9,7 +9,8 @@
 //!
 //! | term | formula, summed over units / fibers |
 //! |---|---|
-//! | `supply_energy` `E_S` (Eq 2.20) | `h(P_S) Q_S dt`, `Q_S` the valves' flow from the rail |
+//! | `supply_energy` `E_S` (Eq 2.20) | `h(P_S) max(Q_S, 0) dt`, `Q_S` the valves' net flow from the rail |
+//! | `returned_to_rail_energy` `E_R` | `h(P_S) max(-Q_S, 0) dt`: flow the valves push back into the rail (a unit back-driven above `P_S` by a falling load); the pump's check valve cannot take it, it leaves over the rail's relief valve |
 //! | `tank_energy` | `h(P_T) Q_T dt`, `Q_T` the valves' flow to tank |
 //! | `throttling_loss` | `[(h(P_S) - h(P)) Q_S + (h(P) - h(P_T)) Q_T] dt` (orifice pressure drop x flow) |
 //! | `mechanical_work` (signed) | `F_i (c_i,old - c_i,new)`, tension at the step's end times the chord shortening |
@@ -18,12 +19,19 @@
 //! | `stored_energy` | state function `m u(P) + V_dead C_h P^2 / 2` (fluid compression + hose wall) |
 //! | `numerical_dissipation` | backward Euler's loss: the Bregman divergence `E_f(m_old, V_old) - E_f(m_new, V_new) + h(P) dm - P dV` of the fluid's (convex) stored energy, plus the hose's `V_dead C_h (P_new - P_old)^2 / 2`; `>= 0`, `O(dt)` |
 //!
-//! The balance `E_S - E_T = throttling + mechanical_work + transduction +
+//! The balance `E_S - E_R - E_T = throttling + mechanical_work + transduction +
 //! (stored - initial_stored) + numerical_dissipation` then holds to rounding
 //! ([`EnergyLedger::closure_error`]); it fails if any flow, pressure or volume used in
 //! one term differs from the one used in the state update. At the pump:
-//! `pump_energy = E_S + relief_loss + relief_tank_energy` with `pump_energy` =
+//! `pump_energy + E_R = E_S + relief_loss + relief_tank_energy` with `pump_energy` =
 //! `h(P_S) Q_pump dt` and `relief_loss` = `(h(P_S) - h(P_T)) Q_relief dt`.
+//!
+//! Check valve. A pump cannot take oil back: the seed's efficiency counts "the fluid
+//! energy ... taken from the high pressure rail supplied by the pump" (sec 2.6.1), so
+//! `E_S` integrates only the positive part of the rail's net flow, and energy pushed
+//! back (`E_R`) is not credited. Crediting it let a load falling onto a pressurised unit
+//! pump energy into the rail and raise the efficiency above 1 (regression test
+//! `efficiency_cannot_exceed_one_when_the_arm_pumps_oil_back` in tests/energy_ledger.rs).
 
 use serde::{Deserialize, Serialize};
 
@@ -32,6 +40,10 @@ use serde::{Deserialize, Serialize};
 pub struct EnergyLedger {
     /// Fluid energy taken from the supply rail by the valves, `int h(P_S) Q_S dt` (Eq 2.20).
     pub supply_energy: f64,
+    /// Fluid energy the valves pushed back into the rail, `int h(P_S) max(-Q_S, 0) dt`
+    /// (not given back to the pump: check valve; it leaves over the relief valve).
+    #[serde(default)]
+    pub returned_to_rail_energy: f64,
     /// Flow energy returned to tank through the valves, `int h(P_T) Q_T dt`.
     pub tank_energy: f64,
     /// Throttling loss in the valve orifices.
@@ -70,9 +82,9 @@ impl EnergyLedger {
         }
     }
 
-    /// Net fluid energy in: `E_S - E_T`, J.
+    /// Net fluid energy in: `E_S - E_R - E_T`, J.
     pub fn net_fluid_energy(&self) -> f64 {
-        self.supply_energy - self.tank_energy
+        self.supply_energy - self.returned_to_rail_energy - self.tank_energy
     }
 
     /// Change of stored energy since the start, J.
@@ -94,6 +106,7 @@ impl EnergyLedger {
     pub fn relative_closure_error(&self) -> f64 {
         let scale = [
             self.supply_energy.abs(),
+            self.returned_to_rail_energy.abs(),
             self.tank_energy.abs(),
             self.throttling_loss.abs(),
             self.mechanical_work.abs(),
@@ -110,9 +123,10 @@ impl EnergyLedger {
         }
     }
 
-    /// Pump-level closure `pump - (E_S + relief loss + relief tank energy)`, J.
+    /// Pump-level closure `pump + E_R - (E_S + relief loss + relief tank energy)`, J.
     pub fn pump_closure_error(&self) -> f64 {
-        self.pump_energy - (self.supply_energy + self.relief_loss + self.relief_tank_energy)
+        self.pump_energy + self.returned_to_rail_energy
+            - (self.supply_energy + self.relief_loss + self.relief_tank_energy)
     }
 
     /// Total efficiency (Eq 2.16 without the factor 100): positive mechanical work over

@@ -22,6 +22,7 @@ pub mod fluid;
 pub mod force;
 pub mod geometry;
 pub mod identification;
+pub mod lift;
 pub mod motor_unit;
 pub mod operating_efficiency;
 pub mod presets;

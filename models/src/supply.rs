@@ -25,6 +25,13 @@
 //!   follows the highest motor-unit pressure plus a margin, between `P_T` + margin (standby)
 //!   and `pressure` (maximum), and the pump delivers exactly what the valves take.
 //!
+//! Every model has a check valve at the pump outlet: the pump delivers, it never takes
+//! oil back. When the valves' net flow is negative (a unit back-driven above `P_S` by a
+//! falling load pushes oil into the rail), the rail keeps its pressure (the relief valve
+//! that guards it opens) and the returned flow goes over the relief to tank: it appears
+//! as [`SupplyPoint::relief_flow`], and its energy is not counted as given back in the
+//! energy ledger ([`crate::energy`], `returned_to_rail_energy`).
+//!
 //! With a pressure-flow characteristic (droop, fixed pump) the rail pressure and the
 //! valve flows depend on each other: [`crate::bundle::Bundle`] solves
 //! `Q_valves(P_S) = Q_available(P_S)` for `P_S` at every internal step, with the
@@ -270,11 +277,13 @@ impl SupplyParams {
                 pump_flow: *pump_flow,
                 relief_flow: (p_s - self.pressure).max(0.0) / relief_resistance,
             },
+            // check valve at the pump outlet: flow the valves push back leaves over
+            // the relief valve
             _ => SupplyPoint {
                 pressure: p_s,
                 valve_flow: q_s,
-                pump_flow: q_s,
-                relief_flow: 0.0,
+                pump_flow: q_s.max(0.0),
+                relief_flow: (-q_s).max(0.0),
             },
         }
     }

@@ -561,7 +561,9 @@ impl System {
             }
         }
         let ps = 0.5 * (ps_before + self.bundle.supply_pressure());
-        self.supply_energy += ps * self.bundle.supply_flow() * dt;
+        // Eq 2.20 with the pump's check valve: only flow taken from the rail counts
+        // (crate::energy)
+        self.supply_energy += ps * self.bundle.supply_flow().max(0.0) * dt;
         Ok(())
     }
 

@@ -229,3 +229,38 @@ proptest! {
         prop_assert!(b.ledger().relative_closure_error() < 1e-6, "{:?}", b.ledger());
     }
 }
+
+/// Regression: flow pushed back into the rail was credited against Eq 2.20, so a load
+/// that back-drives pressurised units (chords stretched while the supply ports are
+/// open) pumped energy into the rail and the efficiency exceeded 1. The pump's check
+/// valve cannot take that oil back: `E_S` counts only the flow taken from the rail, the
+/// returned energy is booked separately, and both balances still close.
+#[test]
+fn efficiency_cannot_exceed_one_when_the_arm_pumps_oil_back() {
+    let mut most_credited = f64::MIN;
+    for supply in supplies() {
+        let mut p = BundleParams::silicone_bundle();
+        p.supply = supply.clone();
+        let mut b = Bundle::new(p).unwrap();
+        // every supply port slightly open while the chords swing hard at 2 Hz: each
+        // stretch drives the unit pressures above P_S
+        drive(&mut b, 1e-3, &[(3.0, vec![0.3, 0.3, 0.3])], 0.05, 2.0, 0.0);
+        let l = b.ledger().clone();
+        assert!(l.returned_to_rail_energy > 0.0, "{supply:?}: {l:?}");
+        let credited = l.positive_work / (l.supply_energy - l.returned_to_rail_energy);
+        let eta = l.total_efficiency();
+        eprintln!(
+            "{:?}: eta {eta:.3}, with pushback credited {credited:.3}",
+            supply.model
+        );
+        most_credited = most_credited.max(credited);
+        assert!(eta > 0.0 && eta < 1.0, "{supply:?}: eta {eta}, {l:?}");
+        assert!(l.relative_closure_error() < 1e-6, "{l:?}");
+        assert!(
+            l.pump_closure_error().abs() <= 1e-6 * l.pump_energy.abs().max(1e-9),
+            "{l:?}"
+        );
+    }
+    // the old accounting (pushback credited) exceeds 1 here: the case exercises the bug
+    assert!(most_credited > 1.0, "{most_credited}");
+}
