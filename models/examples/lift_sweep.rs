@@ -11,6 +11,8 @@ fn main() {
     let mut th = RecruitmentThresholds::seed(3);
     th.pressure_filter = arg(1, 0.0);
     th.min_dwell = arg(2, 0.0);
+    th.prefill_threshold = arg(3, 0.0);
+    th.prefill_pressure = arg(4, th.prefill_pressure);
     let o = LiftOptions::default();
     for load in [2.27, 4.54, 6.80, 9.07] {
         let mut p = lift_params(load, RecruitmentParams::Variable(th.clone()), &o).unwrap();
@@ -19,6 +21,18 @@ fn main() {
         {
             let g = gains.levels[1];
             *gains = GainTable::uniform(g);
+        }
+        if let Some(c) = std::env::var("HOSE_C")
+            .ok()
+            .and_then(|s| s.parse::<f64>().ok())
+        {
+            p.bundle.hose.compliance *= c;
+        }
+        if let Some(c) = std::env::var("DAMP")
+            .ok()
+            .and_then(|s| s.parse::<f64>().ok())
+        {
+            p.arm.viscous_damping = c;
         }
         let m = measure_lift(p, &o).unwrap();
         let sem = run_lift(load, RecruitmentParams::Sem, &o).unwrap();

@@ -11,7 +11,18 @@ fn main() {
     let (load, t0, t1, stride) = (arg(1, 4.54), arg(2, 8.0), arg(3, 12.0), arg(4, 1.0));
     let rec = match a.get(5).map(String::as_str) {
         Some("sem") => RecruitmentParams::Sem,
-        _ => RecruitmentParams::seed_variable(3),
+        Some(l) if l.starts_with("rl") => RecruitmentParams::Fixed {
+            level: l[2..].parse().unwrap_or(1),
+        },
+        _ => {
+            let mut th = hydromuscle_models::recruitment::RecruitmentThresholds::seed(3);
+            // PREFILL=<threshold fraction> turns on pre-filling (future direction 4)
+            th.prefill_threshold = std::env::var("PREFILL")
+                .ok()
+                .and_then(|s| s.parse().ok())
+                .unwrap_or(0.0);
+            RecruitmentParams::Variable(th)
+        }
     };
     let p = SystemParams::chapter2_lift(load, rec).unwrap();
     let mut s = System::new(p).unwrap();

@@ -18,6 +18,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::control::{ControllerParams, GainTable, PiGains};
 use crate::error::{self, Result};
 use crate::recruitment::RecruitmentParams;
 use crate::reference::ReferenceSample;
@@ -32,6 +33,12 @@ pub struct LiftOptions {
     pub layout: Option<(usize, usize)>,
     /// Supply; `None`: the rig's pump (827 kPa with the 10 % droop at peak flow).
     pub supply: Option<SupplyParams>,
+    /// Gains for bundles the preset has no table for (other layouts): `Some(m)` gives
+    /// every valve, at every level, the rig's tuned SEM gains at load `m` kg (one valve
+    /// on the six fibers) scaled by the number of fibers that valve feeds over six, i.e.
+    /// the same flow gain per fiber as the tuned SEM. `None`: the preset's gains for the
+    /// load (per level for variable recruitment).
+    pub gains_from_sem_at: Option<f64>,
     /// Settling time before the measured cycles, s (default: the start-up ramp plus one
     /// cycle of the 1/4 Hz sine, 8 s).
     pub settle: f64,
@@ -44,6 +51,7 @@ impl Default for LiftOptions {
         Self {
             layout: None,
             supply: None,
+            gains_from_sem_at: None,
             settle: STARTUP_RAMP + LIFT_PERIOD,
             cycles: 5,
         }
@@ -74,6 +82,12 @@ pub struct LiftMetrics {
     /// Phase lag of the angle's fundamental behind the reference's, rad (positive: the
     /// arm lags).
     pub phase_lag: f64,
+    /// Upshift lag (sec 2.6.1: the recruited unit "needs to fill up with oil before it
+    /// begins contributing"): mean time from an upshift until every fiber of the
+    /// recruited unit is taut, s; 0 when no upshift completed.
+    pub upshift_lag: f64,
+    /// Upshifts whose unit was derecruited again before its fibers were taut.
+    pub unfinished_upshifts: usize,
 }
 
 impl LiftMetrics {
@@ -97,6 +111,18 @@ pub fn lift_params(
         p.bundle = match p.recruitment {
             RecruitmentParams::Sem => p.bundle.with_layout(1, units * k),
             _ => p.bundle.with_layout(units, k),
+        };
+    }
+    if let Some(m) = options.gains_from_sem_at {
+        let sem = crate::control::rig_gains::chapter2_pi(m, &RecruitmentParams::Sem)?;
+        let g = *sem.lookup(0);
+        let rig_fibers = crate::bundle::BundleParams::try_silicone_bundle()?.fiber_count() as f64;
+        let scale = p.bundle.fibers_per_unit as f64 / rig_fibers;
+        p.controller = ControllerParams::Pi {
+            gains: GainTable::uniform(PiGains {
+                kp: g.kp * scale,
+                ki: g.ki * scale,
+            }),
         };
     }
     if let Some(s) = &options.supply {
@@ -141,6 +167,10 @@ pub fn measure_lift(p: SystemParams, options: &LiftOptions) -> Result<LiftMetric
     let h = 1e-3;
     let n = (options.cycles as f64 * LIFT_PERIOD / h).round() as usize;
     let (mut se, mut shifts, mut upshifts) = (0.0, 0, 0);
+    let k = s.bundle().params().fibers_per_unit;
+    // upshifts waiting for their unit to pull: (time, unit index)
+    let mut pending: Vec<(f64, usize)> = Vec::new();
+    let (mut lag_sum, mut lag_n, mut unfinished) = (0.0, 0usize, 0usize);
     // fundamental Fourier coefficients of reference and angle
     let (mut rc, mut rs, mut ac, mut as_) = (0.0, 0.0, 0.0, 0.0);
     for _ in 0..n {
@@ -149,9 +179,22 @@ pub fn measure_lift(p: SystemParams, options: &LiftOptions) -> Result<LiftMetric
             shifts += 1;
             if e.to > e.from {
                 upshifts += 1;
+                pending.push((e.time, e.to - 1));
+            } else {
+                let before = pending.len();
+                pending.retain(|&(_, u)| u < e.to);
+                unfinished += before - pending.len();
             }
         }
         let t = s.time();
+        pending.retain(|&(t_up, u)| {
+            let taut = (u * k..(u + 1) * k).all(|i| !s.bundle().fiber_is_slack(i));
+            if taut {
+                lag_sum += t - t_up;
+                lag_n += 1;
+            }
+            !taut
+        });
         let r = s
             .params()
             .reference
@@ -180,5 +223,11 @@ pub fn measure_lift(p: SystemParams, options: &LiftOptions) -> Result<LiftMetric
         upshifts,
         rms_error: (se / n as f64).sqrt(),
         phase_lag: lag,
+        upshift_lag: if lag_n > 0 {
+            lag_sum / lag_n as f64
+        } else {
+            0.0
+        },
+        unfinished_upshifts: unfinished,
     })
 }

@@ -13,6 +13,18 @@
 //! threshold of the new level is the hysteresis that prevents chatter.
 //!
 //! The single equivalent muscle (SEM, sec 2.5.2) has one level with every unit active.
+//!
+//! Pre-filling (future direction 4: "pre-filling the next inactive motor unit just prior
+//! to an upshift in recruitment level could mitigate the lag observed in Chapter 2"),
+//! an option off by default: while the effective pressure of RL`i` is at or above
+//! [`RecruitmentThresholds::prefill_threshold`] of `P_S`, the next unit (`i + 1`) is not
+//! vented but filled to [`RecruitmentThresholds::prefill_pressure`] of `P_S` by a
+//! proportional pressure loop on its valve ([`PREFILL_GAIN`]): a buckled unit takes oil
+//! at low pressure until its fibers are taut, then its pressure rises to the pre-fill
+//! pressure and the valve closes. Recruited, it pulls at once instead of filling first
+//! (the upshift lag of sec 2.6.1). The pre-fill stops, and the unit vents again, when
+//! the effective pressure falls [`PREFILL_RELEASE_BAND`] below the pre-fill threshold.
+//! Its cost: the oil of a pre-filled unit that is not recruited is vented unused.
 
 use serde::{Deserialize, Serialize};
 
@@ -26,6 +38,15 @@ pub const SEED_UPSHIFT_FRACTION: f64 = 0.9;
 
 /// Ideal post-downshift pressure of the seed, fraction of `P_S` (sec 2.5.4).
 pub const SEED_POST_DOWNSHIFT_FRACTION: f64 = 0.8;
+
+/// Proportional gain of the pre-fill pressure loop on the next unit's valve, V per unit
+/// of pressure error relative to `P_S` (20 V: a buckled unit at 0 with a pre-fill
+/// pressure of 15 % is filled at 3 V; the command is limited to the valve's +-10 V).
+pub const PREFILL_GAIN: f64 = 20.0;
+
+/// Hysteresis of the pre-fill: it stops when the effective pressure falls this fraction
+/// of `P_S` below [`RecruitmentThresholds::prefill_threshold`].
+pub const PREFILL_RELEASE_BAND: f64 = 0.1;
 
 /// Pressure thresholds of an `n`-level orderly recruitment machine, as fractions of the
 /// measured supply pressure.
@@ -47,6 +68,23 @@ pub struct RecruitmentThresholds {
     /// from triggering a shift.
     #[serde(default)]
     pub pressure_filter: f64,
+    /// Pre-fill threshold, fraction of `P_S` (module docs; future direction 4): while
+    /// the effective pressure is at or above it, the next unit is filled to
+    /// [`Self::prefill_pressure`]. 0 (default): off, as in the seed's experiments.
+    #[serde(default)]
+    pub prefill_threshold: f64,
+    /// Pressure the pre-filled next unit is held at, fraction of `P_S` (used when
+    /// [`Self::prefill_threshold`] > 0).
+    #[serde(default = "default_prefill_pressure")]
+    pub prefill_pressure: f64,
+}
+
+/// Default pre-fill pressure, fraction of `P_S`: enough to straighten a buckled unit's
+/// fibers, small beside the load share it takes once recruited.
+pub const DEFAULT_PREFILL_PRESSURE: f64 = 0.15;
+
+fn default_prefill_pressure() -> f64 {
+    DEFAULT_PREFILL_PRESSURE
 }
 
 impl RecruitmentThresholds {
@@ -62,7 +100,16 @@ impl RecruitmentThresholds {
                 .collect(),
             min_dwell: 0.0,
             pressure_filter: 0.0,
+            prefill_threshold: 0.0,
+            prefill_pressure: DEFAULT_PREFILL_PRESSURE,
         }
+    }
+
+    /// The same thresholds with pre-filling of the next unit from `threshold` of `P_S`
+    /// (module docs).
+    pub fn with_prefill(mut self, threshold: f64) -> Self {
+        self.prefill_threshold = threshold;
+        self
     }
 
     /// The seed's thresholds (90 % up, 80 % post-downshift) for `n_levels` levels.
@@ -114,6 +161,20 @@ impl RecruitmentThresholds {
         }
         error::non_negative("recruitment.min_dwell", self.min_dwell)?;
         error::non_negative("recruitment.pressure_filter", self.pressure_filter)?;
+        error::in_closed_range(
+            "recruitment.prefill_threshold",
+            self.prefill_threshold,
+            0.0,
+            1.0,
+            "must lie in [0, 1] (fraction of the supply pressure; 0: no pre-fill)",
+        )?;
+        error::in_closed_range(
+            "recruitment.prefill_pressure",
+            self.prefill_pressure,
+            0.0,
+            1.0,
+            "must lie in [0, 1] (fraction of the supply pressure)",
+        )?;
         Ok(())
     }
 }
@@ -193,6 +254,9 @@ pub struct RecruitmentMachine {
     /// Filtered unit pressures and the time of the latest update.
     filtered: Vec<f64>,
     last_update: Option<f64>,
+    /// The next unit is being pre-filled.
+    #[serde(default)]
+    prefilling: bool,
 }
 
 impl RecruitmentMachine {
@@ -212,6 +276,7 @@ impl RecruitmentMachine {
             last_shift: None,
             filtered: vec![0.0; n_units],
             last_update: None,
+            prefilling: false,
         })
     }
 
@@ -269,11 +334,18 @@ impl RecruitmentMachine {
             *f += a * (p - *f);
         }
         self.last_update = Some(t);
+        let n = self.level;
+        let p = self.filtered[..n].iter().sum::<f64>() / n as f64;
+        if th.prefill_threshold > 0.0 && self.level < self.n_units {
+            let on = th.prefill_threshold * supply_pressure;
+            let off = (th.prefill_threshold - PREFILL_RELEASE_BAND) * supply_pressure;
+            self.prefilling = p >= on || (self.prefilling && p > off);
+        } else {
+            self.prefilling = false;
+        }
         if self.last_shift.is_some_and(|ls| t - ls < th.min_dwell) {
             return Ok(None);
         }
-        let n = self.level;
-        let p = self.filtered[..n].iter().sum::<f64>() / n as f64;
         let k = self.level - 1;
         let to = if self.level < self.n_units && p >= th.upshift[k] * supply_pressure {
             self.level + 1
@@ -291,7 +363,14 @@ impl RecruitmentMachine {
         };
         self.level = to;
         self.last_shift = Some(t);
+        // a new level starts without pre-fill until its own pressure asks for it
+        self.prefilling = false;
         Ok(Some(ev))
+    }
+
+    /// Whether the next unit is being pre-filled (module docs).
+    pub fn prefilling(&self) -> bool {
+        self.prefilling
     }
 
     /// Valve commands of Table 2.1: the active units get the controller's voltage `u`,
@@ -306,6 +385,28 @@ impl RecruitmentMachine {
         }
         for (i, c) in out.iter_mut().enumerate() {
             *c = if i < self.level { u } else { VENT_COMMAND };
+        }
+        Ok(())
+    }
+
+    /// Valve commands with pre-filling: as [`Self::valve_commands`], except that while
+    /// pre-filling the next unit's valve gets the pre-fill pressure loop
+    /// `PREFILL_GAIN (p_prefill - P_next / P_S)`, limited to `[VENT_COMMAND, limit]`
+    /// (`limit`: the valve's input range, V). Pressures in Pa.
+    pub fn valve_commands_with_prefill(
+        &self,
+        u: f64,
+        unit_pressures: &[f64],
+        supply_pressure: f64,
+        limit: f64,
+        out: &mut [f64],
+    ) -> Result<()> {
+        self.valve_commands(u, out)?;
+        if let (true, RecruitmentParams::Variable(th)) = (self.prefilling, &self.params) {
+            error::finite_slice("unit_pressures", unit_pressures, self.n_units)?;
+            let next = self.level;
+            let rel = unit_pressures[next] / supply_pressure.max(f64::MIN_POSITIVE);
+            out[next] = (PREFILL_GAIN * (th.prefill_pressure - rel)).clamp(VENT_COMMAND, limit);
         }
         Ok(())
     }

@@ -34,7 +34,7 @@ use crate::energy::EnergyLedger;
 use crate::error::{self, ModelError, Result};
 use crate::recruitment::{RecruitmentMachine, RecruitmentParams, ShiftEvent};
 use crate::reference::{ReferenceParams, ReferenceSample, SineReference};
-use crate::supply::SupplyParams;
+use crate::supply::{SupplyModel, SupplyParams};
 use crate::units;
 
 /// Duration of the start-up ramp of the rig scenarios, s: one period of the 1/4 Hz
@@ -482,7 +482,8 @@ impl System {
         p.clear();
         p.extend((0..n_units).map(|u| self.bundle.unit_pressure(u)));
         let ps = self.bundle.supply_pressure();
-        let shift = self.recruitment.update(t, &p, ps);
+        let ps_rec = self.recruitment_reference_pressure(ps);
+        let shift = self.recruitment.update(t, &p, ps_rec);
         self.pressures = p;
         let p = &self.pressures;
         if let Some(ev) = shift? {
@@ -506,9 +507,28 @@ impl System {
                 .any(|&pu| pu >= PRESSURE_SATURATION_FRACTION * ps),
         };
         let out = self.controller.sample(&inputs);
-        self.recruitment
-            .valve_commands(out.command, &mut self.commands)?;
+        self.recruitment.valve_commands_with_prefill(
+            out.command,
+            &self.pressures,
+            ps_rec,
+            crate::control::VALVE_COMMAND_LIMIT,
+            &mut self.commands,
+        )?;
         Ok(())
+    }
+
+    /// The supply pressure the recruitment thresholds are fractions of: the measured
+    /// rail pressure `ps` (sec 2.5.4), except with a load-sensing pump, whose rail
+    /// follows the highest unit pressure plus a margin, so that every active unit sits
+    /// near the measured rail whatever the load: there a unit saturates only when the
+    /// rail reaches the pump's maximum pressure, which the thresholds then refer to.
+    /// (Against the measured rail the machine climbed to the top level at 2.27 kg;
+    /// regression test `load_sensing_supply_raises_lift_efficiency` in tests/lift.rs.)
+    fn recruitment_reference_pressure(&self, ps: f64) -> f64 {
+        match self.params.bundle.supply.model {
+            SupplyModel::LoadSensing { .. } => self.params.bundle.supply.pressure,
+            _ => ps,
+        }
     }
 
     /// One plant step of `dt` with the held valve commands.

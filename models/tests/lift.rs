@@ -1,0 +1,203 @@
+//! The chapter 2 lift through `lift::run_lift` (sec 2.6, Table 2.2, Fig 2.16) and the
+//! future-work options of the conclusions: pre-filling the next unit (direction 4), more
+//! motor units (direction 2, beside Eq 2.6), the load-sensing pump (direction 5).
+
+use hydromuscle_models::lift::{LiftMetrics, LiftOptions, run_lift};
+use hydromuscle_models::operating_efficiency::average_operating_efficiency;
+use hydromuscle_models::recruitment::{RecruitmentParams, RecruitmentThresholds};
+use hydromuscle_models::supply::{SupplyModel, SupplyParams};
+use hydromuscle_models::units::{bar, psi};
+
+fn lift(load: f64, rec: RecruitmentParams, o: &LiftOptions) -> LiftMetrics {
+    let m = run_lift(load, rec, o).unwrap();
+    eprintln!(
+        "{load} kg: eff {:.3}, RL {:?}, {} shifts, lag {:.3} s, rms {:.2} deg",
+        m.efficiency,
+        m.time_in_level
+            .iter()
+            .map(|x| (x * 1000.0).round() / 10.0)
+            .collect::<Vec<_>>(),
+        m.shifts,
+        m.upshift_lag,
+        m.rms_error.to_degrees()
+    );
+    m
+}
+
+fn prefill(threshold: f64) -> RecruitmentParams {
+    RecruitmentParams::Variable(RecruitmentThresholds::seed(3).with_prefill(threshold))
+}
+
+/// Fig 2.16: in RL1 the seed expects variable recruitment to be about three times as
+/// efficient as the SEM (one third of the oil for the same work); 2.27 kg stays in RL1
+/// with no shift (Table 2.2: 100 % RL1).
+#[test]
+fn rl1_lift_is_about_three_times_as_efficient_as_the_sem() {
+    let o = LiftOptions::default();
+    let vr = lift(2.27, RecruitmentParams::seed_variable(3), &o);
+    let sem = lift(2.27, RecruitmentParams::Sem, &o);
+    assert!(vr.time_in_level[0] > 0.999 && vr.shifts == 0, "{vr:?}");
+    let r = vr.efficiency / sem.efficiency;
+    assert!((2.0..4.0).contains(&r), "VR/SEM {r}");
+}
+
+/// Every lift's efficiency lies in (0, 1): with the pump's check valve the rail is not
+/// credited with the oil a falling arm pushes back (regression: 1.03 at 9.07 kg).
+#[test]
+fn lift_efficiency_stays_below_one_at_every_load() {
+    let o = LiftOptions {
+        cycles: 2,
+        ..LiftOptions::default()
+    };
+    for load in [2.27, 4.54, 6.80, 9.07] {
+        for rec in [
+            RecruitmentParams::Sem,
+            RecruitmentParams::seed_variable(3),
+            prefill(0.7),
+        ] {
+            let m = lift(load, rec, &o);
+            assert!(m.efficiency > 0.0 && m.efficiency < 1.0, "{load} kg: {m:?}");
+        }
+    }
+}
+
+/// Future direction 4: pre-filling the next unit from 70 % of `P_S` makes it taut
+/// before it is recruited, so the upshift lag of sec 2.6.1 (the recruited unit filling
+/// before it pulls) nearly vanishes: measured at 4.54 kg, 0.18 s without, 0.01 s with.
+/// Its cost is printed (the oil of a pre-filled unit that is not recruited is vented):
+/// on today's plant 0.30 -> 0.23 at 4.54 kg.
+#[test]
+fn prefill_shortens_the_upshift_lag() {
+    let o = LiftOptions::default();
+    let seed = lift(4.54, RecruitmentParams::seed_variable(3), &o);
+    let pre = lift(4.54, prefill(0.7), &o);
+    eprintln!(
+        "upshift lag {:.3} s -> {:.3} s; efficiency {:.3} -> {:.3}",
+        seed.upshift_lag, pre.upshift_lag, seed.efficiency, pre.efficiency
+    );
+    assert!(seed.upshift_lag > 0.05, "{seed:?}");
+    assert!(pre.upshift_lag < 0.3 * seed.upshift_lag, "{pre:?}");
+    assert!(pre.rms_error < seed.rms_error, "tracking improves: {pre:?}");
+}
+
+/// Table 2.2 at 4.54 kg (27 % RL1, 73 % RL2, no RL3): reached in time share with
+/// pre-filling (29/71/0 on today's plant), which removes the fill lag that otherwise
+/// throws the arm past RL2 into RL3 when the filled unit goes taut. Shortfall, stated:
+/// with the seed's machine alone (no pre-fill) this plant still visits RL3 (~19 %) and
+/// shifts ~60 times per cycle (seed: two), and even with pre-fill the bottom of the
+/// stroke chatters between RL1 and RL2 (~8 shifts per cycle); see recruitment.rs.
+#[test]
+fn table_2_2_at_4_54_kg_needs_no_rl3_with_prefill_but_chatters_at_the_bottom() {
+    let m = lift(4.54, prefill(0.7), &LiftOptions::default());
+    assert!(m.time_in_level[2] < 0.02, "no RL3: {m:?}");
+    assert!(
+        (0.55..0.9).contains(&m.time_in_level[1]),
+        "mostly RL2: {m:?}"
+    );
+    assert!(m.time_in_level[0] > 0.1, "RL1 at the bottom: {m:?}");
+}
+
+/// Future direction 5: a load-sensing pump keeps the rail a margin above the highest
+/// unit pressure instead of at 827 kPa, so the valves throttle less: the lift's
+/// efficiency rises for the SEM and for variable recruitment.
+#[test]
+fn load_sensing_supply_raises_lift_efficiency() {
+    let rig = LiftOptions {
+        cycles: 2,
+        ..LiftOptions::default()
+    };
+    let ls = LiftOptions {
+        supply: Some(SupplyParams {
+            pressure: psi(120.0),
+            tank_pressure: 0.0,
+            model: SupplyModel::LoadSensing { margin: bar(0.7) },
+        }),
+        ..rig.clone()
+    };
+    for load in [2.27, 4.54] {
+        for rec in [RecruitmentParams::Sem, RecruitmentParams::seed_variable(3)] {
+            let a = lift(load, rec.clone(), &rig);
+            let b = lift(load, rec, &ls);
+            assert!(
+                b.efficiency > a.efficiency,
+                "{load} kg: load sensing {} vs rig pump {}",
+                b.efficiency,
+                a.efficiency
+            );
+            assert!(b.efficiency < 1.0);
+        }
+    }
+}
+
+/// Future direction 2 (sec 2.2.4, Eq 2.6): more motor units. Bundles of `n` units of two
+/// fibers lift the rig's loads scaled by `n / 3` (the same load per fiber) from an ideal
+/// 827 kPa rail, every valve with the tuned SEM's gain per fiber. The SEM of the same
+/// fibers is the baseline (its efficiency does not depend on `n`). Asserted: with one
+/// unit VR is the SEM; every `n >= 2` beats the SEM on average; the best of `n = 4..10`
+/// beats `n = 2`. Shortfall, stated: Eq 2.6 rises monotonically (62.5 % at n = 2 to
+/// 85.4 % at n = 10, throttling only), the closed-loop average does not (shift chatter
+/// costs more with more levels), and it stays far below Eq 2.6 (transduction, descent).
+#[test]
+fn more_motor_units_raise_lift_efficiency_beside_eq_2_6() {
+    let mut avg = Vec::new();
+    for n in [1usize, 2, 4, 6, 10] {
+        let (mut vr, mut sem) = (0.0, 0.0);
+        for l3 in [2.27, 4.54, 6.80] {
+            let o = LiftOptions {
+                layout: Some((n, 2)),
+                supply: Some(SupplyParams::ideal(psi(120.0))),
+                gains_from_sem_at: Some(l3),
+                cycles: 2,
+                ..LiftOptions::default()
+            };
+            let load = l3 * n as f64 / 3.0;
+            vr += run_lift(load, RecruitmentParams::seed_variable(n), &o)
+                .unwrap()
+                .efficiency
+                / 3.0;
+            sem += run_lift(load, RecruitmentParams::Sem, &o)
+                .unwrap()
+                .efficiency
+                / 3.0;
+        }
+        let eq = average_operating_efficiency(n).unwrap();
+        eprintln!("n = {n}: VR {vr:.3}, SEM {sem:.3}, Eq 2.6 {eq:.3}");
+        avg.push((n, vr, sem));
+    }
+    let (_, vr1, sem1) = avg[0];
+    assert!((vr1 - sem1).abs() < 0.02 * sem1, "n = 1 is the SEM");
+    for &(n, vr, sem) in &avg[1..] {
+        assert!(vr > 1.2 * sem, "n = {n}: VR {vr} vs SEM {sem}");
+    }
+    let best = avg[2..].iter().map(|a| a.1).fold(0.0, f64::max);
+    assert!(best > avg[1].1 + 0.03, "{avg:?}");
+}
+
+/// Bad options are typed errors naming the option.
+#[test]
+fn bad_lift_options_name_the_option() {
+    let o = LiftOptions {
+        cycles: 0,
+        ..LiftOptions::default()
+    };
+    let e = run_lift(4.54, RecruitmentParams::Sem, &o).unwrap_err();
+    assert!(e.to_string().contains("lift.cycles"), "{e}");
+    let o = LiftOptions {
+        layout: Some((0, 2)),
+        ..LiftOptions::default()
+    };
+    let e = run_lift(4.54, RecruitmentParams::Sem, &o).unwrap_err();
+    assert!(e.to_string().contains("lift.layout.units"), "{e}");
+    let mut th = RecruitmentThresholds::seed(3);
+    th.prefill_threshold = 1.5;
+    let e = run_lift(
+        4.54,
+        RecruitmentParams::Variable(th),
+        &LiftOptions::default(),
+    )
+    .unwrap_err();
+    assert!(
+        e.to_string().contains("recruitment.prefill_threshold"),
+        "{e}"
+    );
+}
