@@ -255,6 +255,10 @@ pub struct FmuParams {
     pub post_downshift_fraction: f64,
     /// Minimum dwell between shifts, s.
     pub min_dwell: f64,
+    /// Pre-fill threshold, fraction of P_S (0: off; future direction 4).
+    pub prefill_threshold: f64,
+    /// Pressure the pre-filled next unit is held at, fraction of P_S.
+    pub prefill_pressure: f64,
     /// Controller mode (0 PI, 1 PI+FF, 2 PI-P+FF).
     pub controller_mode: i32,
     /// Per-level PI kp, V/rad.
@@ -399,6 +403,8 @@ impl Default for FmuParams {
             upshift_fraction: hydromuscle_models::recruitment::SEED_UPSHIFT_FRACTION,
             post_downshift_fraction: hydromuscle_models::recruitment::SEED_POST_DOWNSHIFT_FRACTION,
             min_dwell: 0.0,
+            prefill_threshold: 0.0,
+            prefill_pressure: hydromuscle_models::recruitment::DEFAULT_PREFILL_PRESSURE,
             controller_mode: 0,
             pi_kp: std::array::from_fn(|i| level(i).kp),
             pi_ki: std::array::from_fn(|i| level(i).ki),
@@ -607,6 +613,8 @@ impl FmuParams {
                     self.post_downshift_fraction,
                 );
                 t.min_dwell = self.min_dwell;
+                t.prefill_threshold = self.prefill_threshold;
+                t.prefill_pressure = self.prefill_pressure;
                 RecruitmentParams::Variable(t)
             }
             _ => {
@@ -1027,6 +1035,24 @@ fn build_table() -> VariableTable {
             Some(0.0),
             None,
             "Minimum time between shifts (the seed uses none)",
+        ),
+        (
+            "recruitment.prefill_threshold",
+            Fixed,
+            "1",
+            rp!(prefill_threshold),
+            Some(0.0),
+            Some(1.0),
+            "Pre-fill the next unit while the effective pressure is at or above this fraction of P_S (0: off; future direction 4)",
+        ),
+        (
+            "recruitment.prefill_pressure",
+            Fixed,
+            "1",
+            rp!(prefill_pressure),
+            Some(0.0),
+            Some(1.0),
+            "Pressure the pre-filled next unit is held at, fraction of P_S",
         ),
         (
             "controller.mode",

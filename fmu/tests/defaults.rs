@@ -66,3 +66,29 @@ fn fmu_run_equals_the_bare_system_run() {
     );
     assert_eq!(col("recruitment.shift_count") as usize, o.shift_count);
 }
+
+/// The pre-fill option (future direction 4) maps onto the models' thresholds and is
+/// checked by them (an out-of-range value is an error naming the parameter).
+#[test]
+fn prefill_parameters_map_onto_the_recruitment_thresholds() {
+    use hydromuscle_models::recruitment::RecruitmentThresholds;
+    let p = FmuParams {
+        prefill_threshold: 0.7,
+        prefill_pressure: 0.2,
+        ..FmuParams::default()
+    };
+    let mut th = RecruitmentThresholds::seed(3).with_prefill(0.7);
+    th.prefill_pressure = 0.2;
+    assert_eq!(
+        p.system_params().unwrap().recruitment,
+        RecruitmentParams::Variable(th)
+    );
+    let bad = FmuParams {
+        prefill_threshold: 1.5,
+        ..FmuParams::default()
+    };
+    let e = hydromuscle_models::system::System::new(bad.system_params().unwrap())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("recruitment.prefill_threshold"), "{e}");
+}
