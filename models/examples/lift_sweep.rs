@@ -1,6 +1,9 @@
 //! Lift metrics (time in level, shifts, efficiency) over the chapter 2 loads for the
-//! recruitment given on the command line, for experiments.
-//! `cargo run --release --example lift_sweep [filter_s] [dwell_s] [prefill]`
+//! recruitment options given on the command line, for experiments with the mechanisms
+//! of models/src/recruitment.rs. Environment: `UNIFORM=1` gives every level RL2's gains,
+//! `HOSE_C=<factor>` scales the hose compliance, `DAMP=<N m s/rad>` sets the arm's
+//! viscous damping.
+//! `cargo run --release --example lift_sweep [filter_s] [dwell_s] [prefill_threshold] [prefill_pressure]`
 use hydromuscle_models::control::{ControllerParams, GainTable};
 use hydromuscle_models::lift::{LiftOptions, lift_params, measure_lift, run_lift};
 use hydromuscle_models::recruitment::{RecruitmentParams, RecruitmentThresholds};

@@ -14,6 +14,39 @@
 //!
 //! The single equivalent muscle (SEM, sec 2.5.2) has one level with every unit active.
 //!
+//! Fidelity and what the thresholds see (traced with `examples/shift_trace.rs`). The
+//! machine is the seed's, checked against sec 2.2.4, 2.5.3-2.5.4 and Table 2.1: the
+//! effective pressure is the mean of the active units' measured pressures, a unit just
+//! recruited counting at its (near zero) pressure (sec 2.2.4: "the effective average
+//! recruitment level pressure changes from 100 % to 50 %"); the thresholds are fractions
+//! of the measured supply pressure; a derecruited unit's valve is commanded -5 V (vent
+//! to tank); the level's PI gains apply in the same sample; one level per sample. On the
+//! lift the simulated plant crosses these thresholds with millisecond transients the
+//! seed's rig did not show, which is why the seed's machine shifts tens of times per
+//! cycle here instead of twice (Table 2.2, Fig 2.15b):
+//! 1. *Post-upshift dip*: after RL1 -> RL2 the new unit is empty and its spool still
+//!    travels from -5 V (10 Hz valve: ~50 ms to open), the RL2 gains are half the RL1
+//!    gains, so unit 1, alone pulling the rising arm (21 deg/s), falls from 0.90 to
+//!    0.80 `P_S` in 24 ms and the mean `(P_1 + 0)/2` meets the 40 % downshift threshold:
+//!    after an upshift the seed's band is only 45 % - 40 %.
+//! 2. *Catch-up surge*: when the filled unit's fibers go taut, the valves wide open (the
+//!    arm stalled at RL1's capacity during the fill), its pressure reaches the rail in
+//!    ~3 ms (hose and oil compliance ~0.02 mL/bar per unit), the RL2 mean passes 90 %
+//!    before the arm has accelerated, and RL3 is recruited at 4.54 kg.
+//! 3. *Bounce*: with the valves near null the arm on the oil spring is barely damped;
+//!    after an overshoot the units vent to ~0, the arm falls freely and is caught at
+//!    1.3-3.6 `P_S` (units back-driven above the rail), crossing the upshift threshold
+//!    on the way down. Fixed-level runs show it too wherever the level is at its
+//!    capacity (fixed RL1 at 4.54 kg, RL2 at 6.80 kg, RL3 at 9.07 kg: `P_eff/P_S` from
+//!    0.01 to 2.3-3.6), the SEM at 9.07 kg does not (0.49-1.01) until its hose volume is
+//!    tripled (0.02-2.26): a property of the plant's compliance and damping and of the
+//!    tuned gains, not of the state machine.
+//!
+//! Pre-filling (below) removes 1 and 2 (4.54 kg: 29/71/0 % against Table 2.2's
+//! 27/73/0 %); 3 remains at 6.80 and 9.07 kg. Not the remedy either (tried): a 10-30 ms
+//! pressure filter, one gain set for every level, more hose compliance (worse), arm
+//! damping of 2-10 N m s/rad (4.54 kg near 27/71/2 %, 6.80/9.07 kg unchanged).
+//!
 //! Pre-filling (future direction 4: "pre-filling the next inactive motor unit just prior
 //! to an upshift in recruitment level could mitigate the lag observed in Chapter 2"),
 //! an option off by default: while the effective pressure of RL`i` is at or above

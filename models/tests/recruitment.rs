@@ -230,3 +230,65 @@ fn pressure_filter_ignores_millisecond_spikes() {
     }
     assert_eq!(filt.level(), 2, "a sustained 95 % shifts");
 }
+
+/// Pre-fill (future direction 4): from the pre-fill threshold the next unit's valve runs
+/// a pressure loop towards the pre-fill pressure (filling a buckled, empty unit at a
+/// positive command, closing as it reaches the pre-fill pressure, venting above it);
+/// below the release band, and after a shift, it vents again; off by default.
+#[test]
+fn prefill_fills_the_next_unit_near_the_threshold_and_vents_it_otherwise() {
+    use hydromuscle_models::recruitment::{PREFILL_GAIN, PREFILL_RELEASE_BAND};
+    let th = RecruitmentThresholds::seed(3).with_prefill(0.7);
+    let pp = th.prefill_pressure;
+    let mut m = RecruitmentMachine::new(RecruitmentParams::Variable(th), 3).unwrap();
+    let mut u = [0.0; 3];
+    let cmds = |m: &RecruitmentMachine, p: &[f64; 3], u: &mut [f64; 3]| {
+        m.valve_commands_with_prefill(1.0, p, PS, 10.0, u).unwrap();
+    };
+    // below the threshold: Table 2.1
+    let p = [0.6 * PS, 0.0, 0.0];
+    m.update(0.0, &p, PS).unwrap();
+    cmds(&m, &p, &mut u);
+    assert!(!m.prefilling());
+    assert_eq!(u, [1.0, VENT_COMMAND, VENT_COMMAND]);
+    // at the threshold: unit 2 filled at PREFILL_GAIN * (pp - 0), unit 3 vented
+    let p = [0.7 * PS, 0.0, 0.0];
+    m.update(0.001, &p, PS).unwrap();
+    cmds(&m, &p, &mut u);
+    assert!(m.prefilling());
+    assert!(
+        (u[1] - PREFILL_GAIN * pp).abs() < 1e-12 && u[1] > 0.0,
+        "{u:?}"
+    );
+    assert_eq!((u[0], u[2]), (1.0, VENT_COMMAND));
+    // at the pre-fill pressure the valve closes; above it, it lets oil out
+    let p = [0.7 * PS, pp * PS, 0.0];
+    cmds(&m, &p, &mut u);
+    assert!(u[1].abs() < 1e-9, "{u:?}");
+    let p = [0.7 * PS, (pp + 0.1) * PS, 0.0];
+    cmds(&m, &p, &mut u);
+    assert!(u[1] < 0.0, "{u:?}");
+    // hysteresis: still on just inside the release band, off below it
+    let inside = 0.7 - 0.5 * PREFILL_RELEASE_BAND;
+    m.update(0.002, &[inside * PS, pp * PS, 0.0], PS).unwrap();
+    assert!(m.prefilling());
+    let below = 0.7 - 1.5 * PREFILL_RELEASE_BAND;
+    let p = [below * PS, pp * PS, 0.0];
+    m.update(0.003, &p, PS).unwrap();
+    cmds(&m, &p, &mut u);
+    assert!(!m.prefilling());
+    assert_eq!(u[1], VENT_COMMAND);
+    // a shift ends the pre-fill; the recruited unit gets the controller's command
+    m.update(0.004, &[0.75 * PS, 0.0, 0.0], PS).unwrap();
+    assert!(m.prefilling());
+    let p = [0.95 * PS, pp * PS, 0.0];
+    let ev = m.update(0.005, &p, PS).unwrap().unwrap();
+    assert_eq!((ev.from, ev.to), (1, 2));
+    assert!(!m.prefilling());
+    cmds(&m, &p, &mut u);
+    assert_eq!(u, [1.0, 1.0, VENT_COMMAND]);
+    // the seed's machine has no pre-fill
+    let mut s = RecruitmentMachine::new(RecruitmentParams::seed_variable(3), 3).unwrap();
+    s.update(0.0, &[0.85 * PS, 0.0, 0.0], PS).unwrap();
+    assert!(!s.prefilling());
+}

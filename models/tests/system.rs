@@ -65,10 +65,12 @@ fn lag_and_gain(s: &mut System, f: f64, t0: f64, t1: f64) -> (f64, f64) {
 /// Shortfall, stated rather than hidden (the model, not the seed): the simulated
 /// shifting chatters (about 50-60 shifts per cycle at 4.54-9.07 kg, seed: about two) and
 /// still visits RL3 at 4.54 kg (~20 %, seed 0 %) and RL1 at 6.80-9.07 kg (~17-30 %, seed
-/// 0 %). Mechanism (examples/lift_trace): a unit vented a few tens of ms earlier is
-/// still nearly full, so re-recruiting it pressurises it to the rail within a few ms;
-/// the level's mean pressure then crosses the 90 % upshift threshold while the arm is
-/// still accelerating, and the overshoot drops it below the downshift thresholds.
+/// 0 %). Mechanisms (examples/shift_trace, models/src/recruitment.rs module docs): the
+/// post-upshift dip of the level's mean pressure to the 40 % threshold while the new unit
+/// is empty, the catch-up surge when the filled unit goes taut (RL3 at 4.54 kg), and the
+/// poorly damped bounce of the arm on the oil spring near a level's capacity (units
+/// caught at 1.3-3.6 x P_S); the state machine itself is the seed's. Pre-filling
+/// (tests/lift.rs) removes the first two at 4.54 kg.
 #[test]
 fn lift_recruitment_pattern_by_load_qualitatively_as_table_2_2_but_chatters() {
     let mut eta = Vec::new();
