@@ -14,7 +14,7 @@
 //! (direction 2: a bundle of `units` motor units of `fibers_per_unit` fibers), and the
 //! supply (direction 5: e.g. [`crate::supply::SupplyModel::LoadSensing`]). Pre-filling
 //! (direction 4) is an option of the recruitment parameters
-//! ([`crate::recruitment::RecruitmentThresholds::prefill`]).
+//! ([`crate::recruitment::RecruitmentThresholds::prefill_threshold`]).
 
 use serde::{Deserialize, Serialize};
 
