@@ -169,6 +169,23 @@ mod tests {
         };
         assert!(l.closure_error().abs() < 1e-15);
         assert!((l.total_efficiency() - 0.3).abs() < 1e-15);
+        // oil pushed back into the rail is booked apart (check valve): the balance
+        // closes with it, the efficiency does not credit it
+        let back = EnergyLedger {
+            supply_energy: 12.0,
+            returned_to_rail_energy: 2.0,
+            ..l.clone()
+        };
+        assert!(back.closure_error().abs() < 1e-15);
+        assert!((back.total_efficiency() - 0.25).abs() < 1e-15);
+        let pump = EnergyLedger {
+            pump_energy: 10.0,
+            returned_to_rail_energy: 2.0,
+            supply_energy: 10.0,
+            relief_loss: 2.0,
+            ..EnergyLedger::default()
+        };
+        assert!(pump.pump_closure_error().abs() < 1e-15);
         assert_eq!(EnergyLedger::new(0.0).total_efficiency(), 0.0);
     }
 }
