@@ -28,7 +28,7 @@ fn lag_after(eps: f64, threshold: f64, prefill: bool) -> (f64, f64, f64) {
     let mut m = RecruitmentMachine::new(RecruitmentParams::Variable(th), 3).unwrap();
     let dt = 1e-3;
     let mut u = [0.0; 3];
-    let mut step = |b: &mut Bundle, u: &[f64; 3]| {
+    let step = |b: &mut Bundle, u: &[f64; 3]| {
         b.step(
             dt,
             &BundleInputs {
