@@ -85,7 +85,7 @@ fn prefill_shortens_the_upshift_lag() {
 /// throws the arm past RL2 into RL3 when the filled unit goes taut. Shortfall, stated:
 /// with the seed's machine alone (no pre-fill) this plant still visits RL3 (~19 %) and
 /// shifts ~60 times per cycle (seed: two), and even with pre-fill the bottom of the
-/// stroke chatters between RL1 and RL2 (~8 shifts per cycle); see recruitment.rs.
+/// stroke chatters between RL1 and RL2 (~16 shifts per cycle); see recruitment.rs.
 #[test]
 fn table_2_2_at_4_54_kg_needs_no_rl3_with_prefill_but_chatters_at_the_bottom() {
     let m = lift(4.54, prefill(0.7), &LiftOptions::default());
