@@ -30,7 +30,9 @@ fn prefill(threshold: f64) -> RecruitmentParams {
 
 /// Fig 2.16: in RL1 the seed expects variable recruitment to be about three times as
 /// efficient as the SEM (one third of the oil for the same work); 2.27 kg stays in RL1
-/// with no shift (Table 2.2: 100 % RL1).
+/// with no shift (Table 2.2: 100 % RL1). Shortfall, stated: the seed's 1.5x in RL2
+/// (4.54 kg) is not reached on today's plant (about 1.04x: the chattering shifts of
+/// recruitment.rs waste oil); RL3's "the same" holds (9.07 kg: about 0.96x).
 #[test]
 fn rl1_lift_is_about_three_times_as_efficient_as_the_sem() {
     let o = LiftOptions::default();
