@@ -13,6 +13,51 @@
 //! threshold of the new level is the hysteresis that prevents chatter.
 //!
 //! The single equivalent muscle (SEM, sec 2.5.2) has one level with every unit active.
+//!
+//! Fidelity and what the thresholds see (traced with `examples/shift_trace.rs`). The
+//! machine is the seed's, checked against sec 2.2.4, 2.5.3-2.5.4 and Table 2.1: the
+//! effective pressure is the mean of the active units' measured pressures, a unit just
+//! recruited counting at its (near zero) pressure (sec 2.2.4: "the effective average
+//! recruitment level pressure changes from 100 % to 50 %"); the thresholds are fractions
+//! of the measured supply pressure; a derecruited unit's valve is commanded -5 V (vent
+//! to tank); the level's PI gains apply in the same sample; one level per sample. On the
+//! lift the simulated plant crosses these thresholds with millisecond transients the
+//! seed's rig did not show, which is why the seed's machine shifts tens of times per
+//! cycle here instead of twice (Table 2.2, Fig 2.15b):
+//! 1. *Post-upshift dip*: after RL1 -> RL2 the new unit is empty and its spool still
+//!    travels from -5 V (10 Hz valve: ~50 ms to open), the RL2 gains are half the RL1
+//!    gains, so unit 1, alone pulling the rising arm (21 deg/s), falls from 0.90 to
+//!    0.80 `P_S` in 24 ms and the mean `(P_1 + 0)/2` meets the 40 % downshift threshold:
+//!    after an upshift the seed's band is only 45 % - 40 %.
+//! 2. *Catch-up surge*: when the filled unit's fibers go taut, the valves wide open (the
+//!    arm stalled at RL1's capacity during the fill), its pressure reaches the rail in
+//!    ~3 ms (hose and oil compliance ~0.02 mL/bar per unit), the RL2 mean passes 90 %
+//!    before the arm has accelerated, and RL3 is recruited at 4.54 kg.
+//! 3. *Bounce*: with the valves near null the arm on the oil spring is barely damped;
+//!    after an overshoot the units vent to ~0, the arm falls freely and is caught at
+//!    1.3-3.6 `P_S` (units back-driven above the rail), crossing the upshift threshold
+//!    on the way down. Fixed-level runs show it too wherever the level is at its
+//!    capacity (fixed RL1 at 4.54 kg, RL2 at 6.80 kg, RL3 at 9.07 kg: `P_eff/P_S` from
+//!    0.01 to 2.3-3.6), the SEM at 9.07 kg does not (0.49-1.01) until its hose volume is
+//!    tripled (0.02-2.26): a property of the plant's compliance and damping and of the
+//!    tuned gains, not of the state machine.
+//!
+//! Pre-filling (below) removes 1 and 2 (4.54 kg: 29/71/0 % against Table 2.2's
+//! 27/73/0 %); 3 remains at 6.80 and 9.07 kg. Not the remedy either (tried): a 10-30 ms
+//! pressure filter, one gain set for every level, more hose compliance (worse), arm
+//! damping of 2-10 N m s/rad (4.54 kg near 27/71/2 %, 6.80/9.07 kg unchanged).
+//!
+//! Pre-filling (future direction 4: "pre-filling the next inactive motor unit just prior
+//! to an upshift in recruitment level could mitigate the lag observed in Chapter 2"),
+//! an option off by default: while the effective pressure of RL`i` is at or above
+//! [`RecruitmentThresholds::prefill_threshold`] of `P_S`, the next unit (`i + 1`) is not
+//! vented but filled to [`RecruitmentThresholds::prefill_pressure`] of `P_S` by a
+//! proportional pressure loop on its valve ([`PREFILL_GAIN`]): a buckled unit takes oil
+//! at low pressure until its fibers are taut, then its pressure rises to the pre-fill
+//! pressure and the valve closes. Recruited, it pulls at once instead of filling first
+//! (the upshift lag of sec 2.6.1). The pre-fill stops, and the unit vents again, when
+//! the effective pressure falls [`PREFILL_RELEASE_BAND`] below the pre-fill threshold.
+//! Its cost: the oil of a pre-filled unit that is not recruited is vented unused.
 
 use serde::{Deserialize, Serialize};
 
@@ -26,6 +71,15 @@ pub const SEED_UPSHIFT_FRACTION: f64 = 0.9;
 
 /// Ideal post-downshift pressure of the seed, fraction of `P_S` (sec 2.5.4).
 pub const SEED_POST_DOWNSHIFT_FRACTION: f64 = 0.8;
+
+/// Proportional gain of the pre-fill pressure loop on the next unit's valve, V per unit
+/// of pressure error relative to `P_S` (20 V: a buckled unit at 0 with a pre-fill
+/// pressure of 15 % is filled at 3 V; the command is limited to the valve's +-10 V).
+pub const PREFILL_GAIN: f64 = 20.0;
+
+/// Hysteresis of the pre-fill: it stops when the effective pressure falls this fraction
+/// of `P_S` below [`RecruitmentThresholds::prefill_threshold`].
+pub const PREFILL_RELEASE_BAND: f64 = 0.1;
 
 /// Pressure thresholds of an `n`-level orderly recruitment machine, as fractions of the
 /// measured supply pressure.
@@ -47,6 +101,23 @@ pub struct RecruitmentThresholds {
     /// from triggering a shift.
     #[serde(default)]
     pub pressure_filter: f64,
+    /// Pre-fill threshold, fraction of `P_S` (module docs; future direction 4): while
+    /// the effective pressure is at or above it, the next unit is filled to
+    /// [`Self::prefill_pressure`]. 0 (default): off, as in the seed's experiments.
+    #[serde(default)]
+    pub prefill_threshold: f64,
+    /// Pressure the pre-filled next unit is held at, fraction of `P_S` (used when
+    /// [`Self::prefill_threshold`] > 0).
+    #[serde(default = "default_prefill_pressure")]
+    pub prefill_pressure: f64,
+}
+
+/// Default pre-fill pressure, fraction of `P_S`: enough to straighten a buckled unit's
+/// fibers, small beside the load share it takes once recruited.
+pub const DEFAULT_PREFILL_PRESSURE: f64 = 0.15;
+
+fn default_prefill_pressure() -> f64 {
+    DEFAULT_PREFILL_PRESSURE
 }
 
 impl RecruitmentThresholds {
@@ -62,7 +133,16 @@ impl RecruitmentThresholds {
                 .collect(),
             min_dwell: 0.0,
             pressure_filter: 0.0,
+            prefill_threshold: 0.0,
+            prefill_pressure: DEFAULT_PREFILL_PRESSURE,
         }
+    }
+
+    /// The same thresholds with pre-filling of the next unit from `threshold` of `P_S`
+    /// (module docs).
+    pub fn with_prefill(mut self, threshold: f64) -> Self {
+        self.prefill_threshold = threshold;
+        self
     }
 
     /// The seed's thresholds (90 % up, 80 % post-downshift) for `n_levels` levels.
@@ -114,6 +194,20 @@ impl RecruitmentThresholds {
         }
         error::non_negative("recruitment.min_dwell", self.min_dwell)?;
         error::non_negative("recruitment.pressure_filter", self.pressure_filter)?;
+        error::in_closed_range(
+            "recruitment.prefill_threshold",
+            self.prefill_threshold,
+            0.0,
+            1.0,
+            "must lie in [0, 1] (fraction of the supply pressure; 0: no pre-fill)",
+        )?;
+        error::in_closed_range(
+            "recruitment.prefill_pressure",
+            self.prefill_pressure,
+            0.0,
+            1.0,
+            "must lie in [0, 1] (fraction of the supply pressure)",
+        )?;
         Ok(())
     }
 }
@@ -193,6 +287,9 @@ pub struct RecruitmentMachine {
     /// Filtered unit pressures and the time of the latest update.
     filtered: Vec<f64>,
     last_update: Option<f64>,
+    /// The next unit is being pre-filled.
+    #[serde(default)]
+    prefilling: bool,
 }
 
 impl RecruitmentMachine {
@@ -212,6 +309,7 @@ impl RecruitmentMachine {
             last_shift: None,
             filtered: vec![0.0; n_units],
             last_update: None,
+            prefilling: false,
         })
     }
 
@@ -269,11 +367,18 @@ impl RecruitmentMachine {
             *f += a * (p - *f);
         }
         self.last_update = Some(t);
+        let n = self.level;
+        let p = self.filtered[..n].iter().sum::<f64>() / n as f64;
+        if th.prefill_threshold > 0.0 && self.level < self.n_units {
+            let on = th.prefill_threshold * supply_pressure;
+            let off = (th.prefill_threshold - PREFILL_RELEASE_BAND) * supply_pressure;
+            self.prefilling = p >= on || (self.prefilling && p > off);
+        } else {
+            self.prefilling = false;
+        }
         if self.last_shift.is_some_and(|ls| t - ls < th.min_dwell) {
             return Ok(None);
         }
-        let n = self.level;
-        let p = self.filtered[..n].iter().sum::<f64>() / n as f64;
         let k = self.level - 1;
         let to = if self.level < self.n_units && p >= th.upshift[k] * supply_pressure {
             self.level + 1
@@ -291,7 +396,14 @@ impl RecruitmentMachine {
         };
         self.level = to;
         self.last_shift = Some(t);
+        // a new level starts without pre-fill until its own pressure asks for it
+        self.prefilling = false;
         Ok(Some(ev))
+    }
+
+    /// Whether the next unit is being pre-filled (module docs).
+    pub fn prefilling(&self) -> bool {
+        self.prefilling
     }
 
     /// Valve commands of Table 2.1: the active units get the controller's voltage `u`,
@@ -306,6 +418,28 @@ impl RecruitmentMachine {
         }
         for (i, c) in out.iter_mut().enumerate() {
             *c = if i < self.level { u } else { VENT_COMMAND };
+        }
+        Ok(())
+    }
+
+    /// Valve commands with pre-filling: as [`Self::valve_commands`], except that while
+    /// pre-filling the next unit's valve gets the pre-fill pressure loop
+    /// `PREFILL_GAIN (p_prefill - P_next / P_S)`, limited to `[VENT_COMMAND, limit]`
+    /// (`limit`: the valve's input range, V). Pressures in Pa.
+    pub fn valve_commands_with_prefill(
+        &self,
+        u: f64,
+        unit_pressures: &[f64],
+        supply_pressure: f64,
+        limit: f64,
+        out: &mut [f64],
+    ) -> Result<()> {
+        self.valve_commands(u, out)?;
+        if let (true, RecruitmentParams::Variable(th)) = (self.prefilling, &self.params) {
+            error::finite_slice("unit_pressures", unit_pressures, self.n_units)?;
+            let next = self.level;
+            let rel = unit_pressures[next] / supply_pressure.max(f64::MIN_POSITIVE);
+            out[next] = (PREFILL_GAIN * (th.prefill_pressure - rel)).clamp(VENT_COMMAND, limit);
         }
         Ok(())
     }
