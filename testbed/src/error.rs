@@ -50,6 +50,14 @@ pub enum TestbedError {
         /// What is wrong.
         message: String,
     },
+    /// A plot could not be drawn or written.
+    #[error("plot {path}: {message}")]
+    Plot {
+        /// The PNG file.
+        path: PathBuf,
+        /// What went wrong.
+        message: String,
+    },
     /// A muscle driver failed (an FMU error, a driver that saw bad input).
     #[error("muscle driver: {0}")]
     Driver(String),

@@ -12,12 +12,15 @@ pub mod driver;
 pub mod error;
 pub mod fmu_archive;
 pub mod fmu_driver;
+pub mod plot;
 pub mod reduced_arm;
 pub mod rig;
+pub mod run_plots;
 pub mod scenario;
 pub mod scene;
 pub mod sidecar;
 pub mod testbed;
+pub mod timeseries;
 pub mod video;
 
 pub use driver::{ConstantTension, DriverInputs, FiberOutput, MuscleDriver};

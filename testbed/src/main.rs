@@ -52,6 +52,9 @@ enum Command {
         /// Parallel runs (default: the available cores).
         #[arg(long)]
         jobs: Option<usize>,
+        /// Do not write the run folders' PNG plots.
+        #[arg(long)]
+        no_plots: bool,
         /// Render the run to this H.264 MP4 (one scenario only).
         #[arg(long)]
         video: Option<std::path::PathBuf>,
@@ -220,11 +223,21 @@ fn hold() -> Result<()> {
 
 /// Runs scenario files on `jobs` threads (each makes its own driver: FMU instances are not
 /// `Send`), printing one line per finished run; a single run prints its summary.
-fn run_set(files: &[std::path::PathBuf], out: &std::path::Path, jobs: Option<usize>) -> Result<()> {
+fn run_set(
+    files: &[std::path::PathBuf],
+    out: &std::path::Path,
+    jobs: Option<usize>,
+    no_plots: bool,
+) -> Result<()> {
     // parse everything first: a malformed file stops the set before any run
     let list = files
         .iter()
-        .map(|f| scenario::Scenario::from_file(f))
+        .map(|f| {
+            scenario::Scenario::from_file(f).map(|mut s| {
+                s.no_plots = no_plots;
+                s
+            })
+        })
         .collect::<Result<Vec<_>>>()?;
     if list.len() == 1 {
         let summary = list[0].run(out)?;
@@ -353,6 +366,7 @@ fn main() -> ExitCode {
             scenarios,
             out,
             jobs,
+            no_plots,
             video,
             fps,
             width,
@@ -377,7 +391,7 @@ fn main() -> ExitCode {
                     run_video(&scenarios, &out, options)
                 })
             } else {
-                run_set(&scenarios, &out, jobs)
+                run_set(&scenarios, &out, jobs, no_plots)
             }
         }
         Command::List { dir } => scenario::list(&dir).map(|files| {

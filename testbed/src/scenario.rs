@@ -139,6 +139,9 @@ pub struct Scenario {
     /// Folder of the scenario file (archive paths are relative to it).
     #[serde(skip)]
     pub base_dir: PathBuf,
+    /// Skip the run folder's PNG plots ([`crate::run_plots`]); set by `--no-plots`.
+    #[serde(skip)]
+    pub no_plots: bool,
 }
 
 /// What a run measured.
@@ -629,6 +632,10 @@ impl Scenario {
             path: json_path,
             source,
         })?;
+        if !self.no_plots {
+            let per_unit = tb.rig().sidecar().bundle.fibers_per_unit;
+            crate::run_plots::write_run_plots(dir, &self.name, per_unit)?;
+        }
         Ok(summary)
     }
 }

@@ -1,0 +1,421 @@
+//! Line and scatter charts as PNG (plotters' bitmap backend), laid out like the thesis's
+//! figures: one or more panels stacked vertically over a shared x axis, each with its own
+//! y axis label (with units) and a legend of labelled series.
+//!
+//! Text uses the DejaVu Sans Mono embedded in the renderer
+//! (`testbed/render/assets/DejaVuSansMono.ttf`, registered with plotters' `ab_glyph`
+//! font registry), so plotting needs no system fonts.
+//!
+//! ```no_run
+//! use hydromuscle_testbed::plot::{Figure, Panel, Series};
+//! let t: Vec<f64> = (0..100).map(|k| k as f64 * 0.01).collect();
+//! let fig = Figure::new("demo", "time (s)").panel(
+//!     Panel::new("angle (deg)").series(Series::line("angle", t.iter().map(|&t| (t, t.sin())))),
+//! );
+//! fig.save_png(std::path::Path::new("demo.png")).unwrap();
+//! ```
+
+use crate::error::{Result, TestbedError};
+use plotters::prelude::*;
+use std::path::Path;
+use std::sync::OnceLock;
+
+/// The font family every chart's text uses (registered from the embedded TTF).
+const FAMILY: &str = "sans-serif";
+
+/// The colours of successive series (Tableau 10, which prints and reads well).
+pub const PALETTE: [RGBColor; 8] = [
+    RGBColor(31, 119, 180),
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+    RGBColor(255, 127, 14),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(23, 190, 207),
+];
+
+/// How a series is drawn.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Mark {
+    /// A solid polyline through the points.
+    Line,
+    /// A dashed polyline (references, model predictions).
+    Dashed,
+    /// A filled circle at each point (measured scatter).
+    Points,
+    /// A staircase holding each value until the next point (recruitment level, states).
+    Step,
+}
+
+/// One labelled series of (x, y) points.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Series {
+    /// Legend label.
+    pub label: String,
+    /// The points, in the order drawn.
+    pub points: Vec<(f64, f64)>,
+    /// How they are drawn.
+    pub mark: Mark,
+    /// Palette index override (default: the series' position in its panel).
+    pub color: Option<usize>,
+}
+
+impl Series {
+    /// A solid line.
+    pub fn line(label: impl Into<String>, points: impl IntoIterator<Item = (f64, f64)>) -> Self {
+        Self::with_mark(label, points, Mark::Line)
+    }
+
+    /// A dashed line.
+    pub fn dashed(label: impl Into<String>, points: impl IntoIterator<Item = (f64, f64)>) -> Self {
+        Self::with_mark(label, points, Mark::Dashed)
+    }
+
+    /// A scatter of filled circles.
+    pub fn points(label: impl Into<String>, points: impl IntoIterator<Item = (f64, f64)>) -> Self {
+        Self::with_mark(label, points, Mark::Points)
+    }
+
+    /// A staircase.
+    pub fn step(label: impl Into<String>, points: impl IntoIterator<Item = (f64, f64)>) -> Self {
+        Self::with_mark(label, points, Mark::Step)
+    }
+
+    /// A series drawn with `mark`.
+    pub fn with_mark(
+        label: impl Into<String>,
+        points: impl IntoIterator<Item = (f64, f64)>,
+        mark: Mark,
+    ) -> Self {
+        Self {
+            label: label.into(),
+            points: points.into_iter().collect(),
+            mark,
+            color: None,
+        }
+    }
+
+    /// The same series in palette colour `index`.
+    pub fn color(mut self, index: usize) -> Self {
+        self.color = Some(index);
+        self
+    }
+}
+
+/// One panel: a y axis and the series drawn on it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Panel {
+    /// Y axis label with units, e.g. `angle (deg)`.
+    pub y_label: String,
+    /// The series.
+    pub series: Vec<Series>,
+    /// Fixed y range (default: the data's range with a 5 % margin).
+    pub y_range: Option<(f64, f64)>,
+}
+
+impl Panel {
+    /// An empty panel with a y axis label.
+    pub fn new(y_label: impl Into<String>) -> Self {
+        Self {
+            y_label: y_label.into(),
+            series: Vec::new(),
+            y_range: None,
+        }
+    }
+
+    /// Adds a series.
+    pub fn series(mut self, s: Series) -> Self {
+        self.series.push(s);
+        self
+    }
+
+    /// Fixes the y range.
+    pub fn y_range(mut self, lo: f64, hi: f64) -> Self {
+        self.y_range = Some((lo, hi));
+        self
+    }
+}
+
+/// A figure: a title, a shared x axis and panels stacked top to bottom.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Figure {
+    /// Title above the top panel.
+    pub title: String,
+    /// X axis label with units, e.g. `time (s)`.
+    pub x_label: String,
+    /// Panels, top first.
+    pub panels: Vec<Panel>,
+    /// Image width, pixels.
+    pub width: u32,
+    /// Image height, pixels (default: 300 per panel plus the title).
+    pub height: Option<u32>,
+    /// Fixed x range (default: the data's range).
+    pub x_range: Option<(f64, f64)>,
+}
+
+impl Figure {
+    /// Default width, pixels.
+    pub const WIDTH: u32 = 1000;
+    /// Height of one panel, pixels.
+    pub const PANEL_HEIGHT: u32 = 300;
+    /// Height of the title strip, pixels.
+    pub const TITLE_HEIGHT: u32 = 36;
+
+    /// An empty figure.
+    pub fn new(title: impl Into<String>, x_label: impl Into<String>) -> Self {
+        Self {
+            title: title.into(),
+            x_label: x_label.into(),
+            panels: Vec::new(),
+            width: Self::WIDTH,
+            height: None,
+            x_range: None,
+        }
+    }
+
+    /// Adds a panel below the others.
+    pub fn panel(mut self, p: Panel) -> Self {
+        self.panels.push(p);
+        self
+    }
+
+    /// Fixes the x range.
+    pub fn x_range(mut self, lo: f64, hi: f64) -> Self {
+        self.x_range = Some((lo, hi));
+        self
+    }
+
+    /// The image size this figure is drawn at, pixels.
+    pub fn size(&self) -> (u32, u32) {
+        let n = self.panels.len().max(1) as u32;
+        (
+            self.width,
+            self.height
+                .unwrap_or(Self::TITLE_HEIGHT + n * Self::PANEL_HEIGHT),
+        )
+    }
+
+    /// Draws the figure into a PNG at `path`.
+    ///
+    /// Errors: no panel, a panel without finite points, an image smaller than 200 x 150
+    /// pixels, or a drawing or file error (each naming `path`).
+    pub fn save_png(&self, path: &Path) -> Result<()> {
+        let fail = |message: String| TestbedError::Plot {
+            path: path.to_path_buf(),
+            message,
+        };
+        if self.panels.is_empty() {
+            return Err(fail(format!("figure '{}' has no panel", self.title)));
+        }
+        let (w, h) = self.size();
+        if w < 200 || h < 150 {
+            return Err(TestbedError::invalid(
+                "figure size",
+                format!("{w}x{h}"),
+                "must be at least 200x150 pixels",
+            ));
+        }
+        register_font().map_err(&fail)?;
+        let x_range = match self.x_range {
+            Some(r) => checked_range("x range", r).map_err(&fail)?,
+            None => padded(
+                data_range(self.panels.iter().flat_map(|p| &p.series), |pt| pt.0),
+                0.0,
+            )
+            .ok_or_else(|| fail(format!("figure '{}' has no finite points", self.title)))?,
+        };
+        let root = BitMapBackend::new(path, (w, h)).into_drawing_area();
+        let de = |e: &dyn std::fmt::Display| fail(e.to_string());
+        root.fill(&WHITE).map_err(|e| de(&e))?;
+        let (top, body) = root.split_vertically(Self::TITLE_HEIGHT);
+        top.draw_text(
+            &self.title,
+            &TextStyle::from((FAMILY, 20).into_font()).color(&BLACK),
+            (12, 8),
+        )
+        .map_err(|e| de(&e))?;
+        let areas = body.split_evenly((self.panels.len(), 1));
+        for (i, (area, panel)) in areas.iter().zip(&self.panels).enumerate() {
+            let y_range = match panel.y_range {
+                Some(r) => checked_range("y range", r).map_err(&fail)?,
+                None => padded(data_range(&panel.series, |pt| pt.1), 0.05).ok_or_else(|| {
+                    fail(format!(
+                        "panel '{}' of figure '{}' has no finite points",
+                        panel.y_label, self.title
+                    ))
+                })?,
+            };
+            let last = i + 1 == self.panels.len();
+            let mut chart = ChartBuilder::on(area)
+                .margin_left(10)
+                .margin_right(20)
+                .margin_top(6)
+                .margin_bottom(6)
+                .x_label_area_size(if last { 44 } else { 24 })
+                .y_label_area_size(78)
+                .build_cartesian_2d(x_range.0..x_range.1, y_range.0..y_range.1)
+                .map_err(|e| de(&e))?;
+            let mut mesh = chart.configure_mesh();
+            mesh.y_desc(panel.y_label.as_str())
+                .label_style((FAMILY, 14))
+                .axis_desc_style((FAMILY, 15))
+                .max_light_lines(4)
+                .light_line_style(RGBColor(240, 240, 240))
+                .bold_line_style(RGBColor(210, 210, 210));
+            if last {
+                mesh.x_desc(self.x_label.as_str());
+            }
+            mesh.draw().map_err(|e| de(&e))?;
+            for (k, s) in panel.series.iter().enumerate() {
+                let color = PALETTE[s.color.unwrap_or(k) % PALETTE.len()];
+                let pts: Vec<(f64, f64)> = s
+                    .points
+                    .iter()
+                    .copied()
+                    .filter(|(x, y)| x.is_finite() && y.is_finite())
+                    .collect();
+                let style = color.stroke_width(2);
+                let anno = match s.mark {
+                    Mark::Line => chart
+                        .draw_series(LineSeries::new(pts, style))
+                        .map_err(|e| de(&e))?,
+                    Mark::Step => chart
+                        .draw_series(LineSeries::new(staircase(&pts), style))
+                        .map_err(|e| de(&e))?,
+                    Mark::Dashed => chart
+                        .draw_series(DashedLineSeries::new(pts, 8, 5, style))
+                        .map_err(|e| de(&e))?,
+                    Mark::Points => chart
+                        .draw_series(pts.iter().map(|&p| Circle::new(p, 4, color.filled())))
+                        .map_err(|e| de(&e))?,
+                };
+                if !s.label.is_empty() {
+                    anno.label(s.label.as_str()).legend(move |(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 22, y)], color.stroke_width(3))
+                    });
+                }
+            }
+            if panel.series.iter().any(|s| !s.label.is_empty()) {
+                chart
+                    .configure_series_labels()
+                    .label_font((FAMILY, 14))
+                    .background_style(WHITE.mix(0.85))
+                    .border_style(RGBColor(160, 160, 160))
+                    .position(SeriesLabelPosition::UpperRight)
+                    .draw()
+                    .map_err(|e| de(&e))?;
+            }
+        }
+        root.present().map_err(|e| de(&e))?;
+        Ok(())
+    }
+}
+
+/// Registers the embedded DejaVu Sans Mono as plotters' `sans-serif` family (once).
+fn register_font() -> std::result::Result<(), String> {
+    static DONE: OnceLock<std::result::Result<(), String>> = OnceLock::new();
+    DONE.get_or_init(|| {
+        plotters::style::register_font(
+            FAMILY,
+            FontStyle::Normal,
+            hydromuscle_render::overlay::FONT_TTF,
+        )
+        .map_err(|_| "the embedded DejaVu Sans Mono font does not load".to_string())
+    })
+    .clone()
+}
+
+fn checked_range(what: &str, (lo, hi): (f64, f64)) -> std::result::Result<(f64, f64), String> {
+    if lo.is_finite() && hi.is_finite() && hi > lo {
+        Ok((lo, hi))
+    } else {
+        Err(format!("{what} {lo} .. {hi} must be finite and increasing"))
+    }
+}
+
+/// Smallest and largest finite coordinate of all points of `series`.
+fn data_range<'a>(
+    series: impl IntoIterator<Item = &'a Series>,
+    coord: impl Fn(&(f64, f64)) -> f64,
+) -> Option<(f64, f64)> {
+    let mut r: Option<(f64, f64)> = None;
+    for s in series {
+        for p in s
+            .points
+            .iter()
+            .filter(|(x, y)| x.is_finite() && y.is_finite())
+        {
+            let v = coord(p);
+            r = Some(r.map_or((v, v), |(lo, hi)| (lo.min(v), hi.max(v))));
+        }
+    }
+    r
+}
+
+/// `range` widened by `margin` of its span on each side; a flat range gets +-1 (or +-5 %).
+fn padded(range: Option<(f64, f64)>, margin: f64) -> Option<(f64, f64)> {
+    let (lo, hi) = range?;
+    let span = hi - lo;
+    if span <= f64::EPSILON * lo.abs().max(hi.abs()).max(1.0) {
+        let d = if lo == 0.0 { 1.0 } else { 0.05 * lo.abs() };
+        return Some((lo - d, hi + d));
+    }
+    Some((lo - margin * span, hi + margin * span))
+}
+
+/// The staircase through `pts`: each value held until the next point's x.
+fn staircase(pts: &[(f64, f64)]) -> Vec<(f64, f64)> {
+    let mut out = Vec::with_capacity(2 * pts.len());
+    for (i, &(x, y)) in pts.iter().enumerate() {
+        if i > 0 {
+            out.push((x, pts[i - 1].1));
+        }
+        out.push((x, y));
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn staircase_holds_each_value_until_the_next_point() {
+        let s = staircase(&[(0.0, 1.0), (1.0, 2.0), (3.0, 1.0)]);
+        assert_eq!(
+            s,
+            vec![(0.0, 1.0), (1.0, 1.0), (1.0, 2.0), (3.0, 2.0), (3.0, 1.0)]
+        );
+    }
+
+    #[test]
+    fn ranges_skip_non_finite_points_and_pad_flat_data() {
+        let s = Series::line("a", [(0.0, 2.0), (f64::NAN, 9.0), (1.0, 2.0)]);
+        assert_eq!(data_range([&s], |p| p.0), Some((0.0, 1.0)));
+        let (lo, hi) = padded(data_range([&s], |p| p.1), 0.05).unwrap();
+        assert!(lo < 2.0 && hi > 2.0, "{lo} {hi}");
+        assert_eq!(padded(None, 0.05), None);
+    }
+
+    #[test]
+    fn a_figure_without_panels_or_points_is_an_error_naming_the_file() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("x.png");
+        let e = Figure::new("t", "x").save_png(&p).unwrap_err().to_string();
+        assert!(e.contains("x.png") && e.contains("no panel"), "{e}");
+        let e = Figure::new("t", "x")
+            .panel(Panel::new("y").series(Series::line("a", [(f64::NAN, 1.0)])))
+            .save_png(&p)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("no finite points"), "{e}");
+        let e = Figure::new("t", "x")
+            .x_range(1.0, 0.0)
+            .panel(Panel::new("y").series(Series::line("a", [(0.0, 1.0)])))
+            .save_png(&p)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("x range"), "{e}");
+    }
+}
