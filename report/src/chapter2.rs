@@ -1,0 +1,360 @@
+//! Chapter 2: the variable-recruitment bundle. Eq 2.6 and the quasi-static study with the
+//! models crate (Fig 2.4, 2.5, 2.10, the model curve of Fig 2.16); the arm lifts of sec
+//! 2.6.1 through the testbed's `ch2_lift_*` scenarios (Fig 2.15, 2.16, Table 2.2).
+
+use crate::band::{Row, Stated};
+use crate::error::Result;
+use crate::runs::{Run, find};
+use crate::section::{Section, yes_no};
+use hydromuscle_models::calibration::silicone_bundle_force;
+use hydromuscle_models::force::ForceBranch;
+use hydromuscle_models::operating_efficiency::{
+    average_operating_efficiency, levels_for_average_efficiency,
+};
+use hydromuscle_models::recruitment_efficiency::{Actuation, RecruitmentStudy};
+use hydromuscle_models::recruitment_statics::{RecruitmentLevelStatics, RigLever};
+use hydromuscle_models::units::{deg, psi};
+use hydromuscle_testbed::plot::{Figure, Panel, Series};
+use std::path::Path;
+
+/// The five loads of sec 2.6.1, kg, as the scenario names spell them.
+pub const LOADS: [(&str, f64); 5] = [
+    ("0.00", 0.0),
+    ("2.27", 2.27),
+    ("4.54", 4.54),
+    ("6.80", 6.80),
+    ("9.07", 9.07),
+];
+
+/// Table 2.2: share of the cycle in RL1, RL2, RL3 per load, %.
+pub const TABLE_2_2: [[f64; 3]; 5] = [
+    [100.0, 0.0, 0.0],
+    [100.0, 0.0, 0.0],
+    [27.0, 73.0, 0.0],
+    [0.0, 57.0, 43.0],
+    [0.0, 34.0, 66.0],
+];
+
+/// Scenario names of the lifts.
+pub fn lift_scenarios() -> Vec<String> {
+    LOADS
+        .iter()
+        .flat_map(|(l, _)| [format!("ch2_lift_{l}kg_sem"), format!("ch2_lift_{l}kg_vr")])
+        .collect()
+}
+
+/// The qualitative claims of chapter 2 the tests assert.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Chapter2Claims {
+    /// (load kg, SEM efficiency, VR efficiency) of each lift run.
+    pub lifts: Vec<(f64, f64, f64)>,
+}
+
+impl Chapter2Claims {
+    /// Whether VR's efficiency exceeds SEM's at every load below the top one.
+    pub fn vr_beats_sem_below_top(&self) -> bool {
+        let n = self.lifts.len();
+        n > 1 && self.lifts[..n - 1].iter().all(|(_, s, v)| v > s)
+    }
+}
+
+/// The lift's efficiency (Eq 2.16 over the measured cycles), 0 when it reports none.
+fn efficiency(r: &Run) -> f64 {
+    r.summary.efficiency.unwrap_or(0.0)
+}
+
+/// Runs chapter 2's models and reads the lift runs; writes figures into `figures`.
+pub fn chapter2(figures: &Path, runs: &[Run]) -> Result<(Section, Chapter2Claims)> {
+    let mut s = Section::new(
+        "Chapter 2: variable recruitment",
+        "Eq 2.6 and the quasi-static recruitment study use the models crate \
+         (`operating_efficiency`, `RecruitmentStudy` on the calibrated silicone bundle fiber). \
+         The arm lifts are the testbed scenarios `ch2_lift_<load>kg_{sem,vr}`: the rapier rig \
+         co-simulating the `HydraulicMuscleBundle` FMU, 1/4 Hz sine -25..+5 deg, 827 kPa, \
+         two warm-up cycles then the measured cycles (run folders under `runs/`).",
+    );
+
+    // Fig 2.4: Eq 2.6 vs n
+    let eq26: Vec<(f64, f64)> = (1..=44)
+        .map(|n| Ok((n as f64, 100.0 * average_operating_efficiency(n)?)))
+        .collect::<Result<_>>()?;
+    Figure::new(
+        "Fig 2.4: average operating efficiency (Eq 2.6) vs recruitment levels",
+        "number of recruitment levels n",
+    )
+    .panel(
+        Panel::new("efficiency (%)")
+            .series(Series::line("Eq 2.6", eq26.clone()))
+            .series(Series::points(
+                "n = 1, 3, 44",
+                eq26.iter()
+                    .copied()
+                    .filter(|(n, _)| [1.0, 3.0, 44.0].contains(n)),
+            )),
+    )
+    .save_png(&figures.join("fig2_4_eq26.png"))?;
+    s.figure(
+        "fig2_4_eq26.png",
+        "Fig 2.4: Eq 2.6 vs number of recruitment levels",
+        "Eq 2.6 is closed-form; the model reproduces the thesis's 50 % for one level, 69.4 % \
+         for three and the 44 levels needed for 95 % exactly (rows below).",
+    );
+
+    // Fig 2.5: force-strain of each level at 965 kPa
+    let (g, f) = silicone_bundle_force()?;
+    let st = RecruitmentLevelStatics::new(g, f, 2)?;
+    let p965 = psi(140.0); // 965 kPa
+    let top = st.free_strain(p965);
+    let mut fs = Panel::new("bundle tension (N)");
+    for level in 1..=3 {
+        fs = fs.series(Series::line(
+            format!("RL{level}"),
+            (0..=50).map(|k| {
+                let e = top * k as f64 / 50.0;
+                (
+                    100.0 * e,
+                    st.tension(level, p965, e, ForceBranch::Contraction),
+                )
+            }),
+        ));
+    }
+    Figure::new(
+        "Fig 2.5: force-strain of recruitment levels 1-3 at 965 kPa",
+        "strain (%)",
+    )
+    .panel(fs)
+    .save_png(&figures.join("fig2_5_levels.png"))?;
+    s.figure(
+        "fig2_5_levels.png",
+        "Fig 2.5: force-strain of each recruitment level at 965 kPa (contraction branch)",
+        format!(
+            "Every level reaches zero tension at the same free strain ({:.1} %), and the \
+             blocked force scales with the number of active motor units, as in Fig 2.5: a \
+             level adds parallel fibers, it does not change the strain range.",
+            100.0 * top
+        ),
+    );
+
+    // Fig 2.10 and the model curve of Fig 2.16
+    let (p_s, lever) = (psi(120.0), RigLever::thesis_arm());
+    let study = RecruitmentStudy::new(st.clone(), 3, p_s, 1.0)?;
+    let (mut v_pts, mut s_pts) = (Vec::new(), Vec::new());
+    for m in (0..=48).map(|k| 4.25 * k as f64) {
+        if let (Some(v), Some(x)) = (
+            study.vertical_lift(m, 0.0, 0.05, Actuation::VariableRecruitment)?,
+            study.vertical_lift(m, 0.0, 0.05, Actuation::SingleEquivalentMuscle)?,
+        ) {
+            v_pts.push((m, 100.0 * v.efficiency));
+            s_pts.push((m, 100.0 * x.efficiency));
+        }
+    }
+    Figure::new(
+        "Fig 2.10 (a): quasi-static lift 0 -> 5 % strain at 827 kPa",
+        "load (kg)",
+    )
+    .panel(
+        Panel::new("efficiency (%)")
+            .series(Series::line("variable recruitment", v_pts))
+            .series(Series::dashed("SEM", s_pts)),
+    )
+    .save_png(&figures.join("fig2_10_study.png"))?;
+    s.figure(
+        "fig2_10_study.png",
+        "Fig 2.10 (a): quasi-static efficiency of a vertical lift vs load",
+        "The sawtooth of the path of highest efficiency appears where a level's force \
+         capacity runs out and the next one is recruited; SEM rises monotonically and meets \
+         variable recruitment only where all three units are needed.",
+    );
+
+    let arm = RecruitmentStudy::new(st, 3, p_s, 0.9)?;
+    let mut model = Vec::new();
+    for (_, m) in LOADS {
+        let v = arm.arm_lift(
+            &lever,
+            m,
+            deg(-25.0),
+            deg(5.0),
+            Actuation::VariableRecruitment,
+        )?;
+        let x = arm.arm_lift(
+            &lever,
+            m,
+            deg(-25.0),
+            deg(5.0),
+            Actuation::SingleEquivalentMuscle,
+        )?;
+        model.push((m, v.map(|v| v.efficiency), x.map(|x| x.efficiency)));
+    }
+
+    // the lifts
+    let mut lifts = Vec::new();
+    let mut levels = Vec::new();
+    for (l, m) in LOADS {
+        let sem = find(runs, &format!("ch2_lift_{l}kg_sem"))?;
+        let vr = find(runs, &format!("ch2_lift_{l}kg_vr"))?;
+        lifts.push((m, efficiency(sem), efficiency(vr)));
+        levels.push(vr.summary.time_in_level_percent.clone().unwrap_or_default());
+    }
+    let pct = |v: &[(f64, f64, f64)], k: usize| -> Vec<(f64, f64)> {
+        v.iter().map(|x| (x.0, 100.0 * [x.1, x.2][k])).collect()
+    };
+    let model_pts = |k: usize| -> Vec<(f64, f64)> {
+        model
+            .iter()
+            .filter_map(|(m, v, x)| [*x, *v][k].map(|e| (*m, 100.0 * e)))
+            .collect()
+    };
+    Figure::new(
+        "Fig 2.16: lift efficiency vs load (testbed runs and quasi-static model)",
+        "load (kg)",
+    )
+    .panel(
+        Panel::new("efficiency (%)")
+            .series(Series::points("SEM, testbed", pct(&lifts, 0)).color(0))
+            .series(Series::points("VR, testbed", pct(&lifts, 1)).color(1))
+            .series(Series::dashed("SEM, model (Eq 2.21/2.18)", model_pts(0)).color(0))
+            .series(Series::dashed("VR, model (Eq 2.21/2.18)", model_pts(1)).color(1)),
+    )
+    .save_png(&figures.join("fig2_16_efficiency.png"))?;
+    let claims = Chapter2Claims { lifts };
+    let avg = |k: usize| {
+        100.0 * claims.lifts.iter().map(|x| [x.1, x.2][k]).sum::<f64>() / claims.lifts.len() as f64
+    };
+    let per_load = claims
+        .lifts
+        .iter()
+        .map(|(m, s, v)| format!("{m:.2} kg: SEM {:.0} %, VR {:.0} %", 100.0 * s, 100.0 * v))
+        .collect::<Vec<_>>()
+        .join("; ");
+    s.figure(
+        "fig2_16_efficiency.png",
+        "Fig 2.16: efficiency vs load, SEM and variable recruitment",
+        format!(
+            "Testbed lifts (Eq 2.16 with Eq 2.19/2.20 integrated over the measured cycles): \
+             {per_load}. VR beats SEM at every load below the top one (thesis: yes) — {}. \
+             At 9.07 kg both use all three units, so they coincide in the thesis; the model \
+             curve (constant-force work over the supply energy of the highest level, Eq 2.21 \
+             and 2.18) is the thesis's own prediction and neglects transduction and throttling \
+             dynamics, so it lies above the runs.",
+            yes_no(claims.vr_beats_sem_below_top())
+        ),
+    );
+
+    // Fig 2.15: the 4.54 kg runs' tracking plots (run folders)
+    for name in [
+        "ch2_lift_4.54kg_sem",
+        "ch2_lift_4.54kg_vr",
+        "ch2_lift_6.80kg_vr",
+    ] {
+        let r = find(runs, name)?;
+        let lag = r.summary.sine_response.as_ref().map(|x| x.phase_lag_deg);
+        if r.dir.join("tracking.png").is_file() {
+            s.figure(
+                format!("runs/{name}/tracking.png"),
+                format!("Fig 2.15: {name}, arm angle vs reference and recruitment level"),
+                format!(
+                    "RMS tracking error {:.2} deg, phase lag {} at 1/4 Hz; the thesis's SEM \
+                     at 4.54 kg lags by about 59 deg. After an upshift the newly recruited \
+                     unit is buckled and must fill before it pulls (sec 2.6.1), so the arm \
+                     falls behind the reference right after each shift.",
+                    r.summary.rms_tracking_error_deg.unwrap_or(f64::NAN),
+                    lag.map_or("-".into(), |l| format!("{l:.1} deg"))
+                ),
+            );
+        }
+    }
+
+    // rows
+    let sem454 = find(runs, "ch2_lift_4.54kg_sem")?;
+    s.rows.push(
+        Row::new(
+            "Eq 2.6, n = 1",
+            "Fig 2.4",
+            Stated::Plain(50.0),
+            "%",
+            Some(100.0 * average_operating_efficiency(1)?),
+        )
+        .digits(1),
+    );
+    s.rows.push(
+        Row::new(
+            "Eq 2.6, n = 3",
+            "Fig 2.4, sec 2.7",
+            Stated::Plain(69.4),
+            "%",
+            Some(100.0 * average_operating_efficiency(3)?),
+        )
+        .digits(1),
+    );
+    s.rows.push(
+        Row::new(
+            "levels for 95 % (Eq 2.6)",
+            "sec 2.3",
+            Stated::Plain(44.0),
+            "",
+            Some(levels_for_average_efficiency(0.95)? as f64),
+        )
+        .digits(0),
+    );
+    s.rows.push(
+        Row::new(
+            "average lift efficiency, SEM",
+            "Fig 2.16, sec 2.7",
+            Stated::Plain(39.0),
+            "%",
+            Some(avg(0)),
+        )
+        .digits(1),
+    );
+    s.rows.push(
+        Row::new(
+            "average lift efficiency, VR",
+            "Fig 2.16, sec 2.7",
+            Stated::Plain(57.0),
+            "%",
+            Some(avg(1)),
+        )
+        .digits(1),
+    );
+    s.rows.push(
+        Row::new(
+            "VR - SEM average efficiency",
+            "sec 2.7",
+            Stated::Plain(18.0),
+            "points",
+            Some(avg(1) - avg(0)),
+        )
+        .digits(1),
+    );
+    s.rows.push(
+        Row::new(
+            "SEM phase lag, 4.54 kg, 1/4 Hz",
+            "Fig 2.15 (a)",
+            Stated::About(59.0),
+            "deg",
+            sem454
+                .summary
+                .sine_response
+                .as_ref()
+                .map(|x| x.phase_lag_deg),
+        )
+        .digits(1),
+    );
+    for (i, ((l, _), t)) in LOADS.iter().zip(TABLE_2_2).enumerate() {
+        for (k, thesis) in t.iter().enumerate() {
+            // time_in_level_percent is indexed by level (index 0: level 0, unused)
+            let ours = levels[i].get(k + 1).copied().or(Some(0.0));
+            s.rows.push(
+                Row::new(
+                    format!("time in RL{}, {l} kg", k + 1),
+                    "Table 2.2",
+                    Stated::Plain(*thesis),
+                    "%",
+                    ours,
+                )
+                .digits(1),
+            );
+        }
+    }
+    Ok((s, claims))
+}

@@ -1,0 +1,540 @@
+//! Chapter 3: angular position control (PI, PI + feedforward, cascaded PI-P +
+//! feedforward) through the testbed's `ch3_sine_*` and `ch3_step_*` scenarios: Bode
+//! magnitude, phase lag and RMS error 1/8..1 Hz (Fig 3.8-3.11), the smooth step of Eq 3.9
+//! (Fig 3.12, Table 3.2) and the pressure ratio and valve commands at 1 Hz (Fig 3.13).
+
+use crate::band::{Row, Stated};
+use crate::error::Result;
+use crate::runs::{Run, find};
+use crate::section::{Section, yes_no};
+use hydromuscle_testbed::plot::{Figure, Panel, Series};
+use std::path::Path;
+
+/// The controllers: scenario suffix and the thesis's name.
+pub const CONTROLLERS: [(&str, &str); 3] = [("pi", "PI"), ("piff", "PI+FF"), ("pipff", "PI-P+FF")];
+
+/// Table 3.2 per controller: rise (0 -> 100 %) s, delay s, settling (5 %) s, overshoot %.
+pub const TABLE_3_2: [[f64; 4]; 3] = [
+    [0.88, 0.26, 7.52, 22.8],
+    [0.61, 0.13, 7.38, 13.8],
+    [0.27, 0.16, 1.81, 20.3],
+];
+
+/// Sine scenario name for `k`/8 Hz and a controller suffix.
+pub fn sine_name(k: usize, controller: &str) -> String {
+    format!("ch3_sine_{k}of8Hz_{controller}")
+}
+
+/// Step scenario name of a controller suffix.
+pub fn step_name(controller: &str) -> String {
+    format!("ch3_step_{controller}")
+}
+
+/// Step metrics in Table 3.2's definitions.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StepMetrics {
+    /// Time from the reference leaving its start (1 % of the step) until the angle first
+    /// reaches the final reference (0 -> 100 %), s.
+    pub rise_time: Option<f64>,
+    /// From the reference's 50 % crossing to the angle's, s.
+    pub delay_time: Option<f64>,
+    /// From the reference's 50 % crossing until the angle stays within 5 % of the step
+    /// of the final reference, s (`None`: not settled by the end of the run).
+    pub settling_time: Option<f64>,
+    /// Largest excursion past the final reference, % of the step.
+    pub overshoot_percent: f64,
+}
+
+/// Table 3.2's metrics of an angle response `y` to a reference `r` on times `t` (deg).
+pub fn step_metrics(t: &[f64], y: &[f64], r: &[f64]) -> Option<StepMetrics> {
+    let (r0, r1) = (*r.first()?, *r.last()?);
+    let h = r1 - r0;
+    if h.abs() < 1e-9 {
+        return None;
+    }
+    let frac = |v: f64| (v - r0) / h;
+    let first = |v: &[f64], level: f64| {
+        t.iter()
+            .zip(v)
+            .find(|(_, x)| frac(**x) >= level)
+            .map(|(ti, _)| *ti)
+    };
+    let t_start = first(r, 0.01)?;
+    let t_ref50 = first(r, 0.5)?;
+    let t100 = first(y, 1.0);
+    let t50 = first(y, 0.5);
+    let last_out = t
+        .iter()
+        .zip(y)
+        .filter(|(ti, v)| **ti >= t_ref50 && (frac(**v) - 1.0).abs() > 0.05)
+        .map(|(ti, _)| *ti)
+        .next_back();
+    let t_end = *t.last()?;
+    let settling_time = match last_out {
+        Some(tl) if tl >= t_end - 1e-9 => None,
+        Some(tl) => Some(tl - t_ref50),
+        None => Some(0.0),
+    };
+    let peak = t
+        .iter()
+        .zip(y)
+        .filter(|(ti, _)| **ti >= t_ref50)
+        .map(|(_, v)| frac(*v))
+        .fold(f64::MIN, f64::max);
+    Some(StepMetrics {
+        rise_time: t100.map(|x| x - t_start),
+        delay_time: t50.map(|x| x - t_ref50),
+        settling_time,
+        overshoot_percent: 100.0 * (peak - 1.0).max(0.0),
+    })
+}
+
+/// One tested frequency: (Hz, magnitude dB, phase lag deg, RMS error deg).
+pub type BodePoint = (f64, f64, f64, f64);
+
+/// Frequency response of one controller, by rising frequency.
+pub type Bode = Vec<BodePoint>;
+
+/// The -3 dB bandwidth: the first crossing of -3 dB, interpolated linearly in frequency;
+/// `f64::INFINITY` when the magnitude stays above -3 dB over the tested range.
+pub fn bandwidth(bode: &Bode) -> f64 {
+    for w in bode.windows(2) {
+        let ((f0, m0, ..), (f1, m1, ..)) = (w[0], w[1]);
+        if m0 >= -3.0 && m1 < -3.0 {
+            return f0 + (f1 - f0) * (m0 + 3.0) / (m0 - m1);
+        }
+    }
+    match bode.first() {
+        Some((f, m, ..)) if *m < -3.0 => *f,
+        _ => f64::INFINITY,
+    }
+}
+
+/// The qualitative claims of chapter 3 the tests assert.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Chapter3Claims {
+    /// Bode data per controller (PI, PI+FF, PI-P+FF).
+    pub bode: [Bode; 3],
+    /// Bandwidth per controller, Hz (infinite: above the tested range).
+    pub bandwidth: [f64; 3],
+    /// Step metrics per controller.
+    pub step: [Option<StepMetrics>; 3],
+}
+
+impl Chapter3Claims {
+    /// PI lags more than both feedforward controllers at every tested frequency.
+    pub fn pi_has_largest_lag(&self) -> bool {
+        let [pi, ff, pp] = &self.bode;
+        !pi.is_empty()
+            && pi
+                .iter()
+                .zip(ff)
+                .zip(pp)
+                .all(|((a, b), c)| a.2 > b.2 && a.2 > c.2)
+    }
+
+    /// PI has the lowest -3 dB bandwidth.
+    pub fn pi_has_lowest_bandwidth(&self) -> bool {
+        let [a, b, c] = self.bandwidth;
+        a.is_finite() && a < b && a < c
+    }
+
+    /// Feedforward removes most of the lag: both feedforward controllers lag less than
+    /// half of PI's lag at every tested frequency.
+    pub fn feedforward_removes_most_lag(&self) -> bool {
+        let [pi, ff, pp] = &self.bode;
+        !pi.is_empty()
+            && pi
+                .iter()
+                .zip(ff)
+                .zip(pp)
+                .all(|((a, b), c)| b.2.abs() < 0.5 * a.2 && c.2.abs() < 0.5 * a.2)
+    }
+
+    /// PI-P+FF settles (5 %) before the other two (an unsettled run counts as never).
+    pub fn pipff_settles_fastest(&self) -> bool {
+        let t = |k: usize| {
+            self.step[k]
+                .and_then(|s| s.settling_time)
+                .unwrap_or(f64::INFINITY)
+        };
+        t(2).is_finite() && t(2) < t(0) && t(2) < t(1)
+    }
+}
+
+/// Reads chapter 3's runs (sines at `sine_eighths` x 1/8 Hz, the three steps) and writes
+/// its figures into `figures`.
+pub fn chapter3(
+    figures: &Path,
+    runs: &[Run],
+    sine_eighths: &[usize],
+) -> Result<(Section, Chapter3Claims)> {
+    let mut s = Section::new(
+        "Chapter 3: PI, feedforward and cascaded PI-P control",
+        "Testbed scenarios `ch3_sine_<k>of8Hz_<controller>` (10 deg peak-to-peak about 0 deg, \
+         4.54 kg, 7.6 bar, all motor units on one valve, two warm-up cycles then the measured \
+         ones) and `ch3_step_<controller>` (Eq 3.9). Magnitude and phase come from \
+         least-squares sine fits of angle and reference at the reference frequency \
+         (testbed `SineResponse`); Table 3.2's metrics are computed here from the time \
+         series in the thesis's definitions (0 -> 100 % rise, 5 % settling).",
+    );
+    let mut bode: [Bode; 3] = Default::default();
+    for (c, (suffix, _)) in CONTROLLERS.iter().enumerate() {
+        for &k in sine_eighths {
+            let r = find(runs, &sine_name(k, suffix))?;
+            if let (Some(sr), Some(rms)) =
+                (&r.summary.sine_response, r.summary.rms_tracking_error_deg)
+            {
+                bode[c].push((sr.frequency, sr.magnitude_db, sr.phase_lag_deg, rms));
+            }
+        }
+    }
+    let bw = [
+        bandwidth(&bode[0]),
+        bandwidth(&bode[1]),
+        bandwidth(&bode[2]),
+    ];
+    let panel = |label: &str, f: &dyn Fn(&BodePoint) -> f64| {
+        let mut p = Panel::new(label);
+        for (c, (_, name)) in CONTROLLERS.iter().enumerate() {
+            p = p.series(Series::line(*name, bode[c].iter().map(|x| (x.0, f(x)))).color(c));
+            p = p.series(Series::points("", bode[c].iter().map(|x| (x.0, f(x)))).color(c));
+        }
+        p
+    };
+    Figure::new(
+        "Fig 3.11: Bode magnitude, phase and RMS error, 1/8..1 Hz",
+        "frequency (Hz)",
+    )
+    .panel(panel("magnitude (dB)", &|x| x.1))
+    .panel(panel("phase (deg)", &|x| -x.2))
+    .panel(panel("RMS error (deg)", &|x| x.3))
+    .save_png(&figures.join("fig3_11_bode.png"))?;
+    let bw_text = |b: f64| {
+        if b.is_finite() {
+            format!("{b:.2} Hz")
+        } else {
+            "above 1 Hz".into()
+        }
+    };
+
+    // step
+    let mut step: [Option<StepMetrics>; 3] = [None; 3];
+    let mut ang = Panel::new("arm angle (deg)");
+    let mut valve = Panel::new("valve command (V)");
+    for (c, (suffix, name)) in CONTROLLERS.iter().enumerate() {
+        let r = find(runs, &step_name(suffix))?;
+        let ts = r.timeseries()?;
+        let (t, y, rr) = (
+            ts.require("time_s")?,
+            ts.require("angle_deg")?,
+            ts.require("reference_rad")?,
+        );
+        let from = r.scenario.measure_from;
+        let i0 = t.iter().position(|x| *x >= from).unwrap_or(0);
+        let rd: Vec<f64> = rr.iter().map(|x| x.to_degrees()).collect();
+        step[c] = step_metrics(&t[i0..], &y[i0..], &rd[i0..]);
+        if c == 0 {
+            ang = ang.series(
+                Series::dashed(
+                    "reference",
+                    t[i0..].iter().copied().zip(rd[i0..].iter().copied()),
+                )
+                .color(7),
+            );
+        }
+        ang = ang.series(
+            Series::line(*name, t[i0..].iter().copied().zip(y[i0..].iter().copied())).color(c),
+        );
+        if let Some(v) = ts.column("unit1_valve_command_V") {
+            valve = valve.series(
+                Series::line(*name, t[i0..].iter().copied().zip(v[i0..].iter().copied())).color(c),
+            );
+        }
+    }
+    let mut fig = Figure::new("Fig 3.12: smooth step response (Eq 3.9)", "time (s)").panel(ang);
+    if !valve.series.is_empty() {
+        fig = fig.panel(valve);
+    }
+    fig.save_png(&figures.join("fig3_12_step.png"))?;
+
+    // Fig 3.13: pressure ratio and valve commands at 1 Hz
+    if sine_eighths.contains(&8) {
+        let mut ratio = Panel::new("P_1 / P_S");
+        let mut cmd = Panel::new("valve command (V)");
+        for (c, (suffix, name)) in CONTROLLERS.iter().enumerate() {
+            let r = find(runs, &sine_name(8, suffix))?;
+            let ts = r.timeseries()?;
+            let t = ts.require("time_s")?;
+            if let (Some(p), Some(ps)) = (
+                ts.column("unit1_pressure_Pa"),
+                ts.column("supply_pressure_Pa"),
+            ) {
+                ratio = ratio.series(
+                    Series::line(
+                        *name,
+                        t.iter()
+                            .zip(p.iter().zip(ps))
+                            .filter(|(x, _)| **x >= r.scenario.measure_from)
+                            .map(|(x, (p, s))| (*x, p / s)),
+                    )
+                    .color(c),
+                );
+            }
+            if let Some(v) = ts.column("unit1_valve_command_V") {
+                cmd = cmd.series(
+                    Series::line(
+                        *name,
+                        t.iter()
+                            .zip(v)
+                            .filter(|(x, _)| **x >= r.scenario.measure_from)
+                            .map(|(x, v)| (*x, *v)),
+                    )
+                    .color(c),
+                );
+            }
+        }
+        if !ratio.series.is_empty() && !cmd.series.is_empty() {
+            Figure::new(
+                "Fig 3.13: pressure ratio and valve commands at 1 Hz",
+                "time (s)",
+            )
+            .panel(ratio)
+            .panel(cmd)
+            .save_png(&figures.join("fig3_13_ratio.png"))?;
+        }
+    }
+
+    let claims = Chapter3Claims {
+        bode,
+        bandwidth: bw,
+        step,
+    };
+    let lag_at = |c: usize, f: f64| {
+        claims.bode[c]
+            .iter()
+            .find(|x| (x.0 - f).abs() < 1e-9)
+            .map(|x| x.2)
+    };
+    let mag_at = |c: usize, f: f64| {
+        claims.bode[c]
+            .iter()
+            .find(|x| (x.0 - f).abs() < 1e-9)
+            .map(|x| x.1)
+    };
+    s.figure(
+        "fig3_11_bode.png",
+        "Fig 3.8-3.11: Bode magnitude, phase and RMS error of the three controllers",
+        format!(
+            "-3 dB bandwidth: PI {}, PI+FF {}, PI-P+FF {} (thesis: about 3/8 Hz, > 1 Hz, > 1 Hz). \
+             PI lags most at every frequency — {}; feedforward removes most of the lag (both \
+             feedforward controllers below half of PI's lag everywhere) — {}. The feedforward \
+             term supplies the flow the muscles' volume change needs (Eq 3.6-3.8), so the PI \
+             loop only corrects the residual; without it the integrator must build the valve \
+             command from the error, which is the lag.",
+            bw_text(bw[0]),
+            bw_text(bw[1]),
+            bw_text(bw[2]),
+            yes_no(claims.pi_has_largest_lag()),
+            yes_no(claims.feedforward_removes_most_lag())
+        ),
+    );
+    let st_text = |c: usize| {
+        claims.step[c].map_or("no step".into(), |m| {
+            format!(
+                "rise {}, settling {}, overshoot {:.1} %",
+                m.rise_time.map_or("never".into(), |x| format!("{x:.2} s")),
+                m.settling_time
+                    .map_or("not settled".into(), |x| format!("{x:.2} s")),
+                m.overshoot_percent
+            )
+        })
+    };
+    s.figure(
+        "fig3_12_step.png",
+        "Fig 3.12: smooth step (Eq 3.9), angle and valve command",
+        format!(
+            "PI: {}; PI+FF: {}; PI-P+FF: {}. PI-P+FF settles fastest (thesis: yes) — {}. \
+             The inner pressure loop turns the valve into a pressure source, so the outer loop \
+             no longer waits for the muscle to fill.",
+            st_text(0),
+            st_text(1),
+            st_text(2),
+            yes_no(claims.pipff_settles_fastest())
+        ),
+    );
+    if figures.join("fig3_13_ratio.png").is_file() {
+        s.figure(
+            "fig3_13_ratio.png",
+            "Fig 3.13: ratio of muscle to supply pressure and valve commands at 1 Hz",
+            "The feedforward controllers drive the pressure ratio over a wider range with a \
+             larger, earlier valve command than PI, whose command grows only with the \
+             accumulated error.",
+        );
+    }
+
+    // rows
+    let rms_max = claims.bode[0].iter().map(|x| x.3).fold(f64::NAN, f64::max);
+    let median = |c: usize| {
+        let mut v: Vec<f64> = claims.bode[c].iter().map(|x| x.3).collect();
+        v.sort_by(f64::total_cmp);
+        (!v.is_empty()).then(|| v[v.len() / 2])
+    };
+    s.rows.push(
+        Row::new(
+            "PI phase lag at 1/4 Hz",
+            "Fig 3.8 (a)",
+            Stated::About(67.0),
+            "deg",
+            lag_at(0, 0.25),
+        )
+        .digits(1),
+    );
+    s.rows.push(
+        Row::new(
+            "PI amplitude at 1 Hz",
+            "Fig 3.8 (b)",
+            Stated::About(28.0),
+            "%",
+            mag_at(0, 1.0).map(|m| 100.0 * 10f64.powf(m / 20.0)),
+        )
+        .digits(1),
+    );
+    s.rows.push(
+        Row::new(
+            "PI magnitude at 1 Hz",
+            "Fig 3.11",
+            Stated::About(-11.0),
+            "dB",
+            mag_at(0, 1.0),
+        )
+        .digits(1),
+    );
+    s.rows.push(Row::new(
+        "PI -3 dB bandwidth",
+        "Fig 3.11, Table 3.2",
+        Stated::About(0.375),
+        "Hz",
+        Some(bw[0]),
+    ));
+    s.rows.push(Row::new(
+        "PI+FF -3 dB bandwidth",
+        "Table 3.2",
+        Stated::Above(1.0),
+        "Hz",
+        Some(bw[1]),
+    ));
+    s.rows.push(Row::new(
+        "PI-P+FF -3 dB bandwidth",
+        "Table 3.2",
+        Stated::Above(1.0),
+        "Hz",
+        Some(bw[2]),
+    ));
+    s.rows.push(Row::new(
+        "PI largest RMS error over 1/8..1 Hz",
+        "Fig 3.11",
+        Stated::Above(4.0),
+        "deg",
+        rms_max.is_finite().then_some(rms_max),
+    ));
+    s.rows.push(Row::new(
+        "PI+FF median RMS error",
+        "Fig 3.11",
+        Stated::Below(1.0),
+        "deg",
+        median(1),
+    ));
+    s.rows.push(Row::new(
+        "PI-P+FF median RMS error",
+        "Fig 3.11",
+        Stated::Below(1.0),
+        "deg",
+        median(2),
+    ));
+    let names = [
+        "rise time (0 -> 100 %)",
+        "delay time",
+        "settling time (5 %)",
+        "max overshoot",
+    ];
+    let units = ["s", "s", "s", "%"];
+    for (c, (_, name)) in CONTROLLERS.iter().enumerate() {
+        let m = claims.step[c];
+        let ours = [
+            m.and_then(|m| m.rise_time),
+            m.and_then(|m| m.delay_time),
+            m.and_then(|m| m.settling_time),
+            m.map(|m| m.overshoot_percent),
+        ];
+        for k in 0..4 {
+            s.rows.push(Row::new(
+                format!("{name} {}", names[k]),
+                "Table 3.2",
+                Stated::Plain(TABLE_3_2[c][k]),
+                units[k],
+                ours[k],
+            ));
+        }
+    }
+    Ok((s, claims))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn step_metrics_of_a_ramp_with_overshoot() {
+        // reference 0 -> 10 deg at t = 1 s; angle ramps to 12 deg by t = 2 s, back to 10 by 3 s
+        let t: Vec<f64> = (0..5000).map(|k| k as f64 * 1e-3).collect();
+        let r: Vec<f64> = t
+            .iter()
+            .map(|&t| if t >= 1.0 { 10.0 } else { 0.0 })
+            .collect();
+        let y: Vec<f64> = t
+            .iter()
+            .map(|&t| {
+                if t < 1.0 {
+                    0.0
+                } else if t < 2.0 {
+                    12.0 * (t - 1.0)
+                } else if t < 3.0 {
+                    12.0 - 2.0 * (t - 2.0)
+                } else {
+                    10.0
+                }
+            })
+            .collect();
+        let m = step_metrics(&t, &y, &r).unwrap();
+        assert!((m.rise_time.unwrap() - 10.0 / 12.0).abs() < 2e-3, "{m:?}");
+        assert!((m.delay_time.unwrap() - 5.0 / 12.0).abs() < 2e-3, "{m:?}");
+        // leaves the 5 % band (10.5) at 1 + 10.5/12 s on the way up, re-enters at 2.75 s
+        assert!((m.settling_time.unwrap() - 1.75).abs() < 2e-3, "{m:?}");
+        assert!((m.overshoot_percent - 20.0).abs() < 0.1, "{m:?}");
+    }
+
+    #[test]
+    fn an_unsettled_response_has_no_settling_time_and_a_flat_reference_no_metrics() {
+        let t: Vec<f64> = (0..100).map(|k| k as f64).collect();
+        let r: Vec<f64> = t
+            .iter()
+            .map(|&t| if t >= 10.0 { 1.0 } else { 0.0 })
+            .collect();
+        let y = vec![0.0; 100];
+        let m = step_metrics(&t, &y, &r).unwrap();
+        assert_eq!((m.rise_time, m.settling_time), (None, None));
+        assert!(step_metrics(&t, &y, &y).is_none());
+    }
+
+    #[test]
+    fn bandwidth_interpolates_the_minus_three_db_crossing() {
+        let b: Bode = vec![(0.25, 0.0, 0.0, 0.0), (0.5, -6.0, 0.0, 0.0)];
+        assert!((bandwidth(&b) - 0.375).abs() < 1e-12);
+        assert_eq!(
+            bandwidth(&vec![(0.25, -1.0, 0.0, 0.0), (1.0, -2.0, 0.0, 0.0)]),
+            f64::INFINITY
+        );
+        assert_eq!(bandwidth(&vec![(0.125, -4.0, 0.0, 0.0)]), 0.125);
+    }
+}

@@ -1,0 +1,67 @@
+//! `hydromuscle-report`: reruns the thesis's experiments and writes `REPORT.md`.
+
+use clap::Parser;
+use hydromuscle_report::{Options, generate};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(
+    name = "hydromuscle-report",
+    about = "Reproduction report: the thesis's experiments rerun, every reported number beside ours"
+)]
+struct Cli {
+    /// The reduced report (CI): fewer sine frequencies, no extensions, no run plots.
+    #[arg(long)]
+    reduced: bool,
+    /// Output folder (REPORT.md, figures/, runs/).
+    #[arg(long, default_value = "report-out")]
+    out: PathBuf,
+    /// Folder holding HydraulicMuscleBundle-fmi3.fmu (scripts/build-fmu.sh).
+    #[arg(long, default_value = "build/fmu")]
+    fmu_dir: PathBuf,
+    /// Folder of the scenario files.
+    #[arg(long, default_value = "scenarios")]
+    scenarios: PathBuf,
+    /// Parallel scenario runs (default: the available cores).
+    #[arg(long)]
+    jobs: Option<usize>,
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let jobs = cli.jobs.unwrap_or_else(|| {
+        std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1)
+    });
+    let o = Options {
+        reduced: cli.reduced,
+        out: cli.out,
+        fmu_dir: cli.fmu_dir,
+        scenarios: cli.scenarios,
+        jobs,
+        verbose: true,
+    };
+    match generate(&o) {
+        Ok(r) => {
+            let rows = r.sections.iter().flat_map(|s| &s.rows);
+            println!(
+                "{}: {} runs in {:.1} s, {:.1} s in all; {}",
+                r.markdown_path.display(),
+                r.run_count,
+                r.runs_wall,
+                r.total_wall,
+                hydromuscle_report::band::Tally::of(rows)
+            );
+            for (c, ok) in r.claims() {
+                println!("  {:64} {}", c, if ok { "holds" } else { "DOES NOT HOLD" });
+            }
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}

@@ -1,0 +1,78 @@
+//! A report section: figures with their paragraphs, and the comparison rows.
+
+use crate::band::Row;
+
+/// One figure of the report and what it shows.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FigureNote {
+    /// File under `figures/` (or a path relative to the report, for run plots).
+    pub file: String,
+    /// Caption, naming the thesis figure it reproduces.
+    pub caption: String,
+    /// What agrees, what does not, and why.
+    pub paragraph: String,
+}
+
+/// One chapter's part of the report.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Section {
+    /// Heading.
+    pub title: String,
+    /// Text before the figures (what was run, with which model or scenarios).
+    pub intro: String,
+    /// Figures, in order.
+    pub figures: Vec<FigureNote>,
+    /// Every number the thesis reports in this chapter, beside ours.
+    pub rows: Vec<Row>,
+}
+
+impl Section {
+    /// A section with a heading and an introduction.
+    pub fn new(title: impl Into<String>, intro: impl Into<String>) -> Self {
+        Self {
+            title: title.into(),
+            intro: intro.into(),
+            ..Self::default()
+        }
+    }
+
+    /// Adds a figure.
+    pub fn figure(
+        &mut self,
+        file: impl Into<String>,
+        caption: impl Into<String>,
+        paragraph: impl Into<String>,
+    ) {
+        self.figures.push(FigureNote {
+            file: file.into(),
+            caption: caption.into(),
+            paragraph: paragraph.into(),
+        });
+    }
+
+    /// The section as Markdown (figures under `figures/`, unless `file` has a `/`).
+    pub fn markdown(&self) -> String {
+        let mut s = format!("## {}\n\n{}\n\n", self.title, self.intro);
+        for f in &self.figures {
+            let path = if f.file.contains('/') {
+                f.file.clone()
+            } else {
+                format!("figures/{}", f.file)
+            };
+            s.push_str(&format!(
+                "![{}]({})\n\n*{}.* {}\n\n",
+                f.caption, path, f.caption, f.paragraph
+            ));
+        }
+        if !self.rows.is_empty() {
+            s.push_str(&crate::band::markdown_table(&self.rows));
+            s.push('\n');
+        }
+        s
+    }
+}
+
+/// "yes" / "no" for a claim.
+pub fn yes_no(b: bool) -> &'static str {
+    if b { "yes" } else { "no" }
+}
