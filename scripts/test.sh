@@ -9,4 +9,6 @@ cd "$(dirname "$0")/.."
 cargo test --workspace --locked --release
 # End-to-end: the rapier rig co-simulating the packaged archives (need build/fmu/).
 HYDROMUSCLE_FMU_DIR="$PWD/build/fmu" cargo test --workspace --locked --release --test fmu_end_to_end -- --ignored
+# The reduced reproduction report through the archive, asserting the thesis's claims.
+HYDROMUSCLE_FMU_DIR="$PWD/build/fmu" cargo test --locked --release -p hydromuscle-report --test reduced_report -- --ignored
 .venv/bin/python -m pytest tests -q

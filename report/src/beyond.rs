@@ -10,7 +10,7 @@ use hydromuscle_models::operating_efficiency::average_operating_efficiency;
 use hydromuscle_models::recruitment_efficiency::{Actuation, RecruitmentStudy};
 use hydromuscle_models::recruitment_statics::{RecruitmentLevelStatics, RigLever};
 use hydromuscle_models::units::{deg, psi};
-use hydromuscle_testbed::plot::{Figure, Panel, Series};
+use hydromuscle_testbed::plot::{Figure, Legend, Panel, Series};
 use hydromuscle_testbed::scenario::{DriverSpec, Scenario};
 use std::path::Path;
 
@@ -77,7 +77,8 @@ pub fn beyond(figures: &Path, runs: &[Run]) -> Result<Section> {
             .series(Series::points(
                 "arm lifts, 6 fibers in n units (model)",
                 split.clone(),
-            )),
+            ))
+            .legend(Legend::LowerRight),
     )
     .save_png(&figures.join("beyond_motor_units.png"))?;
     let split_text = split
@@ -102,6 +103,7 @@ pub fn beyond(figures: &Path, runs: &[Run]) -> Result<Section> {
     // load-sensing supply, through the testbed
     let mut pts = [Vec::new(), Vec::new(), Vec::new(), Vec::new()];
     let mut lines = Vec::new();
+    let mut gain = [0.0f64; 2];
     for (l, m) in LOADS {
         let mut row = format!("{l} kg:");
         for (k, kind) in ["sem", "vr"].iter().enumerate() {
@@ -113,6 +115,7 @@ pub fn beyond(figures: &Path, runs: &[Run]) -> Result<Section> {
                 fixed.summary.efficiency.unwrap_or(0.0),
                 ls.summary.efficiency.unwrap_or(0.0),
             );
+            gain[k] += 100.0 * (b - a) / LOADS.len() as f64;
             pts[2 * k].push((m, 100.0 * a));
             pts[2 * k + 1].push((m, 100.0 * b));
             row.push_str(&format!(
@@ -134,7 +137,8 @@ pub fn beyond(figures: &Path, runs: &[Run]) -> Result<Section> {
                     .series(Series::points("SEM, fixed 827 kPa", a).color(0))
                     .series(Series::dashed("SEM, load-sensing", b).color(0))
                     .series(Series::points("VR, fixed 827 kPa", c).color(1))
-                    .series(Series::dashed("VR, load-sensing", d).color(1)),
+                    .series(Series::dashed("VR, load-sensing", d).color(1))
+                    .legend(Legend::LowerRight),
             )
             .save_png(&figures.join("beyond_load_sensing.png"))?;
         s.figure(
@@ -143,8 +147,12 @@ pub fn beyond(figures: &Path, runs: &[Run]) -> Result<Section> {
             format!(
                 "{}. The pump holds the rail a margin above the highest unit pressure, so \
                  the throttling loss P_S - P_u that variable recruitment attacks shrinks for \
-                 both schemes; it helps SEM most, which throttles most.",
-                lines.join("; ")
+                 both schemes: on average over the loads SEM gains {:+.0} points and VR \
+                 {:+.0} points. With the rail following the load, the pressure margin left \
+                 for the valves is smaller, which shows in the tracking error.",
+                lines.join("; "),
+                gain[0],
+                gain[1]
             ),
         );
     }

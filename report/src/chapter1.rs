@@ -107,8 +107,11 @@ pub fn chapter1(figures: &Path) -> Result<(Section, Chapter1Claims)> {
         let r = c
             .windows(2)
             .all(|w| w[1].hydraulic_efficiency >= w[0].hydraulic_efficiency - 1e-9);
+        // where the muscle does work: below its swelling pressure an elastomer muscle
+        // (Viton at 1 bar) does none, and both efficiencies are zero
         let h = c
             .iter()
+            .filter(|x| x.work > 0.0)
             .all(|x| x.hydraulic_efficiency > x.pneumatic_efficiency);
         rises.push((b.label().to_string(), r));
         beats.push((b.label().to_string(), h));

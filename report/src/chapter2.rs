@@ -14,7 +14,7 @@ use hydromuscle_models::operating_efficiency::{
 use hydromuscle_models::recruitment_efficiency::{Actuation, RecruitmentStudy};
 use hydromuscle_models::recruitment_statics::{RecruitmentLevelStatics, RigLever};
 use hydromuscle_models::units::{deg, psi};
-use hydromuscle_testbed::plot::{Figure, Panel, Series};
+use hydromuscle_testbed::plot::{Figure, Legend, Panel, Series};
 use std::path::Path;
 
 /// The five loads of sec 2.6.1, kg, as the scenario names spell them.
@@ -213,7 +213,8 @@ pub fn chapter2(figures: &Path, runs: &[Run]) -> Result<(Section, Chapter2Claims
             .series(Series::points("SEM, testbed", pct(&lifts, 0)).color(0))
             .series(Series::points("VR, testbed", pct(&lifts, 1)).color(1))
             .series(Series::dashed("SEM, model (Eq 2.21/2.18)", model_pts(0)).color(0))
-            .series(Series::dashed("VR, model (Eq 2.21/2.18)", model_pts(1)).color(1)),
+            .series(Series::dashed("VR, model (Eq 2.21/2.18)", model_pts(1)).color(1))
+            .legend(Legend::LowerRight),
     )
     .save_png(&figures.join("fig2_16_efficiency.png"))?;
     let claims = Chapter2Claims { lifts };
@@ -226,17 +227,35 @@ pub fn chapter2(figures: &Path, runs: &[Run]) -> Result<(Section, Chapter2Claims
         .map(|(m, s, v)| format!("{m:.2} kg: SEM {:.0} %, VR {:.0} %", 100.0 * s, 100.0 * v))
         .collect::<Vec<_>>()
         .join("; ");
+    let model_avg = |k: usize| {
+        let v: Vec<f64> = model
+            .iter()
+            .map(|(_, vr, sem)| [*sem, *vr][k].unwrap_or(0.0))
+            .collect();
+        100.0 * v.iter().sum::<f64>() / v.len().max(1) as f64
+    };
+    let compare = |ours: f64, theirs: f64| if ours > theirs { "above" } else { "below" };
     s.figure(
         "fig2_16_efficiency.png",
         "Fig 2.16: efficiency vs load, SEM and variable recruitment",
         format!(
             "Testbed lifts (Eq 2.16 with Eq 2.19/2.20 integrated over the measured cycles): \
              {per_load}. VR beats SEM at every load below the top one (thesis: yes) — {}. \
-             At 9.07 kg both use all three units, so they coincide in the thesis; the model \
-             curve (constant-force work over the supply energy of the highest level, Eq 2.21 \
-             and 2.18) is the thesis's own prediction and neglects transduction and throttling \
-             dynamics, so it lies above the runs.",
-            yes_no(claims.vr_beats_sem_below_top())
+             Averages over the five loads: SEM {:.0} %, VR {:.0} % (thesis, measured: 39 %, \
+             57 %; the quasi-static model of Eq 2.21/2.18: SEM {:.0} %, VR {:.0} %, so the \
+             runs lie {} the model for SEM and {} it for VR). The thesis's measured VR gain \
+             (+18 points) is close to its Eq 2.6 prediction (+19.4); ours is {:+.0} points. \
+             Where VR falls short, the recruitment level chatters between levels inside a \
+             cycle (Table 2.2 rows: time spent in levels the thesis never enters), and each \
+             upshift fills a buckled unit from the supply at full throttling loss.",
+            yes_no(claims.vr_beats_sem_below_top()),
+            avg(0),
+            avg(1),
+            model_avg(0),
+            model_avg(1),
+            compare(avg(0), model_avg(0)),
+            compare(avg(1), model_avg(1)),
+            avg(1) - avg(0)
         ),
     );
 

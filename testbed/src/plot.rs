@@ -103,6 +103,20 @@ impl Series {
     }
 }
 
+/// Corner of a panel that holds its legend.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Legend {
+    /// Top right (default).
+    #[default]
+    UpperRight,
+    /// Top left.
+    UpperLeft,
+    /// Bottom right.
+    LowerRight,
+    /// Bottom left.
+    LowerLeft,
+}
+
 /// One panel: a y axis and the series drawn on it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Panel {
@@ -112,6 +126,8 @@ pub struct Panel {
     pub series: Vec<Series>,
     /// Fixed y range (default: the data's range with a 5 % margin).
     pub y_range: Option<(f64, f64)>,
+    /// Where the legend goes.
+    pub legend: Legend,
 }
 
 impl Panel {
@@ -121,7 +137,14 @@ impl Panel {
             y_label: y_label.into(),
             series: Vec::new(),
             y_range: None,
+            legend: Legend::UpperRight,
         }
+    }
+
+    /// Puts the legend in `corner`.
+    pub fn legend(mut self, corner: Legend) -> Self {
+        self.legend = corner;
+        self
     }
 
     /// Adds a series.
@@ -302,7 +325,12 @@ impl Figure {
                     .label_font((FAMILY, 14))
                     .background_style(WHITE.mix(0.85))
                     .border_style(RGBColor(160, 160, 160))
-                    .position(SeriesLabelPosition::UpperRight)
+                    .position(match panel.legend {
+                        Legend::UpperRight => SeriesLabelPosition::UpperRight,
+                        Legend::UpperLeft => SeriesLabelPosition::UpperLeft,
+                        Legend::LowerRight => SeriesLabelPosition::LowerRight,
+                        Legend::LowerLeft => SeriesLabelPosition::LowerLeft,
+                    })
                     .draw()
                     .map_err(|e| de(&e))?;
             }
