@@ -2,13 +2,16 @@
 //! load-sensing supply, each as a run or a model study that shows its effect.
 
 use crate::chapter2::LOADS;
-use crate::error::Result;
+use crate::error::{ReportError, Result};
 use crate::runs::{Run, find};
 use crate::section::Section;
 use hydromuscle_models::calibration::silicone_bundle_force;
+use hydromuscle_models::lift::{LiftMetrics, LiftOptions, run_lift};
 use hydromuscle_models::operating_efficiency::average_operating_efficiency;
+use hydromuscle_models::recruitment::{RecruitmentParams, RecruitmentThresholds};
 use hydromuscle_models::recruitment_efficiency::{Actuation, RecruitmentStudy};
 use hydromuscle_models::recruitment_statics::{RecruitmentLevelStatics, RigLever};
+use hydromuscle_models::supply::SupplyParams;
 use hydromuscle_models::units::{deg, psi};
 use hydromuscle_testbed::plot::{Figure, Legend, Panel, Series};
 use hydromuscle_testbed::scenario::{DriverSpec, Scenario};
@@ -28,7 +31,44 @@ pub fn load_sensing_variant(base: &Scenario) -> Scenario {
     s
 }
 
-/// Builds the section from the model study and the `_ls` runs.
+/// Average closed-loop lift efficiency (VR, SEM) of `n` units of two fibers over the
+/// rig's loads 2.27/4.54/6.80 kg scaled by `n / 3`, ideal 827 kPa rail (as
+/// `models/tests/lift.rs`).
+fn more_units_lift(n: usize) -> Result<(usize, f64, f64)> {
+    let (mut vr, mut sem) = (0.0, 0.0);
+    for l3 in [2.27, 4.54, 6.80] {
+        let o = LiftOptions {
+            layout: Some((n, 2)),
+            supply: Some(SupplyParams::ideal(psi(120.0))),
+            gains_from_sem_at: Some(l3),
+            cycles: 2,
+            ..LiftOptions::default()
+        };
+        let load = l3 * n as f64 / 3.0;
+        vr += run_lift(load, RecruitmentParams::seed_variable(n), &o)?.efficiency / 3.0;
+        sem += run_lift(load, RecruitmentParams::Sem, &o)?.efficiency / 3.0;
+    }
+    Ok((n, vr, sem))
+}
+
+/// A lift with and without pre-filling.
+struct PrefillRow {
+    load: f64,
+    plain: LiftMetrics,
+    prefilled: LiftMetrics,
+}
+
+fn prefill_lift(load: f64) -> Result<PrefillRow> {
+    let o = LiftOptions::default();
+    let pre = RecruitmentParams::Variable(RecruitmentThresholds::seed(3).with_prefill(0.7));
+    Ok(PrefillRow {
+        load,
+        plain: run_lift(load, RecruitmentParams::seed_variable(3), &o)?,
+        prefilled: run_lift(load, pre, &o)?,
+    })
+}
+
+/// Builds the section from the model studies and the `_ls` runs.
 pub fn beyond(figures: &Path, runs: &[Run]) -> Result<Section> {
     let mut s = Section::new(
         "Beyond the thesis",
@@ -100,10 +140,172 @@ pub fn beyond(figures: &Path, runs: &[Run]) -> Result<Section> {
         ),
     );
 
+    // closed-loop model studies (models::lift, the built-in arm): more motor units and
+    // pre-filling, run in parallel
+    let units = [1usize, 2, 3, 4, 6, 10];
+    let unit_rows: Vec<Result<(usize, f64, f64)>> = std::thread::scope(|sc| {
+        let hs: Vec<_> = units
+            .iter()
+            .map(|&n| sc.spawn(move || more_units_lift(n)))
+            .collect();
+        hs.into_iter()
+            .map(|h| {
+                h.join().unwrap_or_else(|_| {
+                    Err(ReportError::invalid(
+                        "lift thread",
+                        "models::lift::run_lift",
+                        "panicked",
+                    ))
+                })
+            })
+            .collect()
+    });
+    let unit_rows: Vec<(usize, f64, f64)> = unit_rows.into_iter().collect::<Result<_>>()?;
+    let prefill_rows: Vec<Result<PrefillRow>> = std::thread::scope(|sc| {
+        let hs: Vec<_> = [4.54, 6.80, 9.07]
+            .into_iter()
+            .map(|m| sc.spawn(move || prefill_lift(m)))
+            .collect();
+        hs.into_iter()
+            .map(|h| {
+                h.join().unwrap_or_else(|_| {
+                    Err(ReportError::invalid(
+                        "lift thread",
+                        "models::lift::run_lift",
+                        "panicked",
+                    ))
+                })
+            })
+            .collect()
+    });
+    let prefill_rows: Vec<PrefillRow> = prefill_rows.into_iter().collect::<Result<_>>()?;
+    Figure::new(
+        "More motor units, closed loop (models::lift): n units of 2 fibers, loads x n/3",
+        "motor units n",
+    )
+    .panel(
+        Panel::new("average lift efficiency (%)")
+            .series(
+                Series::line(
+                    "VR, closed loop",
+                    unit_rows.iter().map(|r| (r.0 as f64, 100.0 * r.1)),
+                )
+                .color(1),
+            )
+            .series(
+                Series::line(
+                    "SEM, closed loop",
+                    unit_rows.iter().map(|r| (r.0 as f64, 100.0 * r.2)),
+                )
+                .color(0),
+            )
+            .series(Series::dashed("Eq 2.6", eq.iter().copied()).color(2))
+            .legend(Legend::LowerRight),
+    )
+    .save_png(&figures.join("beyond_motor_units_closed_loop.png"))?;
+    let ut = unit_rows
+        .iter()
+        .map(|(n, v, x)| format!("n = {n}: VR {:.0} %, SEM {:.0} %", 100.0 * v, 100.0 * x))
+        .collect::<Vec<_>>()
+        .join("; ");
+    s.figure(
+        "beyond_motor_units_closed_loop.png",
+        "More motor units in closed loop: bundles of n units of two fibers, the rig's loads scaled by n/3, ideal 827 kPa rail",
+        format!(
+            "Closed-loop lifts of the models crate's built-in arm (`models::lift::run_lift`, \
+             every valve with the tuned SEM's gain per fiber, 2 measured cycles per load, \
+             loads 2.27/4.54/6.80 kg x n/3): {ut}. Eq 2.6 (throttling only) rises \
+             monotonically; the closed loop gains less, because each extra level adds \
+             shifts, buckled units to fill and transduction losses Eq 2.6 leaves out."
+        ),
+    );
+    let pt = prefill_rows
+        .iter()
+        .map(|r| {
+            format!(
+                "{:.2} kg: efficiency {:.0} % -> {:.0} %, RMS error {:.2} -> {:.2} deg, upshift lag {:.2} -> {:.2} s",
+                r.load,
+                100.0 * r.plain.efficiency,
+                100.0 * r.prefilled.efficiency,
+                r.plain.rms_error.to_degrees(),
+                r.prefilled.rms_error.to_degrees(),
+                r.plain.upshift_lag,
+                r.prefilled.upshift_lag
+            )
+        })
+        .collect::<Vec<_>>()
+        .join("; ");
+    let count = |f: &dyn Fn(&PrefillRow) -> bool| prefill_rows.iter().filter(|r| f(r)).count();
+    Figure::new(
+        "Pre-filling the next motor unit (models::lift, 4.54-9.07 kg)",
+        "load (kg)",
+    )
+    .panel(
+        Panel::new("upshift lag (s)")
+            .series(
+                Series::points(
+                    "orderly thresholds",
+                    prefill_rows.iter().map(|r| (r.load, r.plain.upshift_lag)),
+                )
+                .color(0),
+            )
+            .series(
+                Series::points(
+                    "pre-fill at 70 % of P_S",
+                    prefill_rows
+                        .iter()
+                        .map(|r| (r.load, r.prefilled.upshift_lag)),
+                )
+                .color(1),
+            ),
+    )
+    .panel(
+        Panel::new("RMS error (deg)")
+            .series(
+                Series::points(
+                    "orderly thresholds",
+                    prefill_rows
+                        .iter()
+                        .map(|r| (r.load, r.plain.rms_error.to_degrees())),
+                )
+                .color(0),
+            )
+            .series(
+                Series::points(
+                    "pre-fill at 70 % of P_S",
+                    prefill_rows
+                        .iter()
+                        .map(|r| (r.load, r.prefilled.rms_error.to_degrees())),
+                )
+                .color(1),
+            ),
+    )
+    .save_png(&figures.join("beyond_prefill.png"))?;
+    s.figure(
+        "beyond_prefill.png",
+        "Pre-filling the next motor unit before an upshift (future direction 4)",
+        format!(
+            "Variable recruitment with and without pre-filling the next unit once the active \
+             units pass 70 % of P_S (`RecruitmentThresholds::with_prefill(0.7)`), built-in \
+             arm, five measured cycles: {pt}. The upshift lag is the time from an upshift \
+             until every fiber of the recruited unit is taut; a pre-filled unit is already \
+             straight when it is recruited, so the lag the thesis blames on filling a \
+             buckled unit (sec 2.6.1) shrinks at {} of {} loads. The price: efficiency \
+             falls at {} of them (the pre-filled unit is filled from the rail before it \
+             does work, and a pre-fill that is not followed by an upshift is spent), and \
+             the RMS error rises at {}.",
+            count(&|r| r.prefilled.upshift_lag < r.plain.upshift_lag),
+            prefill_rows.len(),
+            count(&|r| r.prefilled.efficiency < r.plain.efficiency),
+            count(&|r| r.prefilled.rms_error > r.plain.rms_error)
+        ),
+    );
+
     // load-sensing supply, through the testbed
     let mut pts = [Vec::new(), Vec::new(), Vec::new(), Vec::new()];
     let mut lines = Vec::new();
     let mut gain = [0.0f64; 2];
+    let mut rms = [0.0f64; 2];
     for (l, m) in LOADS {
         let mut row = format!("{l} kg:");
         for (k, kind) in ["sem", "vr"].iter().enumerate() {
@@ -116,6 +318,9 @@ pub fn beyond(figures: &Path, runs: &[Run]) -> Result<Section> {
                 ls.summary.efficiency.unwrap_or(0.0),
             );
             gain[k] += 100.0 * (b - a) / LOADS.len() as f64;
+            rms[k] += (ls.summary.rms_tracking_error_deg.unwrap_or(f64::NAN)
+                - fixed.summary.rms_tracking_error_deg.unwrap_or(f64::NAN))
+                / LOADS.len() as f64;
             pts[2 * k].push((m, 100.0 * a));
             pts[2 * k + 1].push((m, 100.0 * b));
             row.push_str(&format!(
@@ -148,18 +353,21 @@ pub fn beyond(figures: &Path, runs: &[Run]) -> Result<Section> {
                 "{}. The pump holds the rail a margin above the highest unit pressure, so \
                  the throttling loss P_S - P_u that variable recruitment attacks shrinks for \
                  both schemes: on average over the loads SEM gains {:+.0} points and VR \
-                 {:+.0} points. With the rail following the load, the pressure margin left \
-                 for the valves is smaller, which shows in the tracking error.",
+                 {:+.0} points. With the rail following the load the valves have a smaller \
+                 pressure drop to work with; the mean RMS tracking error changes by \
+                 {:+.2} deg for SEM and {:+.2} deg for VR.",
                 lines.join("; "),
                 gain[0],
-                gain[1]
+                gain[1],
+                rms[0],
+                rms[1]
             ),
         );
     }
     s.intro.push_str(
-        " Pre-filling the next motor unit before an upshift needs a recruitment-state-machine \
-         option the models crate does not have on this branch (helper B's branch \
-         b-recruitment adds it); it is not run here.",
+        " More motor units and pre-filling run closed loop in the models crate \
+         (`models::lift`, the FMU's built-in arm: the testbed rig has six fibers and the \
+         FMU exposes no pre-fill option); the load-sensing supply runs through the testbed.",
     );
     Ok(s)
 }

@@ -166,7 +166,7 @@ impl Report {
                 all(&self.chapter1.efficiency_rises_with_pressure),
             ),
             (
-                "hydraulic beats pneumatic (ch 1, every bladder and pressure)",
+                "hydraulic beats pneumatic (ch 1, every bladder, wherever it does work)",
                 all(&self.chapter1.hydraulic_beats_pneumatic),
             ),
             (

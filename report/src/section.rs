@@ -76,3 +76,27 @@ impl Section {
 pub fn yes_no(b: bool) -> &'static str {
     if b { "yes" } else { "no" }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::band::Stated;
+
+    #[test]
+    fn markdown_links_figures_and_appends_the_table() {
+        let mut s = Section::new("Chapter X", "intro");
+        s.figure("a.png", "Fig 1", "agrees");
+        s.figure("runs/r/tracking.png", "Fig 2", "lags");
+        s.rows
+            .push(Row::new("q", "Fig 1", Stated::Plain(1.0), "s", Some(1.05)));
+        let md = s.markdown();
+        assert!(md.starts_with("## Chapter X\n\nintro"));
+        assert!(md.contains("![Fig 1](figures/a.png)") && md.contains("*Fig 1.* agrees"));
+        assert!(md.contains("![Fig 2](runs/r/tracking.png)"));
+        assert!(
+            md.contains("| q | Fig 1 | 1.00 s | [0.90, 1.10] | 1.05 | +0.05 | yes |"),
+            "{md}"
+        );
+        assert_eq!(yes_no(false), "no");
+    }
+}
