@@ -71,7 +71,8 @@ pub fn chapter2(figures: &Path, runs: &[Run]) -> Result<(Section, Chapter2Claims
          (`operating_efficiency`, `RecruitmentStudy` on the calibrated silicone bundle fiber). \
          The arm lifts are the testbed scenarios `ch2_lift_<load>kg_{sem,vr}`: the rapier rig \
          co-simulating the `HydraulicMuscleBundle` FMU, 1/4 Hz sine -25..+5 deg, 827 kPa, \
-         two warm-up cycles then the measured cycles (run folders under `runs/`).",
+         two warm-up cycles then the measured cycles (run folders under `runs/`). Not covered \
+         here: the force-strain curves at the equivalent pressures (Fig 2.7, 2.9).",
     );
 
     // Fig 2.4: Eq 2.6 vs n

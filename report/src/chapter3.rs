@@ -176,7 +176,12 @@ pub fn chapter3(
          ones) and `ch3_step_<controller>` (Eq 3.9). Magnitude and phase come from \
          least-squares sine fits of angle and reference at the reference frequency \
          (testbed `SineResponse`); Table 3.2's metrics are computed here from the time \
-         series in the thesis's definitions (0 -> 100 % rise, 5 % settling).",
+         series in the thesis's definitions (0 -> 100 % rise, 5 % settling). Not covered \
+         here: the identification of Fig 3.6 (volume vs angle, fitted braid angle 29.7 deg) \
+         and Fig 3.7 (flow gain vs supply pressure, c_v): the models crate fits them \
+         (`identification::braid_angle_from_arm_angle`, `flow_coefficient`, tested in \
+         `models/tests/identification.rs`), but the testbed records no unit volume or \
+         valve flow gain to fit them from a run.",
     );
     let mut bode: [Bode; 3] = Default::default();
     for (c, (suffix, _)) in CONTROLLERS.iter().enumerate() {

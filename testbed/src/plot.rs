@@ -314,9 +314,28 @@ impl Figure {
                         .map_err(|e| de(&e))?,
                 };
                 if !s.label.is_empty() {
-                    anno.label(s.label.as_str()).legend(move |(x, y)| {
-                        PathElement::new(vec![(x, y), (x + 22, y)], color.stroke_width(3))
-                    });
+                    let anno = anno.label(s.label.as_str());
+                    // the legend glyph shows the mark: solid, dashed or a dot
+                    match s.mark {
+                        Mark::Dashed => {
+                            anno.legend(move |(x, y)| {
+                                EmptyElement::at((x, y))
+                                    + PathElement::new(vec![(0, 0), (8, 0)], color.stroke_width(3))
+                                    + PathElement::new(
+                                        vec![(14, 0), (22, 0)],
+                                        color.stroke_width(3),
+                                    )
+                            });
+                        }
+                        Mark::Points => {
+                            anno.legend(move |(x, y)| Circle::new((x + 11, y), 4, color.filled()));
+                        }
+                        Mark::Line | Mark::Step => {
+                            anno.legend(move |(x, y)| {
+                                PathElement::new(vec![(x, y), (x + 22, y)], color.stroke_width(3))
+                            });
+                        }
+                    }
                 }
             }
             if panel.series.iter().any(|s| !s.label.is_empty()) {
