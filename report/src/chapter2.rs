@@ -72,7 +72,8 @@ pub fn chapter2(figures: &Path, runs: &[Run]) -> Result<(Section, Chapter2Claims
          The arm lifts are the testbed scenarios `ch2_lift_<load>kg_{sem,vr}`: the rapier rig \
          co-simulating the `HydraulicMuscleBundle` FMU, 1/4 Hz sine -25..+5 deg, 827 kPa, \
          two warm-up cycles then the measured cycles (run folders under `runs/`). Not covered \
-         here: the force-strain curves at the equivalent pressures (Fig 2.7, 2.9).",
+         here: the measured scatter of Fig 2.8 and 2.9 (the fits of the semi-empirical \
+         model are the calibration, tested in `models/tests/silicone_bundle_statics.rs`).",
     );
 
     // Fig 2.4: Eq 2.6 vs n
@@ -133,6 +134,63 @@ pub fn chapter2(figures: &Path, runs: &[Run]) -> Result<(Section, Chapter2Claims
              blocked force scales with the number of active motor units, as in Fig 2.5: a \
              level adds parallel fibers, it does not change the strain range.",
             100.0 * top
+        ),
+    );
+
+    // Fig 2.7: each level at the pressure the ideal model says gives RL1's force
+    let mut eqp = Vec::new();
+    let mut fig27 = Figure::new(
+        "Fig 2.7: force-strain of each level at the ideal 'equivalent' pressures P/i",
+        "strain (%)",
+    );
+    for p1 in [psi(140.0), psi(70.0)] {
+        let mut panel = Panel::new(format!("tension (N), RL1 at {:.0} kPa", p1 / 1e3));
+        let mut blocked = Vec::new();
+        let mut free = Vec::new();
+        for level in 1..=3 {
+            let p = p1 / level as f64;
+            let e_free = st.free_strain(p);
+            blocked.push(st.tension(level, p, 0.0, ForceBranch::Contraction));
+            free.push(e_free);
+            panel = panel.series(Series::line(
+                format!("RL{level} at {:.0} kPa", p / 1e3),
+                (0..=50).map(|k| {
+                    let e = e_free * k as f64 / 50.0;
+                    (100.0 * e, st.tension(level, p, e, ForceBranch::Contraction))
+                }),
+            ));
+        }
+        eqp.push((p1, blocked, free));
+        fig27 = fig27.panel(panel);
+    }
+    fig27.save_png(&figures.join("fig2_7_equivalent.png"))?;
+    let eq_text = eqp
+        .iter()
+        .map(|(p1, b, e)| {
+            format!(
+                "RL1 at {:.0} kPa: blocked force RL2/RL1 {:.2}, RL3/RL1 {:.2}; free strain \
+                 {:.1} / {:.1} / {:.1} %",
+                p1 / 1e3,
+                b[1] / b[0],
+                b[2] / b[0],
+                100.0 * e[0],
+                100.0 * e[1],
+                100.0 * e[2]
+            )
+        })
+        .collect::<Vec<_>>()
+        .join("; ");
+    s.figure(
+        "fig2_7_equivalent.png",
+        "Fig 2.7: each recruitment level at the pressure the ideal model predicts for equal force (RL i at P/i)",
+        format!(
+            "The two cases use RL1 at 965 kPa and at 483 kPa (pressures of Fig 2.5 and \
+             Fig 2.8; the text of the thesis does not give Fig 2.7's). {eq_text}. As the \
+             thesis observes, the ideal proportionality holds at the blocked force (ratios above) \
+             and fails near free strain: the higher levels run at lower pressure, where the \
+             bladder's activation pressure and the nonlinear strain dependence (Eq 2.15) \
+             cut the free strain. The semi-empirical model is the calibrated one, so this \
+             reproduces the thesis's explanation rather than its measured scatter."
         ),
     );
 
