@@ -55,10 +55,11 @@ impl Stated {
         }
     }
 
-    /// Whether `ours` falls inside the band (a non-finite value never does).
+    /// Whether `ours` falls inside the band (NaN never does; an infinite value only
+    /// inside a band open on that side, e.g. a bandwidth above the tested range).
     pub fn accepts(self, ours: f64) -> bool {
         let (lo, hi) = self.band();
-        ours.is_finite() && ours >= lo && ours <= hi
+        !ours.is_nan() && ours >= lo && ours <= hi
     }
 
     /// The thesis's wording of the value, with `unit`.
@@ -236,6 +237,15 @@ mod tests {
         assert!(Stated::Range(0.3, 0.2).accepts(0.25) && !Stated::Range(0.2, 0.3).accepts(0.31));
         assert_eq!(Stated::Range(0.2, 0.3).nominal(), 0.25);
         assert!(!Stated::Plain(1.0).accepts(f64::NAN));
+    }
+
+    #[test]
+    fn an_infinite_bandwidth_is_inside_an_open_bound_only() {
+        // regression: "> 1 Hz" rejected a bandwidth with no -3 dB crossing (inf)
+        assert!(Stated::Above(1.0).accepts(f64::INFINITY));
+        assert!(!Stated::About(0.375).accepts(f64::INFINITY));
+        assert!(!Stated::Below(1.0).accepts(f64::INFINITY));
+        assert!(!Stated::Plain(1.0).accepts(f64::NEG_INFINITY));
     }
 
     #[test]
