@@ -24,7 +24,9 @@ use hydromuscle_models::force::{ForceCorrection, ForceLaw, StrainCorrection};
 use hydromuscle_models::recruitment::{RecruitmentParams, RecruitmentThresholds};
 use hydromuscle_models::reference::{ReferenceParams, SineReference, SmoothStepReference};
 use hydromuscle_models::supply::SupplyModel;
-use hydromuscle_models::system::{ExternalInputs, PlantMode, System, SystemOutputs, SystemParams};
+use hydromuscle_models::system::{
+    ControllerKind, ExternalInputs, PlantMode, System, SystemOutputs, SystemParams,
+};
 use serde::{Deserialize, Serialize};
 
 use crate::variables::{Causality, Value, VarType, Variability, Variable, VariableTable};
@@ -76,6 +78,19 @@ display units bar, psi, deg, mm, lbf are declared. Errors (NaN, out-of-range val
 parameters set after initialisation, wrong call order) are logged under
 <code>logStatusError</code> naming the variable; recruitment shifts under
 <code>logEvents</code>.</p>"#;
+
+/// Where the controller's gains come from (`controller.gain_source`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum GainSource {
+    /// The `controller.level[i].*` parameters.
+    Parameters = 0,
+    /// The rig preset's chapter 2 lift tuning for `arm.load_mass` (nearest tuned load)
+    /// and the recruitment mode: the SEM's set, one set per level, or the fixed level's.
+    Chapter2Lift = 1,
+    /// The rig preset's chapter 3 tuning (SEM at 7.6 bar, 4.54 kg) for `controller.mode`,
+    /// with the feedforward and inner gain derived from this bundle and arm.
+    Chapter3 = 2,
+}
 
 /// Per-level controller gains.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -261,6 +276,10 @@ pub struct FmuParams {
     pub prefill_pressure: f64,
     /// Controller mode (0 PI, 1 PI+FF, 2 PI-P+FF).
     pub controller_mode: i32,
+    /// Where the gains come from: 0 the `controller.level[i].*` parameters, 1 the rig
+    /// preset's chapter 2 lift tuning for this load and recruitment, 2 the rig preset's
+    /// chapter 3 tuning for this controller mode ([`GainSource`]).
+    pub gain_source: i32,
     /// Per-level PI kp, V/rad.
     pub pi_kp: [f64; MAX_UNITS],
     /// Per-level PI ki, V/(rad s).
@@ -406,6 +425,7 @@ impl Default for FmuParams {
             prefill_threshold: 0.0,
             prefill_pressure: hydromuscle_models::recruitment::DEFAULT_PREFILL_PRESSURE,
             controller_mode: 0,
+            gain_source: GainSource::Parameters as i32,
             pi_kp: std::array::from_fn(|i| level(i).kp),
             pi_ki: std::array::from_fn(|i| level(i).ki),
             outer_kp: [outer.kp; MAX_UNITS],
@@ -526,8 +546,40 @@ impl FmuParams {
         Ok(a)
     }
 
-    /// The controller from the mode and the per-level gains.
-    pub fn controller(&self) -> ControllerParams {
+    /// The controller from the mode and the gain source: the per-level gain parameters,
+    /// or the rig preset's tuning for this configuration (`controller.gain_source`).
+    pub fn controller(&self, recruitment: &RecruitmentParams) -> Result<ControllerParams> {
+        match self.gain_source {
+            0 => Ok(self.controller_from_parameters()),
+            1 => {
+                if self.controller_mode != 0 {
+                    return Err(error::out_of_range(
+                        "controller.gain_source",
+                        1.0,
+                        "1 (chapter 2 lift tuning) has PI gains only: needs controller.mode = 0",
+                    ));
+                }
+                Ok(ControllerParams::Pi {
+                    gains: rig_gains::chapter2_pi(self.load_mass, recruitment)?,
+                })
+            }
+            2 => {
+                let kind = match self.controller_mode {
+                    0 => ControllerKind::Pi,
+                    1 => ControllerKind::PiFeedforward,
+                    _ => ControllerKind::PiPFeedforward,
+                };
+                rig_gains::chapter3_controller(kind, &self.bundle()?, &self.arm()?)
+            }
+            g => Err(error::out_of_range(
+                "controller.gain_source",
+                g as f64,
+                "must be 0 (parameters), 1 (chapter 2 lift tuning) or 2 (chapter 3 tuning)",
+            )),
+        }
+    }
+
+    fn controller_from_parameters(&self) -> ControllerParams {
         let n = self.levels();
         let pi = GainTable::per_level(
             (0..n)
@@ -630,11 +682,12 @@ impl FmuParams {
                 }
             }
         };
+        let controller = self.controller(&recruitment)?;
         Ok(SystemParams {
             bundle: self.bundle()?,
             arm: self.arm()?,
             recruitment,
-            controller: self.controller(),
+            controller,
             reference: self.reference(),
             plant: if self.plant_mode == 0 {
                 PlantMode::External
@@ -1062,6 +1115,15 @@ fn build_table() -> VariableTable {
             Some(0.0),
             Some(2.0),
             "0 PI (sec 3.3.1), 1 PI + feedforward (Eq 3.7), 2 cascaded PI-P + feedforward (sec 3.3.3)",
+        ),
+        (
+            "controller.gain_source",
+            Fixed,
+            "1",
+            ip!(gain_source),
+            Some(0.0),
+            Some(2.0),
+            "0 the controller.level[i] gains, 1 the rig preset's chapter 2 lift tuning for arm.load_mass and the recruitment mode (Tyreus-Luyben, sec 2.5.2-2.5.3), 2 the rig preset's chapter 3 tuning for controller.mode (sec 3.3)",
         ),
         (
             "controller.period",
@@ -1712,7 +1774,8 @@ impl HmbModel {
             let p = self.params.clone();
             if let Some(s) = self.system.as_mut() {
                 s.set_reference(p.reference())?;
-                s.set_controller(p.controller(), true)?;
+                let c = p.controller(&s.params().recruitment)?;
+                s.set_controller(c, true)?;
             }
             self.params_dirty = false;
         }
