@@ -50,6 +50,16 @@ pub enum TestbedError {
         /// What is wrong.
         message: String,
     },
+    /// A run folder's frame log (`frames.csv`) is missing or malformed.
+    #[error("frame log {path}{}: {message}", line.map(|l| format!(" line {l}")).unwrap_or_default())]
+    Recording {
+        /// The frame log (or the run folder that lacks it).
+        path: PathBuf,
+        /// The 1-based line at fault, if one.
+        line: Option<usize>,
+        /// What is wrong.
+        message: String,
+    },
     /// A muscle driver failed (an FMU error, a driver that saw bad input).
     #[error("muscle driver: {0}")]
     Driver(String),

@@ -2,6 +2,9 @@
 //!
 //! - `bench`: steps per second of the full rig (six fibers, constant tensions, buckled
 //!   shapes of the slack fibers), headless on one core;
+//! - `run`: scenario files to run folders (timeseries.csv, summary.json, frames.csv), with
+//!   `--video` rendered while they run;
+//! - `render`: a run folder rendered afterwards from its frames.csv;
 //! - `hold`: the equilibrium tension at each thesis load and angle against m g L / R.
 
 use clap::{Parser, Subcommand};
@@ -75,6 +78,37 @@ enum Command {
         frames_dir: Option<std::path::PathBuf>,
         /// Simulated time between PNG snapshots, s (default folder: the run folder's
         /// `frames/`).
+        #[arg(long)]
+        png_every: Option<f64>,
+    },
+    /// Render a finished run afterwards from its run folder (its frames.csv).
+    Render {
+        /// The run folder (`<out>/<scenario name>`).
+        run: std::path::PathBuf,
+        /// Write an H.264 MP4 here (default, without --png-every or --frames-dir:
+        /// `<run>/video.mp4`).
+        #[arg(long)]
+        video: Option<std::path::PathBuf>,
+        /// Video frames per second of simulated time (the run records 60: use 60 or a
+        /// divisor for the live run's exact instants).
+        #[arg(long, default_value_t = 30.0)]
+        fps: f64,
+        /// Frame width, pixels.
+        #[arg(long, default_value_t = 1280)]
+        width: u32,
+        /// Frame height, pixels.
+        #[arg(long, default_value_t = 720)]
+        height: u32,
+        /// Anti-aliasing samples, 1 or 4.
+        #[arg(long, default_value_t = 4)]
+        msaa: u32,
+        /// Camera: side, bundle or orbit.
+        #[arg(long, default_value = "side")]
+        camera: String,
+        /// Write PNG frames into this folder (every frame, or every --png-every s).
+        #[arg(long)]
+        frames_dir: Option<std::path::PathBuf>,
+        /// Simulated time between PNG snapshots, s (default folder: `<run>/frames/`).
         #[arg(long)]
         png_every: Option<f64>,
     },
@@ -339,6 +373,44 @@ fn run_video(
     Ok(())
 }
 
+/// Renders a run folder afterwards and prints the render figures.
+fn render(run: &std::path::Path, mut options: VideoOptions) -> Result<()> {
+    if options.video.is_none() && options.frames_dir.is_none() && options.png_every.is_none() {
+        options.video = Some(run.join("video.mp4"));
+    }
+    let v = hydromuscle_testbed::replay::render_run(run, options)?;
+    print_video(&v);
+    Ok(())
+}
+
+fn print_video(v: &hydromuscle_testbed::video::VideoSummary) {
+    println!(
+        "video: {} frames {}x{} MSAA {} on {}: {:.1} s wall, {:.1} frames/s, render {:.1} \
+         ms/frame, encoder hand-off and PNGs {:.1} ms/frame",
+        v.frames,
+        v.width,
+        v.height,
+        v.msaa,
+        v.adapter,
+        v.wall_s,
+        v.pipeline_fps,
+        1e3 * v.render_s / v.frames.max(1) as f64,
+        1e3 * v.output_s / v.frames.max(1) as f64,
+    );
+    if let Some(p) = &v.video {
+        println!(
+            "  {}: {} frames, {:.2} s, {:.1} MB",
+            p.display(),
+            v.video_frames,
+            v.video_duration_s,
+            v.video_bytes as f64 / 1e6
+        );
+    }
+    if let Some(first) = v.pngs.first() {
+        println!("  {} PNG frames, first {}", v.pngs.len(), first.display());
+    }
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
@@ -380,6 +452,31 @@ fn main() -> ExitCode {
                 run_set(&scenarios, &out, jobs)
             }
         }
+        Command::Render {
+            run,
+            video,
+            fps,
+            width,
+            height,
+            msaa,
+            camera,
+            frames_dir,
+            png_every,
+        } => camera.parse().and_then(|camera| {
+            render(
+                &run,
+                VideoOptions {
+                    video,
+                    fps,
+                    width,
+                    height,
+                    msaa,
+                    camera,
+                    frames_dir,
+                    png_every,
+                },
+            )
+        }),
         Command::List { dir } => scenario::list(&dir).map(|files| {
             for f in files {
                 match scenario::Scenario::from_file(&f) {

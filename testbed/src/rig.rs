@@ -572,6 +572,12 @@ impl Rig {
     /// Puts the arm at `theta` rad moving at `rate` rad/s, the carriage at R sin theta
     /// (the yoke closed), and clears the other velocities.
     pub fn set_arm_state(&mut self, theta: f64, rate: f64) -> Result<()> {
+        self.set_coordinates(theta, rate, None)
+    }
+
+    /// The arm at `theta` moving at `rate`, the carriage at `carriage` (default
+    /// R sin theta) moving with the yoke.
+    fn set_coordinates(&mut self, theta: f64, rate: f64, carriage: Option<f64>) -> Result<()> {
         finite("theta", theta)?;
         finite("rate", rate)?;
         let d = self.elbow_dynamics;
@@ -589,7 +595,7 @@ impl Rig {
         let (_, elbow_dof) = self.dof(self.elbow);
         let (_, carriage_dof) = self.dof(self.carriage);
         let d_theta = theta - self.arm_angle();
-        let d_q = r * theta.sin() - self.carriage_position();
+        let d_q = carriage.unwrap_or(r * theta.sin()) - self.carriage_position();
         let (mb, _) = self
             .world
             .multibody_joints
@@ -609,6 +615,28 @@ impl Rig {
         mb.update_rigid_bodies(&mut self.world.bodies, false);
         self.sync_colliders();
         Ok(())
+    }
+
+    /// Puts the rig in the pose of elbow angle `theta` (rad) and carriage coordinate
+    /// `carriage` (m, as [`Rig::carriage_position`] reports it), at rest: the pose a run
+    /// recorded, for rendering it afterwards. Every body follows from these two
+    /// coordinates of the URDF tree (the other joints are fixed).
+    pub fn set_pose(&mut self, theta: f64, carriage: f64) -> Result<()> {
+        finite("carriage", carriage)?;
+        let c = self.carriage_dynamics;
+        // the yoke may stretch the guide a little past its limits in a hard stop
+        let slack = 0.01 * (c.upper - c.lower).abs().max(1e-3);
+        if carriage < c.lower - slack || carriage > c.upper + slack {
+            return Err(TestbedError::invalid(
+                "carriage",
+                carriage,
+                format!(
+                    "must lie within the carriage limits [{}, {}] m",
+                    c.lower, c.upper
+                ),
+            ));
+        }
+        self.set_coordinates(theta, 0.0, Some(carriage))
     }
 
     /// Moves every attached collider to its body's pose (rapier does it only while stepping),

@@ -1,5 +1,6 @@
 //! Scenarios: one TOML file per experiment (load, initial pose, duration, step, driver) and
-//! a run that writes a folder with `timeseries.csv` and `summary.json`.
+//! a run that writes a folder with `timeseries.csv`, `summary.json` and the frame log
+//! `frames.csv` a render afterwards reads ([`crate::frames`]).
 //!
 //! ```toml
 //! name = "ch2_lift_4.54kg_sem"
@@ -515,6 +516,19 @@ impl Scenario {
         let (mut work_all, mut fluid_all) = (0.0, 0.0);
         let mut levels: Vec<usize> = Vec::new();
         let (mut win_t, mut win_angle, mut win_ref) = (Vec::new(), Vec::new(), Vec::new());
+        // frames.csv: what a render of this run afterwards needs (crate::replay)
+        let mut frame_log = crate::frames::FrameLog::create(
+            dir,
+            crate::frames::FrameLogMeta {
+                name: self.name.clone(),
+                load_mass: self.load_mass,
+                dt,
+                initial_angle: self.initial_angle_deg.to_radians(),
+                supply_pressure: self.supply_pressure(),
+                fps: crate::frames::RECORD_FPS,
+                fibers: n,
+            },
+        )?;
         let start = std::time::Instant::now();
         for k in 0..steps {
             tb.step()?;
@@ -536,18 +550,20 @@ impl Scenario {
             if let (Some(p), Some(q)) = (i_ps, i_qs) {
                 fluid_all += values[p] * values[q] * dt;
             }
+            let view = StepView {
+                name: &self.name,
+                time: tb.time(),
+                rig: r,
+                chords: tb.chords(),
+                outputs: tb.outputs(),
+                channels: &channels,
+                values: &values,
+                work_so_far: work_all,
+                fluid_energy_so_far: fluid_all,
+            };
+            frame_log.after_step(&view)?;
             if let Some(obs) = observer.as_deref_mut() {
-                obs.after_step(&StepView {
-                    name: &self.name,
-                    time: tb.time(),
-                    rig: r,
-                    chords: tb.chords(),
-                    outputs: tb.outputs(),
-                    channels: &channels,
-                    values: &values,
-                    work_so_far: work_all,
-                    fluid_energy_so_far: fluid_all,
-                })?;
+                obs.after_step(&view)?;
             }
             if tb.time() > self.measure_from + 0.5 * dt {
                 measured += 1;
@@ -592,6 +608,7 @@ impl Scenario {
             }
         }
         csv.flush().map_err(io)?;
+        frame_log.finish()?;
         let wall = start.elapsed().as_secs_f64();
         let has_fluid = i_ps.is_some() && i_qs.is_some();
         let summary = RunSummary {

@@ -134,6 +134,7 @@ pub struct VideoRecorder {
     started: Instant,
     render: Duration,
     output: Duration,
+    chords: Vec<crate::rig::Chord>,
 }
 
 fn io(path: &Path) -> impl FnOnce(std::io::Error) -> TestbedError + '_ {
@@ -190,6 +191,7 @@ impl VideoRecorder {
             started: Instant::now(),
             render: Duration::ZERO,
             output: Duration::ZERO,
+            chords: Vec::new(),
         })
     }
 
@@ -278,21 +280,20 @@ pub fn frame_info(view: &StepView<'_>, units: usize) -> FrameInfo {
     }
 }
 
-impl RunObserver for VideoRecorder {
-    fn after_step(&mut self, view: &StepView<'_>) -> Result<()> {
-        // frame k shows the state at t = k / fps (the step that reaches it)
-        let half_step = 0.5 * view.rig.dt();
-        if view.time + half_step < self.next_frame {
-            return Ok(());
-        }
+impl VideoRecorder {
+    /// Renders one frame of the rig in its present pose and hands it to the MP4 and the
+    /// PNG folder (a PNG when one is due at `info.time`): the frame clock's work, shared
+    /// by a live run and a render from a run folder ([`crate::replay`]).
+    pub fn push_frame(
+        &mut self,
+        rig: &Rig,
+        chords: &[crate::rig::Chord],
+        outputs: &[crate::driver::FiberOutput],
+        info: &FrameInfo,
+    ) -> Result<()> {
+        let half_step = 0.5 * rig.dt();
         let t0 = Instant::now();
-        let bundle = &view.rig.sidecar().bundle;
-        let units = view
-            .rig
-            .fiber_count()
-            .div_ceil(bundle.fibers_per_unit.max(1));
-        let info = frame_info(view, units);
-        self.render_frame(view.rig, view.chords, view.outputs, &info)?;
+        self.render_frame(rig, chords, outputs, info)?;
         let t1 = Instant::now();
         self.render += t1 - t0;
         if let Some(w) = &mut self.writer {
@@ -301,14 +302,14 @@ impl RunObserver for VideoRecorder {
         if let Some(dir) = &self.options.frames_dir {
             let due = match self.options.png_every {
                 None => true,
-                Some(_) => view.time + half_step >= self.next_png,
+                Some(_) => info.time + half_step >= self.next_png,
             };
             if due {
                 let path = dir.join(format!("frame_{:05}.png", self.frames));
                 self.image.write_png(&path)?;
                 self.pngs.push(path);
                 if let Some(e) = self.options.png_every {
-                    while self.next_png <= view.time + half_step {
+                    while self.next_png <= info.time + half_step {
                         self.next_png += e;
                     }
                 }
@@ -318,5 +319,33 @@ impl RunObserver for VideoRecorder {
         self.frames += 1;
         self.next_frame = self.frames as f64 / self.options.fps;
         Ok(())
+    }
+
+    /// Frames rendered so far.
+    pub fn frames(&self) -> u64 {
+        self.frames
+    }
+}
+
+impl RunObserver for VideoRecorder {
+    fn after_step(&mut self, view: &StepView<'_>) -> Result<()> {
+        // frame k shows the state at t = k / fps (the step that reaches it)
+        let half_step = 0.5 * view.rig.dt();
+        if view.time + half_step < self.next_frame {
+            return Ok(());
+        }
+        let bundle = &view.rig.sidecar().bundle;
+        let units = view
+            .rig
+            .fiber_count()
+            .div_ceil(bundle.fibers_per_unit.max(1));
+        let info = frame_info(view, units);
+        // the fibers end where the caps are drawn: chords of the pose after the step (the
+        // view's are from its start), as a render from the run's frame log rebuilds them
+        let mut chords = std::mem::take(&mut self.chords);
+        view.rig.chords(&mut chords);
+        let result = self.push_frame(view.rig, &chords, view.outputs, &info);
+        self.chords = chords;
+        result
     }
 }
