@@ -412,6 +412,8 @@ fn print_video(v: &hydromuscle_testbed::video::VideoSummary) {
 }
 
 fn main() -> ExitCode {
+    // SAFETY: first thing in main, before any thread exists
+    unsafe { hydromuscle_render::prepare_runtime_dir() };
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Bench {

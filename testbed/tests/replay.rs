@@ -139,15 +139,23 @@ fn the_cli_renders_a_run_folder_and_names_a_missing_frame_log() {
     s.run(&dir).unwrap();
     let run_dir = dir.join(&s.name);
     let exe = env!("CARGO_BIN_EXE_hydromuscle-testbed");
+    // as on a headless machine without a session: no XDG_RUNTIME_DIR, every backend
+    // enumerated (the Vulkan probe made libwayland complain about the variable)
     let out = std::process::Command::new(exe)
         .arg("render")
         .arg(&run_dir)
         .args(["--width", "160", "--height", "120", "--msaa", "1"])
         .args(["--fps", "10", "--png-every", "0.1"])
+        .env_remove("XDG_RUNTIME_DIR")
+        .env_remove("WGPU_BACKEND")
         .output()
         .unwrap();
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success(), "render failed: {stderr}");
+    assert!(
+        !stderr.contains("XDG_RUNTIME_DIR"),
+        "the private runtime folder must silence Mesa's line: {stderr}"
+    );
     let pngs = std::fs::read_dir(run_dir.join("frames")).unwrap().count();
     // frames at 0, 0.1, 0.2, 0.3 s
     assert_eq!(pngs, 4, "{}", String::from_utf8_lossy(&out.stdout));

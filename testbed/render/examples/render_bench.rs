@@ -44,6 +44,8 @@ fn measure(
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
+    // SAFETY: first thing in main, before any thread exists
+    unsafe { hydromuscle_render::prepare_runtime_dir() };
     let n: usize = std::env::args()
         .nth(1)
         .map(|s| s.parse())

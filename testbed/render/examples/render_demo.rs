@@ -9,6 +9,8 @@ use std::time::Instant;
 use hydromuscle_render::{Camera, RenderSettings, Renderer, VideoSettings, VideoWriter, demo};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
+    // SAFETY: first thing in main, before any thread exists
+    unsafe { hydromuscle_render::prepare_runtime_dir() };
     let dir = std::path::PathBuf::from(
         std::env::args()
             .nth(1)

@@ -30,6 +30,7 @@ pub mod image;
 pub mod mesh;
 pub mod overlay;
 pub mod renderer;
+pub mod runtime_dir;
 pub mod scene;
 pub mod video;
 
@@ -38,6 +39,7 @@ pub use error::{RenderError, Result};
 pub use gpu::GpuContext;
 pub use image::Image;
 pub use renderer::{RenderSettings, RenderStats, Renderer};
+pub use runtime_dir::prepare_runtime_dir;
 pub use scene::{
     Body, Fiber, FiberColour, FiberRadius, Floor, Overlay, Pose, PressureScale, Scene, Shape, Srgb,
 };
