@@ -184,3 +184,60 @@ fn the_cli_renders_a_run_folder_and_names_a_missing_frame_log() {
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success() && stderr.contains("fps"), "{stderr}");
 }
+
+#[test]
+#[ignore = "needs the packaged archives (scripts/build-fmu.sh)"]
+fn a_lift_through_the_fmu_replays_with_its_pressures_and_overlay() {
+    let dir = out_dir("fmu_lift");
+    let mut s = Scenario::from_file(
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios/ch2_lift_4.54kg_vr.toml"),
+    )
+    .unwrap();
+    s.duration = 0.6;
+    s.measure_from = 0.0;
+    let fmu_dir = std::env::var_os("HYDROMUSCLE_FMU_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../build/fmu"));
+    if let DriverSpec::Fmu { archive, .. } = &mut s.driver {
+        *archive = fmu_dir.join("HydraulicMuscleBundle-fmi3.fmu");
+    }
+    let options = |sub: &str| VideoOptions {
+        fps: 30.0,
+        width: 480,
+        height: 270,
+        msaa: 4,
+        frames_dir: Some(dir.join(sub)),
+        png_every: Some(0.2),
+        ..VideoOptions::default()
+    };
+    let mut live = Keep {
+        rec: VideoRecorder::new(options("live"), s.supply_pressure()).unwrap(),
+        frames: Vec::new(),
+    };
+    s.run_observed(&dir, Some(&mut live)).unwrap();
+    let mut replay = Replay::open(&dir.join(&s.name)).unwrap();
+    let last = replay.run.frames.last().unwrap().clone();
+    // the FMU reports three unit pressures, the reference, the level and the supply power
+    assert_eq!(last.info.unit_pressures.len(), 3, "{last:?}");
+    assert!(last.info.reference.is_some() && last.info.recruitment_level.is_some());
+    assert!(last.info.supply_power.is_some());
+    assert!(
+        last.info.unit_pressures.iter().any(|&p| p > 1e5),
+        "{last:?}"
+    );
+    let picks = replay.run.frames_for(30.0).unwrap();
+    assert_eq!(picks.len(), live.frames.len());
+    let mut rec = VideoRecorder::new(options("replay"), s.supply_pressure()).unwrap();
+    for ((t, live_frame), i) in live.frames.iter().zip(picks) {
+        let (rig, chords, record) = replay.pose(i).unwrap();
+        assert_eq!(record.info.time, *t);
+        rec.push_frame(rig, chords, &record.outputs, &record.info)
+            .unwrap();
+        let (db, differ) = psnr(live_frame, rec.last_frame());
+        assert!(
+            db > 40.0,
+            "t = {t:.3} s: PSNR {db:.1} dB ({differ} pixels differ)"
+        );
+    }
+    rec.finish().unwrap();
+}
