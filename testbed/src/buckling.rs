@@ -99,6 +99,78 @@ fn mode_offset(u: f64) -> f64 {
     0.5 * (1.0 - (2.0 * std::f64::consts::PI * u).cos())
 }
 
+/// The first mode sampled at the N + 1 polyline parameters u_k = k / N: the offsets
+/// (1 - cos 2 pi u_k) / 2 and their differences, computed once per segment count (the
+/// shaper keeps one; the cosines were most of a shape's cost).
+#[derive(Clone, Debug, PartialEq)]
+struct ModeTable {
+    offsets: Vec<f64>,
+    dg: Vec<f64>,
+}
+
+impl ModeTable {
+    fn new(segments: usize) -> Self {
+        let ns = segments as f64;
+        let offsets: Vec<f64> = (0..=segments).map(|k| mode_offset(k as f64 / ns)).collect();
+        let dg = offsets.windows(2).map(|w| w[1] - w[0]).collect();
+        Self { offsets, dg }
+    }
+
+    fn segments(&self) -> usize {
+        self.dg.len()
+    }
+
+    /// Amplitude A whose polyline over chord `c` has length `own_length` (0 when c >= l).
+    fn amplitude(&self, c: f64, own_length: f64) -> f64 {
+        if own_length <= c {
+            return 0.0;
+        }
+        let h = c / self.segments() as f64;
+        // Newton on L(A) = sum sqrt(h^2 + A^2 dg^2) = l, from the small-amplitude estimate
+        // l - c = pi^2 A^2 / (4 c); L is convex and increasing, so Newton from either side
+        // converges monotonically after one step.
+        let mut amp = 2.0 / std::f64::consts::PI * (c * (own_length - c)).sqrt();
+        for _ in 0..60 {
+            let (mut l, mut dl) = (0.0, 0.0);
+            for g in &self.dg {
+                let s = (h * h + amp * amp * g * g).sqrt();
+                l += s;
+                dl += amp * g * g / s;
+            }
+            let step = (l - own_length) / dl.max(1e-12);
+            amp -= step;
+            amp = amp.max(0.0);
+            if step.abs() < 1e-13 * own_length {
+                break;
+            }
+        }
+        amp
+    }
+
+    /// Points a + u_k (b - a) + n A g(u_k), k = 0..=N.
+    fn points(&self, a: DVec3, b: DVec3, n: DVec3, amp: f64) -> Vec<DVec3> {
+        let chord = b - a;
+        let ns = self.segments() as f64;
+        self.offsets
+            .iter()
+            .enumerate()
+            .map(|(k, g)| a + chord * (k as f64 / ns) + n * (amp * g))
+            .collect()
+    }
+}
+
+fn checked_chord(a: DVec3, b: DVec3) -> Result<f64> {
+    let c = (b - a).length();
+    if c.is_nan() || c <= 1e-9 {
+        return Err(TestbedError::invalid(
+            "chord",
+            c,
+            "attachment points coincide",
+        ));
+    }
+    Ok(c)
+}
+
 /// Polyline of the first clamped-clamped mode from `a` to `b` bowed along unit `n`
 /// (perpendicular to b - a) whose own length is `own_length`; returns the points and A.
 /// A chord at least as long as `own_length` gives the straight chord (A = 0).
@@ -113,48 +185,10 @@ pub fn bowed_polyline(
     if segments < 4 {
         return Err(TestbedError::invalid("segments", segments, "must be >= 4"));
     }
-    let chord = b - a;
-    let c = chord.length();
-    if c.is_nan() || c <= 1e-9 {
-        return Err(TestbedError::invalid(
-            "chord",
-            c,
-            "attachment points coincide",
-        ));
-    }
-    let ns = segments as f64;
-    let dg: Vec<f64> = (0..segments)
-        .map(|k| mode_offset((k + 1) as f64 / ns) - mode_offset(k as f64 / ns))
-        .collect();
-    let h = c / ns;
-    let mut amp = 0.0;
-    if own_length > c {
-        // Newton on L(A) = sum sqrt(h^2 + A^2 dg^2) = l, from the small-amplitude estimate
-        // l - c = pi^2 A^2 / (4 c); L is convex and increasing, so Newton from either side
-        // converges monotonically after one step.
-        amp = 2.0 / std::f64::consts::PI * (c * (own_length - c)).sqrt();
-        for _ in 0..60 {
-            let (mut l, mut dl) = (0.0, 0.0);
-            for g in &dg {
-                let s = (h * h + amp * amp * g * g).sqrt();
-                l += s;
-                dl += amp * g * g / s;
-            }
-            let step = (l - own_length) / dl.max(1e-12);
-            amp -= step;
-            amp = amp.max(0.0);
-            if step.abs() < 1e-13 * own_length {
-                break;
-            }
-        }
-    }
-    let points = (0..=segments)
-        .map(|k| {
-            let u = k as f64 / ns;
-            a + chord * u + n * (amp * mode_offset(u))
-        })
-        .collect();
-    Ok((points, amp))
+    let c = checked_chord(a, b)?;
+    let table = ModeTable::new(segments);
+    let amp = table.amplitude(c, own_length);
+    Ok((table.points(a, b, n, amp), amp))
 }
 
 fn rotate_about(v: DVec3, axis: DVec3, angle: f64) -> DVec3 {
@@ -266,6 +300,7 @@ pub struct BundleShaper {
     rest_length: f64,
     rest_radius: f64,
     alpha0: f64,
+    table: ModeTable,
 }
 
 impl BundleShaper {
@@ -283,10 +318,11 @@ impl BundleShaper {
         crate::error::non_negative("max_plane_deg", params.max_plane_deg)?;
         let b = &rig.sidecar().bundle;
         Ok(Self {
-            params,
             rest_length: b.active_length,
             rest_radius: b.rest_radius,
             alpha0: b.rest_braid_angle_deg.to_radians(),
+            table: ModeTable::new(params.segments),
+            params,
         })
     }
 
@@ -350,13 +386,8 @@ impl BundleShaper {
             if !(o.slack && o.own_length > c.length) {
                 let radius =
                     braid_radius(c.length, self.rest_length, self.rest_radius, self.alpha0);
-                let (points, _) = bowed_polyline(
-                    c.upper,
-                    c.lower,
-                    c.length,
-                    any_perpendicular((c.lower - c.upper).normalize()),
-                    p.segments,
-                )?;
+                checked_chord(c.upper, c.lower)?;
+                let points = self.table.points(c.upper, c.lower, DVec3::ZERO, 0.0);
                 shapes[i] = Some(FiberShape {
                     points,
                     own_length: c.length,
@@ -389,14 +420,18 @@ impl BundleShaper {
                 self.rest_radius,
                 self.alpha0,
             );
+            positive(&format!("fiber[{i}] own length"), o.own_length)?;
+            // the amplitude depends on chord and own length only, not on the bow plane
+            let amplitude = self
+                .table
+                .amplitude(checked_chord(c.upper, c.lower)?, o.own_length);
             let steps = (p.max_plane_deg / p.plane_step_deg).floor() as i64;
             let mut best: Option<FiberShape> = None;
             for k in 0..=(2 * steps) {
                 let sign = if k % 2 == 1 { 1.0 } else { -1.0 };
                 let turn = sign * ((k + 1) / 2) as f64 * p.plane_step_deg.to_radians();
                 let dir = rotate_about(n0, e, turn);
-                let (points, amplitude) =
-                    bowed_polyline(c.upper, c.lower, o.own_length, dir, p.segments)?;
+                let points = self.table.points(c.upper, c.lower, dir, amplitude);
                 let margin = self.clearance(&points, radius, &shapes, obstacles);
                 let candidate = FiberShape {
                     points,

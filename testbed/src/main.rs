@@ -207,6 +207,14 @@ fn bench_with<D: MuscleDriver>(mut tb: Testbed<D>, steps: usize, what: &str) -> 
         1.0 / both,
         dt / both
     );
+    // shapes are data the renderer draws: a run evaluates them once per video frame
+    let video = physics + shape * dt * 30.0;
+    println!(
+        "+ shapes per 30 fps frame:  {:6.2} us  ({:9.0} steps/s, {:6.1}x real time)",
+        video * 1e6,
+        1.0 / video,
+        dt / video
+    );
     println!(
         "angle after {:.1} s: {:.4} deg",
         tb.time(),
