@@ -32,6 +32,15 @@ pub enum TestbedError {
         /// What is wrong.
         message: String,
     },
+    /// A scenario file does not parse or holds a bad value (the message carries the line
+    /// and column of a syntax error).
+    #[error("scenario {path}: {message}")]
+    Scenario {
+        /// The scenario file.
+        path: PathBuf,
+        /// What is wrong.
+        message: String,
+    },
     /// A parameter or input value is out of its domain.
     #[error("invalid {name} = {value}: {reason}")]
     Invalid {

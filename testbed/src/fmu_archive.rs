@@ -110,6 +110,14 @@ fn attribute(xml: &str, tag: &str, attr: &str) -> Option<String> {
 
 /// Unpacks `archive` into `target` (created if missing) and checks it.
 pub fn unpack(archive: &Path, target: &Path) -> Result<UnpackedFmu> {
+    if !archive.exists() {
+        return Err(TestbedError::Fmu {
+            path: archive.to_path_buf(),
+            message: "no such archive: build the archives with scripts/build-fmu.sh (they land \
+                      in build/fmu/; a scenario's archive path is relative to the scenario file)"
+                .into(),
+        });
+    }
     let file = std::fs::File::open(archive).map_err(|source| TestbedError::Io {
         path: archive.to_path_buf(),
         source,

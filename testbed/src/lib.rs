@@ -13,6 +13,7 @@ pub mod error;
 pub mod fmu_archive;
 pub mod fmu_driver;
 pub mod frames;
+pub mod progress;
 pub mod reduced_arm;
 pub mod replay;
 pub mod rig;

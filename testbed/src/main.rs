@@ -11,6 +11,7 @@ use clap::{Parser, Subcommand};
 use hydromuscle_testbed::buckling::{BucklingParams, BundleShaper, polyline_length};
 use hydromuscle_testbed::fmu_archive::FmiVersion;
 use hydromuscle_testbed::fmu_driver::{FmuDriver, FmuDriverOptions, ParamValue};
+use hydromuscle_testbed::progress::{Progress, Tee};
 use hydromuscle_testbed::video::{VideoOptions, VideoRecorder};
 use hydromuscle_testbed::*;
 use std::process::ExitCode;
@@ -80,6 +81,9 @@ enum Command {
         /// `frames/`).
         #[arg(long)]
         png_every: Option<f64>,
+        /// No progress bars (they are drawn on stderr only when it is a terminal).
+        #[arg(long, short)]
+        quiet: bool,
     },
     /// Render a finished run afterwards from its run folder (its frames.csv).
     Render {
@@ -262,14 +266,23 @@ fn hold() -> Result<()> {
 
 /// Runs scenario files on `jobs` threads (each makes its own driver: FMU instances are not
 /// `Send`), printing one line per finished run; a single run prints its summary.
-fn run_set(files: &[std::path::PathBuf], out: &std::path::Path, jobs: Option<usize>) -> Result<()> {
+fn run_set(
+    files: &[std::path::PathBuf],
+    out: &std::path::Path,
+    jobs: Option<usize>,
+    quiet: bool,
+) -> Result<()> {
     // parse everything first: a malformed file stops the set before any run
     let list = files
         .iter()
         .map(|f| scenario::Scenario::from_file(f))
         .collect::<Result<Vec<_>>>()?;
+    let progress = Progress::new(quiet, list.len());
     if list.len() == 1 {
-        let summary = list[0].run(out)?;
+        let mut bar = progress.run(&list[0].name, list[0].duration);
+        let summary = list[0].run_observed(out, Some(&mut bar));
+        progress.finished(bar);
+        let summary = summary?;
         println!(
             "{}",
             serde_json::to_string_pretty(&summary).unwrap_or_default()
@@ -292,10 +305,12 @@ fn run_set(files: &[std::path::PathBuf], out: &std::path::Path, jobs: Option<usi
                 loop {
                     let i = next.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
                     let Some(s) = list.get(i) else { break };
-                    let result = s.run(out);
+                    let mut bar = progress.run(&s.name, s.duration);
+                    let result = s.run_observed(out, Some(&mut bar));
+                    progress.finished(bar);
                     let k = done.fetch_add(1, std::sync::atomic::Ordering::SeqCst) + 1;
                     match result {
-                        Ok(r) => println!(
+                        Ok(r) => progress.println(&format!(
                             "[{k}/{}] {}: {:.1} s in {:.2} s, angle {:.1} .. {:.1} deg, efficiency {}",
                             list.len(),
                             r.name,
@@ -304,9 +319,9 @@ fn run_set(files: &[std::path::PathBuf], out: &std::path::Path, jobs: Option<usi
                             r.angle_range_deg[0],
                             r.angle_range_deg[1],
                             r.efficiency.map(|e| format!("{:.1} %", 100.0 * e)).unwrap_or_else(|| "-".into())
-                        ),
+                        )),
                         Err(e) => {
-                            println!("[{k}/{}] {}: FAILED: {e}", list.len(), s.name);
+                            progress.println(&format!("[{k}/{}] {}: FAILED: {e}", list.len(), s.name));
                             failures.lock().map(|mut f| f.push(s.name.clone())).ok();
                         }
                     }
@@ -314,6 +329,7 @@ fn run_set(files: &[std::path::PathBuf], out: &std::path::Path, jobs: Option<usi
             });
         }
     });
+    progress.finish();
     let failures = failures.into_inner().unwrap_or_default();
     if failures.is_empty() {
         Ok(())
@@ -332,6 +348,7 @@ fn run_video(
     files: &[std::path::PathBuf],
     out: &std::path::Path,
     mut options: VideoOptions,
+    quiet: bool,
 ) -> Result<()> {
     if files.len() != 1 {
         return Err(TestbedError::invalid(
@@ -346,7 +363,17 @@ fn run_video(
     }
     let mut rec = VideoRecorder::new(options, s.supply_pressure())?;
     eprintln!("rendering {} on {}", s.name, rec.adapter());
-    let summary = s.run_observed(out, Some(&mut rec))?;
+    let progress = Progress::new(quiet, 1);
+    let mut bar = progress.run(&s.name, s.duration);
+    let summary = s.run_observed(
+        out,
+        Some(&mut Tee {
+            first: &mut rec,
+            second: &mut bar,
+        }),
+    );
+    progress.finished(bar);
+    let summary = summary?;
     let v = rec.finish()?;
     println!(
         "{}",
@@ -443,6 +470,7 @@ fn main() -> ExitCode {
             camera,
             frames_dir,
             png_every,
+            quiet,
         } => {
             if video.is_some() || frames_dir.is_some() || png_every.is_some() {
                 camera.parse().and_then(|camera| {
@@ -456,10 +484,10 @@ fn main() -> ExitCode {
                         frames_dir,
                         png_every,
                     };
-                    run_video(&scenarios, &out, options)
+                    run_video(&scenarios, &out, options, quiet)
                 })
             } else {
-                run_set(&scenarios, &out, jobs)
+                run_set(&scenarios, &out, jobs, quiet)
             }
         }
         Command::Render {

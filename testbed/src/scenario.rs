@@ -326,12 +326,12 @@ impl Scenario {
             path: path.to_path_buf(),
             source,
         })?;
-        let mut s: Self = toml::from_str(&text).map_err(|e| TestbedError::Sidecar {
+        let mut s: Self = toml::from_str(&text).map_err(|e| TestbedError::Scenario {
             path: path.to_path_buf(),
             message: e.to_string(),
         })?;
         s.base_dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
-        s.validate().map_err(|e| TestbedError::Sidecar {
+        s.validate().map_err(|e| TestbedError::Scenario {
             path: path.to_path_buf(),
             message: e.to_string(),
         })?;

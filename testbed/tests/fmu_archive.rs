@@ -126,10 +126,14 @@ fn missing_model_description_and_non_zip_are_errors() {
             .to_string()
             .contains("not a zip")
     );
-    assert!(matches!(
-        unpack(&dir.join("none.fmu"), &dir.join("o")).unwrap_err(),
-        TestbedError::Io { .. }
-    ));
+    // a missing archive names itself and how to build the archives
+    let e = unpack(&dir.join("none.fmu"), &dir.join("o")).unwrap_err();
+    assert!(matches!(e, TestbedError::Fmu { .. }), "{e}");
+    let e = e.to_string();
+    assert!(
+        e.contains("none.fmu") && e.contains("scripts/build-fmu.sh"),
+        "{e}"
+    );
 }
 
 #[test]

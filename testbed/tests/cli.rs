@@ -1,0 +1,114 @@
+//! The command line's bad-input paths and its output on a pipe: a missing FMU archive, a
+//! malformed scenario file (path and line, labelled as a scenario), and no progress bars
+//! on a stderr that is not a terminal.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn exe() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_hydromuscle-testbed"))
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let d = Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join("testbed-cli")
+        .join(name);
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn text(o: &Output) -> (String, String) {
+    (
+        String::from_utf8_lossy(&o.stdout).into_owned(),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    )
+}
+
+fn shipped(name: &str) -> String {
+    std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../scenarios")
+            .join(name),
+    )
+    .unwrap()
+}
+
+#[test]
+fn a_run_on_a_pipe_draws_no_progress_bars() {
+    let dir = scratch("pipe");
+    let scenario = dir.join("short.toml");
+    std::fs::write(
+        &scenario,
+        shipped("buckling_demo_constant.toml").replace("duration = 2.0", "duration = 0.5"),
+    )
+    .unwrap();
+    let out = exe()
+        .arg("run")
+        .arg(&scenario)
+        .arg("--out")
+        .arg(dir.join("runs"))
+        .output()
+        .unwrap();
+    let (stdout, stderr) = text(&out);
+    assert!(out.status.success(), "{stderr}");
+    assert!(stdout.contains("\"steps\": 500"), "{stdout}");
+    // stderr is a pipe here: indicatif draws nothing, so nothing at all is printed
+    assert_eq!(stderr, "", "stderr of a piped run");
+    assert!(dir.join("runs/buckling_demo_constant/frames.csv").is_file());
+    // --quiet is accepted and keeps it so
+    let out = exe()
+        .arg("run")
+        .arg(&scenario)
+        .arg("--quiet")
+        .arg("--out")
+        .arg(dir.join("runs"))
+        .output()
+        .unwrap();
+    assert!(out.status.success() && out.stderr.is_empty());
+}
+
+#[test]
+fn a_missing_fmu_archive_is_named_with_how_to_build_it() {
+    let dir = scratch("missing_fmu");
+    let scenario = dir.join("lift.toml");
+    let text_in = shipped("ch3_step_pi.toml");
+    let line = text_in
+        .lines()
+        .find(|l| l.starts_with("archive"))
+        .expect("an FMU scenario names its archive");
+    std::fs::write(
+        &scenario,
+        text_in.replace(line, "archive = \"nowhere/missing.fmu\""),
+    )
+    .unwrap();
+    let out = exe()
+        .arg("run")
+        .arg(&scenario)
+        .arg("--out")
+        .arg(dir.join("runs"))
+        .output()
+        .unwrap();
+    let (_, stderr) = text(&out);
+    assert!(!out.status.success());
+    assert!(
+        stderr.contains("nowhere/missing.fmu") && stderr.contains("scripts/build-fmu.sh"),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn scenario_errors_are_not_labelled_muscle_sidecar() {
+    // regression: a malformed scenario file was reported as "muscle sidecar <path>"
+    let dir = scratch("bad_scenario");
+    let scenario = dir.join("bad.toml");
+    std::fs::write(&scenario, "name = \"x\"\nduration = [\n").unwrap();
+    let out = exe().arg("run").arg(&scenario).output().unwrap();
+    let (_, stderr) = text(&out);
+    assert!(!out.status.success());
+    assert!(
+        stderr.contains("scenario ") && stderr.contains("bad.toml") && stderr.contains("line 2"),
+        "{stderr}"
+    );
+    assert!(!stderr.contains("sidecar"), "{stderr}");
+}
