@@ -170,13 +170,28 @@ fn bench(steps: usize, dt: f64, fmu: Option<std::path::PathBuf>, fmi: u8) -> Res
     }
 }
 
+/// CPU seconds (user + system) of this process so far, from /proc/self/stat (0 elsewhere):
+/// beside wall time, a figure the machine's other load does not inflate.
+fn cpu_seconds() -> f64 {
+    let Ok(stat) = std::fs::read_to_string("/proc/self/stat") else {
+        return 0.0;
+    };
+    // after the ")" that ends the command name: utime and stime are fields 14 and 15
+    let rest = stat.rsplit_once(')').map(|(_, r)| r).unwrap_or("");
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let ticks: f64 = f.get(11).and_then(|s| s.parse().ok()).unwrap_or(0.0)
+        + f.get(12).and_then(|s| s.parse().ok()).unwrap_or(0.0);
+    ticks / 100.0
+}
+
 fn bench_with<D: MuscleDriver>(mut tb: Testbed<D>, steps: usize, what: &str) -> Result<()> {
     let dt = tb.rig().dt();
     let shaper = BundleShaper::new(tb.rig(), BucklingParams::default())?;
     tb.run(steps)?;
-    let start = Instant::now();
+    let (start, cpu0) = (Instant::now(), cpu_seconds());
     tb.run(steps)?;
     let physics = start.elapsed().as_secs_f64() / steps as f64;
+    let physics_cpu = (cpu_seconds() - cpu0) / steps as f64;
     let shape_calls = (steps / 10).max(100);
     let start = Instant::now();
     let mut arc_err: f64 = 0.0;
@@ -195,10 +210,11 @@ fn bench_with<D: MuscleDriver>(mut tb: Testbed<D>, steps: usize, what: &str) -> 
         dt * 1e3
     );
     println!(
-        "driver + physics step:    {:8.2} us  ({:9.0} steps/s, {:6.1}x real time)",
+        "driver + physics step:    {:8.2} us  ({:9.0} steps/s, {:6.1}x real time), {:.2} us CPU",
         physics * 1e6,
         1.0 / physics,
-        dt / physics
+        dt / physics,
+        physics_cpu * 1e6
     );
     println!(
         "buckled shapes (all 6):   {:8.2} us per evaluation (max arc-length error {:.2e})",
