@@ -71,6 +71,10 @@ enum Command {
         /// Anti-aliasing samples, 1 or 4.
         #[arg(long, default_value_t = 4)]
         msaa: u32,
+        /// FXAA pass after the scene (use with --msaa 1: several times cheaper than MSAA 4
+        /// on a CPU renderer).
+        #[arg(long)]
+        fxaa: bool,
         /// Camera: side, bundle or orbit.
         #[arg(long, default_value = "side")]
         camera: String,
@@ -106,6 +110,10 @@ enum Command {
         /// Anti-aliasing samples, 1 or 4.
         #[arg(long, default_value_t = 4)]
         msaa: u32,
+        /// FXAA pass after the scene (use with --msaa 1: several times cheaper than MSAA 4
+        /// on a CPU renderer).
+        #[arg(long)]
+        fxaa: bool,
         /// Camera: side, bundle or orbit.
         #[arg(long, default_value = "side")]
         camera: String,
@@ -396,13 +404,14 @@ fn run_video(
         serde_json::to_string_pretty(&summary).unwrap_or_default()
     );
     println!(
-        "video: {} frames {}x{} MSAA {} on {}: {:.1} s wall, {:.1} frames/s for the whole \
+        "video: {} frames {}x{} MSAA {}{} on {}: {:.1} s wall, {:.1} frames/s for the whole \
          pipeline (physics + FMU + render + encode), render {:.1} ms/frame, encoder hand-off \
          and PNGs {:.1} ms/frame",
         v.frames,
         v.width,
         v.height,
         v.msaa,
+        if v.fxaa { " + FXAA" } else { "" },
         v.adapter,
         v.wall_s,
         v.pipeline_fps,
@@ -436,12 +445,13 @@ fn render(run: &std::path::Path, mut options: VideoOptions) -> Result<()> {
 
 fn print_video(v: &hydromuscle_testbed::video::VideoSummary) {
     println!(
-        "video: {} frames {}x{} MSAA {} on {}: {:.1} s wall, {:.1} frames/s, render {:.1} \
+        "video: {} frames {}x{} MSAA {}{} on {}: {:.1} s wall, {:.1} frames/s, render {:.1} \
          ms/frame, encoder hand-off and PNGs {:.1} ms/frame",
         v.frames,
         v.width,
         v.height,
         v.msaa,
+        if v.fxaa { " + FXAA" } else { "" },
         v.adapter,
         v.wall_s,
         v.pipeline_fps,
@@ -483,6 +493,7 @@ fn main() -> ExitCode {
             width,
             height,
             msaa,
+            fxaa,
             camera,
             frames_dir,
             png_every,
@@ -496,6 +507,7 @@ fn main() -> ExitCode {
                         width,
                         height,
                         msaa,
+                        fxaa,
                         camera,
                         frames_dir,
                         png_every,
@@ -513,6 +525,7 @@ fn main() -> ExitCode {
             width,
             height,
             msaa,
+            fxaa,
             camera,
             frames_dir,
             png_every,
@@ -525,6 +538,7 @@ fn main() -> ExitCode {
                     width,
                     height,
                     msaa,
+                    fxaa,
                     camera,
                     frames_dir,
                     png_every,

@@ -25,6 +25,9 @@ pub struct VideoOptions {
     pub height: u32,
     /// MSAA samples, 1 or 4.
     pub msaa: u32,
+    /// FXAA pass (with `msaa: 1`, edge anti-aliasing at a fraction of MSAA's cost on
+    /// CPU renderers).
+    pub fxaa: bool,
     /// Camera.
     pub camera: CameraPreset,
     /// Folder for PNG snapshots `frame_<k>.png` (k: frame number).
@@ -42,6 +45,7 @@ impl Default for VideoOptions {
             width: 1280,
             height: 720,
             msaa: 4,
+            fxaa: false,
             camera: CameraPreset::Side,
             frames_dir: None,
             png_every: None,
@@ -106,6 +110,8 @@ pub struct VideoSummary {
     pub height: u32,
     /// MSAA samples.
     pub msaa: u32,
+    /// FXAA pass on.
+    pub fxaa: bool,
     /// Graphics adapter used.
     pub adapter: String,
     /// Wall time of the whole run (physics + FMU + render + encode), s.
@@ -154,6 +160,7 @@ impl VideoRecorder {
             width: options.width,
             height: options.height,
             msaa_samples: options.msaa,
+            fxaa: options.fxaa,
         })?;
         if let Some(dir) = &options.frames_dir {
             std::fs::create_dir_all(dir).map_err(io(dir))?;
@@ -247,6 +254,7 @@ impl VideoRecorder {
             width: self.options.width,
             height: self.options.height,
             msaa: self.options.msaa,
+            fxaa: self.options.fxaa,
             adapter: self.renderer.adapter(),
             wall_s: wall,
             pipeline_fps: self.frames as f64 / wall.max(1e-9),

@@ -1,7 +1,7 @@
 //! Frames per second at 1280 x 720 with 4x MSAA on each available backend: render alone
 //! (scene -> mesh -> GPU -> readback -> overlay), encode alone (RGBA -> YUV -> H.264 ->
 //! MP4 on the encoder thread), and render + encode pipelined (the encoder thread runs
-//! while the next frame renders).
+//! while the next frame renders), and the same with FXAA instead of MSAA.
 //!
 //! `cargo run --release -p hydromuscle-render --example render_bench [frames]`
 
@@ -147,6 +147,38 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             for k in 0..n {
                 r1.render_into(&scene_at(k), &cam, &mut frame)?;
             }
+            Ok(())
+        })?;
+        // FXAA instead of MSAA: the cheap anti-aliasing on CPU rasterisers
+        drop(r1);
+        let gpu = GpuContext::with_backends(backends)?;
+        let mut rf = Renderer::with_context(
+            gpu,
+            RenderSettings {
+                msaa_samples: 1,
+                fxaa: true,
+                ..RenderSettings::HD
+            },
+        )?;
+        for k in 0..5 {
+            rf.render_into(&scene_at(k), &cam, &mut frame)?;
+        }
+        measure("render, FXAA:", n, || {
+            for k in 0..n {
+                rf.render_into(&scene_at(k), &cam, &mut frame)?;
+            }
+            Ok(())
+        })?;
+        measure("render+enc FXAA:", n, || {
+            let mut v = VideoWriter::create(
+                dir.join(format!("render_encode_fxaa_{name}.mp4")),
+                VideoSettings::hd(fps),
+            )?;
+            for k in 0..n {
+                rf.render_into(&scene_at(k), &cam, &mut frame)?;
+                v.push(&frame)?;
+            }
+            v.finish()?;
             Ok(())
         })?;
     }

@@ -25,6 +25,7 @@ pub mod camera;
 pub mod colormap;
 pub mod demo;
 pub mod error;
+pub mod fxaa;
 pub mod gpu;
 pub mod image;
 pub mod mesh;

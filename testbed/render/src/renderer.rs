@@ -33,6 +33,10 @@ pub struct RenderSettings {
     pub height: u32,
     /// MSAA sample count (1 or 4; 4 falls back to 1 where the adapter lacks it).
     pub msaa_samples: u32,
+    /// FXAA pass after the scene (with or without MSAA): edge anti-aliasing at a fraction
+    /// of 4x MSAA's cost on CPU rasterisers, run on the read-back frame (see
+    /// [`crate::fxaa`]).
+    pub fxaa: bool,
 }
 
 impl RenderSettings {
@@ -41,6 +45,7 @@ impl RenderSettings {
         width: 1280,
         height: 720,
         msaa_samples: 4,
+        fxaa: false,
     };
 }
 
@@ -125,6 +130,7 @@ pub struct Renderer {
     globals: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
     msaa_view: Option<wgpu::TextureView>,
+    fxaa: Option<crate::fxaa::Fxaa>,
     resolve: wgpu::Texture,
     resolve_view: wgpu::TextureView,
     depth_view: wgpu::TextureView,
@@ -321,6 +327,7 @@ impl Renderer {
             &mut stats,
         );
         let overlay = OverlayPainter::new(settings.height);
+        let fxaa = settings.fxaa.then(crate::fxaa::Fxaa::default);
         Ok(Renderer {
             gpu,
             settings,
@@ -328,6 +335,7 @@ impl Renderer {
             globals,
             bind_group,
             msaa_view,
+            fxaa,
             resolve,
             resolve_view,
             depth_view,
@@ -512,6 +520,9 @@ impl Renderer {
             }
         }
         self.readback.unmap();
+        if let Some(f) = &mut self.fxaa {
+            f.apply(out);
+        }
         self.overlay
             .paint(out, &scene.overlay, scene.pressure_scale.max_pa);
         self.stats.frames += 1;

@@ -295,6 +295,69 @@ fn msaa_smooths_the_edges() {
         "MSAA {msaa} vs none {none}"
     );
 }
+
+#[test]
+fn fxaa_smooths_the_edges_and_leaves_the_rest() {
+    let _one_at_a_time = renderer();
+    let scene = hydromuscle_render::Scene {
+        overlay: Overlay::default(),
+        ..demo::demo_scene(&DemoState::default())
+    };
+    let cam = Camera::side_view();
+    let render = |settings: RenderSettings, name: &str| {
+        let mut r = Renderer::new(settings).unwrap();
+        let img = r.render(&scene, &cam).unwrap();
+        save(&img, name);
+        img
+    };
+    let plain = RenderSettings {
+        msaa_samples: 1,
+        ..RenderSettings::HD
+    };
+    let none = render(plain, "aa_none_fxaa_ref.png");
+    let fxaa = render(
+        RenderSettings {
+            fxaa: true,
+            ..plain
+        },
+        "aa_fxaa.png",
+    );
+    let msaa = render(RenderSettings::HD, "aa_msaa4_fxaa_ref.png");
+    let (h_none, h_fxaa) = (hard_steps(&none), hard_steps(&fxaa));
+    eprintln!("hard edge steps: none {h_none}, FXAA {h_fxaa}");
+    assert!(h_none > 1000, "{h_none} hard steps, too few to judge");
+    assert!(
+        (h_fxaa as f64) < 0.85 * h_none as f64,
+        "FXAA {h_fxaa} vs none {h_none}"
+    );
+    // away from edges the picture is the plain one; overall it is close to 4x MSAA
+    let (mut same, mut se_none, mut se_fxaa) = (0u64, 0.0f64, 0.0f64);
+    for y in 0..H {
+        for x in 0..W {
+            let (a, b, m) = (
+                none.pixel(x, y).unwrap(),
+                fxaa.pixel(x, y).unwrap(),
+                msaa.pixel(x, y).unwrap(),
+            );
+            same += (a == b) as u64;
+            for k in 0..3 {
+                se_none += (a[k] as f64 - m[k] as f64).powi(2);
+                se_fxaa += (b[k] as f64 - m[k] as f64).powi(2);
+            }
+        }
+    }
+    let total = (W * H) as u64;
+    assert!(
+        same as f64 > 0.9 * total as f64,
+        "FXAA changed {} of {total} pixels",
+        total - same
+    );
+    eprintln!("squared error against MSAA 4x: none {se_none:.3e}, FXAA {se_fxaa:.3e}");
+    assert!(
+        se_fxaa < se_none,
+        "FXAA ({se_fxaa:.3e}) must come closer to MSAA 4x than no AA ({se_none:.3e})"
+    );
+}
 fn rss_bytes() -> u64 {
     let s = std::fs::read_to_string("/proc/self/statm").unwrap();
     s.split_whitespace().nth(1).unwrap().parse::<u64>().unwrap() * 4096
@@ -541,6 +604,7 @@ fn child_backend_probe() {
         width: 64,
         height: 64,
         msaa_samples: 4,
+        fxaa: false,
     }) {
         Ok(r) => println!("PROBE backend={:?}", r.backend()),
         Err(e) => println!("PROBE error={e}"),
