@@ -123,6 +123,9 @@ enum Command {
         /// Simulated time between PNG snapshots, s (default folder: `<run>/frames/`).
         #[arg(long)]
         png_every: Option<f64>,
+        /// No progress bar (it is drawn on stderr only when it is a terminal).
+        #[arg(long, short)]
+        quiet: bool,
     },
     /// List the scenario files in a folder.
     List {
@@ -434,11 +437,21 @@ fn run_video(
 }
 
 /// Renders a run folder afterwards and prints the render figures.
-fn render(run: &std::path::Path, mut options: VideoOptions) -> Result<()> {
+fn render(run: &std::path::Path, mut options: VideoOptions, quiet: bool) -> Result<()> {
     if options.video.is_none() && options.frames_dir.is_none() && options.png_every.is_none() {
         options.video = Some(run.join("video.mp4"));
     }
-    let v = hydromuscle_testbed::replay::render_run(run, options)?;
+    let progress = Progress::new(quiet, 1);
+    let name = run.file_name().map(|n| n.to_string_lossy().into_owned());
+    let mut bar = None;
+    let v = hydromuscle_testbed::replay::render_run_with(run, options, &mut |done, total| {
+        bar.get_or_insert_with(|| progress.frames(name.as_deref().unwrap_or("render"), total))
+            .set_position(done as u64);
+    });
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    let v = v?;
     print_video(&v);
     Ok(())
 }
@@ -529,6 +542,7 @@ fn main() -> ExitCode {
             camera,
             frames_dir,
             png_every,
+            quiet,
         } => camera.parse().and_then(|camera| {
             render(
                 &run,
@@ -543,6 +557,7 @@ fn main() -> ExitCode {
                     frames_dir,
                     png_every,
                 },
+                quiet,
             )
         }),
         Command::List { dir } => scenario::list(&dir).map(|files| {

@@ -71,6 +71,20 @@ impl Progress {
         }
     }
 
+    /// A bar of `total` video frames rendered from run `name`'s frame log.
+    pub fn frames(&self, name: &str, total: usize) -> ProgressBar {
+        let bar = self.multi.add(ProgressBar::new(total as u64));
+        bar.set_style(
+            ProgressStyle::with_template(
+                "{prefix:>32} [{bar:30}] {pos}/{len} frames, {elapsed} (eta {eta})",
+            )
+            .unwrap_or_else(|_| ProgressStyle::default_bar())
+            .progress_chars("=> "),
+        );
+        bar.set_prefix(name.to_string());
+        bar
+    }
+
     /// Marks one run of the set finished and removes its bar.
     pub fn finished(&self, run: RunProgress) {
         run.bar.finish_and_clear();

@@ -46,11 +46,18 @@ impl Replay {
     }
 
     /// Renders the recorded frames `picks` (from [`RecordedRun::frames_for`]) into
-    /// `recorder` (MP4 and/or PNGs as its options say).
-    pub fn render(&mut self, recorder: &mut VideoRecorder, picks: &[usize]) -> Result<()> {
-        for &i in picks {
+    /// `recorder` (MP4 and/or PNGs as its options say), calling `on_frame(done, total)`
+    /// after each.
+    pub fn render(
+        &mut self,
+        recorder: &mut VideoRecorder,
+        picks: &[usize],
+        on_frame: &mut dyn FnMut(usize, usize),
+    ) -> Result<()> {
+        for (k, &i) in picks.iter().enumerate() {
             let (rig, chords, record) = self.pose(i)?;
             recorder.push_frame(rig, chords, &record.outputs, &record.info)?;
+            on_frame(k + 1, picks.len());
         }
         Ok(())
     }
@@ -58,7 +65,16 @@ impl Replay {
 
 /// Renders the run in `run_dir` as `options` say (PNG frames default to
 /// `<run_dir>/frames/` when only `png_every` is given) and returns what was written.
-pub fn render_run(run_dir: &Path, mut options: VideoOptions) -> Result<VideoSummary> {
+pub fn render_run(run_dir: &Path, options: VideoOptions) -> Result<VideoSummary> {
+    render_run_with(run_dir, options, &mut |_, _| {})
+}
+
+/// As [`render_run`], calling `on_frame(done, total)` after each frame (a progress bar).
+pub fn render_run_with(
+    run_dir: &Path,
+    mut options: VideoOptions,
+    on_frame: &mut dyn FnMut(usize, usize),
+) -> Result<VideoSummary> {
     let mut replay = Replay::open(run_dir)?;
     if options.frames_dir.is_none() && (options.png_every.is_some() || options.video.is_none()) {
         options.frames_dir = Some(run_dir.join("frames"));
@@ -67,6 +83,6 @@ pub fn render_run(run_dir: &Path, mut options: VideoOptions) -> Result<VideoSumm
     options.validate()?;
     let picks = replay.run.frames_for(options.fps)?;
     let mut recorder = VideoRecorder::new(options, replay.run.meta.supply_pressure)?;
-    replay.render(&mut recorder, &picks)?;
+    replay.render(&mut recorder, &picks, on_frame)?;
     recorder.finish()
 }
