@@ -572,16 +572,23 @@ impl Rig {
     /// Puts the arm at `theta` rad moving at `rate` rad/s, the carriage at R sin theta
     /// (the yoke closed), and clears the other velocities.
     pub fn set_arm_state(&mut self, theta: f64, rate: f64) -> Result<()> {
-        self.set_coordinates(theta, rate, None)
+        self.set_coordinates(theta, rate, None, 1e-9)
     }
 
     /// The arm at `theta` moving at `rate`, the carriage at `carriage` (default
-    /// R sin theta) moving with the yoke.
-    fn set_coordinates(&mut self, theta: f64, rate: f64, carriage: Option<f64>) -> Result<()> {
+    /// R sin theta) moving with the yoke; `theta` may pass the elbow limits by `tolerance`
+    /// rad.
+    fn set_coordinates(
+        &mut self,
+        theta: f64,
+        rate: f64,
+        carriage: Option<f64>,
+        tolerance: f64,
+    ) -> Result<()> {
         finite("theta", theta)?;
         finite("rate", rate)?;
         let d = self.elbow_dynamics;
-        if theta < d.lower - 1e-9 || theta > d.upper + 1e-9 {
+        if theta < d.lower - tolerance || theta > d.upper + tolerance {
             return Err(TestbedError::invalid(
                 "theta",
                 theta,
@@ -636,7 +643,9 @@ impl Rig {
                 ),
             ));
         }
-        self.set_coordinates(theta, 0.0, Some(carriage))
+        // a hard stop is a stiff constraint, not a wall: a recorded angle may sit a little
+        // past the elbow limit (a fraction of a degree)
+        self.set_coordinates(theta, 0.0, Some(carriage), 1f64.to_radians())
     }
 
     /// Moves every attached collider to its body's pose (rapier does it only while stepping),

@@ -241,3 +241,22 @@ fn a_lift_through_the_fmu_replays_with_its_pressures_and_overlay() {
     }
     rec.finish().unwrap();
 }
+
+#[test]
+fn a_pose_recorded_a_little_past_a_stop_replays_and_a_wild_one_is_refused() {
+    use hydromuscle_testbed::rig::{Rig, RigOptions};
+    let mut rig = Rig::thesis(RigOptions::default()).unwrap();
+    let d = rig.elbow_dynamics();
+    let r = rig.sidecar().arm.lever_arm;
+    // the stops are stiff constraints: a run can record an angle 0.1 deg past one
+    let theta = d.lower - 0.1f64.to_radians();
+    rig.set_pose(theta, r * theta.sin()).unwrap();
+    assert!((rig.arm_angle() - theta).abs() < 1e-6);
+    let e = rig
+        .set_pose(d.lower - 0.2, r * d.lower.sin())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("theta") && e.contains("elbow limits"), "{e}");
+    let e = rig.set_pose(0.0, 0.5).unwrap_err().to_string();
+    assert!(e.contains("carriage") && e.contains("limits"), "{e}");
+}
