@@ -170,6 +170,23 @@ pub struct Rig {
     dt: f64,
 }
 
+/// Line and column (1-based) of the first XML well-formedness error in `text`, if any:
+/// urdf-rs reports what is wrong but not where.
+fn xml_error_position(text: &str) -> Option<(u64, u64)> {
+    use xml::common::Position;
+    for event in xml::reader::EventReader::new(text.as_bytes()) {
+        match event {
+            Err(e) => {
+                let p = e.position();
+                return Some((p.row + 1, p.column + 1));
+            }
+            Ok(xml::reader::XmlEvent::EndDocument) => return None,
+            Ok(_) => {}
+        }
+    }
+    None
+}
+
 fn urdf_err(path: &Path, message: impl Into<String>) -> TestbedError {
     TestbedError::Urdf {
         path: path.to_path_buf(),
@@ -290,8 +307,12 @@ impl Rig {
             .parent()
             .map(Path::to_path_buf)
             .unwrap_or_default();
-        let (robot, urdf_robot) = UrdfRobot::from_str(urdf, loader, &mesh_dir)
-            .map_err(|e| urdf_err(urdf_path, format!("{e:#}")))?;
+        let (robot, urdf_robot) = UrdfRobot::from_str(urdf, loader, &mesh_dir).map_err(|e| {
+            let at = xml_error_position(urdf)
+                .map(|(line, column)| format!(" (XML error at line {line}, column {column})"))
+                .unwrap_or_default();
+            urdf_err(urdf_path, format!("{e:#}{at}"))
+        })?;
         let elbow_dynamics = joint_dynamics(&urdf_robot, &sidecar.arm.joint, urdf_path)?;
         let carriage_dynamics = joint_dynamics(&urdf_robot, &sidecar.carriage.joint, urdf_path)?;
 

@@ -1,6 +1,6 @@
 //! The command line's bad-input paths and its output on a pipe: a missing FMU archive, a
-//! malformed scenario file (path and line, labelled as a scenario), and no progress bars
-//! on a stderr that is not a terminal.
+//! malformed scenario file (path and line, labelled as a scenario), a malformed URDF (path
+//! and line), and no progress bars on a stderr that is not a terminal.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -111,4 +111,27 @@ fn scenario_errors_are_not_labelled_muscle_sidecar() {
         "{stderr}"
     );
     assert!(!stderr.contains("sidecar"), "{stderr}");
+}
+
+#[test]
+fn a_malformed_urdf_names_the_file_and_the_line() {
+    use hydromuscle_testbed::rig::{Rig, RigOptions, THESIS_SIDECAR, THESIS_URDF};
+    // an unclosed element on line 3 of an otherwise valid start
+    let broken =
+        "<?xml version=\"1.0\"?>\n<robot name=\"arm\">\n  <link name=\"frame\">\n</robot>\n";
+    let e = Rig::from_strs(
+        broken,
+        Path::new("urdf/broken.urdf"),
+        THESIS_SIDECAR,
+        Path::new("urdf/muscles.toml"),
+        RigOptions::default(),
+    )
+    .err()
+    .expect("a broken URDF is an error")
+    .to_string();
+    eprintln!("{e}");
+    assert!(e.contains("urdf/broken.urdf"), "{e}");
+    // the parser notices at `</robot>` on line 4 that `<link>` of line 3 is unclosed
+    assert!(e.contains("line 4"), "no line in: {e}");
+    assert!(!THESIS_URDF.is_empty());
 }
