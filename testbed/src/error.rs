@@ -32,6 +32,15 @@ pub enum TestbedError {
         /// What is wrong.
         message: String,
     },
+    /// A scenario file does not parse or holds a bad value (the message carries the line
+    /// and column of a syntax error).
+    #[error("scenario {path}: {message}")]
+    Scenario {
+        /// The scenario file.
+        path: PathBuf,
+        /// What is wrong.
+        message: String,
+    },
     /// A parameter or input value is out of its domain.
     #[error("invalid {name} = {value}: {reason}")]
     Invalid {
@@ -56,6 +65,16 @@ pub enum TestbedError {
         /// The PNG file.
         path: PathBuf,
         /// What went wrong.
+        message: String,
+    },
+    /// A run folder's frame log (`frames.csv`) is missing or malformed.
+    #[error("frame log {path}{}: {message}", line.map(|l| format!(" line {l}")).unwrap_or_default())]
+    Recording {
+        /// The frame log (or the run folder that lacks it).
+        path: PathBuf,
+        /// The 1-based line at fault, if one.
+        line: Option<usize>,
+        /// What is wrong.
         message: String,
     },
     /// A muscle driver failed (an FMU error, a driver that saw bad input).

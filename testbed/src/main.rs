@@ -2,12 +2,16 @@
 //!
 //! - `bench`: steps per second of the full rig (six fibers, constant tensions, buckled
 //!   shapes of the slack fibers), headless on one core;
+//! - `run`: scenario files to run folders (timeseries.csv, summary.json, frames.csv), with
+//!   `--video` rendered while they run;
+//! - `render`: a run folder rendered afterwards from its frames.csv;
 //! - `hold`: the equilibrium tension at each thesis load and angle against m g L / R.
 
 use clap::{Parser, Subcommand};
 use hydromuscle_testbed::buckling::{BucklingParams, BundleShaper, polyline_length};
 use hydromuscle_testbed::fmu_archive::FmiVersion;
 use hydromuscle_testbed::fmu_driver::{FmuDriver, FmuDriverOptions, ParamValue};
+use hydromuscle_testbed::progress::{Progress, Tee};
 use hydromuscle_testbed::video::{VideoOptions, VideoRecorder};
 use hydromuscle_testbed::*;
 use std::process::ExitCode;
@@ -70,6 +74,10 @@ enum Command {
         /// Anti-aliasing samples, 1 or 4.
         #[arg(long, default_value_t = 4)]
         msaa: u32,
+        /// FXAA pass after the scene (use with --msaa 1: several times cheaper than MSAA 4
+        /// on a CPU renderer).
+        #[arg(long)]
+        fxaa: bool,
         /// Camera: side, bundle or orbit.
         #[arg(long, default_value = "side")]
         camera: String,
@@ -80,6 +88,47 @@ enum Command {
         /// `frames/`).
         #[arg(long)]
         png_every: Option<f64>,
+        /// No progress bars (they are drawn on stderr only when it is a terminal).
+        #[arg(long, short)]
+        quiet: bool,
+    },
+    /// Render a finished run afterwards from its run folder (its frames.csv).
+    Render {
+        /// The run folder (`<out>/<scenario name>`).
+        run: std::path::PathBuf,
+        /// Write an H.264 MP4 here (default, without --png-every or --frames-dir:
+        /// `<run>/video.mp4`).
+        #[arg(long)]
+        video: Option<std::path::PathBuf>,
+        /// Video frames per second of simulated time (the run records 60: use 60 or a
+        /// divisor for the live run's exact instants).
+        #[arg(long, default_value_t = 30.0)]
+        fps: f64,
+        /// Frame width, pixels.
+        #[arg(long, default_value_t = 1280)]
+        width: u32,
+        /// Frame height, pixels.
+        #[arg(long, default_value_t = 720)]
+        height: u32,
+        /// Anti-aliasing samples, 1 or 4.
+        #[arg(long, default_value_t = 4)]
+        msaa: u32,
+        /// FXAA pass after the scene (use with --msaa 1: several times cheaper than MSAA 4
+        /// on a CPU renderer).
+        #[arg(long)]
+        fxaa: bool,
+        /// Camera: side, bundle or orbit.
+        #[arg(long, default_value = "side")]
+        camera: String,
+        /// Write PNG frames into this folder (every frame, or every --png-every s).
+        #[arg(long)]
+        frames_dir: Option<std::path::PathBuf>,
+        /// Simulated time between PNG snapshots, s (default folder: `<run>/frames/`).
+        #[arg(long)]
+        png_every: Option<f64>,
+        /// No progress bar (it is drawn on stderr only when it is a terminal).
+        #[arg(long, short)]
+        quiet: bool,
     },
     /// List the scenario files in a folder.
     List {
@@ -135,13 +184,28 @@ fn bench(steps: usize, dt: f64, fmu: Option<std::path::PathBuf>, fmi: u8) -> Res
     }
 }
 
+/// CPU seconds (user + system) of this process so far, from /proc/self/stat (0 elsewhere):
+/// beside wall time, a figure the machine's other load does not inflate.
+fn cpu_seconds() -> f64 {
+    let Ok(stat) = std::fs::read_to_string("/proc/self/stat") else {
+        return 0.0;
+    };
+    // after the ")" that ends the command name: utime and stime are fields 14 and 15
+    let rest = stat.rsplit_once(')').map(|(_, r)| r).unwrap_or("");
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let ticks: f64 = f.get(11).and_then(|s| s.parse().ok()).unwrap_or(0.0)
+        + f.get(12).and_then(|s| s.parse().ok()).unwrap_or(0.0);
+    ticks / 100.0
+}
+
 fn bench_with<D: MuscleDriver>(mut tb: Testbed<D>, steps: usize, what: &str) -> Result<()> {
     let dt = tb.rig().dt();
     let shaper = BundleShaper::new(tb.rig(), BucklingParams::default())?;
     tb.run(steps)?;
-    let start = Instant::now();
+    let (start, cpu0) = (Instant::now(), cpu_seconds());
     tb.run(steps)?;
     let physics = start.elapsed().as_secs_f64() / steps as f64;
+    let physics_cpu = (cpu_seconds() - cpu0) / steps as f64;
     let shape_calls = (steps / 10).max(100);
     let start = Instant::now();
     let mut arc_err: f64 = 0.0;
@@ -160,10 +224,11 @@ fn bench_with<D: MuscleDriver>(mut tb: Testbed<D>, steps: usize, what: &str) -> 
         dt * 1e3
     );
     println!(
-        "driver + physics step:    {:8.2} us  ({:9.0} steps/s, {:6.1}x real time)",
+        "driver + physics step:    {:8.2} us  ({:9.0} steps/s, {:6.1}x real time), {:.2} us CPU",
         physics * 1e6,
         1.0 / physics,
-        dt / physics
+        dt / physics,
+        physics_cpu * 1e6
     );
     println!(
         "buckled shapes (all 6):   {:8.2} us per evaluation (max arc-length error {:.2e})",
@@ -175,6 +240,14 @@ fn bench_with<D: MuscleDriver>(mut tb: Testbed<D>, steps: usize, what: &str) -> 
         both * 1e6,
         1.0 / both,
         dt / both
+    );
+    // shapes are data the renderer draws: a run evaluates them once per video frame
+    let video = physics + shape * dt * 30.0;
+    println!(
+        "+ shapes per 30 fps frame:  {:6.2} us  ({:9.0} steps/s, {:6.1}x real time)",
+        video * 1e6,
+        1.0 / video,
+        dt / video
     );
     println!(
         "angle after {:.1} s: {:.4} deg",
@@ -228,6 +301,7 @@ fn run_set(
     out: &std::path::Path,
     jobs: Option<usize>,
     no_plots: bool,
+    quiet: bool,
 ) -> Result<()> {
     // parse everything first: a malformed file stops the set before any run
     let list = files
@@ -239,8 +313,12 @@ fn run_set(
             })
         })
         .collect::<Result<Vec<_>>>()?;
+    let progress = Progress::new(quiet, list.len());
     if list.len() == 1 {
-        let summary = list[0].run(out)?;
+        let mut bar = progress.run(&list[0].name, list[0].duration);
+        let summary = list[0].run_observed(out, Some(&mut bar));
+        progress.finished(bar);
+        let summary = summary?;
         println!(
             "{}",
             serde_json::to_string_pretty(&summary).unwrap_or_default()
@@ -263,10 +341,12 @@ fn run_set(
                 loop {
                     let i = next.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
                     let Some(s) = list.get(i) else { break };
-                    let result = s.run(out);
+                    let mut bar = progress.run(&s.name, s.duration);
+                    let result = s.run_observed(out, Some(&mut bar));
+                    progress.finished(bar);
                     let k = done.fetch_add(1, std::sync::atomic::Ordering::SeqCst) + 1;
                     match result {
-                        Ok(r) => println!(
+                        Ok(r) => progress.println(&format!(
                             "[{k}/{}] {}: {:.1} s in {:.2} s, angle {:.1} .. {:.1} deg, efficiency {}",
                             list.len(),
                             r.name,
@@ -275,9 +355,9 @@ fn run_set(
                             r.angle_range_deg[0],
                             r.angle_range_deg[1],
                             r.efficiency.map(|e| format!("{:.1} %", 100.0 * e)).unwrap_or_else(|| "-".into())
-                        ),
+                        )),
                         Err(e) => {
-                            println!("[{k}/{}] {}: FAILED: {e}", list.len(), s.name);
+                            progress.println(&format!("[{k}/{}] {}: FAILED: {e}", list.len(), s.name));
                             failures.lock().map(|mut f| f.push(s.name.clone())).ok();
                         }
                     }
@@ -285,6 +365,7 @@ fn run_set(
             });
         }
     });
+    progress.finish();
     let failures = failures.into_inner().unwrap_or_default();
     if failures.is_empty() {
         Ok(())
@@ -303,6 +384,7 @@ fn run_video(
     files: &[std::path::PathBuf],
     out: &std::path::Path,
     mut options: VideoOptions,
+    quiet: bool,
 ) -> Result<()> {
     if files.len() != 1 {
         return Err(TestbedError::invalid(
@@ -317,20 +399,31 @@ fn run_video(
     }
     let mut rec = VideoRecorder::new(options, s.supply_pressure())?;
     eprintln!("rendering {} on {}", s.name, rec.adapter());
-    let summary = s.run_observed(out, Some(&mut rec))?;
+    let progress = Progress::new(quiet, 1);
+    let mut bar = progress.run(&s.name, s.duration);
+    let summary = s.run_observed(
+        out,
+        Some(&mut Tee {
+            first: &mut rec,
+            second: &mut bar,
+        }),
+    );
+    progress.finished(bar);
+    let summary = summary?;
     let v = rec.finish()?;
     println!(
         "{}",
         serde_json::to_string_pretty(&summary).unwrap_or_default()
     );
     println!(
-        "video: {} frames {}x{} MSAA {} on {}: {:.1} s wall, {:.1} frames/s for the whole \
+        "video: {} frames {}x{} MSAA {}{} on {}: {:.1} s wall, {:.1} frames/s for the whole \
          pipeline (physics + FMU + render + encode), render {:.1} ms/frame, encoder hand-off \
          and PNGs {:.1} ms/frame",
         v.frames,
         v.width,
         v.height,
         v.msaa,
+        if v.fxaa { " + FXAA" } else { "" },
         v.adapter,
         v.wall_s,
         v.pipeline_fps,
@@ -352,7 +445,58 @@ fn run_video(
     Ok(())
 }
 
+/// Renders a run folder afterwards and prints the render figures.
+fn render(run: &std::path::Path, mut options: VideoOptions, quiet: bool) -> Result<()> {
+    if options.video.is_none() && options.frames_dir.is_none() && options.png_every.is_none() {
+        options.video = Some(run.join("video.mp4"));
+    }
+    let progress = Progress::new(quiet, 1);
+    let name = run.file_name().map(|n| n.to_string_lossy().into_owned());
+    let mut bar = None;
+    let v = hydromuscle_testbed::replay::render_run_with(run, options, &mut |done, total| {
+        bar.get_or_insert_with(|| progress.frames(name.as_deref().unwrap_or("render"), total))
+            .set_position(done as u64);
+    });
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    let v = v?;
+    print_video(&v);
+    Ok(())
+}
+
+fn print_video(v: &hydromuscle_testbed::video::VideoSummary) {
+    println!(
+        "video: {} frames {}x{} MSAA {}{} on {}: {:.1} s wall, {:.1} frames/s, render {:.1} \
+         ms/frame, encoder hand-off and PNGs {:.1} ms/frame",
+        v.frames,
+        v.width,
+        v.height,
+        v.msaa,
+        if v.fxaa { " + FXAA" } else { "" },
+        v.adapter,
+        v.wall_s,
+        v.pipeline_fps,
+        1e3 * v.render_s / v.frames.max(1) as f64,
+        1e3 * v.output_s / v.frames.max(1) as f64,
+    );
+    if let Some(p) = &v.video {
+        println!(
+            "  {}: {} frames, {:.2} s, {:.1} MB",
+            p.display(),
+            v.video_frames,
+            v.video_duration_s,
+            v.video_bytes as f64 / 1e6
+        );
+    }
+    if let Some(first) = v.pngs.first() {
+        println!("  {} PNG frames, first {}", v.pngs.len(), first.display());
+    }
+}
+
 fn main() -> ExitCode {
+    // SAFETY: first thing in main, before any thread exists
+    unsafe { hydromuscle_render::prepare_runtime_dir() };
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Bench {
@@ -372,9 +516,11 @@ fn main() -> ExitCode {
             width,
             height,
             msaa,
+            fxaa,
             camera,
             frames_dir,
             png_every,
+            quiet,
         } => {
             if video.is_some() || frames_dir.is_some() || png_every.is_some() {
                 camera.parse().and_then(|camera| {
@@ -384,16 +530,46 @@ fn main() -> ExitCode {
                         width,
                         height,
                         msaa,
+                        fxaa,
                         camera,
                         frames_dir,
                         png_every,
                     };
-                    run_video(&scenarios, &out, options)
+                    run_video(&scenarios, &out, options, quiet)
                 })
             } else {
-                run_set(&scenarios, &out, jobs, no_plots)
+                run_set(&scenarios, &out, jobs, no_plots, quiet)
             }
         }
+        Command::Render {
+            run,
+            video,
+            fps,
+            width,
+            height,
+            msaa,
+            fxaa,
+            camera,
+            frames_dir,
+            png_every,
+            quiet,
+        } => camera.parse().and_then(|camera| {
+            render(
+                &run,
+                VideoOptions {
+                    video,
+                    fps,
+                    width,
+                    height,
+                    msaa,
+                    fxaa,
+                    camera,
+                    frames_dir,
+                    png_every,
+                },
+                quiet,
+            )
+        }),
         Command::List { dir } => scenario::list(&dir).map(|files| {
             for f in files {
                 match scenario::Scenario::from_file(&f) {

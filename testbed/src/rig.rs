@@ -170,6 +170,23 @@ pub struct Rig {
     dt: f64,
 }
 
+/// Line and column (1-based) of the first XML well-formedness error in `text`, if any:
+/// urdf-rs reports what is wrong but not where.
+fn xml_error_position(text: &str) -> Option<(u64, u64)> {
+    use xml::common::Position;
+    for event in xml::reader::EventReader::new(text.as_bytes()) {
+        match event {
+            Err(e) => {
+                let p = e.position();
+                return Some((p.row + 1, p.column + 1));
+            }
+            Ok(xml::reader::XmlEvent::EndDocument) => return None,
+            Ok(_) => {}
+        }
+    }
+    None
+}
+
 fn urdf_err(path: &Path, message: impl Into<String>) -> TestbedError {
     TestbedError::Urdf {
         path: path.to_path_buf(),
@@ -290,8 +307,12 @@ impl Rig {
             .parent()
             .map(Path::to_path_buf)
             .unwrap_or_default();
-        let (robot, urdf_robot) = UrdfRobot::from_str(urdf, loader, &mesh_dir)
-            .map_err(|e| urdf_err(urdf_path, format!("{e:#}")))?;
+        let (robot, urdf_robot) = UrdfRobot::from_str(urdf, loader, &mesh_dir).map_err(|e| {
+            let at = xml_error_position(urdf)
+                .map(|(line, column)| format!(" (XML error at line {line}, column {column})"))
+                .unwrap_or_default();
+            urdf_err(urdf_path, format!("{e:#}{at}"))
+        })?;
         let elbow_dynamics = joint_dynamics(&urdf_robot, &sidecar.arm.joint, urdf_path)?;
         let carriage_dynamics = joint_dynamics(&urdf_robot, &sidecar.carriage.joint, urdf_path)?;
 
@@ -459,6 +480,24 @@ impl Rig {
         &self.sidecar
     }
 
+    /// Plumbs the same fibers as motor units of `fibers_per_unit` fibers each (fiber i in
+    /// unit i / fibers_per_unit): the single equivalent muscle is all six fibers on one
+    /// valve (sec 2.5.2), the bundle of sec 2.2.2 three pairs. Only the grouping the
+    /// scene and the plots use changes; the attachment points stay. Errors (naming
+    /// `source`) unless the fiber count is a non-zero multiple of it.
+    pub fn regroup_motor_units(&mut self, fibers_per_unit: usize, source: &str) -> Result<()> {
+        let n = self.sidecar.fiber_count();
+        if fibers_per_unit == 0 || !n.is_multiple_of(fibers_per_unit) {
+            return Err(TestbedError::invalid(
+                source,
+                fibers_per_unit,
+                format!("the rig's {n} fibers must split into motor units of this many fibers"),
+            ));
+        }
+        self.sidecar.bundle.fibers_per_unit = fibers_per_unit;
+        Ok(())
+    }
+
     /// Body handles.
     pub fn bodies(&self) -> RigBodies {
         self.bodies
@@ -572,10 +611,23 @@ impl Rig {
     /// Puts the arm at `theta` rad moving at `rate` rad/s, the carriage at R sin theta
     /// (the yoke closed), and clears the other velocities.
     pub fn set_arm_state(&mut self, theta: f64, rate: f64) -> Result<()> {
+        self.set_coordinates(theta, rate, None, 1e-9)
+    }
+
+    /// The arm at `theta` moving at `rate`, the carriage at `carriage` (default
+    /// R sin theta) moving with the yoke; `theta` may pass the elbow limits by `tolerance`
+    /// rad.
+    fn set_coordinates(
+        &mut self,
+        theta: f64,
+        rate: f64,
+        carriage: Option<f64>,
+        tolerance: f64,
+    ) -> Result<()> {
         finite("theta", theta)?;
         finite("rate", rate)?;
         let d = self.elbow_dynamics;
-        if theta < d.lower - 1e-9 || theta > d.upper + 1e-9 {
+        if theta < d.lower - tolerance || theta > d.upper + tolerance {
             return Err(TestbedError::invalid(
                 "theta",
                 theta,
@@ -589,7 +641,7 @@ impl Rig {
         let (_, elbow_dof) = self.dof(self.elbow);
         let (_, carriage_dof) = self.dof(self.carriage);
         let d_theta = theta - self.arm_angle();
-        let d_q = r * theta.sin() - self.carriage_position();
+        let d_q = carriage.unwrap_or(r * theta.sin()) - self.carriage_position();
         let (mb, _) = self
             .world
             .multibody_joints
@@ -609,6 +661,30 @@ impl Rig {
         mb.update_rigid_bodies(&mut self.world.bodies, false);
         self.sync_colliders();
         Ok(())
+    }
+
+    /// Puts the rig in the pose of elbow angle `theta` (rad) and carriage coordinate
+    /// `carriage` (m, as [`Rig::carriage_position`] reports it), at rest: the pose a run
+    /// recorded, for rendering it afterwards. Every body follows from these two
+    /// coordinates of the URDF tree (the other joints are fixed).
+    pub fn set_pose(&mut self, theta: f64, carriage: f64) -> Result<()> {
+        finite("carriage", carriage)?;
+        let c = self.carriage_dynamics;
+        // the yoke may stretch the guide a little past its limits in a hard stop
+        let slack = 0.01 * (c.upper - c.lower).abs().max(1e-3);
+        if carriage < c.lower - slack || carriage > c.upper + slack {
+            return Err(TestbedError::invalid(
+                "carriage",
+                carriage,
+                format!(
+                    "must lie within the carriage limits [{}, {}] m",
+                    c.lower, c.upper
+                ),
+            ));
+        }
+        // a hard stop is a stiff constraint, not a wall: a recorded angle may sit a little
+        // past the elbow limit (a fraction of a degree)
+        self.set_coordinates(theta, 0.0, Some(carriage), 1f64.to_radians())
     }
 
     /// Moves every attached collider to its body's pose (rapier does it only while stepping),
