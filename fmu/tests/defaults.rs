@@ -92,3 +92,66 @@ fn prefill_parameters_map_onto_the_recruitment_thresholds() {
         .to_string();
     assert!(e.contains("recruitment.prefill_threshold"), "{e}");
 }
+
+/// `controller.gain_source` 1: the rig preset's chapter 2 tuning for the load and the
+/// recruitment, the same gains `SystemParams::chapter2_lift` uses.
+#[test]
+fn gain_source_1_is_the_chapter2_lift_tuning_for_the_load() {
+    for (load, mode, rec) in [
+        (9.07, 1, RecruitmentParams::seed_variable(3)),
+        (2.27, 0, RecruitmentParams::Sem),
+    ] {
+        let p = FmuParams {
+            load_mass: load,
+            recruitment_mode: mode,
+            gain_source: 1,
+            ..FmuParams::default()
+        };
+        let ours = p.system_params().unwrap();
+        let theirs = SystemParams::chapter2_lift(load, rec).unwrap();
+        assert_eq!(ours.controller, theirs.controller, "{load} kg");
+    }
+}
+
+/// `controller.gain_source` 2: the chapter 3 tuning for the controller mode, as
+/// `SystemParams::chapter3` builds it (SEM on one valve at 7.6 bar).
+#[test]
+fn gain_source_2_is_the_chapter3_tuning_for_the_controller() {
+    use hydromuscle_models::reference::ReferenceParams;
+    use hydromuscle_models::system::ControllerKind;
+    for (mode, kind) in [
+        (0, ControllerKind::Pi),
+        (1, ControllerKind::PiFeedforward),
+        (2, ControllerKind::PiPFeedforward),
+    ] {
+        let p = FmuParams {
+            recruitment_mode: 0,
+            supply_pressure: 7.6e5,
+            controller_mode: mode,
+            gain_source: 2,
+            ..FmuParams::default()
+        };
+        let ours = p.system_params().unwrap();
+        let theirs = SystemParams::chapter3(kind, ReferenceParams::External).unwrap();
+        assert_eq!(ours.controller, theirs.controller, "{kind:?}");
+    }
+}
+
+#[test]
+fn gain_source_errors_name_the_parameter() {
+    let bad = |p: FmuParams| p.system_params().unwrap_err().to_string();
+    let e = bad(FmuParams {
+        gain_source: 3,
+        ..FmuParams::default()
+    });
+    assert!(e.contains("controller.gain_source"), "{e}");
+    let e = bad(FmuParams {
+        gain_source: 1,
+        controller_mode: 2,
+        ..FmuParams::default()
+    });
+    assert!(
+        e.contains("controller.gain_source") && e.contains("controller.mode"),
+        "{e}"
+    );
+}

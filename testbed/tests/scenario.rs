@@ -47,7 +47,11 @@ fn shipped_scenarios_are_valid() {
             assert!((2.0 * amp - 10.0).abs() < 1e-6);
             let f = p("reference.sine.frequency");
             assert!((8.0 * f - (8.0 * f).round()).abs() < 1e-12 && (0.125..=1.0).contains(&f));
-            assert!((s.duration * f - 7.0).abs() < 1e-5 && (s.measure_from * f - 2.0).abs() < 1e-5);
+            // after the 4 s start-up ramp: two warm-up cycles, five measured ones
+            assert!(
+                ((s.duration - 4.0) * f - 7.0).abs() < 1e-5
+                    && ((s.measure_from - 4.0) * f - 2.0).abs() < 1e-5
+            );
         }
     }
     assert_eq!(lifts, 10, "five loads x (SEM, VR)");
@@ -95,4 +99,41 @@ fn malformed_scenario_names_path_and_line() {
     let msg = Scenario::from_file(&path).unwrap_err().to_string();
     assert!(msg.contains("duration"), "{msg}");
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Regression: the SEM lifts and the chapter 3 runs used the FMU's default bundle of three
+/// motor units on three valves (three times the thesis's flow gain, feedforward sized for
+/// one valve) with the 4.54 kg RL1 gains, and started unpressurised at -5 deg, so the arm
+/// fell onto the stop and the cascade (valve command capped at K_inner P_S) crawled back.
+/// The thesis plumbs all six fibers to one EHSV for the SEM (sec 2.5.2) and in chapter 3
+/// (sec 3.2), tunes per load and controller, and the rig starts at rest on its stop.
+#[test]
+fn sem_and_chapter3_scenarios_run_all_six_fibers_on_one_valve() {
+    let mut checked = 0;
+    for f in &list(&scenarios_dir()).unwrap() {
+        let s = Scenario::from_file(f).unwrap();
+        let DriverSpec::Fmu { parameters, .. } = &s.driver else {
+            continue;
+        };
+        let int = |k: &str| parameters.get(k).and_then(|v| v.as_integer());
+        if !(s.name.starts_with("ch2_") || s.name.starts_with("ch3_")) {
+            continue;
+        }
+        checked += 1;
+        assert_eq!(
+            s.initial_angle_deg, -40.0,
+            "{}: at rest on the stop",
+            s.name
+        );
+        let start = parameters["arm.initial_angle"].as_float().unwrap();
+        assert!((start.to_degrees() + 40.0).abs() < 1e-6, "{}", s.name);
+        let sem = int("recruitment.mode") == Some(0);
+        if sem {
+            assert_eq!(int("bundle.units"), Some(1), "{}: one valve", s.name);
+            assert_eq!(int("bundle.fibers_per_unit"), Some(6), "{}", s.name);
+        }
+        let source = if s.name.starts_with("ch2_") { 1 } else { 2 };
+        assert_eq!(int("controller.gain_source"), Some(source), "{}", s.name);
+    }
+    assert_eq!(checked, 37);
 }
