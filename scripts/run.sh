@@ -11,6 +11,11 @@ mkdir -p run
 cargo run --release --locked -p hydromuscle-models --example chapter1
 # The default scenario in the rapier rig through the FMI 3 archive (chapter 2 lift, 4.54 kg,
 # variable recruitment), rendered while it runs: run/ch2_lift_4.54kg_vr/ holds the
-# timeseries, the summary, video.mp4 (1280x720, 30 fps, 4x MSAA) and a PNG every 3 s.
+# timeseries, the summary, plots, frames.csv, video.mp4 (1280x720, 30 fps, FXAA: on
+# llvmpipe it renders faster than real time; --msaa 4 looks a little smoother at ~20 fps)
+# and a PNG every 3 s.
 cargo run --release --locked -p hydromuscle-testbed -- run scenarios/ch2_lift_4.54kg_vr.toml \
-  --out run --video run/ch2_lift_4.54kg_vr/video.mp4 --png-every 3
+  --out run --video run/ch2_lift_4.54kg_vr/video.mp4 --png-every 3 --msaa 1 --fxaa
+# The reproduction report (issue 6): every experiment of the thesis rerun, its numbers
+# beside ours: run/report/REPORT.md with figures/ and the run folders (~1 min).
+cargo run --release --locked -p hydromuscle-report -- --out run/report
