@@ -17,7 +17,7 @@ use hydromuscle_models::control::cascade::CascadeParams;
 use hydromuscle_models::control::feedforward::FeedforwardParams;
 use hydromuscle_models::control::gain_table::GainTable;
 use hydromuscle_models::control::pi::PiGains;
-use hydromuscle_models::control::rig_gains;
+use hydromuscle_models::control::rig_gains::{self, GainSet};
 use hydromuscle_models::error::{self, ModelError, Result};
 use hydromuscle_models::fluid::FluidKind;
 use hydromuscle_models::force::{ForceCorrection, ForceLaw, StrainCorrection};
@@ -64,6 +64,11 @@ sec 2.5.2), 1 = variable recruitment (thresholds: upshift at
 u<sub>ff</sub> = Q<sub>m</sub>/K<sub>q0</sub> (Eq 3.7), 2 = cascaded PI-P + feedforward
 (outer PI gives the pressure reference, inner P the valve voltage). Gains per recruitment
 level: <code>controller.level[i].*</code>.</li>
+<li><b>controller.gain_set</b>: 0 = simulated tuning (the per-level gains as given;
+defaults: Tyreus-Luyben from simulated ultimate-gain tests), 1 = hardware ultimate gain:
+the per-level PI and outer-loop gains are multiplied by r = K<sub>u,hw</sub>/K<sub>u,sim</sub>
+(models preset <code>hardware_gains</code>, identified from Fig 3.11: the rig's PI at
+-11 dB at 1 Hz); the inner pressure gain is kept.</li>
 <li><b>reference.mode</b>: 0 = external (inputs <code>reference_angle</code>,
 <code>reference_rate</code>), 1 = sine, 2 = smooth tanh step (Eq 3.9), 3 = constant.</li>
 <li><b>supply.model</b>: 0 = ideal source, 1 = droop at peak flow, 2 = fixed pump + relief,
@@ -261,6 +266,10 @@ pub struct FmuParams {
     pub prefill_pressure: f64,
     /// Controller mode (0 PI, 1 PI+FF, 2 PI-P+FF).
     pub controller_mode: i32,
+    /// Gain set (0 simulated tuning: the per-level gains as given; 1 hardware ultimate
+    /// gain: the per-level PI and outer-loop gains times the models' `r`,
+    /// `control::gain_set`).
+    pub gain_set: i32,
     /// Per-level PI kp, V/rad.
     pub pi_kp: [f64; MAX_UNITS],
     /// Per-level PI ki, V/(rad s).
@@ -406,6 +415,7 @@ impl Default for FmuParams {
             prefill_threshold: 0.0,
             prefill_pressure: hydromuscle_models::recruitment::DEFAULT_PREFILL_PRESSURE,
             controller_mode: 0,
+            gain_set: 0,
             pi_kp: std::array::from_fn(|i| level(i).kp),
             pi_ki: std::array::from_fn(|i| level(i).ki),
             outer_kp: [outer.kp; MAX_UNITS],
@@ -526,14 +536,19 @@ impl FmuParams {
         Ok(a)
     }
 
-    /// The controller from the mode and the per-level gains.
-    pub fn controller(&self) -> ControllerParams {
+    /// The controller from the mode, the gain set and the per-level gains. The hardware
+    /// gain set (`controller.gain_set` = 1) scales the PI and outer-loop gains by the
+    /// models' `r = K_u,hw / K_u,sim` (Tyreus-Luyben redone from `r K_u` with the same
+    /// `P_u`); the inner pressure gain is kept.
+    pub fn controller(&self) -> Result<ControllerParams> {
         let n = self.levels();
+        let set = GainSet::from_code("controller.gain_set", self.gain_set as i64)?;
+        let r = set.ratio()?;
         let pi = GainTable::per_level(
             (0..n)
                 .map(|i| PiGains {
-                    kp: self.pi_kp[i],
-                    ki: self.pi_ki[i],
+                    kp: r * self.pi_kp[i],
+                    ki: r * self.pi_ki[i],
                 })
                 .collect(),
         );
@@ -548,7 +563,7 @@ impl FmuParams {
             flow_coefficient: self.valve_cv,
             supply_pressure: self.supply_pressure,
         };
-        match self.controller_mode {
+        Ok(match self.controller_mode {
             0 => ControllerParams::Pi { gains: pi },
             1 => ControllerParams::PiFeedforward {
                 gains: pi,
@@ -558,8 +573,8 @@ impl FmuParams {
                 outer: GainTable::per_level(
                     (0..n)
                         .map(|i| PiGains {
-                            kp: self.outer_kp[i],
-                            ki: self.outer_ki[i],
+                            kp: r * self.outer_kp[i],
+                            ki: r * self.outer_ki[i],
                         })
                         .collect(),
                 ),
@@ -567,7 +582,7 @@ impl FmuParams {
                 feedforward: ff,
                 max_pressure_reference: self.supply_pressure,
             }),
-        }
+        })
     }
 
     /// The reference from the mode, after the start-up ramp (not for an external one).
@@ -634,7 +649,7 @@ impl FmuParams {
             bundle: self.bundle()?,
             arm: self.arm()?,
             recruitment,
-            controller: self.controller(),
+            controller: self.controller()?,
             reference: self.reference(),
             plant: if self.plant_mode == 0 {
                 PlantMode::External
@@ -1062,6 +1077,15 @@ fn build_table() -> VariableTable {
             Some(0.0),
             Some(2.0),
             "0 PI (sec 3.3.1), 1 PI + feedforward (Eq 3.7), 2 cascaded PI-P + feedforward (sec 3.3.3)",
+        ),
+        (
+            "controller.gain_set",
+            Fixed,
+            "1",
+            ip!(gain_set),
+            Some(0.0),
+            Some(1.0),
+            "0 simulated tuning (per-level gains as given), 1 hardware ultimate gain: per-level PI and outer-loop gains times r = Ku_hw/Ku_sim identified from Fig 3.11 (-11 dB at 1 Hz); inner gain kept",
         ),
         (
             "controller.period",
@@ -1712,7 +1736,7 @@ impl HmbModel {
             let p = self.params.clone();
             if let Some(s) = self.system.as_mut() {
                 s.set_reference(p.reference())?;
-                s.set_controller(p.controller(), true)?;
+                s.set_controller(p.controller()?, true)?;
             }
             self.params_dirty = false;
         }

@@ -92,3 +92,49 @@ fn prefill_parameters_map_onto_the_recruitment_thresholds() {
         .to_string();
     assert!(e.contains("recruitment.prefill_threshold"), "{e}");
 }
+
+/// `controller.gain_set` = 1 gives the models' hardware gain set (`control::gain_set`):
+/// the same controller as `SystemParams::chapter2_lift_with_gains` with
+/// `GainSet::HardwareUltimateGain`, and the cascade's outer loop scaled with the inner
+/// gain kept; an unknown code is an error naming the parameter.
+#[test]
+fn gain_set_1_is_the_models_hardware_ultimate_gain_set() {
+    use hydromuscle_models::control::ControllerParams;
+    use hydromuscle_models::control::rig_gains::GainSet;
+    let p = FmuParams {
+        gain_set: 1,
+        ..FmuParams::default()
+    };
+    let ours = p.system_params().unwrap();
+    let theirs = SystemParams::chapter2_lift_with_gains(
+        4.54,
+        RecruitmentParams::seed_variable(3),
+        GainSet::HardwareUltimateGain,
+    )
+    .unwrap();
+    assert_eq!(ours.controller, theirs.controller);
+    let r = GainSet::HardwareUltimateGain.ratio().unwrap();
+    let cascade = |gain_set| {
+        FmuParams {
+            gain_set,
+            controller_mode: 2,
+            ..FmuParams::default()
+        }
+        .controller()
+        .unwrap()
+    };
+    match (cascade(0), cascade(1)) {
+        (ControllerParams::PiPFeedforward(sim), ControllerParams::PiPFeedforward(hw)) => {
+            assert_eq!(hw.inner, sim.inner);
+            let (s, h) = (sim.outer.lookup(0), hw.outer.lookup(0));
+            assert!((h.kp / s.kp - r).abs() < 1e-12 && (h.ki / s.ki - r).abs() < 1e-12);
+        }
+        other => panic!("not cascades: {other:?}"),
+    }
+    let bad = FmuParams {
+        gain_set: 2,
+        ..FmuParams::default()
+    };
+    let e = bad.system_params().unwrap_err().to_string();
+    assert!(e.contains("controller.gain_set"), "{e}");
+}

@@ -1,10 +1,11 @@
 //! Prints the closed-loop reproduction of sec 2.6 (Table 2.2, Fig 2.15-2.16) and sec 3.5
 //! (Fig 3.8-3.13, Table 3.2) with the built-in arm and the preset's tuned gains, beside
-//! the thesis's numbers.
+//! the thesis's numbers, for both gain sets (`control::gain_set`): the simulated
+//! Tyreus-Luyben tuning and the hardware ultimate gain (`r K_u,sim`, `r` from Fig 3.11).
 //! Lifts via `lift::run_lift`, the future-work options, then the chapter 3 sweep.
 //! `cargo run --release -p hydromuscle-models --example closed_loop_report`
 use hydromuscle_models::control::frequency_response::tracking_point;
-use hydromuscle_models::control::rig_gains;
+use hydromuscle_models::control::rig_gains::{self, GainSet};
 use hydromuscle_models::control::step_metrics::smooth_step_response;
 use hydromuscle_models::lift::{LiftOptions, run_lift};
 use hydromuscle_models::operating_efficiency::average_operating_efficiency;
@@ -19,19 +20,27 @@ const KINDS: [ControllerKind; 3] = [
     ControllerKind::PiPFeedforward,
 ];
 
-fn chapter3(kind: ControllerKind) -> SystemParams {
-    SystemParams::chapter3(
+fn chapter3(kind: ControllerKind, set: GainSet) -> SystemParams {
+    SystemParams::chapter3_with_gains(
         kind,
         hydromuscle_models::reference::ReferenceParams::External,
+        set,
     )
     .unwrap()
 }
-fn main() {
+fn report(set: GainSet) {
+    println!(
+        "\n=== gain set {set:?} (r = {:.4}) ===",
+        set.ratio().unwrap()
+    );
     println!("sec 2.6: 1/4 Hz lift -25..+5 deg, five steady cycles (lift::run_lift)");
     println!(
-        "load kg | SEM eff | VR eff | VR time in RL1/RL2/RL3 % | shifts | upshift lag s | VR lag deg"
+        "load kg | SEM eff | VR eff | VR time in RL1/RL2/RL3 % | shifts/cycle | upshift lag s | VR lag deg | SEM lag deg"
     );
-    let o = LiftOptions::default();
+    let o = LiftOptions {
+        gain_set: set,
+        ..LiftOptions::default()
+    };
     let (mut a_sem, mut a_vr) = (0.0, 0.0);
     for load in [2.27, 4.54, 6.80, 9.07] {
         let sem = run_lift(load, RecruitmentParams::Sem, &o).unwrap();
@@ -40,21 +49,99 @@ fn main() {
         a_vr += vr.efficiency / 4.0;
         let t = &vr.time_in_level;
         println!(
-            "{load:7.2} | {:7.3} | {:6.3} | {:5.1} {:5.1} {:5.1} | {:6} | {:.3} | {:.1}",
+            "{load:7.2} | {:7.3} | {:6.3} | {:5.1} {:5.1} {:5.1} | {:12.1} | {:.3} | {:.1} | {:.1}",
             sem.efficiency,
             vr.efficiency,
             100.0 * t[0],
             100.0 * t[1],
             100.0 * t[2],
-            vr.shifts,
+            vr.shifts_per_cycle(o.cycles),
             vr.upshift_lag,
-            vr.phase_lag.to_degrees()
+            vr.phase_lag.to_degrees(),
+            sem.phase_lag.to_degrees()
         );
     }
     println!(
-        "average over 2.27..9.07 kg: SEM {a_sem:.3}, VR {a_vr:.3} (seed over 0..9.07 kg: 0.39, 0.57)"
+        "average over 2.27..9.07 kg: SEM {a_sem:.3}, VR {a_vr:.3} (seed over 0..9.07 kg: 0.39, 0.57); Table 2.2 (seed): 4.54 kg about 2 shifts per cycle"
     );
 
+    let sem = SystemParams::chapter2_lift_with_gains(4.54, RecruitmentParams::Sem, set).unwrap();
+    let p = tracking_point(&sem, SineReference::chapter2_lift(), 8.0, 2).unwrap();
+    println!(
+        "SEM 4.54 kg lift, PI: phase lag {:.1} deg (seed, Fig 2.15 a: about 59 deg), amplitude ratio {:.2} dB, RMS error {:.2} deg",
+        p.phase_lag,
+        p.amplitude_ratio_db,
+        p.rms_error.to_degrees()
+    );
+
+    let c3 = rig_gains::rig_gains().unwrap().chapter3;
+    let r = set.ratio().unwrap();
+    println!(
+        "\nsec 3.5: SEM at 7.6 bar, 4.54 kg, 10 deg peak-to-peak about 0 deg; PI gains kp {:.2} V/rad, ki {:.2} V/rad/s from Ku {:.1} V/rad, Pu {:.3} s",
+        r * c3.pi.kp.value,
+        r * c3.pi.ki.value,
+        r * c3.pi.ku.value,
+        c3.pi.pu.value
+    );
+    println!(
+        "Fig 3.11 (seed): PI -3 dB at 3/8 Hz, overshoot at 1/8 Hz, -11 dB at 1 Hz, lag 67 deg at 1/4 Hz, RMS error > 4 deg; FF and PI-P+FF near 0 dB, RMS < 1 deg"
+    );
+    println!(
+        "controller     | f Hz | amplitude dB | lag deg | RMS err deg | max |u| V | P/P_S range"
+    );
+    for kind in KINDS {
+        let base = chapter3(kind, set);
+        let mut bw: Option<f64> = None;
+        for k in 1..=8 {
+            let f = k as f64 / 8.0;
+            let sine = SineReference::chapter3_tracking(deg(0.0), f);
+            let t = tracking_point(&base, sine, 4.0 + 2.0 / f.min(1.0), 2).unwrap();
+            if bw.is_none() && t.amplitude_ratio_db < -3.0 {
+                bw = Some(f);
+            }
+            println!(
+                "{:14} | {f:5.3} | {:12.2} | {:7.1} | {:11.2} | {:9.2} | {:.2}..{:.2}",
+                format!("{kind:?}"),
+                t.amplitude_ratio_db,
+                t.phase_lag,
+                t.rms_error.to_degrees(),
+                t.max_command,
+                t.min_pressure_ratio,
+                t.max_pressure_ratio
+            );
+        }
+        println!(
+            "{kind:?}: first 1/8 Hz point below -3 dB: {}",
+            bw.map_or("none up to 1 Hz".to_string(), |f| format!("{f} Hz"))
+        );
+    }
+    println!(
+        "Fig 3.13 (seed): |u| < 1.5 V at 1 Hz for all controllers; P/P_S spans a range wider than Merritt's"
+    );
+
+    println!("\nTable 3.2, smooth step of Eq 3.9 (times after the step's midpoint, 5.4 s)");
+    println!("controller     | rise 0->100 % s | delay s | settling 5 % s | overshoot % | seed");
+    let seed = [
+        "0.88 / 0.26 / 7.52 / 22.8",
+        "0.61 / 0.13 / 7.38 / 13.8",
+        "0.27 / 0.16 / 1.81 / 20.3",
+    ];
+    for (kind, seed) in KINDS.into_iter().zip(seed) {
+        let m =
+            smooth_step_response(&chapter3(kind, set), SmoothStepReference::eq_3_9(), 9.0).unwrap();
+        println!(
+            "{:14} | {:15.3} | {:7.3} | {:14.3} | {:11.1} | {seed}",
+            format!("{kind:?}"),
+            m.rise_time,
+            m.delay_time,
+            m.settling_time,
+            m.overshoot
+        );
+    }
+}
+
+fn future_work() {
+    let o = LiftOptions::default();
     println!("\nfuture direction 4: pre-filling the next unit from 70 % of P_S");
     let pre = RecruitmentParams::Variable(RecruitmentThresholds::seed(3).with_prefill(0.7));
     for load in [4.54, 6.80, 9.07] {
@@ -117,73 +204,12 @@ fn main() {
             average_operating_efficiency(n).unwrap()
         );
     }
+}
 
-    let sem = SystemParams::chapter2_lift(4.54, RecruitmentParams::Sem).unwrap();
-    let p = tracking_point(&sem, SineReference::chapter2_lift(), 8.0, 2).unwrap();
-    println!(
-        "SEM 4.54 kg lift, PI: phase lag {:.1} deg (seed, Fig 2.15 a: about 59 deg), amplitude ratio {:.2} dB, RMS error {:.2} deg",
-        p.phase_lag,
-        p.amplitude_ratio_db,
-        p.rms_error.to_degrees()
-    );
-
-    let c3 = rig_gains::rig_gains().unwrap().chapter3;
-    println!(
-        "\nsec 3.5: SEM at 7.6 bar, 4.54 kg, 10 deg peak-to-peak about 0 deg; PI gains kp {:.2} V/rad, ki {:.2} V/rad/s from Ku {:.1} V/rad, Pu {:.3} s",
-        c3.pi.kp.value, c3.pi.ki.value, c3.pi.ku.value, c3.pi.pu.value
-    );
-    println!(
-        "Fig 3.11 (seed): PI -3 dB at 3/8 Hz, overshoot at 1/8 Hz, -11 dB at 1 Hz, lag 67 deg at 1/4 Hz, RMS error > 4 deg; FF and PI-P+FF near 0 dB, RMS < 1 deg"
-    );
-    println!(
-        "controller     | f Hz | amplitude dB | lag deg | RMS err deg | max |u| V | P/P_S range"
-    );
-    for kind in KINDS {
-        let base = chapter3(kind);
-        let mut bw: Option<f64> = None;
-        for k in 1..=8 {
-            let f = k as f64 / 8.0;
-            let sine = SineReference::chapter3_tracking(deg(0.0), f);
-            let t = tracking_point(&base, sine, 4.0 + 2.0 / f.min(1.0), 2).unwrap();
-            if bw.is_none() && t.amplitude_ratio_db < -3.0 {
-                bw = Some(f);
-            }
-            println!(
-                "{:14} | {f:5.3} | {:12.2} | {:7.1} | {:11.2} | {:9.2} | {:.2}..{:.2}",
-                format!("{kind:?}"),
-                t.amplitude_ratio_db,
-                t.phase_lag,
-                t.rms_error.to_degrees(),
-                t.max_command,
-                t.min_pressure_ratio,
-                t.max_pressure_ratio
-            );
-        }
-        println!(
-            "{kind:?}: first 1/8 Hz point below -3 dB: {}",
-            bw.map_or("none up to 1 Hz".to_string(), |f| format!("{f} Hz"))
-        );
+fn main() {
+    for set in [GainSet::SimulatedTuning, GainSet::HardwareUltimateGain] {
+        report(set);
     }
-    println!(
-        "Fig 3.13 (seed): |u| < 1.5 V at 1 Hz for all controllers; P/P_S spans a range wider than Merritt's"
-    );
-
-    println!("\nTable 3.2, smooth step of Eq 3.9 (times after the step's midpoint, 5.4 s)");
-    println!("controller     | rise 0->100 % s | delay s | settling 5 % s | overshoot % | seed");
-    let seed = [
-        "0.88 / 0.26 / 7.52 / 22.8",
-        "0.61 / 0.13 / 7.38 / 13.8",
-        "0.27 / 0.16 / 1.81 / 20.3",
-    ];
-    for (kind, seed) in KINDS.into_iter().zip(seed) {
-        let m = smooth_step_response(&chapter3(kind), SmoothStepReference::eq_3_9(), 9.0).unwrap();
-        println!(
-            "{:14} | {:15.3} | {:7.3} | {:14.3} | {:11.1} | {seed}",
-            format!("{kind:?}"),
-            m.rise_time,
-            m.delay_time,
-            m.settling_time,
-            m.overshoot
-        );
-    }
+    println!("\n=== future work (simulated tuning) ===");
+    future_work();
 }

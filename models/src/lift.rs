@@ -18,6 +18,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::control::rig_gains::GainSet;
 use crate::control::{ControllerParams, GainTable, PiGains};
 use crate::error::{self, Result};
 use crate::recruitment::RecruitmentParams;
@@ -39,6 +40,10 @@ pub struct LiftOptions {
     /// the same flow gain per fiber as the tuned SEM. `None`: the preset's gains for the
     /// load (per level for variable recruitment).
     pub gains_from_sem_at: Option<f64>,
+    /// Which tuned gains (simulated tuning by default, or the hardware ultimate gain's;
+    /// [`crate::control::gain_set`]); applies to `gains_from_sem_at` too.
+    #[serde(default)]
+    pub gain_set: GainSet,
     /// Settling time before the measured cycles, s (default: the start-up ramp plus one
     /// cycle of the 1/4 Hz sine, 8 s).
     pub settle: f64,
@@ -52,6 +57,7 @@ impl Default for LiftOptions {
             layout: None,
             supply: None,
             gains_from_sem_at: None,
+            gain_set: GainSet::SimulatedTuning,
             settle: STARTUP_RAMP + LIFT_PERIOD,
             cycles: 5,
         }
@@ -104,7 +110,7 @@ pub fn lift_params(
     recruitment: RecruitmentParams,
     options: &LiftOptions,
 ) -> Result<SystemParams> {
-    let mut p = SystemParams::chapter2_lift(load_mass, recruitment)?;
+    let mut p = SystemParams::chapter2_lift_with_gains(load_mass, recruitment, options.gain_set)?;
     if let Some((units, k)) = options.layout {
         error::positive("lift.layout.units", units as f64)?;
         error::positive("lift.layout.fibers_per_unit", k as f64)?;
@@ -114,7 +120,11 @@ pub fn lift_params(
         };
     }
     if let Some(m) = options.gains_from_sem_at {
-        let sem = crate::control::rig_gains::chapter2_pi(m, &RecruitmentParams::Sem)?;
+        let sem = crate::control::rig_gains::chapter2_pi_with(
+            m,
+            &RecruitmentParams::Sem,
+            options.gain_set,
+        )?;
         let g = *sem.lookup(0);
         let rig_fibers = crate::bundle::BundleParams::try_silicone_bundle()?.fiber_count() as f64;
         let scale = p.bundle.fibers_per_unit as f64 / rig_fibers;

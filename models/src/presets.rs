@@ -53,6 +53,10 @@ pub const PRESETS: &[(&str, &str)] = &[
         "controller_gains",
         include_str!("../presets/controller_gains.toml"),
     ),
+    (
+        "hardware_gains",
+        include_str!("../presets/hardware_gains.toml"),
+    ),
     ("latex", include_str!("../presets/latex.toml")),
     ("viton", include_str!("../presets/viton.toml")),
     ("ldpe", include_str!("../presets/ldpe.toml")),

@@ -103,6 +103,21 @@ impl SystemParams {
     /// `load_mass` kg, the 1/4 Hz sine from -25 to +5 deg, PI with the preset's
     /// Tyreus-Luyben gains for this load and recruitment ([`crate::control::rig_gains`]).
     pub fn chapter2_lift(load_mass: f64, recruitment: RecruitmentParams) -> Result<Self> {
+        Self::chapter2_lift_with_gains(
+            load_mass,
+            recruitment,
+            crate::control::rig_gains::GainSet::SimulatedTuning,
+        )
+    }
+
+    /// [`SystemParams::chapter2_lift`] with the gain set `gains`
+    /// ([`crate::control::gain_set`]).
+    pub fn chapter2_lift_with_gains(
+        load_mass: f64,
+        recruitment: RecruitmentParams,
+        gains: crate::control::rig_gains::GainSet,
+    ) -> Result<Self> {
+        let set = gains;
         let bundle = match recruitment {
             RecruitmentParams::Sem => BundleParams::try_silicone_bundle().map(|p| {
                 let n = p.fiber_count();
@@ -110,7 +125,7 @@ impl SystemParams {
             })?,
             _ => BundleParams::try_silicone_bundle()?,
         };
-        let gains = crate::control::rig_gains::chapter2_pi(load_mass, &recruitment)?;
+        let gains = crate::control::rig_gains::chapter2_pi_with(load_mass, &recruitment, set)?;
         let arm = ArmParams::rig(load_mass)?;
         let start = arm.initial_angle;
         Ok(Self {
@@ -130,12 +145,27 @@ impl SystemParams {
     /// preset's tuned gains ([`crate::control::rig_gains`]), tracking `reference` after a
     /// [`STARTUP_RAMP`] from rest on the lower stop (an external reference is not ramped).
     pub fn chapter3(kind: ControllerKind, reference: ReferenceParams) -> Result<Self> {
+        Self::chapter3_with_gains(
+            kind,
+            reference,
+            crate::control::rig_gains::GainSet::SimulatedTuning,
+        )
+    }
+
+    /// [`SystemParams::chapter3`] with the gain set `gains`
+    /// ([`crate::control::gain_set`]).
+    pub fn chapter3_with_gains(
+        kind: ControllerKind,
+        reference: ReferenceParams,
+        gains: crate::control::rig_gains::GainSet,
+    ) -> Result<Self> {
         let mut bundle = BundleParams::try_silicone_bundle()?;
         let n = bundle.fiber_count();
         bundle = bundle.with_layout(1, n);
         bundle.supply = SupplyParams::ideal(units::bar(7.6));
         let arm = ArmParams::rig(4.54)?;
-        let controller = crate::control::rig_gains::chapter3_controller(kind, &bundle, &arm)?;
+        let controller =
+            crate::control::rig_gains::chapter3_controller_with(kind, &bundle, &arm, gains)?;
         let reference = match reference {
             ReferenceParams::External => reference,
             r => r.ramped_from(arm.initial_angle, STARTUP_RAMP),

@@ -63,7 +63,8 @@ pub fn cv_to_lpm_per_v_sqrt_bar(cv: f64) -> f64 {
 ///
 /// Known units: `m`, `mm`, `cm`, `in`; `m3`, `mL`, `L`; `Pa`, `kPa`, `MPa`, `bar`, `psi`;
 /// `N`, `lbf`; `kg`, `lb`, `g`; `rad`, `deg`; `s`, `ms`; `Hz`; `V`; `m3/s`, `Lpm`;
-/// `m3/s/V/sqrt(Pa)`, `Lpm/V/sqrt(bar)`; `1` (dimensionless); `1/Pa`, `1/bar`;
+/// `m3/s/V/sqrt(Pa)`, `Lpm/V/sqrt(bar)`; `1` (dimensionless); `dB` (amplitude ratio
+/// in decibels, kept as is); `1/Pa`, `1/bar`;
 /// `kg*m2`; `N*m*s/rad`; `N*m`; `rad/s`, `deg/s`; `N*m/rad`; controller gains `V/rad`,
 /// `V/deg`, `V/rad/s`, `V/deg/s`, `Pa/rad`, `bar/deg`, `Pa/rad/s`, `bar/deg/s`, `V/Pa`,
 /// `V/bar`; `m/s2`.
@@ -98,6 +99,7 @@ pub fn to_si(value: f64, unit: &str, si_unit: &str) -> Option<f64> {
         "m3/s/V/sqrt(Pa)" => (1.0, "m3/s/V/sqrt(Pa)"),
         "Lpm/V/sqrt(bar)" => (M3S_PER_LPM / PA_PER_BAR.sqrt(), "m3/s/V/sqrt(Pa)"),
         "1" => (1.0, "1"),
+        "dB" => (1.0, "dB"),
         "1/Pa" => (1.0, "1/Pa"),
         "1/bar" => (1.0 / PA_PER_BAR, "1/Pa"),
         "kg*m2" => (1.0, "kg*m2"),

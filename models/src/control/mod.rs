@@ -9,6 +9,7 @@
 pub mod cascade;
 pub mod feedforward;
 pub mod frequency_response;
+pub mod gain_set;
 pub mod gain_table;
 pub mod pi;
 pub mod rig_gains;

@@ -15,6 +15,8 @@ use crate::recruitment::RecruitmentParams;
 use super::gain_table::GainTable;
 use super::pi::PiGains;
 
+pub use super::gain_set::GainSet;
+
 /// Name of the compiled-in gains preset.
 pub const GAINS_PRESET: &str = "controller_gains";
 
@@ -100,15 +102,24 @@ pub fn chapter2_entry(load_mass: f64) -> Result<Chapter2Entry> {
 /// `recruitment`: one set for the SEM, one per level for variable recruitment, the
 /// level's own set for a fixed level.
 pub fn chapter2_pi(load_mass: f64, recruitment: &RecruitmentParams) -> Result<GainTable<PiGains>> {
+    chapter2_pi_with(load_mass, recruitment, GainSet::SimulatedTuning)
+}
+
+/// [`chapter2_pi`] for the gain set `set` (the hardware set scales every loop by `r`).
+pub fn chapter2_pi_with(
+    load_mass: f64,
+    recruitment: &RecruitmentParams,
+    set: GainSet,
+) -> Result<GainTable<PiGains>> {
     let e = chapter2_entry(load_mass)?;
     let per_level = || -> Result<Vec<PiGains>> {
         e.levels
             .iter()
-            .map(|l| l.gains("V/rad", "V/rad/s"))
+            .map(|l| set.scale(l.gains("V/rad", "V/rad/s")?))
             .collect()
     };
     Ok(match recruitment {
-        RecruitmentParams::Sem => GainTable::uniform(e.sem.gains("V/rad", "V/rad/s")?),
+        RecruitmentParams::Sem => GainTable::uniform(set.scale(e.sem.gains("V/rad", "V/rad/s")?)?),
         RecruitmentParams::Variable(_) => GainTable::per_level(per_level()?),
         RecruitmentParams::Fixed { level } => {
             let l = per_level()?;
@@ -154,9 +165,20 @@ pub fn chapter3_controller(
     bundle: &crate::bundle::BundleParams,
     arm: &crate::arm::ArmParams,
 ) -> Result<super::ControllerParams> {
+    chapter3_controller_with(kind, bundle, arm, GainSet::SimulatedTuning)
+}
+
+/// [`chapter3_controller`] for the gain set `set`: the hardware set scales the PI and
+/// the cascade's outer loop by `r` and keeps the inner pressure gain.
+pub fn chapter3_controller_with(
+    kind: crate::system::ControllerKind,
+    bundle: &crate::bundle::BundleParams,
+    arm: &crate::arm::ArmParams,
+    set: GainSet,
+) -> Result<super::ControllerParams> {
     use crate::system::ControllerKind;
     let g = rig_gains()?.chapter3;
-    let pi = GainTable::uniform(g.pi.gains("V/rad", "V/rad/s")?);
+    let pi = GainTable::uniform(set.scale(g.pi.gains("V/rad", "V/rad/s")?)?);
     let ff = rig_feedforward(bundle, arm);
     Ok(match kind {
         ControllerKind::Pi => super::ControllerParams::Pi { gains: pi },
@@ -166,7 +188,7 @@ pub fn chapter3_controller(
         },
         ControllerKind::PiPFeedforward => {
             super::ControllerParams::PiPFeedforward(super::CascadeParams {
-                outer: GainTable::uniform(g.cascade_outer.gains("Pa/rad", "Pa/rad/s")?),
+                outer: GainTable::uniform(set.scale(g.cascade_outer.gains("Pa/rad", "Pa/rad/s")?)?),
                 inner: GainTable::uniform(g.cascade_inner.si(
                     GAINS_PRESET,
                     "chapter3.cascade_inner",
