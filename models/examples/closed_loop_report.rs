@@ -28,7 +28,18 @@ fn chapter3(kind: ControllerKind, set: GainSet) -> SystemParams {
     )
     .unwrap()
 }
-fn report(set: GainSet) {
+/// One summary row: what, the seed's value, this set's value.
+type Row = (String, &'static str, String);
+
+/// Prints the full report for `set` and returns its summary rows.
+fn report(set: GainSet) -> Vec<Row> {
+    let mut rows: Vec<Row> = Vec::new();
+    let seed_split = [
+        ("2.27", "100/0/0"),
+        ("4.54", "27/73/0"),
+        ("6.80", "0/57/43"),
+        ("9.07", "0/34/66"),
+    ];
     println!(
         "\n=== gain set {set:?} (r = {:.4}) ===",
         set.ratio().unwrap()
@@ -48,6 +59,25 @@ fn report(set: GainSet) {
         a_sem += sem.efficiency / 4.0;
         a_vr += vr.efficiency / 4.0;
         let t = &vr.time_in_level;
+        let seed = seed_split
+            .iter()
+            .find(|(l, _)| *l == format!("{load:.2}"))
+            .map_or("?", |(_, s)| *s);
+        rows.push((
+            format!("Table 2.2 RL1/RL2/RL3 % at {load:.2} kg"),
+            seed,
+            format!(
+                "{:.0}/{:.0}/{:.0}",
+                100.0 * t[0],
+                100.0 * t[1],
+                100.0 * t[2]
+            ),
+        ));
+        rows.push((
+            format!("VR shifts per cycle at {load:.2} kg"),
+            if load < 3.0 { "0" } else { "about 2" },
+            format!("{:.1}", vr.shifts_per_cycle(o.cycles)),
+        ));
         println!(
             "{load:7.2} | {:7.3} | {:6.3} | {:5.1} {:5.1} {:5.1} | {:12.1} | {:.3} | {:.1} | {:.1}",
             sem.efficiency,
@@ -65,8 +95,18 @@ fn report(set: GainSet) {
         "average over 2.27..9.07 kg: SEM {a_sem:.3}, VR {a_vr:.3} (seed over 0..9.07 kg: 0.39, 0.57); Table 2.2 (seed): 4.54 kg about 2 shifts per cycle"
     );
 
+    rows.push((
+        "average efficiency SEM / VR".to_string(),
+        "0.39 / 0.57",
+        format!("{a_sem:.2} / {a_vr:.2}"),
+    ));
     let sem = SystemParams::chapter2_lift_with_gains(4.54, RecruitmentParams::Sem, set).unwrap();
     let p = tracking_point(&sem, SineReference::chapter2_lift(), 8.0, 2).unwrap();
+    rows.push((
+        "SEM lift lag at 4.54 kg, deg".to_string(),
+        "about 59",
+        format!("{:.1}", p.phase_lag),
+    ));
     println!(
         "SEM 4.54 kg lift, PI: phase lag {:.1} deg (seed, Fig 2.15 a: about 59 deg), amplitude ratio {:.2} dB, RMS error {:.2} deg",
         p.phase_lag,
@@ -99,6 +139,22 @@ fn report(set: GainSet) {
             if bw.is_none() && t.amplitude_ratio_db < -3.0 {
                 bw = Some(f);
             }
+            if kind == ControllerKind::Pi {
+                let seed = match k {
+                    1 => "overshoot",
+                    2 => "lag 67 deg",
+                    3 => "-3 dB",
+                    8 => "-11 dB (fitted)",
+                    _ => "",
+                };
+                if !seed.is_empty() {
+                    rows.push((
+                        format!("PI at {f:.3} Hz: dB / lag deg"),
+                        seed,
+                        format!("{:.1} / {:.1}", t.amplitude_ratio_db, t.phase_lag),
+                    ));
+                }
+            }
             println!(
                 "{:14} | {f:5.3} | {:12.2} | {:7.1} | {:11.2} | {:9.2} | {:.2}..{:.2}",
                 format!("{kind:?}"),
@@ -129,6 +185,18 @@ fn report(set: GainSet) {
     for (kind, seed) in KINDS.into_iter().zip(seed) {
         let m =
             smooth_step_response(&chapter3(kind, set), SmoothStepReference::eq_3_9(), 9.0).unwrap();
+        rows.push((
+            format!("{kind:?} step rise / settle s / overshoot %"),
+            match kind {
+                ControllerKind::Pi => "0.88 / 7.52 / 22.8",
+                ControllerKind::PiFeedforward => "0.61 / 7.38 / 13.8",
+                ControllerKind::PiPFeedforward => "0.27 / 1.81 / 20.3",
+            },
+            format!(
+                "{:.2} / {:.2} / {:.1}",
+                m.rise_time, m.settling_time, m.overshoot
+            ),
+        ));
         println!(
             "{:14} | {:15.3} | {:7.3} | {:14.3} | {:11.1} | {seed}",
             format!("{kind:?}"),
@@ -138,25 +206,31 @@ fn report(set: GainSet) {
             m.overshoot
         );
     }
+    rows
 }
 
 fn future_work() {
-    let o = LiftOptions::default();
     println!("\nfuture direction 4: pre-filling the next unit from 70 % of P_S");
     let pre = RecruitmentParams::Variable(RecruitmentThresholds::seed(3).with_prefill(0.7));
-    for load in [4.54, 6.80, 9.07] {
-        let vr = run_lift(load, pre.clone(), &o).unwrap();
-        let t = &vr.time_in_level;
-        println!(
-            "{load:7.2} kg: eff {:.3}, RL1/RL2/RL3 {:.1} {:.1} {:.1} %, {} shifts, upshift lag {:.3} s, RMS error {:.2} deg",
-            vr.efficiency,
-            100.0 * t[0],
-            100.0 * t[1],
-            100.0 * t[2],
-            vr.shifts,
-            vr.upshift_lag,
-            vr.rms_error.to_degrees()
-        );
+    for set in [GainSet::SimulatedTuning, GainSet::HardwareUltimateGain] {
+        let o = LiftOptions {
+            gain_set: set,
+            ..LiftOptions::default()
+        };
+        for load in [4.54, 6.80, 9.07] {
+            let vr = run_lift(load, pre.clone(), &o).unwrap();
+            let t = &vr.time_in_level;
+            println!(
+                "{set:?} {load:7.2} kg: eff {:.3}, RL1/RL2/RL3 {:.1} {:.1} {:.1} %, {:.1} shifts/cycle, upshift lag {:.3} s, RMS error {:.2} deg",
+                vr.efficiency,
+                100.0 * t[0],
+                100.0 * t[1],
+                100.0 * t[2],
+                vr.shifts_per_cycle(o.cycles),
+                vr.upshift_lag,
+                vr.rms_error.to_degrees()
+            );
+        }
     }
 
     println!("\nfuture direction 5: load-sensing pump (margin 0.7 bar, max 827 kPa)");
@@ -207,9 +281,18 @@ fn future_work() {
 }
 
 fn main() {
-    for set in [GainSet::SimulatedTuning, GainSet::HardwareUltimateGain] {
-        report(set);
+    let sim = report(GainSet::SimulatedTuning);
+    let hw = report(GainSet::HardwareUltimateGain);
+    println!(
+        "\n=== side by side: simulated tuning vs hardware ultimate gain (one r from Fig 3.11's 1 Hz point) ==="
+    );
+    println!(
+        "{:42} | {:20} | {:20} | {:20}",
+        "", "seed", "simulated tuning", "hardware Ku"
+    );
+    for ((what, seed, a), (_, _, b)) in sim.iter().zip(&hw) {
+        println!("{what:50} | {seed:20} | {a:20} | {b:20}");
     }
-    println!("\n=== future work (simulated tuning) ===");
+    println!("\n=== future work (simulated tuning unless named) ===");
     future_work();
 }
