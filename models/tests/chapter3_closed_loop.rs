@@ -211,6 +211,9 @@ fn pi_step_is_faster_than_the_thesis_0_88_s_rise() {
 /// settling (~2.5 s) shorter than 7.52 s. So the simulated plant's dynamics are
 /// consistent with the rig's closed loop; what the simulation does not reproduce is the
 /// rig's ultimate-gain test (10x lower `K_u` in hardware; see `control::frequency_response`).
+/// `GainSet::HardwareUltimateGain` (`control::gain_set`) makes this a selectable gain set
+/// with `K_u,hw` identified from the -11 dB point; `tests/hardware_gains.rs` pins what it
+/// predicts for the other figures.
 #[test]
 fn thesis_pi_response_follows_from_the_plant_with_ku_near_10_v_per_rad() {
     use hydromuscle_models::control::tuning::{UltimateGain, tyreus_luyben_pi};

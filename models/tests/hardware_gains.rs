@@ -221,7 +221,11 @@ fn sem_lift_lag_is_48_deg_short_of_the_thesis_59_deg() {
 /// and 9.07 kg within 8 points of the seed's (27/73/0, 0/57/43, 0/34/66; measured
 /// 33/67/1, 0/58/42, 0/35/66), with RL1 unused at 6.80 and 9.07 kg as in the seed, and
 /// 2 shifts per cycle there (seed: one up, one down); at 4.54 kg 6 shifts per cycle, 3x
-/// the seed's (simulated tuning: 60).
+/// the seed's (simulated tuning: 60): the seed's upshift and downshift plus two pairs
+/// reversed within 35 ms (a 2 -> 1 -> 2 bounce 25 ms after the upshift, the post-upshift
+/// dip, and a 32 ms excursion to RL3 while MU2 fills, the catch-up surge; both are the
+/// transients documented in `recruitment.rs`). Without the pairs reversed within 50 ms,
+/// 2 shifts per cycle remain.
 #[test]
 fn table_2_2_split_within_8_points_and_2_shifts_per_cycle_but_6_at_4_54_kg() {
     let seed = [
@@ -246,8 +250,42 @@ fn table_2_2_split_within_8_points_and_2_shifts_per_cycle_but_6_at_4_54_kg() {
             assert!((1.5..=3.0).contains(&per), "{load} kg: {per}");
         } else {
             assert!((2.0..=10.0).contains(&per), "{load} kg: {per}");
+            let lasting = lasting_shifts(load, 0.05) as f64 / cycles as f64;
+            assert!((1.5..=2.5).contains(&lasting), "{load} kg: {lasting}");
         }
     }
+}
+
+/// Shifts over the lift's measured cycles (hardware gains) that are not undone by the
+/// next shift within `window` s.
+fn lasting_shifts(load: f64, window: f64) -> usize {
+    use hydromuscle_models::lift::lift_params;
+    use hydromuscle_models::system::System;
+    let o = LiftOptions {
+        gain_set: HW,
+        ..LiftOptions::default()
+    };
+    let p = lift_params(load, RecruitmentParams::seed_variable(3), &o).unwrap();
+    let mut s = System::new(p).unwrap();
+    s.advance(o.settle).unwrap();
+    let _ = s.take_shift_events();
+    let mut ev = Vec::new();
+    let n = (o.cycles as f64 * hydromuscle_models::lift::LIFT_PERIOD / 1e-3).round() as usize;
+    for _ in 0..n {
+        s.advance(1e-3).unwrap();
+        ev.extend(s.take_shift_events());
+    }
+    // drop pairs a -> b -> a whose second shift follows within the window
+    let mut kept: Vec<(f64, usize, usize)> = Vec::new();
+    for e in ev {
+        match kept.last() {
+            Some(&(t, from, to)) if to == e.from && from == e.to && e.time - t < window => {
+                kept.pop();
+            }
+            _ => kept.push((e.time, e.from, e.to)),
+        }
+    }
+    kept.len()
 }
 
 /// Prediction, Fig 2.16 and sec 2.6.2: the average efficiency over 2.27..9.07 kg is

@@ -5,6 +5,8 @@
 //! the inverse of the valve's pressure sensitivity). Here the tests are simulated
 //! ([`super::tuning::tune_closed_loop`]); `examples/tune_rig.rs` reruns them and prints
 //! the preset, and `tests/system.rs` checks that rerunning reproduces it.
+//! [`GainSet`] selects between these gains and the hardware ultimate gain's (every loop
+//! scaled by one identified `r`, [`super::gain_set`]); the `_with` functions take it.
 
 use serde::Deserialize;
 
