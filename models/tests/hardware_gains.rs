@@ -144,6 +144,15 @@ fn gain_set_codes_round_trip_and_unknown_codes_name_the_parameter() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("controller.gain_set"), "{e}");
+    // a target the loop cannot reach on the bracket names the target
+    let e = gain_set::identify_ratio(10.0, 1.0, 1e-3)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("gain_set.target_db") && e.contains("not bracketed"),
+        "{e}"
+    );
+    assert!(gain_set::identify_ratio(-11.0, 1.0, 0.0).is_err());
 }
 
 /// Prediction (not fitted), Fig 3.11 and sec 3.5: overshoot at 1/8 Hz (seed:
@@ -309,4 +318,30 @@ fn vr_efficiency_stays_short_of_the_thesis_57_percent_with_hardware_gains() {
     assert!(sem > 0.30 && sem < 0.45, "SEM {sem}");
     assert!(vr > 0.35 && vr < 0.50, "VR {vr}");
     assert!(vr > sem && low.1 > 2.0 * low.0, "{vr} {sem} {low:?}");
+}
+
+/// Bad input: a `ratio` with a dimensioned unit or a non-positive value is an error
+/// naming `ratio` and the preset.
+#[test]
+fn bad_ratio_in_the_preset_is_an_error_naming_ratio() {
+    use hydromuscle_models::presets;
+    let text = presets::preset_text(gain_set::HARDWARE_GAINS_PRESET).unwrap();
+    let value = format!(
+        "value = {:.6e}",
+        gain_set::hardware_gains().unwrap().ratio.value
+    );
+    assert!(text.contains(&value), "{value}");
+    for bad in [
+        text.replacen(
+            &format!("{value}, unit = \"1\""),
+            &format!("{value}, unit = \"bar\""),
+            1,
+        ),
+        text.replacen(&value, "value = -0.1", 1),
+    ] {
+        assert_ne!(bad, text);
+        let p: gain_set::HardwareGains = presets::parse("probe", &bad).unwrap();
+        let e = p.ratio().unwrap_err().to_string();
+        assert!(e.contains("ratio") && e.contains("hardware_gains"), "{e}");
+    }
 }
