@@ -138,3 +138,30 @@ fn gain_set_1_is_the_models_hardware_ultimate_gain_set() {
     let e = bad.system_params().unwrap_err().to_string();
     assert!(e.contains("controller.gain_set"), "{e}");
 }
+
+/// `controller.gain_set` set through the FMI variable table reaches the run: the FMU
+/// run with gain set 1 equals the bare `System` with the hardware gain set, and differs
+/// from the default run.
+#[test]
+fn gain_set_parameter_reaches_the_run() {
+    use hydromuscle_fmu::simulate;
+    use hydromuscle_models::system::System;
+    let steps = 6000;
+    let angle = |params: &[(&str, f64)]| {
+        let run = simulate::run(steps as f64 * 1e-3, 1e-3, steps, params).unwrap();
+        let last = run.rows.last().unwrap();
+        last[run.names.iter().position(|c| c == "arm.angle").unwrap()]
+    };
+    let hw = angle(&[("controller.gain_set", 1.0)]);
+    let sim = angle(&[]);
+    let p = FmuParams {
+        gain_set: 1,
+        ..FmuParams::default()
+    };
+    let mut s = System::new(p.system_params().unwrap()).unwrap();
+    for _ in 0..steps {
+        s.advance(1e-3).unwrap();
+    }
+    assert_eq!(hw.to_bits(), s.outputs().angle.to_bits(), "{hw}");
+    assert!((hw - sim).abs() > 1e-3, "{hw} vs {sim}");
+}
