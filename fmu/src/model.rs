@@ -24,7 +24,9 @@ use hydromuscle_models::force::{ForceCorrection, ForceLaw, StrainCorrection};
 use hydromuscle_models::recruitment::{RecruitmentParams, RecruitmentThresholds};
 use hydromuscle_models::reference::{ReferenceParams, SineReference, SmoothStepReference};
 use hydromuscle_models::supply::SupplyModel;
-use hydromuscle_models::system::{ExternalInputs, PlantMode, System, SystemOutputs, SystemParams};
+use hydromuscle_models::system::{
+    ControllerKind, ExternalInputs, PlantMode, System, SystemOutputs, SystemParams,
+};
 use serde::{Deserialize, Serialize};
 
 use crate::variables::{Causality, Value, VarType, Variability, Variable, VariableTable};
@@ -66,7 +68,7 @@ u<sub>ff</sub> = Q<sub>m</sub>/K<sub>q0</sub> (Eq 3.7), 2 = cascaded PI-P + feed
 level: <code>controller.level[i].*</code>.</li>
 <li><b>controller.gain_set</b>: 0 = simulated tuning (the per-level gains as given;
 defaults: Tyreus-Luyben from simulated ultimate-gain tests), 1 = hardware ultimate gain:
-the per-level PI and outer-loop gains are multiplied by r = K<sub>u,hw</sub>/K<sub>u,sim</sub>
+the PI and outer-loop gains of <code>controller.gain_source</code> are multiplied by r = K<sub>u,hw</sub>/K<sub>u,sim</sub>
 (models preset <code>hardware_gains</code>, identified from Fig 3.11: the rig's PI at
 -11 dB at 1 Hz); the inner pressure gain is kept.</li>
 <li><b>reference.mode</b>: 0 = external (inputs <code>reference_angle</code>,
@@ -81,6 +83,19 @@ display units bar, psi, deg, mm, lbf are declared. Errors (NaN, out-of-range val
 parameters set after initialisation, wrong call order) are logged under
 <code>logStatusError</code> naming the variable; recruitment shifts under
 <code>logEvents</code>.</p>"#;
+
+/// Where the controller's gains come from (`controller.gain_source`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum GainSource {
+    /// The `controller.level[i].*` parameters.
+    Parameters = 0,
+    /// The rig preset's chapter 2 lift tuning for `arm.load_mass` (nearest tuned load)
+    /// and the recruitment mode: the SEM's set, one set per level, or the fixed level's.
+    Chapter2Lift = 1,
+    /// The rig preset's chapter 3 tuning (SEM at 7.6 bar, 4.54 kg) for `controller.mode`,
+    /// with the feedforward and inner gain derived from this bundle and arm.
+    Chapter3 = 2,
+}
 
 /// Per-level controller gains.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -266,9 +281,12 @@ pub struct FmuParams {
     pub prefill_pressure: f64,
     /// Controller mode (0 PI, 1 PI+FF, 2 PI-P+FF).
     pub controller_mode: i32,
-    /// Gain set (0 simulated tuning: the per-level gains as given; 1 hardware ultimate
-    /// gain: the per-level PI and outer-loop gains times the models' `r`,
-    /// `control::gain_set`).
+    /// Where the gains come from: 0 the `controller.level[i].*` parameters, 1 the rig
+    /// preset's chapter 2 lift tuning for this load and recruitment, 2 the rig preset's
+    /// chapter 3 tuning for this controller mode ([`GainSource`]).
+    pub gain_source: i32,
+    /// Gain set (0 simulated tuning; 1 hardware ultimate gain: the PI and outer-loop
+    /// gains of whichever source times the models' `r`, `control::gain_set`).
     pub gain_set: i32,
     /// Per-level PI kp, V/rad.
     pub pi_kp: [f64; MAX_UNITS],
@@ -415,6 +433,7 @@ impl Default for FmuParams {
             prefill_threshold: 0.0,
             prefill_pressure: hydromuscle_models::recruitment::DEFAULT_PREFILL_PRESSURE,
             controller_mode: 0,
+            gain_source: GainSource::Parameters as i32,
             gain_set: 0,
             pi_kp: std::array::from_fn(|i| level(i).kp),
             pi_ki: std::array::from_fn(|i| level(i).ki),
@@ -536,14 +555,48 @@ impl FmuParams {
         Ok(a)
     }
 
-    /// The controller from the mode, the gain set and the per-level gains. The hardware
-    /// gain set (`controller.gain_set` = 1) scales the PI and outer-loop gains by the
-    /// models' `r = K_u,hw / K_u,sim` (Tyreus-Luyben redone from `r K_u` with the same
-    /// `P_u`); the inner pressure gain is kept.
-    pub fn controller(&self) -> Result<ControllerParams> {
-        let n = self.levels();
+    /// The controller from the mode, the gain source (`controller.gain_source`: the
+    /// per-level gain parameters, or the rig preset's tuning for this configuration) and
+    /// the gain set (`controller.gain_set`): the hardware ultimate gain scales the PI and
+    /// outer-loop gains of the source by the models' `r = K_u,hw / K_u,sim`
+    /// (Tyreus-Luyben redone from `r K_u` with the same `P_u`); the inner pressure gain
+    /// is kept.
+    pub fn controller(&self, recruitment: &RecruitmentParams) -> Result<ControllerParams> {
         let set = GainSet::from_code("controller.gain_set", self.gain_set as i64)?;
-        let r = set.ratio()?;
+        match self.gain_source {
+            0 => Ok(self.controller_from_parameters(set.ratio()?)),
+            1 => {
+                if self.controller_mode != 0 {
+                    return Err(error::out_of_range(
+                        "controller.gain_source",
+                        1.0,
+                        "1 (chapter 2 lift tuning) has PI gains only: needs controller.mode = 0",
+                    ));
+                }
+                Ok(ControllerParams::Pi {
+                    gains: rig_gains::chapter2_pi_with(self.load_mass, recruitment, set)?,
+                })
+            }
+            2 => {
+                let kind = match self.controller_mode {
+                    0 => ControllerKind::Pi,
+                    1 => ControllerKind::PiFeedforward,
+                    _ => ControllerKind::PiPFeedforward,
+                };
+                rig_gains::chapter3_controller_with(kind, &self.bundle()?, &self.arm()?, set)
+            }
+            g => Err(error::out_of_range(
+                "controller.gain_source",
+                g as f64,
+                "must be 0 (parameters), 1 (chapter 2 lift tuning) or 2 (chapter 3 tuning)",
+            )),
+        }
+    }
+
+    /// The controller from the per-level gain parameters, PI and outer-loop gains times
+    /// `r` (the gain set's ratio).
+    fn controller_from_parameters(&self, r: f64) -> ControllerParams {
+        let n = self.levels();
         let pi = GainTable::per_level(
             (0..n)
                 .map(|i| PiGains {
@@ -563,7 +616,7 @@ impl FmuParams {
             flow_coefficient: self.valve_cv,
             supply_pressure: self.supply_pressure,
         };
-        Ok(match self.controller_mode {
+        match self.controller_mode {
             0 => ControllerParams::Pi { gains: pi },
             1 => ControllerParams::PiFeedforward {
                 gains: pi,
@@ -582,7 +635,7 @@ impl FmuParams {
                 feedforward: ff,
                 max_pressure_reference: self.supply_pressure,
             }),
-        })
+        }
     }
 
     /// The reference from the mode, after the start-up ramp (not for an external one).
@@ -645,11 +698,12 @@ impl FmuParams {
                 }
             }
         };
+        let controller = self.controller(&recruitment)?;
         Ok(SystemParams {
             bundle: self.bundle()?,
             arm: self.arm()?,
             recruitment,
-            controller: self.controller()?,
+            controller,
             reference: self.reference(),
             plant: if self.plant_mode == 0 {
                 PlantMode::External
@@ -1079,13 +1133,22 @@ fn build_table() -> VariableTable {
             "0 PI (sec 3.3.1), 1 PI + feedforward (Eq 3.7), 2 cascaded PI-P + feedforward (sec 3.3.3)",
         ),
         (
+            "controller.gain_source",
+            Fixed,
+            "1",
+            ip!(gain_source),
+            Some(0.0),
+            Some(2.0),
+            "0 the controller.level[i] gains, 1 the rig preset's chapter 2 lift tuning for arm.load_mass and the recruitment mode (Tyreus-Luyben, sec 2.5.2-2.5.3), 2 the rig preset's chapter 3 tuning for controller.mode (sec 3.3)",
+        ),
+        (
             "controller.gain_set",
             Fixed,
             "1",
             ip!(gain_set),
             Some(0.0),
             Some(1.0),
-            "0 simulated tuning (per-level gains as given), 1 hardware ultimate gain: per-level PI and outer-loop gains times r = Ku_hw/Ku_sim identified from Fig 3.11 (-11 dB at 1 Hz); inner gain kept",
+            "0 simulated tuning (the gains of controller.gain_source as they are), 1 hardware ultimate gain: the source's PI and outer-loop gains times r = Ku_hw/Ku_sim identified from Fig 3.11 (-11 dB at 1 Hz); inner gain kept",
         ),
         (
             "controller.period",
@@ -1736,7 +1799,8 @@ impl HmbModel {
             let p = self.params.clone();
             if let Some(s) = self.system.as_mut() {
                 s.set_reference(p.reference())?;
-                s.set_controller(p.controller()?, true)?;
+                let c = p.controller(&s.params().recruitment)?;
+                s.set_controller(c, true)?;
             }
             self.params_dirty = false;
         }

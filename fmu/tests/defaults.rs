@@ -120,7 +120,7 @@ fn gain_set_1_is_the_models_hardware_ultimate_gain_set() {
             controller_mode: 2,
             ..FmuParams::default()
         }
-        .controller()
+        .controller(&RecruitmentParams::seed_variable(3))
         .unwrap()
     };
     match (cascade(0), cascade(1)) {
@@ -164,4 +164,44 @@ fn gain_set_parameter_reaches_the_run() {
     }
     assert_eq!(hw.to_bits(), s.outputs().angle.to_bits(), "{hw}");
     assert!((hw - sim).abs() > 1e-3, "{hw} vs {sim}");
+}
+
+/// `controller.gain_set` composes with `controller.gain_source`: the hardware set scales
+/// the preset tuning the source picks (chapter 2 lift: equal to the models' chapter 2
+/// lift with the hardware set; chapter 3 cascade: outer loop times r, inner kept).
+#[test]
+fn gain_set_scales_the_preset_tuning_of_each_gain_source() {
+    use hydromuscle_models::control::ControllerParams;
+    use hydromuscle_models::control::rig_gains::GainSet;
+    let hw = GainSet::HardwareUltimateGain;
+    let p = FmuParams {
+        gain_source: 1,
+        gain_set: 1,
+        recruitment_mode: 0,
+        load_mass: 6.80,
+        ..FmuParams::default()
+    };
+    let theirs = SystemParams::chapter2_lift_with_gains(6.80, RecruitmentParams::Sem, hw).unwrap();
+    assert_eq!(p.system_params().unwrap().controller, theirs.controller);
+    let r = hw.ratio().unwrap();
+    let c3 = |gain_set| {
+        FmuParams {
+            gain_source: 2,
+            gain_set,
+            controller_mode: 2,
+            recruitment_mode: 0,
+            ..FmuParams::default()
+        }
+        .system_params()
+        .unwrap()
+        .controller
+    };
+    match (c3(0), c3(1)) {
+        (ControllerParams::PiPFeedforward(sim), ControllerParams::PiPFeedforward(h)) => {
+            assert_eq!(h.inner, sim.inner);
+            let (s, h) = (sim.outer.lookup(0), h.outer.lookup(0));
+            assert!((h.kp / s.kp - r).abs() < 1e-12 && (h.ki / s.ki - r).abs() < 1e-12);
+        }
+        other => panic!("not cascades: {other:?}"),
+    }
 }
