@@ -17,7 +17,7 @@ use hydromuscle_models::control::cascade::CascadeParams;
 use hydromuscle_models::control::feedforward::FeedforwardParams;
 use hydromuscle_models::control::gain_table::GainTable;
 use hydromuscle_models::control::pi::PiGains;
-use hydromuscle_models::control::rig_gains;
+use hydromuscle_models::control::rig_gains::{self, GainSet};
 use hydromuscle_models::error::{self, ModelError, Result};
 use hydromuscle_models::fluid::FluidKind;
 use hydromuscle_models::force::{ForceCorrection, ForceLaw, StrainCorrection};
@@ -66,6 +66,11 @@ sec 2.5.2), 1 = variable recruitment (thresholds: upshift at
 u<sub>ff</sub> = Q<sub>m</sub>/K<sub>q0</sub> (Eq 3.7), 2 = cascaded PI-P + feedforward
 (outer PI gives the pressure reference, inner P the valve voltage). Gains per recruitment
 level: <code>controller.level[i].*</code>.</li>
+<li><b>controller.gain_set</b>: 0 = simulated tuning (the per-level gains as given;
+defaults: Tyreus-Luyben from simulated ultimate-gain tests), 1 = hardware ultimate gain:
+the PI and outer-loop gains of <code>controller.gain_source</code> are multiplied by r = K<sub>u,hw</sub>/K<sub>u,sim</sub>
+(models preset <code>hardware_gains</code>, identified from Fig 3.11: the rig's PI at
+-11 dB at 1 Hz); the inner pressure gain is kept.</li>
 <li><b>reference.mode</b>: 0 = external (inputs <code>reference_angle</code>,
 <code>reference_rate</code>), 1 = sine, 2 = smooth tanh step (Eq 3.9), 3 = constant.</li>
 <li><b>supply.model</b>: 0 = ideal source, 1 = droop at peak flow, 2 = fixed pump + relief,
@@ -280,6 +285,9 @@ pub struct FmuParams {
     /// preset's chapter 2 lift tuning for this load and recruitment, 2 the rig preset's
     /// chapter 3 tuning for this controller mode ([`GainSource`]).
     pub gain_source: i32,
+    /// Gain set (0 simulated tuning; 1 hardware ultimate gain: the PI and outer-loop
+    /// gains of whichever source times the models' `r`, `control::gain_set`).
+    pub gain_set: i32,
     /// Per-level PI kp, V/rad.
     pub pi_kp: [f64; MAX_UNITS],
     /// Per-level PI ki, V/(rad s).
@@ -426,6 +434,7 @@ impl Default for FmuParams {
             prefill_pressure: hydromuscle_models::recruitment::DEFAULT_PREFILL_PRESSURE,
             controller_mode: 0,
             gain_source: GainSource::Parameters as i32,
+            gain_set: 0,
             pi_kp: std::array::from_fn(|i| level(i).kp),
             pi_ki: std::array::from_fn(|i| level(i).ki),
             outer_kp: [outer.kp; MAX_UNITS],
@@ -546,11 +555,16 @@ impl FmuParams {
         Ok(a)
     }
 
-    /// The controller from the mode and the gain source: the per-level gain parameters,
-    /// or the rig preset's tuning for this configuration (`controller.gain_source`).
+    /// The controller from the mode, the gain source (`controller.gain_source`: the
+    /// per-level gain parameters, or the rig preset's tuning for this configuration) and
+    /// the gain set (`controller.gain_set`): the hardware ultimate gain scales the PI and
+    /// outer-loop gains of the source by the models' `r = K_u,hw / K_u,sim`
+    /// (Tyreus-Luyben redone from `r K_u` with the same `P_u`); the inner pressure gain
+    /// is kept.
     pub fn controller(&self, recruitment: &RecruitmentParams) -> Result<ControllerParams> {
+        let set = GainSet::from_code("controller.gain_set", self.gain_set as i64)?;
         match self.gain_source {
-            0 => Ok(self.controller_from_parameters()),
+            0 => Ok(self.controller_from_parameters(set.ratio()?)),
             1 => {
                 if self.controller_mode != 0 {
                     return Err(error::out_of_range(
@@ -560,7 +574,7 @@ impl FmuParams {
                     ));
                 }
                 Ok(ControllerParams::Pi {
-                    gains: rig_gains::chapter2_pi(self.load_mass, recruitment)?,
+                    gains: rig_gains::chapter2_pi_with(self.load_mass, recruitment, set)?,
                 })
             }
             2 => {
@@ -569,7 +583,7 @@ impl FmuParams {
                     1 => ControllerKind::PiFeedforward,
                     _ => ControllerKind::PiPFeedforward,
                 };
-                rig_gains::chapter3_controller(kind, &self.bundle()?, &self.arm()?)
+                rig_gains::chapter3_controller_with(kind, &self.bundle()?, &self.arm()?, set)
             }
             g => Err(error::out_of_range(
                 "controller.gain_source",
@@ -579,13 +593,15 @@ impl FmuParams {
         }
     }
 
-    fn controller_from_parameters(&self) -> ControllerParams {
+    /// The controller from the per-level gain parameters, PI and outer-loop gains times
+    /// `r` (the gain set's ratio).
+    fn controller_from_parameters(&self, r: f64) -> ControllerParams {
         let n = self.levels();
         let pi = GainTable::per_level(
             (0..n)
                 .map(|i| PiGains {
-                    kp: self.pi_kp[i],
-                    ki: self.pi_ki[i],
+                    kp: r * self.pi_kp[i],
+                    ki: r * self.pi_ki[i],
                 })
                 .collect(),
         );
@@ -610,8 +626,8 @@ impl FmuParams {
                 outer: GainTable::per_level(
                     (0..n)
                         .map(|i| PiGains {
-                            kp: self.outer_kp[i],
-                            ki: self.outer_ki[i],
+                            kp: r * self.outer_kp[i],
+                            ki: r * self.outer_ki[i],
                         })
                         .collect(),
                 ),
@@ -1124,6 +1140,15 @@ fn build_table() -> VariableTable {
             Some(0.0),
             Some(2.0),
             "0 the controller.level[i] gains, 1 the rig preset's chapter 2 lift tuning for arm.load_mass and the recruitment mode (Tyreus-Luyben, sec 2.5.2-2.5.3), 2 the rig preset's chapter 3 tuning for controller.mode (sec 3.3)",
+        ),
+        (
+            "controller.gain_set",
+            Fixed,
+            "1",
+            ip!(gain_set),
+            Some(0.0),
+            Some(1.0),
+            "0 simulated tuning (the gains of controller.gain_source as they are), 1 hardware ultimate gain: the source's PI and outer-loop gains times r = Ku_hw/Ku_sim identified from Fig 3.11 (-11 dB at 1 Hz); inner gain kept",
         ),
         (
             "controller.period",

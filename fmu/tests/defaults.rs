@@ -154,4 +154,116 @@ fn gain_source_errors_name_the_parameter() {
         e.contains("controller.gain_source") && e.contains("controller.mode"),
         "{e}"
     );
+
+/// `controller.gain_set` = 1 gives the models' hardware gain set (`control::gain_set`):
+/// the same controller as `SystemParams::chapter2_lift_with_gains` with
+/// `GainSet::HardwareUltimateGain`, and the cascade's outer loop scaled with the inner
+/// gain kept; an unknown code is an error naming the parameter.
+#[test]
+fn gain_set_1_is_the_models_hardware_ultimate_gain_set() {
+    use hydromuscle_models::control::ControllerParams;
+    use hydromuscle_models::control::rig_gains::GainSet;
+    let p = FmuParams {
+        gain_set: 1,
+        ..FmuParams::default()
+    };
+    let ours = p.system_params().unwrap();
+    let theirs = SystemParams::chapter2_lift_with_gains(
+        4.54,
+        RecruitmentParams::seed_variable(3),
+        GainSet::HardwareUltimateGain,
+    )
+    .unwrap();
+    assert_eq!(ours.controller, theirs.controller);
+    let r = GainSet::HardwareUltimateGain.ratio().unwrap();
+    let cascade = |gain_set| {
+        FmuParams {
+            gain_set,
+            controller_mode: 2,
+            ..FmuParams::default()
+        }
+        .controller(&RecruitmentParams::seed_variable(3))
+        .unwrap()
+    };
+    match (cascade(0), cascade(1)) {
+        (ControllerParams::PiPFeedforward(sim), ControllerParams::PiPFeedforward(hw)) => {
+            assert_eq!(hw.inner, sim.inner);
+            let (s, h) = (sim.outer.lookup(0), hw.outer.lookup(0));
+            assert!((h.kp / s.kp - r).abs() < 1e-12 && (h.ki / s.ki - r).abs() < 1e-12);
+        }
+        other => panic!("not cascades: {other:?}"),
+    }
+    let bad = FmuParams {
+        gain_set: 2,
+        ..FmuParams::default()
+    };
+    let e = bad.system_params().unwrap_err().to_string();
+    assert!(e.contains("controller.gain_set"), "{e}");
+}
+
+/// `controller.gain_set` set through the FMI variable table reaches the run: the FMU
+/// run with gain set 1 equals the bare `System` with the hardware gain set, and differs
+/// from the default run.
+#[test]
+fn gain_set_parameter_reaches_the_run() {
+    use hydromuscle_fmu::simulate;
+    use hydromuscle_models::system::System;
+    let steps = 6000;
+    let angle = |params: &[(&str, f64)]| {
+        let run = simulate::run(steps as f64 * 1e-3, 1e-3, steps, params).unwrap();
+        let last = run.rows.last().unwrap();
+        last[run.names.iter().position(|c| c == "arm.angle").unwrap()]
+    };
+    let hw = angle(&[("controller.gain_set", 1.0)]);
+    let sim = angle(&[]);
+    let p = FmuParams {
+        gain_set: 1,
+        ..FmuParams::default()
+    };
+    let mut s = System::new(p.system_params().unwrap()).unwrap();
+    for _ in 0..steps {
+        s.advance(1e-3).unwrap();
+    }
+    assert_eq!(hw.to_bits(), s.outputs().angle.to_bits(), "{hw}");
+    assert!((hw - sim).abs() > 1e-3, "{hw} vs {sim}");
+}
+
+/// `controller.gain_set` composes with `controller.gain_source`: the hardware set scales
+/// the preset tuning the source picks (chapter 2 lift: equal to the models' chapter 2
+/// lift with the hardware set; chapter 3 cascade: outer loop times r, inner kept).
+#[test]
+fn gain_set_scales_the_preset_tuning_of_each_gain_source() {
+    use hydromuscle_models::control::ControllerParams;
+    use hydromuscle_models::control::rig_gains::GainSet;
+    let hw = GainSet::HardwareUltimateGain;
+    let p = FmuParams {
+        gain_source: 1,
+        gain_set: 1,
+        recruitment_mode: 0,
+        load_mass: 6.80,
+        ..FmuParams::default()
+    };
+    let theirs = SystemParams::chapter2_lift_with_gains(6.80, RecruitmentParams::Sem, hw).unwrap();
+    assert_eq!(p.system_params().unwrap().controller, theirs.controller);
+    let r = hw.ratio().unwrap();
+    let c3 = |gain_set| {
+        FmuParams {
+            gain_source: 2,
+            gain_set,
+            controller_mode: 2,
+            recruitment_mode: 0,
+            ..FmuParams::default()
+        }
+        .system_params()
+        .unwrap()
+        .controller
+    };
+    match (c3(0), c3(1)) {
+        (ControllerParams::PiPFeedforward(sim), ControllerParams::PiPFeedforward(h)) => {
+            assert_eq!(h.inner, sim.inner);
+            let (s, h) = (sim.outer.lookup(0), h.outer.lookup(0));
+            assert!((h.kp / s.kp - r).abs() < 1e-12 && (h.ki / s.ki - r).abs() < 1e-12);
+        }
+        other => panic!("not cascades: {other:?}"),
+    }
 }
