@@ -154,6 +154,7 @@ fn gain_source_errors_name_the_parameter() {
         e.contains("controller.gain_source") && e.contains("controller.mode"),
         "{e}"
     );
+}
 
 /// `controller.gain_set` = 1 gives the models' hardware gain set (`control::gain_set`):
 /// the same controller as `SystemParams::chapter2_lift_with_gains` with

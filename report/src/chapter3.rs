@@ -407,7 +407,7 @@ pub fn chapter3(
     );
     s.rows.push(
         Row::new(
-            "PI magnitude at 1 Hz",
+            "PI magnitude at 1 Hz (fitted: identifies the hardware gain set)",
             "Fig 3.11",
             Stated::About(-11.0),
             "dB",

@@ -224,6 +224,26 @@ impl Report {
              misses a band, the row says **no** and the figure's paragraph says why; no value \
              is tuned per row.\n\n",
         );
+        s.push_str(
+            "## Plant and gains\n\n\
+             One parameter set for every run: the presets of `models/presets/` (every value \
+             with its unit and source; the thesis's unstated ones marked estimated). The \
+             controllers are tuned the thesis's way, Tyreus-Luyben (Kc = Ku/3.2, \
+             tau_I = 2.2 Pu) per load, level and controller, inner P = inverse valve \
+             pressure sensitivity. The simulated ultimate-gain test finds Ku ~105 V/rad for \
+             chapter 3, about ten times what the thesis's PI response implies, and no \
+             plausible unstated plant parameter closes that gap \
+             (`examples/plant_sensitivity`). The scenarios therefore run the *hardware \
+             ultimate-gain* set (`controller.gain_set` = 1, models `control::gain_set`, \
+             preset `hardware_gains`): every Tyreus-Luyben loop from r Ku_sim with the \
+             simulated Pu, where r = Ku_hw / Ku_sim = 0.094 is one number identified from one \
+             thesis point (PI at 1 Hz: -11 dB, Fig 3.11). That row is marked as fitted; \
+             every other row is a prediction. With the simulated tuning (`controller.gain_set` \
+             = 0) the loops are about ten times stiffer: PI lags 2 deg at 1/4 Hz and the \
+             recruitment level chatters (~60 shifts per cycle at 4.54 kg; \
+             `cargo run --release -p hydromuscle-models --example closed_loop_report` prints \
+             both sets side by side).\n\n",
+        );
         s.push_str(&format!("**Summary:** {tally}.\n\n"));
         s.push_str("| thesis claim | holds here |\n|---|---|\n");
         for (c, ok) in self.claims() {
