@@ -27,6 +27,60 @@ struct Cli {
     command: Command,
 }
 
+/// How the frames of a video or PNG series are rendered (`run --video` and `render`).
+#[derive(clap::Args)]
+struct FrameArgs {
+    /// Video frames per second of simulated time (a run's frames.csv records 60: use 60
+    /// or a divisor for a replay at the live run's exact instants).
+    #[arg(long, default_value_t = 30.0)]
+    fps: f64,
+    /// Frame width, pixels.
+    #[arg(long, default_value_t = 1280)]
+    width: u32,
+    /// Frame height, pixels.
+    #[arg(long, default_value_t = 720)]
+    height: u32,
+    /// Anti-aliasing samples, 1 or 4.
+    #[arg(long, default_value_t = 4)]
+    msaa: u32,
+    /// FXAA pass after the scene (use with --msaa 1: several times cheaper than MSAA 4
+    /// on a CPU renderer).
+    #[arg(long)]
+    fxaa: bool,
+    /// Camera: side, bundle or orbit.
+    #[arg(long, default_value = "side")]
+    camera: String,
+    /// Write PNG frames into this folder (every frame, or every --png-every s).
+    #[arg(long)]
+    frames_dir: Option<std::path::PathBuf>,
+    /// Simulated time between PNG snapshots, s (default folder: the run folder's
+    /// `frames/`).
+    #[arg(long)]
+    png_every: Option<f64>,
+}
+
+impl FrameArgs {
+    /// Whether any frame output was asked for besides `video`.
+    fn wants_frames(&self) -> bool {
+        self.frames_dir.is_some() || self.png_every.is_some()
+    }
+
+    /// The recorder's options, writing the MP4 to `video` if given.
+    fn options(self, video: Option<std::path::PathBuf>) -> Result<VideoOptions> {
+        Ok(VideoOptions {
+            video,
+            fps: self.fps,
+            width: self.width,
+            height: self.height,
+            msaa: self.msaa,
+            fxaa: self.fxaa,
+            camera: self.camera.parse()?,
+            frames_dir: self.frames_dir,
+            png_every: self.png_every,
+        })
+    }
+}
+
 #[derive(Subcommand)]
 enum Command {
     /// Print steps per second of the full rig with constant tensions.
@@ -62,32 +116,8 @@ enum Command {
         /// Render the run to this H.264 MP4 (one scenario only).
         #[arg(long)]
         video: Option<std::path::PathBuf>,
-        /// Video frames per second of simulated time.
-        #[arg(long, default_value_t = 30.0)]
-        fps: f64,
-        /// Frame width, pixels.
-        #[arg(long, default_value_t = 1280)]
-        width: u32,
-        /// Frame height, pixels.
-        #[arg(long, default_value_t = 720)]
-        height: u32,
-        /// Anti-aliasing samples, 1 or 4.
-        #[arg(long, default_value_t = 4)]
-        msaa: u32,
-        /// FXAA pass after the scene (use with --msaa 1: several times cheaper than MSAA 4
-        /// on a CPU renderer).
-        #[arg(long)]
-        fxaa: bool,
-        /// Camera: side, bundle or orbit.
-        #[arg(long, default_value = "side")]
-        camera: String,
-        /// Write PNG frames into this folder (every frame, or every --png-every s).
-        #[arg(long)]
-        frames_dir: Option<std::path::PathBuf>,
-        /// Simulated time between PNG snapshots, s (default folder: the run folder's
-        /// `frames/`).
-        #[arg(long)]
-        png_every: Option<f64>,
+        #[command(flatten)]
+        frames: FrameArgs,
         /// No progress bars (they are drawn on stderr only when it is a terminal).
         #[arg(long, short)]
         quiet: bool,
@@ -100,32 +130,8 @@ enum Command {
         /// `<run>/video.mp4`).
         #[arg(long)]
         video: Option<std::path::PathBuf>,
-        /// Video frames per second of simulated time (the run records 60: use 60 or a
-        /// divisor for the live run's exact instants).
-        #[arg(long, default_value_t = 30.0)]
-        fps: f64,
-        /// Frame width, pixels.
-        #[arg(long, default_value_t = 1280)]
-        width: u32,
-        /// Frame height, pixels.
-        #[arg(long, default_value_t = 720)]
-        height: u32,
-        /// Anti-aliasing samples, 1 or 4.
-        #[arg(long, default_value_t = 4)]
-        msaa: u32,
-        /// FXAA pass after the scene (use with --msaa 1: several times cheaper than MSAA 4
-        /// on a CPU renderer).
-        #[arg(long)]
-        fxaa: bool,
-        /// Camera: side, bundle or orbit.
-        #[arg(long, default_value = "side")]
-        camera: String,
-        /// Write PNG frames into this folder (every frame, or every --png-every s).
-        #[arg(long)]
-        frames_dir: Option<std::path::PathBuf>,
-        /// Simulated time between PNG snapshots, s (default folder: `<run>/frames/`).
-        #[arg(long)]
-        png_every: Option<f64>,
+        #[command(flatten)]
+        frames: FrameArgs,
         /// No progress bar (it is drawn on stderr only when it is a terminal).
         #[arg(long, short)]
         quiet: bool,
@@ -512,31 +518,13 @@ fn main() -> ExitCode {
             jobs,
             no_plots,
             video,
-            fps,
-            width,
-            height,
-            msaa,
-            fxaa,
-            camera,
-            frames_dir,
-            png_every,
+            frames,
             quiet,
         } => {
-            if video.is_some() || frames_dir.is_some() || png_every.is_some() {
-                camera.parse().and_then(|camera| {
-                    let options = VideoOptions {
-                        video,
-                        fps,
-                        width,
-                        height,
-                        msaa,
-                        fxaa,
-                        camera,
-                        frames_dir,
-                        png_every,
-                    };
-                    run_video(&scenarios, &out, options, quiet)
-                })
+            if video.is_some() || frames.wants_frames() {
+                frames
+                    .options(video)
+                    .and_then(|options| run_video(&scenarios, &out, options, quiet))
             } else {
                 run_set(&scenarios, &out, jobs, no_plots, quiet)
             }
@@ -544,32 +532,11 @@ fn main() -> ExitCode {
         Command::Render {
             run,
             video,
-            fps,
-            width,
-            height,
-            msaa,
-            fxaa,
-            camera,
-            frames_dir,
-            png_every,
+            frames,
             quiet,
-        } => camera.parse().and_then(|camera| {
-            render(
-                &run,
-                VideoOptions {
-                    video,
-                    fps,
-                    width,
-                    height,
-                    msaa,
-                    fxaa,
-                    camera,
-                    frames_dir,
-                    png_every,
-                },
-                quiet,
-            )
-        }),
+        } => frames
+            .options(video)
+            .and_then(|options| render(&run, options, quiet)),
         Command::List { dir } => scenario::list(&dir).map(|files| {
             for f in files {
                 match scenario::Scenario::from_file(&f) {
