@@ -176,12 +176,14 @@ pub fn chapter3(
          ones) and `ch3_step_<controller>` (Eq 3.9). Magnitude and phase come from \
          least-squares sine fits of angle and reference at the reference frequency \
          (testbed `SineResponse`); Table 3.2's metrics are computed here from the time \
-         series in the thesis's definitions (0 -> 100 % rise, 5 % settling). Not covered \
-         here: the identification of Fig 3.6 (volume vs angle, fitted braid angle 29.7 deg) \
-         and Fig 3.7 (flow gain vs supply pressure, c_v): the models crate fits them \
-         (`identification::braid_angle_from_arm_angle`, `flow_coefficient`, tested in \
-         `models/tests/identification.rs`), but the testbed records no unit volume or \
-         valve flow gain to fit them from a run.",
+         series in the thesis's definitions (0 -> 100 % rise, 5 % settling). Fig 3.6's \
+         identification is rerun on the models' closed loop (`report::identification`: the \
+         oil content of the six fibers vs the arm angle while PI+FF lifts 4.54 kg at 7.6 \
+         bar, least squares on Eq 3.8). Not covered: Fig 3.7 (flow gain vs supply pressure, \
+         c_v): the valve model is parameterised with the thesis's identified c_v = 1.34 \
+         Lpm/V/sqrt(bar), so refitting its own static flow law would only return that \
+         number; `identification::flow_coefficient` is tested on noisy data in \
+         `models/tests/identification.rs`.",
     );
     let mut bode: [Bode; 3] = Default::default();
     for (c, (suffix, _)) in CONTROLLERS.iter().enumerate() {
@@ -482,6 +484,7 @@ pub fn chapter3(
             ));
         }
     }
+    s.rows.push(crate::identification::braid_angle_row()?);
     Ok((s, claims))
 }
 

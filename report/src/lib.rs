@@ -16,6 +16,7 @@ pub mod chapter1;
 pub mod chapter2;
 pub mod chapter3;
 pub mod error;
+pub mod identification;
 pub mod runs;
 pub mod section;
 
