@@ -399,7 +399,7 @@ pub fn chapter3(
     );
     s.rows.push(
         Row::new(
-            "PI amplitude at 1 Hz",
+            "PI amplitude at 1 Hz (the fitted point of the hardware gain set, as a ratio)",
             "Fig 3.8 (b)",
             Stated::About(28.0),
             "%",
