@@ -302,6 +302,20 @@ fn hold() -> Result<()> {
 
 /// Runs scenario files on `jobs` threads (each makes its own driver: FMU instances are not
 /// `Send`), printing one line per finished run; a single run prints its summary.
+/// Parses every scenario file first (a malformed one stops before any run), with the
+/// run-folder plots switched off when `no_plots`.
+fn load_scenarios(files: &[std::path::PathBuf], no_plots: bool) -> Result<Vec<scenario::Scenario>> {
+    files
+        .iter()
+        .map(|f| {
+            scenario::Scenario::from_file(f).map(|mut s| {
+                s.no_plots = no_plots;
+                s
+            })
+        })
+        .collect()
+}
+
 fn run_set(
     files: &[std::path::PathBuf],
     out: &std::path::Path,
@@ -310,15 +324,7 @@ fn run_set(
     quiet: bool,
 ) -> Result<()> {
     // parse everything first: a malformed file stops the set before any run
-    let list = files
-        .iter()
-        .map(|f| {
-            scenario::Scenario::from_file(f).map(|mut s| {
-                s.no_plots = no_plots;
-                s
-            })
-        })
-        .collect::<Result<Vec<_>>>()?;
+    let list = load_scenarios(files, no_plots)?;
     let progress = Progress::new(quiet, list.len());
     if list.len() == 1 {
         let mut bar = progress.run(&list[0].name, list[0].duration);
@@ -390,6 +396,7 @@ fn run_video(
     files: &[std::path::PathBuf],
     out: &std::path::Path,
     mut options: VideoOptions,
+    no_plots: bool,
     quiet: bool,
 ) -> Result<()> {
     if files.len() != 1 {
@@ -399,7 +406,7 @@ fn run_video(
             "--video / --frames-dir / --png-every render one scenario at a time",
         ));
     }
-    let s = scenario::Scenario::from_file(&files[0])?;
+    let s = load_scenarios(files, no_plots)?.remove(0);
     if options.frames_dir.is_none() && options.png_every.is_some() {
         options.frames_dir = Some(out.join(&s.name).join("frames"));
     }
@@ -524,7 +531,7 @@ fn main() -> ExitCode {
             if video.is_some() || frames.wants_frames() {
                 frames
                     .options(video)
-                    .and_then(|options| run_video(&scenarios, &out, options, quiet))
+                    .and_then(|options| run_video(&scenarios, &out, options, no_plots, quiet))
             } else {
                 run_set(&scenarios, &out, jobs, no_plots, quiet)
             }

@@ -135,3 +135,43 @@ fn a_malformed_urdf_names_the_file_and_the_line() {
     assert!(e.contains("line 4"), "no line in: {e}");
     assert!(!THESIS_URDF.is_empty());
 }
+
+/// Regression: `run --video/--png-every` parsed the scenario on its own and ignored
+/// `--no-plots`, writing the run-folder plots anyway.
+#[test]
+fn no_plots_is_honoured_when_a_run_renders() {
+    let dir = scratch("no_plots_render");
+    let scenario = dir.join("short.toml");
+    std::fs::write(
+        &scenario,
+        shipped("buckling_demo_constant.toml").replace("duration = 2.0", "duration = 0.5"),
+    )
+    .unwrap();
+    let run = |out: &str, no_plots: bool| {
+        let mut c = exe();
+        c.arg("run")
+            .arg(&scenario)
+            .args(["--png-every", "0.25", "--width", "320", "--height", "180"])
+            .args(["--msaa", "1", "-q", "--out"])
+            .arg(dir.join(out));
+        if no_plots {
+            c.arg("--no-plots");
+        }
+        let o = c.output().unwrap();
+        assert!(o.status.success(), "{}", text(&o).1);
+        let folder = dir.join(out).join("buckling_demo_constant");
+        assert!(folder.join("frames").read_dir().unwrap().count() > 0);
+        std::fs::read_dir(&folder)
+            .unwrap()
+            .filter(|e| {
+                e.as_ref()
+                    .unwrap()
+                    .path()
+                    .extension()
+                    .is_some_and(|x| x == "png")
+            })
+            .count()
+    };
+    assert!(run("with", false) > 0, "a rendered run writes its plots");
+    assert_eq!(run("without", true), 0, "--no-plots writes none");
+}
