@@ -98,9 +98,34 @@ pub fn load<T: DeserializeOwned>(name: &str) -> Result<T> {
     parse(name, text)
 }
 
+/// [`load`] parsed once per process: the first successful parse is kept in `cell` and
+/// cloned out on later calls (compiled-in presets never change), so callers on a hot path
+/// (an FMU re-deriving its controller while stepping) do not re-parse TOML.
+pub fn load_cached<T: DeserializeOwned + Clone + Send + Sync>(
+    cell: &'static std::sync::OnceLock<T>,
+    name: &str,
+) -> Result<T> {
+    if let Some(v) = cell.get() {
+        return Ok(v.clone());
+    }
+    let v = load(name)?;
+    Ok(cell.get_or_init(|| v).clone())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn load_cached_parses_once_and_returns_what_load_returns() {
+        static CELL: std::sync::OnceLock<toml::Value> = std::sync::OnceLock::new();
+        let first: toml::Value = load_cached(&CELL, "arm_rig").unwrap();
+        assert_eq!(first, load::<toml::Value>("arm_rig").unwrap());
+        assert!(CELL.get().is_some());
+        assert_eq!(load_cached(&CELL, "arm_rig").unwrap(), first);
+        static BAD: std::sync::OnceLock<toml::Value> = std::sync::OnceLock::new();
+        assert!(load_cached(&BAD, "no_such_preset").is_err() && BAD.get().is_none());
+    }
 
     #[derive(Deserialize)]
     struct Probe {

@@ -115,7 +115,8 @@ impl HardwareGains {
 
 /// Parses the compiled-in preset `hardware_gains`.
 pub fn hardware_gains() -> Result<HardwareGains> {
-    presets::load(HARDWARE_GAINS_PRESET)
+    static CACHE: std::sync::OnceLock<HardwareGains> = std::sync::OnceLock::new();
+    presets::load_cached(&CACHE, HARDWARE_GAINS_PRESET)
 }
 
 /// Amplitude ratio (dB) of the chapter 3 PI loop at `frequency` Hz (10 deg peak to

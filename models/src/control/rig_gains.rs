@@ -80,7 +80,8 @@ impl TunedLoop {
 
 /// Parses the compiled-in preset.
 pub fn rig_gains() -> Result<RigGains> {
-    presets::load(GAINS_PRESET)
+    static CACHE: std::sync::OnceLock<RigGains> = std::sync::OnceLock::new();
+    presets::load_cached(&CACHE, GAINS_PRESET)
 }
 
 /// The chapter 2 entry whose load is nearest to `load_mass` (kg).
