@@ -311,6 +311,23 @@ impl FmuDriver {
         Ok(x[0])
     }
 
+    /// Fibers per motor unit as the FMU plumbs them: all of them on one valve in SEM mode
+    /// (`recruitment.mode` = 0, sec 2.5.2), else `bundle.fibers_per_unit`.
+    pub fn fibers_per_unit(&mut self) -> Result<usize> {
+        let fpu = self.integer("bundle.fibers_per_unit")?;
+        let n = if self.integer("recruitment.mode")? == 0 {
+            fpu * self.integer("bundle.units")?
+        } else {
+            fpu
+        };
+        usize::try_from(n).map_err(|_| {
+            err(
+                &self.archive,
+                format!("bundle layout gives {n} fibers per unit"),
+            )
+        })
+    }
+
     /// FMU time, s.
     pub fn time(&self) -> f64 {
         self.time

@@ -463,23 +463,18 @@ impl Scenario {
                     .iter()
                     .map(|(k, v)| param_value(k, v).map(|p| (k.clone(), p)))
                     .collect::<Result<Vec<_>>>()?;
-                // The FMU's plumbing of the fibers into motor units (the SEM is one unit
-                // of six) is the rig's too: the scene colours and the plots follow it.
-                if let Some((k, ParamValue::Integer(n))) = parameters
-                    .iter()
-                    .find(|(k, _)| k == "bundle.fibers_per_unit")
-                {
-                    let n = usize::try_from(*n).unwrap_or(0);
-                    rig.regroup_motor_units(n, &format!("driver.parameters.{k}"))?;
-                }
                 let options = FmuDriverOptions {
                     version,
                     parameters,
                     instance_name: self.name.clone(),
                     external_plant: true,
                 };
-                let driver =
+                let mut driver =
                     FmuDriver::open(&self.base_dir.join(archive), rig.fiber_count(), &options)?;
+                // The FMU's plumbing of the fibers into motor units (the SEM is one unit
+                // of six) is the rig's too: the scene colours and the plots follow it.
+                let per_unit = driver.fibers_per_unit()?;
+                rig.regroup_motor_units(per_unit, "the FMU's bundle layout")?;
                 self.run_with(Testbed::new(rig, driver)?, &dir, static_tension, observer)
             }
         }

@@ -180,3 +180,25 @@ fn rig_agrees_with_the_fmu_built_in_arm() {
     );
     assert!(rms.to_degrees() < 2.0, "RMS {} deg", rms.to_degrees());
 }
+
+/// The FMU reports how it plumbs the fibers: three pairs by default, all six on one valve
+/// in SEM mode even when `bundle.*` is left at its defaults (the rig regroups from this).
+#[test]
+#[ignore = "needs the packaged archives (scripts/build-fmu.sh)"]
+fn the_driver_reads_the_fmus_motor_unit_plumbing() {
+    let per_unit = |parameters: Vec<(String, ParamValue)>| {
+        let options = FmuDriverOptions {
+            parameters,
+            ..FmuDriverOptions::default()
+        };
+        FmuDriver::open(&archive(FmiVersion::Fmi3), 6, &options)
+            .unwrap()
+            .fibers_per_unit()
+            .unwrap()
+    };
+    assert_eq!(per_unit(vec![]), 2);
+    assert_eq!(
+        per_unit(vec![("recruitment.mode".into(), ParamValue::Integer(0))]),
+        6
+    );
+}
