@@ -16,6 +16,31 @@ pub enum TestbedError {
         /// The underlying error.
         source: std::io::Error,
     },
+    /// A file or folder could not be written (created, renamed, removed).
+    #[error("cannot write {path}: {source}")]
+    Write {
+        /// The file or folder.
+        path: PathBuf,
+        /// The underlying error.
+        source: std::io::Error,
+    },
+    /// A run folder is in use by another run, or cannot be claimed or put in place.
+    #[error("run folder {path}: {message}")]
+    RunFolder {
+        /// The run folder.
+        path: PathBuf,
+        /// What is wrong.
+        message: String,
+    },
+    /// A run folder's `timeseries.csv` is missing a column or malformed (the message
+    /// carries the line).
+    #[error("time series {path}: {message}")]
+    TimeSeries {
+        /// The CSV file.
+        path: PathBuf,
+        /// What is wrong.
+        message: String,
+    },
     /// The URDF file does not parse or lacks what the rig needs.
     #[error("URDF {path}: {message}")]
     Urdf {
@@ -86,6 +111,14 @@ pub enum TestbedError {
 }
 
 impl TestbedError {
+    /// A closure making a [`TestbedError::Write`] for `path` from an I/O error.
+    pub fn write(path: &std::path::Path) -> impl FnOnce(std::io::Error) -> Self + '_ {
+        move |source| Self::Write {
+            path: path.to_path_buf(),
+            source,
+        }
+    }
+
     /// An [`TestbedError::Invalid`] for `name`.
     pub fn invalid(
         name: impl Into<String>,

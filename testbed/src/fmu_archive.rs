@@ -3,9 +3,13 @@
 //! An `.fmu` is a zip archive. Unpacking rejects, with an error naming the archive and the
 //! entry: entries that would land outside the target folder (`../`, absolute paths, drive
 //! letters, backslash separators), symbolic links, archives larger than a bound when
-//! unpacked, a missing `modelDescription.xml`, and a missing co-simulation binary for this
-//! platform (`binaries/linux64/<id>.so` for FMI 2.0, `binaries/x86_64-linux/<id>.so` for
-//! FMI 3.0), listing the platforms the archive does carry.
+//! unpacked, two entries for one path (a second `modelDescription.xml` would otherwise
+//! silently win), an entry that is a file where another needs a folder, a missing or
+//! non-UTF-8 `modelDescription.xml`, and a missing co-simulation binary for this platform
+//! (`binaries/linux64/<id>.so` for FMI 2.0, `binaries/x86_64-linux/<id>.so` for FMI 3.0),
+//! listing the platforms the archive does carry. [`check_exports`] then reads the binary's
+//! exported symbols without loading it and names the FMI functions it lacks (the `fmi`
+//! crate would panic on the first call of a missing one).
 
 use crate::error::{Result, TestbedError};
 use std::io::Read;
@@ -127,6 +131,7 @@ pub fn unpack(archive: &Path, target: &Path) -> Result<UnpackedFmu> {
     // check every entry before writing anything
     let mut total: u64 = 0;
     let mut entries = Vec::with_capacity(zip.len());
+    let mut seen: std::collections::HashMap<PathBuf, String> = std::collections::HashMap::new();
     for i in 0..zip.len() {
         let entry = zip
             .by_index_raw(i)
@@ -147,27 +152,53 @@ pub fn unpack(archive: &Path, target: &Path) -> Result<UnpackedFmu> {
                 format!("unpacks to more than {MAX_UNPACKED_BYTES} bytes"),
             ));
         }
-        entries.push((i, rel, entry.is_dir()));
+        if let Some(first) = seen.insert(rel.clone(), name.clone()) {
+            if !(entry.is_dir() && first.ends_with('/')) {
+                return Err(fmu_err(
+                    archive,
+                    format!(
+                        "entries `{first}` and `{name}` both unpack to `{}`: refused rather \
+                         than letting one silently win",
+                        rel.display()
+                    ),
+                ));
+            }
+        }
+        entries.push((i, rel, entry.is_dir(), name));
     }
-    std::fs::create_dir_all(target).map_err(|source| TestbedError::Io {
-        path: target.to_path_buf(),
-        source,
-    })?;
-    for (i, rel, is_dir) in entries {
+    // a file entry that another entry needs as a folder
+    for (_, rel, is_dir, name) in &entries {
+        if *is_dir {
+            continue;
+        }
+        if let Some((_, _, _, other)) = entries
+            .iter()
+            .find(|(_, r, _, _)| r != rel && r.starts_with(rel))
+        {
+            return Err(fmu_err(
+                archive,
+                format!("entry `{name}` is a file, but entry `{other}` needs it as a folder"),
+            ));
+        }
+    }
+    std::fs::create_dir_all(target).map_err(TestbedError::write(target))?;
+    for (i, rel, is_dir, name) in entries {
         let out = target.join(&rel);
-        let io = |source| TestbedError::Io {
-            path: out.clone(),
-            source,
+        let write = |e: std::io::Error| {
+            fmu_err(
+                archive,
+                format!(
+                    "entry `{name}`: cannot write it into the unpack folder {}: {e}",
+                    target.display()
+                ),
+            )
         };
         if is_dir {
-            std::fs::create_dir_all(&out).map_err(io)?;
+            std::fs::create_dir_all(&out).map_err(write)?;
             continue;
         }
         if let Some(parent) = out.parent() {
-            std::fs::create_dir_all(parent).map_err(|source| TestbedError::Io {
-                path: parent.to_path_buf(),
-                source,
-            })?;
+            std::fs::create_dir_all(parent).map_err(write)?;
         }
         let mut entry = zip
             .by_index(i)
@@ -185,7 +216,7 @@ pub fn unpack(archive: &Path, target: &Path) -> Result<UnpackedFmu> {
                 format!("entry {} is larger than its header says", rel.display()),
             ));
         }
-        std::fs::write(&out, &bytes).map_err(io)?;
+        std::fs::write(&out, &bytes).map_err(write)?;
     }
     check_unpacked(target).map_err(|e| match e {
         TestbedError::Fmu { message, .. } => fmu_err(archive, message),
@@ -196,8 +227,28 @@ pub fn unpack(archive: &Path, target: &Path) -> Result<UnpackedFmu> {
 /// Checks an unpacked archive: model description, version, identifier, binary.
 pub fn check_unpacked(dir: &Path) -> Result<UnpackedFmu> {
     let md = dir.join("modelDescription.xml");
-    let xml = std::fs::read_to_string(&md)
-        .map_err(|_| fmu_err(dir, "no modelDescription.xml at the archive root"))?;
+    let bytes = match std::fs::read(&md) {
+        Ok(b) => b,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            return Err(fmu_err(dir, "no modelDescription.xml at the archive root"));
+        }
+        Err(e) => {
+            return Err(fmu_err(
+                dir,
+                format!("modelDescription.xml cannot be read: {e}"),
+            ));
+        }
+    };
+    let xml = String::from_utf8(bytes).map_err(|e| {
+        fmu_err(
+            dir,
+            format!(
+                "modelDescription.xml is not UTF-8 (invalid byte at offset {}): FMI requires \
+                 UTF-8",
+                e.utf8_error().valid_up_to()
+            ),
+        )
+    })?;
     let version = match attribute(&xml, "fmiModelDescription", "fmiVersion").as_deref() {
         Some(v) if v.starts_with("2.") => FmiVersion::Fmi2,
         Some(v) if v.starts_with("3.") => FmiVersion::Fmi3,
@@ -260,6 +311,171 @@ pub fn check_unpacked(dir: &Path) -> Result<UnpackedFmu> {
         model_identifier,
         binary,
     })
+}
+
+/// The FMI 2.0 functions this importer calls (through the `fmi` crate).
+pub const FMI2_FUNCTIONS: [&str; 14] = [
+    "fmi2GetVersion",
+    "fmi2Instantiate",
+    "fmi2FreeInstance",
+    "fmi2SetupExperiment",
+    "fmi2EnterInitializationMode",
+    "fmi2ExitInitializationMode",
+    "fmi2SetReal",
+    "fmi2SetInteger",
+    "fmi2SetBoolean",
+    "fmi2GetReal",
+    "fmi2GetInteger",
+    "fmi2GetBoolean",
+    "fmi2DoStep",
+    "fmi2FreeFMUstate",
+];
+
+/// The FMI 3.0 functions this importer calls (through the `fmi` crate).
+pub const FMI3_FUNCTIONS: [&str; 12] = [
+    "fmi3GetVersion",
+    "fmi3InstantiateCoSimulation",
+    "fmi3FreeInstance",
+    "fmi3EnterInitializationMode",
+    "fmi3ExitInitializationMode",
+    "fmi3SetFloat64",
+    "fmi3SetInt32",
+    "fmi3SetBoolean",
+    "fmi3GetFloat64",
+    "fmi3GetInt32",
+    "fmi3GetBoolean",
+    "fmi3DoStep",
+];
+
+/// Reads the exported symbols of the archive's binary without loading it (no code of it
+/// runs) and checks that it exports every FMI function this importer calls
+/// ([`FMI2_FUNCTIONS`], [`FMI3_FUNCTIONS`]); the error names the missing ones.
+pub fn check_exports(fmu: &UnpackedFmu) -> Result<()> {
+    let rel = fmu
+        .binary
+        .strip_prefix(&fmu.dir)
+        .unwrap_or(&fmu.binary)
+        .display()
+        .to_string();
+    let bytes = std::fs::read(&fmu.binary).map_err(|source| TestbedError::Io {
+        path: fmu.binary.clone(),
+        source,
+    })?;
+    let file = object::File::parse(&*bytes).map_err(|e| {
+        fmu_err(
+            &fmu.dir,
+            format!("{rel} is not a shared library this importer can read: {e}"),
+        )
+    })?;
+    use object::Object as _;
+    let exports: std::collections::HashSet<String> = file
+        .exports()
+        .map_err(|e| fmu_err(&fmu.dir, format!("{rel}: its export table: {e}")))?
+        .iter()
+        .map(|e| {
+            let n = String::from_utf8_lossy(e.name());
+            // Mach-O prefixes C symbols with an underscore
+            n.strip_prefix('_').unwrap_or(&n).to_string()
+        })
+        .collect();
+    let (wanted, version): (&[&str], &str) = match fmu.version {
+        FmiVersion::Fmi2 => (&FMI2_FUNCTIONS, "FMI 2.0"),
+        FmiVersion::Fmi3 => (&FMI3_FUNCTIONS, "FMI 3.0"),
+    };
+    let missing: Vec<&str> = wanted
+        .iter()
+        .copied()
+        .filter(|f| !exports.contains(*f))
+        .collect();
+    if missing.is_empty() {
+        return Ok(());
+    }
+    Err(fmu_err(
+        &fmu.dir,
+        format!(
+            "{rel} does not export the {version} functions {} (of the {} this importer \
+             calls{}): not loaded",
+            missing.join(", "),
+            wanted.len(),
+            if missing.len() == wanted.len() {
+                "; it exports none of them: is it an FMI library of this version?"
+            } else {
+                ""
+            }
+        ),
+    ))
+}
+
+/// Prefix of the folders FMU archives are unpacked into (in the system temp folder).
+pub const UNPACK_PREFIX: &str = "hydromuscle-fmu";
+
+/// A folder for unpacking an archive, with a lock beside it (`<folder>.lock`) held while
+/// the import lives, so that [`clean_stale_unpacked`] knows which folders a killed run
+/// left behind. Dropping it removes the lock file; the folder goes with the import.
+#[derive(Debug)]
+pub struct UnpackLock {
+    path: PathBuf,
+    _file: std::fs::File,
+}
+
+impl Drop for UnpackLock {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_file(&self.path);
+    }
+}
+
+/// A fresh unpack folder in the system temp folder and its lock; stale folders of killed
+/// runs are removed first ([`clean_stale_unpacked`]).
+pub fn unpack_folder() -> Result<(tempfile::TempDir, UnpackLock)> {
+    let tmp = std::env::temp_dir();
+    clean_stale_unpacked(&tmp);
+    let dir = tempfile::Builder::new()
+        .prefix(UNPACK_PREFIX)
+        .tempdir_in(&tmp)
+        .map_err(TestbedError::write(&tmp))?;
+    let path = lock_path_of(dir.path());
+    let file = std::fs::File::create(&path).map_err(TestbedError::write(&path))?;
+    file.lock().map_err(TestbedError::write(&path))?;
+    Ok((dir, UnpackLock { path, _file: file }))
+}
+
+fn lock_path_of(dir: &Path) -> PathBuf {
+    let mut name = dir.file_name().unwrap_or_default().to_os_string();
+    name.push(".lock");
+    dir.with_file_name(name)
+}
+
+/// Removes unpack folders in `tmp` whose lock no process holds (their run was killed), and
+/// lock-less ones older than ten minutes (a kill between making the folder and locking
+/// it); returns how many were removed. Errors are ignored: this is housekeeping.
+pub fn clean_stale_unpacked(tmp: &Path) -> usize {
+    let Ok(rd) = std::fs::read_dir(tmp) else {
+        return 0;
+    };
+    let mut removed = 0;
+    for e in rd.flatten() {
+        let name = e.file_name();
+        let name = name.to_string_lossy();
+        let path = e.path();
+        if !name.starts_with(UNPACK_PREFIX) || name.ends_with(".lock") || !path.is_dir() {
+            continue;
+        }
+        let lock = lock_path_of(&path);
+        let stale = match std::fs::OpenOptions::new().write(true).open(&lock) {
+            Ok(f) => f.try_lock().is_ok(),
+            Err(_) => e
+                .metadata()
+                .and_then(|m| m.modified())
+                .ok()
+                .and_then(|t| t.elapsed().ok())
+                .is_some_and(|age| age.as_secs() > 600),
+        };
+        if stale && std::fs::remove_dir_all(&path).is_ok() {
+            let _ = std::fs::remove_file(&lock);
+            removed += 1;
+        }
+    }
+    removed
 }
 
 #[cfg(test)]

@@ -2,7 +2,10 @@
 //! the `fmi` crate 0.8 (FMI 3.0 by default, FMI 2.0 selectable), in external-plant mode.
 //!
 //! The archive is unpacked by [`crate::fmu_archive::unpack`] (which rejects escaping
-//! entries and missing binaries) into a temporary folder the import owns. Per step the
+//! entries and missing binaries) into a temporary folder the import owns (locked, so that a
+//! killed run's folder is removed by the next one), and the binary's exports are checked
+//! before it is loaded ([`crate::fmu_archive::check_exports`]). A failed FMI call's error
+//! carries the FMU's own last logged message ([`crate::fmu_log`]). Per step the
 //! driver writes `angle`, `angular_rate`, `fiber[k].chord_input` and
 //! `fiber[k].chord_rate_input`, calls `doStep`, and reads `fiber[k].tension`,
 //! `fiber[k].own_length` and `fiber[k].slack` (names are looked up in the model
@@ -11,7 +14,8 @@
 
 use crate::driver::{DriverInputs, FiberOutput, MuscleDriver};
 use crate::error::{Result, TestbedError};
-use crate::fmu_archive::{FmiVersion, unpack};
+use crate::fmu_archive::{FmiVersion, UnpackLock, check_exports, unpack, unpack_folder};
+use crate::fmu_log;
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation as _, Common as _};
 use fmi::fmi3::import::Fmi3Import;
@@ -35,9 +39,12 @@ pub enum ParamValue {
 pub struct FmuDriverOptions {
     /// FMI version the archive must have.
     pub version: FmiVersion,
-    /// Parameters set before initialisation (e.g. `arm.load_mass`, `controller.mode`).
-    /// `plant.mode` and `plant.external_chords` are set from `external_plant`.
+    /// Parameters set before initialisation (e.g. `controller.mode`); an unknown name is
+    /// an error. `plant.mode` and `plant.external_chords` are set from `external_plant`.
     pub parameters: Vec<(String, ParamValue)>,
+    /// Parameters the rig dictates (`arm.load_mass`, `arm.initial_angle`): set before
+    /// `parameters` when the archive has them, skipped when it does not.
+    pub rig_parameters: Vec<(String, ParamValue)>,
     /// Instance name for the FMU's log.
     pub instance_name: String,
     /// External plant (default): angle, rate and chords come from the rig. `false` runs
@@ -51,6 +58,7 @@ impl Default for FmuDriverOptions {
         Self {
             version: FmiVersion::Fmi3,
             parameters: Vec::new(),
+            rig_parameters: Vec::new(),
             instance_name: "hydromuscle-testbed".into(),
             external_plant: true,
         }
@@ -89,6 +97,10 @@ pub struct FmuDriver {
     real_out: Vec<f64>,
     real_out_refs: Vec<u32>,
     names: std::collections::HashMap<String, u32>,
+    /// The motor units the FMU plumbs (its unit channels beyond them are not reported).
+    units: usize,
+    /// Held while the import lives (after `backend`, so it is dropped after the folder).
+    _unpack_lock: UnpackLock,
 }
 
 fn err(archive: &Path, message: impl Into<String>) -> TestbedError {
@@ -101,14 +113,13 @@ fn err(archive: &Path, message: impl Into<String>) -> TestbedError {
 impl FmuDriver {
     /// Unpacks, imports and initialises `archive` for a bundle of `fibers` fibers.
     pub fn open(archive: &Path, fibers: usize, options: &FmuDriverOptions) -> Result<Self> {
-        let dir = tempfile::Builder::new()
-            .prefix("hydromuscle-fmu")
-            .tempdir()
-            .map_err(|source| TestbedError::Io {
-                path: std::env::temp_dir(),
-                source,
-            })?;
+        fmu_log::install();
+        let (dir, unpack_lock) = unpack_folder()?;
         let unpacked = unpack(archive, dir.path())?;
+        check_exports(&unpacked).map_err(|e| match e {
+            TestbedError::Fmu { message, .. } => err(archive, message),
+            other => other,
+        })?;
         if unpacked.version != options.version {
             return Err(err(
                 archive,
@@ -136,8 +147,18 @@ impl FmuDriver {
                 ParamValue::Boolean(external),
             ),
         ];
+        let xml_names = |name: &str| xml.contains(&format!("name=\"{name}\""));
+        params.extend(
+            options
+                .rig_parameters
+                .iter()
+                .filter(|(n, _)| xml_names(n))
+                .cloned(),
+        );
         params.extend(options.parameters.iter().cloned());
         let fmi_err = |what: &str, e: &dyn std::fmt::Display| err(archive, format!("{what}: {e}"));
+        // the FMU's own reason for a refused call, logged through the FMI logger
+        let why = |e: &dyn std::fmt::Debug, mark: u64| fmu_log::with_reason(e, mark);
         let names: std::collections::HashMap<String, u32>;
         let (backend, refs) = match options.version {
             FmiVersion::Fmi2 => {
@@ -163,23 +184,26 @@ impl FmuDriver {
                     .iter()
                     .map(|(n, v)| vr(n).map(|r| (r, v.clone())))
                     .collect::<Result<_>>()?;
+                let m = fmu_log::mark();
                 let mut inst = import
                     .instantiate_cs(&options.instance_name, false, false)
-                    .map_err(|e| fmi_err("instantiating", &e))?;
+                    .map_err(|e| fmi_err("instantiating", &why(&e, m)))?;
                 for ((r, v), (name, _)) in typed.iter().zip(&params) {
+                    let m = fmu_log::mark();
                     let status = match v {
                         ParamValue::Real(x) => inst.set_real(&[*r], &[*x]).map(|_| ()),
                         ParamValue::Integer(x) => inst.set_integer(&[*r], &[*x]).map(|_| ()),
                         ParamValue::Boolean(x) => inst.set_boolean(&[*r], &[*x as i32]).map(|_| ()),
                     };
-                    status.map_err(|e| fmi_err(&format!("setting `{name}`"), &format!("{e:?}")))?;
+                    status.map_err(|e| fmi_err(&format!("setting `{name}`"), &why(&e, m)))?;
                 }
+                let m = fmu_log::mark();
                 inst.setup_experiment(None, 0.0, None)
-                    .map_err(|e| fmi_err("setupExperiment", &format!("{e:?}")))?;
+                    .map_err(|e| fmi_err("setupExperiment", &why(&e, m)))?;
                 inst.enter_initialization_mode()
-                    .map_err(|e| fmi_err("enterInitializationMode", &format!("{e:?}")))?;
+                    .map_err(|e| fmi_err("enterInitializationMode", &why(&e, m)))?;
                 inst.exit_initialization_mode()
-                    .map_err(|e| fmi_err("exitInitializationMode", &format!("{e:?}")))?;
+                    .map_err(|e| fmi_err("exitInitializationMode", &why(&e, m)))?;
                 (
                     Backend::Fmi2 {
                         inst: Box::new(inst),
@@ -208,21 +232,24 @@ impl FmuDriver {
                     .iter()
                     .map(|(n, v)| vr(n).map(|r| (r, v.clone())))
                     .collect::<Result<_>>()?;
+                let m = fmu_log::mark();
                 let mut inst = import
                     .instantiate_cs(&options.instance_name, false, false, false, false, &[])
-                    .map_err(|e| fmi_err("instantiating", &e))?;
+                    .map_err(|e| fmi_err("instantiating", &why(&e, m)))?;
                 for ((r, v), (name, _)) in typed.iter().zip(&params) {
+                    let m = fmu_log::mark();
                     let status = match v {
                         ParamValue::Real(x) => inst.set_float64(&[*r], &[*x]).map(|_| ()),
                         ParamValue::Integer(x) => inst.set_int32(&[*r], &[*x]).map(|_| ()),
                         ParamValue::Boolean(x) => inst.set_boolean(&[*r], &[*x]).map(|_| ()),
                     };
-                    status.map_err(|e| fmi_err(&format!("setting `{name}`"), &format!("{e:?}")))?;
+                    status.map_err(|e| fmi_err(&format!("setting `{name}`"), &why(&e, m)))?;
                 }
+                let m = fmu_log::mark();
                 inst.enter_initialization_mode(None, 0.0, None)
-                    .map_err(|e| fmi_err("enterInitializationMode", &format!("{e:?}")))?;
+                    .map_err(|e| fmi_err("enterInitializationMode", &why(&e, m)))?;
                 inst.exit_initialization_mode()
-                    .map_err(|e| fmi_err("exitInitializationMode", &format!("{e:?}")))?;
+                    .map_err(|e| fmi_err("exitInitializationMode", &why(&e, m)))?;
                 (
                     Backend::Fmi3 {
                         inst: Box::new(inst),
@@ -237,7 +264,7 @@ impl FmuDriver {
         real_in_refs.extend(&refs.chord_rate);
         let mut real_out_refs = refs.tension.clone();
         real_out_refs.extend(&refs.own_length);
-        Ok(Self {
+        let mut driver = Self {
             backend,
             archive: archive.to_path_buf(),
             time: 0.0,
@@ -247,7 +274,16 @@ impl FmuDriver {
             real_out_refs,
             refs,
             names,
-        })
+            units: usize::MAX,
+            _unpack_lock: unpack_lock,
+        };
+        // the motor units as plumbed (the SEM: one valve), so that the unit channels of
+        // units the bundle does not have are not reported as zeros
+        if driver.names.contains_key("bundle.fibers_per_unit") {
+            let per = driver.fibers_per_unit()?.max(1);
+            driver.units = fibers.div_ceil(per);
+        }
+        Ok(driver)
     }
 
     fn refs(fibers: usize, vr: &dyn Fn(&str) -> Result<u32>) -> Result<Refs> {
@@ -291,6 +327,11 @@ impl FmuDriver {
         };
         status.map_err(|e| err(&self.archive, format!("reading `{name}`: {e}")))?;
         Ok(x[0])
+    }
+
+    /// Motor units as the FMU plumbs them (all fibers on one valve in SEM mode).
+    pub fn units(&self) -> usize {
+        self.units
     }
 
     /// Current value of the FMU's integer variable `name` (e.g. `recruitment.level`).
@@ -351,7 +392,7 @@ impl FmuDriver {
             .filter(|(n, _)| self.names.contains_key(*n))
             .map(|(n, c)| (n.to_string(), c.to_string()))
             .collect();
-        for k in 1..=12 {
+        for k in 1..=self.units.min(12) {
             for (f, c) in [
                 ("pressure", "pressure_Pa"),
                 ("valve_command", "valve_command_V"),
@@ -401,8 +442,16 @@ impl MuscleDriver for FmuDriver {
         self.real_in[2..2 + n].copy_from_slice(inputs.chords);
         self.real_in[2 + n..].copy_from_slice(inputs.chord_rates);
         let archive = self.archive.clone();
+        let mark = fmu_log::mark();
         let e = |what: &str, x: &dyn std::fmt::Debug| {
-            err(&archive, format!("{what} at t = {} s: {x:?}", self.time))
+            err(
+                &archive,
+                format!(
+                    "{what} at t = {} s: {}",
+                    self.time,
+                    fmu_log::with_reason(x, mark)
+                ),
+            )
         };
         let mut slack = vec![false; n];
         match &mut self.backend {

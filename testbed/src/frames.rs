@@ -97,7 +97,7 @@ impl FrameLog {
     pub fn create(run_dir: &Path, meta: FrameLogMeta) -> Result<Self> {
         crate::error::positive("frame log fps", meta.fps)?;
         let path = run_dir.join(FRAMES_FILE);
-        let file = std::fs::File::create(&path).map_err(io(&path))?;
+        let file = std::fs::File::create(&path).map_err(TestbedError::write(&path))?;
         Ok(Self {
             out: std::io::BufWriter::new(file),
             path,
@@ -145,7 +145,9 @@ impl FrameLog {
             let _ = write!(h, ",unit{k}_pressure_Pa");
         }
         h.push_str(",reference_rad,recruitment_level,supply_power_W,efficiency\n");
-        self.out.write_all(h.as_bytes()).map_err(io(&self.path))?;
+        self.out
+            .write_all(h.as_bytes())
+            .map_err(TestbedError::write(&self.path))?;
         self.header_written = true;
         Ok(())
     }
@@ -185,7 +187,10 @@ impl FrameLog {
             opt(&mut row, v);
         }
         row.push('\n');
-        let result = self.out.write_all(row.as_bytes()).map_err(io(&self.path));
+        let result = self
+            .out
+            .write_all(row.as_bytes())
+            .map_err(TestbedError::write(&self.path));
         self.row = row;
         result?;
         self.frames += 1;
@@ -197,7 +202,7 @@ impl FrameLog {
         if !self.header_written {
             self.write_header(0)?;
         }
-        self.out.flush().map_err(io(&self.path))?;
+        self.out.flush().map_err(TestbedError::write(&self.path))?;
         Ok(self.path)
     }
 }

@@ -29,28 +29,30 @@ struct Cli {
 }
 
 /// How the frames of a video or PNG series are rendered (`run --video` and `render`).
+/// Each option is `None` unless given, so that a run without a video can refuse them.
 #[derive(clap::Args)]
 struct FrameArgs {
-    /// Video frames per second of simulated time (a run's frames.csv records 60: use 60
-    /// or a divisor for a replay at the live run's exact instants).
-    #[arg(long, default_value_t = 30.0)]
-    fps: f64,
-    /// Frame width, pixels.
-    #[arg(long, default_value_t = 1280)]
-    width: u32,
-    /// Frame height, pixels.
-    #[arg(long, default_value_t = 720)]
-    height: u32,
-    /// Anti-aliasing samples, 1 or 4.
-    #[arg(long, default_value_t = 4)]
-    msaa: u32,
+    /// Video frames per second of simulated time (default 30; a run's frames.csv records
+    /// 60: use 60 or a divisor for a replay at the live run's exact instants).
+    #[arg(long)]
+    fps: Option<f64>,
+    /// Frame width, pixels (default 1280).
+    #[arg(long)]
+    width: Option<u32>,
+    /// Frame height, pixels (default 720).
+    #[arg(long)]
+    height: Option<u32>,
+    /// Anti-aliasing samples, 1 or 4 (default 4).
+    #[arg(long)]
+    msaa: Option<u32>,
     /// FXAA pass after the scene (use with --msaa 1: several times cheaper than MSAA 4
     /// on a CPU renderer).
     #[arg(long)]
     fxaa: bool,
-    /// Camera: side, bundle or orbit.
-    #[arg(long, default_value = "side")]
-    camera: String,
+    /// Camera: side (default: the whole rig with a bundle close-up inset), bundle or
+    /// orbit.
+    #[arg(long)]
+    camera: Option<String>,
     /// Write PNG frames into this folder (every frame, or every --png-every s).
     #[arg(long)]
     frames_dir: Option<std::path::PathBuf>,
@@ -66,16 +68,38 @@ impl FrameArgs {
         self.frames_dir.is_some() || self.png_every.is_some()
     }
 
+    /// The rendering options given, by flag name (they need a video or PNG output).
+    fn render_flags(&self) -> Vec<&'static str> {
+        let mut v = Vec::new();
+        for (given, flag) in [
+            (self.fps.is_some(), "--fps"),
+            (self.width.is_some(), "--width"),
+            (self.height.is_some(), "--height"),
+            (self.msaa.is_some(), "--msaa"),
+            (self.fxaa, "--fxaa"),
+            (self.camera.is_some(), "--camera"),
+        ] {
+            if given {
+                v.push(flag);
+            }
+        }
+        v
+    }
+
     /// The recorder's options, writing the MP4 to `video` if given.
     fn options(self, video: Option<std::path::PathBuf>) -> Result<VideoOptions> {
+        let d = VideoOptions::default();
         Ok(VideoOptions {
             video,
-            fps: self.fps,
-            width: self.width,
-            height: self.height,
-            msaa: self.msaa,
+            fps: self.fps.unwrap_or(d.fps),
+            width: self.width.unwrap_or(d.width),
+            height: self.height.unwrap_or(d.height),
+            msaa: self.msaa.unwrap_or(d.msaa),
             fxaa: self.fxaa,
-            camera: self.camera.parse()?,
+            camera: match self.camera {
+                Some(c) => c.parse()?,
+                None => d.camera,
+            },
             frames_dir: self.frames_dir,
             png_every: self.png_every,
         })
@@ -100,9 +124,11 @@ enum Command {
         #[arg(long, default_value_t = 3)]
         fmi: u8,
     },
-    /// Run one scenario file; results go to `<out>/<name>/` (timeseries.csv, summary.json).
+    /// Run scenarios; results go to `<out>/<name>/` (timeseries.csv, summary.json, ...).
+    /// Ctrl-C stops them, keeping the run so far (summary.json says "interrupted").
     Run {
-        /// Scenario files (TOML); several run in parallel.
+        /// Scenario files (TOML), or scenario names as `list` prints them; several run in
+        /// parallel.
         #[arg(required = true)]
         scenarios: Vec<std::path::PathBuf>,
         /// Folder for run folders.
@@ -137,11 +163,10 @@ enum Command {
         #[arg(long, short)]
         quiet: bool,
     },
-    /// List the scenario files in a folder.
+    /// List the scenarios (name, file, description) in a folder.
     List {
-        /// Folder of scenario files.
-        #[arg(default_value = "scenarios")]
-        dir: std::path::PathBuf,
+        /// Folder of scenario files (default: ./scenarios, else the shipped folder).
+        dir: Option<std::path::PathBuf>,
     },
     /// Find the equilibrium bundle tension at each load and angle (bisection) and compare it
     /// with m g L / R.
@@ -305,16 +330,53 @@ fn hold() -> Result<()> {
 /// `Send`), printing one line per finished run; a single run prints its summary.
 /// Parses every scenario file first (a malformed one stops before any run), with the
 /// run-folder plots switched off when `no_plots`.
+/// Names are resolved to files ([`scenario::resolve`]); two scenarios with one name (the
+/// same file twice, or two files with one `name`) are refused: their run folders would
+/// be one.
 fn load_scenarios(files: &[std::path::PathBuf], no_plots: bool) -> Result<Vec<scenario::Scenario>> {
-    files
+    let list: Vec<scenario::Scenario> = files
         .iter()
         .map(|f| {
-            scenario::Scenario::from_file(f).map(|mut s| {
+            let f = scenario::resolve(f)?;
+            scenario::Scenario::from_file(&f).map(|mut s| {
                 s.no_plots = no_plots;
                 s
             })
         })
-        .collect()
+        .collect::<Result<_>>()?;
+    for (i, a) in list.iter().enumerate() {
+        if let Some(b) = list[..i].iter().find(|b| b.name == a.name) {
+            return Err(TestbedError::invalid(
+                "scenarios",
+                format!("{} and {}", b.file.display(), a.file.display()),
+                format!(
+                    "both are named `{}`: their runs would write one run folder; run them \
+                     one after the other, or give one another `name`",
+                    a.name
+                ),
+            ));
+        }
+    }
+    Ok(list)
+}
+
+/// What a finished `run` or `render` tells the shell: success, or stopped by a signal.
+#[derive(PartialEq)]
+enum Ended {
+    Done,
+    Interrupted,
+}
+
+/// Prints the stderr notice of an interrupted run.
+fn say_interrupted(s: &scenario::RunSummary, out: &std::path::Path) {
+    eprintln!(
+        "interrupted: {} stopped at t = {:.3} s of {} s; {} holds the run so far \
+         (summary.json: \"status\": \"interrupted\")",
+        s.name,
+        s.simulated_time,
+        s.duration,
+        out.join(&s.name).display()
+    );
 }
 
 fn run_set(
@@ -323,7 +385,7 @@ fn run_set(
     jobs: Option<usize>,
     no_plots: bool,
     quiet: bool,
-) -> Result<()> {
+) -> Result<Ended> {
     // parse everything first: a malformed file stops the set before any run
     let list = load_scenarios(files, no_plots)?;
     let progress = Progress::new(quiet, list.len());
@@ -336,7 +398,11 @@ fn run_set(
             "{}",
             serde_json::to_string_pretty(&summary).unwrap_or_default()
         );
-        return Ok(());
+        if summary.status == hydromuscle_testbed::run_folder::RunStatus::Interrupted {
+            say_interrupted(&summary, out);
+            return Ok(Ended::Interrupted);
+        }
+        return Ok(Ended::Done);
     }
     let jobs = jobs
         .unwrap_or_else(|| {
@@ -352,6 +418,9 @@ fn run_set(
         for _ in 0..jobs {
             scope.spawn(|| {
                 loop {
+                    if hydromuscle_testbed::interrupt::requested() {
+                        break;
+                    }
                     let i = next.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
                     let Some(s) = list.get(i) else { break };
                     let mut bar = progress.run(&s.name, s.duration);
@@ -359,6 +428,12 @@ fn run_set(
                     progress.finished(bar);
                     let k = done.fetch_add(1, std::sync::atomic::Ordering::SeqCst) + 1;
                     match result {
+                        Ok(r) if r.status == hydromuscle_testbed::run_folder::RunStatus::Interrupted => {
+                            progress.println(&format!(
+                                "[{k}/{}] {}: interrupted at t = {:.3} s of {} s (the run so far is kept)",
+                                list.len(), r.name, r.simulated_time, r.duration
+                            ));
+                        }
                         Ok(r) => progress.println(&format!(
                             "[{k}/{}] {}: {:.1} s in {:.2} s, angle {:.1} .. {:.1} deg, efficiency {}",
                             list.len(),
@@ -380,8 +455,19 @@ fn run_set(
     });
     progress.finish();
     let failures = failures.into_inner().unwrap_or_default();
+    if hydromuscle_testbed::interrupt::requested() {
+        let started = next.into_inner().min(list.len());
+        eprintln!(
+            "interrupted: {} of {} runs were not started; the interrupted ones keep their run \
+             so far in {} (summary.json: \"status\": \"interrupted\")",
+            list.len() - started,
+            list.len(),
+            out.display()
+        );
+        return Ok(Ended::Interrupted);
+    }
     if failures.is_empty() {
-        Ok(())
+        Ok(Ended::Done)
     } else {
         Err(TestbedError::Driver(format!(
             "{} of {} runs failed: {}",
@@ -393,13 +479,15 @@ fn run_set(
 }
 
 /// One scenario rendered while it runs; prints the run summary and the render figures.
+/// The video and the PNGs inside the run folder are written into its staging folder and
+/// put in place with it; an interrupted run finishes its MP4 first.
 fn run_video(
     files: &[std::path::PathBuf],
     out: &std::path::Path,
     mut options: VideoOptions,
     no_plots: bool,
     quiet: bool,
-) -> Result<()> {
+) -> Result<Ended> {
     if files.len() != 1 {
         return Err(TestbedError::invalid(
             "scenarios",
@@ -408,23 +496,41 @@ fn run_video(
         ));
     }
     let s = load_scenarios(files, no_plots)?.remove(0);
-    if options.frames_dir.is_none() && options.png_every.is_some() {
-        options.frames_dir = Some(out.join(&s.name).join("frames"));
-    }
+    let folder = hydromuscle_testbed::run_folder::RunFolder::claim(out, &s.name)?;
+    options.video = options.video.map(|v| folder.staged(&v));
+    options.frames_dir = match options.frames_dir {
+        Some(d) => Some(folder.staged(&d)),
+        None if options.png_every.is_some() => Some(folder.staging().join("frames")),
+        None => None,
+    };
+    let unstage = |p: &std::path::Path| -> std::path::PathBuf {
+        p.strip_prefix(folder.staging())
+            .map(|rel| folder.target().join(rel))
+            .unwrap_or_else(|_| p.to_path_buf())
+    };
     let mut rec = VideoRecorder::new(options, s.supply_pressure())?;
     eprintln!("rendering {} on {}", s.name, rec.adapter());
     let progress = Progress::new(quiet, 1);
     let mut bar = progress.run(&s.name, s.duration);
-    let summary = s.run_observed(
-        out,
+    let outcome = s.run_in(
+        &folder,
         Some(&mut Tee {
             first: &mut rec,
             second: &mut bar,
         }),
     );
     progress.finished(bar);
-    let summary = summary?;
-    let v = rec.finish()?;
+    let outcome = outcome?;
+    // the MP4 is finished (it decodes) before the folder is put in place, also when the
+    // run was interrupted or failed
+    let mut v = rec.finish()?;
+    v.video = v.video.map(|p| unstage(&p));
+    v.pngs = v.pngs.iter().map(|p| unstage(p)).collect();
+    folder.commit()?;
+    if let Some(e) = outcome.error {
+        return Err(e);
+    }
+    let summary = outcome.summary;
     println!(
         "{}",
         serde_json::to_string_pretty(&summary).unwrap_or_default()
@@ -456,13 +562,22 @@ fn run_video(
     if let Some(first) = v.pngs.first() {
         println!("  {} PNG frames, first {}", v.pngs.len(), first.display());
     }
-    Ok(())
+    if summary.status == hydromuscle_testbed::run_folder::RunStatus::Interrupted {
+        say_interrupted(&summary, out);
+        return Ok(Ended::Interrupted);
+    }
+    Ok(Ended::Done)
 }
 
 /// Renders a run folder afterwards and prints the render figures.
-fn render(run: &std::path::Path, mut options: VideoOptions, quiet: bool) -> Result<()> {
+fn render(run: &std::path::Path, mut options: VideoOptions, quiet: bool) -> Result<Ended> {
     if options.video.is_none() && options.frames_dir.is_none() && options.png_every.is_none() {
         options.video = Some(run.join("video.mp4"));
+    }
+    if run.join(hydromuscle_testbed::frames::FRAMES_FILE).is_file()
+        && let Some(w) = hydromuscle_testbed::run_folder::folder_status(run).warning(run)
+    {
+        eprintln!("warning: {w}");
     }
     let progress = Progress::new(quiet, 1);
     let name = run.file_name().map(|n| n.to_string_lossy().into_owned());
@@ -476,7 +591,14 @@ fn render(run: &std::path::Path, mut options: VideoOptions, quiet: bool) -> Resu
     }
     let v = v?;
     print_video(&v);
-    Ok(())
+    if hydromuscle_testbed::interrupt::requested() {
+        eprintln!(
+            "interrupted: the render stopped after {} frames; the MP4 holds them",
+            v.frames
+        );
+        return Ok(Ended::Interrupted);
+    }
+    Ok(Ended::Done)
 }
 
 fn print_video(v: &hydromuscle_testbed::video::VideoSummary) {
@@ -508,18 +630,37 @@ fn print_video(v: &hydromuscle_testbed::video::VideoSummary) {
     }
 }
 
+/// Refuses rendering flags on a run that renders nothing (they would be ignored).
+fn check_render_flags(frames: &FrameArgs, video: &Option<std::path::PathBuf>) -> Result<()> {
+    let flags = frames.render_flags();
+    if video.is_none() && !frames.wants_frames() && !flags.is_empty() {
+        return Err(TestbedError::invalid(
+            flags.join(" "),
+            "given",
+            "applies to a rendered run only: add --video FILE, --png-every S or --frames-dir \
+             DIR (or render the run folder afterwards with `render`)",
+        ));
+    }
+    Ok(())
+}
+
 fn main() -> ExitCode {
     // SAFETY: first thing in main, before any thread exists
     unsafe { hydromuscle_render::prepare_runtime_dir() };
     let cli = Cli::parse();
+    if matches!(cli.command, Command::Run { .. } | Command::Render { .. })
+        && let Err(e) = hydromuscle_testbed::interrupt::install()
+    {
+        eprintln!("warning: {e}: Ctrl-C will stop runs without writing their summary");
+    }
     let result = match cli.command {
         Command::Bench {
             steps,
             dt,
             fmu,
             fmi,
-        } => bench(steps, dt, fmu, fmi),
-        Command::Hold => hold(),
+        } => bench(steps, dt, fmu, fmi).map(|()| Ended::Done),
+        Command::Hold => hold().map(|()| Ended::Done),
         Command::Run {
             scenarios,
             out,
@@ -528,7 +669,7 @@ fn main() -> ExitCode {
             video,
             frames,
             quiet,
-        } => {
+        } => check_render_flags(&frames, &video).and_then(|()| {
             if video.is_some() || frames.wants_frames() {
                 frames
                     .options(video)
@@ -536,7 +677,7 @@ fn main() -> ExitCode {
             } else {
                 run_set(&scenarios, &out, jobs, no_plots, quiet)
             }
-        }
+        }),
         Command::Render {
             run,
             video,
@@ -545,20 +686,57 @@ fn main() -> ExitCode {
         } => frames
             .options(video)
             .and_then(|options| render(&run, options, quiet)),
-        Command::List { dir } => scenario::list(&dir).map(|files| {
-            for f in files {
-                match scenario::Scenario::from_file(&f) {
-                    Ok(s) => println!("{:40} {}", s.name, s.description),
-                    Err(e) => println!("{:40} INVALID: {e}", f.display()),
-                }
-            }
-        }),
+        Command::List { dir } => list(dir).map(|()| Ended::Done),
     };
     match result {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(Ended::Done) => ExitCode::SUCCESS,
+        Ok(Ended::Interrupted) => ExitCode::from(hydromuscle_testbed::interrupt::EXIT_INTERRUPTED),
         Err(e) => {
             eprintln!("error: {e}");
             ExitCode::FAILURE
         }
     }
+}
+
+/// Prints the scenarios of `dir` (default: [`scenario::scenario_dirs`]): name, file,
+/// description; `run` takes either the name or the file.
+fn list(dir: Option<std::path::PathBuf>) -> Result<()> {
+    let dirs = match dir {
+        Some(d) => vec![d],
+        None => {
+            let d = scenario::scenario_dirs();
+            if d.is_empty() {
+                return Err(TestbedError::Io {
+                    path: "scenarios".into(),
+                    source: std::io::Error::new(
+                        std::io::ErrorKind::NotFound,
+                        format!(
+                            "no scenarios folder here, and the shipped one ({}) is gone: \
+                             give the folder",
+                            scenario::SHIPPED_SCENARIOS
+                        ),
+                    ),
+                });
+            }
+            d.into_iter().take(1).collect()
+        }
+    };
+    use std::io::Write as _;
+    let mut out = std::io::stdout().lock();
+    for d in dirs {
+        let mut text = format!("# {} (`run NAME` or `run FILE`)\n", d.display());
+        for f in scenario::list(&d)? {
+            match scenario::Scenario::from_file(&f) {
+                Ok(s) => text.push_str(&format!("{:28} {}\n", s.name, s.description)),
+                Err(e) => text.push_str(&format!("{:28} INVALID: {e}\n", f.display())),
+            }
+        }
+        // a closed pipe (`list | head`) is not an error
+        if let Err(e) = out.write_all(text.as_bytes())
+            && e.kind() != std::io::ErrorKind::BrokenPipe
+        {
+            return Err(TestbedError::write(std::path::Path::new("stdout"))(e));
+        }
+    }
+    Ok(())
 }

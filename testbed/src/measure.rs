@@ -81,6 +81,65 @@ pub fn step_response(t: &[f64], angle: &[f64], reference: &[f64]) -> Option<Step
     })
 }
 
+/// What each measured key of `summary.json` means, key by key (written into its
+/// `definitions`): the window, the energy figures and the step metrics' definitions, so
+/// that a reader of the file needs no source code.
+pub fn definitions(measure_from: f64) -> std::collections::BTreeMap<String, String> {
+    [
+        (
+            "window",
+            format!(
+                "work, energy, efficiency, tracking error, level times, sine and step \
+                 responses cover t > measure_from = {measure_from} s up to simulated_time"
+            ),
+        ),
+        (
+            "positive_work",
+            "Eq 2.19: integral of F R cos(theta) theta' dt over the window where theta' > 0, J"
+                .into(),
+        ),
+        (
+            "fluid_energy",
+            "Eq 2.20: integral of P_S Q_S dt over the window (oil taken from the rail), J".into(),
+        ),
+        (
+            "efficiency",
+            "Eq 2.16: positive_work / fluid_energy over the window".into(),
+        ),
+        (
+            "sine_response",
+            "least-squares fits a sin wt + b cos wt + c of angle and reference at the \
+             reference frequency; phase_lag_deg > 0: the angle lags"
+                .into(),
+        ),
+        (
+            "step_response.rise_time_0_100",
+            "Table 3.2: from the reference leaving its start (1 % of the step) to the angle's \
+             first arrival at the final reference (0 -> 100 %), s"
+                .into(),
+        ),
+        (
+            "step_response.delay_time_50",
+            "Table 3.2: from the reference's 50 % crossing to the angle's, s".into(),
+        ),
+        (
+            "step_response.settling_time_5pct",
+            "Table 3.2: from the reference's 50 % crossing until the angle stays within 5 % \
+             of the step height of the final reference, s"
+                .into(),
+        ),
+        (
+            "step_response.overshoot_percent",
+            "largest excursion beyond the final reference after the reference's 50 % \
+             crossing, % of the step height"
+                .into(),
+        ),
+    ]
+    .into_iter()
+    .map(|(k, v)| (k.to_string(), v))
+    .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

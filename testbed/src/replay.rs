@@ -47,7 +47,8 @@ impl Replay {
 
     /// Renders the recorded frames `picks` (from [`RecordedRun::frames_for`]) into
     /// `recorder` (MP4 and/or PNGs as its options say), calling `on_frame(done, total)`
-    /// after each.
+    /// after each; stops early on SIGINT / SIGTERM ([`crate::interrupt`]), leaving the
+    /// recorder to finish the MP4 with the frames so far.
     pub fn render(
         &mut self,
         recorder: &mut VideoRecorder,
@@ -55,6 +56,9 @@ impl Replay {
         on_frame: &mut dyn FnMut(usize, usize),
     ) -> Result<()> {
         for (k, &i) in picks.iter().enumerate() {
+            if crate::interrupt::requested() {
+                break;
+            }
             let (rig, chords, record) = self.pose(i)?;
             recorder.push_frame(rig, chords, &record.outputs, &record.info)?;
             on_frame(k + 1, picks.len());

@@ -28,7 +28,7 @@ impl TimeSeries {
 
     /// Parses CSV text (`path` only names the source in errors).
     pub fn parse(text: &str, path: &Path) -> Result<Self> {
-        let bad = |line: usize, message: String| TestbedError::Sidecar {
+        let bad = |line: usize, message: String| TestbedError::TimeSeries {
             path: path.to_path_buf(),
             message: format!("line {line}: {message}"),
         };
@@ -87,7 +87,7 @@ impl TimeSeries {
 
     /// The column `name`, or an error naming it and the file.
     pub fn require(&self, name: &str) -> Result<&[f64]> {
-        self.column(name).ok_or_else(|| TestbedError::Sidecar {
+        self.column(name).ok_or_else(|| TestbedError::TimeSeries {
             path: self.path.clone(),
             message: format!("no column '{name}'"),
         })
@@ -117,6 +117,12 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("line 3"), "{e}");
+        // regression (issue 12, item 8): a malformed time series was reported as a
+        // "muscle sidecar"
+        assert!(
+            e.starts_with("time series ") && !e.contains("sidecar"),
+            "{e}"
+        );
         let e = TimeSeries::parse("a,b\n1,x\n", p).unwrap_err().to_string();
         assert!(e.contains("line 2") && e.contains("'b'"), "{e}");
         assert!(TimeSeries::parse("", p).is_err());

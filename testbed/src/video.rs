@@ -9,7 +9,7 @@ use crate::rig::Rig;
 use crate::scene::{CameraPreset, FrameInfo, SceneBuilder};
 use hydromuscle_render::{Image, RenderSettings, Renderer, VideoSettings, VideoStats, VideoWriter};
 use serde::{Deserialize, Serialize};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 /// What to render during a run.
@@ -143,13 +143,6 @@ pub struct VideoRecorder {
     chords: Vec<crate::rig::Chord>,
 }
 
-fn io(path: &Path) -> impl FnOnce(std::io::Error) -> TestbedError + '_ {
-    move |source| TestbedError::Io {
-        path: path.to_path_buf(),
-        source,
-    }
-}
-
 impl VideoRecorder {
     /// Opens the renderer (and the MP4 file) for a run whose colour map tops out at the
     /// supply pressure `supply_pa` (Pa).
@@ -163,12 +156,12 @@ impl VideoRecorder {
             fxaa: options.fxaa,
         })?;
         if let Some(dir) = &options.frames_dir {
-            std::fs::create_dir_all(dir).map_err(io(dir))?;
+            std::fs::create_dir_all(dir).map_err(TestbedError::write(dir))?;
         }
         let writer = match &options.video {
             Some(path) => {
                 if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-                    std::fs::create_dir_all(dir).map_err(io(dir))?;
+                    std::fs::create_dir_all(dir).map_err(TestbedError::write(dir))?;
                 }
                 Some(VideoWriter::create(
                     path,

@@ -20,6 +20,20 @@
 //!
 //! A `constant` driver takes `tension_fraction` (of m g L / R) and `active_units`.
 //!
+//! The rig's load and initial pose are given once, by `load_mass` and `initial_angle_deg`:
+//! they also set the FMU's `arm.load_mass` and `arm.initial_angle` (which the gain tables
+//! and the start-up ramp use), and a `driver.parameters` entry for either must agree.
+//!
+//! A run is bounded: `duration` at most [`MAX_DURATION_S`] and the estimated output
+//! (`timeseries.csv` + `frames.csv`) at most [`MAX_OUTPUT_MB`] unless the file says
+//! otherwise:
+//!
+//! ```toml
+//! [limits]
+//! duration = 3600.0          # s
+//! output_mb = 1024.0         # MB
+//! ```
+//!
 //! Two files, one way round:
 //!
 //! - `schema.rs`, the scenario: what a scenario file is ([`Scenario`], [`DriverSpec`]),
@@ -36,5 +50,8 @@
 mod run;
 mod schema;
 
-pub use run::RunSummary;
-pub use schema::{DriverSpec, SUPPLY_PRESSURE_CH2, Scenario, list};
+pub use run::{RunOutcome, RunSummary};
+pub use schema::{
+    DT_RANGE, DriverSpec, Limits, MAX_DURATION_S, MAX_OUTPUT_MB, RIG_PARAMETERS, SHIPPED_SCENARIOS,
+    SUPPLY_PRESSURE_CH2, Scenario, list, resolve, scenario_dirs,
+};

@@ -3,15 +3,23 @@
 //! `<out>/<name>/` written: `timeseries.csv` (every `output_every` steps), `frames.csv`
 //! ([`crate::frames`]), `summary.json` ([`RunSummary`], measured over `measure_from ..
 //! duration` with [`crate::measure`]) and the PNG plots ([`crate::run_plots`]).
+//!
+//! The folder is claimed, written in a staging folder and put in place whole
+//! ([`crate::run_folder::RunFolder`]). A run stops early on SIGINT / SIGTERM
+//! ([`crate::interrupt`]: `"status": "interrupted"`) or on an error after its first step
+//! (`"status": "failed"`, with the error): either way the folder holds the run up to there,
+//! marked. An error before the first step (a bad archive, a refused parameter) leaves no
+//! folder.
 
 use super::schema::{DriverSpec, Scenario, param_value};
 use crate::driver::{ConstantTension, MuscleDriver};
 use crate::error::{Result, TestbedError};
 use crate::fmu_archive::FmiVersion;
-use crate::fmu_driver::{FmuDriver, FmuDriverOptions};
+use crate::fmu_driver::{FmuDriver, FmuDriverOptions, ParamValue};
 use crate::measure::{SineResponse, StepResponse, sine_response, step_response};
 use crate::observer::{RunObserver, StepView};
 use crate::rig::{Rig, RigOptions};
+use crate::run_folder::{RunFolder, RunStatus};
 use crate::testbed::Testbed;
 use serde::{Deserialize, Serialize};
 use std::io::Write;
@@ -22,9 +30,18 @@ use std::path::Path;
 pub struct RunSummary {
     /// Scenario name.
     pub name: String,
+    /// How the run ended: `complete`, `interrupted` (SIGINT / SIGTERM) or `failed`.
+    #[serde(default)]
+    pub status: RunStatus,
+    /// The error that stopped a failed run.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub error: Option<String>,
+    /// The scenario's duration, s (`simulated_time` is less when the run stopped early).
+    #[serde(default)]
+    pub duration: f64,
     /// Steps taken.
     pub steps: usize,
-    /// Simulated time, s.
+    /// Simulated time reached, s.
     pub simulated_time: f64,
     /// Wall-clock time, s.
     pub wall_time: f64,
@@ -59,6 +76,20 @@ pub struct RunSummary {
     pub sine_response: Option<SineResponse>,
     /// Step metrics over the window (when the reference steps by more than 1 deg).
     pub step_response: Option<StepResponse>,
+    /// What the measured keys mean (rise, delay and settling time definitions, the
+    /// window, the efficiency), key by key.
+    #[serde(default)]
+    pub definitions: std::collections::BTreeMap<String, String>,
+}
+
+/// What a run gave: its summary (already in `summary.json`), and the error that stopped it
+/// when it failed after its first step.
+#[derive(Debug)]
+pub struct RunOutcome {
+    /// The summary written.
+    pub summary: RunSummary,
+    /// The error of a failed run (`summary.status` is then `failed`).
+    pub error: Option<TestbedError>,
 }
 
 impl Scenario {
@@ -68,24 +99,47 @@ impl Scenario {
         self.run_observed(out, None)
     }
 
-    /// As [`Scenario::run`], showing every step to `observer`.
+    /// As [`Scenario::run`], showing every step to `observer`. An interrupted run returns
+    /// its summary (`status` says so); a failed one its error, after putting the folder
+    /// with the run up to the error in place.
     pub fn run_observed(
         &self,
         out: &Path,
         observer: Option<&mut dyn RunObserver>,
     ) -> Result<RunSummary> {
+        let folder = RunFolder::claim(out, &self.name)?;
+        let outcome = self.run_in(&folder, observer)?;
+        folder.commit()?;
+        match outcome.error {
+            Some(e) => Err(e),
+            None => Ok(outcome.summary),
+        }
+    }
+
+    /// Runs the scenario into the staging folder of `folder` (the caller commits it, e.g.
+    /// after finishing a video written there). `Err`: the run failed before its first step
+    /// (commit nothing); `Ok` with an error: it failed later, the folder holds the run up
+    /// to there.
+    pub fn run_in(
+        &self,
+        folder: &RunFolder,
+        observer: Option<&mut dyn RunObserver>,
+    ) -> Result<RunOutcome> {
         let mut rig = Rig::thesis(RigOptions {
             dt: self.dt,
             load_mass: Some(self.load_mass),
             initial_angle: Some(self.initial_angle_deg.to_radians()),
             ..RigOptions::default()
+        })
+        .map_err(|e| match &e {
+            TestbedError::Invalid { name, .. } if name.starts_with("initial_angle") => {
+                self.key_error("initial_angle_deg", e)
+            }
+            TestbedError::Invalid { name, .. } if name == "dt" => self.key_error("dt", e),
+            _ => e,
         })?;
         let static_tension = rig.sidecar().static_tension(self.load_mass, rig.gravity());
-        let dir = out.join(&self.name);
-        std::fs::create_dir_all(&dir).map_err(|source| TestbedError::Io {
-            path: dir.clone(),
-            source,
-        })?;
+        let dir = folder.staging();
         match &self.driver {
             DriverSpec::Constant {
                 tension_fraction,
@@ -98,8 +152,9 @@ impl Scenario {
                     s.bundle.fibers_per_unit,
                     *active_units,
                     s.bundle.active_length,
-                )?;
-                self.run_with(Testbed::new(rig, driver)?, &dir, static_tension, observer)
+                )
+                .map_err(|e| self.key_error("driver", e))?;
+                self.run_with(Testbed::new(rig, driver)?, dir, static_tension, observer)
             }
             DriverSpec::Fmu {
                 archive,
@@ -113,21 +168,35 @@ impl Scenario {
                 };
                 let parameters = parameters
                     .iter()
+                    .filter(|(k, _)| !super::schema::RIG_PARAMETERS.contains(&k.as_str()))
                     .map(|(k, v)| param_value(k, v).map(|p| (k.clone(), p)))
                     .collect::<Result<Vec<_>>>()?;
                 let options = FmuDriverOptions {
                     version,
                     parameters,
+                    // one source of truth: the rig's load and pose (validate refuses a
+                    // disagreeing driver.parameters entry)
+                    rig_parameters: self
+                        .rig_parameters()
+                        .iter()
+                        .map(|(k, v, _)| (k.to_string(), ParamValue::Real(*v)))
+                        .collect(),
                     instance_name: self.name.clone(),
                     external_plant: true,
                 };
                 let mut driver =
-                    FmuDriver::open(&self.base_dir.join(archive), rig.fiber_count(), &options)?;
+                    FmuDriver::open(&self.base_dir.join(archive), rig.fiber_count(), &options)
+                        .map_err(|e| match &e {
+                            TestbedError::Fmu { message, .. } if message.starts_with("setting") => {
+                                self.key_error("driver.parameters", e)
+                            }
+                            _ => e,
+                        })?;
                 // The FMU's plumbing of the fibers into motor units (the SEM is one unit
                 // of six) is the rig's too: the scene colours and the plots follow it.
                 let per_unit = driver.fibers_per_unit()?;
                 rig.regroup_motor_units(per_unit, "the FMU's bundle layout")?;
-                self.run_with(Testbed::new(rig, driver)?, &dir, static_tension, observer)
+                self.run_with(Testbed::new(rig, driver)?, dir, static_tension, observer)
             }
         }
     }
@@ -138,14 +207,13 @@ impl Scenario {
         dir: &Path,
         static_tension: f64,
         mut observer: Option<&mut dyn RunObserver>,
-    ) -> Result<RunSummary> {
+    ) -> Result<RunOutcome> {
         let n = tb.rig().fiber_count();
         let csv_path = dir.join("timeseries.csv");
-        let io = |source| TestbedError::Io {
-            path: csv_path.clone(),
-            source,
-        };
-        let mut csv = std::io::BufWriter::new(std::fs::File::create(&csv_path).map_err(io)?);
+        let io = TestbedError::write(&csv_path);
+        let mut csv = std::io::BufWriter::new(
+            std::fs::File::create(&csv_path).map_err(TestbedError::write(&csv_path))?,
+        );
         let mut header = String::from("time_s,angle_deg,rate_deg_s,bundle_tension_N");
         for k in 1..=n {
             header.push_str(&format!(
@@ -157,7 +225,7 @@ impl Scenario {
             header.push(',');
             header.push_str(c);
         }
-        writeln!(csv, "{header}").map_err(io)?;
+        writeln!(csv, "{header}").map_err(TestbedError::write(&csv_path))?;
         let find = |name: &str| channels.iter().position(|c| c == name);
         let (i_ref, i_level, i_ps, i_qs) = (
             find("reference_rad"),
@@ -190,10 +258,27 @@ impl Scenario {
             },
         )?;
         let start = std::time::Instant::now();
+        let (mut status, mut failure, mut done) = (RunStatus::Complete, None, 0usize);
         for k in 0..steps {
-            tb.step()?;
-            if !channels.is_empty() {
-                tb.driver_mut().read_channels(&mut values)?;
+            if crate::interrupt::requested() {
+                status = RunStatus::Interrupted;
+                break;
+            }
+            if let Err(e) = tb.step() {
+                if k == 0 {
+                    return Err(e);
+                }
+                status = RunStatus::Failed;
+                failure = Some(e);
+                break;
+            }
+            done = k + 1;
+            if !channels.is_empty()
+                && let Err(e) = tb.driver_mut().read_channels(&mut values)
+            {
+                status = RunStatus::Failed;
+                failure = Some(e);
+                break;
             }
             let r = tb.rig();
             let (theta, rate) = (r.arm_angle(), r.arm_rate());
@@ -222,8 +307,12 @@ impl Scenario {
                 fluid_energy_so_far: fluid_all,
             };
             frame_log.after_step(&view)?;
-            if let Some(obs) = observer.as_deref_mut() {
-                obs.after_step(&view)?;
+            if let Some(obs) = observer.as_deref_mut()
+                && let Err(e) = obs.after_step(&view)
+            {
+                status = RunStatus::Failed;
+                failure = Some(e);
+                break;
             }
             if tb.time() > self.measure_from + 0.5 * dt {
                 measured += 1;
@@ -264,15 +353,19 @@ impl Scenario {
                 for v in &values {
                     row.push_str(&format!(",{v:.8e}"));
                 }
-                writeln!(csv, "{row}").map_err(io)?;
+                writeln!(csv, "{row}").map_err(TestbedError::write(&csv_path))?;
             }
         }
         csv.flush().map_err(io)?;
+        let steps = done;
         frame_log.finish()?;
         let wall = start.elapsed().as_secs_f64();
         let has_fluid = i_ps.is_some() && i_qs.is_some();
         let summary = RunSummary {
             name: self.name.clone(),
+            status,
+            error: failure.as_ref().map(ToString::to_string),
+            duration: self.duration,
             steps,
             simulated_time: tb.time(),
             wall_time: wall,
@@ -298,18 +391,19 @@ impl Scenario {
                 .sine_frequency()
                 .and_then(|f| sine_response(&win_t, &win_angle, &win_ref, f)),
             step_response: step_response(&win_t, &win_angle, &win_ref),
+            definitions: crate::measure::definitions(self.measure_from),
         };
         let json_path = dir.join("summary.json");
         let json = serde_json::to_string_pretty(&summary)
             .map_err(|e| TestbedError::invalid("summary", e, "cannot serialise"))?;
-        std::fs::write(&json_path, json).map_err(|source| TestbedError::Io {
-            path: json_path,
-            source,
-        })?;
+        std::fs::write(&json_path, json).map_err(TestbedError::write(&json_path))?;
         if !self.no_plots {
             let per_unit = tb.rig().sidecar().bundle.fibers_per_unit;
             crate::run_plots::write_run_plots(dir, &self.name, per_unit)?;
         }
-        Ok(summary)
+        Ok(RunOutcome {
+            summary,
+            error: failure,
+        })
     }
 }

@@ -47,6 +47,53 @@ fn default_every() -> usize {
     10
 }
 
+/// Longest simulated duration a scenario may ask for without raising
+/// [`Limits::duration`], s.
+pub const MAX_DURATION_S: f64 = 600.0;
+
+/// Largest estimated output (`timeseries.csv` + `frames.csv`) a scenario may ask for
+/// without raising [`Limits::output_mb`], MB.
+pub const MAX_OUTPUT_MB: f64 = 256.0;
+
+/// The step's domain, s: the rig's (rapier at 1 kHz is the design point) and the FMU's
+/// smallest communication step.
+pub const DT_RANGE: (f64, f64) = (1e-5, 0.01);
+
+/// Bounds on a run's length (`[limits]` in a scenario file). A longer run must say so:
+/// `duration = 3600.0` and/or `output_mb = 1024.0` there.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Limits {
+    /// Longest duration allowed, s (default [`MAX_DURATION_S`]).
+    #[serde(default = "default_max_duration")]
+    pub duration: f64,
+    /// Largest estimated output allowed, MB (default [`MAX_OUTPUT_MB`]).
+    #[serde(default = "default_max_output")]
+    pub output_mb: f64,
+}
+
+fn default_max_duration() -> f64 {
+    MAX_DURATION_S
+}
+
+fn default_max_output() -> f64 {
+    MAX_OUTPUT_MB
+}
+
+impl Default for Limits {
+    fn default() -> Self {
+        Self {
+            duration: MAX_DURATION_S,
+            output_mb: MAX_OUTPUT_MB,
+        }
+    }
+}
+
+/// FMU parameters the rig dictates, one source of truth: the scenario's `load_mass` and
+/// `initial_angle_deg` set them; a scenario that also gives them in `driver.parameters`
+/// must agree.
+pub const RIG_PARAMETERS: [&str; 2] = ["arm.load_mass", "arm.initial_angle"];
+
 /// One experiment: a scenario file read and checked, ready to run.
 ///
 /// ```
@@ -100,11 +147,17 @@ pub struct Scenario {
     /// efficiency, tracking error and level times cover `measure_from .. duration`.
     #[serde(default)]
     pub measure_from: f64,
+    /// Bounds on the run's length (defaults: [`MAX_DURATION_S`], [`MAX_OUTPUT_MB`]).
+    #[serde(default)]
+    pub limits: Limits,
     /// The driver.
     pub driver: DriverSpec,
     /// Folder of the scenario file (archive paths are relative to it).
     #[serde(skip)]
     pub base_dir: PathBuf,
+    /// The scenario file (errors of the run name it; empty for a scenario built in code).
+    #[serde(skip)]
+    pub file: PathBuf,
     /// Skip the run folder's PNG plots ([`crate::run_plots`]); set by `--no-plots`.
     #[serde(skip)]
     pub no_plots: bool,
@@ -122,6 +175,7 @@ impl Scenario {
             message: e.to_string(),
         })?;
         s.base_dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+        s.file = path.to_path_buf();
         s.validate().map_err(|e| TestbedError::Scenario {
             path: path.to_path_buf(),
             message: e.to_string(),
@@ -129,10 +183,30 @@ impl Scenario {
         Ok(s)
     }
 
-    /// Checks every value's domain.
+    /// Checks every value's domain, the run's length against [`Scenario::limits`] and
+    /// that FMU parameters the rig dictates ([`RIG_PARAMETERS`]) agree with it.
     pub fn validate(&self) -> Result<()> {
         positive("duration", self.duration)?;
-        positive("dt", self.dt)?;
+        positive("limits.duration", self.limits.duration)?;
+        positive("limits.output_mb", self.limits.output_mb)?;
+        if self.duration > self.limits.duration {
+            return Err(TestbedError::invalid(
+                "duration",
+                self.duration,
+                format!(
+                    "is longer than the limit of {} s; a longer run must say so with \
+                     `[limits] duration = ...` (s)",
+                    self.limits.duration
+                ),
+            ));
+        }
+        if !(self.dt.is_finite() && self.dt >= DT_RANGE.0 && self.dt <= DT_RANGE.1) {
+            return Err(TestbedError::invalid(
+                "dt",
+                self.dt,
+                format!("must lie in [{}, {}] s", DT_RANGE.0, DT_RANGE.1),
+            ));
+        }
         non_negative("load_mass", self.load_mass)?;
         crate::error::finite("initial_angle_deg", self.initial_angle_deg)?;
         if !(self.measure_from >= 0.0 && self.measure_from < self.duration) {
@@ -181,9 +255,83 @@ impl Scenario {
                 for (k, v) in parameters {
                     param_value(k, v)?;
                 }
+                for (key, ours, what) in self.rig_parameters() {
+                    let Some(v) = parameters.get(key) else {
+                        continue;
+                    };
+                    let given = match param_value(key, v)? {
+                        ParamValue::Real(x) => x,
+                        ParamValue::Integer(i) => f64::from(i),
+                        ParamValue::Boolean(_) => f64::NAN,
+                    };
+                    if !((given - ours).abs() <= 1e-6 * ours.abs().max(1.0)) {
+                        return Err(TestbedError::invalid(
+                            format!("driver.parameters.\"{key}\""),
+                            v,
+                            format!(
+                                "disagrees with {what} = {ours}: the rig and the FMU must \
+                                 see one value; give it once, as {what}"
+                            ),
+                        ));
+                    }
+                }
             }
         }
+        let mb = self.estimated_output_bytes() as f64 / 1e6;
+        if mb > self.limits.output_mb {
+            return Err(TestbedError::invalid(
+                "output",
+                format!("{mb:.0} MB"),
+                format!(
+                    "timeseries.csv and frames.csv would be about {mb:.0} MB for duration = {} \
+                     s, dt = {} s, output_every = {}; over the limit of {} MB (raise \
+                     output_every, or say so with `[limits] output_mb = ...`)",
+                    self.duration, self.dt, self.output_every, self.limits.output_mb
+                ),
+            ));
+        }
         Ok(())
+    }
+
+    /// The FMU parameters the rig dictates, with the value the scenario gives them (SI)
+    /// and the scenario key that gives it.
+    pub fn rig_parameters(&self) -> [(&'static str, f64, &'static str); 2] {
+        [
+            (RIG_PARAMETERS[0], self.load_mass, "load_mass"),
+            (
+                RIG_PARAMETERS[1],
+                self.initial_angle_deg.to_radians(),
+                "initial_angle_deg (in rad)",
+            ),
+        ]
+    }
+
+    /// An upper estimate of the run's output, bytes: `timeseries.csv` (a row every
+    /// `output_every` steps of 4 + 4 per fiber + the driver's channels, at most 16 bytes a
+    /// field) and `frames.csv` (60 rows per simulated second of at most 24 bytes a
+    /// field), for the thesis rig's six fibers and up to six motor units.
+    pub fn estimated_output_bytes(&self) -> u64 {
+        let steps = (self.duration / self.dt).ceil();
+        let rows = steps / self.output_every as f64;
+        let fibers = 6.0;
+        let channels = 6.0 + 2.0 * 6.0;
+        let ts = rows * 16.0 * (4.0 + 4.0 * fibers + channels);
+        let frames = self.duration * crate::frames::RECORD_FPS * 24.0 * (7.0 + 3.0 * fibers + 6.0);
+        (ts + frames).min(u64::MAX as f64) as u64
+    }
+
+    /// `e` as an error of the scenario file, naming `key` (a rig or driver error that a
+    /// scenario value caused).
+    pub fn key_error(&self, key: &str, e: TestbedError) -> TestbedError {
+        let message = format!("{key}: {e}");
+        if self.file.as_os_str().is_empty() {
+            TestbedError::invalid(key, "(scenario)", message)
+        } else {
+            TestbedError::Scenario {
+                path: self.file.clone(),
+                message,
+            }
+        }
     }
 
     /// The supply pressure P_S the scenario sets (`supply.pressure`), Pa, else the
@@ -224,6 +372,80 @@ pub(super) fn param_value(name: &str, v: &toml::Value) -> Result<ParamValue> {
             "must be a finite float, an integer or a boolean",
         )),
     }
+}
+
+/// The shipped scenario folder (`scenarios/` of the source tree this binary was built
+/// from), used when the working directory has none.
+pub const SHIPPED_SCENARIOS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../scenarios");
+
+/// Where `list` and `run <name>` look: `./scenarios` if there is one, then the shipped
+/// folder ([`SHIPPED_SCENARIOS`]).
+pub fn scenario_dirs() -> Vec<PathBuf> {
+    let mut v = Vec::new();
+    for d in [PathBuf::from("scenarios"), PathBuf::from(SHIPPED_SCENARIOS)] {
+        let d = if d.is_relative() {
+            d
+        } else {
+            std::fs::canonicalize(&d).unwrap_or(d)
+        };
+        if d.is_dir()
+            && !v
+                .iter()
+                .any(|x: &PathBuf| std::fs::canonicalize(x).ok() == std::fs::canonicalize(&d).ok())
+        {
+            v.push(d);
+        }
+    }
+    v
+}
+
+/// The scenario file `arg` names: an existing file, else `<dir>/<arg>.toml` or the file
+/// whose `name` is `arg` in the [`scenario_dirs`] (so `run ch3_step_pi` works with a name
+/// `list` prints). The error says where it looked.
+pub fn resolve(arg: &Path) -> Result<PathBuf> {
+    if arg.is_file() {
+        return Ok(arg.to_path_buf());
+    }
+    let dirs = scenario_dirs();
+    let name = arg.to_string_lossy();
+    if !name.contains(['/', '\\']) {
+        for d in &dirs {
+            for candidate in [d.join(format!("{name}.toml")), d.join(&*name)] {
+                if candidate.is_file() {
+                    return Ok(candidate);
+                }
+            }
+        }
+        for d in &dirs {
+            for f in list(d).unwrap_or_default() {
+                let text = std::fs::read_to_string(&f).unwrap_or_default();
+                let named = toml::from_str::<toml::Table>(&text)
+                    .ok()
+                    .and_then(|t| t.get("name").and_then(|n| n.as_str().map(String::from)));
+                if named.as_deref() == Some(&*name) {
+                    return Ok(f);
+                }
+            }
+        }
+    }
+    Err(TestbedError::Io {
+        path: arg.to_path_buf(),
+        source: std::io::Error::new(
+            std::io::ErrorKind::NotFound,
+            format!(
+                "no such scenario file, nor a scenario of that name in {} (`hydromuscle-testbed \
+                 list` prints the names)",
+                if dirs.is_empty() {
+                    "./scenarios (there is none here)".to_string()
+                } else {
+                    dirs.iter()
+                        .map(|d| d.display().to_string())
+                        .collect::<Vec<_>>()
+                        .join(" or ")
+                }
+            ),
+        ),
+    })
 }
 
 /// Scenario files (`*.toml`) in `dir`, sorted by name.
