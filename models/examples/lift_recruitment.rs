@@ -3,6 +3,11 @@
 //! per cycle, the efficiency (Eq 2.16, 2.19, 2.20) and the supply pressure range, over
 //! steady cycles after the start-up ramp and one cycle.
 //! `cargo run --release --example lift_recruitment [cycles]`
+//!
+//! It runs `SystemParams::chapter2_lift`, i.e. the **simulated** Tyreus-Luyben gains
+//! (`GainSet::SimulatedTuning`), not the hardware set the shipped scenarios and the
+//! report's lifts use: its shift counts are those of the ten-times-stiffer loops (README,
+//! Known limits); `shift_trace --gains hardware` traces the other set.
 use hydromuscle_models::recruitment::RecruitmentParams;
 use hydromuscle_models::studies::system_presets::STARTUP_RAMP;
 use hydromuscle_models::system::{System, SystemParams};
@@ -54,6 +59,9 @@ fn main() {
         .and_then(|a| a.parse().ok())
         .unwrap_or(2);
     println!("sec 2.6.1 lift, 1/4 Hz -25..+5 deg, {cycles} steady cycles after ramp + 1 cycle");
+    println!(
+        "gains: simulated Tyreus-Luyben tuning (GainSet::SimulatedTuning), not the hardware set"
+    );
     println!(
         "load kg | mode | eta   | RL1 %  RL2 %  RL3 % | shifts/cycle | min P_S/P_nom | max P_unit/P_nom | RMS err deg"
     );

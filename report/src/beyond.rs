@@ -13,6 +13,7 @@ use hydromuscle_models::studies::operating_efficiency::average_operating_efficie
 use hydromuscle_models::studies::recruitment_efficiency::{Actuation, RecruitmentStudy};
 use hydromuscle_models::studies::recruitment_statics::{RecruitmentLevelStatics, RigLever};
 use hydromuscle_models::units::{deg, psi};
+use hydromuscle_testbed::palette;
 use hydromuscle_testbed::plot::{Figure, Legend, Panel, Series};
 use hydromuscle_testbed::scenario::{DriverSpec, Scenario};
 use std::path::Path;
@@ -190,14 +191,14 @@ pub fn beyond(figures: &Path, runs: &[Run]) -> Result<Section> {
                     "VR, closed loop",
                     unit_rows.iter().map(|r| (r.0 as f64, 100.0 * r.1)),
                 )
-                .color(1),
+                .rgb(palette::VR),
             )
             .series(
                 Series::line(
                     "SEM, closed loop",
                     unit_rows.iter().map(|r| (r.0 as f64, 100.0 * r.2)),
                 )
-                .color(0),
+                .rgb(palette::SEM),
             )
             .series(Series::dashed("Eq 2.6", eq.iter().copied()).color(2))
             .legend(Legend::LowerRight),
@@ -213,7 +214,8 @@ pub fn beyond(figures: &Path, runs: &[Run]) -> Result<Section> {
         "More motor units in closed loop: bundles of n units of two fibers, the rig's loads scaled by n/3, ideal 827 kPa rail",
         format!(
             "Closed-loop lifts of the models crate's built-in arm (`models::lift::run_lift`, \
-             every valve with the tuned SEM's gain per fiber, 2 measured cycles per load, \
+             simulated Tyreus-Luyben gains: every valve with the tuned SEM's gain per fiber, \
+             2 measured cycles per load, \
              loads 2.27/4.54/6.80 kg x n/3): {ut}. Eq 2.6 (throttling only) rises \
              monotonically; the closed loop gains less, because each extra level adds \
              shifts, buckled units to fill and transduction losses Eq 2.6 leaves out."
@@ -339,10 +341,10 @@ pub fn beyond(figures: &Path, runs: &[Run]) -> Result<Section> {
         Figure::new("Load-sensing supply: lift efficiency vs load", "load (kg)")
             .panel(
                 Panel::new("efficiency (%)")
-                    .series(Series::points("SEM, fixed 827 kPa", a).color(0))
-                    .series(Series::dashed("SEM, load-sensing", b).color(0))
-                    .series(Series::points("VR, fixed 827 kPa", c).color(1))
-                    .series(Series::dashed("VR, load-sensing", d).color(1))
+                    .series(Series::points("SEM, fixed 827 kPa", a).rgb(palette::SEM))
+                    .series(Series::dashed("SEM, load-sensing", b).rgb(palette::SEM))
+                    .series(Series::points("VR, fixed 827 kPa", c).rgb(palette::VR))
+                    .series(Series::dashed("VR, load-sensing", d).rgb(palette::VR))
                     .legend(Legend::LowerRight),
             )
             .save_png(&figures.join("beyond_load_sensing.png"))?;
@@ -366,8 +368,12 @@ pub fn beyond(figures: &Path, runs: &[Run]) -> Result<Section> {
     }
     s.intro.push_str(
         " More motor units and pre-filling run closed loop in the models crate \
-         (`models::lift`, the FMU's built-in arm: the testbed rig has six fibers and the \
-         FMU exposes no pre-fill option); the load-sensing supply runs through the testbed.",
+         (`models::lift`, the FMU's built-in arm: the testbed rig has six fibers; the FMU \
+         offers pre-filling too, `recruitment.prefill_threshold` and \
+         `recruitment.prefill_pressure`) with the simulated Tyreus-Luyben gains \
+         (`GainSet::SimulatedTuning`, the models crate's default; the thesis-matching runs \
+         use the hardware set); the load-sensing supply runs through the testbed with the \
+         shipped lift scenarios' hardware gains (`controller.gain_set` = 1).",
     );
     Ok(s)
 }

@@ -14,6 +14,7 @@ use hydromuscle_models::studies::operating_efficiency::{
 use hydromuscle_models::studies::recruitment_efficiency::{Actuation, RecruitmentStudy};
 use hydromuscle_models::studies::recruitment_statics::{RecruitmentLevelStatics, RigLever};
 use hydromuscle_models::units::{deg, psi};
+use hydromuscle_testbed::palette;
 use hydromuscle_testbed::plot::{Figure, Legend, Panel, Series};
 use std::path::Path;
 
@@ -213,8 +214,8 @@ pub fn chapter2(figures: &Path, runs: &[Run]) -> Result<(Section, Chapter2Claims
     )
     .panel(
         Panel::new("efficiency (%)")
-            .series(Series::line("variable recruitment", v_pts))
-            .series(Series::dashed("SEM", s_pts)),
+            .series(Series::line("variable recruitment", v_pts).rgb(palette::VR))
+            .series(Series::dashed("SEM", s_pts).rgb(palette::SEM)),
     )
     .save_png(&figures.join("fig2_10_study.png"))?;
     s.figure(
@@ -269,10 +270,10 @@ pub fn chapter2(figures: &Path, runs: &[Run]) -> Result<(Section, Chapter2Claims
     )
     .panel(
         Panel::new("efficiency (%)")
-            .series(Series::points("SEM, testbed", pct(&lifts, 0)).color(0))
-            .series(Series::points("VR, testbed", pct(&lifts, 1)).color(1))
-            .series(Series::dashed("SEM, model (Eq 2.21/2.18)", model_pts(0)).color(0))
-            .series(Series::dashed("VR, model (Eq 2.21/2.18)", model_pts(1)).color(1))
+            .series(Series::points("SEM, testbed", pct(&lifts, 0)).rgb(palette::SEM))
+            .series(Series::points("VR, testbed", pct(&lifts, 1)).rgb(palette::VR))
+            .series(Series::dashed("SEM, model (Eq 2.21/2.18)", model_pts(0)).rgb(palette::SEM))
+            .series(Series::dashed("VR, model (Eq 2.21/2.18)", model_pts(1)).rgb(palette::VR))
             .legend(Legend::LowerRight),
     )
     .save_png(&figures.join("fig2_16_efficiency.png"))?;
@@ -318,7 +319,8 @@ pub fn chapter2(figures: &Path, runs: &[Run]) -> Result<(Section, Chapter2Claims
         ),
     );
 
-    // Fig 2.15: the 4.54 kg runs' tracking plots (run folders)
+    // Fig 2.15: the 4.54 kg runs' tracking plots (run folders), each caption about its
+    // own run: the thesis states the SEM's lag at 4.54 kg only (about 59 deg)
     for name in [
         "ch2_lift_4.54kg_sem",
         "ch2_lift_4.54kg_vr",
@@ -327,17 +329,41 @@ pub fn chapter2(figures: &Path, runs: &[Run]) -> Result<(Section, Chapter2Claims
         let r = find(runs, name)?;
         let lag = r.summary.sine_response.as_ref().map(|x| x.phase_lag_deg);
         if r.dir.join("tracking.png").is_file() {
+            let measured = format!(
+                "RMS tracking error {:.2} deg, phase lag {} at 1/4 Hz",
+                r.summary.rms_tracking_error_deg.unwrap_or(f64::NAN),
+                lag.map_or("-".into(), |l| format!("{l:.1} deg"))
+            );
+            let text = if name.ends_with("_sem") {
+                format!(
+                    "{measured}; the thesis's SEM at 4.54 kg lags by about 59 deg. One valve \
+                     drives all six fibers: no shifts."
+                )
+            } else {
+                let shifts = r
+                    .summary
+                    .time_in_level_percent
+                    .as_ref()
+                    .map(|l| {
+                        l.iter()
+                            .enumerate()
+                            .skip(1)
+                            .map(|(k, p)| format!("RL{k} {p:.0} %"))
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    })
+                    .unwrap_or_else(|| "-".into());
+                format!(
+                    "{measured}; time in level {shifts} (the thesis gives no lag for variable \
+                     recruitment). After an upshift the newly recruited unit is buckled and \
+                     must fill before it pulls (sec 2.6.1), so the arm falls behind the \
+                     reference right after each shift."
+                )
+            };
             s.figure(
                 format!("runs/{name}/tracking.png"),
                 format!("Fig 2.15: {name}, arm angle vs reference and recruitment level"),
-                format!(
-                    "RMS tracking error {:.2} deg, phase lag {} at 1/4 Hz; the thesis's SEM \
-                     at 4.54 kg lags by about 59 deg. After an upshift the newly recruited \
-                     unit is buckled and must fill before it pulls (sec 2.6.1), so the arm \
-                     falls behind the reference right after each shift.",
-                    r.summary.rms_tracking_error_deg.unwrap_or(f64::NAN),
-                    lag.map_or("-".into(), |l| format!("{l:.1} deg"))
-                ),
+                text,
             );
         }
     }

@@ -9,6 +9,7 @@ use crate::runs::{Run, find};
 use crate::section::{Section, yes_no};
 use hydromuscle_signal::step::{Step, StepMetrics};
 use hydromuscle_signal::{Trace, bandwidth_3db};
+use hydromuscle_testbed::palette;
 use hydromuscle_testbed::plot::{Figure, Panel, Series};
 use std::path::Path;
 
@@ -151,8 +152,9 @@ pub fn chapter3(
     let panel = |label: &str, f: &dyn Fn(&BodePoint) -> f64| {
         let mut p = Panel::new(label);
         for (c, (_, name)) in CONTROLLERS.iter().enumerate() {
-            p = p.series(Series::line(*name, bode[c].iter().map(|x| (x.0, f(x)))).color(c));
-            p = p.series(Series::points("", bode[c].iter().map(|x| (x.0, f(x)))).color(c));
+            let colour = palette::CONTROLLERS[c];
+            p = p.series(Series::line(*name, bode[c].iter().map(|x| (x.0, f(x)))).rgb(colour));
+            p = p.series(Series::points("", bode[c].iter().map(|x| (x.0, f(x)))).rgb(colour));
         }
         p
     };
@@ -194,15 +196,17 @@ pub fn chapter3(
                     "reference",
                     t[i0..].iter().copied().zip(rd[i0..].iter().copied()),
                 )
-                .color(7),
+                .rgb(palette::REFERENCE),
             );
         }
         ang = ang.series(
-            Series::line(*name, t[i0..].iter().copied().zip(y[i0..].iter().copied())).color(c),
+            Series::line(*name, t[i0..].iter().copied().zip(y[i0..].iter().copied()))
+                .rgb(palette::CONTROLLERS[c]),
         );
         if let Some(v) = ts.column("unit1_valve_command_V") {
             valve = valve.series(
-                Series::line(*name, t[i0..].iter().copied().zip(v[i0..].iter().copied())).color(c),
+                Series::line(*name, t[i0..].iter().copied().zip(v[i0..].iter().copied()))
+                    .rgb(palette::CONTROLLERS[c]),
             );
         }
     }
@@ -232,7 +236,7 @@ pub fn chapter3(
                             .filter(|(x, _)| **x >= r.scenario.measure_from)
                             .map(|(x, (p, s))| (*x, p / s)),
                     )
-                    .color(c),
+                    .rgb(palette::CONTROLLERS[c]),
                 );
             }
             if let Some(v) = ts.column("unit1_valve_command_V") {
@@ -244,7 +248,7 @@ pub fn chapter3(
                             .filter(|(x, _)| **x >= r.scenario.measure_from)
                             .map(|(x, v)| (*x, *v)),
                     )
-                    .color(c),
+                    .rgb(palette::CONTROLLERS[c]),
                 );
             }
         }

@@ -112,6 +112,46 @@ fn attribute(xml: &str, tag: &str, attr: &str) -> Option<String> {
     Some(value[..value.find(quote)?].to_string())
 }
 
+/// The entry names of the zip's central directory, in order (`None` when it cannot be
+/// read this simply: no end record in the last 64 KiB, or a zip64 archive; the zip
+/// reader's own checks then apply).
+fn central_directory_names(archive: &Path) -> Option<Vec<String>> {
+    use std::io::{Seek, SeekFrom};
+    let mut f = std::fs::File::open(archive).ok()?;
+    let len = f.metadata().ok()?.len();
+    let tail_len = len.min(65_557);
+    f.seek(SeekFrom::Start(len - tail_len)).ok()?;
+    let mut tail = vec![0u8; tail_len as usize];
+    f.read_exact(&mut tail).ok()?;
+    let eocd = (0..tail.len().saturating_sub(21))
+        .rev()
+        .find(|&i| tail[i..i + 4] == [0x50, 0x4b, 0x05, 0x06])?;
+    let u16_at = |b: &[u8], i: usize| u16::from_le_bytes([b[i], b[i + 1]]) as usize;
+    let u32_at = |b: &[u8], i: usize| u32::from_le_bytes([b[i], b[i + 1], b[i + 2], b[i + 3]]);
+    let count = u16_at(&tail, eocd + 10);
+    let size = u32_at(&tail, eocd + 12);
+    let offset = u32_at(&tail, eocd + 16);
+    if count == 0xffff || size == u32::MAX || offset == u32::MAX || size as u64 > len {
+        return None;
+    }
+    f.seek(SeekFrom::Start(offset as u64)).ok()?;
+    let mut cd = vec![0u8; size as usize];
+    f.read_exact(&mut cd).ok()?;
+    let mut names = Vec::with_capacity(count);
+    let mut i = 0;
+    while i + 46 <= cd.len() && cd[i..i + 4] == [0x50, 0x4b, 0x01, 0x02] {
+        let (n, e, c) = (
+            u16_at(&cd, i + 28),
+            u16_at(&cd, i + 30),
+            u16_at(&cd, i + 32),
+        );
+        let name = cd.get(i + 46..i + 46 + n)?;
+        names.push(String::from_utf8_lossy(name).into_owned());
+        i += 46 + n + e + c;
+    }
+    Some(names)
+}
+
 /// Unpacks `archive` into `target` (created if missing) and checks it.
 pub fn unpack(archive: &Path, target: &Path) -> Result<UnpackedFmu> {
     if !archive.exists() {
@@ -126,6 +166,22 @@ pub fn unpack(archive: &Path, target: &Path) -> Result<UnpackedFmu> {
         path: archive.to_path_buf(),
         source,
     })?;
+    // the zip reader keeps one entry per name (the last): look for repeated names in the
+    // central directory itself first
+    if let Some(names) = central_directory_names(archive) {
+        let mut seen = std::collections::HashSet::new();
+        for n in &names {
+            if !seen.insert(n.as_str()) && !n.ends_with('/') {
+                return Err(fmu_err(
+                    archive,
+                    format!(
+                        "holds two entries named `{n}`: refused rather than letting one \
+                         silently win"
+                    ),
+                ));
+            }
+        }
+    }
     let mut zip = zip::ZipArchive::new(file)
         .map_err(|e| fmu_err(archive, format!("not a zip archive: {e}")))?;
     // check every entry before writing anything

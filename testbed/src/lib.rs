@@ -17,6 +17,7 @@ pub mod frames;
 pub mod interrupt;
 pub mod measure;
 pub mod observer;
+pub mod palette;
 pub mod plot;
 pub mod progress;
 pub mod reduced_arm;

@@ -1,6 +1,10 @@
 //! Line and scatter charts as PNG (plotters' bitmap backend), laid out like the thesis's
 //! figures: one or more panels stacked vertically over a shared x axis, each with its own
-//! y axis label (with units) and a legend of labelled series.
+//! y axis label (with units) and a legend of labelled series in a column right of the
+//! plotting area (never over the data). Lines are clipped to their panel's ranges, so a
+//! spike beyond a fixed range ends at the frame instead of crossing titles and axes.
+//! Colours come from [`crate::palette`]: a series given a role colour ([`Series::rgb`])
+//! keeps it in every figure.
 //!
 //! Text uses the DejaVu Sans Mono embedded in the renderer
 //! (`testbed/render/assets/DejaVuSansMono.ttf`, registered with plotters' `ab_glyph`
@@ -23,17 +27,17 @@ use std::sync::OnceLock;
 /// The font family every chart's text uses (registered from the embedded TTF).
 const FAMILY: &str = "sans-serif";
 
-/// The colours of successive series (Tableau 10, which prints and reads well).
-pub const PALETTE: [RGBColor; 8] = [
-    RGBColor(31, 119, 180),
-    RGBColor(214, 39, 40),
-    RGBColor(44, 160, 44),
-    RGBColor(255, 127, 14),
-    RGBColor(148, 103, 189),
-    RGBColor(140, 86, 75),
-    RGBColor(227, 119, 194),
-    RGBColor(23, 190, 207),
-];
+/// The colours of successive series without a role ([`crate::palette::GENERAL`]).
+pub const PALETTE: [RGBColor; 8] = {
+    let g = crate::palette::GENERAL;
+    let mut out = [RGBColor(0, 0, 0); 8];
+    let mut i = 0;
+    while i < 8 {
+        out[i] = RGBColor(g[i].0, g[i].1, g[i].2);
+        i += 1;
+    }
+    out
+};
 
 /// How a series is drawn.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -59,6 +63,8 @@ pub struct Series {
     pub mark: Mark,
     /// Palette index override (default: the series' position in its panel).
     pub color: Option<usize>,
+    /// A role colour ([`crate::palette`]); wins over `color`.
+    pub rgb: Option<crate::palette::Rgb>,
 }
 
 impl Series {
@@ -93,6 +99,7 @@ impl Series {
             points: points.into_iter().collect(),
             mark,
             color: None,
+            rgb: None,
         }
     }
 
@@ -101,19 +108,35 @@ impl Series {
         self.color = Some(index);
         self
     }
+
+    /// The same series in a role colour of [`crate::palette`] (a motor unit, a scheme, a
+    /// controller, the reference, ...).
+    pub fn rgb(mut self, colour: crate::palette::Rgb) -> Self {
+        self.rgb = Some(colour);
+        self
+    }
+
+    fn colour_at(&self, position: usize) -> RGBColor {
+        match self.rgb {
+            Some((r, g, b)) => RGBColor(r, g, b),
+            None => PALETTE[self.color.unwrap_or(position) % PALETTE.len()],
+        }
+    }
 }
 
-/// Corner of a panel that holds its legend.
+/// Where a panel's legend sits in the column right of its plotting area (legends are
+/// never drawn over the data): `Upper*` at the top of the column, `Lower*` at its
+/// bottom (left and right are kept for the callers that named a corner).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Legend {
-    /// Top right (default).
+    /// Top of the column (default).
     #[default]
     UpperRight,
-    /// Top left.
+    /// Top of the column.
     UpperLeft,
-    /// Bottom right.
+    /// Bottom of the column.
     LowerRight,
-    /// Bottom left.
+    /// Bottom of the column.
     LowerLeft,
 }
 
@@ -259,6 +282,16 @@ impl Figure {
         )
         .map_err(|e| de(&e))?;
         let areas = body.split_evenly((self.panels.len(), 1));
+        // one legend column for all panels, as wide as the longest label
+        let label_px = |l: &str| 40 + (l.chars().count() as f64 * 8.5).ceil() as u32;
+        let legend_w = self
+            .panels
+            .iter()
+            .flat_map(|p| &p.series)
+            .filter(|s| !s.label.is_empty())
+            .map(|s| label_px(&s.label))
+            .max()
+            .map(|w| (w + 16).max(120).min(self.width / 3));
         for (i, (area, panel)) in areas.iter().zip(&self.panels).enumerate() {
             let y_range = match panel.y_range {
                 Some(r) => checked_range("y range", r).map_err(&fail)?,
@@ -269,10 +302,17 @@ impl Figure {
                     ))
                 })?,
             };
+            let (plot_area, legend_area) = match legend_w {
+                Some(lw) => {
+                    let (a, b) = area.split_horizontally(area.dim_in_pixel().0 - lw);
+                    (a, Some(b))
+                }
+                None => (area.clone(), None),
+            };
             let last = i + 1 == self.panels.len();
-            let mut chart = ChartBuilder::on(area)
+            let mut chart = ChartBuilder::on(&plot_area)
                 .margin_left(10)
-                .margin_right(20)
+                .margin_right(if legend_area.is_some() { 8 } else { 20 })
                 .margin_top(6)
                 .margin_bottom(6)
                 .x_label_area_size(if last { 44 } else { 24 })
@@ -290,8 +330,10 @@ impl Figure {
                 mesh.x_desc(self.x_label.as_str());
             }
             mesh.draw().map_err(|e| de(&e))?;
+            let bounds = (x_range, y_range);
+            let mut legend = Vec::new();
             for (k, s) in panel.series.iter().enumerate() {
-                let color = PALETTE[s.color.unwrap_or(k) % PALETTE.len()];
+                let color = s.colour_at(k);
                 let pts: Vec<(f64, f64)> = s
                     .points
                     .iter()
@@ -299,64 +341,141 @@ impl Figure {
                     .filter(|(x, y)| x.is_finite() && y.is_finite())
                     .collect();
                 let style = color.stroke_width(2);
-                let anno = match s.mark {
-                    Mark::Line => chart
-                        .draw_series(LineSeries::new(pts, style))
-                        .map_err(|e| de(&e))?,
-                    Mark::Step => chart
-                        .draw_series(LineSeries::new(staircase(&pts), style))
-                        .map_err(|e| de(&e))?,
-                    Mark::Dashed => chart
-                        .draw_series(DashedLineSeries::new(pts, 8, 5, style))
-                        .map_err(|e| de(&e))?,
-                    Mark::Points => chart
-                        .draw_series(pts.iter().map(|&p| Circle::new(p, 4, color.filled())))
-                        .map_err(|e| de(&e))?,
-                };
-                if !s.label.is_empty() {
-                    let anno = anno.label(s.label.as_str());
-                    // the legend glyph shows the mark: solid, dashed or a dot
-                    match s.mark {
-                        Mark::Dashed => {
-                            anno.legend(move |(x, y)| {
-                                EmptyElement::at((x, y))
-                                    + PathElement::new(vec![(0, 0), (8, 0)], color.stroke_width(3))
-                                    + PathElement::new(
-                                        vec![(14, 0), (22, 0)],
-                                        color.stroke_width(3),
-                                    )
-                            });
-                        }
-                        Mark::Points => {
-                            anno.legend(move |(x, y)| Circle::new((x + 11, y), 4, color.filled()));
-                        }
-                        Mark::Line | Mark::Step => {
-                            anno.legend(move |(x, y)| {
-                                PathElement::new(vec![(x, y), (x + 22, y)], color.stroke_width(3))
-                            });
+                match s.mark {
+                    Mark::Points => {
+                        let inside = pts.into_iter().filter(|p| inside(*p, bounds));
+                        chart
+                            .draw_series(inside.map(|p| Circle::new(p, 4, color.filled())))
+                            .map_err(|e| de(&e))?;
+                    }
+                    Mark::Line | Mark::Step | Mark::Dashed => {
+                        let line = if s.mark == Mark::Step {
+                            staircase(&pts)
+                        } else {
+                            pts
+                        };
+                        for run in clip_polyline(&line, bounds) {
+                            if s.mark == Mark::Dashed {
+                                chart
+                                    .draw_series(DashedLineSeries::new(run, 8, 5, style))
+                                    .map_err(|e| de(&e))?;
+                            } else {
+                                chart
+                                    .draw_series(LineSeries::new(run, style))
+                                    .map_err(|e| de(&e))?;
+                            }
                         }
                     }
                 }
+                if !s.label.is_empty() {
+                    legend.push((s.label.as_str(), s.mark, color));
+                }
             }
-            if panel.series.iter().any(|s| !s.label.is_empty()) {
-                chart
-                    .configure_series_labels()
-                    .label_font((FAMILY, 14))
-                    .background_style(WHITE.mix(0.85))
-                    .border_style(RGBColor(160, 160, 160))
-                    .position(match panel.legend {
-                        Legend::UpperRight => SeriesLabelPosition::UpperRight,
-                        Legend::UpperLeft => SeriesLabelPosition::UpperLeft,
-                        Legend::LowerRight => SeriesLabelPosition::LowerRight,
-                        Legend::LowerLeft => SeriesLabelPosition::LowerLeft,
-                    })
-                    .draw()
-                    .map_err(|e| de(&e))?;
+            if let (Some(la), false) = (legend_area, legend.is_empty()) {
+                draw_legend(&la, &legend, panel.legend).map_err(|e| de(&e))?;
             }
         }
         root.present().map_err(|e| de(&e))?;
         Ok(())
     }
+}
+
+/// Draws the legend entries (label, mark, colour) into `area`, top- or bottom-aligned.
+fn draw_legend<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    entries: &[(&str, Mark, RGBColor)],
+    place: Legend,
+) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let row = 20i32;
+    let (_, h) = area.dim_in_pixel();
+    let block = row * entries.len() as i32 + 8;
+    let top = match place {
+        Legend::UpperRight | Legend::UpperLeft => 12,
+        Legend::LowerRight | Legend::LowerLeft => (h as i32 - block - 40).max(12),
+    };
+    let font = TextStyle::from((FAMILY, 14).into_font()).color(&BLACK);
+    for (i, (label, mark, colour)) in entries.iter().enumerate() {
+        let y = top + 8 + row * i as i32 + row / 2;
+        let x = 8;
+        match mark {
+            Mark::Dashed => {
+                area.draw(&PathElement::new(
+                    vec![(x, y), (x + 8, y)],
+                    colour.stroke_width(3),
+                ))?;
+                area.draw(&PathElement::new(
+                    vec![(x + 14, y), (x + 22, y)],
+                    colour.stroke_width(3),
+                ))?;
+            }
+            Mark::Points => area.draw(&Circle::new((x + 11, y), 4, colour.filled()))?,
+            Mark::Line | Mark::Step => area.draw(&PathElement::new(
+                vec![(x, y), (x + 22, y)],
+                colour.stroke_width(3),
+            ))?,
+        }
+        area.draw_text(label, &font, (x + 30, y - 8))?;
+    }
+    Ok(())
+}
+
+/// Whether `p` lies in the ranges `((x0, x1), (y0, y1))`.
+fn inside(p: (f64, f64), ((x0, x1), (y0, y1)): ((f64, f64), (f64, f64))) -> bool {
+    p.0 >= x0 && p.0 <= x1 && p.1 >= y0 && p.1 <= y1
+}
+
+/// The parts of the polyline `pts` inside the ranges (Liang-Barsky on each segment): a
+/// segment leaving the box ends on its edge, and the line goes on where it comes back.
+fn clip_polyline(pts: &[(f64, f64)], bounds: ((f64, f64), (f64, f64))) -> Vec<Vec<(f64, f64)>> {
+    let ((x0, x1), (y0, y1)) = bounds;
+    let mut runs: Vec<Vec<(f64, f64)>> = Vec::new();
+    let mut current: Vec<(f64, f64)> = Vec::new();
+    if pts.len() == 1 && inside(pts[0], bounds) {
+        return vec![pts.to_vec()];
+    }
+    for w in pts.windows(2) {
+        let ((ax, ay), (bx, by)) = (w[0], w[1]);
+        let (dx, dy) = (bx - ax, by - ay);
+        let (mut t0, mut t1) = (0.0f64, 1.0f64);
+        let mut visible = true;
+        for (p, q) in [(-dx, ax - x0), (dx, x1 - ax), (-dy, ay - y0), (dy, y1 - ay)] {
+            if p == 0.0 {
+                if q < 0.0 {
+                    visible = false;
+                    break;
+                }
+            } else {
+                let r = q / p;
+                if p < 0.0 {
+                    t0 = t0.max(r);
+                } else {
+                    t1 = t1.min(r);
+                }
+            }
+        }
+        if !visible || t0 > t1 {
+            if !current.is_empty() {
+                runs.push(std::mem::take(&mut current));
+            }
+            continue;
+        }
+        let a = (ax + t0 * dx, ay + t0 * dy);
+        let b = (ax + t1 * dx, ay + t1 * dy);
+        if current.last() != Some(&a) {
+            if !current.is_empty() {
+                runs.push(std::mem::take(&mut current));
+            }
+            current.push(a);
+        }
+        current.push(b);
+        if t1 < 1.0 {
+            runs.push(std::mem::take(&mut current));
+        }
+    }
+    if !current.is_empty() {
+        runs.push(current);
+    }
+    runs
 }
 
 /// Registers the embedded DejaVu Sans Mono as plotters' `sans-serif` family (once).
@@ -434,6 +553,27 @@ mod tests {
             s,
             vec![(0.0, 1.0), (1.0, 1.0), (1.0, 2.0), (3.0, 2.0), (3.0, 1.0)]
         );
+    }
+
+    /// Issue 12, item 13. Symptom: spikes ran through the titles and below the axes of a
+    /// panel with a fixed range. Cause: plotters draws lines beyond the plotting area.
+    /// Fix: lines are clipped to the panel's ranges.
+    #[test]
+    fn lines_are_clipped_to_their_panel() {
+        let b = ((0.0, 10.0), (-1.0, 1.0));
+        // a spike to 100 between x = 4 and 6 leaves at y = 1 and comes back
+        let runs = clip_polyline(&[(0.0, 0.0), (5.0, 100.0), (10.0, 0.0)], b);
+        assert_eq!(runs.len(), 2, "{runs:?}");
+        for r in &runs {
+            assert!(r.iter().all(|p| inside(*p, b)), "{r:?}");
+        }
+        assert!((runs[0].last().unwrap().1 - 1.0).abs() < 1e-12);
+        assert!((runs[0].last().unwrap().0 - 0.05).abs() < 1e-12);
+        // entirely inside: one run, the points themselves
+        let pts = [(1.0, 0.5), (2.0, -0.5), (3.0, 0.0)];
+        assert_eq!(clip_polyline(&pts, b), vec![pts.to_vec()]);
+        // entirely outside: nothing
+        assert!(clip_polyline(&[(1.0, 5.0), (2.0, 6.0)], b).is_empty());
     }
 
     #[test]

@@ -50,6 +50,8 @@ pub struct RunFolder {
     lock_path: PathBuf,
     _lock: File,
     committed: bool,
+    /// `out` did not exist before the claim (removed again if the run leaves nothing).
+    made_out: bool,
 }
 
 fn lock_is_held(file: &File) -> std::io::Result<bool> {
@@ -83,6 +85,7 @@ impl RunFolder {
     /// Errors: another run holds the folder (the message names it and the lock file), or
     /// the folders cannot be made.
     pub fn claim(out: &Path, name: &str) -> Result<Self> {
+        let made_out = !out.exists();
         std::fs::create_dir_all(out).map_err(TestbedError::write(out))?;
         let target = out.join(name);
         let lock_path = out.join(format!(".{name}.lock"));
@@ -121,6 +124,7 @@ impl RunFolder {
             lock_path,
             _lock: lock,
             committed: false,
+            made_out,
         })
     }
 
@@ -183,6 +187,12 @@ impl Drop for RunFolder {
         // removing the file while we still hold its lock: a run that opened it meanwhile
         // sees (same_file) that it is gone and makes a new one
         let _ = std::fs::remove_file(&self.lock_path);
+        if !self.committed && self.made_out {
+            // only if empty: a failed run leaves no empty folder behind
+            if let Some(out) = self.target.parent() {
+                let _ = std::fs::remove_dir(out);
+            }
+        }
     }
 }
 

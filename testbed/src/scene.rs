@@ -31,8 +31,14 @@ use rapier3d::prelude::*;
 /// Camera presets for the testbed rig (placed from the rig's own geometry).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum CameraPreset {
-    /// Side view of the whole rig along +y, the arm swinging in the image plane (Fig 2.11).
+    /// The default: the side view of the whole rig in the left [`SIDE_FRACTION`] of the
+    /// frame, with a close-up of the bundle (the [`CameraPreset::Bundle`] view) inset on
+    /// the right above the overlay, so the fibers read clearly at any size
+    /// ([`crate::video`] composes it).
     Side,
+    /// Side view of the whole rig along +y filling the frame, the arm swinging in the
+    /// image plane (Fig 2.11), the overlay top left; no inset.
+    Wide,
     /// Close-up on the six-fiber bundle between its end caps, from above and to the side
     /// (Fig 2.6), so slack fibers bowing out are visible.
     Bundle,
@@ -43,21 +49,31 @@ pub enum CameraPreset {
 /// Simulated time of one turn of the orbit camera, s.
 pub const ORBIT_PERIOD_S: f64 = 12.0;
 
+/// Share of the frame's width the whole rig takes in the [`CameraPreset::Side`] layout
+/// (the rest is the bundle inset and the overlay).
+pub const SIDE_FRACTION: f32 = 0.6;
+
 impl std::str::FromStr for CameraPreset {
     type Err = TestbedError;
     fn from_str(s: &str) -> Result<Self> {
         match s {
             "side" => Ok(Self::Side),
+            "wide" => Ok(Self::Wide),
             "bundle" => Ok(Self::Bundle),
             "orbit" => Ok(Self::Orbit),
             other => Err(TestbedError::invalid(
                 "camera",
                 other,
-                "must be side, bundle or orbit",
+                "must be side, wide, bundle or orbit",
             )),
         }
     }
 }
+
+/// Colour of a taut fiber when the driver reports no pressures (constant tensions).
+pub const NO_PRESSURE_TAUT: Srgb = [0.93, 0.56, 0.20];
+/// Colour of a slack fiber when the driver reports no pressures.
+pub const NO_PRESSURE_SLACK: Srgb = [0.55, 0.58, 0.64];
 
 /// What the overlay shows besides the rig's own state; `None` prints `-`.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -205,6 +221,11 @@ impl SceneBuilder {
                 "the rig has no drawable collider (box, cylinder, sphere, capsule)",
             ));
         }
+        // the arm swings: at 0 deg the load reaches furthest from the elbow (the world
+        // origin), further than at the pose the rig was built in
+        let arm = &rig.sidecar().arm;
+        let reach = (arm.load_distance + arm.load_plate_radius) as f32 + 0.01;
+        hi.x = hi.x.max(reach);
         let mut chords = Vec::new();
         rig.chords(&mut chords);
         let n = chords.len().max(1) as f32;
@@ -243,11 +264,24 @@ impl SceneBuilder {
         };
         let c = self.centre;
         match preset {
-            CameraPreset::Side => {
-                let d = fit(self.half_size.x, self.half_size.z) + self.half_size.y;
+            CameraPreset::Side | CameraPreset::Wide => {
+                // the rig fits the left `frac` of the frame: fit it at that aspect, then
+                // look right of its centre so that it lands at frac / 2 of the width
+                let frac = if preset == CameraPreset::Side {
+                    SIDE_FRACTION
+                } else {
+                    1.0
+                };
+                let t = (0.5 * fov_y).tan();
+                let fit_w = |half_w: f32, half_h: f32| {
+                    1.06 * (half_h / t).max(half_w / (t * (frac * aspect).max(0.1)))
+                };
+                let d = fit_w(self.half_size.x, self.half_size.z) + self.half_size.y;
+                let visible_w = 2.0 * d * t * aspect;
+                let shift = (0.5 - 0.5 * frac) * visible_w;
                 Camera {
-                    eye: [c.x, c.y - d, c.z + 0.08 * d],
-                    target: c.to_array(),
+                    eye: [c.x + shift, c.y - d, c.z + 0.08 * d],
+                    target: [c.x + shift, c.y, c.z],
                     up: [0.0, 0.0, 1.0],
                     fov_y,
                     near: 0.05,
@@ -318,9 +352,10 @@ impl SceneBuilder {
             .map(|(i, (s, (c, o)))| {
                 let colour = match info.unit_pressures.get(self.unit_of_fiber(i)) {
                     Some(&p) => FiberColour::Pressure(p as f32),
-                    // a driver without pressures: taut fibers at the top of the map
-                    None if o.slack => FiberColour::Pressure(0.0),
-                    None => FiberColour::Pressure(self.supply_pa as f32),
+                    // a driver without pressures (constant tensions): no pressure colour
+                    // at all, so that nothing reads as a pressure it does not have
+                    None if o.slack => FiberColour::Fixed(NO_PRESSURE_SLACK),
+                    None => FiberColour::Fixed(NO_PRESSURE_TAUT),
                 };
                 if s.slack {
                     Fiber {
@@ -351,25 +386,49 @@ impl SceneBuilder {
                 colour: colours::FLOOR,
             }),
             background: colours::BACKGROUND,
-            overlay: self.overlay(rig, info),
+            overlay: self.overlay(rig, outputs, info),
         };
         Ok(scene)
     }
 
-    fn overlay(&self, rig: &Rig, info: &FrameInfo) -> Overlay {
+    fn overlay(&self, rig: &Rig, outputs: &[FiberOutput], info: &FrameInfo) -> Overlay {
         let dash = || "-".to_string();
+        // -0.00 reads as a sign that is not there: round first, then drop the sign of 0
+        let fixed = |x: f64, digits: usize| {
+            let s = format!("{x:.digits$}");
+            if s.trim_start_matches('-')
+                .chars()
+                .all(|c| c == '0' || c == '.')
+            {
+                s.trim_start_matches('-').to_string()
+            } else {
+                s
+            }
+        };
         let theta = rig.arm_angle().to_degrees();
-        let pressures = if info.unit_pressures.is_empty() {
-            dash()
+        let no_pressures = info.unit_pressures.is_empty();
+        let pressures = if no_pressures {
+            "none (constant-tension driver)".to_string()
         } else {
             let v: Vec<String> = info
                 .unit_pressures
                 .iter()
-                .map(|p| format!("{:.2}", p / 1e5))
+                .map(|p| fixed(p / 1e5, 2))
                 .collect();
             format!("{} bar", v.join(" / "))
         };
         let units = rig.sidecar().fiber_count().div_ceil(self.fibers_per_unit);
+        let tensions: Vec<String> = (0..units)
+            .map(|u| {
+                let t: f64 = outputs
+                    .iter()
+                    .enumerate()
+                    .filter(|(i, _)| self.unit_of_fiber(*i) == u)
+                    .map(|(_, o)| o.tension)
+                    .sum();
+                fixed(t, 0)
+            })
+            .collect();
         Overlay {
             lines: vec![info.title.clone(), format!("t = {:7.3} s", info.time)],
             rows: vec![
@@ -388,6 +447,10 @@ impl SceneBuilder {
                 ),
                 ("unit pressures".into(), pressures),
                 (
+                    "unit tensions".into(),
+                    format!("{} N", tensions.join(" / ")),
+                ),
+                (
                     "supply power".into(),
                     info.supply_power
                         .map(|p| format!("{p:7.1} W"))
@@ -400,10 +463,8 @@ impl SceneBuilder {
                         .unwrap_or_else(dash),
                 ),
             ],
-            legend: Some(format!(
-                "unit pressure (0 .. {:.2} bar)",
-                self.supply_pa / 1e5
-            )),
+            legend: (!no_pressures)
+                .then(|| format!("unit pressure (0 .. {:.2} bar)", self.supply_pa / 1e5)),
         }
     }
 }
@@ -513,7 +574,7 @@ mod tests {
         );
         let e = "top".parse::<CameraPreset>().unwrap_err().to_string();
         assert!(
-            e.contains("camera") && e.contains("side, bundle or orbit"),
+            e.contains("camera") && e.contains("side, wide, bundle or orbit"),
             "{e}"
         );
     }

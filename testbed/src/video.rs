@@ -2,12 +2,21 @@
 //! ([`crate::observer::RunObserver`]) and, once every 1/fps s of simulated time, builds the
 //! scene of the rig ([`crate::scene::SceneBuilder`]), renders it off-screen and pushes it
 //! to an H.264 MP4 (encoded on its own thread) and/or writes PNG snapshots.
+//!
+//! The default camera ([`CameraPreset::Side`]) composes three parts: the whole rig in the
+//! left [`crate::scene::SIDE_FRACTION`] of the frame, a close-up of the bundle rendered by a
+//! second renderer into the right column (so the fibers, their swelling and buckling read
+//! clearly: at 720p the bundle is ~130 x 400 px there instead of ~50 x 140 px in the
+//! whole-rig view), and the overlay under the inset, off the rig.
 
 use crate::error::{Result, TestbedError};
 use crate::observer::{RunObserver, StepView};
 use crate::rig::Rig;
-use crate::scene::{CameraPreset, FrameInfo, SceneBuilder};
-use hydromuscle_render::{Image, RenderSettings, Renderer, VideoSettings, VideoStats, VideoWriter};
+use crate::scene::{CameraPreset, FrameInfo, SIDE_FRACTION, SceneBuilder};
+use hydromuscle_render::overlay::OverlayPainter;
+use hydromuscle_render::{
+    Image, Overlay, RenderSettings, Renderer, VideoSettings, VideoStats, VideoWriter,
+};
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
@@ -141,6 +150,115 @@ pub struct VideoRecorder {
     render: Duration,
     output: Duration,
     chords: Vec<crate::rig::Chord>,
+    inset: Option<Inset>,
+}
+
+/// The bundle close-up of the [`CameraPreset::Side`] layout and where the overlay goes.
+struct Inset {
+    renderer: Renderer,
+    image: Image,
+    /// Top-left corner of the inset in the frame, pixels.
+    at: (u32, u32),
+    /// The region under the inset that holds the overlay: x, y, width, height.
+    overlay_region: [u32; 4],
+    painter: OverlayPainter,
+    region: Image,
+}
+
+impl Inset {
+    /// The layout for a `width` x `height` frame (`None`: too small for an inset).
+    fn new(width: u32, height: u32, msaa: u32, fxaa: bool) -> Result<Option<Self>> {
+        let m = ((height as f32 / 720.0 * 16.0).round() as u32).max(6);
+        let x0 = (width as f32 * SIDE_FRACTION).round() as u32 + m / 2;
+        let col_w = width.saturating_sub(x0 + m);
+        let painter = OverlayPainter::new(height);
+        // the overlay's height: its usual lines (title, time, seven rows, colour bar)
+        let sample = Overlay {
+            lines: vec!["title".into(), "time".into()],
+            rows: (0..7)
+                .map(|k| (format!("row {k}"), "value".into()))
+                .collect(),
+            legend: Some("legend".into()),
+        };
+        let overlay_h = painter
+            .layout(&sample, col_w, height)
+            .map_or(0, |r| r[3] + 2 * (painter.font_px() as u32));
+        let inset_h = height.saturating_sub(overlay_h + 2 * m) & !1;
+        let inset_w = col_w & !1;
+        if inset_w < 64 || inset_h < 64 {
+            return Ok(None);
+        }
+        let renderer = Renderer::new(RenderSettings {
+            width: inset_w,
+            height: inset_h,
+            msaa_samples: msaa,
+            fxaa,
+        })?;
+        let region_y = m + inset_h;
+        let region = [x0, region_y, col_w, height - region_y];
+        Ok(Some(Self {
+            renderer,
+            image: Image::new(inset_w, inset_h),
+            at: (x0, m),
+            overlay_region: region,
+            painter,
+            region: Image::new(region[2], region[3]),
+        }))
+    }
+
+    /// Renders the close-up of `scene` (its overlay replaced by a label) and pastes it,
+    /// framed, into `frame`; then paints `overlay` into the region under it.
+    fn compose(
+        &mut self,
+        builder: &SceneBuilder,
+        mut scene: hydromuscle_render::Scene,
+        overlay: &Overlay,
+        time: f64,
+        frame: &mut Image,
+    ) -> Result<()> {
+        scene.overlay = Overlay {
+            lines: vec!["bundle close-up".into()],
+            ..Overlay::default()
+        };
+        let (w, h) = (self.image.width, self.image.height);
+        let camera = builder.camera(CameraPreset::Bundle, time, w as f32 / h as f32);
+        self.renderer
+            .render_into(&scene, &camera, &mut self.image)?;
+        let (ax, ay) = self.at;
+        let fw = frame.width as usize;
+        for y in 0..h {
+            let src = &self.image.rgba[(y * w * 4) as usize..((y + 1) * w * 4) as usize];
+            let start = ((ay + y) as usize * fw + ax as usize) * 4;
+            frame.rgba[start..start + src.len()].copy_from_slice(src);
+        }
+        // a 2 px frame round the inset
+        let border = [90u8, 96, 110, 255];
+        for y in ay.saturating_sub(2)..(ay + h + 2).min(frame.height) {
+            for x in ax.saturating_sub(2)..(ax + w + 2).min(frame.width) {
+                if y < ay || y >= ay + h || x < ax || x >= ax + w {
+                    let i = (y as usize * fw + x as usize) * 4;
+                    frame.rgba[i..i + 4].copy_from_slice(&border);
+                }
+            }
+        }
+        // the overlay: painted on a copy of the region under the inset, copied back
+        let [rx, ry, rw, rh] = self.overlay_region;
+        for y in 0..rh {
+            let s = ((ry + y) as usize * fw + rx as usize) * 4;
+            let d = (y * rw * 4) as usize;
+            self.region.rgba[d..d + (rw * 4) as usize]
+                .copy_from_slice(&frame.rgba[s..s + (rw * 4) as usize]);
+        }
+        self.painter
+            .paint(&mut self.region, overlay, scene.pressure_scale.max_pa);
+        for y in 0..rh {
+            let s = ((ry + y) as usize * fw + rx as usize) * 4;
+            let d = (y * rw * 4) as usize;
+            frame.rgba[s..s + (rw * 4) as usize]
+                .copy_from_slice(&self.region.rgba[d..d + (rw * 4) as usize]);
+        }
+        Ok(())
+    }
 }
 
 impl VideoRecorder {
@@ -177,6 +295,11 @@ impl VideoRecorder {
             }
             None => None,
         };
+        let inset = if options.camera == CameraPreset::Side {
+            Inset::new(options.width, options.height, options.msaa, options.fxaa)?
+        } else {
+            None
+        };
         Ok(Self {
             image: Image::new(options.width, options.height),
             options,
@@ -192,6 +315,7 @@ impl VideoRecorder {
             render: Duration::ZERO,
             output: Duration::ZERO,
             chords: Vec::new(),
+            inset,
         })
     }
 
@@ -203,6 +327,17 @@ impl VideoRecorder {
     /// The renderer (for its settings, statistics and overlay placement).
     pub fn renderer(&self) -> &Renderer {
         &self.renderer
+    }
+
+    /// Where the [`CameraPreset::Side`] layout puts the bundle inset (x, y, width,
+    /// height in pixels) and the overlay region under it; `None` for other cameras.
+    pub fn inset_layout(&self) -> Option<([u32; 4], [u32; 4])> {
+        self.inset.as_ref().map(|i| {
+            (
+                [i.at.0, i.at.1, i.image.width, i.image.height],
+                i.overlay_region,
+            )
+        })
     }
 
     /// The last rendered frame.
@@ -222,11 +357,20 @@ impl VideoRecorder {
             self.builder = Some(SceneBuilder::new(rig, self.supply_pa)?);
         }
         let builder = self.builder.as_ref().expect("set above");
-        let scene = builder.scene(rig, chords, outputs, info)?;
+        let mut scene = builder.scene(rig, chords, outputs, info)?;
         let aspect = self.options.width as f32 / self.options.height as f32;
         let camera = builder.camera(self.options.camera, info.time, aspect);
-        self.renderer
-            .render_into(&scene, &camera, &mut self.image)?;
+        match &mut self.inset {
+            None => self
+                .renderer
+                .render_into(&scene, &camera, &mut self.image)?,
+            Some(inset) => {
+                let overlay = std::mem::take(&mut scene.overlay);
+                self.renderer
+                    .render_into(&scene, &camera, &mut self.image)?;
+                inset.compose(builder, scene, &overlay, info.time, &mut self.image)?;
+            }
+        }
         Ok(&self.image)
     }
 

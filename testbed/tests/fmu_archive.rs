@@ -150,3 +150,172 @@ fn symbolic_links_are_rejected() {
     let msg = unpack(&archive, &dir.join("out")).unwrap_err().to_string();
     assert!(msg.contains("symbolic link"), "{msg}");
 }
+
+/// Builds a shared library from C source with the system compiler (`cc`).
+fn shared_library(dir: &std::path::Path, source: &str) -> Vec<u8> {
+    let c = dir.join("lib.c");
+    let so = dir.join("lib.so");
+    std::fs::write(&c, source).unwrap();
+    let ok = std::process::Command::new("cc")
+        .args(["-shared", "-fPIC", "-o"])
+        .arg(&so)
+        .arg(&c)
+        .status()
+        .expect("a C compiler `cc` (gcc) is needed to build the test library")
+        .success();
+    assert!(ok, "cc failed");
+    std::fs::read(&so).unwrap()
+}
+
+/// Issue 12, item 10. Symptom: an archive whose library lacks the FMI functions panicked
+/// inside the `fmi` crate (exit 101) at the first call. Cause: the crate loads symbols
+/// lazily and unwraps. Fix: the binary's export table is read (without loading it) and
+/// the missing functions are named before the import.
+#[test]
+fn a_library_without_the_fmi_functions_is_refused_naming_them() {
+    use hydromuscle_testbed::fmu_driver::{FmuDriver, FmuDriverOptions};
+    let dir = scratch("no_symbols");
+    let lib = shared_library(
+        &dir,
+        "const char* fmi3GetVersion(void) { return \"3.0\"; }\nint not_fmi(void) { return 0; }\n",
+    );
+    let archive = dir.join("m.fmu");
+    let md = model_description("3.0");
+    let bin = binary_entry(FmiVersion::Fmi3);
+    write_zip(
+        &archive,
+        &[("modelDescription.xml", md.as_bytes()), (&bin, &lib)],
+    );
+    let e = FmuDriver::open(&archive, 6, &FmuDriverOptions::default())
+        .err()
+        .expect("refused")
+        .to_string();
+    assert!(
+        e.contains("m.fmu")
+            && e.contains("fmi3DoStep")
+            && e.contains("fmi3InstantiateCoSimulation")
+            && !e.contains("fmi3GetVersion,")
+            && e.contains("not loaded"),
+        "{e}"
+    );
+    // a binary that is no shared library at all
+    write_zip(
+        &archive,
+        &[
+            ("modelDescription.xml", md.as_bytes()),
+            (&bin, b"\x7fELF junk"),
+        ],
+    );
+    let e = FmuDriver::open(&archive, 6, &FmuDriverOptions::default())
+        .err()
+        .expect("refused")
+        .to_string();
+    assert!(e.contains("not a shared library"), "{e}");
+}
+
+/// Issue 12, item 10. Symptom: a modelDescription.xml in another encoding was reported as
+/// missing. Fix: a present but non-UTF-8 file is reported as such.
+#[test]
+fn a_non_utf8_model_description_is_reported_as_such() {
+    let dir = scratch("latin1");
+    let archive = dir.join("m.fmu");
+    let mut md = model_description("2.0").into_bytes();
+    md.extend_from_slice(b"<!-- caf\xe9 -->\n");
+    let bin = binary_entry(FmiVersion::Fmi2);
+    write_zip(&archive, &[("modelDescription.xml", &md), (&bin, b"x")]);
+    let e = unpack(&archive, &dir.join("out")).unwrap_err().to_string();
+    assert!(
+        e.contains("not UTF-8") && !e.contains("no modelDescription"),
+        "{e}"
+    );
+}
+
+/// Issue 12, item 10. Symptom: a second `modelDescription.xml` entry silently won. Fix:
+/// two entries unpacking to one path are refused, naming both.
+#[test]
+fn a_duplicate_model_description_entry_is_refused() {
+    let dir = scratch("duplicate");
+    let md = model_description("3.0");
+    let bin = binary_entry(FmiVersion::Fmi3);
+    // the same name twice (the zip writer refuses that, so the second name is patched
+    // into the bytes: local header and central directory alike)
+    let archive = dir.join("m.fmu");
+    write_zip(
+        &archive,
+        &[
+            ("modelDescription.xml", md.as_bytes()),
+            ("modelDescriptioX.xml", model_description("2.0").as_bytes()),
+            (&bin, b"x"),
+        ],
+    );
+    let mut bytes = std::fs::read(&archive).unwrap();
+    let (from, to) = (b"modelDescriptioX.xml", b"modelDescription.xml");
+    let mut k = 0;
+    while let Some(i) = bytes[k..].windows(from.len()).position(|w| w == from) {
+        bytes[k + i..k + i + to.len()].copy_from_slice(to);
+        k += i + to.len();
+    }
+    std::fs::write(&archive, &bytes).unwrap();
+    // and one through `./`
+    let dotted = dir.join("dotted.fmu");
+    write_zip(
+        &dotted,
+        &[
+            ("modelDescription.xml", md.as_bytes()),
+            (
+                "./modelDescription.xml",
+                model_description("2.0").as_bytes(),
+            ),
+            (&bin, b"x"),
+        ],
+    );
+    for a in [&archive, &dotted] {
+        let e = unpack(a, &dir.join("out")).unwrap_err().to_string();
+        assert!(
+            e.contains("two entries named `modelDescription.xml`")
+                || e.contains("both unpack to `modelDescription.xml`"),
+            "{e}"
+        );
+        assert!(!dir.join("out").exists(), "nothing written");
+    }
+}
+
+/// Issue 12, item 10. Symptom: an entry that is a file where another needs a folder failed
+/// with "cannot read /tmp/..." (a temporary path, and "read" for a write). Fix: the clash
+/// is refused up front naming both entries; a write that fails names the entry and says
+/// "write".
+#[test]
+fn a_file_where_a_folder_is_needed_names_the_entries() {
+    let dir = scratch("clash");
+    let archive = dir.join("m.fmu");
+    let md = model_description("3.0");
+    let bin = binary_entry(FmiVersion::Fmi3);
+    write_zip(
+        &archive,
+        &[
+            ("modelDescription.xml", md.as_bytes()),
+            ("documentation", b"a file"),
+            ("documentation/index.html", b"<html/>"),
+            (&bin, b"x"),
+        ],
+    );
+    let e = unpack(&archive, &dir.join("out")).unwrap_err().to_string();
+    assert!(
+        e.contains("m.fmu")
+            && e.contains("`documentation` is a file")
+            && e.contains("`documentation/index.html`")
+            && !e.contains("cannot read"),
+        "{e}"
+    );
+    // a target that cannot be written: the entry and "write"
+    write_zip(
+        &archive,
+        &[("modelDescription.xml", md.as_bytes()), (&bin, b"x")],
+    );
+    std::fs::create_dir_all(dir.join("ro/modelDescription.xml")).unwrap();
+    let e = unpack(&archive, &dir.join("ro")).unwrap_err().to_string();
+    assert!(
+        e.contains("entry `modelDescription.xml`") && e.contains("cannot write"),
+        "{e}"
+    );
+}

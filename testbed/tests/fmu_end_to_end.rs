@@ -202,3 +202,123 @@ fn the_driver_reads_the_fmus_motor_unit_plumbing() {
         6
     );
 }
+
+/// Issue 12, item 12. Symptom: `setting recruitment.mode: Error`, the FMU's own reason
+/// dropped. Cause: no FMI logger was listened to. Fix: the FMU's last logged message
+/// (through the `fmi` crate's logger callbacks) is appended to a failed call's status.
+#[test]
+#[ignore = "needs the packaged archives (scripts/build-fmu.sh)"]
+fn a_refused_parameter_says_the_fmu_s_reason() {
+    for version in [FmiVersion::Fmi3, FmiVersion::Fmi2] {
+        let options = FmuDriverOptions {
+            version,
+            parameters: vec![("recruitment.mode".into(), ParamValue::Integer(7))],
+            ..FmuDriverOptions::default()
+        };
+        let e = FmuDriver::open(&archive(version), 6, &options)
+            .err()
+            .expect("mode 7 is refused")
+            .to_string();
+        assert!(
+            e.contains("setting `recruitment.mode`: Error: ") && e.contains("7"),
+            "{version:?}: {e}"
+        );
+        assert!(!e.contains("logged no reason"), "{e}");
+    }
+}
+
+/// Issue 12, item 13. Symptom: a 3-unit rig's plots listed MU4-MU6 and drew a non-existent
+/// MU6 at 0 V. Cause: the driver reported every `unit[k]` channel the model description
+/// declares (up to 6). Fix: only the motor units the FMU plumbs (the SEM: one).
+#[test]
+#[ignore = "needs the packaged archives (scripts/build-fmu.sh)"]
+fn only_the_bundle_s_motor_units_are_reported() {
+    for (mode, units) in [(1, 3), (0, 1)] {
+        let options = FmuDriverOptions {
+            parameters: vec![("recruitment.mode".into(), ParamValue::Integer(mode))],
+            ..FmuDriverOptions::default()
+        };
+        let d = FmuDriver::open(&archive(FmiVersion::Fmi3), 6, &options).unwrap();
+        assert_eq!(d.units(), units);
+        let ch = d.channels();
+        for k in 1..=6 {
+            let name = format!("unit{k}_pressure_Pa");
+            assert_eq!(ch.contains(&name), k <= units, "mode {mode}: {ch:?}");
+        }
+    }
+}
+
+/// Issue 12, item 9. Symptom: a killed run left its unpacked archive in the temp folder.
+/// Fix: the next run removes unpack folders whose lock no process holds.
+#[test]
+#[ignore = "needs the packaged archives (scripts/build-fmu.sh)"]
+fn a_killed_fmu_run_leaves_no_unpacked_archive_after_the_next_run() {
+    let dir = std::env::temp_dir().join(format!("hm-killed-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let tmp = dir.join("tmp");
+    std::fs::create_dir_all(&tmp).unwrap();
+    let scenario = dir.join("lift.toml");
+    let shipped = std::fs::read_to_string(
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenarios/ch2_lift_4.54kg_vr.toml"),
+    )
+    .unwrap();
+    let line = shipped.lines().find(|l| l.starts_with("archive")).unwrap();
+    let arch = archive(FmiVersion::Fmi3);
+    std::fs::write(
+        &scenario,
+        shipped.replace(line, &format!("archive = {:?}", arch.display().to_string())),
+    )
+    .unwrap();
+    let run = || {
+        let mut c = std::process::Command::new(env!("CARGO_BIN_EXE_hydromuscle-testbed"));
+        c.arg("run")
+            .arg(&scenario)
+            .args(["--no-plots", "--out"])
+            .arg(dir.join("runs"))
+            .env("TMPDIR", &tmp)
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::null());
+        c
+    };
+    let mut child = run().spawn().unwrap();
+    let start = std::time::Instant::now();
+    while !dir
+        .join("runs/.ch2_lift_4.54kg_vr.staging/frames.csv")
+        .exists()
+    {
+        assert!(start.elapsed().as_secs() < 120, "the run never started");
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    child.kill().unwrap(); // SIGKILL: no handler runs
+    child.wait().unwrap();
+    // (the renderer's private XDG_RUNTIME_DIR folder is there too: not an archive)
+    let left = |p: &std::path::Path| {
+        std::fs::read_dir(p)
+            .unwrap()
+            .filter(|e| {
+                e.as_ref()
+                    .unwrap()
+                    .file_name()
+                    .to_string_lossy()
+                    .starts_with(hydromuscle_testbed::fmu_archive::UNPACK_PREFIX)
+            })
+            .count()
+    };
+    assert!(left(&tmp) >= 1, "the killed run left its unpack folder");
+    // the next run (to its end) cleans it and its own
+    assert!(run().status().unwrap().success());
+    assert_eq!(
+        left(&tmp),
+        0,
+        "unpack folders left in {}: {:?}",
+        tmp.display(),
+        std::fs::read_dir(&tmp)
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect::<Vec<_>>()
+    );
+    let summary =
+        std::fs::read_to_string(dir.join("runs/ch2_lift_4.54kg_vr/summary.json")).unwrap();
+    assert!(summary.contains("\"status\": \"complete\""));
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -59,8 +59,16 @@ fn a_constant_tension_run_writes_tracking_and_tension_plots() {
             (Figure::WIDTH, Figure::TITLE_HEIGHT + Figure::PANEL_HEIGHT),
             "{name}"
         );
-        assert!(coloured_share(&px) > 0.001, "{name}: no coloured pixels");
+        // the measured angle and the bundle's total are drawn in the palette's near-black,
+        // the motor units in colour
+        let dark = px
+            .chunks(4)
+            .filter(|p| (p[0], p[1], p[2]) == hydromuscle_testbed::palette::MEASURED)
+            .count();
+        assert!(dark > 60, "{name}: no data pixels ({dark})");
     }
+    let (_, _, px) = decode(&run.join(RUN_PLOTS[1]));
+    assert!(coloured_share(&px) > 0.001, "tensions: no motor unit drawn");
     for name in &RUN_PLOTS[2..] {
         assert!(
             !run.join(name).exists(),
@@ -118,4 +126,109 @@ fn stacked_panels_draw_each_series_in_its_colour() {
         let band = &px[y0 * row..(y0 + Figure::PANEL_HEIGHT as usize) * row];
         assert!(coloured_share(band) > 0.001, "panel {k} is empty");
     }
+}
+
+/// Pixels of exactly colour `c`.
+fn count(px: &[u8], c: (u8, u8, u8)) -> usize {
+    px.chunks(4).filter(|p| (p[0], p[1], p[2]) == c).count()
+}
+
+/// Issue 12, item 13. Symptom: a 3-unit rig's plots listed MU4-MU6, a non-existent MU6 was
+/// drawn at 0 V over the real traces, and MU1 was red in one plot and blue in the next.
+/// Cause: every `unit<k>` column was plotted, and colours went by position. Fix: only the
+/// bundle's motor units are drawn, each in its palette colour everywhere.
+#[test]
+fn only_existing_motor_units_are_drawn_each_in_its_own_colour() {
+    use hydromuscle_testbed::palette::{BUNDLE, motor_unit};
+    let out = tempfile::tempdir().unwrap();
+    // a time series as an FMU that declares six units' channels would have written it,
+    // for a bundle of 3 units x 2 fibers
+    let mut header = String::from("time_s,angle_deg,rate_deg_s,bundle_tension_N");
+    for k in 1..=6 {
+        header.push_str(&format!(
+            ",fiber{k}_tension_N,fiber{k}_own_length_m,fiber{k}_chord_m,fiber{k}_slack"
+        ));
+    }
+    for k in 1..=6 {
+        header.push_str(&format!(",unit{k}_pressure_Pa,unit{k}_valve_command_V"));
+    }
+    let mut text = format!("{header}\n");
+    for i in 0..400 {
+        let t = i as f64 * 0.01;
+        let mut row = format!("{t},{},0,{}", -25.0 + t, 500.0 + 50.0 * t.sin());
+        for k in 1..=6 {
+            row.push_str(&format!(",{},0.17,0.17,0", 80.0 * k as f64));
+        }
+        for k in 1..=6 {
+            let on = k <= 3;
+            row.push_str(&format!(
+                ",{},{}",
+                if on {
+                    1e5 * k as f64 * (1.0 + 0.1 * t)
+                } else {
+                    0.0
+                },
+                if on { (t + k as f64).sin() } else { 0.0 }
+            ));
+        }
+        text.push_str(&row);
+        text.push('\n');
+    }
+    std::fs::write(out.path().join("timeseries.csv"), text).unwrap();
+    let written = hydromuscle_testbed::run_plots::write_run_plots(out.path(), "t", 2).unwrap();
+    let (_, _, tensions) = decode(&out.path().join("tensions.png"));
+    let (_, _, pressures) = decode(&out.path().join("pressures.png"));
+    let (_, _, valves) = decode(&out.path().join("valves.png"));
+    assert!(written.len() >= 4);
+    for (name, px) in [
+        ("tensions", &tensions),
+        ("pressures", &pressures),
+        ("valves", &valves),
+    ] {
+        for k in 1..=3 {
+            assert!(
+                count(px, motor_unit(k)) > 50,
+                "{name}: MU{k} not in its colour"
+            );
+        }
+        for k in 4..=6 {
+            assert_eq!(count(px, motor_unit(k)), 0, "{name}: MU{k} drawn");
+        }
+    }
+    assert!(count(&tensions, BUNDLE) > 50, "the bundle's total");
+}
+
+/// Issue 12, item 13. Symptom: legends covered the data. Fix: the legend sits in a column
+/// right of the plotting area: a series filling the whole panel leaves the legend's
+/// column free of its colour except the legend glyph.
+#[test]
+fn the_legend_does_not_cover_the_data() {
+    let out = tempfile::tempdir().unwrap();
+    let p = out.path().join("f.png");
+    // a dense zigzag covering the whole plotting area, labelled
+    let zig: Vec<(f64, f64)> = (0..2000)
+        .map(|k| (k as f64 * 0.005, if k % 2 == 0 { 0.0 } else { 1.0 }))
+        .collect();
+    Figure::new("legend", "x")
+        .panel(Panel::new("y").series(Series::line("a long legend label", zig).rgb((200, 0, 0))))
+        .save_png(&p)
+        .unwrap();
+    let (w, h, px) = decode(&p);
+    // the red of the data: in the plotting area, and in the legend column only the glyph
+    let red_in = |x0: u32, x1: u32| {
+        (Figure::TITLE_HEIGHT..h)
+            .flat_map(|y| (x0..x1).map(move |x| (x, y)))
+            .filter(|&(x, y)| {
+                let i = ((y * w + x) * 4) as usize;
+                (px[i], px[i + 1], px[i + 2]) == (200, 0, 0)
+            })
+            .count()
+    };
+    let legend_column = w - 200;
+    assert!(red_in(100, legend_column - 40) > 10_000, "the data");
+    assert!(
+        red_in(legend_column, w) < 200,
+        "data under the legend: {}",
+        red_in(legend_column, w)
+    );
 }

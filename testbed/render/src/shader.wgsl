@@ -37,9 +37,14 @@ fn vs_main(v: VsIn) -> VsOut {
 fn fs_main(i: VsOut) -> @location(0) vec4<f32> {
     var n = normalize(i.normal);
     let v = normalize(g.eye.xyz - i.world);
-    // two-sided lighting: a face seen from behind is lit as its front
-    if (dot(n, v) < 0.0) {
-        n = -n;
+    // Back faces are culled, so every fragment is on a face turned to the camera; near a
+    // silhouette its interpolated normal may still tip a little away from the viewer.
+    // Flipping such a normal (the old two-sided rule) lit the rim as the far side: a dark
+    // or light seam along every tube. Bend it into the plane facing the viewer instead,
+    // which joins the neighbouring fragments' shading continuously.
+    let nv = dot(n, v);
+    if (nv < 0.0) {
+        n = normalize(n - v * nv + v * 1e-3);
     }
     var base = i.colour.rgb;
     if (i.colour.a > 1.5) {

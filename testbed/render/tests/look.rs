@@ -643,3 +643,87 @@ fn backend_selection_follows_wgpu_backend() {
         assert_eq!(vk, "backend=Vulkan");
     }
 }
+
+/// Issue 12, item 14. Symptom: dark (and light) seams ran along the fiber tubes, on the
+/// rim facing the light. Cause: the fragment shader flipped every normal that tipped away
+/// from the viewer (a two-sided rule, pointless with back faces culled), so the rim of a
+/// tube, whose interpolated normals tip just past the silhouette, was lit as its far side.
+/// Fix: such a normal is bent into the plane facing the viewer. Checked on tubes of many
+/// tilts without anti-aliasing: along every row across a tube the brightness has no notch
+/// (a pixel darker than the pixels two to either side by more than 24 of 255), and the
+/// rim facing the light is not darker than the tube a few pixels in.
+#[test]
+fn fiber_tubes_have_no_dark_seams() {
+    use hydromuscle_render::{Fiber, FiberColour, PressureScale, Scene};
+    let mut r = Renderer::new(RenderSettings {
+        width: 640,
+        height: 360,
+        msaa_samples: 1,
+        fxaa: false,
+    })
+    .expect("headless adapter");
+    let _guard = renderer(); // one GPU user at a time
+    let mut fibers = Vec::new();
+    for k in 0..9 {
+        let x = -0.16 + 0.04 * k as f32;
+        let tilt = 0.004 * (k as f32 - 4.0);
+        fibers.push(Fiber::taut(
+            [x, 0.0, 0.1],
+            [x + tilt, 0.003 * k as f32, -0.1],
+            0.0085,
+            0.0085,
+            FiberColour::Fixed([0.2, 0.6, 0.55]),
+        ));
+    }
+    let scene = Scene {
+        bodies: Vec::new(),
+        fibers,
+        pressure_scale: PressureScale { max_pa: 8e5 },
+        floor: None,
+        background: colours::BACKGROUND,
+        overlay: Overlay::default(),
+    };
+    let cam = Camera {
+        eye: [0.0, -0.55, 0.02],
+        target: [0.0, 0.0, 0.0],
+        ..Camera::bundle_close_up()
+    };
+    let img = r.render(&scene, &cam).unwrap();
+    save(&img, "seams.png");
+    let lum = |c: [u8; 4]| 0.2126 * c[0] as f32 + 0.7152 * c[1] as f32 + 0.0722 * c[2] as f32;
+    let (mut notches, mut dark_rims, mut runs) = (0, 0, 0);
+    for y in (60..300).step_by(7) {
+        let row: Vec<[u8; 4]> = (0..img.width).map(|x| img.pixel(x, y).unwrap()).collect();
+        let mut x = 0;
+        while x < row.len() {
+            if is_background(row[x]) {
+                x += 1;
+                continue;
+            }
+            let start = x;
+            while x < row.len() && !is_background(row[x]) {
+                x += 1;
+            }
+            let run: Vec<f32> = row[start..x].iter().map(|c| lum(*c)).collect();
+            if run.len() < 10 {
+                continue;
+            }
+            runs += 1;
+            for i in 2..run.len() - 2 {
+                if run[i] + 24.0 < run[i - 2].min(run[i + 2]) {
+                    notches += 1;
+                }
+            }
+            // the light comes from the left: the left rim is lit, not dark
+            if run[0] < 0.75 * run[3] {
+                dark_rims += 1;
+            }
+        }
+    }
+    assert!(runs > 100, "only {runs} tube crossings found");
+    assert_eq!(
+        notches, 0,
+        "{notches} dark notches across {runs} tube crossings"
+    );
+    assert_eq!(dark_rims, 0, "{dark_rims} of {runs} lit rims are dark");
+}

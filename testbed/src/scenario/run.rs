@@ -131,12 +131,23 @@ impl Scenario {
             initial_angle: Some(self.initial_angle_deg.to_radians()),
             ..RigOptions::default()
         })
-        .map_err(|e| match &e {
-            TestbedError::Invalid { name, .. } if name.starts_with("initial_angle") => {
-                self.key_error("initial_angle_deg", e)
+        .map_err(|e| {
+            // name the scenario key that gave the rig the value it refuses
+            let key = match &e {
+                TestbedError::Invalid { name, .. } => match name.as_str() {
+                    "theta" | "initial_angle" => {
+                        Some(format!("initial_angle_deg = {}", self.initial_angle_deg))
+                    }
+                    "dt" => Some(format!("dt = {}", self.dt)),
+                    "load_mass" => Some(format!("load_mass = {}", self.load_mass)),
+                    _ => None,
+                },
+                _ => None,
+            };
+            match key {
+                Some(k) => self.key_error(&k, e),
+                None => e,
             }
-            TestbedError::Invalid { name, .. } if name == "dt" => self.key_error("dt", e),
-            _ => e,
         })?;
         let static_tension = rig.sidecar().static_tension(self.load_mass, rig.gravity());
         let dir = folder.staging();

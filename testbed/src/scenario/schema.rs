@@ -192,7 +192,7 @@ impl Scenario {
         if self.duration > self.limits.duration {
             return Err(TestbedError::invalid(
                 "duration",
-                self.duration,
+                format!("{:e}", self.duration),
                 format!(
                     "is longer than the limit of {} s; a longer run must say so with \
                      `[limits] duration = ...` (s)",
