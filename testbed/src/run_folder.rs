@@ -232,7 +232,8 @@ impl FolderStatus {
                     .unwrap_or_default()
             )),
             None => Some(format!(
-                "{} has no summary.json with a status: its run may not have finished",
+                "{} has no summary.json with a status (its run did not finish, or was written \
+                 before run folders carried one): it may be incomplete",
                 dir.display()
             )),
         }

@@ -290,7 +290,8 @@ impl SceneBuilder {
             }
             CameraPreset::Bundle => {
                 let b = self.bundle_centre;
-                let d = fit(0.07, 0.5 * self.rest_length as f32 + 0.04) + 0.05;
+                // the six fibers between the caps, with room for bowed ones
+                let d = fit(0.06, 0.5 * self.rest_length as f32 + 0.03) + 0.02;
                 let dir = Vec3::new(0.45, -1.0, 0.2).normalize();
                 Camera {
                     eye: (b + dir * d).to_array(),
@@ -408,7 +409,7 @@ impl SceneBuilder {
         let theta = rig.arm_angle().to_degrees();
         let no_pressures = info.unit_pressures.is_empty();
         let pressures = if no_pressures {
-            "none (constant-tension driver)".to_string()
+            "none (constant tensions)".to_string()
         } else {
             let v: Vec<String> = info
                 .unit_pressures
@@ -564,6 +565,64 @@ mod tests {
             }
         }
         assert_eq!(tb.outputs().iter().filter(|o| o.slack).count(), 4);
+    }
+
+    /// Issue 12, item 14. Symptom: the buckling demo (constant tensions, no pressures)
+    /// showed "unit pressures -" in the overlay while its fibers were drawn in the colour
+    /// of 8.3 bar, under a pressure colour bar. Cause: a missing unit pressure fell back
+    /// to the supply's colour. Fix: without pressures the fibers take fixed taut / slack
+    /// colours, the overlay says there are none and shows the unit tensions, and there is
+    /// no colour bar.
+    #[test]
+    fn a_driver_without_pressures_draws_no_pressure_colours() {
+        let tb = held_rig();
+        let b = SceneBuilder::new(tb.rig(), 827e3).unwrap();
+        let scene = b
+            .scene(tb.rig(), tb.chords(), tb.outputs(), &FrameInfo::default())
+            .unwrap();
+        for (f, o) in scene.fibers.iter().zip(tb.outputs()) {
+            let want = if o.slack {
+                NO_PRESSURE_SLACK
+            } else {
+                NO_PRESSURE_TAUT
+            };
+            assert_eq!(f.colour, FiberColour::Fixed(want));
+        }
+        let row = |name: &str| {
+            scene
+                .overlay
+                .rows
+                .iter()
+                .find(|r| r.0 == name)
+                .unwrap_or_else(|| panic!("no {name} row: {:?}", scene.overlay.rows))
+                .1
+                .clone()
+        };
+        assert_eq!(row("unit pressures"), "none (constant tensions)");
+        assert!(scene.overlay.legend.is_none(), "no pressure colour bar");
+        // the tensions the driver holds: unit 1 pulls, units 2 and 3 are slack
+        let tensions = row("unit tensions");
+        let t: Vec<f64> = tensions
+            .trim_end_matches(" N")
+            .split(" / ")
+            .map(|x| x.parse().unwrap())
+            .collect();
+        let unit1: f64 = tb.outputs()[0..2].iter().map(|o| o.tension).sum();
+        assert_eq!(t.len(), 3, "{tensions}");
+        assert!((t[0] - unit1).abs() <= 0.5 && t[0] > 10.0, "{tensions}");
+        // with pressures: every fiber in its unit's pressure colour, and the colour bar
+        let info = FrameInfo {
+            unit_pressures: vec![8.3e5, 0.0, 0.0],
+            ..FrameInfo::default()
+        };
+        let scene = b.scene(tb.rig(), tb.chords(), tb.outputs(), &info).unwrap();
+        assert!(
+            scene
+                .fibers
+                .iter()
+                .all(|f| matches!(f.colour, FiberColour::Pressure(_)))
+        );
+        assert!(scene.overlay.legend.is_some());
     }
 
     #[test]

@@ -279,3 +279,115 @@ fn a_unit_s_fibers_change_colour_with_its_pressure_and_only_there() {
         "{yellow} of {changed} changed pixels are yellow at the supply pressure"
     );
 }
+
+/// Issue 12, item 14. Symptom: the default camera showed the six-fiber bundle at about
+/// 50 x 140 px of a 1280 x 720 frame, with the overlay over the rig. Cause: one whole-rig
+/// view, overlay on top. Fix: the default `side` layout puts the whole rig in the left 60
+/// % and a close-up of the bundle (the `bundle` camera) in a framed inset on the right,
+/// with the overlay under the inset, off the rig. Checked by what a viewer sees: the
+/// pixels that change when unit 1 is pressurised (its two fibers) are over 4 times more
+/// in the inset than in the whole-rig view (5.5x at 720p when written; the old default
+/// view drew the whole bundle on ~50 x 140 px), the bundle spans most of the inset's height,
+/// and the overlay region overlaps neither the inset nor the rig.
+#[test]
+fn the_default_view_shows_the_bundle_large_and_off_the_overlay() {
+    use hydromuscle_testbed::scene::FrameInfo;
+    use hydromuscle_testbed::{ConstantTension, Testbed};
+    let load = 2.27;
+    let rig = Rig::thesis(RigOptions {
+        load_mass: Some(load),
+        initial_angle: Some(5f64.to_radians()),
+        ..RigOptions::default()
+    })
+    .unwrap();
+    let f = rig.sidecar().static_tension(load, rig.gravity());
+    let driver = ConstantTension::recruited(f, 6, 2, 1, 0.1778).unwrap();
+    let mut tb = Testbed::new(rig, driver).unwrap();
+    tb.run(5).unwrap();
+    let (w, h) = (1280u32, 720u32);
+    let dir = out_dir("default_view");
+    let options = VideoOptions {
+        frames_dir: Some(dir.clone()),
+        width: w,
+        height: h,
+        msaa: 1,
+        ..VideoOptions::default()
+    };
+    assert_eq!(options.camera, CameraPreset::Side, "the default camera");
+    let mut rec = VideoRecorder::new(options, 827e3).unwrap();
+    let mut info = FrameInfo {
+        unit_pressures: vec![0.0, 0.0, 0.0],
+        ..FrameInfo::default()
+    };
+    let low = rec
+        .render_frame(tb.rig(), tb.chords(), tb.outputs(), &info)
+        .unwrap()
+        .clone();
+    info.unit_pressures[0] = 827e3;
+    let high = rec
+        .render_frame(tb.rig(), tb.chords(), tb.outputs(), &info)
+        .unwrap()
+        .clone();
+    high.write_png(dir.join("side_720p.png")).unwrap();
+    let ([ix, iy, iw, ih], [rx, ry, rw, rh]) = rec.inset_layout().expect("side has an inset");
+    let inside = |x: u32, y: u32, [ax, ay, aw, ah]: [u32; 4]| {
+        x >= ax && x < ax + aw && y >= ay && y < ay + ah
+    };
+    let inset = [ix, iy, iw, ih];
+    let region = [rx, ry, rw, rh];
+    // the layout: inset right of the rig's 60 %, overlay under it, all inside the frame
+    assert!(ix as f32 >= 0.6 * w as f32 && ix + iw <= w && iy + ih <= h);
+    assert!(ry >= iy + ih && rx + rw <= w && ry + rh <= h);
+    let (mut in_inset, mut in_rig, mut in_region) = (0, 0, 0);
+    for y in 0..h {
+        for x in 0..w {
+            let (a, b) = (low.pixel(x, y).unwrap(), high.pixel(x, y).unwrap());
+            let d: i32 = (0..3).map(|k| (a[k] as i32 - b[k] as i32).abs()).sum();
+            if d <= 30 {
+                continue;
+            }
+            if inside(x, y, inset) {
+                in_inset += 1;
+            } else if inside(x, y, region) {
+                in_region += 1; // the overlay's pressure figures
+            } else {
+                in_rig += 1;
+            }
+        }
+    }
+    eprintln!("unit 1's fibers: {in_inset} px in the inset, {in_rig} px in the whole-rig view");
+    assert!(
+        in_rig > 50,
+        "the whole-rig view still shows the fibers ({in_rig} px)"
+    );
+    assert!(
+        in_inset > 4 * in_rig && in_inset > 8000,
+        "the inset shows unit 1's fibers on {in_inset} px (whole rig: {in_rig} px)"
+    );
+    assert!(
+        in_region > 0,
+        "the overlay under the inset prints the new pressure"
+    );
+    // the fibers (attachment point to attachment point) span over half the inset's
+    // height (234 of 414 px when written)
+    let builder = SceneBuilder::new(tb.rig(), 827e3).unwrap();
+    let cam = builder.camera(CameraPreset::Bundle, 0.0, iw as f32 / ih as f32);
+    let (mut y0, mut y1) = (f32::MAX, f32::MIN);
+    for c in tb.chords() {
+        for p in [c.upper, c.lower] {
+            let q = cam
+                .project([p.x as f32, p.y as f32, p.z as f32], iw, ih)
+                .expect("the bundle is inside the inset");
+            (y0, y1) = (y0.min(q[1]), y1.max(q[1]));
+        }
+    }
+    assert!(
+        y1 - y0 > 0.5 * ih as f32 && y0 >= 0.0 && y1 <= ih as f32,
+        "the bundle spans {y0:.0}..{y1:.0} px of the inset's {ih}"
+    );
+    // the whole rig (its projected bounding box in the side view) is left of the overlay
+    let side = builder.camera(CameraPreset::Side, 0.0, w as f32 / h as f32);
+    let load = tb.rig().world.bodies[tb.rig().bodies().load].translation();
+    let q = side.project(load.to_array(), w, h).unwrap();
+    assert!(q[0] < rx as f32, "the load at {q:?} is under the overlay");
+}
