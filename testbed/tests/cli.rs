@@ -675,3 +675,36 @@ fn a_folder_that_cannot_be_written_says_write() {
         "{stderr}"
     );
 }
+
+/// Issue 12, item 16. Symptom: `summary.json`'s rise and settling keys did not say their
+/// definitions (Table 3.2 has several rise times; settling bands of 2 % and 5 % are both
+/// usual). Fix: every summary carries `definitions`, one sentence per measured key, the
+/// window included.
+#[test]
+fn summary_json_says_what_its_rise_and_settling_keys_mean() {
+    let dir = scratch("definitions");
+    let s = demo(&dir, "x.toml", "x", 0.1);
+    let out = exe()
+        .arg("run")
+        .arg(&s)
+        .args(["--no-plots", "--out"])
+        .arg(dir.join("runs"))
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", text(&out).1);
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("runs/x/summary.json")).unwrap())
+            .unwrap();
+    let d = &summary["definitions"];
+    for (key, says) in [
+        ("step_response.rise_time_0_100", "0 -> 100 %"),
+        ("step_response.delay_time_50", "50 %"),
+        ("step_response.settling_time_5pct", "within 5 %"),
+        ("step_response.overshoot_percent", "% of the step"),
+        ("efficiency", "Eq 2.16"),
+        ("window", "measure_from"),
+    ] {
+        let text = d[key].as_str().unwrap_or_else(|| panic!("no definition of {key}: {d}"));
+        assert!(text.contains(says), "{key}: {text}");
+    }
+}
