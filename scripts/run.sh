@@ -17,5 +17,6 @@ cargo run --release --locked -p hydromuscle-models --example chapter1
 cargo run --release --locked -p hydromuscle-testbed -- run scenarios/ch2_lift_4.54kg_vr.toml \
   --out run --video run/ch2_lift_4.54kg_vr/video.mp4 --png-every 3 --msaa 1 --fxaa
 # The reproduction report (issue 6): every experiment of the thesis rerun, its numbers
-# beside ours: run/report/REPORT.md with figures/ and the run folders (~1 min).
+# beside ours: run/report/REPORT.md with figures/ and the run folders (47 runs: 129 s on
+# 2 cores at load ~16, 2026-12-17).
 cargo run --release --locked -p hydromuscle-report -- --out run/report

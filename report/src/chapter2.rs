@@ -327,39 +327,8 @@ pub fn chapter2(figures: &Path, runs: &[Run]) -> Result<(Section, Chapter2Claims
         "ch2_lift_6.80kg_vr",
     ] {
         let r = find(runs, name)?;
-        let lag = r.summary.sine_response.as_ref().map(|x| x.phase_lag_deg);
         if r.dir.join("tracking.png").is_file() {
-            let measured = format!(
-                "RMS tracking error {:.2} deg, phase lag {} at 1/4 Hz",
-                r.summary.rms_tracking_error_deg.unwrap_or(f64::NAN),
-                lag.map_or("-".into(), |l| format!("{l:.1} deg"))
-            );
-            let text = if name.ends_with("_sem") {
-                format!(
-                    "{measured}; the thesis's SEM at 4.54 kg lags by about 59 deg. One valve \
-                     drives all six fibers: no shifts."
-                )
-            } else {
-                let shifts = r
-                    .summary
-                    .time_in_level_percent
-                    .as_ref()
-                    .map(|l| {
-                        l.iter()
-                            .enumerate()
-                            .skip(1)
-                            .map(|(k, p)| format!("RL{k} {p:.0} %"))
-                            .collect::<Vec<_>>()
-                            .join(", ")
-                    })
-                    .unwrap_or_else(|| "-".into());
-                format!(
-                    "{measured}; time in level {shifts} (the thesis gives no lag for variable \
-                     recruitment). After an upshift the newly recruited unit is buckled and \
-                     must fill before it pulls (sec 2.6.1), so the arm falls behind the \
-                     reference right after each shift."
-                )
-            };
+            let text = fig2_15_paragraph(name, &r.summary);
             s.figure(
                 format!("runs/{name}/tracking.png"),
                 format!("Fig 2.15: {name}, arm angle vs reference and recruitment level"),
@@ -461,4 +430,80 @@ pub fn chapter2(figures: &Path, runs: &[Run]) -> Result<(Section, Chapter2Claims
         }
     }
     Ok((s, claims))
+}
+
+/// The paragraph under one run's Fig 2.15 tracking plot, about that run only: its RMS
+/// error and 1/4 Hz lag; the thesis's SEM lag (about 59 deg at 4.54 kg, the one it
+/// states) beside the 4.54 kg SEM run only; a variable-recruitment run's time in each
+/// level.
+fn fig2_15_paragraph(name: &str, summary: &hydromuscle_testbed::scenario::RunSummary) -> String {
+    let lag = summary.sine_response.as_ref().map(|x| x.phase_lag_deg);
+    let measured = format!(
+        "RMS tracking error {:.2} deg, phase lag {} at 1/4 Hz",
+        summary.rms_tracking_error_deg.unwrap_or(f64::NAN),
+        lag.map_or("-".into(), |l| format!("{l:.1} deg"))
+    );
+    if name.ends_with("_sem") {
+        let thesis = if name.contains("4.54kg") {
+            "; the thesis's SEM at 4.54 kg lags by about 59 deg"
+        } else {
+            ""
+        };
+        return format!("{measured}{thesis}. One valve drives all six fibers: no shifts.");
+    }
+    let levels = summary
+        .time_in_level_percent
+        .as_ref()
+        .map(|l| {
+            l.iter()
+                .enumerate()
+                .skip(1)
+                .map(|(k, p)| format!("RL{k} {p:.0} %"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        })
+        .unwrap_or_else(|| "-".into());
+    format!(
+        "{measured}; time in level {levels} (the thesis gives no lag for variable \
+         recruitment). After an upshift the newly recruited unit is buckled and must fill \
+         before it pulls (sec 2.6.1), so the arm falls behind the reference right after \
+         each shift."
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Issue 12, item 16. Symptom: the Fig 2.15 captions of the VR and 6.80 kg runs
+    /// compared them with the thesis's SEM lag (a caption copied between runs). Fix: each
+    /// paragraph is about its own run; the thesis's 59 deg stands beside the 4.54 kg SEM
+    /// run only, a VR run's paragraph gives its time in each level.
+    #[test]
+    fn fig2_15_captions_are_about_their_own_run() {
+        let summary = |levels: Option<Vec<f64>>| -> hydromuscle_testbed::scenario::RunSummary {
+            let mut v = serde_json::json!({
+                "name": "x", "status": "complete", "duration": 28.0, "steps": 1,
+                "simulated_time": 28.0, "wall_time": 1.0, "steps_per_second": 1.0,
+                "angle_range_deg": [-25.0, 5.0], "mean_tension": 1.0,
+                "static_tension": 1.0, "max_yoke_error": 0.0, "max_pivot_error": 0.0,
+                "measure_from": 8.0, "positive_work": 1.0, "fluid_energy": 3.0,
+                "efficiency": 0.33, "rms_tracking_error_deg": 4.25,
+                "time_in_level_percent": null,
+                "sine_response": {"frequency": 0.25, "amplitude_ratio": 0.9,
+                    "magnitude_db": -0.9, "phase_lag_deg": 47.5},
+                "step_response": null
+            });
+            v["time_in_level_percent"] = serde_json::json!(levels);
+            serde_json::from_value(v).unwrap()
+        };
+        let sem = fig2_15_paragraph("ch2_lift_4.54kg_sem", &summary(None));
+        assert!(sem.contains("4.25 deg") && sem.contains("47.5 deg"), "{sem}");
+        assert!(sem.contains("about 59 deg"), "{sem}");
+        for name in ["ch2_lift_4.54kg_vr", "ch2_lift_6.80kg_vr"] {
+            let vr = fig2_15_paragraph(name, &summary(Some(vec![0.0, 40.0, 35.0, 25.0])));
+            assert!(!vr.contains("59") && !vr.contains("SEM"), "{name}: {vr}");
+            assert!(vr.contains("RL1 40 %, RL2 35 %, RL3 25 %"), "{name}: {vr}");
+        }
+    }
 }
