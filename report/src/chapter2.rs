@@ -498,7 +498,10 @@ mod tests {
             serde_json::from_value(v).unwrap()
         };
         let sem = fig2_15_paragraph("ch2_lift_4.54kg_sem", &summary(None));
-        assert!(sem.contains("4.25 deg") && sem.contains("47.5 deg"), "{sem}");
+        assert!(
+            sem.contains("4.25 deg") && sem.contains("47.5 deg"),
+            "{sem}"
+        );
         assert!(sem.contains("about 59 deg"), "{sem}");
         for name in ["ch2_lift_4.54kg_vr", "ch2_lift_6.80kg_vr"] {
             let vr = fig2_15_paragraph(name, &summary(Some(vec![0.0, 40.0, 35.0, 25.0])));

@@ -6,8 +6,11 @@
 //! The default camera ([`CameraPreset::Side`]) composes three parts: the whole rig in the
 //! left [`crate::scene::SIDE_FRACTION`] of the frame, a close-up of the bundle rendered by a
 //! second renderer into the right column (so the fibers, their swelling and buckling read
-//! clearly: at 720p the bundle is ~130 x 400 px there instead of ~50 x 140 px in the
-//! whole-rig view), and the overlay under the inset, off the rig.
+//! clearly: at 720p the fibers take ~190 x 270 px there, ~70 x 145 px in the whole-rig
+//! view), and the overlay under the inset, off the rig (its font down to 80 % where the
+//! column is narrow). A frame too small for the overlay's lines to fit that column even
+//! so (at 16:9, 320 x 180) gets the [`CameraPreset::Wide`] view instead: one whole-rig
+//! view, the overlay top left.
 
 use crate::error::{Result, TestbedError};
 use crate::observer::{RunObserver, StepView};
@@ -151,6 +154,9 @@ pub struct VideoRecorder {
     output: Duration,
     chords: Vec<crate::rig::Chord>,
     inset: Option<Inset>,
+    /// The camera drawn: the options' own, but [`CameraPreset::Wide`] for a `side` frame
+    /// too small for its inset and overlay column.
+    camera: CameraPreset,
 }
 
 /// The bundle close-up of the [`CameraPreset::Side`] layout and where the overlay goes.
@@ -171,18 +177,34 @@ impl Inset {
         let m = ((height as f32 / 720.0 * 16.0).round() as u32).max(6);
         let x0 = (width as f32 * SIDE_FRACTION).round() as u32 + m / 2;
         let col_w = width.saturating_sub(x0 + m);
-        let painter = OverlayPainter::new(height);
-        // the overlay's height: its usual lines (title, time, seven rows, colour bar)
+        // the overlay's size: its usual lines (title, time, seven rows, colour bar) at the
+        // widths the scene's overlay reaches ("efficiency so far" and "none (constant
+        // tensions)" or "8.27 / 8.27 / 8.27 bar", a scenario name of 24 characters), in
+        // the frame's overlay font or down to 80 % of it where the column is narrow
         let sample = Overlay {
-            lines: vec!["title".into(), "time".into()],
+            lines: vec!["x".repeat(24), "t =   0.000 s".into()],
             rows: (0..7)
-                .map(|k| (format!("row {k}"), "value".into()))
+                .map(|_| {
+                    (
+                        "efficiency so far".into(),
+                        "none (constant tensions)".into(),
+                    )
+                })
                 .collect(),
-            legend: Some("legend".into()),
+            legend: Some("unit pressure (0 .. 8.27 bar)".into()),
         };
-        let overlay_h = painter
-            .layout(&sample, col_w, height)
-            .map_or(0, |r| r[3] + 2 * (painter.font_px() as u32));
+        let fitting = [1.0f32, 0.95, 0.9, 0.85, 0.8]
+            .into_iter()
+            .find_map(|scale| {
+                let painter = OverlayPainter::new((height as f32 * scale).round() as u32);
+                let [_, _, w, h] = painter.layout(&sample, u32::MAX / 2, height)?;
+                (w + painter.font_px() as u32 <= col_w).then_some((painter, h))
+            });
+        // none: its lines would be cut, no room for the side layout
+        let Some((painter, needed_h)) = fitting else {
+            return Ok(None);
+        };
+        let overlay_h = needed_h + 2 * (painter.font_px() as u32);
         let inset_h = height.saturating_sub(overlay_h + 2 * m) & !1;
         let inset_w = col_w & !1;
         if inset_w < 64 || inset_h < 64 {
@@ -300,6 +322,10 @@ impl VideoRecorder {
         } else {
             None
         };
+        let camera = match (options.camera, &inset) {
+            (CameraPreset::Side, None) => CameraPreset::Wide,
+            (c, _) => c,
+        };
         Ok(Self {
             image: Image::new(options.width, options.height),
             options,
@@ -316,6 +342,7 @@ impl VideoRecorder {
             output: Duration::ZERO,
             chords: Vec::new(),
             inset,
+            camera,
         })
     }
 
@@ -327,6 +354,12 @@ impl VideoRecorder {
     /// The renderer (for its settings, statistics and overlay placement).
     pub fn renderer(&self) -> &Renderer {
         &self.renderer
+    }
+
+    /// The camera the frames are drawn with: the options' camera, except a
+    /// [`CameraPreset::Side`] frame too small for its inset, drawn [`CameraPreset::Wide`].
+    pub fn camera(&self) -> CameraPreset {
+        self.camera
     }
 
     /// Where the [`CameraPreset::Side`] layout puts the bundle inset (x, y, width,
@@ -359,7 +392,7 @@ impl VideoRecorder {
         let builder = self.builder.as_ref().expect("set above");
         let mut scene = builder.scene(rig, chords, outputs, info)?;
         let aspect = self.options.width as f32 / self.options.height as f32;
-        let camera = builder.camera(self.options.camera, info.time, aspect);
+        let camera = builder.camera(self.camera, info.time, aspect);
         match &mut self.inset {
             None => self
                 .renderer

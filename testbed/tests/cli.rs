@@ -704,7 +704,9 @@ fn summary_json_says_what_its_rise_and_settling_keys_mean() {
         ("efficiency", "Eq 2.16"),
         ("window", "measure_from"),
     ] {
-        let text = d[key].as_str().unwrap_or_else(|| panic!("no definition of {key}: {d}"));
+        let text = d[key]
+            .as_str()
+            .unwrap_or_else(|| panic!("no definition of {key}: {d}"));
         assert!(text.contains(says), "{key}: {text}");
     }
 }

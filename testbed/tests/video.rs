@@ -28,7 +28,13 @@ fn last_angle_deg(run_dir: &Path) -> f64 {
 }
 
 /// The load's red at the projected load centre of a rig at `angle_deg`.
-fn assert_load_where_the_angle_says(frame: &Image, angle_deg: f64, load: f64, time: f64) {
+fn assert_load_where_the_angle_says(
+    frame: &Image,
+    camera: CameraPreset,
+    angle_deg: f64,
+    load: f64,
+    time: f64,
+) {
     let rig = Rig::thesis(RigOptions {
         load_mass: Some(load),
         initial_angle: Some(angle_deg.to_radians()),
@@ -36,11 +42,7 @@ fn assert_load_where_the_angle_says(frame: &Image, angle_deg: f64, load: f64, ti
     })
     .unwrap();
     let builder = SceneBuilder::new(&rig, 827e3).unwrap();
-    let cam = builder.camera(
-        CameraPreset::Side,
-        time,
-        frame.width as f32 / frame.height as f32,
-    );
+    let cam = builder.camera(camera, time, frame.width as f32 / frame.height as f32);
     let p = rig.world.bodies[rig.bodies().load].translation();
     let px = cam
         .project(p.to_array(), frame.width, frame.height)
@@ -121,6 +123,7 @@ fn buckling_demo_frames_show_the_arm_where_the_physics_put_it() {
     let mut rec = VideoRecorder::new(options, s.supply_pressure()).unwrap();
     s.run_observed(&dir, Some(&mut rec)).unwrap();
     let frame = rec.last_frame().clone();
+    let camera = rec.camera();
     let v = rec.finish().unwrap();
     // frames at t = 0, 0.1, 0.2, 0.3 s; PNGs at the same times
     assert_eq!(v.frames, 4);
@@ -128,7 +131,7 @@ fn buckling_demo_frames_show_the_arm_where_the_physics_put_it() {
     assert_eq!(v.pngs.len(), 4, "{:?}", v.pngs);
     assert!(v.pngs.iter().all(|p| p.is_file()));
     let angle = last_angle_deg(&dir.join(&s.name));
-    assert_load_where_the_angle_says(&frame, angle, s.load_mass, s.duration);
+    assert_load_where_the_angle_says(&frame, camera, angle, s.load_mass, s.duration);
     let info = ffprobe(&dir.join("video.mp4"));
     assert_eq!(field(&info, "codec_name"), "h264");
     assert_eq!(field(&info, "nb_read_frames"), "4");
@@ -173,6 +176,7 @@ fn lift_through_the_fmu_renders_an_mp4_and_frames() {
     let mut rec = VideoRecorder::new(options, s.supply_pressure()).unwrap();
     s.run_observed(&dir, Some(&mut rec)).unwrap();
     let frame = rec.last_frame().clone();
+    let camera = rec.camera();
     let v = rec.finish().unwrap();
     eprintln!("{v:?}");
     // frames at t = 0, 0.05, ..., 0.5 s
@@ -180,7 +184,7 @@ fn lift_through_the_fmu_renders_an_mp4_and_frames() {
     assert_eq!(v.video_frames, 11);
     assert_eq!(v.pngs.len(), 3, "{:?}", v.pngs);
     let angle = last_angle_deg(&dir.join(&s.name));
-    assert_load_where_the_angle_says(&frame, angle, s.load_mass, s.duration);
+    assert_load_where_the_angle_says(&frame, camera, angle, s.load_mass, s.duration);
     let info = ffprobe(&dir.join("video.mp4"));
     assert_eq!(field(&info, "codec_name"), "h264");
     assert_eq!(field(&info, "width"), "320");
@@ -390,4 +394,35 @@ fn the_default_view_shows_the_bundle_large_and_off_the_overlay() {
     let load = tb.rig().world.bodies[tb.rig().bodies().load].translation();
     let q = side.project(load.to_array(), w, h).unwrap();
     assert!(q[0] < rx as f32, "the load at {q:?} is under the overlay");
+}
+
+/// Issue 12, item 14 (the side layout at small sizes). Symptom: at 320 x 240 the side
+/// layout's overlay column was too narrow and its lines were cut ("unit pressures 4."),
+/// the inset a thumbnail. Fix: a frame whose right column cannot hold the overlay's lines
+/// is drawn with the `wide` camera (one whole-rig view, overlay top left), said by
+/// `VideoRecorder::camera`.
+#[test]
+fn a_frame_too_small_for_the_side_layout_gets_the_wide_view() {
+    let dir = out_dir("small_side");
+    for (w, h, want) in [
+        (1920, 1080, CameraPreset::Side),
+        (1280, 720, CameraPreset::Side),
+        (960, 540, CameraPreset::Side),
+        (320, 240, CameraPreset::Wide),
+        (320, 180, CameraPreset::Wide),
+    ] {
+        let rec = VideoRecorder::new(
+            VideoOptions {
+                frames_dir: Some(dir.clone()),
+                width: w,
+                height: h,
+                msaa: 1,
+                ..VideoOptions::default()
+            },
+            827e3,
+        )
+        .unwrap();
+        assert_eq!(rec.camera(), want, "{w} x {h}");
+        assert_eq!(rec.inset_layout().is_some(), want == CameraPreset::Side);
+    }
 }
