@@ -208,17 +208,17 @@ pub fn unpack(archive: &Path, target: &Path) -> Result<UnpackedFmu> {
                 format!("unpacks to more than {MAX_UNPACKED_BYTES} bytes"),
             ));
         }
-        if let Some(first) = seen.insert(rel.clone(), name.clone()) {
-            if !(entry.is_dir() && first.ends_with('/')) {
-                return Err(fmu_err(
-                    archive,
-                    format!(
-                        "entries `{first}` and `{name}` both unpack to `{}`: refused rather \
-                         than letting one silently win",
-                        rel.display()
-                    ),
-                ));
-            }
+        if let Some(first) = seen.insert(rel.clone(), name.clone())
+            && !(entry.is_dir() && first.ends_with('/'))
+        {
+            return Err(fmu_err(
+                archive,
+                format!(
+                    "entries `{first}` and `{name}` both unpack to `{}`: refused rather \
+                     than letting one silently win",
+                    rel.display()
+                ),
+            ));
         }
         entries.push((i, rel, entry.is_dir(), name));
     }

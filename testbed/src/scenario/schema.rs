@@ -264,7 +264,9 @@ impl Scenario {
                         ParamValue::Integer(i) => f64::from(i),
                         ParamValue::Boolean(_) => f64::NAN,
                     };
-                    if !((given - ours).abs() <= 1e-6 * ours.abs().max(1.0)) {
+                    // a NaN (a boolean given) disagrees too
+                    let agrees = (given - ours).abs() <= 1e-6 * ours.abs().max(1.0);
+                    if !agrees {
                         return Err(TestbedError::invalid(
                             format!("driver.parameters.\"{key}\""),
                             v,
