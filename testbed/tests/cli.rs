@@ -25,6 +25,14 @@ fn text(o: &Output) -> (String, String) {
     )
 }
 
+/// Runs `cmd`, asserts that it fails and returns its stderr.
+fn refused(cmd: &mut Command) -> String {
+    let out = cmd.output().unwrap();
+    let (_, stderr) = text(&out);
+    assert!(!out.status.success(), "it ran: {stderr}");
+    stderr
+}
+
 fn shipped(name: &str) -> String {
     std::fs::read_to_string(
         Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -82,15 +90,13 @@ fn a_missing_fmu_archive_is_named_with_how_to_build_it() {
         text_in.replace(line, "archive = \"nowhere/missing.fmu\""),
     )
     .unwrap();
-    let out = exe()
-        .arg("run")
-        .arg(&scenario)
-        .arg("--out")
-        .arg(dir.join("runs"))
-        .output()
-        .unwrap();
-    let (_, stderr) = text(&out);
-    assert!(!out.status.success());
+    let stderr = refused(
+        exe()
+            .arg("run")
+            .arg(&scenario)
+            .arg("--out")
+            .arg(dir.join("runs")),
+    );
     assert!(
         stderr.contains("nowhere/missing.fmu") && stderr.contains("scripts/build-fmu.sh"),
         "{stderr}"
@@ -239,15 +245,13 @@ fn two_runs_into_one_run_folder_are_refused_not_mixed() {
     let a = demo(&dir, "a.toml", "same", 0.2);
     let b = demo(&dir, "b.toml", "same", 0.2);
     for args in [[&a, &a], [&a, &b]] {
-        let out = exe()
-            .arg("run")
-            .args(args)
-            .arg("--out")
-            .arg(dir.join("runs"))
-            .output()
-            .unwrap();
-        let (_, stderr) = text(&out);
-        assert!(!out.status.success());
+        let stderr = refused(
+            exe()
+                .arg("run")
+                .args(args)
+                .arg("--out")
+                .arg(dir.join("runs")),
+        );
         assert!(
             stderr.contains("both are named `same`") && stderr.contains("a.toml"),
             "{stderr}"
@@ -541,15 +545,7 @@ fn dt_and_initial_angle_errors_name_the_file_and_the_key() {
     ] {
         let p = dir.join(file);
         std::fs::write(&p, base.replace(from, to)).unwrap();
-        let out = exe()
-            .arg("run")
-            .arg(&p)
-            .arg("--out")
-            .arg(dir.join("runs"))
-            .output()
-            .unwrap();
-        let (_, stderr) = text(&out);
-        assert!(!out.status.success());
+        let stderr = refused(exe().arg("run").arg(&p).arg("--out").arg(dir.join("runs")));
         assert!(stderr.contains(file) && stderr.contains(key), "{stderr}");
     }
 }
@@ -584,13 +580,7 @@ fn list_and_run_by_name_work_from_another_directory() {
         dir.join("runs/buckling_demo_constant/summary.json")
             .is_file()
     );
-    let out = exe()
-        .args(["run", "no_such_scenario"])
-        .current_dir(&dir)
-        .output()
-        .unwrap();
-    let (_, stderr) = text(&out);
-    assert!(!out.status.success());
+    let stderr = refused(exe().args(["run", "no_such_scenario"]).current_dir(&dir));
     assert!(
         stderr.contains("no_such_scenario") && stderr.contains("list"),
         "{stderr}"
@@ -661,15 +651,13 @@ fn a_folder_that_cannot_be_written_says_write() {
     let dir = scratch("cannot_write");
     std::fs::write(dir.join("a_file"), "").unwrap();
     let s = demo(&dir, "x.toml", "x", 0.2);
-    let out = exe()
-        .arg("run")
-        .arg(&s)
-        .arg("--out")
-        .arg(dir.join("a_file/runs"))
-        .output()
-        .unwrap();
-    let (_, stderr) = text(&out);
-    assert!(!out.status.success());
+    let stderr = refused(
+        exe()
+            .arg("run")
+            .arg(&s)
+            .arg("--out")
+            .arg(dir.join("a_file/runs")),
+    );
     assert!(
         stderr.contains("cannot write") && !stderr.contains("cannot read"),
         "{stderr}"

@@ -21,6 +21,24 @@ fn out_dir(name: &str) -> PathBuf {
     d
 }
 
+/// The thesis rig with 2.27 kg held at +5 deg by unit 1's constant tensions (units 2 and 3
+/// slack), after five steps.
+fn held_rig() -> hydromuscle_testbed::Testbed<hydromuscle_testbed::ConstantTension> {
+    use hydromuscle_testbed::{ConstantTension, Testbed};
+    let load = 2.27;
+    let rig = Rig::thesis(RigOptions {
+        load_mass: Some(load),
+        initial_angle: Some(5f64.to_radians()),
+        ..RigOptions::default()
+    })
+    .unwrap();
+    let f = rig.sidecar().static_tension(load, rig.gravity());
+    let driver = ConstantTension::recruited(f, 6, 2, 1, 0.1778).unwrap();
+    let mut tb = Testbed::new(rig, driver).unwrap();
+    tb.run(5).unwrap();
+    tb
+}
+
 fn last_angle_deg(run_dir: &Path) -> f64 {
     let csv = std::fs::read_to_string(run_dir.join("timeseries.csv")).unwrap();
     let last = csv.lines().last().unwrap();
@@ -195,18 +213,7 @@ fn lift_through_the_fmu_renders_an_mp4_and_frames() {
 #[test]
 fn a_unit_s_fibers_change_colour_with_its_pressure_and_only_there() {
     use hydromuscle_testbed::scene::FrameInfo;
-    use hydromuscle_testbed::{ConstantTension, Testbed};
-    let load = 2.27;
-    let rig = Rig::thesis(RigOptions {
-        load_mass: Some(load),
-        initial_angle: Some(5f64.to_radians()),
-        ..RigOptions::default()
-    })
-    .unwrap();
-    let f = rig.sidecar().static_tension(load, rig.gravity());
-    let driver = ConstantTension::recruited(f, 6, 2, 1, 0.1778).unwrap();
-    let mut tb = Testbed::new(rig, driver).unwrap();
-    tb.run(5).unwrap();
+    let tb = held_rig();
     let options = VideoOptions {
         frames_dir: Some(out_dir("pressure_colour")),
         width: 480,
@@ -296,18 +303,7 @@ fn a_unit_s_fibers_change_colour_with_its_pressure_and_only_there() {
 #[test]
 fn the_default_view_shows_the_bundle_large_and_off_the_overlay() {
     use hydromuscle_testbed::scene::FrameInfo;
-    use hydromuscle_testbed::{ConstantTension, Testbed};
-    let load = 2.27;
-    let rig = Rig::thesis(RigOptions {
-        load_mass: Some(load),
-        initial_angle: Some(5f64.to_radians()),
-        ..RigOptions::default()
-    })
-    .unwrap();
-    let f = rig.sidecar().static_tension(load, rig.gravity());
-    let driver = ConstantTension::recruited(f, 6, 2, 1, 0.1778).unwrap();
-    let mut tb = Testbed::new(rig, driver).unwrap();
-    tb.run(5).unwrap();
+    let tb = held_rig();
     let (w, h) = (1280u32, 720u32);
     let dir = out_dir("default_view");
     let options = VideoOptions {
