@@ -13,6 +13,7 @@
 //! | [`step`] | Table 3.2's step metrics: rise time 0 -> 100 %, delay time, settling time (5 %), maximum overshoot; the classical 10-90 % rise and 2 % settling by name |
 //! | [`sine_fit`] | least-squares sine `a sin wt + b cos wt + c`: amplitude and phase |
 //! | [`fourier`] | the Fourier coefficient at one frequency and the ratio of two |
+//! | [`disturbance`] | the response of a held output to a disturbance: peak deviation, recovery time into a band (Table 3.2's "disturbance rejection") |
 //! | [`bode`] | a Bode point of one signal against another (from sine fits or from Fourier coefficients), phase wrapping, the -3 dB bandwidth |
 //!
 //! Units are the caller's: times in s, frequencies in Hz, the values in whatever unit
@@ -21,12 +22,14 @@
 #![warn(missing_docs)]
 
 pub mod bode;
+pub mod disturbance;
 pub mod fourier;
 pub mod sine_fit;
 pub mod step;
 pub mod trace;
 
 pub use bode::{BodePoint, bandwidth_3db, wrap_phase_deg};
+pub use disturbance::{DisturbanceMetrics, disturbance_response};
 pub use fourier::{Phasor, coefficient_ratio, fourier_coefficient};
 pub use sine_fit::{SineFit, fit_sine};
 pub use step::{Step, StepMetrics};
