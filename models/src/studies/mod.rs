@@ -12,7 +12,8 @@
 //!   ([`recruitment_efficiency`]), the average operating efficiency of Eq 2.1-2.6
 //!   ([`operating_efficiency`]), the lift of sec 2.6 ([`lift`]);
 //! - chapter 3: tracking Bode points and the plant's response ([`frequency_response`]),
-//!   Table 3.2's step response ([`step_response`]), the simulated Tyreus-Luyben test
+//!   Table 3.2's step response ([`step_response`]) and disturbance rejection
+//!   ([`disturbance_rejection`]: a load step during a hold), the simulated Tyreus-Luyben test
 //!   ([`closed_loop_tuning`]) and the hardware gain set's one identified ratio
 //!   ([`hardware_ratio`]);
 //! - least-squares identification of the braid angle, `c_v` and the force constants
@@ -22,6 +23,7 @@
 //! the other way round.
 
 pub mod closed_loop_tuning;
+pub mod disturbance_rejection;
 pub mod frequency_response;
 pub mod hardware_ratio;
 pub mod identification;
