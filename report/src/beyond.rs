@@ -306,6 +306,7 @@ pub fn beyond(figures: &Path, runs: &[Run]) -> Result<Section> {
     let mut lines = Vec::new();
     let mut gain = [0.0f64; 2];
     let mut rms = [0.0f64; 2];
+    let mut counted = [0usize; 2];
     for (l, m) in LOADS {
         let mut row = format!("{l} kg:");
         for (k, kind) in ["sem", "vr"].iter().enumerate() {
@@ -313,14 +314,15 @@ pub fn beyond(figures: &Path, runs: &[Run]) -> Result<Section> {
             let Ok(ls) = find(runs, &format!("ch2_lift_{l}kg_{kind}_ls")) else {
                 continue;
             };
-            let (a, b) = (
-                fixed.summary.efficiency.unwrap_or(0.0),
-                ls.summary.efficiency.unwrap_or(0.0),
-            );
-            gain[k] += 100.0 * (b - a) / LOADS.len() as f64;
-            rms[k] += (ls.summary.rms_tracking_error_deg.unwrap_or(f64::NAN)
-                - fixed.summary.rms_tracking_error_deg.unwrap_or(f64::NAN))
-                / LOADS.len() as f64;
+            // a missing efficiency is never zero: the load is left out, and said so
+            let (Some(a), Some(b)) = (fixed.summary.efficiency, ls.summary.efficiency) else {
+                row.push_str(&format!(" {} no efficiency reported", kind.to_uppercase()));
+                continue;
+            };
+            counted[k] += 1;
+            gain[k] += 100.0 * (b - a);
+            rms[k] += ls.summary.rms_tracking_error_deg.unwrap_or(f64::NAN)
+                - fixed.summary.rms_tracking_error_deg.unwrap_or(f64::NAN);
             pts[2 * k].push((m, 100.0 * a));
             pts[2 * k + 1].push((m, 100.0 * b));
             row.push_str(&format!(
@@ -333,6 +335,11 @@ pub fn beyond(figures: &Path, runs: &[Run]) -> Result<Section> {
             ));
         }
         lines.push(row);
+    }
+    for k in 0..2 {
+        // averages over the loads that report both efficiencies (NaN: none does)
+        gain[k] /= counted[k] as f64;
+        rms[k] /= counted[k] as f64;
     }
     if !pts[1].is_empty() {
         let [a, b, c, d] = pts;
@@ -352,7 +359,7 @@ pub fn beyond(figures: &Path, runs: &[Run]) -> Result<Section> {
             format!(
                 "{}. The pump holds the rail a margin above the highest unit pressure, so \
                  the throttling loss P_S - P_u that variable recruitment attacks shrinks for \
-                 both schemes: on average over the loads SEM gains {:+.0} points and VR \
+                 both schemes: on average over the loads with both runs' efficiencies SEM gains {:+.0} points and VR \
                  {:+.0} points. With the rail following the load the valves have a smaller \
                  pressure drop to work with; the mean RMS tracking error changes by \
                  {:+.2} deg for SEM and {:+.2} deg for VR.",

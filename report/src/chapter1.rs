@@ -4,7 +4,8 @@
 
 use crate::band::{Row, Stated};
 use crate::error::Result;
-use crate::section::{Section, yes_no};
+use crate::ledger::{Fixes, Kind, PresetKey};
+use crate::section::{Claim, Section, yes_no};
 use hydromuscle_models::physics::calibration::Bladder;
 use hydromuscle_models::studies::quasi_static::{CycleResult, QuasiStaticMuscle};
 use hydromuscle_models::units::{P_ATM, bar, psi, to_bar};
@@ -18,6 +19,25 @@ pub struct Chapter1Claims {
     pub efficiency_rises_with_pressure: Vec<(String, bool)>,
     /// Hydraulic beats pneumatic at every pressure, per bladder.
     pub hydraulic_beats_pneumatic: Vec<(String, bool)>,
+}
+
+impl Chapter1Claims {
+    /// The claims as report rows of the claims table.
+    pub fn claims(&self) -> Vec<Claim> {
+        let all = |v: &[(String, bool)]| !v.is_empty() && v.iter().all(|x| x.1);
+        vec![
+            Claim::new(
+                "claim.ch1.efficiency_rises_with_pressure",
+                "efficiency rises with pressure (ch 1, every bladder)",
+                all(&self.efficiency_rises_with_pressure),
+            ),
+            Claim::new(
+                "claim.ch1.hydraulic_beats_pneumatic",
+                "hydraulic beats pneumatic (ch 1, every bladder, wherever it does work)",
+                all(&self.hydraulic_beats_pneumatic),
+            ),
+        ]
+    }
 }
 
 fn pressure_for_free_strain(m: &QuasiStaticMuscle, target: f64) -> f64 {
@@ -285,116 +305,29 @@ pub fn chapter1(figures: &Path) -> Result<(Section, Chapter1Claims)> {
     let cl = latex.cycle(p52, P_ATM, None)?;
     let cd = ldpe.cycle(p52, P_ATM, None)?;
     let p20 = |m: &QuasiStaticMuscle| to_bar(pressure_for_free_strain(m, 0.20));
-    s.rows = vec![
-        Row::new(
-            "ideal maximum strain, alpha0 = 28.7 deg",
-            "sec 1.2",
-            Stated::Plain(34.0),
-            "%",
-            Some(100.0 * latex.geometry.max_strain()),
-        )
-        .digits(1),
-        Row::new(
-            "pressure for 20 % free strain, latex",
-            "Fig 1.8 (a)",
-            Stated::Plain(2.9),
-            "bar",
-            Some(p20(latex)),
-        ),
-        Row::new(
-            "pressure for 20 % free strain, Viton",
-            "Fig 1.8 (a)",
-            Stated::Plain(5.3),
-            "bar",
-            Some(p20(viton)),
-        ),
-        Row::new(
-            "pressure for 20 % free strain, LDPE",
-            "Fig 1.8 (a)",
-            Stated::Plain(0.2),
-            "bar",
-            Some(p20(ldpe)),
-        ),
-        Row::new(
-            "blocked force LDPE vs latex (mean 0.34-6.9 bar)",
-            "Fig 1.8 (b)",
-            Stated::Plain(28.0),
-            "%",
-            Some(100.0 * (avg_ratio(ldpe) - 1.0)),
-        )
-        .digits(1),
-        Row::new(
-            "blocked force Viton vs latex (mean 0.34-6.9 bar)",
-            "Fig 1.8 (b)",
-            Stated::Plain(-13.0),
-            "%",
-            Some(100.0 * (avg_ratio(viton) - 1.0)),
-        )
-        .digits(1),
-        Row::new(
-            "max hysteresis at 5.2 bar, latex",
-            "Fig 1.10 (a)",
-            Stated::Plain(7.0),
-            "% FSO",
-            Some(100.0 * latex.max_hysteresis(p52)?.fraction_fso),
-        )
-        .digits(1),
-        Row::new(
-            "max hysteresis at 5.2 bar, LDPE",
-            "Fig 1.10 (b)",
-            Stated::Plain(11.0),
-            "% FSO",
-            Some(100.0 * ldpe.max_hysteresis(p52)?.fraction_fso),
-        )
-        .digits(1),
-        Row::new(
-            "max hysteresis at 5.2 bar, Viton",
-            "Fig 1.10 (c)",
-            Stated::Plain(9.9),
-            "% FSO",
-            Some(100.0 * viton.max_hysteresis(p52)?.fraction_fso),
-        )
-        .digits(1),
-        Row::new(
-            "latex hydraulic cycle efficiency, 5.2 bar",
-            "Fig 1.3 (c)",
-            Stated::Above(60.0),
-            "%",
-            Some(100.0 * cl.hydraulic_efficiency),
-        )
-        .digits(1),
-        Row::new(
-            "latex pneumatic cycle efficiency, 5.2 bar",
-            "Fig 1.5 (c)",
-            Stated::About(27.0),
-            "%",
-            Some(100.0 * cl.pneumatic_efficiency),
-        )
-        .digits(1),
-        Row::new(
-            "hydraulic / pneumatic efficiency, latex, 5.2 bar",
-            "sec 1.3.3",
-            Stated::Above(2.0),
-            "",
-            Some(cl.hydraulic_efficiency / cl.pneumatic_efficiency),
-        ),
-        Row::new(
-            "LDPE model efficiency (Eq 1.20) plateau, 6.9 bar",
-            "Fig 1.15",
-            Stated::About(80.0),
-            "%",
-            Some(100.0 * ldpe.model_efficiency(bar(6.9))?),
-        )
-        .digits(1),
-        Row::new(
-            "LDPE hydraulic cycle efficiency, 5.2 bar",
-            "Fig 1.9",
-            Stated::About(80.0),
-            "%",
-            Some(100.0 * cd.hydraulic_efficiency),
-        )
-        .digits(1),
-    ];
+    // the best efficiency over a stroke from full length (sec 1.6: "if the stroke range
+    // was limited"), at 5.2 bar, the pressure of the full-cycle row
+    let top52 = latex.free_strain(p52);
+    let strokes: Vec<f64> = (1..=400).map(|i| top52 * i as f64 / 400.0).collect();
+    let limited = latex
+        .cycle_vs_contraction(p52, P_ATM, &strokes)?
+        .iter()
+        .map(|x| x.hydraulic_efficiency)
+        .fold(f64::NAN, f64::max);
+    s.rows = rows(Chapter1Numbers {
+        max_strain: latex.geometry.max_strain(),
+        p20: [p20(latex), p20(viton), p20(ldpe)],
+        blocked_vs_latex: [avg_ratio(ldpe) - 1.0, avg_ratio(viton) - 1.0],
+        hysteresis: [
+            latex.max_hysteresis(p52)?.fraction_fso,
+            viton.max_hysteresis(p52)?.fraction_fso,
+            ldpe.max_hysteresis(p52)?.fraction_fso,
+        ],
+        latex_cycle: (cl.hydraulic_efficiency, cl.pneumatic_efficiency),
+        latex_limited_stroke: limited,
+        ldpe_model_6_9: ldpe.model_efficiency(bar(6.9))?,
+        ldpe_cycle: cd.hydraulic_efficiency,
+    });
     Ok((
         s,
         Chapter1Claims {
@@ -402,4 +335,209 @@ pub fn chapter1(figures: &Path) -> Result<(Section, Chapter1Claims)> {
             hydraulic_beats_pneumatic: beats,
         },
     ))
+}
+
+/// The numbers chapter 1's rows compare (fractions, bar).
+struct Chapter1Numbers {
+    max_strain: f64,
+    /// Pressure for 20 % free strain: latex, Viton, LDPE, bar.
+    p20: [f64; 3],
+    /// Mean blocked force over latex's minus 1: LDPE, Viton.
+    blocked_vs_latex: [f64; 2],
+    /// Maximum hysteresis at 5.2 bar, fraction of full-scale output: latex, Viton, LDPE.
+    hysteresis: [f64; 3],
+    /// Latex at 5.2 bar: hydraulic, pneumatic cycle efficiency.
+    latex_cycle: (f64, f64),
+    /// Latex at 5.2 bar: best hydraulic efficiency over a stroke from full length.
+    latex_limited_stroke: f64,
+    /// LDPE, Eq 1.20 at 6.9 bar.
+    ldpe_model_6_9: f64,
+    /// LDPE hydraulic cycle efficiency at 5.2 bar.
+    ldpe_cycle: f64,
+}
+
+/// Every number chapter 1 states, with its kind: most of them are what the bladder
+/// presets were calibrated to (their sources say so), so they are `calibrated` rows
+/// naming the preset values they fix; the rest are predictions.
+fn rows(n: Chapter1Numbers) -> Vec<Row> {
+    let alpha0 = Kind::calibrated(
+        "identity of the input braid angle: Eq 1.14's free strain 1 - 1/(sqrt 3 cos alpha0)",
+        &[
+            ("latex", "geometry.alpha0"),
+            ("viton", "geometry.alpha0"),
+            ("ldpe", "geometry.alpha0"),
+        ],
+    );
+    let free = |b: &str, p: &str| {
+        Kind::Calibrated(Fixes::new(
+            format!("the free-strain trend (Eq 1.19) passes through 20 % at {p} bar"),
+            vec![PresetKey::new(b, "contraction.kappa_eps.trend")],
+        ))
+    };
+    let blocked = |b: &str, pct: &str| {
+        Kind::Calibrated(Fixes::new(
+            format!(
+                "the blocked-force trend (Eq 1.18) is scaled so its mean over 5-100 psi is \
+                 {pct} of latex's"
+            ),
+            vec![
+                PresetKey::new(b, "contraction.kappa_f.trend"),
+                PresetKey::new("latex", "contraction.kappa_f.trend"),
+            ],
+        ))
+    };
+    let hyst = |b: &str| {
+        Kind::Calibrated(Fixes::new(
+            "the extension branch's blocked-force trend is the contraction trend times the \
+             factor that gives this maximum hysteresis",
+            vec![
+                PresetKey::new(b, "extension.kappa_f.trend"),
+                PresetKey::new(b, "contraction.kappa_f.trend"),
+            ],
+        ))
+    };
+    let latex_level = |what: &str| {
+        Kind::calibrated(
+            format!(
+                "latex's blocked-force level and free-strain slope were chosen so that the \
+                 hydraulic cycle at 5.2 bar is over 60 % and the pneumatic about 27 % \
+                 efficient{what}"
+            ),
+            &[
+                ("latex", "contraction.kappa_f.trend"),
+                ("latex", "contraction.kappa_eps.trend"),
+            ],
+        )
+    };
+    let mut rows = vec![
+        Row::new(
+            "ch1.ideal_max_strain",
+            "ideal maximum strain (Eq 1.14), alpha0 = 28.7 deg",
+            "sec 1.5.1, Fig 1.12 (b)",
+            Stated::Plain(34.0),
+            "%",
+        )
+        .value(100.0 * n.max_strain)
+        .digits(1)
+        .kind(alpha0),
+    ];
+    // per bladder: (preset, label, pressure for 20 % free strain bar, maximum hysteresis
+    // % FSO, Fig 1.10 panel)
+    let bladders = [
+        ("latex", "latex", 2.9, 7.0, "(a)"),
+        ("viton", "Viton", 5.3, 9.9, "(c)"),
+        ("ldpe", "LDPE", 0.2, 11.0, "(b)"),
+    ];
+    for (k, (id, label, p, _, _)) in bladders.iter().enumerate() {
+        rows.push(
+            Row::new(
+                format!("ch1.free_strain_20pct_pressure.{id}"),
+                format!("pressure for 20 % free strain, {label}"),
+                "sec 1.4.2, Fig 1.8 (a)",
+                Stated::Plain(*p),
+                "bar",
+            )
+            .value(n.p20[k])
+            .kind(free(id, &format!("{p}"))),
+        );
+    }
+    rows.extend(vec![
+        Row::new(
+            "ch1.blocked_force_vs_latex.ldpe",
+            "blocked force LDPE vs latex (mean 0.34-6.9 bar)",
+            "sec 1.4.2, Fig 1.8 (b)",
+            Stated::Plain(28.0),
+            "%",
+        )
+        .value(100.0 * n.blocked_vs_latex[0])
+        .digits(1)
+        .kind(blocked("ldpe", "+28 %")),
+        Row::new(
+            "ch1.blocked_force_vs_latex.viton",
+            "blocked force Viton vs latex (mean 0.34-6.9 bar)",
+            "sec 1.4.2, Fig 1.8 (b)",
+            Stated::Plain(-13.0),
+            "%",
+        )
+        .value(100.0 * n.blocked_vs_latex[1])
+        .digits(1)
+        .kind(blocked("viton", "-13 %")),
+    ]);
+    for (k, (id, label, _, h, panel)) in bladders.iter().enumerate() {
+        rows.push(
+            Row::new(
+                format!("ch1.max_hysteresis_5_2bar.{id}"),
+                format!("max hysteresis at 5.2 bar, {label}"),
+                format!("sec 1.4.2, Fig 1.10 {panel}"),
+                Stated::Plain(*h),
+                "% FSO",
+            )
+            .value(100.0 * n.hysteresis[k])
+            .digits(1)
+            .kind(hyst(id)),
+        );
+    }
+    rows.extend(vec![
+        Row::new(
+            "ch1.latex.hydraulic_cycle_efficiency_5_2bar",
+            "latex hydraulic cycle efficiency, 5.2 bar",
+            "sec 1.6, Fig 1.3 (c)",
+            Stated::Above(60.0),
+            "%",
+        )
+        .value(100.0 * n.latex_cycle.0)
+        .digits(1)
+        .kind(latex_level("")),
+        Row::new(
+            "ch1.latex.pneumatic_cycle_efficiency_5_2bar",
+            "latex pneumatic cycle efficiency, 5.2 bar",
+            "Abstract, Conclusions, Fig 1.5 (c)",
+            Stated::Plain(27.0),
+            "%",
+        )
+        .value(100.0 * n.latex_cycle.1)
+        .digits(1)
+        .kind(latex_level("")),
+        Row::new(
+            "ch1.latex.hydraulic_over_pneumatic_5_2bar",
+            "hydraulic / pneumatic efficiency, latex, 5.2 bar",
+            "sec 1.3.2",
+            Stated::Above(2.0),
+            "",
+        )
+        .value(n.latex_cycle.0 / n.latex_cycle.1)
+        .kind(latex_level(" (this row is the ratio of the two)")),
+        Row::new(
+            "ch1.latex.limited_stroke_efficiency_5_2bar",
+            "latex hydraulic efficiency over the best stroke from full length, 5.2 bar",
+            "sec 1.6, Fig 1.3 (h)",
+            Stated::Above(80.0),
+            "%",
+        )
+        .value(100.0 * n.latex_limited_stroke)
+        .digits(1),
+        Row::new(
+            "ch1.ldpe.model_efficiency_6_9bar",
+            "LDPE model efficiency (Eq 1.20) where it levels off, 6.9 bar",
+            "sec 1.5.2, Fig 1.15",
+            Stated::About(80.0),
+            "%",
+        )
+        .value(100.0 * n.ldpe_model_6_9)
+        .digits(1)
+        .kind(Kind::calibrated(
+            "LDPE's slack volume V_P (Eq 1.12) was chosen so that Eq 1.20 levels off near 80 %",
+            &[("ldpe", "slack_volume")],
+        )),
+        Row::new(
+            "ch1.ldpe.hydraulic_cycle_efficiency_5_2bar",
+            "LDPE hydraulic cycle efficiency, 5.2 bar",
+            "Abstract (\"to 80 %\"), sec 1.6, Fig 1.9 (c)",
+            Stated::Plain(80.0),
+            "%",
+        )
+        .value(100.0 * n.ldpe_cycle)
+        .digits(1),
+    ]);
+    rows
 }

@@ -2,38 +2,19 @@
 //! models crate (Fig 2.4, 2.5, 2.10, the model curve of Fig 2.16); the arm lifts of sec
 //! 2.6.1 through the testbed's `ch2_lift_*` scenarios (Fig 2.15, 2.16, Table 2.2).
 
-use crate::band::{Row, Stated};
 use crate::error::Result;
 use crate::runs::{Run, find};
-use crate::section::{Section, yes_no};
+use crate::section::{Claim, Section, yes_no};
 use hydromuscle_models::physics::calibration::silicone_bundle_force;
 use hydromuscle_models::physics::force::ForceBranch;
-use hydromuscle_models::studies::operating_efficiency::{
-    average_operating_efficiency, levels_for_average_efficiency,
-};
+use hydromuscle_models::studies::operating_efficiency::average_operating_efficiency;
 use hydromuscle_models::studies::recruitment_efficiency::{Actuation, RecruitmentStudy};
 use hydromuscle_models::studies::recruitment_statics::{RecruitmentLevelStatics, RigLever};
 use hydromuscle_models::units::{deg, psi};
 use hydromuscle_testbed::plot::{Figure, Legend, Panel, Series};
 use std::path::Path;
 
-/// The five loads of sec 2.6.1, kg, as the scenario names spell them.
-pub const LOADS: [(&str, f64); 5] = [
-    ("0.00", 0.0),
-    ("2.27", 2.27),
-    ("4.54", 4.54),
-    ("6.80", 6.80),
-    ("9.07", 9.07),
-];
-
-/// Table 2.2: share of the cycle in RL1, RL2, RL3 per load, %.
-pub const TABLE_2_2: [[f64; 3]; 5] = [
-    [100.0, 0.0, 0.0],
-    [100.0, 0.0, 0.0],
-    [27.0, 73.0, 0.0],
-    [0.0, 57.0, 43.0],
-    [0.0, 34.0, 66.0],
-];
+pub use crate::chapter2_rows::{LOADS, TABLE_2_2};
 
 /// Scenario names of the lifts.
 pub fn lift_scenarios() -> Vec<String> {
@@ -46,21 +27,48 @@ pub fn lift_scenarios() -> Vec<String> {
 /// The qualitative claims of chapter 2 the tests assert.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Chapter2Claims {
-    /// (load kg, SEM efficiency, VR efficiency) of each lift run.
-    pub lifts: Vec<(f64, f64, f64)>,
+    /// (load kg, SEM efficiency, VR efficiency) of each lift run; `None` where the run
+    /// reports no efficiency.
+    pub lifts: Vec<(f64, Option<f64>, Option<f64>)>,
 }
 
 impl Chapter2Claims {
-    /// Whether VR's efficiency exceeds SEM's at every load below the top one.
+    /// Whether VR's efficiency exceeds SEM's at every load below the top one (a load
+    /// without both efficiencies fails it).
     pub fn vr_beats_sem_below_top(&self) -> bool {
         let n = self.lifts.len();
-        n > 1 && self.lifts[..n - 1].iter().all(|(_, s, v)| v > s)
+        n > 1
+            && self.lifts[..n - 1]
+                .iter()
+                .all(|(_, s, v)| matches!((s, v), (Some(s), Some(v)) if v > s))
+    }
+
+    /// The claims as report rows of the claims table.
+    pub fn claims(&self) -> Vec<Claim> {
+        vec![Claim::new(
+            "claim.ch2.vr_beats_sem_below_top",
+            "VR beats SEM at every load below the top one (ch 2)",
+            self.vr_beats_sem_below_top(),
+        )]
     }
 }
 
-/// The lift's efficiency (Eq 2.16 over the measured cycles), 0 when it reports none.
-fn efficiency(r: &Run) -> f64 {
-    r.summary.efficiency.unwrap_or(0.0)
+/// The lift's efficiency (Eq 2.16 over the measured cycles); `None` when the run
+/// reports none (never zero: a missing value counts as outside, issue 11).
+fn efficiency(r: &Run) -> Option<f64> {
+    r.summary.efficiency
+}
+
+/// Mean of `v`, `None` when any is missing or `v` is empty.
+fn mean(v: impl IntoIterator<Item = Option<f64>>) -> Option<f64> {
+    let v: Option<Vec<f64>> = v.into_iter().collect();
+    v.filter(|v| !v.is_empty())
+        .map(|v| v.iter().sum::<f64>() / v.len() as f64)
+}
+
+/// "12.3 %" or "-" for a missing fraction.
+fn pct_text(v: Option<f64>) -> String {
+    v.map_or("-".into(), |v| format!("{:.0} %", 100.0 * v))
 }
 
 /// Runs chapter 2's models and reads the lift runs; writes figures into `figures`.
@@ -252,10 +260,13 @@ pub fn chapter2(figures: &Path, runs: &[Run]) -> Result<(Section, Chapter2Claims
         let sem = find(runs, &format!("ch2_lift_{l}kg_sem"))?;
         let vr = find(runs, &format!("ch2_lift_{l}kg_vr"))?;
         lifts.push((m, efficiency(sem), efficiency(vr)));
-        levels.push(vr.summary.time_in_level_percent.clone().unwrap_or_default());
+        levels.push(vr.summary.time_in_level_percent.clone());
     }
-    let pct = |v: &[(f64, f64, f64)], k: usize| -> Vec<(f64, f64)> {
-        v.iter().map(|x| (x.0, 100.0 * [x.1, x.2][k])).collect()
+    let pct = |k: usize| -> Vec<(f64, f64)> {
+        lifts
+            .iter()
+            .filter_map(|x| [x.1, x.2][k].map(|e| (x.0, 100.0 * e)))
+            .collect()
     };
     let model_pts = |k: usize| -> Vec<(f64, f64)> {
         model
@@ -269,52 +280,51 @@ pub fn chapter2(figures: &Path, runs: &[Run]) -> Result<(Section, Chapter2Claims
     )
     .panel(
         Panel::new("efficiency (%)")
-            .series(Series::points("SEM, testbed", pct(&lifts, 0)).color(0))
-            .series(Series::points("VR, testbed", pct(&lifts, 1)).color(1))
+            .series(Series::points("SEM, testbed", pct(0)).color(0))
+            .series(Series::points("VR, testbed", pct(1)).color(1))
             .series(Series::dashed("SEM, model (Eq 2.21/2.18)", model_pts(0)).color(0))
             .series(Series::dashed("VR, model (Eq 2.21/2.18)", model_pts(1)).color(1))
             .legend(Legend::LowerRight),
     )
     .save_png(&figures.join("fig2_16_efficiency.png"))?;
     let claims = Chapter2Claims { lifts };
-    let avg = |k: usize| {
-        100.0 * claims.lifts.iter().map(|x| [x.1, x.2][k]).sum::<f64>() / claims.lifts.len() as f64
-    };
+    let avg = |k: usize| mean(claims.lifts.iter().map(|x| [x.1, x.2][k]));
     let per_load = claims
         .lifts
         .iter()
-        .map(|(m, s, v)| format!("{m:.2} kg: SEM {:.0} %, VR {:.0} %", 100.0 * s, 100.0 * v))
+        .map(|(m, s, v)| format!("{m:.2} kg: SEM {}, VR {}", pct_text(*s), pct_text(*v)))
         .collect::<Vec<_>>()
         .join("; ");
-    let model_avg = |k: usize| {
-        let v: Vec<f64> = model
-            .iter()
-            .map(|(_, vr, sem)| [*sem, *vr][k].unwrap_or(0.0))
-            .collect();
-        100.0 * v.iter().sum::<f64>() / v.len().max(1) as f64
+    let model_avg = |k: usize| mean(model.iter().map(|(_, vr, sem)| [*sem, *vr][k]));
+    let compare = |ours: Option<f64>, theirs: Option<f64>| match (ours, theirs) {
+        (Some(o), Some(t)) if o > t => "above",
+        (Some(_), Some(_)) => "below",
+        _ => "(not comparable)",
     };
-    let compare = |ours: f64, theirs: f64| if ours > theirs { "above" } else { "below" };
+    let gain = match (avg(1), avg(0)) {
+        (Some(v), Some(s)) => format!("{:+.0} points", 100.0 * (v - s)),
+        _ => "not available (a lift reports no efficiency)".into(),
+    };
     s.figure(
         "fig2_16_efficiency.png",
         "Fig 2.16: efficiency vs load, SEM and variable recruitment",
         format!(
             "Testbed lifts (Eq 2.16 with Eq 2.19/2.20 integrated over the measured cycles): \
              {per_load}. VR beats SEM at every load below the top one (thesis: yes) — {}. \
-             Averages over the five loads: SEM {:.0} %, VR {:.0} % (thesis, measured: 39 %, \
-             57 %; the quasi-static model of Eq 2.21/2.18: SEM {:.0} %, VR {:.0} %, so the \
+             Averages over the five loads: SEM {}, VR {} (thesis, measured: 39 %, \
+             57 %; the quasi-static model of Eq 2.21/2.18: SEM {}, VR {}, so the \
              runs lie {} the model for SEM and {} it for VR). The thesis's measured VR gain \
-             (+18 points) is close to its Eq 2.6 prediction (+19.4); ours is {:+.0} points. \
+             (+18 points) is close to its Eq 2.6 prediction (+19.4); ours is {gain}. \
              Where VR falls short, the recruitment level chatters between levels inside a \
              cycle (Table 2.2 rows: time spent in levels the thesis never enters), and each \
              upshift fills a buckled unit from the supply at full throttling loss.",
             yes_no(claims.vr_beats_sem_below_top()),
-            avg(0),
-            avg(1),
-            model_avg(0),
-            model_avg(1),
+            pct_text(avg(0)),
+            pct_text(avg(1)),
+            pct_text(model_avg(0)),
+            pct_text(model_avg(1)),
             compare(avg(0), model_avg(0)),
             compare(avg(1), model_avg(1)),
-            avg(1) - avg(0)
         ),
     );
 
@@ -331,108 +341,30 @@ pub fn chapter2(figures: &Path, runs: &[Run]) -> Result<(Section, Chapter2Claims
                 format!("runs/{name}/tracking.png"),
                 format!("Fig 2.15: {name}, arm angle vs reference and recruitment level"),
                 format!(
-                    "RMS tracking error {:.2} deg, phase lag {} at 1/4 Hz; the thesis's SEM \
+                    "RMS tracking error {}, phase lag {} at 1/4 Hz; the thesis's SEM \
                      at 4.54 kg lags by about 59 deg. After an upshift the newly recruited \
                      unit is buckled and must fill before it pulls (sec 2.6.1), so the arm \
                      falls behind the reference right after each shift.",
-                    r.summary.rms_tracking_error_deg.unwrap_or(f64::NAN),
+                    r.summary
+                        .rms_tracking_error_deg
+                        .map_or("-".into(), |e| format!("{e:.2} deg")),
                     lag.map_or("-".into(), |l| format!("{l:.1} deg"))
                 ),
             );
         }
     }
 
-    // rows
     let sem454 = find(runs, "ch2_lift_4.54kg_sem")?;
-    s.rows.push(
-        Row::new(
-            "Eq 2.6, n = 1",
-            "Fig 2.4",
-            Stated::Plain(50.0),
-            "%",
-            Some(100.0 * average_operating_efficiency(1)?),
-        )
-        .digits(1),
-    );
-    s.rows.push(
-        Row::new(
-            "Eq 2.6, n = 3",
-            "Fig 2.4, sec 2.7",
-            Stated::Plain(69.4),
-            "%",
-            Some(100.0 * average_operating_efficiency(3)?),
-        )
-        .digits(1),
-    );
-    s.rows.push(
-        Row::new(
-            "levels for 95 % (Eq 2.6)",
-            "sec 2.3",
-            Stated::Plain(44.0),
-            "",
-            Some(levels_for_average_efficiency(0.95)? as f64),
-        )
-        .digits(0),
-    );
-    s.rows.push(
-        Row::new(
-            "average lift efficiency, SEM",
-            "Fig 2.16, sec 2.7",
-            Stated::Plain(39.0),
-            "%",
-            Some(avg(0)),
-        )
-        .digits(1),
-    );
-    s.rows.push(
-        Row::new(
-            "average lift efficiency, VR",
-            "Fig 2.16, sec 2.7",
-            Stated::Plain(57.0),
-            "%",
-            Some(avg(1)),
-        )
-        .digits(1),
-    );
-    s.rows.push(
-        Row::new(
-            "VR - SEM average efficiency",
-            "sec 2.7",
-            Stated::Plain(18.0),
-            "points",
-            Some(avg(1) - avg(0)),
-        )
-        .digits(1),
-    );
-    s.rows.push(
-        Row::new(
-            "SEM phase lag, 4.54 kg, 1/4 Hz",
-            "Fig 2.15 (a)",
-            Stated::About(59.0),
-            "deg",
-            sem454
-                .summary
-                .sine_response
-                .as_ref()
-                .map(|x| x.phase_lag_deg),
-        )
-        .digits(1),
-    );
-    for (i, ((l, _), t)) in LOADS.iter().zip(TABLE_2_2).enumerate() {
-        for (k, thesis) in t.iter().enumerate() {
-            // time_in_level_percent is indexed by level (index 0: level 0, unused)
-            let ours = levels[i].get(k + 1).copied().or(Some(0.0));
-            s.rows.push(
-                Row::new(
-                    format!("time in RL{}, {l} kg", k + 1),
-                    "Table 2.2",
-                    Stated::Plain(*thesis),
-                    "%",
-                    ours,
-                )
-                .digits(1),
-            );
-        }
-    }
+    let sem_lag = sem454
+        .summary
+        .sine_response
+        .as_ref()
+        .map(|x| x.phase_lag_deg);
+    s.rows = crate::chapter2_rows::rows(&crate::chapter2_rows::Chapter2Numbers {
+        lifts: &claims.lifts,
+        model: &model,
+        levels: &levels,
+        sem_lag_4_54: sem_lag,
+    })?;
     Ok((s, claims))
 }

@@ -5,10 +5,11 @@
 
 use crate::band::{Row, Stated};
 use crate::error::Result;
+use crate::ledger::Kind;
 use crate::runs::{Run, find};
-use crate::section::{Section, yes_no};
+use crate::section::{Claim, Section, yes_no};
 use hydromuscle_signal::step::{Step, StepMetrics};
-use hydromuscle_signal::{Trace, bandwidth_3db};
+use hydromuscle_signal::{DisturbanceMetrics, Trace, bandwidth_3db};
 use hydromuscle_testbed::plot::{Figure, Panel, Series};
 use std::path::Path;
 
@@ -66,6 +67,8 @@ pub struct Chapter3Claims {
     pub bandwidth: [f64; 3],
     /// Step metrics per controller.
     pub step: [Option<StepMetrics>; 3],
+    /// Response to the load step during a hold per controller (angle in rad).
+    pub disturbance: Vec<DisturbanceMetrics>,
 }
 
 impl Chapter3Claims {
@@ -107,10 +110,48 @@ impl Chapter3Claims {
         };
         t(2).is_finite() && t(2) < t(0) && t(2) < t(1)
     }
+
+    /// PI-P+FF rejects the load step during a hold best (smaller peak deviation and
+    /// integral absolute error than PI and PI+FF).
+    pub fn pipff_rejects_load_step_best(&self) -> bool {
+        crate::disturbance::cascade_rejects_best(&self.disturbance)
+    }
+
+    /// The claims as report rows of the claims table.
+    pub fn claims(&self) -> Vec<Claim> {
+        vec![
+            Claim::new(
+                "claim.ch3.pi_has_largest_lag",
+                "PI has the largest phase lag (ch 3)",
+                self.pi_has_largest_lag(),
+            ),
+            Claim::new(
+                "claim.ch3.pi_has_lowest_bandwidth",
+                "PI has the lowest bandwidth (ch 3)",
+                self.pi_has_lowest_bandwidth(),
+            ),
+            Claim::new(
+                "claim.ch3.feedforward_removes_most_lag",
+                "feedforward removes most of the lag (ch 3)",
+                self.feedforward_removes_most_lag(),
+            ),
+            Claim::new(
+                "claim.ch3.pipff_settles_fastest",
+                "PI-P+FF settles fastest (ch 3)",
+                self.pipff_settles_fastest(),
+            ),
+            Claim::new(
+                "claim.ch3.pipff_rejects_load_step_best",
+                "PI-P+FF rejects a load step best (ch 3, Table 3.2: good vs fair)",
+                self.pipff_rejects_load_step_best(),
+            ),
+        ]
+    }
 }
 
-/// Reads chapter 3's runs (sines at `sine_eighths` x 1/8 Hz, the three steps) and writes
-/// its figures into `figures`.
+/// Reads chapter 3's runs (sines at `sine_eighths` x 1/8 Hz, the three steps), runs the
+/// load step during a hold on the models' closed loop, and writes the figures into
+/// `figures`.
 pub fn chapter3(
     figures: &Path,
     runs: &[Run],
@@ -213,6 +254,11 @@ pub fn chapter3(
     fig.save_png(&figures.join("fig3_12_step.png"))?;
 
     // Fig 3.13: pressure ratio and valve commands at 1 Hz
+    let mut max_command: [std::result::Result<f64, String>; 3] = [
+        Err("no 1 Hz run".into()),
+        Err("no 1 Hz run".into()),
+        Err("no 1 Hz run".into()),
+    ];
     if sine_eighths.contains(&8) {
         let mut ratio = Panel::new("P_1 / P_S");
         let mut cmd = Panel::new("valve command (V)");
@@ -235,6 +281,15 @@ pub fn chapter3(
                     .color(c),
                 );
             }
+            max_command[c] = match ts.column("unit1_valve_command_V") {
+                None => Err("the run records no valve command".into()),
+                Some(v) => Ok(t
+                    .iter()
+                    .zip(v)
+                    .filter(|(x, _)| **x >= r.scenario.measure_from)
+                    .map(|(_, v)| v.abs())
+                    .fold(0.0, f64::max)),
+            };
             if let Some(v) = ts.column("unit1_valve_command_V") {
                 cmd = cmd.series(
                     Series::line(
@@ -259,22 +314,14 @@ pub fn chapter3(
         }
     }
 
+    // Table 3.2's disturbance rejection: a load step during a hold (models' closed loop)
+    let load_steps = crate::disturbance::load_step_runs()?;
+    crate::disturbance::figure(figures, &load_steps)?;
     let claims = Chapter3Claims {
         bode,
         bandwidth: bw,
         step,
-    };
-    let lag_at = |c: usize, f: f64| {
-        claims.bode[c]
-            .iter()
-            .find(|x| (x.0 - f).abs() < 1e-9)
-            .map(|x| x.2)
-    };
-    let mag_at = |c: usize, f: f64| {
-        claims.bode[c]
-            .iter()
-            .find(|x| (x.0 - f).abs() < 1e-9)
-            .map(|x| x.1)
+        disturbance: load_steps.iter().map(|r| r.metrics).collect(),
     };
     s.figure(
         "fig3_11_bode.png",
@@ -327,93 +374,151 @@ pub fn chapter3(
         );
     }
 
-    // rows
+    let cascade_softer = claims.disturbance.len() == 3
+        && claims.disturbance[2].peak_deviation.abs() > claims.disturbance[0].peak_deviation.abs();
+    s.figure(
+        "table3_2_disturbance.png",
+        "Table 3.2 disturbance rejection: a +2.27 kg load step while holding 0 deg (models' closed loop, hardware gain set)",
+        format!(
+            "{}. PI-P+FF rejects the step best (thesis: good vs fair, fair) — {}. PI and \
+             PI+FF share their gains and the feedforward is zero during a hold, so they \
+             respond alike, as sec 3.6 says. The held arm barely moves: with the valve \
+             near null the trapped oil is a stiff spring, and the integral restores the \
+             angle.{} (The thesis does not say which disturbance it judged; a cascade \
+             classically rejects disturbances inside its inner loop, such as supply \
+             pressure, which this experiment does not apply.)",
+            crate::disturbance::describe(&load_steps),
+            yes_no(claims.pipff_rejects_load_step_best()),
+            if cascade_softer {
+                " The cascade deviates more: its inner loop holds the pressure at the outer \
+                 loop's reference, so when the load raises the muscle pressure it bleeds \
+                 oil first, and against a load step the pressure loop softens the arm."
+            } else {
+                ""
+            }
+        ),
+    );
+
+    s.rows = rows(&claims, &max_command, sine_eighths)?;
+    Ok((s, claims))
+}
+
+/// Chapter 3's rows: the Bode and RMS numbers of sec 3.5, Table 3.2, Fig 3.13's command
+/// bound, the disturbance ratios, the rig's 578 N and the Fig 3.6 braid angle.
+fn rows(
+    claims: &Chapter3Claims,
+    max_command: &[std::result::Result<f64, String>; 3],
+    sine_eighths: &[usize],
+) -> Result<Vec<Row>> {
+    let at = |c: usize, f: f64| claims.bode[c].iter().find(|x| (x.0 - f).abs() < 1e-9);
+    let lag_at = |c: usize, f: f64| at(c, f).map(|x| x.2);
+    let mag_at = |c: usize, f: f64| at(c, f).map(|x| x.1);
+    let no_sine = |f: &str| format!("no sine fit at {f} (run missing or not a sine)");
     let rms_max = claims.bode[0].iter().map(|x| x.3).fold(f64::NAN, f64::max);
     let median = |c: usize| {
         let mut v: Vec<f64> = claims.bode[c].iter().map(|x| x.3).collect();
         v.sort_by(f64::total_cmp);
         (!v.is_empty()).then(|| v[v.len() / 2])
     };
-    s.rows.push(
+    let tested = format!(
+        "{} of 1/8..1 Hz",
+        sine_eighths
+            .iter()
+            .map(|k| format!("{k}/8"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    let bw = claims.bandwidth;
+    let mut rows = vec![
         Row::new(
+            "ch3.pi.phase_lag_0.25hz",
             "PI phase lag at 1/4 Hz",
-            "Fig 3.8 (a)",
+            "sec 3.5.1, Fig 3.8 (a)",
             Stated::About(67.0),
             "deg",
-            lag_at(0, 0.25),
         )
+        .maybe(lag_at(0, 0.25), no_sine("1/4 Hz"))
         .digits(1),
-    );
-    s.rows.push(
         Row::new(
-            "PI amplitude at 1 Hz (the fitted point of the hardware gain set, as a ratio)",
-            "Fig 3.8 (b)",
-            Stated::About(28.0),
-            "%",
-            mag_at(0, 1.0).map(|m| 100.0 * 10f64.powf(m / 20.0)),
-        )
-        .digits(1),
-    );
-    s.rows.push(
-        Row::new(
-            "PI magnitude at 1 Hz (fitted: identifies the hardware gain set)",
-            "Fig 3.11",
+            "ch3.pi.magnitude_1hz",
+            "PI magnitude at 1 Hz (about 28 % of the reference amplitude, sec 3.5.1)",
+            "sec 3.5.1-3.5.2, Fig 3.8 (b), 3.11",
             Stated::About(-11.0),
             "dB",
-            mag_at(0, 1.0),
         )
-        .digits(1),
-    );
-    s.rows.push(Row::new(
-        "PI -3 dB bandwidth",
-        "Fig 3.11, Table 3.2",
-        Stated::About(0.375),
-        "Hz",
-        Some(bw[0]),
-    ));
-    s.rows.push(Row::new(
-        "PI+FF -3 dB bandwidth",
-        "Table 3.2",
-        Stated::Above(1.0),
-        "Hz",
-        Some(bw[1]),
-    ));
-    s.rows.push(Row::new(
-        "PI-P+FF -3 dB bandwidth",
-        "Table 3.2",
-        Stated::Above(1.0),
-        "Hz",
-        Some(bw[2]),
-    ));
-    s.rows.push(Row::new(
-        "PI largest RMS error over 1/8..1 Hz",
-        "Fig 3.11",
-        Stated::Above(4.0),
-        "deg",
-        rms_max.is_finite().then_some(rms_max),
-    ));
-    s.rows.push(Row::new(
-        "PI+FF median RMS error",
-        "Fig 3.11",
-        Stated::Below(1.0),
-        "deg",
-        median(1),
-    ));
-    s.rows.push(Row::new(
-        "PI-P+FF median RMS error",
-        "Fig 3.11",
-        Stated::Below(1.0),
-        "deg",
-        median(2),
-    ));
-    let names = [
-        "rise time (0 -> 100 %)",
-        "delay time",
-        "settling time (5 %)",
-        "max overshoot",
+        .maybe(mag_at(0, 1.0), no_sine("1 Hz"))
+        .digits(1)
+        .kind(Kind::fitted(
+            "the hardware gain set's one ratio r = Ku_hw / Ku_sim was identified from this \
+             point (bisection on the models' chapter 3 PI loop, -11 dB at 1 Hz)",
+            &[("hardware_gains", "ratio")],
+        )),
+        Row::new(
+            "ch3.pi.bandwidth",
+            "PI -3 dB bandwidth",
+            "sec 3.5.2, Table 3.2",
+            Stated::About(0.375),
+            "Hz",
+        )
+        .value(bw[0]),
+        Row::new(
+            "ch3.piff.bandwidth",
+            "PI+FF -3 dB bandwidth",
+            "Table 3.2",
+            Stated::Above(1.0),
+            "Hz",
+        )
+        .value(bw[1]),
+        Row::new(
+            "ch3.pipff.bandwidth",
+            "PI-P+FF -3 dB bandwidth",
+            "Table 3.2",
+            Stated::Above(1.0),
+            "Hz",
+        )
+        .value(bw[2]),
+        Row::new(
+            "ch3.pi.rms_error_max",
+            format!("PI largest RMS error over {tested}"),
+            "sec 3.5.2, Fig 3.11 (b)",
+            Stated::Above(4.0),
+            "deg",
+        )
+        .maybe(rms_max.is_finite().then_some(rms_max), "no PI sine run"),
+        Row::new(
+            "ch3.piff.rms_error_median",
+            format!("PI+FF median RMS error over {tested}"),
+            "sec 3.5.2, Fig 3.11 (b)",
+            Stated::Below(1.0),
+            "deg",
+        )
+        .maybe(median(1), "no PI+FF sine run"),
+        Row::new(
+            "ch3.pipff.rms_error_median",
+            format!("PI-P+FF median RMS error over {tested}"),
+            "sec 3.5.2, Fig 3.11 (b)",
+            Stated::Below(1.0),
+            "deg",
+        )
+        .maybe(median(2), "no PI-P+FF sine run"),
     ];
-    let units = ["s", "s", "s", "%"];
-    for (c, (_, name)) in CONTROLLERS.iter().enumerate() {
+    let names = [
+        (
+            "rise",
+            "rise time (0 -> 100 %)",
+            "s",
+            "never reaches the target",
+        ),
+        ("delay", "delay time", "s", "never reaches 50 % of the step"),
+        (
+            "settling",
+            "settling time (5 %)",
+            "s",
+            "not settled within 5 % by the end of the run",
+        ),
+        ("overshoot", "max overshoot", "%", ""),
+    ];
+    for (c, (suffix, name)) in CONTROLLERS.iter().enumerate() {
         let m = claims.step[c];
         let ours = [
             m.and_then(|m| m.rise_time),
@@ -421,18 +526,48 @@ pub fn chapter3(
             m.and_then(|m| m.settling_time),
             m.map(|m| m.overshoot_percent),
         ];
-        for k in 0..4 {
-            s.rows.push(Row::new(
-                format!("{name} {}", names[k]),
-                "Table 3.2",
-                Stated::Plain(TABLE_3_2[c][k]),
-                units[k],
-                ours[k],
-            ));
+        for (k, (id, what, unit, why)) in names.iter().enumerate() {
+            let why = if m.is_none() {
+                "the run's reference does not step"
+            } else {
+                why
+            };
+            rows.push(
+                Row::new(
+                    format!("ch3.table_3_2.{suffix}.{id}"),
+                    format!("{name} {what}"),
+                    "Table 3.2",
+                    Stated::Plain(TABLE_3_2[c][k]),
+                    *unit,
+                )
+                .maybe(ours[k], why),
+            );
         }
     }
-    s.rows.push(crate::identification::braid_angle_row()?);
-    Ok((s, claims))
+    for (c, (suffix, name)) in CONTROLLERS.iter().enumerate() {
+        rows.push(
+            Row::new(
+                format!("ch3.fig3_13.{suffix}.max_command_1hz"),
+                format!("{name} largest valve command, 1 Hz sine"),
+                "sec 3.6, Fig 3.13 (b)",
+                Stated::Below(1.5),
+                "V",
+            )
+            .maybe(
+                max_command[c].clone().ok(),
+                max_command[c].clone().err().unwrap_or_default(),
+            ),
+        );
+    }
+    rows.extend(crate::disturbance::rows(&claims.disturbance));
+    rows.push(crate::chapter2_rows::static_tension_row(
+        "ch3.rig.static_tension_4.54kg",
+        4.54,
+        578.0,
+        "sec 3.2",
+    )?);
+    rows.push(crate::identification::braid_angle_row()?);
+    Ok(rows)
 }
 
 #[cfg(test)]

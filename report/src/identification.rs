@@ -8,6 +8,7 @@
 
 use crate::band::{Row, Stated};
 use crate::error::Result;
+use crate::ledger::Kind;
 use hydromuscle_models::control::ControllerKind;
 use hydromuscle_models::reference::{ReferenceParams, SineReference};
 use hydromuscle_models::studies::identification::{BraidAngleEstimate, braid_angle_from_arm_angle};
@@ -64,13 +65,20 @@ pub fn braid_angle_from_lift() -> Result<BraidAngleEstimate> {
 pub fn braid_angle_row() -> Result<Row> {
     let e = braid_angle_from_lift()?;
     Ok(Row::new(
+        "ch3.fig3_6.braid_angle",
         "effective initial braid angle, least squares on volume vs arm angle (Eq 3.8)",
-        "Fig 3.6, sec 3.4.1",
+        "sec 3.4.1, Fig 3.6",
         Stated::Plain(29.7),
         "deg",
-        Some(e.alpha0.to_degrees()),
     )
-    .digits(2))
+    .value(e.alpha0.to_degrees())
+    .digits(2)
+    .kind(Kind::calibrated(
+        "the bundle preset's braid angle is the thesis's identified 29.7 deg; rerunning the \
+         identification on the simulated lift returns the preset's own value (an identity \
+         up to what the cylinder model leaves out)",
+        &[("silicone_bundle_force", "geometry.alpha0")],
+    )))
 }
 
 #[cfg(test)]

@@ -14,16 +14,19 @@ pub mod band;
 pub mod beyond;
 pub mod chapter1;
 pub mod chapter2;
+pub mod chapter2_rows;
 pub mod chapter3;
+pub mod disturbance;
 pub mod error;
 pub mod identification;
+pub mod ledger;
 pub mod runs;
 pub mod section;
 
 pub use error::{ReportError, Result};
 
 use band::Tally;
-use section::Section;
+use section::{Claim, Section};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -49,9 +52,10 @@ pub struct Options {
 pub const REDUCED_SINES: [usize; 4] = [2, 3, 4, 8];
 /// Sine frequencies of the full report: 1/8 .. 1 Hz (Fig 3.11).
 pub const FULL_SINES: [usize; 8] = [1, 2, 3, 4, 5, 6, 7, 8];
-/// Duration of the step runs in the full report, s: long enough after the step at 5.4 s
-/// to see the thesis's 7.5 s settling times (the shipped files stop at 10 s).
-pub const FULL_STEP_DURATION: f64 = 16.0;
+/// Duration of the step runs, s (both reports): long enough after the step at 5.4 s to
+/// see the thesis's 7.5 s settling times (the shipped files stop at 10 s, where a
+/// settling time over 4.6 s would read "not settled").
+pub const STEP_DURATION: f64 = 16.0;
 
 /// The report as generated.
 #[derive(Clone, Debug)]
@@ -115,9 +119,7 @@ pub fn generate(o: &Options) -> Result<Report> {
             )?);
         }
         let mut st = runs::load(&o.scenarios, &chapter3::step_name(c), &o.fmu_dir)?;
-        if !o.reduced {
-            st.duration = st.duration.max(FULL_STEP_DURATION);
-        }
+        st.duration = st.duration.max(STEP_DURATION);
         list.push(st);
     }
     for s in &mut list {
@@ -149,54 +151,98 @@ pub fn generate(o: &Options) -> Result<Report> {
         run_count,
         markdown_path: o.out.join("REPORT.md"),
     };
-    let md = report.markdown(o);
-    std::fs::write(&report.markdown_path, md).map_err(|source| ReportError::Io {
-        path: report.markdown_path.clone(),
-        source,
-    })?;
+    let md = report.markdown(o)?;
+    write(&report.markdown_path, &md)?;
+    write(&o.out.join(LEDGER_FILE), &report.ledger_text(o.reduced))?;
     Ok(report)
 }
 
+/// The ledger every report writes beside `REPORT.md`, in the expectation file's format
+/// ([`ledger::format`]): a reduced report's copy is the new `report/expected_rows.txt`.
+pub const LEDGER_FILE: &str = "ledger.txt";
+
+fn write(path: &Path, text: &str) -> Result<()> {
+    std::fs::write(path, text).map_err(|source| ReportError::Io {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
 impl Report {
-    /// The qualitative claims of the thesis with their verdicts, in the report's order.
-    pub fn claims(&self) -> Vec<(&'static str, bool)> {
-        let all = |v: &[(String, bool)]| !v.is_empty() && v.iter().all(|x| x.1);
-        vec![
-            (
-                "efficiency rises with pressure (ch 1, every bladder)",
-                all(&self.chapter1.efficiency_rises_with_pressure),
+    /// The qualitative claims of the thesis with their verdicts, in the report's order
+    /// (every claim is a prediction: no preset was chosen to make one hold).
+    pub fn claims(&self) -> Vec<Claim> {
+        let mut v = self.chapter1.claims();
+        v.extend(self.chapter2.claims());
+        v.extend(self.chapter3.claims());
+        v
+    }
+
+    /// Every row of every section, in order.
+    pub fn rows(&self) -> impl Iterator<Item = &band::Row> {
+        self.sections.iter().flat_map(|s| &s.rows)
+    }
+
+    /// The ledger: one entry per row and claim (id, kind, inside / holds).
+    pub fn ledger(&self) -> Vec<ledger::Entry> {
+        let mut v: Vec<ledger::Entry> = self
+            .rows()
+            .map(|r| ledger::Entry::new(r.id.clone(), r.kind.name(), r.inside()))
+            .collect();
+        v.extend(
+            self.claims()
+                .iter()
+                .map(|c| ledger::Entry::new(c.id, "predicted", c.holds)),
+        );
+        v
+    }
+
+    /// The ledger as the expectation file's text.
+    pub fn ledger_text(&self, reduced: bool) -> String {
+        ledger::format(
+            &format!(
+                "Which rows of the {} report are inside their band, and their kinds \
+                 (hydromuscle-report{}).\nThe reduced report's test compares against \
+                 report/expected_rows.txt: a row that leaves its band or changes kind \
+                 fails it.\nRecord rows that entered their band by editing that file, \
+                 or copy a reduced report's ledger.txt over it.",
+                if reduced { "reduced" } else { "full" },
+                if reduced { " --reduced" } else { "" }
             ),
-            (
-                "hydraulic beats pneumatic (ch 1, every bladder, wherever it does work)",
-                all(&self.chapter1.hydraulic_beats_pneumatic),
-            ),
-            (
-                "VR beats SEM at every load below the top one (ch 2)",
-                self.chapter2.vr_beats_sem_below_top(),
-            ),
-            (
-                "PI has the largest phase lag (ch 3)",
-                self.chapter3.pi_has_largest_lag(),
-            ),
-            (
-                "PI has the lowest bandwidth (ch 3)",
-                self.chapter3.pi_has_lowest_bandwidth(),
-            ),
-            (
-                "feedforward removes most of the lag (ch 3)",
-                self.chapter3.feedforward_removes_most_lag(),
-            ),
-            (
-                "PI-P+FF settles fastest (ch 3)",
-                self.chapter3.pipff_settles_fastest(),
-            ),
-        ]
+            &self.ledger(),
+        )
+    }
+
+    /// The calibrated and fitted rows with what they fix, as a Markdown table (preset
+    /// values read from the compiled-in presets; an error names a key that is gone).
+    fn calibration_table(&self) -> Result<String> {
+        let mut s = String::from(
+            "| id | quantity | kind | how the number fixes them | preset values it fixes \
+             (current) |\n|---|---|---|---|---|\n",
+        );
+        for r in self.rows() {
+            if let Some(f) = r.kind.fixes() {
+                let values = f.render().map_err(|e| {
+                    ReportError::invalid(format!("row {}", r.id), "its preset keys", e.to_string())
+                })?;
+                s.push_str(&format!(
+                    "| `{}` | {} | {} | {} | {} |\n",
+                    r.id,
+                    r.quantity,
+                    r.kind.name(),
+                    f.how,
+                    values
+                ));
+            }
+        }
+        Ok(s)
     }
 
     /// The whole report as Markdown.
-    pub fn markdown(&self, o: &Options) -> String {
-        let rows = self.sections.iter().flat_map(|s| &s.rows);
-        let tally = Tally::of(rows);
+    pub fn markdown(&self, o: &Options) -> Result<String> {
+        let tally = Tally::of(self.rows());
+        let claims = self.claims();
+        let held = claims.iter().filter(|c| c.holds).count();
         let mut s = String::from("# hydromuscle reproduction report\n\n");
         s.push_str(&format!(
             "{} report: {} scenario runs through `{}` ({} parallel jobs) in {:.1} s, \
@@ -210,20 +256,29 @@ impl Report {
             if o.reduced { " --reduced" } else { "" }
         ));
         s.push_str(
-            "## Band rule\n\n\
+            "## Band rule and kinds\n\n\
              Every number the thesis reports is a row: quantity, where it is reported, the \
              thesis's value, the acceptance band, ours, the difference (ours minus the \
-             thesis's value, or the bound), and whether ours is inside the band. The band \
-             follows the thesis's wording, one rule for all rows:\n\n\
+             thesis's value, or the bound), whether ours is inside the band, the row's kind \
+             and its id. The band follows the thesis's wording, one rule for all rows:\n\n\
              - a number stated plainly (table entries, averages): within +-10 % of it;\n\
-             - a number the thesis qualifies (\"approximately\", \"about\", \"~\", \"almost\"): \
-             within +-20 % of it;\n\
-             - a bound (\"> 60 %\", \"over 4 deg\", \"below 1 deg\", \"> 1 Hz\"): that side of \
-             it (a bandwidth of `inf` means no -3 dB crossing up to 1 Hz);\n\
+             - a number the thesis qualifies (\"approximately\", \"about\", \"~\", \
+             \"around\"): within +-20 % of it;\n\
+             - a bound (\"> 60 %\", \"over 4 deg\", \"below 1 deg\", \"> 1 Hz\", \
+             \"do not exceed 1.5 V\"): that side of it (a bandwidth of `inf` means no \
+             -3 dB crossing up to 1 Hz);\n\
              - a stated range: inside it.\n\n\
-             A zero stated plainly (Table 2.2) therefore needs exactly zero. Where the model \
-             misses a band, the row says **no** and the figure's paragraph says why; no value \
-             is tuned per row.\n\n",
+             A zero stated plainly (Table 2.2) therefore needs exactly zero. A value we do \
+             not produce (a run without an efficiency, a step that never settles) is never \
+             read as zero: the row says `missing` with the reason and counts as outside.\n\n\
+             Each row has a **kind**. `calibrated`: a preset value was chosen so that this \
+             number holds, or the number is an identity (of an input, or of a closed-form \
+             equation with no model parameter); such a row shows the calibration is in \
+             place and predicts nothing. `fitted`: one parameter was identified from this \
+             number (one row per fitted point). `predicted`: everything else. The \
+             calibrated and fitted rows and the preset values they fix are listed after \
+             the claims. Where a prediction misses its band, the row says **no** and the \
+             figure's paragraph says why.\n\n",
         );
         s.push_str(
             "## Plant and gains\n\n\
@@ -237,26 +292,39 @@ impl Report {
              (`examples/plant_sensitivity`). The scenarios therefore run the *hardware \
              ultimate-gain* set (`controller.gain_set` = 1, models `studies::rig_gains`, \
              preset `hardware_gains`): every Tyreus-Luyben loop from r Ku_sim with the \
-             simulated Pu, where r = Ku_hw / Ku_sim = 0.094 is one number identified from one \
-             thesis point (PI at 1 Hz: -11 dB, Fig 3.11). That row is marked as fitted; \
-             every other row is a prediction. With the simulated tuning (`controller.gain_set` \
+             simulated Pu, where r = Ku_hw / Ku_sim is one number identified from one \
+             thesis point (PI at 1 Hz: -11 dB, Fig 3.11): the `fitted` row \
+             `ch3.pi.magnitude_1hz`. With the simulated tuning (`controller.gain_set` \
              = 0) the loops are about ten times stiffer: PI lags 2 deg at 1/4 Hz and the \
              recruitment level chatters (~60 shifts per cycle at 4.54 kg; \
              `cargo run --release -p hydromuscle-models --example closed_loop_report` prints \
              both sets side by side).\n\n",
         );
-        s.push_str(&format!("**Summary:** {tally}.\n\n"));
-        s.push_str("| thesis claim | holds here |\n|---|---|\n");
-        for (c, ok) in self.claims() {
+        s.push_str(&format!(
+            "**Summary:** {tally}. {held} of {} qualitative claims hold (all \
+             predictions).\n\n",
+            claims.len()
+        ));
+        s.push_str("| thesis claim | kind | holds here | id |\n|---|---|---|---|\n");
+        for c in &claims {
             s.push_str(&format!(
-                "| {c} | {} |\n",
-                if ok { "yes" } else { "**no**" }
+                "| {} | predicted | {} | `{}` |\n",
+                c.text,
+                if c.holds { "yes" } else { "**no**" },
+                c.id
             ));
         }
+        s.push_str("\n## Calibrated and fitted rows\n\n");
+        s.push_str(
+            "These rows reproduce numbers the presets were chosen or identified to meet; \
+             they are not counted as predictions. Each names the preset values it fixes, \
+             with their values as compiled into this build.\n\n",
+        );
+        s.push_str(&self.calibration_table()?);
         s.push('\n');
         for sec in &self.sections {
             s.push_str(&sec.markdown());
         }
-        s
+        Ok(s)
     }
 }

@@ -1,7 +1,7 @@
 //! `hydromuscle-report`: reruns the thesis's experiments and writes `REPORT.md`.
 
 use clap::Parser;
-use hydromuscle_report::{Options, generate};
+use hydromuscle_report::{Options, generate, ledger};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -45,17 +45,38 @@ fn main() -> ExitCode {
     };
     match generate(&o) {
         Ok(r) => {
-            let rows = r.sections.iter().flat_map(|s| &s.rows);
             println!(
                 "{}: {} runs in {:.1} s, {:.1} s in all; {}",
                 r.markdown_path.display(),
                 r.run_count,
                 r.runs_wall,
                 r.total_wall,
-                hydromuscle_report::band::Tally::of(rows)
+                hydromuscle_report::band::Tally::of(r.rows())
             );
-            for (c, ok) in r.claims() {
-                println!("  {:64} {}", c, if ok { "holds" } else { "DOES NOT HOLD" });
+            for c in r.claims() {
+                println!(
+                    "  {:68} {}",
+                    c.text,
+                    if c.holds { "holds" } else { "DOES NOT HOLD" }
+                );
+            }
+            if o.reduced {
+                // the expectation file is the reduced report's: say what moved
+                match ledger::parse(ledger::EXPECTED, ledger::EXPECTED_PATH) {
+                    Ok(expected) => {
+                        let c = ledger::compare(&expected, &r.ledger(), |_| true);
+                        if c.fails() || !c.entered.is_empty() {
+                            println!(
+                                "against {} (the reduced report's expectation):\n{}",
+                                ledger::EXPECTED_PATH,
+                                c.describe()
+                            );
+                        } else {
+                            println!("every row as {} expects", ledger::EXPECTED_PATH);
+                        }
+                    }
+                    Err(e) => eprintln!("error: {e}"),
+                }
             }
             ExitCode::SUCCESS
         }

@@ -72,6 +72,25 @@ impl Section {
     }
 }
 
+/// One qualitative claim of the thesis and whether it holds here (a prediction: no
+/// preset was chosen to make a claim hold).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Claim {
+    /// Stable id (`claim.ch2.vr_beats_sem_below_top`), a key of the expectation file.
+    pub id: &'static str,
+    /// The claim as the report words it.
+    pub text: &'static str,
+    /// Whether it holds on this report's numbers.
+    pub holds: bool,
+}
+
+impl Claim {
+    /// `id`, `text`, `holds`.
+    pub fn new(id: &'static str, text: &'static str, holds: bool) -> Self {
+        Self { id, text, holds }
+    }
+}
+
 /// "yes" / "no" for a claim.
 pub fn yes_no(b: bool) -> &'static str {
     if b { "yes" } else { "no" }
@@ -88,13 +107,15 @@ mod tests {
         s.figure("a.png", "Fig 1", "agrees");
         s.figure("runs/r/tracking.png", "Fig 2", "lags");
         s.rows
-            .push(Row::new("q", "Fig 1", Stated::Plain(1.0), "s", Some(1.05)));
+            .push(Row::new("t.q", "q", "Fig 1", Stated::Plain(1.0), "s").value(1.05));
         let md = s.markdown();
         assert!(md.starts_with("## Chapter X\n\nintro"));
         assert!(md.contains("![Fig 1](figures/a.png)") && md.contains("*Fig 1.* agrees"));
         assert!(md.contains("![Fig 2](runs/r/tracking.png)"));
         assert!(
-            md.contains("| q | Fig 1 | 1.00 s | [0.90, 1.10] | 1.05 | +0.05 | yes |"),
+            md.contains(
+                "| q | Fig 1 | 1.00 s | [0.90, 1.10] | 1.05 | +0.05 | yes | predicted | `t.q` |"
+            ),
             "{md}"
         );
         assert_eq!(yes_no(false), "no");

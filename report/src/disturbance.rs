@@ -1,0 +1,188 @@
+//! Table 3.2's "disturbance rejection" (PI fair, PI+FF fair, PI-P+FF good) as an
+//! experiment on the models' closed loop (`studies::disturbance_rejection`): the
+//! chapter 3 rig with the hardware gain set holds 0 deg and 2.27 kg is added to its
+//! 4.54 kg load at 20 s. The thesis reports no numbers, only the ranking and that PI+FF
+//! "has the same disturbance rejection as the PI-only controller" (sec 3.6); the rows
+//! compare each feedforward controller's peak deviation and integral absolute error
+//! (IAE) with PI's: equal for PI+FF (a ratio of 1, stated plainly), below for the
+//! cascade.
+
+use crate::band::{Row, Stated};
+use crate::error::{ReportError, Result};
+use hydromuscle_models::control::ControllerKind;
+use hydromuscle_models::reference::ReferenceParams;
+use hydromuscle_models::studies::disturbance_rejection::{
+    LoadStep, LoadStepResponse, load_step_response,
+};
+use hydromuscle_models::studies::rig_gains::GainSet;
+use hydromuscle_models::system::SystemParams;
+use hydromuscle_signal::DisturbanceMetrics;
+use hydromuscle_testbed::plot::{Figure, Panel, Series};
+use std::path::Path;
+
+/// The controllers, in chapter 3's order, with the thesis's names.
+const KINDS: [(ControllerKind, &str); 3] = [
+    (ControllerKind::Pi, "PI"),
+    (ControllerKind::PiFeedforward, "PI+FF"),
+    (ControllerKind::PiPFeedforward, "PI-P+FF"),
+];
+
+/// The load step of [`LoadStep::chapter3`] under each controller (PI, PI+FF, PI-P+FF),
+/// run in parallel.
+pub fn load_step_runs() -> Result<Vec<LoadStepResponse>> {
+    let step = LoadStep::chapter3();
+    std::thread::scope(|sc| {
+        let hs: Vec<_> = KINDS
+            .iter()
+            .map(|&(k, _)| {
+                sc.spawn(move || -> Result<LoadStepResponse> {
+                    let base = SystemParams::chapter3_with_gains(
+                        k,
+                        ReferenceParams::External,
+                        GainSet::HardwareUltimateGain,
+                    )?;
+                    Ok(load_step_response(&base, &step)?)
+                })
+            })
+            .collect();
+        hs.into_iter()
+            .map(|h| {
+                h.join().unwrap_or_else(|_| {
+                    Err(ReportError::invalid(
+                        "load step thread",
+                        "studies::disturbance_rejection",
+                        "panicked",
+                    ))
+                })
+            })
+            .collect()
+    })
+}
+
+/// The deviation from the held angle after the step, per controller, as a figure.
+pub fn figure(figures: &Path, runs: &[LoadStepResponse]) -> Result<()> {
+    let step = LoadStep::chapter3();
+    let mut p = Panel::new("angle - held angle (deg)");
+    for (c, (r, (_, name))) in runs.iter().zip(KINDS).enumerate() {
+        p = p.series(
+            Series::line(
+                name,
+                r.time
+                    .iter()
+                    .zip(&r.angle)
+                    .map(|(t, a)| (t - step.time, (a - step.hold_angle).to_degrees())),
+            )
+            .color(c),
+        );
+    }
+    Figure::new(
+        "Table 3.2 disturbance rejection: +2.27 kg on 4.54 kg while holding 0 deg",
+        "time after the load step (s)",
+    )
+    .panel(p)
+    .save_png(&figures.join("table3_2_disturbance.png"))?;
+    Ok(())
+}
+
+/// One line per controller: peak deviation (deg, at s), IAE (deg s).
+pub fn describe(runs: &[LoadStepResponse]) -> String {
+    runs.iter()
+        .zip(KINDS)
+        .map(|(r, (_, name))| {
+            let m = r.metrics;
+            format!(
+                "{name}: peak {:+.3} deg after {:.3} s, IAE {:.4} deg s",
+                m.peak_deviation.to_degrees(),
+                m.peak_time,
+                m.integral_absolute_error.to_degrees()
+            )
+        })
+        .collect::<Vec<_>>()
+        .join("; ")
+}
+
+/// Whether PI-P+FF rejects the step best: smaller peak and IAE than both others.
+pub fn cascade_rejects_best(m: &[DisturbanceMetrics]) -> bool {
+    let peak = |k: usize| m[k].peak_deviation.abs();
+    let iae = |k: usize| m[k].integral_absolute_error;
+    m.len() == 3 && peak(2) < peak(0) && peak(2) < peak(1) && iae(2) < iae(0) && iae(2) < iae(1)
+}
+
+/// The four ratio rows (PI+FF and PI-P+FF over PI; peak deviation and IAE).
+pub fn rows(m: &[DisturbanceMetrics]) -> Vec<Row> {
+    let metric = |k: usize, what: &str| -> f64 {
+        if what == "peak" {
+            m[k].peak_deviation.abs()
+        } else {
+            m[k].integral_absolute_error
+        }
+    };
+    let mut rows = Vec::new();
+    for what in ["peak", "iae"] {
+        let label = if what == "peak" {
+            "peak deviation"
+        } else {
+            "integral absolute error"
+        };
+        for (k, id, stated, source) in [
+            (
+                1,
+                "piff_over_pi",
+                Stated::Plain(1.0),
+                "sec 3.6 (\"the same disturbance rejection\"), Table 3.2",
+            ),
+            (
+                2,
+                "pipff_over_pi",
+                Stated::Below(1.0),
+                "sec 3.3.3, Table 3.2 (good vs fair)",
+            ),
+        ] {
+            let ours =
+                (m.len() == 3 && metric(0, what) > 0.0).then(|| metric(k, what) / metric(0, what));
+            rows.push(
+                Row::new(
+                    format!("ch3.disturbance.load_step.{id}.{what}"),
+                    format!(
+                        "{} / PI {label} after a +2.27 kg load step during a hold",
+                        KINDS[k].1
+                    ),
+                    source,
+                    stated,
+                    "",
+                )
+                .maybe(ours, "PI's response to the step is zero"),
+            );
+        }
+    }
+    rows
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn m(peak: f64, iae: f64) -> DisturbanceMetrics {
+        DisturbanceMetrics {
+            peak_deviation: -peak,
+            peak_time: 0.0,
+            recovery_time: Some(0.0),
+            integral_absolute_error: iae,
+            final_deviation: 0.0,
+        }
+    }
+
+    #[test]
+    fn ratios_compare_magnitudes_with_pi_and_the_cascade_must_win_both() {
+        let ms = [m(2.0, 1.0), m(2.0, 1.0), m(1.0, 0.5)];
+        let best = rows(&ms);
+        assert_eq!(best.len(), 4);
+        assert!(best.iter().all(|r| r.inside()), "{best:?}");
+        assert!(cascade_rejects_best(&ms));
+        let worse = [m(2.0, 1.0), m(2.0, 1.0), m(1.0, 1.5)];
+        assert!(!cascade_rejects_best(&worse));
+        assert!(!rows(&worse)[3].inside());
+        let zero = rows(&[m(0.0, 0.0), m(1.0, 1.0), m(1.0, 1.0)]);
+        assert!(zero.iter().all(|r| !r.inside() && r.ours.value().is_none()));
+    }
+}
