@@ -9,6 +9,7 @@ cd "$(dirname "$0")/.."
 cargo test --workspace --locked --release
 # End-to-end: the rapier rig co-simulating the packaged archives (need build/fmu/).
 HYDROMUSCLE_FMU_DIR="$PWD/build/fmu" cargo test --workspace --locked --release --test fmu_end_to_end -- --ignored
-# The reduced reproduction report through the archive, asserting the thesis's claims.
+# The reduced reproduction report through the archive, against report/expected_rows.txt
+# (fails when a row leaves its band or changes kind; prints the rows that entered it).
 HYDROMUSCLE_FMU_DIR="$PWD/build/fmu" cargo test --locked --release -p hydromuscle-report --test reduced_report -- --ignored
 .venv/bin/python -m pytest tests -q

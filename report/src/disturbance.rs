@@ -17,6 +17,8 @@ use hydromuscle_models::studies::disturbance_rejection::{
 use hydromuscle_models::studies::rig_gains::GainSet;
 use hydromuscle_models::system::SystemParams;
 use hydromuscle_signal::DisturbanceMetrics;
+use hydromuscle_signal::Trace;
+use hydromuscle_signal::disturbance::disturbance_response;
 use hydromuscle_testbed::plot::{Figure, Panel, Series};
 use std::path::Path;
 
@@ -84,14 +86,35 @@ pub fn figure(figures: &Path, runs: &[LoadStepResponse]) -> Result<()> {
     Ok(())
 }
 
-/// One line per controller: peak deviation (deg, at s), IAE (deg s).
+/// One line per controller: peak deviation (deg, at s), IAE (deg s) and the recovery
+/// time into +-10 % of PI's peak deviation (a common band, so the three compare; the
+/// study's own +-0.5 deg band is wider than these peaks).
 pub fn describe(runs: &[LoadStepResponse]) -> String {
+    let step = LoadStep::chapter3();
+    let band = runs
+        .first()
+        .map_or(0.0, |r| 0.1 * r.metrics.peak_deviation.abs());
     runs.iter()
         .zip(KINDS)
         .map(|(r, (_, name))| {
             let m = r.metrics;
+            let recovery = Trace::new("angle", &r.time, &r.angle)
+                .ok()
+                .and_then(|tr| disturbance_response(tr, step.hold_angle, step.time, band))
+                .map(|d| d.recovery_time);
+            let recovery = match recovery {
+                Some(Some(t)) => {
+                    format!("back within +-{:.4} deg after {t:.3} s", band.to_degrees())
+                }
+                Some(None) => format!(
+                    "not back within +-{:.4} deg {:.0} s after the step",
+                    band.to_degrees(),
+                    step.after
+                ),
+                None => "no recovery time (PI's peak is zero)".into(),
+            };
             format!(
-                "{name}: peak {:+.3} deg after {:.3} s, IAE {:.4} deg s",
+                "{name}: peak {:+.3} deg after {:.3} s, IAE {:.4} deg s, {recovery}",
                 m.peak_deviation.to_degrees(),
                 m.peak_time,
                 m.integral_absolute_error.to_degrees()
@@ -184,5 +207,47 @@ mod tests {
         assert!(!rows(&worse)[3].inside());
         let zero = rows(&[m(0.0, 0.0), m(1.0, 1.0), m(1.0, 1.0)]);
         assert!(zero.iter().all(|r| !r.inside() && r.ours.value().is_none()));
+    }
+
+    #[test]
+    fn recovery_is_timed_into_a_tenth_of_pis_peak() {
+        // knocked down at the step, back with tau = 0.1 s (PI) and 0.2 s (the others):
+        // into 10 % of PI's peak after tau ln 10 and 2 tau ln 10
+        let step = LoadStep::chapter3();
+        let run = |peak: f64, tau: f64| {
+            let time: Vec<f64> = (0..6500)
+                .map(|k| step.time - 0.5 + k as f64 * 1e-3)
+                .collect();
+            let angle: Vec<f64> = time
+                .iter()
+                .map(|&t| {
+                    if t < step.time - 1e-9 {
+                        0.0
+                    } else {
+                        -peak * (-(t - step.time).max(0.0) / tau).exp()
+                    }
+                })
+                .collect();
+            let metrics = disturbance_response(
+                Trace::new("angle", &time, &angle).unwrap(),
+                0.0,
+                step.time,
+                step.band,
+            )
+            .unwrap();
+            LoadStepResponse {
+                metrics,
+                time,
+                angle,
+            }
+        };
+        let d = describe(&[run(0.01, 0.1), run(0.01, 0.2), run(0.01, 0.2)]);
+        // the last 1 ms sample outside: tau ln 10 = 0.2303 s and 0.4605 s, on the grid
+        let pi = "back within +-0.0573 deg after 0.230 s";
+        let other = "back within +-0.0573 deg after 0.460 s";
+        assert!(
+            d.starts_with("PI: peak") && d.contains(pi) && d.contains(other),
+            "{d}"
+        );
     }
 }
