@@ -456,5 +456,12 @@ mod tests {
         assert_eq!(get("ch2.table_2_2.4.54kg.rl2").kind.name(), "predicted");
         let ids: std::collections::HashSet<_> = rows.iter().map(|r| r.id.as_str()).collect();
         assert_eq!(ids.len(), rows.len(), "row ids are unique");
+        // every calibrated row names preset values that exist (a renamed key fails here,
+        // not only in the reduced report that needs the FMUs)
+        for r in &rows {
+            if let Some(f) = r.kind.fixes() {
+                f.render().unwrap_or_else(|e| panic!("row {}: {e}", r.id));
+            }
+        }
     }
 }

@@ -403,6 +403,16 @@ pub fn chapter3(
     Ok((s, claims))
 }
 
+/// The kind of the PI's 1 Hz magnitude: the one point the hardware gain set was
+/// identified from.
+pub fn hardware_gain_fit() -> Kind {
+    Kind::fitted(
+        "the hardware gain set's one ratio r = Ku_hw / Ku_sim was identified from this \
+         point (bisection on the models' chapter 3 PI loop, -11 dB at 1 Hz)",
+        &[("hardware_gains", "ratio")],
+    )
+}
+
 /// Chapter 3's rows: the Bode and RMS numbers of sec 3.5, Table 3.2, Fig 3.13's command
 /// bound, the disturbance ratios, the rig's 578 N and the Fig 3.6 braid angle.
 fn rows(
@@ -448,11 +458,7 @@ fn rows(
         )
         .maybe(mag_at(0, 1.0), no_sine("1 Hz"))
         .digits(1)
-        .kind(Kind::fitted(
-            "the hardware gain set's one ratio r = Ku_hw / Ku_sim was identified from this \
-             point (bisection on the models' chapter 3 PI loop, -11 dB at 1 Hz)",
-            &[("hardware_gains", "ratio")],
-        )),
+        .kind(hardware_gain_fit()),
         Row::new(
             "ch3.pi.bandwidth",
             "PI -3 dB bandwidth",
@@ -573,6 +579,17 @@ fn rows(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The fitted row names preset values that exist (a renamed key fails here, in
+    /// every `cargo test`, not only in the reduced report that needs the FMUs).
+    #[test]
+    fn the_fitted_row_names_existing_preset_values() {
+        let k = hardware_gain_fit();
+        assert_eq!(k.name(), "fitted");
+        let f = k.fixes().unwrap();
+        assert!(!f.presets.is_empty());
+        f.render().unwrap_or_else(|e| panic!("{e}"));
+    }
 
     #[test]
     fn bandwidth_reads_the_magnitude_column() {
