@@ -349,6 +349,17 @@ impl Comparison {
         }
         s
     }
+
+    /// Writes [`Comparison::describe`] straight to the process's stderr when there is
+    /// anything to say, under `title`: the test harness captures `println!` of a test
+    /// that passes, so rows that entered their band would otherwise go unseen.
+    pub fn announce(&self, title: &str) {
+        use std::io::Write as _;
+        let d = self.describe();
+        if !d.is_empty() {
+            let _ = write!(std::io::stderr(), "{title}\n{d}");
+        }
+    }
 }
 
 /// Compares a report's `actual` entries with `expected`, over the expected ids for which

@@ -43,7 +43,7 @@ fn chapter1_claims_hold_and_its_rows_are_as_the_expectation_file_says() {
     let c = ledger::compare(&expected, &actual, |id| {
         id.starts_with("ch1.") || id.starts_with("claim.ch1.")
     });
-    println!("{}", c.describe());
+    c.announce("chapter 1 against report/expected_rows.txt:");
     assert!(
         !c.fails(),
         "chapter 1 rows differ from {}:\n{}\nchapter 1's ledger now:\n{}",

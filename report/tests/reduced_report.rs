@@ -53,7 +53,7 @@ fn reduced_report_rows_and_claims_are_as_the_expectation_file_says() {
     let (r, _) = shared();
     let expected = ledger::parse(ledger::EXPECTED, ledger::EXPECTED_PATH).unwrap();
     let c = ledger::compare(&expected, &r.ledger(), |_| true);
-    println!("{}", c.describe());
+    c.announce("reduced report against report/expected_rows.txt:");
     assert!(
         !c.fails(),
         "the reduced report differs from {}:\n{}\nthe ledger now (copy it over the file \
