@@ -55,6 +55,14 @@ pub enum ModelError {
         /// Why it failed.
         reason: String,
     },
+    /// A saved state (e.g. a deserialized FMU state) is not one the model can produce.
+    #[error("state `{name}`: {reason}")]
+    InvalidState {
+        /// Which part of the state, e.g. `bundle.units`.
+        name: String,
+        /// What is wrong with it.
+        reason: String,
+    },
     /// A numerical solver did not converge.
     #[error("{solver} did not converge: {reason}")]
     Convergence {
@@ -63,6 +71,18 @@ pub enum ModelError {
         /// Details (iterations, residual).
         reason: String,
     },
+}
+
+/// An [`ModelError::InvalidState`] unless `ok`: the state part `name` breaks `reason`.
+pub fn state_check(ok: bool, name: &str, reason: impl FnOnce() -> String) -> Result<()> {
+    if ok {
+        Ok(())
+    } else {
+        Err(ModelError::InvalidState {
+            name: name.to_string(),
+            reason: reason(),
+        })
+    }
 }
 
 /// Checks that `value` is finite; returns it unchanged.

@@ -328,6 +328,34 @@ impl RecruitmentMachine {
         self.n_units
     }
 
+    /// Checks a machine that came from outside (a saved state) against its parameters
+    /// for `n_units` motor units: the level lies in `1..=n` (SEM: `n`; fixed: that level)
+    /// and there is one filtered pressure per unit. Errors name the part.
+    pub fn validate_state(&self, n_units: usize) -> Result<()> {
+        self.params.validate(n_units)?;
+        error::state_check(self.n_units == n_units, "recruitment.n_units", || {
+            format!("{} units, the bundle has {n_units}", self.n_units)
+        })?;
+        let expected = match &self.params {
+            RecruitmentParams::Sem => Some(n_units),
+            RecruitmentParams::Fixed { level } => Some(*level),
+            RecruitmentParams::Variable(_) => None,
+        };
+        error::state_check(
+            (1..=n_units).contains(&self.level) && expected.is_none_or(|l| l == self.level),
+            "recruitment.level",
+            || match expected {
+                Some(l) => format!("level {} must be {l} in this recruitment mode", self.level),
+                None => format!("level {} must lie in 1..={n_units}", self.level),
+            },
+        )?;
+        error::state_check(
+            self.filtered.len() == n_units,
+            "recruitment.filtered",
+            || format!("{} filtered pressures for {n_units} units", self.filtered.len()),
+        )
+    }
+
     /// Index of the gain set in a per-level gain table: `level - 1` for variable and
     /// fixed recruitment; 0 for SEM (one gain set).
     pub fn gain_index(&self) -> usize {

@@ -113,6 +113,34 @@ impl SystemParams {
             0.1,
             "must lie in [0.1 ms, 100 ms]",
         )?;
+        if self.plant == PlantMode::BuiltInArm {
+            self.check_arm_stroke()?;
+        }
+        Ok(())
+    }
+
+    /// With the built-in arm every fiber's chord is `l0 - x`, `x` the stroke of Eq 3.2:
+    /// between the arm's stops the chord must stay inside the braid's range
+    /// ([`BundleParams::chord_range`]), or the first step would fail. The error names
+    /// `l0` and the arm parameters that set the stroke.
+    fn check_arm_stroke(&self) -> Result<()> {
+        let (a, l0) = (&self.arm, self.bundle.geometry.l0);
+        let (lo, hi) = self.bundle.chord_range();
+        for (stop, name) in [(a.upper_stop, "upper"), (a.lower_stop, "lower")] {
+            let chord = l0 - a.stroke(stop);
+            if !(lo..=hi).contains(&chord) {
+                return Err(error::out_of_range(
+                    "bundle.geometry.l0",
+                    l0,
+                    &format!(
+                        "with the built-in arm the fibers' chord l0 - R (sin theta - sin theta0) at the arm's {name} stop ({:.1} deg) is {chord:.4} m, outside the braid's range [{lo:.4}, {hi:.4}] m: change bundle.l0, arm.lever_arm (R = {} m) or arm.theta0 ({:.1} deg)",
+                        stop.to_degrees(),
+                        a.lever_arm,
+                        a.theta0.to_degrees()
+                    ),
+                ));
+            }
+        }
         Ok(())
     }
 }
@@ -258,6 +286,57 @@ impl System {
         Ok(s)
     }
 
+    /// Checks a system that came from outside (a deserialized FMU state): the checks of
+    /// [`System::new`] on its parameters, every part built from them (the bundle's, the
+    /// arm's, the recruitment's and the controller's parameters equal the system's), one
+    /// command, pressure, chord and chord rate per unit and fiber, the next controller
+    /// sample due within two periods of the time, and each part's own invariants
+    /// ([`Bundle::validate_state`], [`RecruitmentMachine::validate_state`]). A state that
+    /// passes cannot make [`System::advance`] index out of range or loop without end.
+    /// (That every number is finite is the caller's check.)
+    pub fn validate_state(&self) -> Result<()> {
+        let p = &self.params;
+        p.validate()?;
+        let same = |ok: bool, part: &str| {
+            error::state_check(ok, part, || {
+                format!("the parameters of `{part}` differ from the system's")
+            })
+        };
+        same(self.bundle.params() == &p.bundle, "bundle")?;
+        same(self.arm.params() == &p.arm, "arm")?;
+        same(self.recruitment.params() == &p.recruitment, "recruitment")?;
+        same(self.controller.params() == &p.controller, "controller")?;
+        self.bundle.validate_state()?;
+        let (n_units, n_fibers) = (self.bundle.unit_count(), self.bundle.fiber_count());
+        self.recruitment.validate_state(n_units)?;
+        for (name, len, n) in [
+            ("commands", self.commands.len(), n_units),
+            ("pressures", self.pressures.len(), n_units),
+            ("chords", self.chords.len(), n_fibers),
+            ("chord_rates", self.chord_rates.len(), n_fibers),
+        ] {
+            if len != n {
+                return Err(ModelError::WrongLength {
+                    name: format!("state.{name}"),
+                    expected: n,
+                    got: len,
+                });
+            }
+        }
+        let period = p.control_period;
+        let due = self.next_sample as f64 * period;
+        error::state_check(
+            self.time >= 0.0 && (due - self.time).abs() <= 2.0 * period,
+            "next_sample",
+            || {
+                format!(
+                    "sample {} (t = {due} s) is not due at t = {} s",
+                    self.next_sample, self.time
+                )
+            },
+        )
+    }
+
     /// Rest (full) length `l0` of every fiber, m.
     fn rest_length(bundle: &BundleParams) -> f64 {
         bundle.geometry.l0
@@ -384,11 +463,20 @@ impl System {
         self.chords_at_stroke(x, angle, rate);
     }
 
-    /// Chords `l0 - x` and chord rates at the stroke `x = stroke(angle)` (m).
+    /// Chords `l0 - x` and chord rates at the stroke `x = stroke(angle)` (m). With the
+    /// built-in arm the chord is kept inside the braid's range: the arm's stops are stiff
+    /// contacts that yield by a fraction of a milliradian under load, which must not pull
+    /// the fibers past their full stretch (the braid takes the load there; regression
+    /// test `built_in_arm_on_its_stop_does_not_overstretch_a_tight_braid`).
     fn chords_at_stroke(&mut self, x: f64, angle: f64, rate: f64) {
         let l0 = Self::rest_length(&self.params.bundle);
         let xd = self.params.arm.stroke_rate(angle, rate);
-        self.chords.fill(l0 - x);
+        let mut chord = l0 - x;
+        if self.params.plant == PlantMode::BuiltInArm {
+            let (lo, hi) = self.bundle.chord_range();
+            chord = chord.clamp(lo, hi);
+        }
+        self.chords.fill(chord);
         self.chord_rates.fill(-xd);
     }
 

@@ -305,6 +305,54 @@ impl Bundle {
         Ok(())
     }
 
+    /// Shortest and longest chord a fiber may have, m ([`BundleParams::chord_range`]).
+    pub fn chord_range(&self) -> (f64, f64) {
+        self.chord_range
+    }
+
+    /// Checks a bundle that came from outside (a saved state): its parameters are valid,
+    /// it has one state per unit and per fiber, its derived constants are those of its
+    /// parameters, and every chord lies in the braid's range. Errors name the part.
+    pub fn validate_state(&self) -> Result<()> {
+        let p = &self.params;
+        p.validate()?;
+        let n_units = p.units;
+        error::state_check(self.units.len() == n_units, "bundle.units", || {
+            format!("{} unit states for {n_units} motor units", self.units.len())
+        })?;
+        let n = p.fiber_count();
+        error::state_check(self.fibers.len() == n, "bundle.fibers", || {
+            format!("{} fiber states for {n} fibers", self.fibers.len())
+        })?;
+        error::state_check(
+            self.consts == GeometryConstants::new(&p.geometry)
+                && self.chord_range == p.chord_range(),
+            "bundle.consts",
+            || "geometry constants are not those of bundle.geometry".to_string(),
+        )?;
+        let (lo, hi) = self.chord_range;
+        for (i, f) in self.fibers.iter().enumerate() {
+            error::state_check(
+                f.chord >= lo && f.chord <= hi,
+                &format!("bundle.fibers[{i}].chord"),
+                || format!("{} m lies outside the braid's range [{lo}, {hi}] m", f.chord),
+            )?;
+        }
+        for (u, s) in self.units.iter().enumerate() {
+            error::state_check(
+                s.content > 0.0 && s.volume > 0.0,
+                &format!("bundle.units[{u}]"),
+                || {
+                    format!(
+                        "fluid content {} m^3 and volume {} m^3 must be > 0",
+                        s.content, s.volume
+                    )
+                },
+            )?;
+        }
+        Ok(())
+    }
+
     fn solve_units(&mut self, p_s: f64) -> Result<(f64, f64)> {
         let p = &self.params;
         let um = p.unit_model_with(p.fiber_model_with(self.consts));
