@@ -65,10 +65,13 @@ pub fn check_token<M: FmuModel>(
     let token = instantiation_token::<M>();
     match given {
         Some(g) if g == token => Ok(()),
-        g => inst.fail(
+        Some(g) => inst.fail(
             call,
-            format!("{what} {g:?} does not match this binary's {token}"),
+            format!(
+                "{what} \"{g}\" does not match this binary's {token} (the modelDescription.xml read is not this binary's)"
+            ),
         ),
+        None => inst.null(call, what),
     }
 }
 

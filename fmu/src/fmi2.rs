@@ -2,7 +2,7 @@
 //! `fmi2Functions.h`, each written once with [`export!`](crate::export): generic over
 //! the model as `Fmi2::<M>::fmi2Xxx`, and exported as the C symbol `fmi2Xxx` for
 //! `crate::ExportedModel`. Each checks its pointers, runs inside [`with_instance`]
-//! (instance handle, `catch_unwind`) and delegates to [`Instance`].
+//! (instance handle, panics contained by `ffi::contain`) and delegates to [`Instance`].
 //!
 //! Safety of every function: the pointers are null or valid as the FMI 2.0 standard
 //! describes, and an instance handle comes from `fmi2Instantiate` of the same model.
@@ -12,10 +12,9 @@
 
 use std::ffi::c_char;
 use std::marker::PhantomData;
-use std::panic::{AssertUnwindSafe, catch_unwind};
 
 use crate::entry::{self, ValueRefs, check_instance_name, check_token};
-use crate::ffi::{c_str, slice, slice_mut, with_instance};
+use crate::ffi::{c_str, contain, slice, slice_mut, with_instance};
 use crate::instance::Instance;
 use crate::logging::Logger;
 use crate::state;
@@ -63,7 +62,7 @@ export! {
         _visible: fmi2Boolean,
         loggingOn: fmi2Boolean,
     ) -> fmi2Component as call {
-        let r = catch_unwind(AssertUnwindSafe(|| unsafe {
+        let r = contain(|| unsafe {
             let logger = if functions.is_null() {
                 Logger::None
             } else {
@@ -90,14 +89,14 @@ export! {
                 Ok(()) => Box::into_raw(inst) as fmi2Component,
                 Err(_) => std::ptr::null_mut(),
             }
-        }));
+        });
         r.unwrap_or(std::ptr::null_mut())
     }
 
     /// `fmi2FreeInstance`.
     fn fmi2FreeInstance(c: fmi2Component) {
         if !c.is_null() {
-            let _ = catch_unwind(|| drop(unsafe { Box::from_raw(c as *mut Instance<M>) }));
+            let _ = contain(|| drop(unsafe { Box::from_raw(c as *mut Instance<M>) }));
         }
     }
 
@@ -191,11 +190,14 @@ export! {
         unsafe {
             entry::get_values::<M, _>(c, call, refs, value, |inst, call, vrs, out| {
                 let mut b = vec![false; nvr];
-                inst.get_booleans(call, vrs, &mut b)?;
-                for (o, x) in out.iter_mut().zip(b) {
-                    *o = x as fmi2Boolean;
+                let r = inst.get_booleans(call, vrs, &mut b);
+                // `Warning`: read, outputs not current; any other error: nothing read.
+                if r.is_ok() || r == Err(Status::Warning) {
+                    for (o, x) in out.iter_mut().zip(b) {
+                        *o = x as fmi2Boolean;
+                    }
                 }
-                Ok(())
+                r
             })
         }
     }

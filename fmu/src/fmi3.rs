@@ -13,10 +13,9 @@
 
 use std::ffi::c_char;
 use std::marker::PhantomData;
-use std::panic::{AssertUnwindSafe, catch_unwind};
 
 use crate::entry::{self, ValueRefs, check_instance_name, check_token};
-use crate::ffi::{c_str, with_instance};
+use crate::ffi::{c_str, contain, with_instance};
 use crate::instance::Instance;
 use crate::logging::Logger;
 use crate::model::FmuModel;
@@ -31,10 +30,10 @@ pub struct Fmi3<M>(PhantomData<M>);
 /// `fmi3InstantiateModelExchange` and `fmi3InstantiateScheduledExecution`: logs the
 /// refusal through the importer's logger (there is no instance to log through).
 fn refuse_instantiation<M: FmuModel>(call: &str, logger: Logger) -> fmi3Instance {
-    let _ = catch_unwind(AssertUnwindSafe(|| {
+    let _ = contain(|| {
         let mut inst = Instance::<M>::new(call, FmiVersion::Fmi3, logger, true);
         let _ = inst.fail::<()>(call, "this FMU supports co-simulation only");
-    }));
+    });
     std::ptr::null_mut()
 }
 
@@ -101,7 +100,7 @@ export! {
         logMessage: fmi3LogMessageCallback,
         _intermediateUpdate: fmi3IntermediateUpdateCallback,
     ) -> fmi3Instance as call {
-        let r = catch_unwind(AssertUnwindSafe(|| unsafe {
+        let r = contain(|| unsafe {
             let name = c_str(instanceName);
             let mut inst = Box::new(Instance::<M>::new(
                 name.as_deref().unwrap_or("?"),
@@ -128,14 +127,14 @@ export! {
                 Ok(()) => Box::into_raw(inst) as fmi3Instance,
                 Err(_) => std::ptr::null_mut(),
             }
-        }));
+        });
         r.unwrap_or(std::ptr::null_mut())
     }
 
     /// `fmi3FreeInstance`.
     fn fmi3FreeInstance(instance: fmi3Instance) {
         if !instance.is_null() {
-            let _ = catch_unwind(|| drop(unsafe { Box::from_raw(instance as *mut Instance<M>) }));
+            let _ = contain(|| drop(unsafe { Box::from_raw(instance as *mut Instance<M>) }));
         }
     }
 

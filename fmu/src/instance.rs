@@ -4,9 +4,12 @@
 //! nanosecond clock.
 //!
 //! Error policy: a call with bad arguments (unknown value reference, NaN, out-of-range
-//! value, wrong state, null pointer) returns `Error` and leaves the instance as it was,
-//! so it stays usable. A failure inside the model during a step puts the instance in the
-//! `Error` state, from which only getters, `Reset` and `FreeInstance` are allowed.
+//! value, wrong state, null pointer, a step outside the model's
+//! [`FmuModel::MIN_STEP`]..[`FmuModel::MAX_STEP`], a time outside [`MAX_TIME`]) returns
+//! `Error` and leaves the instance as it was, so it stays usable: every argument of a
+//! call is checked before any takes effect (a setter of several values applies all or
+//! none). A failure inside the model during a step puts the instance in the `Error`
+//! state, from which only getters, `Reset` and `FreeInstance` are allowed.
 
 use crate::logging::{Log, Logger};
 use crate::model::FmuModel;
@@ -31,7 +34,22 @@ pub struct Instance<M: FmuModel> {
     pub start_time: f64,
     /// The model's clock, integer nanoseconds (see [`Instance::do_step`]).
     pub clock_ns: i64,
+    /// The values a setter replaced, to undo them if the model refuses one (reused
+    /// across calls).
+    undo: Vec<Value>,
 }
+
+/// Largest instance time the FMU supports, s (about 11.6 days): start, stop and every
+/// communication point lie in `[-MAX_TIME, MAX_TIME]`. The model's clock counts integer
+/// nanoseconds; up to here a double resolves a time to 0.12 ns, well inside the 1 ns
+/// tolerance on the communication point (at 1e9 s it would resolve only 0.12 us, and the
+/// clock overflows at 9.2e9 s).
+pub const MAX_TIME: f64 = 1e6;
+
+/// How far `currentCommunicationPoint` may lie from the instance time, s: one tick of
+/// the model's clock. Importers that compute the same grid with other rounding differ by
+/// a few units in the last place (below 1e-10 s within [`MAX_TIME`]).
+pub const TIME_TOLERANCE: f64 = 1e-9;
 
 // The raw callback/environment pointers belong to the importer, which may call the
 // instance from any one thread at a time (FMI forbids concurrent calls on one instance).
@@ -49,6 +67,7 @@ impl<M: FmuModel> Instance<M> {
             time: 0.0,
             start_time: 0.0,
             clock_ns: 0,
+            undo: Vec::new(),
         }
     }
 
@@ -106,16 +125,23 @@ impl<M: FmuModel> Instance<M> {
     }
 
     /// Sets the experiment start time (FMI 2 SetupExperiment, FMI 3 EnterInitializationMode).
+    /// Start and stop time must lie within the supported range `|t| <=` [`MAX_TIME`].
     pub fn setup_experiment(&mut self, call: &str, start: f64, stop: Option<f64>) -> FmiResult {
-        if !start.is_finite() {
-            return self.fail(call, format!("startTime = {start} is not finite"));
+        if !(start.is_finite() && start.abs() <= MAX_TIME) {
+            return self.fail(
+                call,
+                format!("startTime = {start} s is outside the supported range {}", time_range()),
+            );
         }
         if let Some(stop) = stop
-            && !(stop.is_finite() && stop >= start)
+            && !(stop.is_finite() && stop >= start && stop <= MAX_TIME)
         {
             return self.fail(
                 call,
-                format!("stopTime = {stop} must be finite and >= startTime = {start}"),
+                format!(
+                    "stopTime = {stop} s must be >= startTime = {start} s and inside the supported range {}",
+                    time_range()
+                ),
             );
         }
         self.start_time = start;
@@ -189,7 +215,8 @@ impl<M: FmuModel> Instance<M> {
         )
     }
 
-    /// Reads one value through the table.
+    /// Reads one value through the table (outputs as the model holds them: see
+    /// [`Instance::get_reals`]).
     pub fn get_value(&mut self, call: &str, vr: u32) -> FmiResult<Value> {
         let v = self.variable(call, vr)?;
         if v.causality == Causality::Independent {
@@ -198,58 +225,91 @@ impl<M: FmuModel> Instance<M> {
         Ok(self.model.get(v.access))
     }
 
-    /// Reads values of one type into `out`: `extract` takes the wanted variant of a
-    /// [`Value`]; any other variant is a type error naming the variable and `type_name`.
+    /// Reads values of one type into `out`. Every value reference and its type
+    /// (`is_type`, named `type_name` in the error) is checked before anything is read.
+    /// Parameters, inputs and `time` are read as they are; outputs are made current first
+    /// ([`FmuModel::ensure_outputs`]). Before `ExitInitializationMode` the parameters may
+    /// not be consistent yet (validation belongs there): then the outputs keep the values
+    /// they had (0 before the model was first built), and the call returns `Warning` with
+    /// the model's reason under `logStatusWarning`.
     fn get_typed<T>(
         &mut self,
         call: &str,
         vrs: &[u32],
         out: &mut [T],
         type_name: &str,
+        is_type: fn(VarType) -> bool,
         extract: impl Fn(Value) -> Option<T>,
     ) -> FmiResult {
         self.check_state(call, mask::GET)?;
-        self.model
-            .ensure_outputs()
-            .or_else(|e| self.fail(call, e.to_string()))?;
+        let mut outputs = false;
+        for &vr in vrs {
+            let v = self.variable(call, vr)?;
+            if !is_type(v.ty) {
+                return self.type_error(call, v, type_name);
+            }
+            outputs |= v.causality == Causality::Output;
+        }
+        let mut warning = None;
+        if outputs && let Err(e) = self.model.ensure_outputs() {
+            if self.state as u32 & mask::BEFORE_INIT == 0 {
+                return self.fail(call, e.to_string());
+            }
+            warning = Some(format!(
+                "{call}: outputs not computed, they keep their last values (0 before the model was built): {e}; ExitInitializationMode will refuse these parameters"
+            ));
+        }
         for (vr, o) in vrs.iter().zip(out.iter_mut()) {
-            match extract(self.get_value(call, *vr)?) {
-                Some(x) => *o = x,
-                None => {
-                    let v = self.variable(call, *vr)?;
-                    return self.type_error(call, v, type_name);
-                }
+            if let Some(x) = extract(self.get_value(call, *vr)?) {
+                *o = x;
             }
         }
-        Ok(())
+        match warning {
+            None => Ok(()),
+            Some(w) => {
+                self.log(Status::Warning, "logStatusWarning", &w);
+                Err(Status::Warning)
+            }
+        }
     }
 
-    /// Reads reals (FMI 2 GetReal, FMI 3 GetFloat64).
+    /// Reads reals (FMI 2 GetReal, FMI 3 GetFloat64); see [`Instance::get_typed`]'s rules:
+    /// `Err(Status::Warning)` means the values were read, outputs not current.
     pub fn get_reals(&mut self, call: &str, vrs: &[u32], out: &mut [f64]) -> FmiResult {
-        self.get_typed(call, vrs, out, "Real/Float64", |v| match v {
+        let is = |t| matches!(t, VarType::Real { .. });
+        self.get_typed(call, vrs, out, "Real/Float64", is, |v| match v {
             Value::Real(x) => Some(x),
             _ => None,
         })
     }
 
-    /// Reads integers (FMI 2 GetInteger, FMI 3 GetInt32).
+    /// Reads integers (FMI 2 GetInteger, FMI 3 GetInt32); as [`Instance::get_reals`].
     pub fn get_integers(&mut self, call: &str, vrs: &[u32], out: &mut [i32]) -> FmiResult {
-        self.get_typed(call, vrs, out, "Integer/Int32", |v| match v {
+        let is = |t| matches!(t, VarType::Integer);
+        self.get_typed(call, vrs, out, "Integer/Int32", is, |v| match v {
             Value::Integer(x) => Some(x),
             _ => None,
         })
     }
 
-    /// Reads booleans.
+    /// Reads booleans; as [`Instance::get_reals`].
     pub fn get_booleans(&mut self, call: &str, vrs: &[u32], out: &mut [bool]) -> FmiResult {
-        self.get_typed(call, vrs, out, "Boolean", |v| match v {
+        let is = |t| matches!(t, VarType::Boolean);
+        self.get_typed(call, vrs, out, "Boolean", is, |v| match v {
             Value::Boolean(x) => Some(x),
             _ => None,
         })
     }
 
-    /// Checks that variable `v` may be set now to `value`, then sets it.
+    /// Sets one value (see [`Instance::set_values`]).
     pub fn set_value(&mut self, call: &str, vr: u32, value: Value) -> FmiResult {
+        self.set_values(call, &[vr], std::iter::once(value))
+    }
+
+    /// Checks that variable `vr` may be set now to `value`: it exists, it is a parameter
+    /// or an input, its variability allows the current state, the value is of its type,
+    /// finite and inside the table's `min`/`max`.
+    fn check_set(&mut self, call: &str, vr: u32, value: Value) -> FmiResult {
         let v = self.variable(call, vr)?;
         if !v.settable() {
             return self.fail(
@@ -283,19 +343,14 @@ impl<M: FmuModel> Instance<M> {
                 if !x.is_finite() {
                     return self.fail(call, format!("`{}` = {x} is not finite", v.name));
                 }
-                self.check_range(call, v, x)?;
+                self.check_range(call, v, x)
             }
-            (VarType::Integer, Value::Integer(i)) => self.check_range(call, v, i as f64)?,
-            (VarType::Boolean, Value::Boolean(_)) => {}
-            (_, Value::Real(_)) => return self.type_error(call, v, "Real/Float64"),
-            (_, Value::Integer(_)) => return self.type_error(call, v, "Integer/Int32"),
-            (_, Value::Boolean(_)) => return self.type_error(call, v, "Boolean"),
+            (VarType::Integer, Value::Integer(i)) => self.check_range(call, v, i as f64),
+            (VarType::Boolean, Value::Boolean(_)) => Ok(()),
+            (_, Value::Real(_)) => self.type_error(call, v, "Real/Float64"),
+            (_, Value::Integer(_)) => self.type_error(call, v, "Integer/Int32"),
+            (_, Value::Boolean(_)) => self.type_error(call, v, "Boolean"),
         }
-        let running = self.state == ModelState::StepMode;
-        if let Err(e) = self.model.set(v.access, value, running) {
-            return self.fail(call, format!("`{}`: {e}", v.name));
-        }
-        Ok(())
     }
 
     fn check_range(&mut self, call: &str, v: &Variable<M::Access>, x: f64) -> FmiResult {
@@ -318,21 +373,53 @@ impl<M: FmuModel> Instance<M> {
         Ok(())
     }
 
-    /// Sets several values (they are applied in order; the first bad one stops the call).
+    /// Sets several values, all or none: every value is checked first
+    /// ([`Instance::check_set`]: the first bad one is named and nothing is applied), then
+    /// they are applied in order; should the model refuse one ([`FmuModel::set`]), the
+    /// values already applied are put back in reverse order and the call fails naming it.
     pub fn set_values(
         &mut self,
         call: &str,
         vrs: &[u32],
-        values: impl Iterator<Item = Value>,
+        values: impl Iterator<Item = Value> + Clone,
     ) -> FmiResult {
         self.check_state(call, mask::SET)?;
-        for (vr, val) in vrs.iter().zip(values) {
-            self.set_value(call, *vr, val)?;
+        for (&vr, value) in vrs.iter().zip(values.clone()) {
+            self.check_set(call, vr, value)?;
         }
+        let running = self.state == ModelState::StepMode;
+        let table = M::table();
+        let mut undo = std::mem::take(&mut self.undo);
+        undo.clear();
+        let mut refused = None;
+        for (&vr, value) in vrs.iter().zip(values) {
+            let v = table.get(vr).expect("checked above");
+            undo.push(self.model.get(v.access));
+            if let Err(e) = self.model.set(v.access, value, running) {
+                refused = Some((v, e.to_string()));
+                break;
+            }
+        }
+        if let Some((v, e)) = refused {
+            for (&vr, &old) in vrs[..undo.len()].iter().zip(&undo).rev() {
+                let access = table.get(vr).expect("checked above").access;
+                let _ = self.model.set(access, old, running);
+            }
+            self.undo = undo;
+            return self.fail(
+                call,
+                format!("`{}`: {e} (no value of this call was applied)", v.name),
+            );
+        }
+        self.undo = undo;
         Ok(())
     }
 
-    /// `DoStep`: checks the communication point and step size, advances the model by `h`.
+    /// `DoStep`: checks the step size (finite, `>=` [`FmuModel::MIN_STEP`], `<=`
+    /// [`FmuModel::MAX_STEP`]), the communication point (the instance time within
+    /// [`TIME_TOLERANCE`]) and the end of the step (within [`MAX_TIME`]) before the model
+    /// is touched, so that a refused step leaves the instance usable; then advances the
+    /// model by `h`.
     pub fn do_step(&mut self, call: &str, t: f64, h: f64) -> FmiResult {
         self.check_state(call, mask::STEP)?;
         if !(h.is_finite() && h > 0.0) {
@@ -341,11 +428,41 @@ impl<M: FmuModel> Instance<M> {
                 format!("communicationStepSize = {h} must be finite and > 0"),
             );
         }
-        if !t.is_finite() || (t - self.time).abs() > 1e-9 * (1.0 + self.time.abs()) {
+        if h < M::MIN_STEP {
+            return self.fail(
+                call,
+                format!(
+                    "communicationStepSize = {h} s is below the model's minimum step {} s",
+                    M::MIN_STEP
+                ),
+            );
+        }
+        if h > M::MAX_STEP {
+            return self.fail(
+                call,
+                format!(
+                    "communicationStepSize = {h} s is above the model's maximum step {} s (a step's cost grows with its length: take several steps)",
+                    M::MAX_STEP
+                ),
+            );
+        }
+        if !t.is_finite() || (t - self.time).abs() > TIME_TOLERANCE {
             let now = self.time;
             return self.fail(
                 call,
-                format!("currentCommunicationPoint = {t} does not match the instance time {now}"),
+                format!(
+                    "currentCommunicationPoint = {t} does not match the instance time {now} (tolerance {TIME_TOLERANCE} s)"
+                ),
+            );
+        }
+        let end = t + h;
+        if end > MAX_TIME {
+            return self.fail(
+                call,
+                format!(
+                    "the step would end at t = {end} s, outside the supported range {}",
+                    time_range()
+                ),
             );
         }
         // The model's clock counts nanoseconds: it advances to round((t + h) 1e9) ns.
@@ -354,15 +471,23 @@ impl<M: FmuModel> Instance<M> {
         // and the model's iterative solves would carry those last-bit differences into
         // its results; on the ns grid all of them give bit-identical runs, and the model
         // time never drifts more than 0.5 ns from the importer's.
-        let target = to_ns(t + h);
-        if target <= self.clock_ns {
+        let target = to_ns(end);
+        let min_ns = to_ns(M::MIN_STEP).max(1);
+        if target - self.clock_ns < min_ns {
             let now = self.clock_ns;
-            return self.fail(call, format!("communicationStepSize = {h} is below the FMU's 1 ns clock resolution (clock at {now} ns)"));
+            return self.fail(
+                call,
+                format!(
+                    "communicationStepSize = {h} s rounds to {} ns on the FMU's 1 ns clock (at {now} ns), below the model's minimum step {} s",
+                    target - now,
+                    M::MIN_STEP
+                ),
+            );
         }
         let h_model = (target - self.clock_ns) as f64 * 1e-9;
         match self.model.advance(h_model) {
             Ok(events) => {
-                self.time = t + h;
+                self.time = end;
                 self.clock_ns = target;
                 for e in events {
                     let m = format!("t = {:.6} s: {e}", self.time);
@@ -383,7 +508,13 @@ impl<M: FmuModel> Instance<M> {
     }
 }
 
-/// Seconds to the nearest integer nanosecond (times up to 292 years).
+/// The supported time range, for messages.
+fn time_range() -> String {
+    format!("|t| <= {MAX_TIME:e} s (the FMU's clock counts integer nanoseconds)")
+}
+
+/// Seconds to the nearest integer nanosecond (exact for `|t| <=` [`MAX_TIME`]; the
+/// instance never passes a time outside it).
 pub fn to_ns(t: f64) -> i64 {
     (t * 1e9).round() as i64
 }

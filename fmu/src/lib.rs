@@ -9,7 +9,7 @@
 //! - glue: `types.rs` (C types), `variables.rs` (the generic variable table and its row
 //!   builder), `model.rs` (the trait), `state_machine.rs`, `logging.rs`, `instance.rs`
 //!   (`Instance<M>`), `ffi.rs` (pointers, panic containment), `state.rs` (FMU state),
-//!   `entry.rs` (bodies both versions share), `export.rs` (the `export!` macro),
+//!   `finite.rs` (every number of a state finite?), `entry.rs` (bodies both versions share), `export.rs` (the `export!` macro),
 //!   `fmi2.rs` / `fmi3.rs` / `fmi3_unsupported.rs` (the entry points),
 //!   `model_description.rs` (XML and token from the table), `package.rs` (archives),
 //!   `simulate.rs` (in-process master loop);
@@ -26,6 +26,7 @@ mod export;
 pub mod bundle;
 mod entry;
 pub mod ffi;
+pub mod finite;
 pub mod fmi2;
 pub mod fmi3;
 mod fmi3_unsupported;

@@ -6,22 +6,32 @@ use std::ffi::CString;
 use crate::types::*;
 
 /// The log category names.
-pub const LOG_CATEGORIES: [&str; 3] = ["logStatusError", "logEvents", "logVerbose"];
+pub const LOG_CATEGORIES: [&str; 4] = [
+    "logStatusError",
+    "logStatusWarning",
+    "logEvents",
+    "logVerbose",
+];
 
 /// The log categories with their descriptions (listed in modelDescription.xml);
 /// `model_events` says what a model's own events are (`FmuModel::EVENTS`).
-pub fn log_categories(model_events: &str) -> [(&'static str, String); 3] {
+pub fn log_categories(model_events: &str) -> [(&'static str, String); 4] {
     [
         (
             LOG_CATEGORIES[0],
-            "Errors: rejected calls and values (always logged)".to_string(),
+            "Errors: rejected calls and values, contained internal errors (always logged)"
+                .to_string(),
         ),
         (
             LOG_CATEGORIES[1],
-            format!("Events: {model_events}, initialisation, termination (on with loggingOn)"),
+            "Warnings: results of a call that are not current, e.g. outputs read before the parameters are consistent (always logged)".to_string(),
         ),
         (
             LOG_CATEGORIES[2],
+            format!("Events: {model_events}, initialisation, termination (on with loggingOn)"),
+        ),
+        (
+            LOG_CATEGORIES[3],
             "Every API call (off unless enabled with SetDebugLogging)".to_string(),
         ),
     ]
@@ -75,7 +85,7 @@ impl Log {
     /// always sent (and remembered as the last error).
     pub fn write(&mut self, status: Status, category: &str, message: &str) {
         let enabled = match category {
-            "logStatusError" => true,
+            "logStatusError" | "logStatusWarning" => true,
             "logEvents" => self.events,
             _ => self.verbose,
         };
@@ -119,7 +129,7 @@ impl Log {
             match c.as_str() {
                 "logEvents" => self.events = on,
                 "logVerbose" => self.verbose = on,
-                "logStatusError" => {}
+                "logStatusError" | "logStatusWarning" => {}
                 other => {
                     return Err(format!(
                         "unknown log category `{other}` (known: {})",

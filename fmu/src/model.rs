@@ -48,6 +48,15 @@ pub trait FmuModel: Default + Clone + Serialize + DeserializeOwned + 'static {
     /// The model's part of documentation/index.html (an HTML fragment: modes and
     /// conventions; the glue adds the title and the table of every variable).
     const DOCUMENTATION_HTML: &'static str;
+    /// Shortest communication step the model accepts, s (at least the 1 ns clock
+    /// resolution). `DoStep` refuses a shorter one before calling in, naming this bound,
+    /// and the instance stays usable.
+    const MIN_STEP: f64 = 1e-9;
+    /// Longest communication step the model accepts, s. A step's cost grows with its
+    /// length (a model sub-steps it), so this bounds how long one `DoStep` call can run;
+    /// `DoStep` refuses a longer one before calling in, naming this bound, and the
+    /// instance stays usable. At most [`crate::instance::MAX_TIME`].
+    const MAX_STEP: f64 = crate::instance::MAX_TIME;
 
     /// The variable table (built once, immutable).
     fn table() -> &'static VariableTable<Self::Access>;
@@ -74,4 +83,12 @@ pub trait FmuModel: Default + Clone + Serialize + DeserializeOwned + 'static {
 
     /// One line describing the configuration, logged at initialisation.
     fn describe_configuration(&self) -> String;
+
+    /// Checks a model that came from outside (`DeserializeFMUstate`): well-formed bytes
+    /// can still carry values no run of the model produces (a shortened list, a NaN, a
+    /// parameter out of range). Run the checks of initialisation on its parameters and the
+    /// model's own invariants on its state, so that a state that passes cannot make a
+    /// later call fail or panic; an error names what is wrong.
+    /// [`crate::state::check_finite`] checks that every number in it is finite.
+    fn validate_state(&self) -> Result<(), Self::Error>;
 }

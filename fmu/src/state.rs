@@ -3,17 +3,25 @@
 //! every `f64` is stored as its 8 bytes, so a restored state redoes a step with
 //! bit-identical outputs). The `*FMUState` entry points of both versions share the
 //! bodies at the end of this file.
+//!
+//! A deserialized state comes from outside: besides the token, it is checked as a whole
+//! before it is accepted ([`Instance::check_restored`]): every number finite
+//! ([`crate::finite`]), the instance's time inside the supported range and its clock
+//! consistent with it, and the model's own checks ([`FmuModel::validate_state`]: the
+//! checks of initialisation on its parameters, and its invariants). A state that passes
+//! cannot make a later call fail or panic.
 
 use std::ffi::c_void;
 
 use serde::{Deserialize, Serialize};
 
 use crate::ffi::{slice, slice_mut, with_instance};
-use crate::instance::Instance;
+use crate::instance::{Instance, MAX_TIME, to_ns};
 use crate::model::FmuModel;
 use crate::model_description::instantiation_token;
 use crate::state_machine::{ModelState, mask};
 use crate::types::FmiResult;
+use crate::variables::Value;
 
 /// A saved instance state of model `M` (what an FMU state pointer points to).
 #[derive(Clone, Serialize, Deserialize)]
@@ -68,16 +76,62 @@ impl<M: FmuModel> Instance<M> {
         Ok(())
     }
 
-    /// Checks a deserialized state's token against this binary's.
-    pub fn check_token(&mut self, call: &str, s: &Snapshot<M>) -> FmiResult {
+    /// Checks a deserialized state: this binary's token, then the state as a whole
+    /// (module docs); an error names what is wrong.
+    pub fn check_restored(&mut self, call: &str, s: &Snapshot<M>) -> FmiResult {
         if s.token != instantiation_token::<M>() {
             return self.fail(
                 call,
                 "the serialized FMU state was written by a different model version",
             );
         }
+        if let Err(e) = check_snapshot(s) {
+            return self.fail(call, format!("the serialized FMU state is refused: {e}"));
+        }
         Ok(())
     }
+}
+
+/// The checks of [`Instance::check_restored`] after the token.
+fn check_snapshot<M: FmuModel>(s: &Snapshot<M>) -> Result<(), String> {
+    if let Some((path, x)) = crate::finite::first_non_finite("state", s) {
+        return Err(format!("{path} = {x} is not finite"));
+    }
+    for (name, t) in [("time", s.time), ("start_time", s.start_time)] {
+        if t.abs() > MAX_TIME {
+            return Err(format!(
+                "state.{name} = {t} s is outside the supported range |t| <= {MAX_TIME:e} s"
+            ));
+        }
+    }
+    if (s.clock_ns - to_ns(s.time)).abs() > 1 {
+        return Err(format!(
+            "state.clock_ns = {} does not match state.time = {} s",
+            s.clock_ns, s.time
+        ));
+    }
+    s.model.validate_state().map_err(|e| e.to_string())?;
+    // Every parameter and input as a setter would take it.
+    for v in M::table().variables().iter().filter(|v| v.settable()) {
+        let value = s.model.get(v.access);
+        let x = match value {
+            Value::Real(x) => x,
+            Value::Integer(i) => i as f64,
+            Value::Boolean(_) => continue,
+        };
+        if !value.is_of(v.ty)
+            || v.min.is_some_and(|m| x < m)
+            || v.max.is_some_and(|m| x > m)
+        {
+            return Err(format!(
+                "`{}` = {x} is outside its declared range [{}, {}]",
+                v.name,
+                v.min.map_or("-inf".to_string(), |m| m.to_string()),
+                v.max.map_or("inf".to_string(), |m| m.to_string())
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// Serializes a snapshot.
@@ -255,7 +309,7 @@ pub unsafe fn deserialize_into<M: FmuModel>(
                 Ok(s) => s,
                 Err(e) => return inst.fail(call, format!("not a state of this FMU: {e}")),
             };
-            inst.check_token(call, &s)?;
+            inst.check_restored(call, &s)?;
             if state.is_null() {
                 *state = Box::into_raw(Box::new(s)) as *mut c_void;
             } else {

@@ -40,6 +40,8 @@ pub mod mask {
     pub const SET: u32 = Instantiated as u32 | InitializationMode as u32 | StepMode as u32;
     /// Setting a fixed parameter.
     pub const SET_FIXED: u32 = Instantiated as u32 | InitializationMode as u32;
+    /// Before `ExitInitializationMode` (parameters may still be inconsistent).
+    pub const BEFORE_INIT: u32 = Instantiated as u32 | InitializationMode as u32;
     /// `GetFMUState`.
     pub const GET_STATE: u32 = Instantiated as u32
         | InitializationMode as u32

@@ -196,6 +196,16 @@ impl FmuModel for Lag {
     fn describe_configuration(&self) -> String {
         format!("tau = {} s, K = {}", self.tau, self.gain)
     }
+
+    fn validate_state(&self) -> Result<(), String> {
+        if self.initialised && self.y.abs() > self.limit {
+            return Err(format!("y = {} exceeds limit = {}", self.y, self.limit));
+        }
+        if self.steps < 0 {
+            return Err(format!("steps = {} is negative", self.steps));
+        }
+        Ok(())
+    }
 }
 
 fn vr(name: &str) -> u32 {

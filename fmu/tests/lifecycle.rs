@@ -639,10 +639,11 @@ fn communication_grid_rounding_does_not_change_results() {
         assert_eq!(b.step(t0, t1 - t0), FMI3_OK);
     }
     assert_eq!(a.output_bits(), b.output_bits());
-    // Steps below the 1 ns clock resolution are refused by name.
+    // Steps below the model's minimum (and so below the 1 ns clock resolution) are
+    // refused by name.
     assert_eq!(a.step(3.0, 1e-10), FMI3_ERROR);
     assert!(
-        a.last_error().contains("1 ns clock resolution"),
+        a.last_error().contains("below the model's minimum step"),
         "{}",
         a.last_error()
     );

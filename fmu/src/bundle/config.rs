@@ -19,3 +19,9 @@ pub const DEFAULT_EXPERIMENT: DefaultExperiment = DefaultExperiment {
 pub const MAX_UNITS: usize = 6;
 /// Most fibers the table has variables for.
 pub const MAX_FIBERS: usize = 12;
+/// Longest communication step, s. The controller samples at 1 kHz and the plant
+/// sub-steps at up to 1 ms, so a step costs CPU time in proportion to its length (about
+/// 3 ms per simulated second on the 2-core development machine): 100 s bounds one
+/// `DoStep` call to well under a second, and covers the default experiment (16 s) in
+/// one step.
+pub const MAX_STEP: f64 = 100.0;

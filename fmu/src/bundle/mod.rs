@@ -5,6 +5,7 @@
 //! | file | content |
 //! |---|---|
 //! | `config.rs` | name, description, default experiment, array limits |
+//! | `names.rs` | the models' parameter paths in errors renamed to the FMI variables the user set |
 //! | `params.rs` | [`FmuParams`], the flat parameter set, and the `SystemParams` built from it |
 //! | `access.rs` | [`Access`]: how each variable reaches the parameters, inputs and outputs |
 //! | `units.rs` | the units of the variables, with display units |
@@ -14,6 +15,7 @@
 
 pub mod access;
 pub mod config;
+pub mod names;
 pub mod params;
 pub mod stepping;
 pub mod units;

@@ -11,7 +11,10 @@ use hydromuscle_models::system::{ExternalInputs, System, SystemOutputs};
 use serde::{Deserialize, Serialize};
 
 use crate::bundle::access::{Access, Input, Output};
-use crate::bundle::config::{DEFAULT_EXPERIMENT, MAX_FIBERS, MODEL_DESCRIPTION, MODEL_NAME};
+use crate::bundle::config::{
+    DEFAULT_EXPERIMENT, MAX_FIBERS, MAX_STEP, MODEL_DESCRIPTION, MODEL_NAME,
+};
+use crate::bundle::names::fmu_error;
 use crate::bundle::params::FmuParams;
 use crate::bundle::units::UNITS;
 use crate::bundle::variables::rows;
@@ -72,12 +75,18 @@ impl HydraulicMuscleBundle {
         self.system.as_ref()
     }
 
+    /// Whether the fibers' chords are the `fiber[k].chord_input` inputs (external plant
+    /// with external chords) rather than derived from the arm angle.
+    fn chords_are_inputs(&self) -> bool {
+        self.params.external_chords && self.params.plant_mode == 0
+    }
+
     fn apply_inputs(&mut self) -> Result<()> {
+        let ext = self.chords_are_inputs();
         let Some(s) = self.system.as_mut() else {
             return Ok(());
         };
         let n = s.bundle().fiber_count();
-        let ext = self.params.external_chords && self.params.plant_mode == 0;
         s.set_inputs(&ExternalInputs {
             angle: self.angle,
             angular_rate: self.rate,
@@ -86,7 +95,7 @@ impl HydraulicMuscleBundle {
             reference_angle: self.reference_angle,
             reference_rate: self.reference_rate,
         })
-        .map_err(|e| rename_input(e, n))?;
+        .map_err(|e| fmu_error(e, ext))?;
         self.inputs_dirty = false;
         Ok(())
     }
@@ -101,6 +110,8 @@ impl FmuModel for HydraulicMuscleBundle {
     const DEFAULT_EXPERIMENT: DefaultExperiment = DEFAULT_EXPERIMENT;
     const EVENTS: &'static str = "recruitment-level shifts";
     const DOCUMENTATION_HTML: &'static str = include_str!("documentation.html");
+    const MIN_STEP: f64 = hydromuscle_models::system::MIN_STEP;
+    const MAX_STEP: f64 = MAX_STEP;
 
     /// The variable table (built once; immutable); parameters and inputs start at a fresh
     /// model's values.
@@ -211,11 +222,14 @@ impl FmuModel for HydraulicMuscleBundle {
         }
         if running {
             // Only tunable parameters reach here while stepping: reference and gains.
-            let p = self.params.clone();
+            let ext = self.chords_are_inputs();
+            let p = &self.params;
             if let Some(s) = self.system.as_mut() {
-                s.set_reference(p.reference())?;
-                let c = p.controller(&s.params().recruitment)?;
-                s.set_controller(c, true)?;
+                s.set_reference(p.reference()).map_err(|e| fmu_error(e, ext))?;
+                let c = p
+                    .controller(&s.params().recruitment)
+                    .map_err(|e| fmu_error(e, ext))?;
+                s.set_controller(c, true).map_err(|e| fmu_error(e, ext))?;
             }
             self.params_dirty = false;
         }
@@ -225,8 +239,9 @@ impl FmuModel for HydraulicMuscleBundle {
     /// Builds the `System` from the parameters (errors name the parameter) and applies
     /// the inputs.
     fn initialize(&mut self) -> Result<()> {
-        let sp = self.params.system_params()?;
-        self.system = Some(System::new(sp)?);
+        let ext = self.chords_are_inputs();
+        let sp = self.params.system_params().map_err(|e| fmu_error(e, ext))?;
+        self.system = Some(System::new(sp).map_err(|e| fmu_error(e, ext))?);
         self.params_dirty = false;
         self.apply_inputs()?;
         let s = self.system.as_ref().expect("just built");
@@ -271,6 +286,52 @@ impl FmuModel for HydraulicMuscleBundle {
         )
     }
 
+    /// Checks a deserialized model: one chord and chord rate input per fiber variable,
+    /// and the system (if built) made from these parameters and consistent
+    /// ([`System::validate_state`]); with the parameters current (the system built from
+    /// them, as after initialisation), the checks of initialisation on them too. (The
+    /// glue has checked that every number is finite and, after this, that every parameter
+    /// and input lies in its declared range.) Errors name the part.
+    fn validate_state(&self) -> Result<()> {
+        let ext = self.chords_are_inputs();
+        for (name, len) in [
+            ("chord_inputs", self.chords.len()),
+            ("chord_rate_inputs", self.chord_rates.len()),
+        ] {
+            if len != MAX_FIBERS {
+                return Err(ModelError::WrongLength {
+                    name: name.to_string(),
+                    expected: MAX_FIBERS,
+                    got: len,
+                });
+            }
+        }
+        let Some(system) = &self.system else {
+            return Ok(());
+        };
+        system.validate_state().map_err(|e| fmu_error(e, ext))?;
+        if !self.params_dirty {
+            let sp = self.params.system_params().map_err(|e| fmu_error(e, ext))?;
+            error::state_check(system.params() == &sp, "system", || {
+                "the system was not built from the state's parameters".to_string()
+            })?;
+        }
+        let (n_units, n_fibers) = (system.bundle().unit_count(), system.bundle().fiber_count());
+        let o = &self.outputs;
+        error::state_check(
+            o.fiber_tension.len() == n_fibers
+                && o.fiber_own_length.len() == n_fibers
+                && o.fiber_chord.len() == n_fibers
+                && o.fiber_slack.len() == n_fibers
+                && o.unit_pressure.len() == n_units
+                && o.valve_command.len() == n_units
+                && o.spool_position.len() == n_units
+                && o.unit_flow.len() == n_units,
+            "outputs",
+            || "the outputs do not match the system's units and fibers".to_string(),
+        )
+    }
+
     /// Advances by `h`; returns event messages (recruitment shifts).
     fn advance(&mut self, h: f64) -> Result<Vec<String>> {
         if self.system.is_none() {
@@ -279,9 +340,9 @@ impl FmuModel for HydraulicMuscleBundle {
         if self.inputs_dirty {
             self.apply_inputs()?;
         }
+        let ext = self.chords_are_inputs();
         let s = self.system.as_mut().expect("initialised");
-        let n = s.bundle().fiber_count();
-        s.advance(h).map_err(|e| rename_input(e, n))?;
+        s.advance(h).map_err(|e| fmu_error(e, ext))?;
         // Outputs are copied out lazily, on the next get: a master that reads only a few
         // variables every step does not pay for all of them.
         self.outputs_stale = true;
@@ -294,40 +355,6 @@ impl FmuModel for HydraulicMuscleBundle {
             ));
         }
         Ok(msgs)
-    }
-}
-
-/// Renames the model's per-fiber input names (`chords[3]`, 0-based) to the FMI
-/// variable names (`fiber[4].chord_input`, 1-based).
-fn rename_input(e: ModelError, _n: usize) -> ModelError {
-    let map = |name: &str| -> String {
-        if let Some(rest) = name.strip_prefix("chords[")
-            && let Ok(i) = rest.trim_end_matches(']').parse::<usize>()
-        {
-            return format!("fiber[{}].chord_input", i + 1);
-        }
-        if let Some(rest) = name.strip_prefix("chord_rates[")
-            && let Ok(i) = rest.trim_end_matches(']').parse::<usize>()
-        {
-            return format!("fiber[{}].chord_rate_input", i + 1);
-        }
-        name.to_string()
-    };
-    match e {
-        ModelError::NotFinite { name, value } => ModelError::NotFinite {
-            name: map(&name),
-            value,
-        },
-        ModelError::OutOfRange {
-            name,
-            value,
-            reason,
-        } => ModelError::OutOfRange {
-            name: map(&name),
-            value,
-            reason,
-        },
-        other => other,
     }
 }
 
