@@ -110,20 +110,27 @@ fn check_snapshot<M: FmuModel>(s: &Snapshot<M>) -> Result<(), String> {
             s.clock_ns, s.time
         ));
     }
+    // Every parameter and input as a setter would take it (first, as it names the
+    // variable; a model whose lists are broken may not be readable yet: then its own
+    // checks below say what is wrong).
+    if let Ok(Some(e)) = crate::ffi::contain(|| out_of_declared_range(&s.model)) {
+        return Err(e);
+    }
     s.model.validate_state().map_err(|e| e.to_string())?;
-    // Every parameter and input as a setter would take it.
+    Ok(())
+}
+
+/// The first parameter or input of `model` outside its declared range, described.
+fn out_of_declared_range<M: FmuModel>(model: &M) -> Option<String> {
     for v in M::table().variables().iter().filter(|v| v.settable()) {
-        let value = s.model.get(v.access);
+        let value = model.get(v.access);
         let x = match value {
             Value::Real(x) => x,
             Value::Integer(i) => i as f64,
-            Value::Boolean(_) => continue,
+            Value::Boolean(_) => 0.0,
         };
-        if !value.is_of(v.ty)
-            || v.min.is_some_and(|m| x < m)
-            || v.max.is_some_and(|m| x > m)
-        {
-            return Err(format!(
+        if !value.is_of(v.ty) || v.min.is_some_and(|m| x < m) || v.max.is_some_and(|m| x > m) {
+            return Some(format!(
                 "`{}` = {x} is outside its declared range [{}, {}]",
                 v.name,
                 v.min.map_or("-inf".to_string(), |m| m.to_string()),
@@ -131,7 +138,7 @@ fn check_snapshot<M: FmuModel>(s: &Snapshot<M>) -> Result<(), String> {
             ));
         }
     }
-    Ok(())
+    None
 }
 
 /// Serializes a snapshot.

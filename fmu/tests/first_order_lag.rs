@@ -147,8 +147,11 @@ impl FmuModel for Lag {
         }
     }
 
-    fn set(&mut self, k: Key, v: Value, _running: bool) -> Result<(), String> {
+    fn set(&mut self, k: Key, v: Value, running: bool) -> Result<(), String> {
         match (k, v) {
+            (Key::Gain, Value::Real(_)) if running && self.hold => {
+                return Err("cannot change while the output is held".to_string());
+            }
             (Key::Tau, Value::Real(x)) => self.tau = x,
             (Key::Gain, Value::Real(x)) => self.gain = x,
             (Key::Y0, Value::Real(x)) => self.y0 = x,
@@ -177,6 +180,8 @@ impl FmuModel for Lag {
     }
 
     fn advance(&mut self, h: f64) -> Result<Vec<String>, String> {
+        // A deliberate bug, for the test that a panic reaches the logger only.
+        assert!(self.u != 13.0, "deliberate bug: u = 13");
         let was_settled = self.settled();
         if !self.hold {
             self.y += (self.gain * self.u - self.y) * -(-h / self.tau).exp_m1();
@@ -605,4 +610,86 @@ fn model_errors_at_initialisation_and_in_a_step_are_reported_and_recovered() {
     f.init();
     assert_eq!(f.real("u"), 0.0, "reset restores the start values");
     assert_eq!(f.step(0.0, 0.05), FMI3_OK);
+}
+
+/// Issue 12, item 3: when the model refuses a value of a multi-value set (here the gain
+/// while the output is held), the values applied before it are put back.
+#[test]
+fn a_model_refusal_in_a_multi_value_set_undoes_the_values_before_it() {
+    let mut f = Lag3::new();
+    f.init();
+    let hold = vr("hold");
+    assert_eq!(
+        unsafe { F::fmi3SetBoolean(f.c, &hold, 1, &true, 1) },
+        FMI3_OK
+    );
+    let vrs = [vr("u"), vr("gain")];
+    let s = unsafe { F::fmi3SetFloat64(f.c, vrs.as_ptr(), 2, [5.0, 3.0].as_ptr(), 2) };
+    assert_eq!(s, FMI3_ERROR);
+    assert!(
+        f.last_error().contains(
+            "`gain`: cannot change while the output is held (no value of this call was applied)"
+        ),
+        "{}",
+        f.last_error()
+    );
+    assert_eq!((f.real("u"), f.real("gain")), (0.0, 2.0), "u was put back");
+    assert_eq!(f.step(0.0, 0.01), FMI3_OK);
+}
+
+/// Issue 12, item 4: no panic message reaches the host's stderr.
+///
+/// Symptom: a contained panic (e.g. a step after a corrupted FMU state) printed a Rust
+/// panic message and backtrace on the host's stderr. Cause: the default panic hook runs
+/// before `catch_unwind` catches. Fix: `ffi::contain` installs once a hook that stays
+/// silent for panics inside FMU calls on that thread and records them for the FMU's
+/// logger (`internal error (panic at file:line: message)`).
+///
+/// The host is this test binary run again as a child process (so that its real stderr
+/// can be read); the child steps a lag whose advance panics.
+#[test]
+fn a_contained_panic_reaches_the_fmu_logger_and_not_stderr() {
+    const CHILD: &str = "HYDROMUSCLE_PANIC_CHILD";
+    if std::env::var_os(CHILD).is_some() {
+        let mut f = Lag3::new();
+        assert_eq!(f.set_real("u", 13.0), FMI3_OK);
+        f.init();
+        assert_eq!(f.step(0.0, 0.01), FMI3_ERROR);
+        let e = f.last_error();
+        assert!(
+            e.contains("fmi3DoStep: internal error (panic at fmu/tests/first_order_lag.rs:")
+                && e.contains("deliberate bug: u = 13); the instance needs Reset"),
+            "{e}"
+        );
+        assert_eq!(f.step(0.01, 0.01), FMI3_ERROR, "error state after a panic");
+        assert_eq!(unsafe { F::fmi3Reset(f.c) }, FMI3_OK);
+        // A panic outside an FMU call still reaches the previous hook.
+        let r = std::panic::catch_unwind(|| panic!("outside an FMU call"));
+        assert!(r.is_err());
+        println!("child done");
+        return;
+    }
+    let exe = std::env::current_exe().unwrap();
+    let out = std::process::Command::new(exe)
+        .args([
+            "a_contained_panic_reaches_the_fmu_logger_and_not_stderr",
+            "--exact",
+            "--nocapture",
+            "--test-threads=1",
+        ])
+        .env(CHILD, "1")
+        .env("RUST_BACKTRACE", "1")
+        .output()
+        .unwrap();
+    let (stdout, stderr) = (
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr),
+    );
+    assert!(out.status.success(), "{stdout}\n{stderr}");
+    assert!(stdout.contains("child done"), "{stdout}");
+    assert!(!stderr.contains("deliberate bug"), "stderr: {stderr}");
+    assert!(
+        stderr.contains("outside an FMU call"),
+        "other panics still print: {stderr}"
+    );
 }

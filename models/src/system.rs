@@ -297,6 +297,7 @@ impl System {
     pub fn validate_state(&self) -> Result<()> {
         let p = &self.params;
         p.validate()?;
+        p.recruitment.validate(p.bundle.units)?;
         let same = |ok: bool, part: &str| {
             error::state_check(ok, part, || {
                 format!("the parameters of `{part}` differ from the system's")
