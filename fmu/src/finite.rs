@@ -65,7 +65,11 @@ impl Walker {
     }
 
     /// Visits `value` at `path` + `segment`.
-    fn visit<T: Serialize + ?Sized>(&mut self, segment: fmt::Arguments, value: &T) -> Result<(), Found> {
+    fn visit<T: Serialize + ?Sized>(
+        &mut self,
+        segment: fmt::Arguments,
+        value: &T,
+    ) -> Result<(), Found> {
         let len = self.path.len();
         fmt::Write::write_fmt(&mut self.path, segment).expect("a String takes any text");
         let r = value.serialize(&mut *self);

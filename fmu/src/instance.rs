@@ -130,7 +130,10 @@ impl<M: FmuModel> Instance<M> {
         if !(start.is_finite() && start.abs() <= MAX_TIME) {
             return self.fail(
                 call,
-                format!("startTime = {start} s is outside the supported range {}", time_range()),
+                format!(
+                    "startTime = {start} s is outside the supported range {}",
+                    time_range()
+                ),
             );
         }
         if let Some(stop) = stop

@@ -77,7 +77,11 @@ fn shorten(v: &mut Value) {
 #[test]
 fn the_untouched_bytes_round_trip() {
     let (_, bytes) = stepped();
-    assert_eq!(encode(&decode(&bytes)), bytes, "rmpv re-encodes identically");
+    assert_eq!(
+        encode(&decode(&bytes)),
+        bytes,
+        "rmpv re-encodes identically"
+    );
     let mut g = Fmu3::new("target");
     assert_eq!(g.restore(&bytes), FMI3_OK, "{}", g.last_error());
     assert_eq!(g.step(0.3, H), FMI3_OK, "{}", g.last_error());
@@ -156,7 +160,9 @@ fn a_corrupted_well_formed_state_is_refused_by_name_and_the_instance_stays_usabl
         ),
         (
             "a bundle whose parameters differ from the system's",
-            corrupt(&bytes, "model.system.bundle.params.units", |v| *v = Value::from(2)),
+            corrupt(&bytes, "model.system.bundle.params.units", |v| {
+                *v = Value::from(2)
+            }),
             "the parameters of `bundle` differ from the system's",
         ),
     ];
@@ -202,7 +208,10 @@ fn states_saved_in_every_fmi_state_are_accepted() {
     let mut h = Fmu3::new("terminated");
     h.init();
     assert_eq!(h.step(0.0, H), FMI3_OK);
-    assert_eq!(unsafe { hydromuscle_fmu::fmi3::fmi3Terminate(h.c) }, FMI3_OK);
+    assert_eq!(
+        unsafe { hydromuscle_fmu::fmi3::fmi3Terminate(h.c) },
+        FMI3_OK
+    );
     let terminated = h.serialized_state();
     assert_eq!(g.restore(&terminated), FMI3_OK, "{}", g.last_error());
 }

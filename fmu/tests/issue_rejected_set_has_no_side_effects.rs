@@ -27,9 +27,9 @@ fn a_rejected_multi_value_set_changes_nothing_in_fmi3_for_every_type() {
     let out = vr("arm.angle");
     for (vrs, xs) in [
         (vec![load, UNKNOWN], vec![7.0, 1.0]),
-        (vec![load, r0], vec![7.0, -1.0]),          // below its minimum
-        (vec![load, r0], vec![7.0, f64::NAN]),      // not finite
-        (vec![load, out], vec![7.0, 0.1]),          // an output
+        (vec![load, r0], vec![7.0, -1.0]),     // below its minimum
+        (vec![load, r0], vec![7.0, f64::NAN]), // not finite
+        (vec![load, out], vec![7.0, 0.1]),     // an output
         (vec![load, vr("bundle.units")], vec![7.0, 2.0]), // an integer
     ] {
         assert_eq!(f.set_reals(&vrs, &xs), FMI3_ERROR, "{vrs:?}");
@@ -61,12 +61,22 @@ fn a_rejected_multi_value_set_changes_nothing_in_fmi3_for_every_type() {
     let amp = vr("reference.sine.amplitude");
     let a0 = f.real(amp);
     assert_eq!(f.set_reals(&[amp, load], &[0.0, 7.0]), FMI3_ERROR);
-    assert!(f.last_error().contains("arm.load_mass"), "{}", f.last_error());
+    assert!(
+        f.last_error().contains("arm.load_mass"),
+        "{}",
+        f.last_error()
+    );
     assert_eq!(f.real(amp), a0, "the tunable part was not applied either");
     assert_eq!(f.step(0.0, 1e-3), FMI3_OK);
     // A good multi-value set applies every value.
-    assert_eq!(f.set_reals(&[amp, vr("reference.sine.offset")], &[0.1, 0.2]), FMI3_OK);
-    assert_eq!((f.real(amp), f.real(vr("reference.sine.offset"))), (0.1, 0.2));
+    assert_eq!(
+        f.set_reals(&[amp, vr("reference.sine.offset")], &[0.1, 0.2]),
+        FMI3_OK
+    );
+    assert_eq!(
+        (f.real(amp), f.real(vr("reference.sine.offset"))),
+        (0.1, 0.2)
+    );
 }
 
 #[test]
@@ -111,6 +121,10 @@ fn a_rejected_multi_value_set_changes_nothing_in_fmi2_for_every_type() {
         assert_eq!(fmi2GetInteger(f.c, &units, 1, &mut n), FMI2_OK);
         assert_eq!(fmi2GetBoolean(f.c, &chords, 1, &mut b), FMI2_OK);
     }
-    assert_eq!((n, b), (3, 0), "bundle.units and plant.external_chords unchanged");
+    assert_eq!(
+        (n, b),
+        (3, 0),
+        "bundle.units and plant.external_chords unchanged"
+    );
     assert_eq!(unsafe { fmi2ExitInitializationMode(f.c) }, FMI2_OK);
 }

@@ -34,7 +34,9 @@ fn a_step_just_below_the_minimum_is_refused_up_front_and_the_instance_stays_usab
         assert_eq!(f.step(0.0, h), FMI3_ERROR, "h = {h}");
         let e = f.last_error();
         assert!(
-            e.contains(&format!("communicationStepSize = {h} s is below the model's minimum step 0.00001 s")),
+            e.contains(&format!(
+                "communicationStepSize = {h} s is below the model's minimum step 0.00001 s"
+            )),
             "{e}"
         );
     }
@@ -44,7 +46,11 @@ fn a_step_just_below_the_minimum_is_refused_up_front_and_the_instance_stays_usab
     let mut g = Fmu2::new("min2");
     g.init_at(0.0);
     assert_eq!(g.step(0.0, 9.99e-6), FMI2_ERROR);
-    assert!(g.last_error().contains("below the model's minimum step"), "{}", g.last_error());
+    assert!(
+        g.last_error().contains("below the model's minimum step"),
+        "{}",
+        g.last_error()
+    );
     assert_eq!(g.step(0.0, 1e-9), FMI2_ERROR);
     for k in 0..10 {
         assert_eq!(g.step(k as f64 * H, H), FMI2_OK, "{}", g.last_error());
@@ -94,7 +100,8 @@ fn times_outside_the_supported_range_are_refused_by_name() {
         let mut f = Fmu3::new("start");
         assert_eq!(f.enter_init_at(start), FMI3_ERROR, "start {start}");
         assert!(
-            f.last_error().contains("outside the supported range |t| <= 1e6 s"),
+            f.last_error()
+                .contains("outside the supported range |t| <= 1e6 s"),
             "{}",
             f.last_error()
         );
@@ -106,7 +113,11 @@ fn times_outside_the_supported_range_are_refused_by_name() {
         unsafe { fmi2SetupExperiment(g.c, 0, 0.0, 0.0, 1, 2e6) },
         FMI2_ERROR
     );
-    assert!(g.last_error().contains("stopTime = 2000000 s"), "{}", g.last_error());
+    assert!(
+        g.last_error().contains("stopTime = 2000000 s"),
+        "{}",
+        g.last_error()
+    );
     // Near the end of the range: steps run, the one crossing it is refused.
     let t0 = MAX_TIME - 2.5e-3;
     let mut f = Fmu3::new("end");
@@ -134,7 +145,8 @@ fn the_communication_point_tolerance_is_one_clock_tick_at_any_time() {
     assert_eq!(f.exit_init(), FMI3_OK);
     assert_eq!(f.step(t0 + 1e-4, H), FMI3_ERROR);
     assert!(
-        f.last_error().contains("does not match the instance time 900000 (tolerance 0.000000001 s)"),
+        f.last_error()
+            .contains("does not match the instance time 900000 (tolerance 0.000000001 s)"),
         "{}",
         f.last_error()
     );

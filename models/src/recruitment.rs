@@ -352,7 +352,12 @@ impl RecruitmentMachine {
         error::state_check(
             self.filtered.len() == n_units,
             "recruitment.filtered",
-            || format!("{} filtered pressures for {n_units} units", self.filtered.len()),
+            || {
+                format!(
+                    "{} filtered pressures for {n_units} units",
+                    self.filtered.len()
+                )
+            },
         )
     }
 

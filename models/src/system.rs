@@ -468,7 +468,8 @@ impl System {
     /// built-in arm the chord is kept inside the braid's range: the arm's stops are stiff
     /// contacts that yield by a fraction of a milliradian under load, which must not pull
     /// the fibers past their full stretch (the braid takes the load there; regression
-    /// test `built_in_arm_on_its_stop_does_not_overstretch_a_tight_braid`).
+    /// test `built_in_arm_on_its_stop_does_not_overstretch_a_tight_braid` in
+    /// fmu/tests/issue_error_names_what_the_user_set.rs).
     fn chords_at_stroke(&mut self, x: f64, angle: f64, rate: f64) {
         let l0 = Self::rest_length(&self.params.bundle);
         let xd = self.params.arm.stroke_rate(angle, rate);

@@ -225,7 +225,8 @@ impl FmuModel for HydraulicMuscleBundle {
             let ext = self.chords_are_inputs();
             let p = &self.params;
             if let Some(s) = self.system.as_mut() {
-                s.set_reference(p.reference()).map_err(|e| fmu_error(e, ext))?;
+                s.set_reference(p.reference())
+                    .map_err(|e| fmu_error(e, ext))?;
                 let c = p
                     .controller(&s.params().recruitment)
                     .map_err(|e| fmu_error(e, ext))?;

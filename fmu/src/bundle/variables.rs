@@ -60,7 +60,7 @@ pub fn rows() -> Vec<Variable<Access>> {
         param("force.contraction.kappa_f", rp!(contraction_kappa_f))
             .fixed()
             .unit("1")
-            .range(0.0, 2.0)
+            .range(1e-3, 2.0)
             .description("Force constant kappa_F of the contraction branch (Eq 2.14)"),
         param("force.contraction.kappa_eps_a", rp!(contraction_kappa_eps_a))
             .fixed()
@@ -75,7 +75,7 @@ pub fn rows() -> Vec<Variable<Access>> {
         param("force.extension.kappa_f", rp!(extension_kappa_f))
             .fixed()
             .unit("1")
-            .range(0.0, 2.0)
+            .range(1e-3, 2.0)
             .description("Force constant kappa_F of the extension branch (hysteresis, sec 1.5.2)"),
         param("force.extension.kappa_eps_a", rp!(extension_kappa_eps_a))
             .fixed()
@@ -90,7 +90,7 @@ pub fn rows() -> Vec<Variable<Access>> {
         param("fiber.activation_pressure", rp!(activation_pressure))
             .fixed()
             .unit("Pa")
-            .min(0.0)
+            .min(1.0)
             .description("Activation pressure of the bladder: below it the free strain ramps to 0"),
         param("fiber.post_buckling_force", rp!(post_buckling_force))
             .fixed()
@@ -125,8 +125,8 @@ pub fn rows() -> Vec<Variable<Access>> {
         param("supply.droop", rp!(supply_droop))
             .fixed()
             .unit("1")
-            .range(0.0, 1.0)
-            .description("Relative pressure drop at the rated flow (model 1; sec 2.6.2: about 10 %)"),
+            .range(1e-3, 0.99)
+            .description("Relative pressure drop at the rated flow (model 1; sec 2.6.2: about 10 %), in (0, 1)"),
         param("supply.rated_flow", rp!(supply_rated_flow))
             .fixed()
             .unit("m3/s")
@@ -175,12 +175,12 @@ pub fn rows() -> Vec<Variable<Access>> {
         param("recruitment.upshift_fraction", rp!(upshift_fraction))
             .fixed()
             .unit("1")
-            .range(0.0, 1.0)
+            .range(0.01, 1.0)
             .description("Upshift when the effective pressure reaches this fraction of P_S (sec 2.5.4: 90 %)"),
         param("recruitment.post_downshift_fraction", rp!(post_downshift_fraction))
             .fixed()
             .unit("1")
-            .range(0.0, 1.0)
+            .range(0.01, 1.0)
             .description("Downshift from level i at this fraction x (i-1)/i of P_S (sec 2.5.4: 80 %)"),
         param("recruitment.min_dwell", rp!(min_dwell))
             .fixed()
@@ -288,8 +288,8 @@ pub fn rows() -> Vec<Variable<Access>> {
         param("arm.theta0", rp!(theta0))
             .fixed()
             .unit("rad")
-            .range(-1.57, 1.57)
-            .description("Arm angle at which the muscles are at full length (Eq 3.2; derived: -40 deg)"),
+            .range(-1.57, 0.52)
+            .description("Arm angle at which the muscles are at full length, the arm's lower stop (Eq 3.2; derived: -40 deg); below the upper stop at 30 deg"),
         param("arm.arm_inertia", rp!(arm_inertia))
             .fixed()
             .unit("kg.m2")
@@ -298,8 +298,8 @@ pub fn rows() -> Vec<Variable<Access>> {
         param("arm.initial_angle", rp!(initial_angle))
             .fixed()
             .unit("rad")
-            .range(-1.57, 1.57)
-            .description("Initial arm angle (at rest on the lower stop)"),
+            .range(-1.67, 0.62)
+            .description("Initial arm angle (default: at rest on the lower stop); within 0.1 rad of the stops arm.theta0 and 30 deg"),
     ]);
     v.push(
         param("plant.external_chords", Access::Bool(|p| p.external_chords, |p, x| p.external_chords = x))

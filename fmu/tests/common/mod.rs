@@ -298,7 +298,12 @@ impl Fmu3 {
     pub fn serialized_state(&mut self) -> Vec<u8> {
         let mut s: fmi3FMUState = std::ptr::null_mut();
         unsafe {
-            assert_eq!(fmi3GetFMUState(self.c, &mut s), FMI3_OK, "{}", self.last_error());
+            assert_eq!(
+                fmi3GetFMUState(self.c, &mut s),
+                FMI3_OK,
+                "{}",
+                self.last_error()
+            );
             let mut size = 0;
             assert_eq!(fmi3SerializedFMUStateSize(self.c, s, &mut size), FMI3_OK);
             let mut bytes = vec![0u8; size];
@@ -399,7 +404,15 @@ impl Fmu2 {
         let n = CString::new(name).unwrap();
         let t = CString::new(instantiation_token::<HydraulicMuscleBundle>()).unwrap();
         let c = unsafe {
-            fmi2Instantiate(n.as_ptr(), FMI2_CO_SIMULATION, t.as_ptr(), std::ptr::null(), &*cb, 0, 1)
+            fmi2Instantiate(
+                n.as_ptr(),
+                FMI2_CO_SIMULATION,
+                t.as_ptr(),
+                std::ptr::null(),
+                &*cb,
+                0,
+                1,
+            )
         };
         assert!(!c.is_null());
         Self {
@@ -415,7 +428,12 @@ impl Fmu2 {
         unsafe {
             assert_eq!(fmi2SetupExperiment(self.c, 0, 0.0, start, 0, 0.0), FMI2_OK);
             assert_eq!(fmi2EnterInitializationMode(self.c), FMI2_OK);
-            assert_eq!(fmi2ExitInitializationMode(self.c), FMI2_OK, "{}", self.last_error());
+            assert_eq!(
+                fmi2ExitInitializationMode(self.c),
+                FMI2_OK,
+                "{}",
+                self.last_error()
+            );
         }
     }
 

@@ -335,7 +335,12 @@ impl Bundle {
             error::state_check(
                 f.chord >= lo && f.chord <= hi,
                 &format!("bundle.fibers[{i}].chord"),
-                || format!("{} m lies outside the braid's range [{lo}, {hi}] m", f.chord),
+                || {
+                    format!(
+                        "{} m lies outside the braid's range [{lo}, {hi}] m",
+                        f.chord
+                    )
+                },
             )?;
         }
         for (u, s) in self.units.iter().enumerate() {
