@@ -108,6 +108,7 @@ pub fn to_si(value: f64, unit: &str, si_unit: &str) -> Option<f64> {
         "N/m" => (1.0, "N/m"),
         "N*s/m" => (1.0, "N*s/m"),
         "m3/s/Pa" => (1.0, "m3/s/Pa"),
+        "Lpm/bar" => (M3S_PER_LPM / PA_PER_BAR, "m3/s/Pa"),
         "rad/s" => (1.0, "rad/s"),
         "deg/s" => (std::f64::consts::PI / 180.0, "rad/s"),
         "N*m/rad" => (1.0, "N*m/rad"),

@@ -81,6 +81,8 @@ pub enum Output {
     PositiveWork,
     /// Supply energy.
     SupplyEnergy,
+    /// Total efficiency since the start (Eq 2.16).
+    Efficiency,
     /// Throttling loss.
     ThrottlingLoss,
     /// Transduction loss.

@@ -92,6 +92,10 @@ pub struct FmuParams {
     pub valve_bandwidth: f64,
     /// Valve laminar leakage, m^3/s/Pa.
     pub valve_leakage: f64,
+    /// Cracking pressure of each unit line's relief valve, Pa (0: none).
+    pub relief_pressure: f64,
+    /// Override gain of the relief valves, m^3/s/Pa.
+    pub relief_gain: f64,
     /// Recruitment mode (0 SEM, 1 variable, 2 fixed).
     pub recruitment_mode: i32,
     /// Fixed level (mode 2).
@@ -252,6 +256,8 @@ impl Default for FmuParams {
             valve_cv: b.valve.cv,
             valve_bandwidth: b.valve.bandwidth,
             valve_leakage: b.valve.leakage,
+            relief_pressure: b.valve.relief_pressure,
+            relief_gain: b.valve.relief_gain,
             recruitment_mode: 1,
             fixed_level: 1,
             upshift_fraction: hydromuscle_models::recruitment::SEED_UPSHIFT_FRACTION,
@@ -368,6 +374,8 @@ impl FmuParams {
         b.valve.cv = self.valve_cv;
         b.valve.bandwidth = self.valve_bandwidth;
         b.valve.leakage = self.valve_leakage;
+        b.valve.relief_pressure = self.relief_pressure;
+        b.valve.relief_gain = self.relief_gain;
         Ok(b)
     }
 

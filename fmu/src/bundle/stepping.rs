@@ -164,6 +164,13 @@ impl FmuModel for HydraulicMuscleBundle {
                     Output::MechanicalPower => o.mechanical_power,
                     Output::PositiveWork => o.positive_mechanical_work,
                     Output::SupplyEnergy => o.supply_energy,
+                    Output::Efficiency => {
+                        if o.supply_energy > 0.0 {
+                            o.positive_mechanical_work / o.supply_energy
+                        } else {
+                            0.0
+                        }
+                    }
                     Output::ThrottlingLoss => o.ledger.throttling_loss,
                     Output::TransductionLoss => o.ledger.transduction_loss,
                     Output::StoredEnergy => o.ledger.stored_energy,

@@ -162,6 +162,16 @@ pub fn rows() -> Vec<Variable<Access>> {
             .unit("m3/(s.Pa)")
             .min(0.0)
             .description("Laminar leakage coefficient of each metering land"),
+        param("valve.relief_pressure", rp!(relief_pressure))
+            .fixed()
+            .unit("Pa")
+            .range(0.0, 1e8)
+            .description("Cracking pressure of the relief valve in each unit line, gauge (estimated: 150 psi, 25 % above the 120 psi rail); 0: no relief valve. Bounds the pressure a falling load drives into a unit whose valve is closed"),
+        param("valve.relief_gain", rp!(relief_gain))
+            .fixed()
+            .unit("m3/(s.Pa)")
+            .range(1e-12, 1e-6)
+            .description("Override gain of the relief valves: flow per pressure above cracking (estimated: 10 L/min per bar)"),
         param("recruitment.mode", ip!(recruitment_mode))
             .fixed()
             .integer()
@@ -418,7 +428,7 @@ pub fn rows() -> Vec<Variable<Access>> {
             out(format!("fiber[{k}].tension"), Output::Tension(i))
                 .unit("N")
                 .description(format!(
-                    "Tension of fiber {k} (Eq 2.13-2.14; 0 while slack)"
+                    "Tension of fiber {k} (Eq 2.13-2.14); while slack (buckled) the post-buckling pushing force, <= 0 (-fiber.post_buckling_force)"
                 )),
             out(format!("fiber[{k}].own_length"), Output::OwnLength(i))
                 .unit("m")
@@ -477,6 +487,9 @@ pub fn rows() -> Vec<Variable<Access>> {
         out("energy.supply", Output::SupplyEnergy)
             .unit("J")
             .description("Fluid energy from the supply rail since the start (Eq 2.20)"),
+        out("efficiency.total", Output::Efficiency)
+            .unit("1")
+            .description("Total efficiency since the start, Eq 2.16 without the factor 100: energy.positive_work / energy.supply (0 before any supply energy); for a window (e.g. whole lift cycles after the start-up ramp) divide the two accumulators' increments over it"),
         out("energy.throttling_loss", Output::ThrottlingLoss)
             .unit("J")
             .description("Throttling loss in the valve orifices since the start"),

@@ -14,9 +14,18 @@
 //! angle (578 N at 4.54 kg, sec 3.2; 1157 N at 9.07 kg, sec 2.6.1) and the mechanical
 //! power is `F R cos theta theta'` (the integrand of Eq 2.19).
 //!
+//! Stops. The arm's mechanical stops are stiff contacts, a spring `k` with a damper `c`
+//! acting only while the arm presses into a stop and never pulling: a steel stop yields
+//! a fraction of a milliradian under the largest load the bundle can pull (at 1e6 N m/rad,
+//! 0.3 deg under 5 kN m; the earlier 2e4 N m/rad let a bundle at a 50 MPa supply drive
+//! the arm 15 deg through its upper stop, issue 12 item 7).
+//!
 //! Integration: semi-implicit (symplectic) Euler in substeps of at most
 //! [`ArmParams::max_substep`], with the tendon tension held constant over a step (the
-//! bundle and the arm are advanced in staggered fashion by [`crate::system`]).
+//! bundle and the arm are advanced in staggered fashion by [`crate::system`]). A substep
+//! that touches a stop is redone in contact substeps short enough for the stiff contact
+//! (`0.2 / omega_c` and `0.2 I / c`, with `omega_c = sqrt(k / I)`), so the stiffness
+//! costs time only while the arm is on a stop.
 //! Symplectic Euler keeps the energy error bounded (no drift) for the conservative part;
 //! damping, friction and the stops' dampers are dissipative and their dissipated energy
 //! is accumulated so that the energy balance can be checked.
@@ -339,26 +348,45 @@ impl Arm {
         let p = &self.params;
         let n = (dt / p.max_substep).ceil().max(1.0) as usize;
         let h = dt / n as f64;
-        let inv_i = 1.0 / p.total_inertia();
+        let inertia = p.total_inertia();
+        let inv_i = 1.0 / inertia;
+        let m_contact = (h / p.contact_substep(inertia)).ceil().max(1.0) as usize;
         let (mut th, mut w) = (self.angle, self.rate);
         let (mut diss, mut work) = (0.0, 0.0);
         // sin of the substep's start angle (the previous substep's end angle)
         let mut sin_th = th.sin();
-        for _ in 0..n {
-            let c = th.cos();
+        // One symplectic Euler substep of `h`: the new angle and rate, the dissipative
+        // torque.
+        let substep = |th: f64, w: f64, h: f64| {
             let conservative = (tension * p.lever_arm - p.load_mass * p.gravity * p.load_distance)
-                * c
+                * th.cos()
                 + p.stop_stiffness_torque(th);
             let dissipative = -p.friction_torque(w) + p.stop_damping_torque(th, w);
-            w += h * inv_i * (conservative + dissipative);
-            let th_new = th + h * w;
-            // Work and dissipation over the substep, with the rate at its end (the rate
-            // symplectic Euler moves the angle with).
-            let sin_new = th_new.sin();
-            work += tension * p.lever_arm * (sin_new - sin_th);
-            diss -= dissipative * h * w;
-            th = th_new;
-            sin_th = sin_new;
+            let w_new = w + h * inv_i * (conservative + dissipative);
+            (th + h * w_new, w_new, dissipative)
+        };
+        for _ in 0..n {
+            let free = substep(th, w, h);
+            let on_stop = |a: f64| a < p.lower_stop || a > p.upper_stop;
+            let pieces = if on_stop(th) || on_stop(free.0) {
+                m_contact
+            } else {
+                1
+            };
+            let hk = h / pieces as f64;
+            for k in 0..pieces {
+                let (th_new, w_new, dissipative) = if pieces == 1 && k == 0 {
+                    free
+                } else {
+                    substep(th, w, hk)
+                };
+                // Work and dissipation over the substep, with the rate at its end (the
+                // rate symplectic Euler moves the angle with).
+                let sin_new = th_new.sin();
+                work += tension * p.lever_arm * (sin_new - sin_th);
+                diss -= dissipative * hk * w_new;
+                (th, w, sin_th) = (th_new, w_new, sin_new);
+            }
         }
         if !(th.is_finite() && w.is_finite()) {
             return Err(ModelError::Convergence {
@@ -384,6 +412,17 @@ impl ArmParams {
         } else {
             0.0
         }
+    }
+
+    /// Longest substep for an arm of inertia `inertia` (kg m^2) on a stop, s: stable and
+    /// accurate for the stiff contact (`omega_c h <= 0.2`, `c h / I <= 0.2`).
+    fn contact_substep(&self, inertia: f64) -> f64 {
+        let omega = (self.stop_stiffness / inertia).sqrt();
+        let mut h = 0.2 / omega;
+        if self.stop_damping > 0.0 {
+            h = h.min(0.2 * inertia / self.stop_damping);
+        }
+        h.min(self.max_substep)
     }
 
     /// Damper part of the stop torque, limited so that the stop never pulls, N m.

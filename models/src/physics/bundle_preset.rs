@@ -65,6 +65,10 @@ pub struct ValvePreset {
     pub transition_pressure: Quantity,
     /// Laminar leakage coefficient.
     pub leakage: Quantity,
+    /// Cracking pressure of the A line's relief valve (0: none).
+    pub relief_pressure: Quantity,
+    /// Override gain of the relief valve.
+    pub relief_gain: Quantity,
 }
 
 /// `[supply]` table: `kind` = `ideal`, `droop`, `fixed_pump_relief` or `load_sensing`
@@ -235,6 +239,14 @@ impl BundlePreset {
                     "Pa",
                 )?,
                 leakage: self.valve.leakage.si(p, "valve.leakage", "m3/s/Pa")?,
+                relief_pressure: self
+                    .valve
+                    .relief_pressure
+                    .si(p, "valve.relief_pressure", "Pa")?,
+                relief_gain: self
+                    .valve
+                    .relief_gain
+                    .si(p, "valve.relief_gain", "m3/s/Pa")?,
             },
             supply: SupplyParams {
                 pressure: s.pressure.si(p, "supply.pressure", "Pa")?,

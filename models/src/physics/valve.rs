@@ -9,6 +9,16 @@
 //! plus an optional laminar null leakage `k_L (P_S - P_m) - k_L (P_m - P_T)` across the
 //! two metering lands of a critically lapped spool.
 //!
+//! **Port relief.** A relief valve on the A line (in the valve's manifold) protects the
+//! unit: above its cracking pressure `P_cr` it opens to tank with the override
+//! characteristic `Q_r = k_r max(0, P_m - P_cr)` (a direct-acting relief: flow grows in
+//! proportion to the pressure above cracking). It bounds the pressure a load can drive
+//! into a unit whose valve is closed: without it the falling arm caught on a closed
+//! valve compressed the oil of a unit to 31 bar on the 8.27 bar rail (issue 12, item
+//! 7). The relief flow is part of [`ValveFlows::to_tank`] (the energy ledger books it
+//! as a throttling loss, from `P_m` to `P_T`) and is also kept as
+//! [`ValveFlows::relief`]. `P_cr = 0` means no relief valve.
+//!
 //! **Regularisation.** `sqrt(dP)` has an infinite slope at `dP = 0`, which an implicit
 //! pressure solve cannot use and which is unphysical: at small pressure drops the
 //! orifice flow turns laminar. Each orifice uses
@@ -47,6 +57,13 @@ pub struct ValveParams {
     pub transition_pressure: f64,
     /// Laminar leakage coefficient `k_L` of each metering land, m^3/s/Pa (0: none).
     pub leakage: f64,
+    /// Cracking pressure `P_cr` of the A line's relief valve, Pa gauge (0: no relief).
+    #[serde(default)]
+    pub relief_pressure: f64,
+    /// Override gain `k_r` of the relief valve, m^3/s/Pa (flow per pressure above
+    /// cracking).
+    #[serde(default)]
+    pub relief_gain: f64,
 }
 
 /// Flows through one valve, m^3/s (reference volume, see [`crate::physics::fluid`]).
@@ -54,8 +71,12 @@ pub struct ValveParams {
 pub struct ValveFlows {
     /// From the supply rail through the P->A land (negative: back into the rail).
     pub from_supply: f64,
-    /// To the tank through the A->T land (negative: sucked from tank).
+    /// To the tank through the A->T land and the relief valve (negative: sucked from
+    /// tank).
     pub to_tank: f64,
+    /// The part of [`Self::to_tank`] over the relief valve (>= 0).
+    #[serde(default)]
+    pub relief: f64,
 }
 
 impl ValveFlows {
@@ -75,6 +96,8 @@ impl ValveParams {
             command_limit: 10.0,
             transition_pressure: 50.0,
             leakage: 0.0,
+            relief_pressure: 0.0,
+            relief_gain: 0.0,
         }
     }
 
@@ -88,6 +111,12 @@ impl ValveParams {
             self.transition_pressure,
         )?;
         error::non_negative(&format!("{prefix}.leakage"), self.leakage)?;
+        error::non_negative(&format!("{prefix}.relief_pressure"), self.relief_pressure)?;
+        if self.relief_pressure > 0.0 {
+            error::positive(&format!("{prefix}.relief_gain"), self.relief_gain)?;
+        } else {
+            error::non_negative(&format!("{prefix}.relief_gain"), self.relief_gain)?;
+        }
         Ok(())
     }
 
@@ -119,13 +148,24 @@ impl ValveParams {
         (0.5 * dp.abs() + self.transition_pressure) / (s * s.sqrt())
     }
 
+    /// Flow over the A line's relief valve at unit pressure `p` (Pa), m^3/s.
+    pub fn relief_flow(&self, p: f64) -> f64 {
+        if self.relief_pressure > 0.0 && p > self.relief_pressure {
+            self.relief_gain * (p - self.relief_pressure)
+        } else {
+            0.0
+        }
+    }
+
     /// Flows at spool position `x` (V), unit pressure `p`, supply `p_s`, tank `p_t` (Pa).
     pub fn flows(&self, x: f64, p: f64, p_s: f64, p_t: f64) -> ValveFlows {
         let ds = p_s - p;
         let dt = p - p_t;
+        let relief = self.relief_flow(p);
         ValveFlows {
             from_supply: self.cv * x.max(0.0) * self.orifice(ds) + self.leakage * ds,
-            to_tank: self.cv * (-x).max(0.0) * self.orifice(dt) + self.leakage * dt,
+            to_tank: self.cv * (-x).max(0.0) * self.orifice(dt) + self.leakage * dt + relief,
+            relief,
         }
     }
 
@@ -138,6 +178,9 @@ impl ValveParams {
     pub fn flow_and_slope(&self, x: f64, p: f64, p_s: f64, p_t: f64) -> (f64, f64) {
         let f = self.flows(x, p, p_s, p_t);
         let mut dq = -2.0 * self.leakage;
+        if self.relief_pressure > 0.0 && p > self.relief_pressure {
+            dq -= self.relief_gain;
+        }
         if x > 0.0 {
             dq -= self.cv * x * self.orifice_slope(p_s - p);
         } else if x < 0.0 {

@@ -1,0 +1,159 @@
+"""Issue 12 (items 1-6, 15) through fmpy, an importer loading the built binaries: bad
+steps, times, multi-value sets and corrupted serialized states are refused with an
+error and the instance stays usable; getters work in initialisation mode; no Rust panic
+text reaches the host's stderr; `fmpy simulate --output-file` writes the result."""
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import msgpack
+import numpy as np
+import pytest
+from fmpy import extract, read_model_description
+from fmpy.fmi1 import FMICallException
+from fmpy.fmi2 import FMU2Slave
+from fmpy.fmi3 import FMU3Slave
+
+from conftest import vr_by_name
+
+H = 1e-3
+
+
+@pytest.fixture(scope="module", params=[2, 3])
+def fmu(request, fmu2, fmu3):
+    path = fmu2 if request.param == 2 else fmu3
+    md = read_model_description(path)
+    return request.param, md, vr_by_name(md), extract(path)
+
+
+def instance(fmu, name, start=0.0, init=True):
+    version, md, _, d = fmu
+    cls = FMU2Slave if version == 2 else FMU3Slave
+    s = cls(guid=md.guid, unzipDirectory=d, modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
+    s.instantiate()
+    if init:
+        enter(s, version, start)
+        s.exitInitializationMode()
+    return s
+
+
+def enter(s, version, start=0.0):
+    if version == 2:
+        s.setupExperiment(startTime=start)
+        s.enterInitializationMode()
+    else:
+        s.enterInitializationMode(startTime=start)
+
+
+def reals(s, version):
+    return (s.getReal, s.setReal) if version == 2 else (s.getFloat64, s.setFloat64)
+
+
+def test_a_step_below_the_minimum_or_above_the_maximum_is_refused_and_the_instance_stays_usable(fmu):
+    s = instance(fmu, "steps")
+    for h in (9.99e-6, 1e-9, 100.5, 1e300):
+        with pytest.raises(FMICallException):
+            s.doStep(currentCommunicationPoint=0.0, communicationStepSize=h)
+    for k in range(20):
+        s.doStep(currentCommunicationPoint=k * H, communicationStepSize=H)
+    s.terminate()
+    s.freeInstance()
+
+
+def test_a_start_time_outside_the_supported_range_is_refused(fmu):
+    version = fmu[0]
+    s = instance(fmu, "start", init=False)
+    with pytest.raises(FMICallException):
+        enter(s, version, 1e10)
+    s.freeInstance()
+
+
+def test_a_rejected_multi_value_set_has_no_side_effects(fmu):
+    version, _, vr, _ = fmu
+    s = instance(fmu, "atomic", init=False)
+    enter(s, version)
+    get, set_ = reals(s, version)
+    load = vr["arm.load_mass"]
+    before = get([load])[0]
+    with pytest.raises(FMICallException):
+        set_([load, 999999], [99.0, 1.0])
+    assert get([load])[0] == before
+    with pytest.raises(FMICallException):
+        set_([load, vr["bundle.r0"]], [99.0, -1.0])
+    assert get([load])[0] == before
+    s.exitInitializationMode()
+    s.freeInstance()
+
+
+def test_getters_work_in_initialisation_mode_with_inconsistent_parameters(fmu):
+    version, _, vr, _ = fmu
+    s = instance(fmu, "inconsistent", init=False)
+    set_int = s.setInteger if version == 2 else s.setInt32
+    get_int = s.getInteger if version == 2 else s.getInt32
+    set_int([vr["bundle.units"], vr["bundle.fibers_per_unit"]], [6, 3])
+    enter(s, version)
+    get, _ = reals(s, version)
+    assert get_int([vr["bundle.units"]]) == [6]
+    assert get([]) == []
+    # An output: Warning (fmpy passes warnings on), the value read.
+    assert get([vr["bundle.tension"]]) == [0.0]
+    with pytest.raises(FMICallException):
+        s.exitInitializationMode()
+    set_int([vr["bundle.fibers_per_unit"]], [2])
+    s.exitInitializationMode()
+    s.doStep(currentCommunicationPoint=0.0, communicationStepSize=H)
+    s.freeInstance()
+
+
+def _state_calls(s, version):
+    if version == 2:
+        return s.getFMUstate, s.serializeFMUstate, s.deSerializeFMUstate, s.setFMUstate
+    return s.getFMUState, s.serializeFMUState, s.deserializeFMUState, s.setFMUState
+
+
+def test_a_corrupted_serialized_state_is_refused_and_nothing_reaches_stderr(fmu, capfd):
+    version = fmu[0]
+    s = instance(fmu, "state")
+    for k in range(200):
+        s.doStep(currentCommunicationPoint=k * H, communicationStepSize=H)
+    get_state, serialize, deserialize, set_state = _state_calls(s, version)
+    good = bytes(serialize(get_state()))
+    set_state(deserialize(good))
+    state = msgpack.unpackb(good, raw=False, strict_map_key=False)
+    corruptions = []
+    a = msgpack.unpackb(good, raw=False, strict_map_key=False)
+    a["model"]["system"]["chords"][0] = math.nan
+    corruptions.append(a)
+    b = msgpack.unpackb(good, raw=False, strict_map_key=False)
+    b["model"]["system"]["recruitment"]["params"]["upshift"].pop()
+    corruptions.append(b)
+    c = msgpack.unpackb(good, raw=False, strict_map_key=False)
+    c["model"]["params"]["sine_amplitude"] = math.inf
+    corruptions.append(c)
+    assert state["model"]["system"]["chords"][0] > 0
+    for bad in corruptions:
+        with pytest.raises(FMICallException):
+            deserialize(msgpack.packb(bad, use_single_float=False))
+        # Still usable.
+    for k in range(200, 210):
+        s.doStep(currentCommunicationPoint=k * H, communicationStepSize=H)
+    s.terminate()
+    s.freeInstance()
+    err = capfd.readouterr().err
+    assert "panicked" not in err and "RUST_BACKTRACE" not in err, err
+
+
+def test_fmpy_simulate_writes_the_result_with_the_efficiency(fmu3, tmp_path):
+    out = tmp_path / "lift.csv"
+    subprocess.run(
+        [sys.executable, "-m", "fmpy", "simulate", fmu3, "--stop-time", "2", "--output-file", str(out)],
+        check=True,
+    )
+    data = np.genfromtxt(out, delimiter=",", names=True, deletechars="")
+    assert data["time"][-1] == pytest.approx(2.0)
+    eff = data["efficiency.total"]
+    w, e = data["energy.positive_work"], data["energy.supply"]
+    late = e > 0
+    np.testing.assert_allclose(eff[late], w[late] / e[late], rtol=1e-12)
+    assert 0.0 < eff[-1] < 1.0
