@@ -3,8 +3,10 @@ steps, times, multi-value sets and corrupted serialized states are refused with 
 error and the instance stays usable; getters work in initialisation mode; no Rust panic
 text reaches the host's stderr; `fmpy simulate --output-file` writes the result."""
 import math
+import os
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import msgpack
@@ -157,3 +159,53 @@ def test_fmpy_simulate_writes_the_result_with_the_efficiency(fmu3, tmp_path):
     late = e > 0
     np.testing.assert_allclose(eff[late], w[late] / e[late], rtol=1e-12)
     assert 0.0 < eff[-1] < 1.0
+
+
+@pytest.mark.parametrize("version", [2, 3])
+def test_a_wrong_token_is_named_as_text_without_rust_debug_formatting(version, fmu2, fmu3, capfd):
+    """Item 6: the refused token is quoted as the text the importer passed (no
+    `Some("...")`), next to the binary's own token, through fmpy's default logger."""
+    path = fmu2 if version == 2 else fmu3
+    md = read_model_description(path)
+    cls = FMU2Slave if version == 2 else FMU3Slave
+    s = cls(guid="{nope}", unzipDirectory=extract(path), modelIdentifier=md.coSimulation.modelIdentifier, instanceName="token")
+    with pytest.raises(Exception):
+        s.instantiate()
+    out = capfd.readouterr().out
+    what = "fmuGUID" if version == 2 else "instantiationToken"
+    assert f'{what} "{{nope}}" does not match this binary\'s {md.guid}' in out, out
+    assert "Some(" not in out, out
+
+
+def test_fmpy_simulate_show_plot_serves_the_plot(fmu3, tmp_path):
+    """Item 15: `fmpy simulate --show-plot` (README) draws with plotly, which serves the
+    page once to the browser webbrowser finds (BROWSER); a fetching "browser" stands in
+    for one and keeps the page."""
+    page = tmp_path / "plot.html"
+    browser = tmp_path / "fetch-browser"
+    browser.write_text(
+        # Returns at once, as a browser launcher does (webbrowser waits for it), and
+        # fetches the page in the background.
+        f"#!{sys.executable}\nimport os, sys, urllib.request\n"
+        "if os.fork():\n    sys.exit(0)\n"
+        f"body = urllib.request.urlopen(sys.argv[1]).read()\n"
+        f"open({str(page)!r} + '.part', 'wb').write(body)\n"
+        f"__import__('os').replace({str(page)!r} + '.part', {str(page)!r})\n"
+    )
+    browser.chmod(0o755)
+    env = dict(os.environ, BROWSER=str(browser))
+    subprocess.run(
+        [sys.executable, "-m", "fmpy", "simulate", fmu3, "--stop-time", "1",
+         "--output-variables", "arm.angle", "reference.angle", "recruitment.level", "efficiency.total",
+         "--show-plot"],
+        check=True, env=env, timeout=300,
+    )
+    # The fetch may finish after fmpy exits.
+    for _ in range(100):
+        if page.exists():
+            break
+        time.sleep(0.1)
+    html = page.read_text()
+    assert "plotly" in html.lower()
+    for name in ("arm.angle", "reference.angle", "recruitment.level", "efficiency.total"):
+        assert f'"name":"{name}"' in html, name
