@@ -84,11 +84,39 @@ pub trait FmuModel: Default + Clone + Serialize + DeserializeOwned + 'static {
     /// One line describing the configuration, logged at initialisation.
     fn describe_configuration(&self) -> String;
 
-    /// Checks a model that came from outside (`DeserializeFMUstate`): well-formed bytes
-    /// can still carry values no run of the model produces (a shortened list, a NaN, a
-    /// parameter out of range). Run the checks of initialisation on its parameters and the
-    /// model's own invariants on its state, so that a state that passes cannot make a
-    /// later call fail or panic; an error names what is wrong.
-    /// [`crate::state::check_finite`] checks that every number in it is finite.
+    /// Checks a model that came from outside (`DeserializeFMUstate`; required, there is
+    /// no default): well-formed bytes can still carry values no run of the model produces
+    /// (a shortened list, a parameter out of range, an index past a list's end, a
+    /// derived constant that no longer matches its parameters).
+    ///
+    /// The glue has already checked, before calling this, that the token matches, that
+    /// every `f64` anywhere in the model is finite ([`crate::finite`]), that the instance
+    /// time and clock are consistent and in range, and that every parameter and input
+    /// the table can read lies in its declared `min`/`max`. What is left is the model's
+    /// own knowledge: run the checks of initialisation on its parameters (the
+    /// relations between them) and the invariants of its state (one state per unit,
+    /// lengths that agree, indices in range, state built from these parameters), so
+    /// that a state that passes cannot make a later call fail or panic. Return an
+    /// error naming the part that is wrong; the glue refuses the state with it and the
+    /// instance keeps its own.
+    ///
+    /// A model whose state is a parameter struct and a few buffers:
+    ///
+    /// ```ignore
+    /// fn validate_state(&self) -> Result<(), String> {
+    ///     self.params.validate()?; // what ExitInitializationMode checks
+    ///     if self.pressures.len() != self.params.units {
+    ///         return Err(format!(
+    ///             "state.pressures has {} entries for {} units",
+    ///             self.pressures.len(),
+    ///             self.params.units
+    ///         ));
+    ///     }
+    ///     Ok(())
+    /// }
+    /// ```
+    ///
+    /// `tests/first_order_lag.rs` implements it for a one-state model;
+    /// `bundle/stepping.rs` delegates to `System::validate_state` of the models crate.
     fn validate_state(&self) -> Result<(), Self::Error>;
 }

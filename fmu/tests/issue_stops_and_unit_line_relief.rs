@@ -7,14 +7,19 @@
 //! falling at 1.3 rad/s on a closed valve, and the unit's oil column stops the 4.54 kg
 //! load (about 1 J) by compressing to 31 bar; nothing on the rig's model limited it.
 //! Fix: stiff contact stops (1e6 N m/rad, damping ratio about 0.5, contact substeps only
-//! while on a stop) and a relief valve in each unit line (cracking at 150 psi, 10 L/min
-//! per bar of override; `valve.relief_pressure`, 0 = none). With the hardware gain set
-//! (the shipped scenarios') the relief never opens.
+//! while on a stop), and a relief valve in each unit line that a user turns on with
+//! `valve.relief_pressure` (estimate 150 psi, 10 L/min per bar of override; off by
+//! default: the thesis names none, and turning it on changes the simulated tuning the
+//! gain presets store). With the hardware gain set the relief never opens in any shipped
+//! scenario, so it changes none of their results.
 
 mod common;
 
 use hydromuscle_fmu::bundle::HydraulicMuscleBundle;
 use hydromuscle_fmu::simulate;
+
+/// The estimated cracking pressure, 150 psi, Pa.
+const RELIEF: f64 = 150.0 * 6894.757293168361;
 
 fn max_of(run: &simulate::Series, name: &str) -> f64 {
     run.column(name)
@@ -24,30 +29,87 @@ fn max_of(run: &simulate::Series, name: &str) -> f64 {
 }
 
 #[test]
-fn unit_pressures_stay_below_the_relief_setting_in_the_default_experiment() {
-    let run = simulate::run::<HydraulicMuscleBundle>(16.0, 1e-3, 1, &[]).unwrap();
-    let relief = 150.0 * 6894.757293168361;
-    for u in 1..=3 {
-        let p = max_of(&run, &format!("unit[{u}].pressure"));
-        // The override at the flow a caught arm drives: a few percent above cracking.
-        assert!(p < 1.05 * relief, "unit {u}: {:.2} bar", p / 1e5);
-    }
-    // Without the relief valves the same run reaches about 31 bar.
-    let bare =
-        simulate::run::<HydraulicMuscleBundle>(8.0, 1e-3, 1, &[("valve.relief_pressure", 0.0)])
+fn a_relief_valve_in_each_unit_line_bounds_the_default_experiments_pressures() {
+    let relieved =
+        simulate::run::<HydraulicMuscleBundle>(16.0, 1e-3, 1, &[("valve.relief_pressure", RELIEF)])
             .unwrap();
-    assert!(max_of(&bare, "unit[1].pressure") > 2.0 * relief);
+    for u in 1..=3 {
+        let p = max_of(&relieved, &format!("unit[{u}].pressure"));
+        // The override at the flow a caught arm drives: a few percent above cracking.
+        assert!(p < 1.05 * RELIEF, "unit {u}: {:.2} bar", p / 1e5);
+    }
+    assert!(
+        max_of(&relieved, "energy.unit_relief_loss") > 0.0,
+        "it opens"
+    );
+    // Without relief valves (the default) the same run reaches about 31 bar, and none
+    // is booked.
+    let bare = simulate::run::<HydraulicMuscleBundle>(8.0, 1e-3, 1, &[]).unwrap();
+    assert!(max_of(&bare, "unit[1].pressure") > 2.0 * RELIEF);
+    assert_eq!(max_of(&bare, "energy.unit_relief_loss"), 0.0);
+}
+
+/// Every shipped scenario that drives the FMU (`scenarios/*.toml`, `[driver] kind =
+/// "fmu"`), its parameters and duration on the FMU's built-in arm (which tracks the
+/// rapier rig within 2 deg RMS, `testbed/tests/fmu_end_to_end.rs`) with the relief valves
+/// at 150 psi: no unit reaches the cracking pressure, nothing flows over them.
+#[test]
+fn the_relief_never_opens_in_the_shipped_scenarios() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios");
+    let mut runs = 0;
+    let mut paths: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    paths.sort();
+    for path in paths {
+        let text = std::fs::read_to_string(&path).unwrap();
+        let s: toml::Table = toml::from_str(&text).unwrap();
+        let driver = s["driver"].as_table().unwrap();
+        if driver["kind"].as_str() != Some("fmu") {
+            continue;
+        }
+        let mut params: Vec<(String, f64)> = driver
+            .get("parameters")
+            .and_then(|p| p.as_table())
+            .map(|t| {
+                t.iter()
+                    .map(|(k, v)| {
+                        let x = v
+                            .as_float()
+                            .or_else(|| v.as_integer().map(|i| i as f64))
+                            .or_else(|| v.as_bool().map(|b| b as u8 as f64))
+                            .unwrap_or_else(|| panic!("{}: {k} = {v}", path.display()));
+                        (k.clone(), x)
+                    })
+                    .collect()
+            })
+            .unwrap_or_default();
+        params.push(("valve.relief_pressure".into(), RELIEF));
+        let params: Vec<(&str, f64)> = params.iter().map(|(k, v)| (k.as_str(), *v)).collect();
+        let duration = s["duration"]
+            .as_float()
+            .or_else(|| s["duration"].as_integer().map(|i| i as f64))
+            .unwrap();
+        let run = simulate::run::<HydraulicMuscleBundle>(duration, 1e-3, 10, &params)
+            .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let peak = (1..=6)
+            .map(|u| max_of(&run, &format!("unit[{u}].pressure")))
+            .fold(f64::MIN, f64::max);
+        let name = path.file_name().unwrap().to_string_lossy();
+        eprintln!("{name}: peak unit pressure {:.2} bar", peak / 1e5);
+        assert!(peak < RELIEF, "{name}: {:.2} bar", peak / 1e5);
+        assert_eq!(max_of(&run, "energy.unit_relief_loss"), 0.0, "{name}");
+        runs += 1;
+    }
+    assert!(runs >= 30, "{runs} FMU scenarios");
 }
 
 #[test]
 fn the_stops_hold_the_arm_at_a_50_mpa_supply() {
-    let run = simulate::run::<HydraulicMuscleBundle>(
-        10.0,
-        1e-3,
-        1,
-        &[("supply.pressure", 5e7), ("valve.relief_pressure", 0.0)],
-    )
-    .unwrap();
+    let run =
+        simulate::run::<HydraulicMuscleBundle>(10.0, 1e-3, 1, &[("supply.pressure", 5e7)]).unwrap();
     let angle = run.column("arm.angle").unwrap();
     let (hi, lo) = (
         angle.iter().cloned().fold(f64::MIN, f64::max).to_degrees(),

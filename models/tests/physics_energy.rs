@@ -234,13 +234,22 @@ proptest! {
 /// that back-drives pressurised units (chords stretched while the supply ports are
 /// open) pumped energy into the rail and the efficiency exceeded 1. The pump's check
 /// valve cannot take that oil back: `E_S` counts only the flow taken from the rail, the
-/// returned energy is booked separately, and both balances still close.
+/// returned energy is booked separately, and both balances still close. Run without
+/// the unit lines' relief valves (the default; they cap how far the stretch can drive the
+/// units above `P_S`, so that with them the old accounting no longer exceeds 1 here) and
+/// with them at 150 psi (they open; their flow to tank is booked as throttling and both
+/// balances close).
 #[test]
 fn efficiency_cannot_exceed_one_when_the_arm_pumps_oil_back() {
     let mut most_credited = f64::MIN;
-    for supply in supplies() {
+    for (supply, relief) in supplies()
+        .into_iter()
+        .flat_map(|s| [(s.clone(), false), (s, true)])
+    {
         let mut p = BundleParams::silicone_bundle();
         p.supply = supply.clone();
+        // The estimated setting of silicone_bundle.toml's note: 150 psi (off by default).
+        p.valve.relief_pressure = if relief { 150.0 * 6894.757 } else { 0.0 };
         let mut b = Bundle::new(p).unwrap();
         // every supply port slightly open while the chords swing hard at 2 Hz: each
         // stretch drives the unit pressures above P_S
@@ -250,17 +259,24 @@ fn efficiency_cannot_exceed_one_when_the_arm_pumps_oil_back() {
         let credited = l.positive_work / (l.supply_energy - l.returned_to_rail_energy);
         let eta = l.total_efficiency();
         eprintln!(
-            "{:?}: eta {eta:.3}, with pushback credited {credited:.3}",
+            "{:?}, relief {relief}: eta {eta:.3}, with pushback credited {credited:.3}",
             supply.model
         );
-        most_credited = most_credited.max(credited);
+        if !relief {
+            most_credited = most_credited.max(credited);
+        }
         assert!(eta > 0.0 && eta < 1.0, "{supply:?}: eta {eta}, {l:?}");
+        // With them the relief valves open (and their loss is booked inside the
+        // throttling loss); without them nothing is booked there.
+        assert_eq!(l.unit_relief_volume > 0.0, relief, "{l:?}");
+        assert!(l.unit_relief_loss >= 0.0 && l.unit_relief_loss <= l.throttling_loss);
         assert!(l.relative_closure_error() < 1e-6, "{l:?}");
         assert!(
             l.pump_closure_error().abs() <= 1e-6 * l.pump_energy.abs().max(1e-9),
             "{l:?}"
         );
     }
-    // the old accounting (pushback credited) exceeds 1 here: the case exercises the bug
+    // the old accounting (pushback credited) exceeds 1 here without the relief valves:
+    // the case exercises the bug
     assert!(most_credited > 1.0, "{most_credited}");
 }

@@ -203,9 +203,40 @@ fn system_is_send_sync_and_clone() {
 #[test]
 fn arm_bundle_coupling_conserves_energy_over_a_lift() {
     let p = SystemParams::chapter2_lift(4.54, RecruitmentParams::Sem).unwrap();
+    let s = lift_energy_balance(p, 12.0);
+    assert_eq!(
+        s.bundle().ledger().unit_relief_volume,
+        0.0,
+        "no relief valves"
+    );
+}
+
+/// The same balances while the unit lines' relief valves open (150 psi, the estimate
+/// of silicone_bundle.toml; variable recruitment with the simulated gains, whose stiff
+/// loop catches the falling arm on closed valves): the relief flow is booked as a
+/// throttling loss from the unit pressure to tank and everything still closes.
+#[test]
+fn arm_bundle_coupling_conserves_energy_with_the_relief_valves_open() {
+    let mut p = SystemParams::chapter2_lift(4.54, RecruitmentParams::seed_variable(3)).unwrap();
+    p.bundle.valve.relief_pressure = 150.0 * 6894.757;
+    let s = lift_energy_balance(p, 16.0);
+    let l = s.bundle().ledger();
+    eprintln!(
+        "relief: {:.3e} m^3, {:.3} J of {:.3} J throttling",
+        l.unit_relief_volume, l.unit_relief_loss, l.throttling_loss
+    );
+    assert!(
+        l.unit_relief_volume > 0.0 && l.unit_relief_loss > 0.0,
+        "it opens"
+    );
+    assert!(l.unit_relief_loss < l.throttling_loss);
+}
+
+/// Runs a lift of `seconds` and checks the arm's and the bundle's energy balances.
+fn lift_energy_balance(p: SystemParams, seconds: f64) -> System {
     let mut s = System::new(p).unwrap();
     let e0 = s.arm().mechanical_energy();
-    run(&mut s, 12.0, |_| {});
+    run(&mut s, seconds, |_| {});
     let arm = s.arm();
     let l = s.bundle().ledger();
     let scale = l.positive_work;
@@ -223,4 +254,5 @@ fn arm_bundle_coupling_conserves_energy_over_a_lift() {
         "arm balance {arm_balance} J"
     );
     assert!(l.relative_closure_error().abs() < 0.01);
+    s
 }

@@ -2,6 +2,7 @@
 steps, times, multi-value sets and corrupted serialized states are refused with an
 error and the instance stays usable; getters work in initialisation mode; no Rust panic
 text reaches the host's stderr; `fmpy simulate --output-file` writes the result."""
+import json
 import math
 import os
 import subprocess
@@ -17,7 +18,7 @@ from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import FMU2Slave
 from fmpy.fmi3 import FMU3Slave
 
-from conftest import vr_by_name
+from conftest import ROOT, vr_by_name
 
 H = 1e-3
 
@@ -209,3 +210,34 @@ def test_fmpy_simulate_show_plot_serves_the_plot(fmu3, tmp_path):
     assert "plotly" in html.lower()
     for name in ("arm.angle", "reference.angle", "recruitment.level", "efficiency.total"):
         assert f'"name":"{name}"' in html, name
+
+
+def _readme_script():
+    """The Python block of fmu/README.md that reproduces a report row."""
+    text = (ROOT / "fmu" / "README.md").read_text()
+    blocks = text.split("```python\n")[1:]
+    scripts = [b.split("```")[0] for b in blocks if "ch2_lift_4.54kg_vr" in b.split("```")[0]]
+    assert len(scripts) == 1, "fmu/README.md has no (or several) report-row scripts"
+    return scripts[0]
+
+
+def test_the_readme_script_reproduces_the_report_row_of_the_testbed(tmp_path, monkeypatch):
+    """Item 15: fmu/README's script (the FMU's built-in arm through fmpy) against the
+    testbed's run of the same scenario, the report's rows ch2.fig2_16.vr.4.54kg and
+    ch2.table_2_2.4.54kg.rl1..rl3: within 1 point each (measured 0.24 points in
+    efficiency, 0.1 in the level shares; the same FMU drives both, only the plant
+    differs). Needs target/release/hydromuscle-testbed (`cargo test --workspace
+    --release` builds it; about 30 s for both runs on a loaded 2-core machine)."""
+    testbed = ROOT / "target" / "release" / "hydromuscle-testbed"
+    if not testbed.is_file():
+        pytest.fail(f"{testbed} is missing: cargo build --release -p hydromuscle-testbed")
+    monkeypatch.chdir(ROOT)
+    script = {}
+    exec(compile(_readme_script(), "fmu/README.md", "exec"), script)
+    subprocess.run(
+        [testbed, "run", "scenarios/ch2_lift_4.54kg_vr.toml", "--out", tmp_path, "--no-plots", "-q"],
+        check=True, timeout=600,
+    )
+    rig = json.loads((tmp_path / "ch2_lift_4.54kg_vr" / "summary.json").read_text())
+    assert 100 * script["efficiency"] == pytest.approx(100 * rig["efficiency"], abs=1.0)
+    np.testing.assert_allclose(script["time_in_level"], rig["time_in_level_percent"][1:4], atol=1.0)

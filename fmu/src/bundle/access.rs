@@ -85,6 +85,8 @@ pub enum Output {
     Efficiency,
     /// Throttling loss.
     ThrottlingLoss,
+    /// The part of the throttling loss over the unit lines' relief valves.
+    UnitReliefLoss,
     /// Transduction loss.
     TransductionLoss,
     /// Stored energy.

@@ -172,6 +172,7 @@ impl FmuModel for HydraulicMuscleBundle {
                         }
                     }
                     Output::ThrottlingLoss => o.ledger.throttling_loss,
+                    Output::UnitReliefLoss => o.ledger.unit_relief_loss,
                     Output::TransductionLoss => o.ledger.transduction_loss,
                     Output::StoredEnergy => o.ledger.stored_energy,
                     Output::ControlCommand => o.control.command,

@@ -166,7 +166,7 @@ pub fn rows() -> Vec<Variable<Access>> {
             .fixed()
             .unit("Pa")
             .range(0.0, 1e8)
-            .description("Cracking pressure of the relief valve in each unit line, gauge (estimated: 150 psi, 25 % above the 120 psi rail); 0: no relief valve. Bounds the pressure a falling load drives into a unit whose valve is closed"),
+            .description("Cracking pressure of the relief valve in each unit line, gauge; 0 (default): none, the thesis names none. 150 psi (1.034e6 Pa, 25 % above the 120 psi rail) is the estimate to model one: it bounds the pressure a falling load drives into a unit whose valve is closed (31 bar in the default experiment without it)"),
         param("valve.relief_gain", rp!(relief_gain))
             .fixed()
             .unit("m3/(s.Pa)")
@@ -493,6 +493,9 @@ pub fn rows() -> Vec<Variable<Access>> {
         out("energy.throttling_loss", Output::ThrottlingLoss)
             .unit("J")
             .description("Throttling loss in the valve orifices since the start"),
+        out("energy.unit_relief_loss", Output::UnitReliefLoss)
+            .unit("J")
+            .description("Part of energy.throttling_loss over the unit lines' relief valves since the start (0 while no unit reached valve.relief_pressure, and with no relief valves)"),
         out("energy.transduction_loss", Output::TransductionLoss)
             .unit("J")
             .description("Muscle transduction loss (friction, bladder) since the start"),

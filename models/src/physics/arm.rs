@@ -24,7 +24,7 @@
 //! [`ArmParams::max_substep`], with the tendon tension held constant over a step (the
 //! bundle and the arm are advanced in staggered fashion by [`crate::system`]). A substep
 //! that touches a stop is redone in contact substeps short enough for the stiff contact
-//! (`0.2 / omega_c` and `0.2 I / c`, with `omega_c = sqrt(k / I)`), so the stiffness
+//! (`0.05 / omega_c` and `0.05 I / c`, with `omega_c = sqrt(k / I)`), so the stiffness
 //! costs time only while the arm is on a stop.
 //! Symplectic Euler keeps the energy error bounded (no drift) for the conservative part;
 //! damping, friction and the stops' dampers are dissipative and their dissipated energy
@@ -380,11 +380,14 @@ impl Arm {
                 } else {
                     substep(th, w, hk)
                 };
-                // Work and dissipation over the substep, with the rate at its end (the
-                // rate symplectic Euler moves the angle with).
+                // Work over the substep (the tendon's potential difference) and the
+                // dissipative torque's work on the discrete kinetic energy: the substep
+                // changes `I w^2 / 2` by exactly `h T (w + w_new) / 2` for the torque `T`
+                // it applied, so the dissipation is booked with the mean rate (booked with
+                // the end rate it was off by `c h / I` of itself, 20 % on a stop's damper).
                 let sin_new = th_new.sin();
                 work += tension * p.lever_arm * (sin_new - sin_th);
-                diss -= dissipative * hk * w_new;
+                diss -= dissipative * hk * 0.5 * (w + w_new);
                 (th, w, sin_th) = (th_new, w_new, sin_new);
             }
         }
@@ -414,13 +417,18 @@ impl ArmParams {
         }
     }
 
-    /// Longest substep for an arm of inertia `inertia` (kg m^2) on a stop, s: stable and
-    /// accurate for the stiff contact (`omega_c h <= 0.2`, `c h / I <= 0.2`).
+    /// Longest substep for an arm of inertia `inertia` (kg m^2) on a stop, s: accurate for
+    /// the stiff contact (`omega_c h <= CONTACT_STEP`, `c h / I <= CONTACT_STEP`). The
+    /// energy error of one impact is about `k (w h)^2 / 2` (the penetration one substep
+    /// misses at the contact's kink): at `omega_c h = 0.2` that was 0.07 J for the loaded
+    /// arm hitting a stop at 2 rad/s, at 0.05 it is 16 times smaller.
     fn contact_substep(&self, inertia: f64) -> f64 {
+        /// `omega_c h` and `c h / I` of a contact substep.
+        const CONTACT_STEP: f64 = 0.05;
         let omega = (self.stop_stiffness / inertia).sqrt();
-        let mut h = 0.2 / omega;
+        let mut h = CONTACT_STEP / omega;
         if self.stop_damping > 0.0 {
-            h = h.min(0.2 * inertia / self.stop_damping);
+            h = h.min(CONTACT_STEP * inertia / self.stop_damping);
         }
         h.min(self.max_substep)
     }

@@ -484,6 +484,8 @@ impl Bundle {
             led.throttling_loss += ((hs - hp) * q.from_supply + (hp - ht) * q.to_tank) * h;
             led.supplied_volume += q.from_supply * h;
             led.returned_volume += q.to_tank * h;
+            led.unit_relief_volume += q.relief * h;
+            led.unit_relief_loss += (hp - ht) * q.relief * h;
             q_supply += q.from_supply;
             // the free strain at `pu`, from the pressure solve's last evaluation
             let fs = sol.free_strain;

@@ -13,6 +13,7 @@
 //! | `returned_to_rail_energy` `E_R` | `h(P_S) max(-Q_S, 0) dt`: flow the valves push back into the rail (a unit back-driven above `P_S` by a falling load); the pump's check valve cannot take it, it leaves over the rail's relief valve |
 //! | `tank_energy` | `h(P_T) Q_T dt`, `Q_T` the valves' flow to tank |
 //! | `throttling_loss` | `[(h(P_S) - h(P)) Q_S + (h(P) - h(P_T)) Q_T] dt` (orifice pressure drop x flow) |
+//! | `unit_relief_loss` | `(h(P) - h(P_T)) Q_r dt`, the part of `throttling_loss` over the unit lines' relief valves ([`crate::physics::valve`]; `unit_relief_volume` its volume) |
 //! | `mechanical_work` (signed) | `F_i (c_i,old - c_i,new)`, tension at the step's end times the chord shortening |
 //! | `positive_work` (Eq 2.19) | the positive part, step by step, of the bundle's `sum_i F_i (c_i,old - c_i,new)` |
 //! | `transduction_loss` | `P (V_i,new - V_i,old) - F_i (c_i,old - c_i,new)`: fluid work on the bladder not delivered as tension (friction, `kappa_F < 1`, bladder strain, filling slack fibers; slack fibers give back their bladder energy when they empty, so this term can fall) |
@@ -70,6 +71,14 @@ pub struct EnergyLedger {
     pub supplied_volume: f64,
     /// Reference volume returned to tank by the valves, m^3.
     pub returned_volume: f64,
+    /// Reference volume the unit lines' relief valves let to tank, m^3 (part of
+    /// `returned_volume`; 0 while no unit reached the cracking pressure).
+    #[serde(default)]
+    pub unit_relief_volume: f64,
+    /// Loss over the unit lines' relief valves, `int (h(P) - h(P_T)) Q_r dt` (part of
+    /// `throttling_loss`), J.
+    #[serde(default)]
+    pub unit_relief_loss: f64,
 }
 
 impl EnergyLedger {

@@ -17,7 +17,9 @@
 //! valve compressed the oil of a unit to 31 bar on the 8.27 bar rail (issue 12, item
 //! 7). The relief flow is part of [`ValveFlows::to_tank`] (the energy ledger books it
 //! as a throttling loss, from `P_m` to `P_T`) and is also kept as
-//! [`ValveFlows::relief`]. `P_cr = 0` means no relief valve.
+//! [`ValveFlows::relief`]. `P_cr = 0` means no relief valve: the default of the
+//! `silicone_bundle` preset, as the seed names none (150 psi is the estimate the preset
+//! notes for modelling one).
 //!
 //! **Regularisation.** `sqrt(dP)` has an infinite slope at `dP = 0`, which an implicit
 //! pressure solve cannot use and which is unphysical: at small pressure drops the
