@@ -3,7 +3,7 @@
 
 mod common;
 
-use std::ffi::{CString, c_char, c_void};
+use std::ffi::CString;
 
 use common::*;
 use hydromuscle_fmu::bundle::HydraulicMuscleBundle;
@@ -434,48 +434,6 @@ fn instances_on_separate_threads_give_the_sequential_results() {
 }
 
 // --- FMI 2 ---
-
-type Log2 = std::sync::Mutex<Vec<(u32, String, String, String)>>;
-
-/// The FMI 2 logger is C-variadic, which stable Rust cannot define; the FMU always calls it
-/// as `logger(env, name, status, category, "%s", message)`, and on x86-64 System V a
-/// non-variadic function with those six arguments receives them in the same registers
-/// (this is also how fmpy's ctypes callback receives it).
-unsafe extern "C" fn log2(
-    env: *mut c_void,
-    name: *const c_char,
-    status: u32,
-    category: *const c_char,
-    fmt: *const c_char,
-    msg: *const c_char,
-) {
-    let log = unsafe { &*(env as *const Log2) };
-    assert_eq!(s(fmt), "%s");
-    log.lock()
-        .unwrap()
-        .push((status, s(name), s(category), s(msg)));
-}
-
-fn fmi2_callbacks(log: &Log2) -> fmi2CallbackFunctions {
-    type Variadic =
-        unsafe extern "C" fn(*mut c_void, fmi2String, fmi2Status, fmi2String, fmi2String, ...);
-    type Fixed = unsafe extern "C" fn(
-        *mut c_void,
-        *const c_char,
-        u32,
-        *const c_char,
-        *const c_char,
-        *const c_char,
-    );
-    let f: Fixed = log2;
-    fmi2CallbackFunctions {
-        logger: Some(unsafe { std::mem::transmute::<Fixed, Variadic>(f) }),
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: log as *const Log2 as *mut c_void,
-    }
-}
 
 #[test]
 fn fmi2_lifecycle_logging_state_and_errors() {
