@@ -35,6 +35,7 @@ fn a_relief_valve_in_each_unit_line_bounds_the_default_experiments_pressures() {
             .unwrap();
     for u in 1..=3 {
         let p = max_of(&relieved, &format!("unit[{u}].pressure"));
+        eprintln!("unit {u}: peak {:.2} bar with the relief valve", p / 1e5);
         // The override at the flow a caught arm drives: a few percent above cracking.
         assert!(p < 1.05 * RELIEF, "unit {u}: {:.2} bar", p / 1e5);
     }

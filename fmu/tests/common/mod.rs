@@ -9,16 +9,19 @@ use hydromuscle_fmu::bundle::HydraulicMuscleBundle;
 use hydromuscle_fmu::package::{documentation_html, write_archive};
 use hydromuscle_fmu::types::FmiVersion;
 
-/// The cdylib cargo built next to the test executable (`target/<profile>/`).
+/// The cdylib cargo built with this test executable: `target/<profile>/deps/` (where
+/// `cargo test` writes it), else `target/<profile>/` (where `cargo build` copies it).
+/// The copy in `target/<profile>/` is only refreshed by `cargo build`: after a change to
+/// the variable table a stale one there carried the old instantiation token, and
+/// `importer_fmi_crate.rs` failed with a bare "Instantiation" error.
 pub fn shared_library() -> PathBuf {
     let exe = std::env::current_exe().expect("test executable");
-    let profile_dir = exe
-        .parent()
-        .and_then(|d| d.parent())
-        .expect("target/<profile>");
-    let lib = profile_dir.join("libhydromuscle_fmu.so");
-    assert!(lib.is_file(), "{} not built", lib.display());
-    lib
+    let deps = exe.parent().expect("target/<profile>/deps");
+    let lib = [deps, deps.parent().expect("target/<profile>")]
+        .into_iter()
+        .map(|d| d.join("libhydromuscle_fmu.so"))
+        .find(|l| l.is_file());
+    lib.unwrap_or_else(|| panic!("libhydromuscle_fmu.so not built next to {}", exe.display()))
 }
 
 /// Packages both archives into a fresh temporary folder named after `tag`.
