@@ -39,12 +39,7 @@ pub struct Instance<M: FmuModel> {
     undo: Vec<Value>,
 }
 
-/// Largest instance time the FMU supports, s (about 11.6 days): start, stop and every
-/// communication point lie in `[-MAX_TIME, MAX_TIME]`. The model's clock counts integer
-/// nanoseconds; up to here a double resolves a time to 0.12 ns, well inside the 1 ns
-/// tolerance on the communication point (at 1e9 s it would resolve only 0.12 us, and the
-/// clock overflows at 9.2e9 s).
-pub const MAX_TIME: f64 = 1e6;
+pub use crate::model::MAX_TIME;
 
 /// How far `currentCommunicationPoint` may lie from the instance time, s: one tick of
 /// the model's clock. Importers that compute the same grid with other rounding differ by

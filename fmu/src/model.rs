@@ -12,6 +12,13 @@ use serde::de::DeserializeOwned;
 
 use crate::variables::{Value, VariableTable};
 
+/// Largest instance time the FMU supports, s (about 11.6 days): start, stop and every
+/// communication point lie in `[-MAX_TIME, MAX_TIME]`. The model's clock counts integer
+/// nanoseconds; up to here a double resolves a time to 0.12 ns, well inside the 1 ns
+/// tolerance on the communication point (at 1e9 s it would resolve only 0.12 us, and the
+/// clock overflows at 9.2e9 s).
+pub const MAX_TIME: f64 = 1e6;
+
 /// A model's default experiment (modelDescription.xml `<DefaultExperiment>`), s.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DefaultExperiment {
@@ -55,8 +62,8 @@ pub trait FmuModel: Default + Clone + Serialize + DeserializeOwned + 'static {
     /// Longest communication step the model accepts, s. A step's cost grows with its
     /// length (a model sub-steps it), so this bounds how long one `DoStep` call can run;
     /// `DoStep` refuses a longer one before calling in, naming this bound, and the
-    /// instance stays usable. At most [`crate::instance::MAX_TIME`].
-    const MAX_STEP: f64 = crate::instance::MAX_TIME;
+    /// instance stays usable. At most [`MAX_TIME`].
+    const MAX_STEP: f64 = MAX_TIME;
 
     /// The variable table (built once, immutable).
     fn table() -> &'static VariableTable<Self::Access>;
