@@ -81,8 +81,12 @@ pub enum Output {
     PositiveWork,
     /// Supply energy.
     SupplyEnergy,
+    /// Total efficiency since the start (Eq 2.16).
+    Efficiency,
     /// Throttling loss.
     ThrottlingLoss,
+    /// The part of the throttling loss over the unit lines' relief valves.
+    UnitReliefLoss,
     /// Transduction loss.
     TransductionLoss,
     /// Stored energy.
