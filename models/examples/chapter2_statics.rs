@@ -20,7 +20,7 @@ fn kpa(p: Option<f64>) -> String {
 fn main() -> Result<()> {
     let (g, f) = silicone_bundle_force()?;
     let st = RecruitmentLevelStatics::new(g, f, 2)?;
-    let lever = RigLever::thesis_arm();
+    let lever = RigLever::thesis_arm().unwrap();
     let (p_s, p_up) = (psi(120.0), 0.9 * psi(120.0));
     let (e_lo, e_hi) = (lever.strain(g.l0, deg(-25.0)), lever.strain(g.l0, deg(5.0)));
     println!(

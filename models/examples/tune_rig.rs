@@ -2,8 +2,9 @@
 //! tests with the built-in arm, `studies::closed_loop_tuning`) and prints the
 //! `presets/controller_gains.toml` it implies.
 use hydromuscle_models::studies::closed_loop_tuning::{
-    Retuned, retune_chapter2, retune_chapter3_cascade, retune_chapter3_pi,
+    Retuned, retune_chapter3_cascade, retune_chapter3_pi, tune_lift_load,
 };
+use hydromuscle_models::system::SystemParams;
 
 fn q(v: f64, unit: &str, src: &str) -> String {
     format!("{{ value = {v:.6e}, unit = \"{unit}\", source = \"{src}\" }}")
@@ -47,52 +48,42 @@ fn main() {
     println!(
         "# tune_rig`; tests/studies_closed_loop_tuning.rs checks that rerunning the tuning reproduces these values.\n"
     );
-    for load in [2.27, 4.54, 6.80, 9.07] {
-        let sem = retune_chapter2(load, None).expect("SEM tuning");
+    for load in [0.0, 2.27, 4.54, 6.80, 9.07] {
+        let t = tune_lift_load(|r| SystemParams::chapter2_lift(load, r), 3).expect("lift tuning");
         println!("[[chapter2]]");
         println!(
             "load_mass = {}",
             q(
                 load,
                 "kg",
-                "sec 2.6.1: 2.27 kg (5 lb) increments up to 9.07 kg (20 lb)"
+                "sec 2.6.1: 0 to 9.07 kg (20 lb) in 2.27 kg (5 lb) increments"
             )
         );
         println!(
             "sem = {}",
             tuned(
-                &sem,
+                &t.sem,
                 "V/rad",
                 "V/rad/s",
                 &format!("the SEM (6 fibers, one valve) at {load} kg")
             )
         );
         println!("levels = [");
-        let mut last: Option<String> = None;
-        let mut pending = 0;
-        for level in 1..=3 {
-            match retune_chapter2(load, Some(level)) {
-                Ok(r) => {
-                    let s = tuned(&r, "V/rad", "V/rad/s", &format!("RL{level} at {load} kg"));
-                    for _ in 0..pending {
-                        println!("  {},", s.replace("source = \"Tyreus", &format!("source = \"RL{level}'s gains reused: lower levels cannot hold {load} kg in the lift's range; Tyreus")));
-                    }
-                    pending = 0;
-                    println!("  {s},");
-                    last = Some(s);
-                }
-                Err(e) => {
-                    eprintln!("{load} kg RL{level}: {e}");
-                    if let Some(s) = &last {
-                        let why = format!(
-                            "source = \"RL{}'s gains reused: RL{level}'s test failed ({}); Tyreus",
-                            level - 1,
-                            e.to_string().replace('"', "'")
-                        );
-                        println!("  {},", s.replace("source = \"Tyreus", &why));
-                    } else {
-                        pending += 1;
-                    }
+        for (i, l) in t.levels.iter().enumerate() {
+            let level = i + 1;
+            let from = l.reused_from.as_ref().map_or(level, |(k, _)| *k);
+            let s = tuned(
+                &l.retuned,
+                "V/rad",
+                "V/rad/s",
+                &format!("RL{from} at {load} kg"),
+            );
+            match &l.reused_from {
+                None => println!("  {s},"),
+                Some((k, why)) => {
+                    eprintln!("{load} kg RL{level}: {why}");
+                    let note = format!("source = \"RL{k}'s gains reused: {why}; Tyreus");
+                    println!("  {},", s.replace("source = \"Tyreus", &note));
                 }
             }
         }

@@ -18,12 +18,13 @@
 //! | 3 | [`system`], [`recruitment`], [`reference`](mod@reference) | the closed loop the FMU wraps, its recruitment state machine and reference trajectories |
 //! | 2 | [`control`] | the control laws: PI, feedforward, cascade, gain tables, Tyreus-Luyben and the ultimate-gain search |
 //! | 1 | [`physics`] | the components: geometry, force, fluid, valve, supply, fiber, motor unit, bundle, energy, arm |
-//! | 0 | [`error`], [`units`], [`presets`], [`quadrature`] | the vocabulary every layer shares |
+//! | 0 | [`error`], [`units`], [`presets`], [`quadrature`], [`optimize`] | the vocabulary every layer shares |
 
 #![warn(missing_docs)]
 
 pub mod control;
 pub mod error;
+pub mod optimize;
 pub mod physics;
 pub mod presets;
 pub mod quadrature;

@@ -47,7 +47,9 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::control::{ControlInputs, ControlOutput, Controller, ControllerParams, ReferenceSample};
+use crate::control::{
+    ControlInputs, ControlOptions, ControlOutput, Controller, ControllerParams, ReferenceSample,
+};
 use crate::error::{self, ModelError, Result};
 use crate::physics::arm::{Arm, ArmParams};
 use crate::physics::bundle::{Bundle, BundleInputs, BundleParams};
@@ -59,10 +61,11 @@ use crate::reference::ReferenceParams;
 /// An active motor unit whose measured pressure is at least this fraction of the
 /// measured supply pressure is saturated: its valve has (almost) no pressure drop left
 /// to drive more flow (the orifice flow `~ sqrt(P_S - P)` is 20 % of the flow at
-/// `P_S / 2` here), so the angle controller's integral stops winding up
-/// ([`crate::control::ControlInputs::pressure_saturated`]). Without it the integral
-/// grows while a newly recruited, buckled unit fills (the upshift lag of sec 2.6.1) and
-/// throws the arm up when that unit pulls.
+/// `P_S / 2` here). With [`ControlOptions::hold_at_pressure_saturation`] the angle
+/// controller's integral then stops winding up
+/// ([`crate::control::ControlInputs::pressure_saturated`]); without it (the seed's) the
+/// integral grows while a newly recruited, buckled unit fills (the upshift lag of sec
+/// 2.6.1) and throws the arm up when that unit pulls.
 pub const PRESSURE_SATURATION_FRACTION: f64 = 0.98;
 
 /// Smallest plant step, s (the bundle's lower limit).
@@ -91,6 +94,11 @@ pub struct SystemParams {
     pub recruitment: RecruitmentParams,
     /// Controller architecture and gains.
     pub controller: ControllerParams,
+    /// How the controller handles its limits (anti-windup, pressure-saturation hold, the
+    /// cascade's pressure-reference limit and feedforward entry); the default is the
+    /// seed's reading ([`ControlOptions::seed`]).
+    #[serde(default)]
+    pub control_options: ControlOptions,
     /// Reference trajectory.
     pub reference: ReferenceParams,
     /// Built-in arm or external plant.
@@ -225,7 +233,11 @@ impl System {
         let n_units = bundle.unit_count();
         let n_fibers = bundle.fiber_count();
         let recruitment = RecruitmentMachine::new(params.recruitment.clone(), n_units)?;
-        let controller = Controller::new(params.controller.clone(), params.control_period)?;
+        let controller = Controller::with_options(
+            params.controller.clone(),
+            params.control_period,
+            params.control_options,
+        )?;
         let arm = Arm::new(params.arm.clone())?;
         let l0 = Self::rest_length(&params.bundle);
         let (angle, rate) = (arm.angle(), arm.rate());
@@ -303,7 +315,11 @@ impl System {
     /// settled loop to P-only.
     pub fn set_controller(&mut self, params: ControllerParams, keep_integral: bool) -> Result<()> {
         let integral = self.controller.integral();
-        let mut c = Controller::new(params.clone(), self.params.control_period)?;
+        let mut c = Controller::with_options(
+            params.clone(),
+            self.params.control_period,
+            self.params.control_options,
+        )?;
         if keep_integral {
             c.set_integral(integral)?;
         }

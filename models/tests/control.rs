@@ -11,8 +11,8 @@ use hydromuscle_models::control::tuning::{
     ziegler_nichols_pi,
 };
 use hydromuscle_models::control::{
-    ControlInputs, Controller, ControllerParams, FeedforwardParams, GainTable, PiGains,
-    ReferenceSample, VALVE_COMMAND_LIMIT,
+    ControlInputs, ControlOptions, Controller, ControllerParams, FeedforwardParams, GainTable,
+    PiGains, ReferenceSample, VALVE_COMMAND_LIMIT,
 };
 use hydromuscle_models::physics::geometry::{MuscleGeometry, bundle_flow_demand};
 use hydromuscle_models::units::{bar, cv_from_lpm_per_v_sqrt_bar, deg, lpm, to_lpm};
@@ -96,14 +96,17 @@ fn inputs(angle_ref: f64, angle: f64, pressure: f64) -> ControlInputs {
     }
 }
 
+/// With the conditional-integration option ([`ControlOptions::limited`]) the integral
+/// holds while the valve is saturated; the seed's default winds up (next test).
 #[test]
 fn pi_integrates_the_error_and_saturates_at_10_v_without_windup() {
     let gains = PiGains { kp: 20.0, ki: 10.0 };
-    let mut c = Controller::new(
+    let mut c = Controller::with_options(
         ControllerParams::Pi {
             gains: GainTable::uniform(gains),
         },
         1e-3,
+        ControlOptions::limited(),
     )
     .unwrap();
     let e = deg(1.0);
@@ -123,6 +126,26 @@ fn pi_integrates_the_error_and_saturates_at_10_v_without_windup() {
     // Reversing error unwinds immediately.
     c.sample(&inputs(-0.1, 0.0, 0.0));
     assert!(c.integral() < before);
+}
+
+/// The seed's PI (the default options, sec 3.5.3: "the integrator not winding up as
+/// much" with feedforward) has no anti-windup: the integral keeps integrating the error
+/// while the command sits at +-10 V.
+#[test]
+fn seed_pi_winds_up_while_the_valve_is_saturated() {
+    assert_eq!(ControlOptions::default(), ControlOptions::seed());
+    let mut c = Controller::new(
+        ControllerParams::Pi {
+            gains: GainTable::uniform(PiGains { kp: 20.0, ki: 10.0 }),
+        },
+        1e-3,
+    )
+    .unwrap();
+    for _ in 0..1000 {
+        let o = c.sample(&inputs(1.0, 0.0, 0.0));
+        assert_eq!(o.command, VALVE_COMMAND_LIMIT);
+    }
+    assert!((c.integral() - 1.0).abs() < 1e-9, "{}", c.integral());
 }
 
 #[test]
@@ -158,7 +181,7 @@ fn cascade_outer_pi_sets_a_pressure_reference_tracked_by_the_inner_p() {
         feedforward: ff_params(),
         max_pressure_reference: bar(7.6),
     });
-    let mut c = Controller::new(params, 1e-3).unwrap();
+    let mut c = Controller::with_options(params.clone(), 1e-3, ControlOptions::limited()).unwrap();
     let o = c.sample(&inputs(deg(1.0), 0.0, bar(0.5)));
     let p_ref = bar(50.0) * deg(1.0) + bar(20.0) * 1e-3 * deg(1.0);
     assert!((o.pressure_reference - p_ref).abs() < 1e-6);
@@ -169,6 +192,17 @@ fn cascade_outer_pi_sets_a_pressure_reference_tracked_by_the_inner_p() {
         assert_eq!(o.pressure_reference, bar(7.6));
     }
     assert!(c.integral() < 2e-3 * deg(1.0));
+    // The seed's cascade (default options): the outer PI's output is the pressure
+    // reference, unlimited, and the feedforward enters at the valve.
+    let mut c = Controller::new(params, 1e-3).unwrap();
+    let mut last = 0.0;
+    for _ in 0..100 {
+        last = c
+            .sample(&inputs(deg(30.0), 0.0, bar(7.0)))
+            .pressure_reference;
+    }
+    assert!(last > bar(7.6), "{last}");
+    assert!(c.integral() > 0.09 * deg(30.0));
 }
 
 /// Inner gain = 1 / pressure sensitivity, derived from a valve flow law with an
@@ -299,7 +333,8 @@ fn invalid_controller_parameters_name_the_entry() {
 
 proptest::proptest! {
     /// Whatever the (finite) measurements, every controller's command is finite and
-    /// within the valve's +-10 V, and the cascade's pressure reference within [0, P_S].
+    /// within the valve's +-10 V, and (with the limit option) the cascade's pressure
+    /// reference within [0, P_S].
     #[test]
     fn commands_stay_within_the_valve_range(
         angle_ref in -1.0f64..1.0, rate in -5.0f64..5.0, angle in -1.0f64..1.0,
@@ -320,8 +355,12 @@ proptest::proptest! {
                 max_pressure_reference: bar(7.6),
             }),
         ];
-        for params in all {
-            let mut c = Controller::new(params, 1e-3).unwrap();
+        for (params, options) in all
+            .iter()
+            .flat_map(|p| [(p.clone(), ControlOptions::seed()), (p.clone(), ControlOptions::limited())])
+        {
+            let limited = options.limit_pressure_reference;
+            let mut c = Controller::with_options(params, 1e-3, options).unwrap();
             for _ in 0..steps {
                 let o = c.sample(&ControlInputs {
                     reference: ReferenceSample { angle: angle_ref, rate },
@@ -333,20 +372,43 @@ proptest::proptest! {
                 });
                 proptest::prop_assert!(o.command.is_finite());
                 proptest::prop_assert!(o.command.abs() <= VALVE_COMMAND_LIMIT);
-                proptest::prop_assert!((0.0..=bar(7.6)).contains(&o.pressure_reference));
+                proptest::prop_assert!(o.pressure_reference.is_finite());
+                if limited {
+                    proptest::prop_assert!((0.0..=bar(7.6)).contains(&o.pressure_reference));
+                }
             }
         }
     }
 }
 
-/// Regression: while an active unit sits at the supply pressure its valve cannot
-/// raise the force further, so the integral stops growing (anti-windup); it integrates
-/// again once the unit leaves saturation.
+/// Regression: with the pressure-saturation option, while an active unit sits at the
+/// supply pressure its valve cannot raise the force further, so the integral stops
+/// growing (anti-windup); it integrates again once the unit leaves saturation. (The
+/// seed's default integrates throughout.)
 #[test]
 fn integral_holds_while_the_pressure_is_saturated() {
     use hydromuscle_models::control::{GainTable, PiGains};
     let gains = GainTable::uniform(PiGains { kp: 10.0, ki: 20.0 });
-    let mut c = Controller::new(ControllerParams::Pi { gains }, 1e-3).unwrap();
+    let mut seed = Controller::new(
+        ControllerParams::Pi {
+            gains: gains.clone(),
+        },
+        1e-3,
+    )
+    .unwrap();
+    let mut sat = inputs(deg(3.0), 0.0, bar(8.0));
+    sat.pressure_saturated = true;
+    seed.sample(&sat);
+    assert!(seed.integral() > 0.0);
+    let mut c = Controller::with_options(
+        ControllerParams::Pi { gains },
+        1e-3,
+        ControlOptions {
+            hold_at_pressure_saturation: true,
+            ..ControlOptions::seed()
+        },
+    )
+    .unwrap();
     let mut inp = inputs(deg(3.0), 0.0, bar(8.0));
     inp.pressure_saturated = true;
     for _ in 0..100 {

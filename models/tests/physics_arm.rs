@@ -10,11 +10,14 @@ fn holding_tension_matches_the_seeds_578_n_and_1157_n_within_1_percent() {
     // (260 lbf).
     for (m, f_seed) in [(4.54, 130.0 * N_PER_LBF), (9.07, 260.0 * N_PER_LBF)] {
         let p = ArmParams::rig(m).unwrap();
-        let f = p.holding_tension();
+        // the load's part is the seed's number; the arm's own moment adds M_a / R
+        let f_load = p.load_holding_tension();
         assert!(
-            (f / f_seed - 1.0).abs() < 0.01,
-            "{m} kg: {f} N vs {f_seed} N"
+            (f_load / f_seed - 1.0).abs() < 0.01,
+            "{m} kg: {f_load} N vs {f_seed} N"
         );
+        let f = p.holding_tension();
+        assert!((f - f_load - p.arm_moment() / p.lever_arm).abs() < 1e-9);
         // ... at every angle of the operating range: the tendon and the load torques
         // share the cos(theta) moment arm.
         for a in [-25.0, -10.0, 0.0, 5.0] {
@@ -69,7 +72,7 @@ fn frictionless(m: f64) -> ArmParams {
 fn constant_tension_follows_the_analytic_solution() {
     let p = frictionless(4.54);
     let f = 1.2 * p.holding_tension();
-    let net = f * p.lever_arm - p.load_mass * p.gravity * p.load_distance;
+    let net = f * p.lever_arm - p.unbalanced_moment();
     let th1 = deg(-25.0);
     for dt in [1e-3, 1e-4] {
         let mut arm = Arm::new(p.clone()).unwrap();

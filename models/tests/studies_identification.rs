@@ -81,7 +81,7 @@ fn exact_data_give_the_exact_angle() {
 fn bundle_braid_angle_29_7_deg_is_recovered_from_volume_vs_arm_angle() {
     // sec 3.4.1, Fig 3.6: six fibers on the arm, -40..+5 deg, 2 % noise.
     let truth = MuscleGeometry::new(6.35e-3, 0.1778, deg(29.7)).unwrap();
-    let lever = RigLever::thesis_arm();
+    let lever = RigLever::thesis_arm().unwrap();
     let mut rng = Rng(3);
     let angles: Vec<f64> = (0..80)
         .map(|k| deg(-40.0 + 45.0 * k as f64 / 79.0))

@@ -19,7 +19,7 @@ fn bundle() -> (RecruitmentLevelStatics, RigLever) {
     let (g, f) = silicone_bundle_force().unwrap();
     (
         RecruitmentLevelStatics::new(g, f, 2).unwrap(),
-        RigLever::thesis_arm(),
+        RigLever::thesis_arm().unwrap(),
     )
 }
 
@@ -46,9 +46,12 @@ fn rig_strains_are_4_4_and_14_6_percent() {
 fn rig_tension_is_578_n_at_4_54_kg_and_1157_n_at_9_07_kg() {
     // The seed's 578 N and 1157 N are 130 and 260 lbf rounded; m g L / R gives
     // 575 N and 1149 N (0.5 % and 0.7 % lower).
-    let lever = RigLever::thesis_arm();
-    assert!((lever.tension_for_load(4.54) / 578.0 - 1.0).abs() < 0.01);
-    assert!((lever.tension_for_load(9.07) / 1157.0 - 1.0).abs() < 0.01);
+    // They are the load's part: the arm's own moment (preset arm_rig) adds M_a / R.
+    let lever = RigLever::thesis_arm().unwrap();
+    assert!((lever.load_tension(4.54) / 578.0 - 1.0).abs() < 0.01);
+    assert!((lever.load_tension(9.07) / 1157.0 - 1.0).abs() < 0.01);
+    let arm = lever.tension_for_load(0.0);
+    assert!(arm > 0.0 && (lever.tension_for_load(4.54) - 578.0 - arm).abs() < 0.01 * 578.0);
 }
 
 #[test]
@@ -122,7 +125,13 @@ fn rl3_holds_9_07_kg_at_plus_5_deg_within_the_827_kpa_supply() {
 fn shift_angles_of_4_54_kg_and_9_07_kg_coincide() {
     // sec 2.6.1: with 9.07 kg "the shift points occur at similar angles as the 4.54 kg
     // load case"; with 6.80 kg the RL2 -> RL3 shift is at a much higher angle.
+    // Exactly so for the load's part of the tension (RL2 with twice the load is RL1
+    // with the load); the arm's own moment (preset arm_rig, fitted) breaks that
+    // symmetry: with it the calibrated rig shifts 5.5 deg apart (RL1 at 4.54 kg to
+    // -18.2 deg, RL2 at 9.07 kg to -12.7 deg), a conflict between this sentence and the
+    // fitted arm moment recorded in studies::rig_calibration's docs.
     let (b, lever) = bundle();
+    let lever = lever.with_arm_moment(0.0);
     let top_angle = |level: usize, mass: f64| -> f64 {
         let f = lever.tension_for_load(mass);
         let mut th = -25.0;

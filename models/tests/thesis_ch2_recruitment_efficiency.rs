@@ -106,8 +106,7 @@ fn fig_2_10a_levels_rise_with_load_and_efficiency_is_a_sawtooth() {
 
 #[test]
 fn fig_2_10b_lower_strains_are_more_efficient_at_80_kg() {
-    // Caption of Fig 2.10 (b): 80 kg (the text says 102 kg; with this bundle one
-    // motor unit cannot hold 102 kg at any strain, see below).
+    // Caption of Fig 2.10 (b): 80 kg (the text says 102 kg, checked below).
     let s = study(1.0);
     let strains: Vec<f64> = (1..=50).map(|k| 0.005 * f64::from(k)).collect();
     let vr = s
@@ -126,11 +125,13 @@ fn fig_2_10b_lower_strains_are_more_efficient_at_80_kg() {
         assert!(v.efficiency >= m.efficiency - 1e-15);
     }
     assert!(best[0] > best[1] && best[1] > best[2], "{best:?}");
+    // The text's 102 kg: with the calibrated force constants (studies::rig_calibration)
+    // one motor unit holds it at the lowest strains too.
     assert!(
         s.lift_at_level(1, 102.0 * 9.806_65, 0.0, 0.01, 1.0)
             .unwrap()
-            .is_none(),
-        "one unit's blocked force at 827 kPa is below 102 kg"
+            .is_some(),
+        "one unit's blocked force at 827 kPa holds 102 kg"
     );
 }
 
@@ -138,7 +139,7 @@ fn fig_2_10b_lower_strains_are_more_efficient_at_80_kg() {
 fn sec_2_6_2_simple_model_levels_and_ratios() {
     // Table 2.2 levels at +5 deg with the 90 % threshold; VR/SEM = 3, 1.5, 1.
     let s = study(0.9);
-    let lever = RigLever::thesis_arm();
+    let lever = RigLever::thesis_arm().unwrap();
     let (th1, th2) = (deg(-25.0), deg(5.0));
     let want = [(2.27, 1), (4.54, 2), (6.80, 3), (9.07, 3)];
     for (mass, level) in want {
@@ -168,7 +169,15 @@ fn sec_2_6_2_simple_model_levels_and_ratios() {
         .arm_lift(&lever, 0.0, th1, th2, Actuation::VariableRecruitment)
         .unwrap()
         .unwrap();
-    assert_eq!((zero.level, zero.efficiency), (1, 0.0));
+    // With no load the bundle still lifts the arm's own weight (sec 2.6.2: "the robot
+    // arm and load"; preset arm_rig): RL1, the same 3x over the SEM.
+    let zero_sem = s
+        .arm_lift(&lever, 0.0, th1, th2, Actuation::SingleEquivalentMuscle)
+        .unwrap()
+        .unwrap();
+    assert_eq!(zero.level, 1);
+    assert!(zero.efficiency > 0.0 && zero.efficiency < 1.0, "{zero:?}");
+    assert!((zero.efficiency / zero_sem.efficiency - 3.0).abs() < 1e-9);
 }
 
 #[test]

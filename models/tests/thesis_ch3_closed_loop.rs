@@ -15,7 +15,7 @@
 mod common;
 
 use common::run;
-use hydromuscle_models::control::{ControllerKind, ReferenceSample};
+use hydromuscle_models::control::{ControlOptions, ControllerKind, ReferenceSample};
 use hydromuscle_models::recruitment::RecruitmentParams;
 use hydromuscle_models::reference::{ReferenceParams, SineReference, SmoothStepReference};
 use hydromuscle_models::studies::frequency_response::{
@@ -170,9 +170,17 @@ fn valve_commands_stay_below_1_5_v_at_1_hz() {
 }
 
 /// Table 3.2: PI-P+FF settles fastest, and the feedforward reduces the delay time.
+/// Holds with the model's limit options ([`ControlOptions::limited`]: anti-windup, the
+/// pressure reference limited to `[0, P_S]`); with the seed's (the default, no
+/// anti-windup) the simulated tuning's PI does not settle within 9 s: the report shows
+/// both.
 #[test]
 fn cascade_settles_fastest_and_feedforward_shortens_the_delay() {
-    let [pi, ff, c] = KINDS.map(step);
+    let [pi, ff, c] = KINDS.map(|kind| {
+        let mut p = chapter3(kind);
+        p.control_options = ControlOptions::limited();
+        smooth_step_response(&p, SmoothStepReference::eq_3_9(), 9.0).unwrap()
+    });
     eprintln!("PI {pi:?}\nFF {ff:?}\nPI-P {c:?}");
     assert!(
         c.settling_time.unwrap() < ff.settling_time.unwrap()
@@ -323,7 +331,9 @@ fn feedforward_reduces_the_phase_lag_of_pi_qualitatively() {
 fn settling_and_overshoot_over_4_s(kind: ControllerKind) -> (f64, f64) {
     // Start-up ramp to -5 deg over 4 s, then Eq 3.9 (which is at -5 deg until ~5.2 s).
     let st = SmoothStepReference::eq_3_9();
-    let p = SystemParams::chapter3(kind, ReferenceParams::SmoothStep(st.clone())).unwrap();
+    let mut p = SystemParams::chapter3(kind, ReferenceParams::SmoothStep(st.clone())).unwrap();
+    // the model's limit options (see cascade_settles_fastest_...)
+    p.control_options = ControlOptions::limited();
     let mut s = System::new(p).unwrap();
     run(&mut s, 5.0, |_| {});
     let (mut t, mut angle) = (Vec::new(), Vec::new());

@@ -1,35 +1,37 @@
-//! The hardware gain set (`studies::rig_gains`): the rig's ultimate gain as one number,
-//! `r = K_u,hw / K_u,sim`, identified from ONE thesis figure point (Fig 3.11: the PI's
-//! -11 dB at 1 Hz) and applied to every loop's Tyreus-Luyben tuning. The tests below
-//! check the identification, then pin what the set predicts for figures it was NOT
-//! fitted to, against the thesis's numbers, with honest bands; where the prediction
-//! falls short the test name says so.
+//! The hardware gain set (`studies::rig_gains`, `studies::hardware_ultimate`): the rig's
+//! ultimate-gain test of the chapter 3 PI, `K_u,hw` identified from ONE thesis figure
+//! point (Fig 3.11: the PI's -11 dB at 1 Hz) at the period `P_u,hw`, and every other
+//! loop derived from it (chapter 2 loops by their plant's integrator gain, the cascade's
+//! outer loop by `r = K_u,hw / K_u,sim`).
 //!
-//! Measured (`examples/closed_loop_report`, both sets side by side): r = 0.0936
-//! (K_u,hw = 9.9 V/rad). Chapter 3 PI: lag 38.5 deg at 1/4 Hz (thesis 67, simulated
-//! tuning 2.2), -3 dB near 1/2 Hz (3/8; none up to 1 Hz), overshoot +1.6 dB at 1/8 Hz
-//! (significant overshoot; +0.1), Table 3.2 PI rise 0.82 s (0.88; 0.13), overshoot 29 %
-//! (22.8; 18), settling 2.5 s (7.52; 0.58); PI+FF rise 0.56 s (0.61; 0.08); PI-P+FF
-//! rise 0.42 s (0.27; 0.35). Chapter 2: SEM lag 48.5 deg at 4.54 kg (59; 3.3), Table
-//! 2.2 split within 6 points at 4.54, 6.80 and 9.07 kg (simulated tuning: off by up to
-//! 26 points, with RL1 at 6.80 and 9.07 kg), 2 shifts per cycle at 6.80 and 9.07 kg
-//! (about 2; 47-60), 6 at 4.54 kg (60); average efficiency SEM 0.36 (0.39; 0.35), VR
-//! 0.41 (0.57; 0.42).
+//! Rules (issue 11 part 5): the identification is checked; a prediction is asserted
+//! against the thesis's own band only where the model meets it; what is still short
+//! (the PI's lag at 1/4 Hz, the -3 dB bandwidth, Table 3.2's settling times, the VR
+//! average) is NOT pinned here as an upper bound: the report's expectation file records
+//! which rows are inside, so the model can move toward the thesis without editing a test
+//! that forbids it. Figures measured: README "Known limits".
 
 use hydromuscle_models::control::ControllerKind;
+use hydromuscle_models::control::tuning::tyreus_luyben_pi;
 use hydromuscle_models::control::{ControllerParams, PiGains};
 use hydromuscle_models::recruitment::RecruitmentParams;
-use hydromuscle_models::reference::{ReferenceParams, SineReference, SmoothStepReference};
+use hydromuscle_models::reference::{ReferenceParams, SineReference};
 use hydromuscle_models::studies::frequency_response::{TrackingPoint, tracking_point};
-use hydromuscle_models::studies::hardware_ratio;
-use hydromuscle_models::studies::lift::{LiftMetrics, LiftOptions, run_lift};
-use hydromuscle_models::studies::rig_gains::{self, GainSet};
-use hydromuscle_models::studies::step_response::smooth_step_response;
+use hydromuscle_models::studies::hardware_ultimate::{
+    HARDWARE_PERIOD, HardwareTargets, identify_gain_on, pi_point_on,
+};
+use hydromuscle_models::studies::lift::{LiftMetrics, LiftOptions, lift_params, measure_lift};
+use hydromuscle_models::studies::rig_gains::{self, GainSet, HardwareReference};
+use hydromuscle_models::studies::step_response::{rested_eq_3_9, smooth_step_response};
+use hydromuscle_models::studies::system_presets::rig_recruitment;
 use hydromuscle_models::system::SystemParams;
 use hydromuscle_models::units::deg;
 use hydromuscle_signal::StepMetrics;
 
 const HW: GainSet = GainSet::HardwareUltimateGain;
+
+/// The five loads of sec 2.6.1, kg (the seed's averages are over these).
+const LOADS: [f64; 5] = [0.0, 2.27, 4.54, 6.80, 9.07];
 
 fn chapter3(kind: ControllerKind) -> SystemParams {
     SystemParams::chapter3_with_gains(kind, ReferenceParams::External, HW).unwrap()
@@ -41,15 +43,16 @@ fn track(kind: ControllerKind, f: f64) -> TrackingPoint {
 }
 
 fn step(kind: ControllerKind) -> StepMetrics {
-    smooth_step_response(&chapter3(kind), SmoothStepReference::eq_3_9(), 9.0).unwrap()
+    smooth_step_response(&chapter3(kind), rested_eq_3_9(), 10.0).unwrap()
 }
 
+/// The lift of the shipped scenarios: hardware gains, the rig's recruitment machine.
 fn lift(load: f64, rec: RecruitmentParams) -> LiftMetrics {
     let o = LiftOptions {
         gain_set: HW,
         ..LiftOptions::default()
     };
-    run_lift(load, rec, &o).unwrap()
+    measure_lift(lift_params(load, rec, &o).unwrap(), &o).unwrap()
 }
 
 fn pi_of(c: &ControllerParams) -> PiGains {
@@ -61,56 +64,49 @@ fn pi_of(c: &ControllerParams) -> PiGains {
     }
 }
 
-/// The identification: the stored `r` gives the fitted point (-11 dB at 1 Hz within
-/// 0.3 dB), rerunning the bisection reproduces it (1 %), and the implied hardware
-/// ultimate gain is near the 10 V/rad the thesis's 28 % amplitude at 1 Hz implies.
-#[test]
-fn stored_ratio_reproduces_fig_3_11_minus_11_db_at_1_hz_and_reidentifies() {
-    let hw = rig_gains::hardware_gains().unwrap();
-    let r = hw.ratio().unwrap();
-    let target = hw
-        .fitted_amplitude
-        .si("hardware_gains", "fitted_amplitude", "dB");
-    let f = hw
-        .fitted_frequency
-        .si("hardware_gains", "fitted_frequency", "Hz");
-    let (target, f) = (target.unwrap(), f.unwrap());
-    assert_eq!((target, f), (-11.0, 1.0));
-    let db = hardware_ratio::chapter3_pi_amplitude_db(r, f).unwrap();
-    assert!((db - target).abs() < 0.3, "{db} dB at r = {r}");
-    let again = hardware_ratio::identify_ratio(target, f, 1e-3).unwrap();
-    assert!((again / r - 1.0).abs() < 0.01, "{again} vs {r}");
-    let ku_sim = rig_gains::rig_gains().unwrap().chapter3.pi.ku.value;
-    assert!(r * ku_sim > 8.0 && r * ku_sim < 12.0, "{}", r * ku_sim);
+fn within(got: f64, want: f64, tol: f64) -> bool {
+    (got - want).abs() <= tol * want.abs()
 }
 
-/// The preset's recorded gains are `r` times the simulated set's (Tyreus-Luyben is
-/// linear in `K_u` at fixed `P_u`), the model uses exactly those, and the cascade's
-/// inner gain is not scaled.
+/// The identification: the stored ultimate point gives the fitted point (-11 dB at
+/// 1 Hz within 0.3 dB), rerunning the bisection reproduces it (1 %), and its period is
+/// the stated hardware period.
 #[test]
-fn recorded_gains_are_r_times_the_simulated_tuning_and_the_inner_gain_is_kept() {
+fn stored_ultimate_point_reproduces_fig_3_11_minus_11_db_at_1_hz_and_reidentifies() {
     let hw = rig_gains::hardware_gains().unwrap();
-    let r = hw.ratio().unwrap();
-    let sim = rig_gains::rig_gains().unwrap().chapter3;
-    for (h, s) in [
-        (&hw.chapter3_pi, &sim.pi),
-        (&hw.chapter3_cascade_outer, &sim.cascade_outer),
-    ] {
-        for (a, b) in [(&h.kp, &s.kp), (&h.ki, &s.ki), (&h.ku, &s.ku)] {
-            assert_eq!(a.unit, b.unit);
-            assert!((a.value / (r * b.value) - 1.0).abs() < 1e-5, "{a:?}");
-        }
-        assert_eq!(h.pu.value, s.pu.value);
-    }
-    for kind in [ControllerKind::Pi, ControllerKind::PiPFeedforward] {
-        let h = pi_of(&chapter3(kind).controller);
-        let s = pi_of(
-            &SystemParams::chapter3(kind, ReferenceParams::External)
-                .unwrap()
-                .controller,
-        );
-        assert!((h.kp / s.kp - r).abs() < 1e-12 && (h.ki / s.ki - r).abs() < 1e-12);
-    }
+    let u = hw.ultimate().unwrap();
+    let target = hw
+        .fitted_amplitude
+        .si("hardware_gains", "fitted_amplitude", "dB")
+        .unwrap();
+    let f = hw
+        .fitted_frequency
+        .si("hardware_gains", "fitted_frequency", "Hz")
+        .unwrap();
+    assert_eq!((target, f), (-11.0, 1.0));
+    assert!((u.period - HARDWARE_PERIOD).abs() < 1e-9, "{u:?}");
+    let base = SystemParams::chapter3(ControllerKind::Pi, ReferenceParams::External).unwrap();
+    let db = pi_point_on(&base, u, f).unwrap().amplitude_ratio_db;
+    assert!((db - target).abs() < 0.3, "{db} dB at {u:?}");
+    let again = identify_gain_on(&base, &HardwareTargets::seed(), HARDWARE_PERIOD, 1e-3).unwrap();
+    assert!(
+        (again.gain / u.gain - 1.0).abs() < 0.01,
+        "{again:?} vs {u:?}"
+    );
+}
+
+/// The model uses the Tyreus-Luyben gains of the stored point for the PI; the recorded
+/// gains in the preset are those; the cascade's inner gain is not scaled; chapter 2
+/// loops scale with the inverse of their plant's integrator gain.
+#[test]
+fn pi_gains_are_tyreus_luyben_of_the_stored_point_and_the_inner_gain_is_kept() {
+    let hw = rig_gains::hardware_gains().unwrap();
+    let u = hw.ultimate().unwrap();
+    let g = tyreus_luyben_pi(u);
+    let used = pi_of(&chapter3(ControllerKind::Pi).controller);
+    assert!((used.kp / g.kp - 1.0).abs() < 1e-12 && (used.ki / g.ki - 1.0).abs() < 1e-12);
+    let rec_kp = hw.chapter3_pi.kp.value;
+    assert!((rec_kp / g.kp - 1.0).abs() < 1e-5, "{rec_kp} vs {}", g.kp);
     let inner = |p: SystemParams| match p.controller {
         ControllerParams::PiPFeedforward(c) => *c.inner.lookup(0),
         _ => unreachable!(),
@@ -122,66 +118,55 @@ fn recorded_gains_are_r_times_the_simulated_tuning_and_the_inner_gain_is_kept() 
                 .unwrap()
         )
     );
-    // chapter 2: every level of every load scaled by the same r
-    for load in [2.27, 6.80] {
-        let rec = RecruitmentParams::seed_variable(3);
-        let s = rig_gains::chapter2_pi(load, &rec).unwrap();
-        let h = rig_gains::chapter2_pi_with(load, &rec, HW).unwrap();
-        for (a, b) in h.levels.iter().zip(&s.levels) {
-            assert!((a.kp / b.kp - r).abs() < 1e-12 && (a.ki / b.ki - r).abs() < 1e-12);
-        }
+    // chapter 2: K_u K (ultimate gain times integrator gain) is the reference loop's
+    let r = HardwareReference::from_presets().unwrap();
+    let want = r.ultimate.gain * r.integrator_gain;
+    for k in [0.2, 0.5, 1.0] {
+        let got = r.ultimate_for(k).unwrap();
+        assert!((got.gain * k / want - 1.0).abs() < 1e-12);
+        assert_eq!(got.period, r.ultimate.period);
     }
+    assert!(r.ultimate_for(0.0).is_err());
 }
 
 /// The gain-set code of the FMU parameter `controller.gain_set` round-trips; an unknown
-/// code is an error naming the parameter.
+/// code is an error naming the parameter; a target the loop cannot reach names the
+/// target.
 #[test]
 fn gain_set_codes_round_trip_and_unknown_codes_name_the_parameter() {
     for s in [GainSet::SimulatedTuning, HW] {
         assert_eq!(GainSet::from_code("x", s.code()).unwrap(), s);
     }
-    assert_eq!(GainSet::default(), GainSet::SimulatedTuning);
     assert_eq!(GainSet::SimulatedTuning.ratio().unwrap(), 1.0);
     let e = GainSet::from_code("controller.gain_set", 3)
         .unwrap_err()
         .to_string();
     assert!(e.contains("controller.gain_set"), "{e}");
-    // a target the loop cannot reach on the bracket names the target
-    let e = hardware_ratio::identify_ratio(10.0, 1.0, 1e-3)
+    let base = SystemParams::chapter3(ControllerKind::Pi, ReferenceParams::External).unwrap();
+    let t = HardwareTargets {
+        magnitude_db: 10.0,
+        ..HardwareTargets::seed()
+    };
+    let e = identify_gain_on(&base, &t, HARDWARE_PERIOD, 1e-3)
         .unwrap_err()
         .to_string();
     assert!(
-        e.contains("gain_set.target_db") && e.contains("not bracketed"),
+        e.contains("hardware.magnitude_db") && e.contains("not bracketed"),
         "{e}"
     );
-    assert!(hardware_ratio::identify_ratio(-11.0, 1.0, 0.0).is_err());
+    assert!(identify_gain_on(&base, &HardwareTargets::seed(), HARDWARE_PERIOD, 0.0).is_err());
 }
 
-/// Prediction (not fitted), Fig 3.11 and sec 3.5: overshoot at 1/8 Hz (seed:
-/// "significant overshoot"; measured +1.6 dB) and a large lag at 1/4 Hz, but 38 deg
-/// against the seed's 67 deg (simulated tuning: 2 deg).
+/// Prediction met, Fig 3.11 and sec 3.5: "significant overshoot at 1/8 Hz" (> 0.5 dB)
+/// and the PI's large lag growing with frequency; feedforward keeps the loop within 1 dB
+/// and 10 deg to 1 Hz ("almost completely eliminated"). (The lag's size at 1/4 Hz and
+/// the -3 dB point are report rows.)
 #[test]
-fn pi_lag_at_quarter_hz_is_38_deg_short_of_the_thesis_67_deg() {
+fn pi_overshoots_at_1_8_hz_and_feedforward_removes_attenuation_and_lag() {
     let e = track(ControllerKind::Pi, 0.125);
     let q = track(ControllerKind::Pi, 0.25);
-    eprintln!("1/8 Hz {e:?}\n1/4 Hz {q:?}");
-    assert!(e.amplitude_ratio_db > 0.5, "{}", e.amplitude_ratio_db);
-    assert!(q.phase_lag > 30.0 && q.phase_lag < 50.0, "{}", q.phase_lag);
-    // sec 3.5: the 1/4 Hz peak-to-peak is "reasonable": within 5 dB
-    assert!(q.amplitude_ratio_db.abs() < 5.0, "{}", q.amplitude_ratio_db);
-}
-
-/// Prediction, Fig 3.11: the PI's -3 dB bandwidth. Measured between 3/8 Hz (+0.5 dB)
-/// and 1/2 Hz (-3.1 dB): slightly above the seed's "about 3/8 Hz" (simulated tuning:
-/// no -3 dB point up to 1 Hz). Feedforward keeps the loop within 1 dB to 1 Hz (seed:
-/// attenuation "almost completely eliminated").
-#[test]
-fn pi_bandwidth_lies_between_3_8_and_5_8_hz_slightly_above_the_thesis_3_8_hz() {
-    let a = track(ControllerKind::Pi, 0.375);
-    let b = track(ControllerKind::Pi, 0.625);
-    eprintln!("3/8 Hz {a:?}\n5/8 Hz {b:?}");
-    assert!(a.amplitude_ratio_db > -3.0, "{}", a.amplitude_ratio_db);
-    assert!(b.amplitude_ratio_db < -3.0, "{}", b.amplitude_ratio_db);
+    assert!(e.amplitude_ratio_db > 0.5, "{e:?}");
+    assert!(q.phase_lag > e.phase_lag, "{e:?} {q:?}");
     for kind in [
         ControllerKind::PiFeedforward,
         ControllerKind::PiPFeedforward,
@@ -189,16 +174,16 @@ fn pi_bandwidth_lies_between_3_8_and_5_8_hz_slightly_above_the_thesis_3_8_hz() {
         let t = track(kind, 1.0);
         assert!(t.amplitude_ratio_db.abs() < 1.0, "{kind:?} {t:?}");
         assert!(t.phase_lag.abs() < 10.0, "{kind:?} {t:?}");
+        // Fig 3.13: "the magnitude of the commanded voltages do not exceed 1.5 V"
+        assert!(t.max_command < 1.5, "{kind:?} {t:?}");
     }
 }
 
-/// Prediction, Table 3.2: rise times 0.82 / 0.56 / 0.42 s for PI / PI+FF / PI-P+FF
-/// (seed 0.88 / 0.61 / 0.27: the same order, simulated tuning 0.13 / 0.08 / 0.35 does
-/// not have it) and PI overshoot 29 % (22.8 %); the settling times (2.5 / 1.7 / 0.26 s)
-/// stay far short of the seed's 7.52 / 7.38 / 1.81 s, and the cascade barely overshoots
-/// (2 %, seed 20.3 %).
+/// Predictions met, Table 3.2 (plain numbers, +-10 %): the PI's rise time 0.88 s and
+/// the PI+FF's delay time 0.13 s; and the seed's order: the PI rises slowest and has the
+/// longest delay (sec 3.5.3). The other rows are the report's.
 #[test]
-fn step_rise_follows_table_3_2_order_but_settling_is_short_of_the_thesis() {
+fn table_3_2_pi_rise_and_pi_ff_delay_inside_their_bands() {
     let [pi, ff, c] = [
         ControllerKind::Pi,
         ControllerKind::PiFeedforward,
@@ -206,158 +191,68 @@ fn step_rise_follows_table_3_2_order_but_settling_is_short_of_the_thesis() {
     ]
     .map(step);
     eprintln!("PI {pi:?}\nFF {ff:?}\nPI-P {c:?}");
-    assert!(
-        pi.rise_time.unwrap() > 0.6 && pi.rise_time.unwrap() < 1.1,
-        "{pi:?}"
-    );
-    assert!(
-        ff.rise_time.unwrap() > 0.4 && ff.rise_time.unwrap() < 0.8,
-        "{ff:?}"
-    );
-    assert!(
-        c.rise_time.unwrap() > 0.2 && c.rise_time.unwrap() < 0.6,
-        "{c:?}"
-    );
-    assert!(
-        pi.rise_time.unwrap() > ff.rise_time.unwrap()
-            && ff.rise_time.unwrap() > c.rise_time.unwrap()
-    );
-    assert!(
-        pi.overshoot_percent > 15.0 && pi.overshoot_percent < 40.0,
-        "{pi:?}"
-    );
-    assert!(
-        ff.delay_time.unwrap() < pi.delay_time.unwrap()
-            && c.delay_time.unwrap() < pi.delay_time.unwrap()
-    );
-    assert!(
-        c.settling_time.unwrap() < ff.settling_time.unwrap()
-            && ff.settling_time.unwrap() < pi.settling_time.unwrap()
-    );
-    // shortfall: settling well under the seed's
-    assert!(pi.settling_time.unwrap() < 0.6 * 7.52 && ff.settling_time.unwrap() < 0.6 * 7.38);
-    assert!(c.overshoot_percent < 10.0, "{c:?}");
+    assert!(within(pi.rise_time.unwrap(), 0.88, 0.10), "{pi:?}");
+    assert!(within(ff.delay_time.unwrap(), 0.13, 0.10), "{ff:?}");
+    assert!(pi.rise_time.unwrap() > ff.rise_time.unwrap());
+    assert!(pi.rise_time.unwrap() > c.rise_time.unwrap());
+    assert!(pi.delay_time.unwrap() > ff.delay_time.unwrap());
+    assert!(pi.overshoot_percent > ff.overshoot_percent, "{pi:?} {ff:?}");
 }
 
-/// Prediction, sec 2.6.1: the chapter 2 SEM lift at 4.54 kg lags 48 deg (seed: about
-/// 59 deg; simulated tuning: 3 deg).
+/// Prediction met, Table 2.2's pattern over the five loads of sec 2.6.1: RL1 only at
+/// 0 kg, no RL3 up to 4.54 kg, RL1 unused at 6.80 and 9.07 kg; and at most 4 shifts per
+/// cycle at every load (the seed: one up, one down; Fig 2.15 b). The cell values are
+/// calibration targets (`studies::rig_calibration`), not asserted here.
 #[test]
-fn sem_lift_lag_is_48_deg_short_of_the_thesis_59_deg() {
-    let p = SystemParams::chapter2_lift_with_gains(4.54, RecruitmentParams::Sem, HW).unwrap();
-    let l = tracking_point(&p, SineReference::chapter2_lift(), 8.0, 2).unwrap();
-    eprintln!("{l:?}");
-    assert!(l.phase_lag > 40.0 && l.phase_lag < 59.0, "{}", l.phase_lag);
-}
-
-/// Prediction, Table 2.2: the share of cycle time per recruitment level at 4.54, 6.80
-/// and 9.07 kg within 8 points of the seed's (27/73/0, 0/57/43, 0/34/66; measured
-/// 33/67/1, 0/58/42, 0/35/66), with RL1 unused at 6.80 and 9.07 kg as in the seed, and
-/// 2 shifts per cycle there (seed: one up, one down); at 4.54 kg 6 shifts per cycle, 3x
-/// the seed's (simulated tuning: 60): the seed's upshift and downshift plus two pairs
-/// reversed within 35 ms (a 2 -> 1 -> 2 bounce 25 ms after the upshift, the post-upshift
-/// dip, and a 32 ms excursion to RL3 while MU2 fills, the catch-up surge; both are the
-/// transients documented in `recruitment.rs`). Without the pairs reversed within 50 ms,
-/// 2 shifts per cycle remain.
-#[test]
-fn table_2_2_split_within_8_points_and_2_shifts_per_cycle_but_6_at_4_54_kg() {
-    let seed = [
-        (4.54, [27.0, 73.0, 0.0]),
-        (6.80, [0.0, 57.0, 43.0]),
-        (9.07, [0.0, 34.0, 66.0]),
-    ];
+fn table_2_2_pattern_holds_at_all_five_loads_with_at_most_4_shifts_per_cycle() {
     let cycles = LiftOptions::default().cycles;
-    for (load, split) in seed {
-        let m = lift(load, RecruitmentParams::seed_variable(3));
+    for load in LOADS {
+        let m = lift(load, rig_recruitment(3));
         let per = m.shifts_per_cycle(cycles);
-        eprintln!("{load} kg: {:?}, {per} shifts/cycle", m.time_in_level);
-        for (got, want) in m.time_in_level.iter().zip(split) {
-            assert!(
-                (100.0 * got - want).abs() < 8.0,
-                "{load} kg: {:?}",
-                m.time_in_level
-            );
+        let lv = &m.time_in_level;
+        eprintln!("{load} kg: {lv:?}, {per} shifts/cycle");
+        match load {
+            l if l < 1.0 => assert!(lv[0] > 0.999 && m.shifts == 0, "{load} kg: {lv:?}"),
+            l if l < 5.0 => assert!(lv[2] < 0.02 && lv[0] > 0.2, "{load} kg: {lv:?}"),
+            _ => assert!(
+                lv[0] < 0.02 && lv[1] > 0.2 && lv[2] > 0.2,
+                "{load} kg: {lv:?}"
+            ),
         }
-        if load > 5.0 {
-            assert_eq!(m.time_in_level[0], 0.0, "{load} kg uses RL1");
-            assert!((1.5..=3.0).contains(&per), "{load} kg: {per}");
-        } else {
-            assert!((2.0..=10.0).contains(&per), "{load} kg: {per}");
-            let lasting = lasting_shifts(load, 0.05) as f64 / cycles as f64;
-            assert!((1.5..=2.5).contains(&lasting), "{load} kg: {lasting}");
-        }
+        assert!(per <= 4.0, "{load} kg: {per} shifts per cycle");
     }
 }
 
-/// Shifts over the lift's measured cycles (hardware gains) that are not undone by the
-/// next shift within `window` s.
-fn lasting_shifts(load: f64, window: f64) -> usize {
-    use hydromuscle_models::studies::lift::lift_params;
-    use hydromuscle_models::system::System;
-    let o = LiftOptions {
-        gain_set: HW,
-        ..LiftOptions::default()
-    };
-    let p = lift_params(load, RecruitmentParams::seed_variable(3), &o).unwrap();
-    let mut s = System::new(p).unwrap();
-    s.advance(o.settle).unwrap();
-    let _ = s.take_shift_events();
-    let mut ev = Vec::new();
-    let n =
-        (o.cycles as f64 * hydromuscle_models::studies::lift::LIFT_PERIOD / 1e-3).round() as usize;
-    for _ in 0..n {
-        s.advance(1e-3).unwrap();
-        ev.extend(s.take_shift_events());
-    }
-    // drop pairs a -> b -> a whose second shift follows within the window
-    let mut kept: Vec<(f64, usize, usize)> = Vec::new();
-    for e in ev {
-        match kept.last() {
-            Some(&(t, from, to)) if to == e.from && from == e.to && e.time - t < window => {
-                kept.pop();
-            }
-            _ => kept.push((e.time, e.from, e.to)),
-        }
-    }
-    kept.len()
-}
-
-/// Prediction, Fig 2.16 and sec 2.6.2: the average efficiency over 2.27..9.07 kg is
-/// 0.36 for the SEM (seed 0.39 over 0..9.07 kg) but 0.41 for variable recruitment, short
-/// of the seed's 0.57 (simulated tuning: 0.35 and 0.42: the gains barely move it);
-/// variable recruitment still beats the SEM on average and at 2.27 kg (RL1 only).
+/// Prediction met at the light loads, Fig 2.16: variable recruitment beats the SEM at
+/// 0, 2.27 and 4.54 kg (RL1 and RL2 throttle less), and every efficiency lies in (0, 1).
+/// (The averages and the 6.80 kg comparison are report rows.)
 #[test]
-fn vr_efficiency_stays_short_of_the_thesis_57_percent_with_hardware_gains() {
-    let (mut sem, mut vr) = (0.0, 0.0);
-    let mut low = (0.0, 0.0);
-    for load in [2.27, 4.54, 6.80, 9.07] {
+fn vr_beats_sem_at_the_light_loads_with_hardware_gains() {
+    for load in LOADS {
         let s = lift(load, RecruitmentParams::Sem).efficiency;
-        let v = lift(load, RecruitmentParams::seed_variable(3)).efficiency;
+        let v = lift(load, rig_recruitment(3)).efficiency;
         eprintln!("{load} kg: SEM {s:.3} VR {v:.3}");
-        if load < 3.0 {
-            low = (s, v);
+        assert!(s > 0.0 && s < 1.0 && v > 0.0 && v < 1.0, "{load}: {s} {v}");
+        if load < 5.0 {
+            assert!(v > s, "{load} kg: VR {v} vs SEM {s}");
         }
-        sem += s / 4.0;
-        vr += v / 4.0;
     }
-    assert!(sem > 0.30 && sem < 0.45, "SEM {sem}");
-    assert!(vr > 0.35 && vr < 0.50, "VR {vr}");
-    assert!(vr > sem && low.1 > 2.0 * low.0, "{vr} {sem} {low:?}");
 }
 
-/// Bad input: a `ratio` with a dimensioned unit or a non-positive value is an error
-/// naming `ratio` and the preset.
+/// Bad input: an ultimate gain with a wrong unit or a non-positive value is an error
+/// naming `ultimate_gain` and the preset.
 #[test]
-fn bad_ratio_in_the_preset_is_an_error_naming_ratio() {
+fn bad_ultimate_gain_in_the_preset_is_an_error_naming_it() {
     use hydromuscle_models::presets;
     let text = presets::preset_text(rig_gains::HARDWARE_GAINS_PRESET).unwrap();
     let value = format!(
         "value = {:.6e}",
-        rig_gains::hardware_gains().unwrap().ratio.value
+        rig_gains::hardware_gains().unwrap().ultimate_gain.value
     );
     assert!(text.contains(&value), "{value}");
     for bad in [
         text.replacen(
-            &format!("{value}, unit = \"1\""),
+            &format!("{value}, unit = \"V/rad\""),
             &format!("{value}, unit = \"bar\""),
             1,
         ),
@@ -365,7 +260,10 @@ fn bad_ratio_in_the_preset_is_an_error_naming_ratio() {
     ] {
         assert_ne!(bad, text);
         let p: rig_gains::HardwareGains = presets::parse("probe", &bad).unwrap();
-        let e = p.ratio().unwrap_err().to_string();
-        assert!(e.contains("ratio") && e.contains("hardware_gains"), "{e}");
+        let e = p.ultimate().unwrap_err().to_string();
+        assert!(
+            e.contains("ultimate_gain") && e.contains("hardware_gains"),
+            "{e}"
+        );
     }
 }

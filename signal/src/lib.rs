@@ -29,5 +29,5 @@ pub mod trace;
 pub use bode::{BodePoint, bandwidth_3db, wrap_phase_deg};
 pub use fourier::{Phasor, coefficient_ratio, fourier_coefficient};
 pub use sine_fit::{SineFit, fit_sine};
-pub use step::{Step, StepMetrics};
+pub use step::{Step, StepClock, StepMetrics};
 pub use trace::{SignalError, Trace};

@@ -10,20 +10,26 @@
 //!   midpoint of a smooth step (Eq 3.9: 5.4 s) and the instant of the ideal step it
 //!   approximates.
 //!
-//! A smooth step has no single instant; the thesis's delay times (0.13-0.26 s) are
-//! shorter than Eq 3.9's own 0 -> 50 % time from its start at 5 s (0.4 s), so its clocks
-//! cannot all start when the reference does. For an ideal step ([`Step::ideal`])
-//! `t_s = t_e` and the definitions are the textbook ones.
+//! A smooth step has no single instant: the textbook's times (Ogata: delay time "to
+//! reach half the final value the very first time", rise time 0 -> 100 %, settling
+//! time), which the thesis's Table 3.2 names, all count from the instant the step is
+//! applied, here its start `t_s` ([`StepClock::Start`], the default). Eq 3.9's own
+//! 1 % -> 50 % time is 0.092 s, inside the thesis's delay times (0.13-0.26 s). The
+//! alternative [`StepClock::Event`] counts the delay and settling times from the 50 %
+//! crossing `t_e` (this crate's earlier choice). For an ideal step ([`Step::ideal`])
+//! `t_s = t_e` and both are the textbook's.
 //!
-//! **Table 3.2's metrics** ([`StepMetrics::table_3_2`]). Crossings are searched from
-//! the start `t_s` on (what the response does before the command moves belongs to the
-//! previous state):
+//! **Table 3.2's metrics** ([`StepMetrics::table_3_2`], [`StepMetrics::table_3_2_with`]
+//! for the clock). Crossings are searched from the start `t_s` on (what the response
+//! does before the command moves belongs to the previous state); `t_0` is the clock's
+//! origin (`t_s` or `t_e`):
 //! - **rise time (0 -> 100 %)**: first time the response reaches the target (fraction
 //!   >= 1) minus `t_s`; `None` when it never does (an overdamped response);
-//! - **delay time**: first time the response reaches 50 % of the step minus `t_e`;
+//! - **delay time**: first time the response reaches 50 % of the step minus `t_0`;
 //! - **settling time (5 %)**: last time at or after `t_e` that the response is outside
-//!   `target +- 5 % |h|` (|fraction - 1| > 0.05), minus `t_e`; 0 when it never leaves
-//!   the band; `None` when it is still outside at the last sample (not settled);
+//!   `target +- 5 % |h|` (|fraction - 1| > 0.05), minus `t_0`; `t_e - t_0` when it
+//!   is inside from `t_e` on; `None` when it is still outside at the last sample (not
+//!   settled);
 //! - **maximum overshoot**: `100 (max fraction - 1)` over the samples at or after
 //!   `t_e`, %, and 0 when the response stays below the target.
 //!
@@ -141,6 +147,27 @@ impl Step {
     }
 }
 
+/// Which instant Table 3.2's delay and settling times count from (module docs).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum StepClock {
+    /// The step's start `t_s` (the reference's 1 % point), like the rise time: the
+    /// textbook's `t = 0` (the default).
+    #[default]
+    Start,
+    /// The step event `t_e` (the reference's 50 % crossing).
+    Event,
+}
+
+impl StepClock {
+    /// The clock's origin for `step`, s.
+    pub fn origin(self, step: &Step) -> f64 {
+        match self {
+            Self::Start => step.start,
+            Self::Event => step.event,
+        }
+    }
+}
+
 /// Table 3.2's step metrics (module docs for each definition).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StepMetrics {
@@ -158,12 +185,20 @@ pub struct StepMetrics {
 }
 
 impl StepMetrics {
-    /// Table 3.2's metrics of `response` to `step`.
+    /// Table 3.2's metrics of `response` to `step`, the times on the textbook's clock
+    /// ([`StepClock::Start`]).
     pub fn table_3_2(step: &Step, response: Trace<'_>) -> Self {
+        Self::table_3_2_with(step, response, StepClock::Start)
+    }
+
+    /// Table 3.2's metrics with the delay and settling times on `clock`.
+    pub fn table_3_2_with(step: &Step, response: Trace<'_>, clock: StepClock) -> Self {
+        let t0 = clock.origin(step);
+        let shift = step.event - t0;
         Self {
             rise_time: rise_time_0_100(step, response),
-            delay_time: delay_time(step, response),
-            settling_time: settling_time(step, response, THESIS_SETTLING_BAND),
+            delay_time: delay_time(step, response).map(|d| d + shift),
+            settling_time: settling_time(step, response, THESIS_SETTLING_BAND).map(|s| s + shift),
             overshoot_percent: overshoot_percent(step, response),
         }
     }
@@ -325,10 +360,15 @@ mod tests {
         let lagged =
             |r: &[f64]| -> Vec<f64> { (0..r.len()).map(|k| r[k.saturating_sub(100)]).collect() };
         let (yu, yd) = (lagged(&up), lagged(&down));
-        let mu = StepMetrics::table_3_2(&s, trace(&t, &yu));
-        let md = StepMetrics::table_3_2(&d, trace(&t, &yd));
+        let mu = StepMetrics::table_3_2_with(&s, trace(&t, &yu), StepClock::Event);
+        let md = StepMetrics::table_3_2_with(&d, trace(&t, &yd), StepClock::Event);
         assert_eq!(mu, md);
         assert!((mu.delay_time.unwrap() - 0.1).abs() < 1e-9, "{mu:?}");
+        // on the textbook's clock (the default) the delay counts from the start
+        let m0 = StepMetrics::table_3_2(&s, trace(&t, &yu));
+        let lead = s.event - s.start;
+        assert!((m0.delay_time.unwrap() - 0.1 - lead).abs() < 1e-9, "{m0:?}");
+        assert_eq!(m0.rise_time, mu.rise_time);
     }
 
     /// Reference 0 -> 10 at t = 1 s; the response ramps to 12 by t = 2 s, back to 10

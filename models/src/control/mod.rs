@@ -23,7 +23,7 @@ use crate::error::{self, Result};
 pub use cascade::CascadeParams;
 pub use feedforward::FeedforwardParams;
 pub use gain_table::GainTable;
-pub use pi::{PiGains, PiState};
+pub use pi::{AntiWindup, PiGains, PiState};
 
 /// Valve input saturation, V (sec 3.4.2: the valve is driven from -10 to 10 V).
 pub const VALVE_COMMAND_LIMIT: f64 = 10.0;
@@ -38,6 +38,89 @@ pub enum ControllerKind {
     PiFeedforward,
     /// Cascaded PI-P + feedforward (sec 3.3.3).
     PiPFeedforward,
+}
+
+/// Where the feedforward voltage enters the cascade (sec 3.3.3, Fig 3.5).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FeedforwardEntry {
+    /// Added to the valve command after the inner loop, `u = K_P (P_ref - P) + u_ff`:
+    /// the seed's reading (Fig 3.5 is Fig 3.4 with the outer PI's output turned into the
+    /// pressure reference of an inner P loop, sec 3.3.3; the feedforward keeps its place
+    /// at the valve).
+    #[default]
+    Valve,
+    /// Added to the pressure reference as `u_ff / K_P` ahead of its limit (an option:
+    /// with [`ControlOptions::limit_pressure_reference`] the feedforward is then capped
+    /// with the outer loop's output).
+    PressureReference,
+}
+
+impl FeedforwardEntry {
+    /// The entry with integer code `code` (FMU parameter
+    /// `controller.feedforward_entry`): 0 at the valve (the seed's), 1 into the pressure
+    /// reference.
+    pub fn from_code(name: &str, code: i64) -> Result<Self> {
+        match code {
+            0 => Ok(Self::Valve),
+            1 => Ok(Self::PressureReference),
+            c => Err(error::out_of_range(
+                name,
+                c as f64,
+                "0 (at the valve, the seed's) or 1 (into the pressure reference)",
+            )),
+        }
+    }
+
+    /// Integer code (inverse of [`FeedforwardEntry::from_code`]).
+    pub fn code(self) -> i64 {
+        match self {
+            Self::Valve => 0,
+            Self::PressureReference => 1,
+        }
+    }
+}
+
+/// How a controller handles its limits. Every entry is a choice the seed does not
+/// state; the defaults are the seed's reading, [`ControlOptions::limited`] the model's
+/// earlier choices (reported beside them in `examples/closed_loop_report`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct ControlOptions {
+    /// Anti-windup at the valve command's +-10 V (and the cascade's pressure-reference
+    /// limit); the seed's: none.
+    #[serde(default)]
+    pub anti_windup: AntiWindup,
+    /// Hold the (outer) integral while an active unit sits at the measured supply
+    /// pressure and the error asks for more force; the seed's: no.
+    #[serde(default)]
+    pub hold_at_pressure_saturation: bool,
+    /// Limit the cascade's pressure reference to `[0, P_S]`; the seed's: no (the outer
+    /// PI's output is the pressure reference, sec 3.3.3).
+    #[serde(default)]
+    pub limit_pressure_reference: bool,
+    /// Where the feedforward enters the cascade; the seed's: at the valve.
+    #[serde(default)]
+    pub feedforward_entry: FeedforwardEntry,
+}
+
+impl ControlOptions {
+    /// The seed's reading (the default): no anti-windup, no pressure-saturation hold, an
+    /// unlimited pressure reference, the feedforward at the valve.
+    pub fn seed() -> Self {
+        Self::default()
+    }
+
+    /// This model's earlier choices: conditional integration at the valve's and the
+    /// pressure reference's limits, the integral held at pressure saturation, the
+    /// pressure reference limited to `[0, P_S]`.
+    pub fn limited() -> Self {
+        Self {
+            anti_windup: AntiWindup::ConditionalIntegration,
+            hold_at_pressure_saturation: true,
+            limit_pressure_reference: true,
+            feedforward_entry: FeedforwardEntry::Valve,
+        }
+    }
 }
 
 /// Desired angle and angular rate at one instant: what a control law tracks (the
@@ -116,9 +199,9 @@ pub struct ControlInputs {
     /// Number of fibers in the active motor units (for the feedforward flow demand).
     pub active_fibers: usize,
     /// The actuator is saturated in pressure: an active motor unit sits at the measured
-    /// supply pressure, so opening its valve further cannot raise its force. The
-    /// integral then stops growing in the direction that asks for more force
-    /// (conditional-integration anti-windup, as for valve-command saturation).
+    /// supply pressure, so opening its valve further cannot raise its force. With
+    /// [`ControlOptions::hold_at_pressure_saturation`] the integral then stops growing
+    /// in the direction that asks for more force.
     pub pressure_saturated: bool,
 }
 
@@ -141,14 +224,26 @@ pub struct ControlOutput {
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Controller {
     params: ControllerParams,
+    #[serde(default)]
+    options: ControlOptions,
     period: f64,
     pi: PiState,
     last: ControlOutput,
 }
 
 impl Controller {
-    /// A controller sampled every `period` s, with zero integral.
+    /// A controller sampled every `period` s, with zero integral and the seed's
+    /// [`ControlOptions`].
     pub fn new(params: ControllerParams, period: f64) -> Result<Self> {
+        Self::with_options(params, period, ControlOptions::seed())
+    }
+
+    /// A controller sampled every `period` s with `options`, zero integral.
+    pub fn with_options(
+        params: ControllerParams,
+        period: f64,
+        options: ControlOptions,
+    ) -> Result<Self> {
         params.validate()?;
         error::in_closed_range(
             "control_period",
@@ -159,6 +254,7 @@ impl Controller {
         )?;
         Ok(Self {
             params,
+            options,
             period,
             pi: PiState::default(),
             last: ControlOutput::default(),
@@ -168,6 +264,11 @@ impl Controller {
     /// Parameters.
     pub fn params(&self) -> &ControllerParams {
         &self.params
+    }
+
+    /// How it handles its limits.
+    pub fn options(&self) -> ControlOptions {
+        self.options
     }
 
     /// Sample period, s.
@@ -195,15 +296,18 @@ impl Controller {
     pub fn sample(&mut self, inp: &ControlInputs) -> ControlOutput {
         let e = inp.reference.angle - inp.angle;
         let lim = VALVE_COMMAND_LIMIT;
-        let psat = if inp.pressure_saturated { 1.0 } else { 0.0 };
+        let o = self.options;
+        let conditional = o.anti_windup == AntiWindup::ConditionalIntegration;
+        // the integral holds where an enabled anti-windup condition pushes against a limit
+        let pressure_hold = o.hold_at_pressure_saturation && inp.pressure_saturated && e >= 0.0;
+        let hold = |dir: f64| pressure_hold || (conditional && pi::pushes_into_saturation(dir, e));
         let out = match &self.params {
             ControllerParams::Pi { gains } => {
                 let g = gains.lookup(inp.gain_index);
                 let (fb, i) = self.pi.propose(g, e, self.period);
-                let u = fb.clamp(-lim, lim);
-                self.pi.commit(i, e, sat_dir(fb, -lim, lim).max(psat));
+                self.pi.commit(i, hold(sat_dir(fb, -lim, lim)));
                 ControlOutput {
-                    command: u,
+                    command: fb.clamp(-lim, lim),
                     feedforward: 0.0,
                     feedback: fb,
                     pressure_reference: 0.0,
@@ -215,7 +319,7 @@ impl Controller {
                 let ff = feedforward.voltage(inp.reference, inp.active_fibers);
                 let (fb, i) = self.pi.propose(g, e, self.period);
                 let raw = fb + ff;
-                self.pi.commit(i, e, sat_dir(raw, -lim, lim).max(psat));
+                self.pi.commit(i, hold(sat_dir(raw, -lim, lim)));
                 ControlOutput {
                     command: raw.clamp(-lim, lim),
                     feedforward: ff,
@@ -228,15 +332,28 @@ impl Controller {
                 let g = c.outer.lookup(inp.gain_index);
                 let k_in = *c.inner.lookup(inp.gain_index);
                 let ff = c.feedforward.voltage(inp.reference, inp.active_fibers);
-                let (p_raw, i) = self.pi.propose(g, e, self.period);
-                let p_ref = p_raw.clamp(0.0, c.max_pressure_reference);
-                let fb = k_in * (p_ref - inp.pressure);
-                let raw = fb + ff;
-                let dir = match sat_dir(p_raw, 0.0, c.max_pressure_reference) {
-                    0.0 => sat_dir(raw, -lim, lim).max(psat),
-                    d => d,
+                let (p_outer, i) = self.pi.propose(g, e, self.period);
+                let (p_raw, ff_valve) = match o.feedforward_entry {
+                    FeedforwardEntry::Valve => (p_outer, ff),
+                    FeedforwardEntry::PressureReference if k_in > 0.0 => (p_outer + ff / k_in, 0.0),
+                    FeedforwardEntry::PressureReference => (p_outer, ff),
                 };
-                self.pi.commit(i, e, dir);
+                let (p_ref, p_dir) = if o.limit_pressure_reference {
+                    (
+                        p_raw.clamp(0.0, c.max_pressure_reference),
+                        sat_dir(p_raw, 0.0, c.max_pressure_reference),
+                    )
+                } else {
+                    (p_raw, 0.0)
+                };
+                let fb = k_in * (p_ref - inp.pressure);
+                let raw = fb + ff_valve;
+                let dir = if p_dir != 0.0 {
+                    p_dir
+                } else {
+                    sat_dir(raw, -lim, lim)
+                };
+                self.pi.commit(i, hold(dir));
                 ControlOutput {
                     command: raw.clamp(-lim, lim),
                     feedforward: ff,

@@ -6,10 +6,13 @@
 //! integral of the error is multiplied with the integral gain lookup table output", so
 //! a level shift changes the integral action with the gain, as on the rig).
 //!
-//! Anti-windup by conditional integration (clamping): the integral is not updated at a
-//! sample where the final actuator command is saturated *and* the error would drive it
-//! further into saturation. The integral therefore never grows while the valve is at
-//! its +-10 V limit, and the loop leaves saturation as soon as the error reverses.
+//! Anti-windup ([`AntiWindup`], an option of this model; the seed describes none):
+//! with [`AntiWindup::ConditionalIntegration`] (clamping) the integral is not updated
+//! at a sample where the final actuator command is saturated *and* the error would
+//! drive it further into saturation, so it never grows while the valve is at its +-10 V
+//! limit. The default, [`AntiWindup::None`], is the seed's: its PI+FF overshoots less
+//! "due to the integrator not winding up as much because the feedforward term reduces
+//! the initial error" (sec 3.5.3), i.e. its integrator winds up.
 
 use serde::{Deserialize, Serialize};
 
@@ -42,6 +45,42 @@ impl PiGains {
     }
 }
 
+/// How the integral treats a saturated actuator.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AntiWindup {
+    /// The integral always integrates the error (the seed's PI, sec 3.5.3).
+    #[default]
+    None,
+    /// Conditional integration: the integral holds while the actuator is saturated in the
+    /// direction the error pushes (an option of this model).
+    ConditionalIntegration,
+}
+
+impl AntiWindup {
+    /// The mode with integer code `code` (FMU parameter `controller.anti_windup`):
+    /// 0 none (the seed's), 1 conditional integration; `name` names the parameter.
+    pub fn from_code(name: &str, code: i64) -> Result<Self> {
+        match code {
+            0 => Ok(Self::None),
+            1 => Ok(Self::ConditionalIntegration),
+            c => Err(error::out_of_range(
+                name,
+                c as f64,
+                "0 (none, the seed's) or 1 (conditional integration)",
+            )),
+        }
+    }
+
+    /// Integer code (inverse of [`AntiWindup::from_code`]).
+    pub fn code(self) -> i64 {
+        match self {
+            Self::None => 0,
+            Self::ConditionalIntegration => 1,
+        }
+    }
+}
+
 /// State of a discrete PI controller: the error integral.
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct PiState {
@@ -56,11 +95,16 @@ impl PiState {
         (gains.kp * error + gains.ki * i, i)
     }
 
-    /// Accepts the tentative integral unless the loop is saturated in the direction the
-    /// error pushes (`saturated_dir`: +1 at the upper limit, -1 at the lower, 0 free).
-    pub fn commit(&mut self, tentative_integral: f64, error: f64, saturated_dir: f64) {
-        if saturated_dir == 0.0 || saturated_dir * error < 0.0 {
+    /// Accepts the tentative integral unless `hold` (an anti-windup condition holds).
+    pub fn commit(&mut self, tentative_integral: f64, hold: bool) {
+        if !hold {
             self.integral = tentative_integral;
         }
     }
+}
+
+/// Whether a loop saturated in direction `saturated_dir` (+1 at the upper limit, -1 at
+/// the lower, 0 free) is pushed further into saturation by `error`.
+pub fn pushes_into_saturation(saturated_dir: f64, error: f64) -> bool {
+    saturated_dir != 0.0 && saturated_dir * error >= 0.0
 }

@@ -5,14 +5,18 @@
 //! `x = l0 - l = R (sin theta - sin theta_0)`,
 //! with `theta` the arm angle w.r.t. the horizontal and `theta_0` the angle at which the
 //! muscles are at full length. By virtual work the tendon's moment about the joint is
-//! `dx/dtheta = R cos theta`, and the load `m` at distance `L` has the moment arm
-//! `L cos theta`; the bare arm is balanced by a counterweight. The equation of motion is
+//! `dx/dtheta = R cos theta`, the load `m` at distance `L` has the moment arm
+//! `L cos theta`, and so has the arm's own weight: mass `m_a` with its centre of mass at
+//! `l_a` along the arm (the bundle lifts "the robot arm and load", sec 2.6.2; the seed
+//! states neither number, preset `arm_rig` gives the fitted moment `m_a g l_a`). With the
+//! unbalanced moment `M = (m L + m_a l_a) g` the equation of motion is
 //!
-//! `I theta'' = F R cos theta - m g L cos theta - c theta' - T_c tanh(theta'/w) + T_stop`
+//! `I theta'' = F R cos theta - M cos theta - c theta' - T_c tanh(theta'/w) + T_stop`
 //!
-//! with `I = I_arm + m L^2`. The holding tension is therefore `F = m g L / R` at every
-//! angle (578 N at 4.54 kg, sec 3.2; 1157 N at 9.07 kg, sec 2.6.1) and the mechanical
-//! power is `F R cos theta theta'` (the integrand of Eq 2.19).
+//! with `I = I_arm + m L^2`. The holding tension is therefore `F = M / R` at every
+//! angle; its load part `m g L / R` is the seed's 578 N at 4.54 kg (sec 3.2) and
+//! 1157 N at 9.07 kg (sec 2.6.1) ([`ArmParams::load_holding_tension`]). The mechanical
+//! power is `F R cos theta theta'` (the integrand of Eq 2.19; Eq 2.21 integrated).
 //!
 //! Integration: semi-implicit (symplectic) Euler in substeps of at most
 //! [`ArmParams::max_substep`], with the tendon tension held constant over a step (the
@@ -37,8 +41,15 @@ pub struct ArmParams {
     pub load_mass: f64,
     /// Distance `L` of the load from the joint, m.
     pub load_distance: f64,
-    /// Moment of inertia of the bare arm plus counterweight about the joint, kg m^2
-    /// (balanced: no gravity torque of its own).
+    /// Mass `m_a` of the arm itself (everything that turns with it except the load), kg.
+    #[serde(default)]
+    pub arm_mass: f64,
+    /// Distance `l_a` of the arm's centre of mass from the joint along the arm (towards
+    /// the load positive), m. `m_a g l_a` is the arm's own unbalanced moment.
+    #[serde(default)]
+    pub arm_com_distance: f64,
+    /// Moment of inertia of the arm itself about the joint (the load's `m L^2` is
+    /// added), kg m^2.
     pub arm_inertia: f64,
     /// Viscous joint damping, N m s/rad.
     pub viscous_damping: f64,
@@ -74,6 +85,8 @@ struct ArmPresetTable {
     theta0: Quantity,
     load_mass: Quantity,
     load_distance: Quantity,
+    arm_mass: Quantity,
+    arm_com_distance: Quantity,
     arm_inertia: Quantity,
     viscous_damping: Quantity,
     coulomb_friction: Quantity,
@@ -116,6 +129,8 @@ impl ArmParams {
             theta0: a.theta0.si(name, "arm.theta0", "rad")?,
             load_mass: a.load_mass.si(name, "arm.load_mass", "kg")?,
             load_distance: a.load_distance.si(name, "arm.load_distance", "m")?,
+            arm_mass: a.arm_mass.si(name, "arm.arm_mass", "kg")?,
+            arm_com_distance: a.arm_com_distance.si(name, "arm.arm_com_distance", "m")?,
             arm_inertia: a.arm_inertia.si(name, "arm.arm_inertia", "kg*m2")?,
             viscous_damping: a
                 .viscous_damping
@@ -146,6 +161,14 @@ impl ArmParams {
         )?;
         error::non_negative("arm.load_mass", self.load_mass)?;
         error::non_negative("arm.load_distance", self.load_distance)?;
+        error::non_negative("arm.arm_mass", self.arm_mass)?;
+        error::in_closed_range(
+            "arm.arm_com_distance",
+            self.arm_com_distance,
+            -2.0,
+            2.0,
+            "must lie within 2 m of the joint",
+        )?;
         error::positive("arm.arm_inertia", self.arm_inertia)?;
         error::non_negative("arm.viscous_damping", self.viscous_damping)?;
         error::non_negative("arm.coulomb_friction", self.coulomb_friction)?;
@@ -207,14 +230,30 @@ impl ArmParams {
             .asin()
     }
 
-    /// Tendon tension that holds the load at any angle, `m g L / R`, N.
+    /// The arm's own unbalanced moment at the horizontal `m_a g l_a`, N m.
+    pub fn arm_moment(&self) -> f64 {
+        self.arm_mass * self.gravity * self.arm_com_distance
+    }
+
+    /// Unbalanced moment of arm and load at the horizontal `M = (m L + m_a l_a) g`, N m.
+    pub fn unbalanced_moment(&self) -> f64 {
+        self.load_mass * self.gravity * self.load_distance + self.arm_moment()
+    }
+
+    /// Tendon tension that holds arm and load at any angle, `M / R`, N.
     pub fn holding_tension(&self) -> f64 {
+        self.unbalanced_moment() / self.lever_arm
+    }
+
+    /// The load's part of the holding tension, `m g L / R`, N: the seed's 578 N at
+    /// 4.54 kg (sec 3.2) and 1157 N at 9.07 kg (sec 2.6.1).
+    pub fn load_holding_tension(&self) -> f64 {
         self.load_mass * self.gravity * self.load_distance / self.lever_arm
     }
 
-    /// Gravity torque of the load about the joint (positive lowers the arm), N m.
+    /// Gravity torque of arm and load about the joint (positive lowers the arm), N m.
     pub fn gravity_torque(&self, theta: f64) -> f64 {
-        self.load_mass * self.gravity * self.load_distance * theta.cos()
+        self.unbalanced_moment() * theta.cos()
     }
 
     /// Torque of tendon tension `f` (N) about the joint, N m.
@@ -323,12 +362,12 @@ impl Arm {
         self.tendon_work
     }
 
-    /// Mechanical energy of the arm: kinetic + load potential + stop springs, J
-    /// (zero potential at the horizontal).
+    /// Mechanical energy of the arm: kinetic + potential of arm and load + stop springs,
+    /// J (zero potential at the horizontal).
     pub fn mechanical_energy(&self) -> f64 {
         let p = &self.params;
         0.5 * p.total_inertia() * self.rate * self.rate
-            + p.load_mass * p.gravity * p.load_distance * self.angle.sin()
+            + p.unbalanced_moment() * self.angle.sin()
             + p.stop_energy(self.angle)
     }
 
@@ -340,15 +379,14 @@ impl Arm {
         let n = (dt / p.max_substep).ceil().max(1.0) as usize;
         let h = dt / n as f64;
         let inv_i = 1.0 / p.total_inertia();
+        let moment = p.unbalanced_moment();
         let (mut th, mut w) = (self.angle, self.rate);
         let (mut diss, mut work) = (0.0, 0.0);
         // sin of the substep's start angle (the previous substep's end angle)
         let mut sin_th = th.sin();
         for _ in 0..n {
             let c = th.cos();
-            let conservative = (tension * p.lever_arm - p.load_mass * p.gravity * p.load_distance)
-                * c
-                + p.stop_stiffness_torque(th);
+            let conservative = (tension * p.lever_arm - moment) * c + p.stop_stiffness_torque(th);
             let dissipative = -p.friction_torque(w) + p.stop_damping_torque(th, w);
             w += h * inv_i * (conservative + dissipative);
             let th_new = th + h * w;

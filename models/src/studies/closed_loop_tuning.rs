@@ -24,7 +24,7 @@ use crate::reference::ReferenceParams;
 use crate::system::{PlantMode, System, SystemParams};
 use crate::units;
 
-use super::rig_gains::{rig_feedforward, rig_inner_gain};
+use super::rig_gains::{CHAPTER3_TUNING_ANGLE, rig_feedforward, rig_inner_gain, tuning_angle};
 
 /// Settings of the simulated ultimate-gain test on the closed loop with the built-in
 /// arm ([`tune_closed_loop`]).
@@ -108,19 +108,6 @@ pub struct Retuned {
     pub operating_angle: f64,
 }
 
-/// Operating angle of the ultimate-gain test per loop, rad: within the part of the
-/// -25..+5 deg lift where the loop is used (sec 2.6.1, Table 2.2: RL1 at low angles,
-/// RL2 and RL3 higher), and where the level can hold the load below the 90 % upshift
-/// pressure.
-pub fn tuning_angle(level: Option<usize>) -> f64 {
-    units::deg(match level {
-        None => -10.0,
-        Some(1) => -20.0,
-        Some(2) => -15.0,
-        Some(_) => -5.0,
-    })
-}
-
 /// The ultimate-gain test setup used for the rig's PI loops: settle under a stable P
 /// gain, then a 3 deg reference step. The loop is strongly amplitude dependent (valve
 /// saturation, fibers that go slack when a unit vents, branch-switching hysteresis): a
@@ -156,28 +143,133 @@ pub fn pi_tuning_setup(operating_angle: f64) -> ClosedLoopTuning {
 /// recruitment level. Errors when the level cannot hold the load at its operating
 /// angle.
 pub fn retune_chapter2(load_mass: f64, level: Option<usize>) -> Result<Retuned> {
-    let rec = match level {
+    retune_lift_loop(
+        &SystemParams::chapter2_lift(load_mass, lift_recruitment(level))?,
+        level,
+    )
+}
+
+/// The recruitment a chapter 2 loop is tuned with: the SEM (`None`) or one fixed level.
+pub fn lift_recruitment(level: Option<usize>) -> RecruitmentParams {
+    match level {
         None => RecruitmentParams::Sem,
         Some(level) => RecruitmentParams::Fixed { level },
-    };
-    let base = SystemParams::chapter2_lift(load_mass, rec)?;
+    }
+}
+
+/// The chapter 2 tuning of one loop on the lift `base` (its bundle, arm and supply; its
+/// recruitment [`lift_recruitment`]`(level)`, its controller is replaced by the trial
+/// P loops): the test at [`tuning_angle`]`(level)`. Errors when the level cannot hold
+/// the load there.
+pub fn retune_lift_loop(base: &SystemParams, level: Option<usize>) -> Result<Retuned> {
     let angle = tuning_angle(level);
-    check_holds(&base, angle)?;
-    let result = tune_closed_loop(&base, p_only, &pi_tuning_setup(angle))?;
+    check_holds(base, angle)?;
+    let result = tune_closed_loop(base, p_only, &pi_tuning_setup(angle))?;
     Ok(Retuned {
         result,
         operating_angle: angle,
     })
 }
 
-/// Operating angle of the chapter 3 tuning (the middle of the -5..+5 deg tests), rad.
-pub const CHAPTER3_TUNING_ANGLE: f64 = 0.0;
+/// One recruitment level's gains of a chapter 2 load: its own test, or the test of the
+/// level they were taken from and why.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LevelTuning {
+    /// The test whose gains the level uses.
+    pub retuned: Retuned,
+    /// `Some((level, reason))`: the gains are RL`level`'s, because this level's own test
+    /// could not be run (`reason`); `None`: the level's own test.
+    pub reused_from: Option<(usize, String)>,
+}
+
+/// The tuning of every loop of one chapter 2 load (sec 2.5.2-2.5.3): the SEM and each
+/// recruitment level.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LoadTuning {
+    /// The SEM's test (all fibers on one valve).
+    pub sem: Retuned,
+    /// RL1 first.
+    pub levels: Vec<LevelTuning>,
+}
+
+impl LoadTuning {
+    /// The SEM's Tyreus-Luyben gains.
+    pub fn sem_gains(&self) -> PiGains {
+        self.sem.result.gains
+    }
+
+    /// Each level's Tyreus-Luyben gains, RL1 first.
+    pub fn level_gains(&self) -> Vec<PiGains> {
+        self.levels.iter().map(|l| l.retuned.result.gains).collect()
+    }
+}
+
+/// Tunes the SEM and every level of a chapter 2 load, with `base(recruitment)` the lift
+/// for that recruitment (e.g. `|r| SystemParams::chapter2_lift(m, r)`). A level whose
+/// test cannot run takes the gains of the next lower level that could (its test failed:
+/// the ultimate-gain search found no oscillation), or of the next higher one (it cannot
+/// hold the load at its operating angle: the lift never uses it there). Errors when the
+/// SEM's test or every level's test fails.
+pub fn tune_lift_load<B>(base: B, units: usize) -> Result<LoadTuning>
+where
+    B: Fn(RecruitmentParams) -> Result<SystemParams>,
+{
+    let sem = retune_lift_loop(&base(lift_recruitment(None))?, None)?;
+    let mut own: Vec<std::result::Result<Retuned, String>> = Vec::with_capacity(units);
+    for level in 1..=units {
+        own.push(
+            base(lift_recruitment(Some(level)))
+                .and_then(|b| retune_lift_loop(&b, Some(level)))
+                .map_err(|e| e.to_string().replace('"', "'")),
+        );
+    }
+    let mut levels = Vec::with_capacity(units);
+    for (i, r) in own.iter().enumerate() {
+        let t = match r {
+            Ok(r) => LevelTuning {
+                retuned: r.clone(),
+                reused_from: None,
+            },
+            Err(why) => {
+                let lower = (0..i).rev().find(|&k| own[k].is_ok());
+                let higher = (i + 1..units).find(|&k| own[k].is_ok());
+                let from = lower.or(higher);
+                let Some(Ok(retuned)) = from.map(|k| &own[k]) else {
+                    return Err(error::out_of_range(
+                        "recruitment.level",
+                        (i + 1) as f64,
+                        &format!("no level of the load could be tuned: {why}"),
+                    ));
+                };
+                LevelTuning {
+                    retuned: retuned.clone(),
+                    reused_from: from.map(|k| {
+                        (
+                            k + 1,
+                            format!("RL{}'s own test could not run: {why}", i + 1),
+                        )
+                    }),
+                }
+            }
+        };
+        levels.push(t);
+    }
+    Ok(LoadTuning { sem, levels })
+}
 
 /// Reruns the chapter 3 PI tuning (SEM, 7.6 bar, 4.54 kg).
 pub fn retune_chapter3_pi() -> Result<Retuned> {
-    let base = SystemParams::chapter3(ControllerKind::Pi, ReferenceParams::External)?;
+    retune_chapter3_pi_on(&SystemParams::chapter3(
+        ControllerKind::Pi,
+        ReferenceParams::External,
+    )?)
+}
+
+/// The chapter 3 PI tuning on `base` (a chapter 3 set-up; its controller is replaced by
+/// the trial P loops).
+pub fn retune_chapter3_pi_on(base: &SystemParams) -> Result<Retuned> {
     let angle = CHAPTER3_TUNING_ANGLE;
-    let result = tune_closed_loop(&base, p_only, &pi_tuning_setup(angle))?;
+    let result = tune_closed_loop(base, p_only, &pi_tuning_setup(angle))?;
     Ok(Retuned {
         result,
         operating_angle: angle,

@@ -13,23 +13,28 @@
 //!   ([`operating_efficiency`]), the lift of sec 2.6 ([`lift`]);
 //! - chapter 3: tracking Bode points and the plant's response ([`frequency_response`]),
 //!   Table 3.2's step response ([`step_response`]), the simulated Tyreus-Luyben test
-//!   ([`closed_loop_tuning`]) and the hardware gain set's one identified ratio
-//!   ([`hardware_ratio`]);
+//!   ([`closed_loop_tuning`]) and the hardware gain set's identified ultimate point
+//!   ([`hardware_ultimate`]), each loop's integrator gain ([`plant_gain`]);
 //! - least-squares identification of the braid angle, `c_v` and the force constants
-//!   ([`identification`]).
+//!   ([`identification`]);
+//! - the one calibration of the rig's unstated parameters (the arm's own moment, the
+//!   bundle's force constants), fitted by a stated rule to Table 2.2, the SEM average,
+//!   the 827 kPa capacity and Fig 2.5's free strain ([`rig_calibration`]).
 //!
 //! Rule: a file here may import from every layer below and from other studies, never
 //! the other way round.
 
 pub mod closed_loop_tuning;
 pub mod frequency_response;
-pub mod hardware_ratio;
+pub mod hardware_ultimate;
 pub mod identification;
 pub mod lift;
 pub mod operating_efficiency;
+pub mod plant_gain;
 pub mod quasi_static;
 pub mod recruitment_efficiency;
 pub mod recruitment_statics;
+pub mod rig_calibration;
 pub mod rig_gains;
 pub mod step_response;
 pub mod system_presets;

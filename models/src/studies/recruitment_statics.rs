@@ -10,11 +10,13 @@
 //! The rig lever is the quasi-static part of the arm only (the arm's dynamics belong to
 //! `arm`): the bundle pulls along a vertical line at `R` from the elbow, so the stroke
 //! is `x = R (sin th - sin th0)` (Eq 3.2) and the tension that balances a load `m` at
-//! `L` is `F = m g L / R` for every angle (DESIGN.md, rig numbers).
+//! `L` and the arm's own moment `M_a` is `F = (m g L + M_a) / R` for every angle
+//! (DESIGN.md, rig numbers; the load's part `m g L / R` is the seed's 578 N at 4.54 kg).
 
 use serde::{Deserialize, Serialize};
 
 use crate::error::{self, ModelError, Result};
+use crate::physics::arm::ArmParams;
 use crate::physics::force::{ForceBranch, MuscleForceModel};
 use crate::physics::geometry::MuscleGeometry;
 use crate::units;
@@ -28,24 +30,42 @@ pub struct RigLever {
     pub theta0: f64,
     /// Distance `L` of the load from the elbow, m.
     pub load_arm: f64,
+    /// The arm's own unbalanced moment `m_a g l_a` at the horizontal, N m (sec 2.6.2: the
+    /// bundle lifts "the robot arm and load").
+    #[serde(default)]
+    pub arm_moment: f64,
 }
 
 impl RigLever {
-    /// The thesis's rig: `R` = 35.6 mm, `theta_0` = -40 deg, `L` = 0.46 m (derived in
-    /// DESIGN.md from -25..+5 deg = 4.4..14.6 % strain and 578 N at 4.54 kg).
-    pub fn thesis_arm() -> Self {
+    /// The thesis's rig from preset `arm_rig` ([`ArmParams::rig`]): `R` = 35.6 mm,
+    /// `theta_0` = -40 deg, `L` = 0.46 m (derived in DESIGN.md from -25..+5 deg =
+    /// 4.4..14.6 % strain and 578 N at 4.54 kg) and the arm's own moment.
+    pub fn thesis_arm() -> Result<Self> {
+        Ok(Self::from_arm(&ArmParams::rig(0.0)?))
+    }
+
+    /// The lever of the reduced arm `arm` (its load mass is not used).
+    pub fn from_arm(arm: &ArmParams) -> Self {
         Self {
-            lever_arm: 0.0356,
-            theta0: units::deg(-40.0),
-            load_arm: 0.46,
+            lever_arm: arm.lever_arm,
+            theta0: arm.theta0,
+            load_arm: arm.load_distance,
+            arm_moment: arm.arm_moment(),
         }
     }
 
-    /// Checks `R > 0`, `L > 0`, finite `theta_0`.
+    /// The same lever with the arm's own moment `arm_moment` (N m).
+    pub fn with_arm_moment(mut self, arm_moment: f64) -> Self {
+        self.arm_moment = arm_moment;
+        self
+    }
+
+    /// Checks `R > 0`, `L > 0`, finite `theta_0`, `M_a >= 0`.
     pub fn validate(&self) -> Result<()> {
         error::positive("lever.lever_arm", self.lever_arm)?;
         error::finite("lever.theta0", self.theta0)?;
         error::positive("lever.load_arm", self.load_arm)?;
+        error::non_negative("lever.arm_moment", self.arm_moment)?;
         Ok(())
     }
 
@@ -59,8 +79,15 @@ impl RigLever {
         self.stroke(theta) / l0
     }
 
-    /// Bundle tension that holds load mass `mass` (kg): `m g L / R`, N.
+    /// Bundle tension that holds the arm with load mass `mass` (kg):
+    /// `(m g L + M_a) / R`, N.
     pub fn tension_for_load(&self, mass: f64) -> f64 {
+        self.load_tension(mass) + self.arm_moment / self.lever_arm
+    }
+
+    /// The load's part of the holding tension, `m g L / R`, N (578 N at 4.54 kg, sec 3.2;
+    /// 1157 N at 9.07 kg, sec 2.6.1).
+    pub fn load_tension(&self, mass: f64) -> f64 {
         mass * units::G * self.load_arm / self.lever_arm
     }
 

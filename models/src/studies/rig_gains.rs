@@ -10,26 +10,39 @@
 //! reruns them and prints the preset, and `tests/studies_closed_loop_tuning.rs` checks
 //! that rerunning reproduces it.
 //!
-//! **Hardware ultimate gain** (preset `hardware_gains`, `r` identified by
-//! [`crate::studies::hardware_ratio`]).
+//! **Hardware ultimate gain** (preset `hardware_gains`, identified by
+//! [`crate::studies::hardware_ultimate`]). The simulated test oscillates at ~110 V/rad
+//! for the chapter 3 SEM (a gravity-return bound, `studies::frequency_response`), ten
+//! times the ultimate gain the rig's PI response implies; no plausible unstated plant
+//! parameter closes that gap (`examples/plant_sensitivity`). The hardware set takes the
+//! rig's ultimate-gain test of the chapter 3 PI (the reference loop): `K_u,hw`
+//! identified from Fig 3.11's -11 dB at 1 Hz, at the simulated test's period `P_u,hw`
+//! ([`crate::studies::hardware_ultimate`]), and derives every other loop from it:
+//! - the chapter 3 PI (and PI+FF's feedback): Tyreus-Luyben (`K_c = K_u / 3.2`,
+//!   `tau_I = 2.2 P_u`) from `K_u,hw`, `P_u,hw`;
+//! - the cascade's outer loop: its simulated ultimate gain times
+//!   `r = K_u,hw / K_u,sim` of the PI ([`GainSet::ratio`]), at its simulated period (the
+//!   pressure-controlled arm is not the PI's integrator plant, so the PI's period does not
+//!   carry over); the inner pressure gain stays the inverse valve pressure sensitivity
+//!   (sec 3.3.3), which does not come from an ultimate-gain test;
+//! - every chapter 2 loop (the SEM and each recruitment level at each load): the same
+//!   unmodelled lag that limits the reference loop limits it, so it oscillates at
+//!   `P_u,hw` and at the gain that brings its plant's integrator gain
+//!   `K = K_q / (dV/dtheta)` (Eq 3.3-3.5 at its operating point,
+//!   [`crate::studies::plant_gain::integrator_gain`]) to the reference loop's:
+//!   `K_u = K_u,hw K_ref / K` ([`HardwareReference`]). (The simulated per-level tests are
+//!   bounded by the arm's gravity return instead and give RL2 half RL1's gain, the reverse
+//!   of the plant's; scaled alike they halved the gain at every RL1 -> RL2 upshift and the
+//!   seed's machine shifted back within 20 ms.)
 //!
-//! The simulated test oscillates at ~105 V/rad for the chapter 3 SEM (a gravity-return
-//! bound, `studies::frequency_response`), ten times the ultimate gain the rig's PI
-//! response implies; no plausible unstated plant parameter closes that gap
-//! (`examples/plant_sensitivity`). The hardware set takes the rig's ultimate gain as one
-//! identified number: `r = K_u,hw / K_u,sim`, identified once from Fig 3.11 (the PI's
-//! amplitude ratio of -11 dB at 1 Hz, sec 3.5), and applies it to every loop: each
-//! Tyreus-Luyben tuning (`K_c = K_u / 3.2`, `tau_I = 2.2 P_u`) is redone from
-//! `r K_u,sim` with the simulated `P_u`, so every PI gain (chapter 2 SEM and levels,
-//! chapter 3 PI and the cascade's outer loop) is scaled by `r`; the cascade's inner
-//! pressure gain stays the inverse valve pressure sensitivity (sec 3.3.3), which does
-//! not come from an ultimate-gain test. There is no per-figure or per-loop factor:
-//! everything else the set predicts (lags, bandwidth, step metrics, chapter 2 lifts) is
-//! a prediction, pinned in `tests/thesis_ch3_hardware_gains.rs`.
+//! There is no per-figure or per-loop factor: everything else the set predicts (the
+//! bandwidth, Table 3.2, the chapter 2 lifts) is a prediction, checked in
+//! `tests/thesis_ch3_hardware_gains.rs`.
 
 use serde::{Deserialize, Serialize};
 
 use crate::control::cascade;
+use crate::control::tuning::{UltimateGain, tyreus_luyben_pi};
 use crate::control::{CascadeParams, ControllerKind, ControllerParams, FeedforwardParams};
 use crate::control::{GainTable, PiGains};
 use crate::error::{self, ModelError, Result};
@@ -37,6 +50,23 @@ use crate::physics::arm::ArmParams;
 use crate::physics::bundle::BundleParams;
 use crate::presets::{self, Quantity};
 use crate::recruitment::RecruitmentParams;
+
+use super::plant_gain::loop_integrator_gain;
+
+/// Operating angle of the ultimate-gain test per loop, rad: within the part of the
+/// -25..+5 deg lift where the loop is used (sec 2.6.1, Table 2.2: RL1 at low angles,
+/// RL2 and RL3 higher): the SEM (`None`) at -10 deg, RL1 at -20, RL2 at -15, RL3 at -5.
+pub fn tuning_angle(level: Option<usize>) -> f64 {
+    crate::units::deg(match level {
+        None => -10.0,
+        Some(1) => -20.0,
+        Some(2) => -15.0,
+        Some(_) => -5.0,
+    })
+}
+
+/// Operating angle of the chapter 3 tuning (the middle of the -5..+5 deg tests), rad.
+pub const CHAPTER3_TUNING_ANGLE: f64 = 0.0;
 
 /// Name of the compiled-in gains preset.
 pub const GAINS_PRESET: &str = "controller_gains";
@@ -88,6 +118,14 @@ pub struct RigGains {
 }
 
 impl TunedLoop {
+    /// The simulated ultimate point in SI (`gain_unit` the SI unit of `ku`).
+    pub fn ultimate(&self, preset: &str, gain_unit: &str) -> Result<UltimateGain> {
+        Ok(UltimateGain {
+            gain: self.ku.si(preset, "ku", gain_unit)?,
+            period: self.pu.si(preset, "pu", "s")?,
+        })
+    }
+
     /// The PI gains in SI (`kp_unit`, `ki_unit` are the SI units expected).
     pub fn gains(&self, kp_unit: &str, ki_unit: &str) -> Result<PiGains> {
         Ok(PiGains {
@@ -127,27 +165,126 @@ pub fn chapter2_pi(load_mass: f64, recruitment: &RecruitmentParams) -> Result<Ga
     chapter2_pi_with(load_mass, recruitment, GainSet::SimulatedTuning)
 }
 
-/// [`chapter2_pi`] for the gain set `set` (the hardware set scales every loop by `r`).
+/// [`chapter2_pi`] for the gain set `set` (the hardware set: every loop from the
+/// reference loop's hardware ultimate point, [`HardwareReference::lift_table`], on the
+/// rig's bundle and arm with `load_mass` kg).
 pub fn chapter2_pi_with(
     load_mass: f64,
     recruitment: &RecruitmentParams,
     set: GainSet,
 ) -> Result<GainTable<PiGains>> {
+    if set == GainSet::HardwareUltimateGain {
+        let mut bundle = BundleParams::try_silicone_bundle()?;
+        if *recruitment == RecruitmentParams::Sem {
+            let n = bundle.fiber_count();
+            bundle = bundle.with_layout(1, n);
+        }
+        let arm = ArmParams::rig(load_mass)?;
+        return HardwareReference::from_presets()?.lift_table(&bundle, &arm, recruitment);
+    }
     let e = chapter2_entry(load_mass)?;
     let per_level = || -> Result<Vec<PiGains>> {
         e.levels
             .iter()
-            .map(|l| set.scale(l.gains("V/rad", "V/rad/s")?))
+            .map(|l| l.gains("V/rad", "V/rad/s"))
             .collect()
     };
     Ok(match recruitment {
-        RecruitmentParams::Sem => GainTable::uniform(set.scale(e.sem.gains("V/rad", "V/rad/s")?)?),
+        RecruitmentParams::Sem => GainTable::uniform(e.sem.gains("V/rad", "V/rad/s")?),
         RecruitmentParams::Variable(_) => GainTable::per_level(per_level()?),
         RecruitmentParams::Fixed { level } => {
             let l = per_level()?;
             GainTable::uniform(l[(*level - 1).min(l.len() - 1)])
         }
     })
+}
+
+/// The hardware set's reference loop (the chapter 3 PI): its identified hardware
+/// ultimate point and its plant's integrator gain `K_ref` (the chapter 3 SEM holding its
+/// 4.54 kg at the tuning angle, 0 deg). Every chapter 2 loop's
+/// hardware test follows from it (module docs).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct HardwareReference {
+    /// The reference loop's hardware ultimate gain (V/rad) and period (s).
+    pub ultimate: UltimateGain,
+    /// The reference loop's integrator gain `K_ref`, rad/s per V.
+    pub integrator_gain: f64,
+}
+
+impl HardwareReference {
+    /// From the presets: the identified ultimate point (preset `hardware_gains`), `K_ref`
+    /// on the chapter 3 rig (SEM, 7.6 bar, 4.54 kg, presets `silicone_bundle`,
+    /// `arm_rig`).
+    pub fn from_presets() -> Result<Self> {
+        static CACHE: std::sync::OnceLock<HardwareReference> = std::sync::OnceLock::new();
+        if let Some(h) = CACHE.get() {
+            return Ok(*h);
+        }
+        let mut bundle = BundleParams::try_silicone_bundle()?;
+        let n = bundle.fiber_count();
+        bundle = bundle.with_layout(1, n);
+        bundle.supply = crate::physics::supply::SupplyParams::ideal(crate::units::bar(7.6));
+        let arm = ArmParams::rig(4.54)?;
+        let h = Self::on(&bundle, &arm, hardware_gains()?.ultimate()?)?;
+        Ok(*CACHE.get_or_init(|| h))
+    }
+
+    /// On a chapter 3 plant (`bundle` all on one valve, `arm` with its load) whose PI's
+    /// hardware ultimate point is `ultimate`.
+    pub fn on(bundle: &BundleParams, arm: &ArmParams, ultimate: UltimateGain) -> Result<Self> {
+        let k = loop_integrator_gain(bundle, arm, bundle.fiber_count(), CHAPTER3_TUNING_ANGLE)?;
+        Ok(Self {
+            ultimate,
+            integrator_gain: k,
+        })
+    }
+
+    /// The hardware ultimate point of a loop whose plant has integrator gain `k`.
+    pub fn ultimate_for(&self, k: f64) -> Result<UltimateGain> {
+        error::positive("integrator_gain", k)?;
+        Ok(UltimateGain {
+            gain: self.ultimate.gain * self.integrator_gain / k,
+            period: self.ultimate.period,
+        })
+    }
+
+    /// Tyreus-Luyben gains of the loop of `fibers` active fibers of `bundle` holding `arm`
+    /// (its load) at `theta`.
+    pub fn loop_gains(
+        &self,
+        bundle: &BundleParams,
+        arm: &ArmParams,
+        fibers: usize,
+        theta: f64,
+    ) -> Result<PiGains> {
+        let k = loop_integrator_gain(bundle, arm, fibers, theta)?;
+        Ok(tyreus_luyben_pi(self.ultimate_for(k)?))
+    }
+
+    /// The chapter 2 lift's gain table on `bundle` and `arm` for `recruitment`: the SEM's
+    /// loop (every fiber) at [`tuning_angle`]`(None)`; RL`i` (`i` units) at
+    /// [`tuning_angle`]`(Some(i))`, one set per level (variable) or the level's (fixed).
+    pub fn lift_table(
+        &self,
+        bundle: &BundleParams,
+        arm: &ArmParams,
+        recruitment: &RecruitmentParams,
+    ) -> Result<GainTable<PiGains>> {
+        let k = bundle.fibers_per_unit;
+        let level = |i: usize| self.loop_gains(bundle, arm, i * k, tuning_angle(Some(i)));
+        Ok(match recruitment {
+            RecruitmentParams::Sem => GainTable::uniform(self.loop_gains(
+                bundle,
+                arm,
+                bundle.fiber_count(),
+                tuning_angle(None),
+            )?),
+            RecruitmentParams::Variable(_) => {
+                GainTable::per_level((1..=bundle.units).map(level).collect::<Result<_>>()?)
+            }
+            RecruitmentParams::Fixed { level: l } => GainTable::uniform(level(*l)?),
+        })
+    }
 }
 
 /// The feedforward model of the rig: the bundle's fiber geometry (effective braid angle
@@ -186,8 +323,9 @@ pub fn chapter3_controller(
     chapter3_controller_with(kind, bundle, arm, GainSet::SimulatedTuning)
 }
 
-/// [`chapter3_controller`] for the gain set `set`: the hardware set scales the PI and
-/// the cascade's outer loop by `r` and keeps the inner pressure gain.
+/// [`chapter3_controller`] for the gain set `set`: the hardware set's PI from its
+/// identified ultimate point, the cascade's outer loop from `r` times its simulated
+/// ultimate gain at its simulated period (module docs); the inner pressure gain kept.
 pub fn chapter3_controller_with(
     kind: ControllerKind,
     bundle: &BundleParams,
@@ -195,7 +333,24 @@ pub fn chapter3_controller_with(
     set: GainSet,
 ) -> Result<ControllerParams> {
     let g = rig_gains()?.chapter3;
-    let pi = GainTable::uniform(set.scale(g.pi.gains("V/rad", "V/rad/s")?)?);
+    let (pi, outer) = match set {
+        GainSet::SimulatedTuning => (
+            g.pi.gains("V/rad", "V/rad/s")?,
+            g.cascade_outer.gains("Pa/rad", "Pa/rad/s")?,
+        ),
+        GainSet::HardwareUltimateGain => {
+            let hw = hardware_gains()?.ultimate()?;
+            let outer_sim = g.cascade_outer.ultimate(GAINS_PRESET, "Pa/rad")?;
+            (
+                tyreus_luyben_pi(hw),
+                tyreus_luyben_pi(UltimateGain {
+                    gain: set.ratio()? * outer_sim.gain,
+                    period: outer_sim.period,
+                }),
+            )
+        }
+    };
+    let pi = GainTable::uniform(pi);
     let ff = rig_feedforward(bundle, arm);
     Ok(match kind {
         ControllerKind::Pi => ControllerParams::Pi { gains: pi },
@@ -204,7 +359,7 @@ pub fn chapter3_controller_with(
             feedforward: ff,
         },
         ControllerKind::PiPFeedforward => ControllerParams::PiPFeedforward(CascadeParams {
-            outer: GainTable::uniform(set.scale(g.cascade_outer.gains("Pa/rad", "Pa/rad/s")?)?),
+            outer: GainTable::uniform(outer),
             inner: GainTable::uniform(g.cascade_inner.si(
                 GAINS_PRESET,
                 "chapter3.cascade_inner",
@@ -254,53 +409,59 @@ impl GainSet {
         }
     }
 
-    /// Factor on the simulated sets' PI gains (and ultimate gains): 1 for the simulated
-    /// tuning, the preset's `r` for the hardware set.
+    /// `r = K_u,hw / K_u,sim` of the chapter 3 PI: 1 for the simulated tuning; for the
+    /// hardware set the identified ultimate gain over the simulated one (preset
+    /// `controller_gains`). The cascade's outer loop takes `r` times its simulated
+    /// ultimate gain.
     pub fn ratio(self) -> Result<f64> {
         match self {
             Self::SimulatedTuning => Ok(1.0),
-            Self::HardwareUltimateGain => hardware_gains()?.ratio(),
+            Self::HardwareUltimateGain => {
+                let sim = rig_gains()?.chapter3.pi.ultimate(GAINS_PRESET, "V/rad")?;
+                Ok(hardware_gains()?.ultimate()?.gain / sim.gain)
+            }
         }
-    }
-
-    /// `gains` (a simulated-tuning PI set) for this gain set.
-    pub fn scale(self, gains: PiGains) -> Result<PiGains> {
-        let r = self.ratio()?;
-        Ok(PiGains {
-            kp: r * gains.kp,
-            ki: r * gains.ki,
-        })
     }
 }
 
 /// The preset `hardware_gains`.
 #[derive(Clone, Debug, PartialEq, Deserialize)]
 pub struct HardwareGains {
-    /// `r = K_u,hw / K_u,sim`, dimensionless, with how it was identified.
-    pub ratio: Quantity,
-    /// The figure point `r` was fitted to: the PI's amplitude ratio at
+    /// `K_u,hw` of the chapter 3 PI loop, V/rad, with how it was identified.
+    pub ultimate_gain: Quantity,
+    /// `P_u,hw`, s.
+    pub ultimate_period: Quantity,
+    /// The point `K_u,hw` is identified from: the PI's amplitude ratio at
     /// [`HardwareGains::fitted_frequency`], dB (Fig 3.11: -11 dB).
     pub fitted_amplitude: Quantity,
-    /// Frequency of the fitted point (Fig 3.11: 1 Hz).
+    /// Frequency of the magnitude point (Fig 3.11: 1 Hz).
     pub fitted_frequency: Quantity,
-    /// Resulting chapter 3 PI loop (`r` times the simulated set's), recorded for the
-    /// reader; the model computes it from `ratio` and `controller_gains`.
+    /// Resulting chapter 3 PI loop, recorded for the reader; the model computes it from
+    /// the ultimate point.
     pub chapter3_pi: TunedLoop,
-    /// Resulting outer loop of the cascade (`r` times the simulated set's).
+    /// Resulting outer loop of the cascade (`r` times the simulated ultimate gain, at the
+    /// simulated period), recorded for the reader.
     pub chapter3_cascade_outer: TunedLoop,
 }
 
 impl HardwareGains {
-    /// `r`, checked positive and finite.
-    pub fn ratio(&self) -> Result<f64> {
-        let r = self.ratio.si(HARDWARE_GAINS_PRESET, "ratio", "1")?;
-        if r <= 0.0 {
-            return Err(ModelError::Preset {
-                preset: HARDWARE_GAINS_PRESET.to_string(),
-                message: format!("`ratio` must be positive, got {r}"),
-            });
+    /// The identified ultimate point, checked positive and finite.
+    pub fn ultimate(&self) -> Result<UltimateGain> {
+        let gain = self
+            .ultimate_gain
+            .si(HARDWARE_GAINS_PRESET, "ultimate_gain", "V/rad")?;
+        let period = self
+            .ultimate_period
+            .si(HARDWARE_GAINS_PRESET, "ultimate_period", "s")?;
+        for (name, v) in [("ultimate_gain", gain), ("ultimate_period", period)] {
+            if v <= 0.0 {
+                return Err(ModelError::Preset {
+                    preset: HARDWARE_GAINS_PRESET.to_string(),
+                    message: format!("`{name}` must be positive, got {v}"),
+                });
+            }
         }
-        Ok(r)
+        Ok(UltimateGain { gain, period })
     }
 }
 

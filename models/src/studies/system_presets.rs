@@ -3,17 +3,36 @@
 //! depend on the tuned-gain presets): the chapter 2 lift (sec 2.6.1) and the chapter 3
 //! rig (sec 3.2), each from rest on the lower stop with a [`STARTUP_RAMP`].
 
-use crate::control::{ControllerKind, ControllerParams};
+use crate::control::{ControlOptions, ControllerKind, ControllerParams};
 use crate::error::Result;
 use crate::physics::arm::ArmParams;
 use crate::physics::bundle::BundleParams;
 use crate::physics::supply::SupplyParams;
-use crate::recruitment::RecruitmentParams;
+use crate::recruitment::{RecruitmentParams, RecruitmentThresholds};
 use crate::reference::{ReferenceParams, SineReference};
 use crate::system::{PlantMode, SystemParams};
 use crate::units;
 
 use super::rig_gains::{GainSet, chapter2_pi_with, chapter3_controller_with};
+
+/// Time constant of the low-pass filter on the unit pressures the recruitment state
+/// machine reads in the rig's configuration (the shipped scenarios and the FMU's
+/// default), s. A departure from the seed, whose machine reads the measured pressures
+/// as they are: the simulated oil column (no air, stiff hoses) rings in milliseconds
+/// after a shift (the post-downshift bounce, the catch-up surge of a unit that goes taut:
+/// `recruitment` module docs) where the rig's measured pressures did not, and the seed's
+/// unfiltered machine then shifts 6 times per cycle at 4.54 kg instead of twice
+/// (Fig 2.15 b). 20 ms (8 Hz) is slower than those transients and fast beside the
+/// 1/4 Hz task; `RecruitmentThresholds::seed` keeps the unfiltered machine.
+pub const RIG_PRESSURE_FILTER: f64 = 0.02;
+
+/// The rig's recruitment for `n_levels` levels: the seed's orderly thresholds (90 % up,
+/// 80 % post-downshift) read through [`RIG_PRESSURE_FILTER`].
+pub fn rig_recruitment(n_levels: usize) -> RecruitmentParams {
+    let mut t = RecruitmentThresholds::seed(n_levels);
+    t.pressure_filter = RIG_PRESSURE_FILTER;
+    RecruitmentParams::Variable(t)
+}
 
 /// Duration of the start-up ramp of the rig scenarios, s: one period of the 1/4 Hz
 /// tests, so that sines starting at the bottom continue smoothly.
@@ -56,6 +75,7 @@ impl SystemParams {
                 .ramped_from(start, STARTUP_RAMP),
             plant: PlantMode::BuiltInArm,
             control_period: 1e-3,
+            control_options: ControlOptions::seed(),
         })
     }
 
@@ -92,6 +112,7 @@ impl SystemParams {
             reference,
             plant: PlantMode::BuiltInArm,
             control_period: 1e-3,
+            control_options: ControlOptions::seed(),
         })
     }
 }
