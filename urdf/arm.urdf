@@ -30,19 +30,24 @@
 
   Masses and inertias from the stated dimensions (density: 6061 aluminium 2700 kg/m^3,
   steel 7850 kg/m^3), about each link's centre of mass, axes of the link frame:
-    arm: aluminium bar 650 x 12.7 (y) x 25.4 (z) mm from x = -0.15 to +0.50 m:
-      m = 2700 * 0.65 * 0.0127 * 0.0254 = 0.566128 kg, COM x = 0.175 m,
-      Ixx = m (w^2 + h^2)/12, Iyy = m (len^2 + h^2)/12, Izz = m (len^2 + w^2)/12.
+    arm: aluminium bar 650 x 25.4 (y) x 58.8 (z) mm from x = -0.15 to +0.50 m:
+      m = 2.622127 kg, COM x = 0.175 m: the arm's own unbalanced moment m g x = 4.500 N m,
+      the number models/presets/arm_rig.toml holds (arm_mass, arm_com_distance: fitted by
+      studies::rig_calibration; the seed says the bundle lifts "the robot arm and load",
+      sec 2.6.2, and states neither); the bar's height follows from that mass at
+      aluminium's density. Ixx = m (w^2 + h^2)/12, Iyy = m (len^2 + h^2)/12,
+      Izz = m (len^2 + w^2)/12. testbed/tests/arm_weight.rs checks mass, COM and the
+      inertia against the preset.
     lower_cap: aluminium disc r = 38.1 mm, t = 25.4 mm: m = 0.312750 kg (the six steel
       crimp fittings and the fibers' own mass are not modelled).
     tendon: steel rod d = 6.35 mm, 165.075 mm long (0.041038 kg) on an aluminium yoke
       block 50.8 x 25.4 x 19.05 mm (0.066368 kg) that forks around the arm;
       m = 0.107406 kg, COM 35.18 mm above the pin.
     counterweight: steel disc r = 38.1 mm on the arm axis at x = -0.12 m, thickness
-      26.54 mm, m = 0.950249 kg = (m_arm * 0.175 + (m_lower_cap + m_tendon) * R) / 0.12:
-      it balances the bare arm AND the carriage (whose weight reaches the arm through the
-      pin at R), so with no load zero tension holds the arm at any angle and the muscles
-      carry exactly m g L / R.
+      3.48 mm, m = 0.124646 kg = (m_lower_cap + m_tendon) R / 0.12: it balances the
+      carriage only (whose weight reaches the arm through the pin at R), so the bundle
+      carries m g L / R for the load (the seed's 578 N at 4.54 kg) plus the arm's own
+      4.500 N m over R (126.4 N) at every angle, as the FMU's built-in arm does.
     load: steel plates r = 50.8 mm stacked along y on a bolt through the arm axis at x = L
       (COM on the arm axis, so the load torque is m g L cos theta). 4.54 kg here (the
       chapter 3 load); the testbed resets mass and inertia per scenario
@@ -160,12 +165,12 @@
   <link name="arm">
     <inertial>
       <origin xyz="0.175 0 0" rpy="0 0 0"/>
-      <mass value="0.566128"/>
-      <inertia ixx="0.0000380462" ixy="0" ixz="0" iyy="0.0199628567" iyz="0" izz="0.0199400290"/>
+      <mass value="2.622127"/>
+      <inertia ixx="0.000897038115" ixy="0" ixz="0" iyy="0.0930767995" iyz="0" izz="0.09246171"/>
     </inertial>
     <collision>
       <origin xyz="0.175 0 0" rpy="0 0 0"/>
-      <geometry><box size="0.65 0.0127 0.0254"/></geometry>
+      <geometry><box size="0.65 0.0254 0.0588"/></geometry>
     </collision>
   </link>
   <joint name="elbow" type="revolute">
@@ -197,12 +202,12 @@
   <link name="counterweight">
     <inertial>
       <origin xyz="0 0 0" rpy="0 0 0"/>
-      <mass value="0.950249"/>
-      <inertia ixx="0.000400643" ixy="0" ixz="0" iyy="0.000689696" iyz="0" izz="0.000400643"/>
+      <mass value="0.124646"/>
+      <inertia ixx="4.53603733e-05" ixy="0" ixz="0" iyy="9.04688933e-05" iyz="0" izz="4.53603733e-05"/>
     </inertial>
     <collision>
       <origin xyz="0 0 0" rpy="1.5707963 0 0"/>
-      <geometry><cylinder radius="0.0381" length="0.0265441"/></geometry>
+      <geometry><cylinder radius="0.0381" length="0.0034818"/></geometry>
     </collision>
   </link>
   <joint name="counterweight_mount" type="fixed">

@@ -1,17 +1,23 @@
-//! The FMU's default parameters are the models crate's chapter 2 lift (sec 2.6.1):
-//! silicone bundle, 3 units x 2 fibers, rig pump, 4.54 kg, variable recruitment with the
-//! seed's thresholds, per-level Tyreus-Luyben PI gains, start-up ramp then the 1/4 Hz sine.
+//! The FMU's default parameters are the models crate's chapter 2 lift (sec 2.6.1) in the
+//! shipped scenarios' configuration (issue 11 part 4): silicone bundle, 3 units x 2
+//! fibers, rig pump, 4.54 kg, variable recruitment with the seed's thresholds and the
+//! rig's pressure filter, the hardware gain set's per-level PI tuning for the load, the
+//! seed's control options, start-up ramp then the 1/4 Hz sine.
 
 use hydromuscle_fmu::bundle::{FmuParams, HydraulicMuscleBundle};
 use hydromuscle_models::recruitment::RecruitmentParams;
+use hydromuscle_models::studies::rig_gains::GainSet;
+use hydromuscle_models::studies::system_presets::{RIG_PRESSURE_FILTER, rig_recruitment};
 use hydromuscle_models::system::SystemParams;
+
+const HW: GainSet = GainSet::HardwareUltimateGain;
 
 #[test]
 fn defaults_are_the_chapter2_lift_at_4_54_kg_with_variable_recruitment() {
     let ours = FmuParams::default()
         .system_params()
         .expect("defaults are valid");
-    let theirs = SystemParams::chapter2_lift(4.54, RecruitmentParams::seed_variable(3)).unwrap();
+    let theirs = SystemParams::chapter2_lift_with_gains(4.54, rig_recruitment(3), HW).unwrap();
     assert_eq!(ours, theirs);
 }
 
@@ -79,6 +85,7 @@ fn prefill_parameters_map_onto_the_recruitment_thresholds() {
     };
     let mut th = RecruitmentThresholds::seed(3).with_prefill(0.7);
     th.prefill_pressure = 0.2;
+    th.pressure_filter = RIG_PRESSURE_FILTER;
     assert_eq!(
         p.system_params().unwrap().recruitment,
         RecruitmentParams::Variable(th)
@@ -93,8 +100,9 @@ fn prefill_parameters_map_onto_the_recruitment_thresholds() {
     assert!(e.contains("recruitment.prefill_threshold"), "{e}");
 }
 
-/// `controller.gain_source` 1: the rig preset's chapter 2 tuning for the load and the
-/// recruitment, the same gains `SystemParams::chapter2_lift` uses.
+/// `controller.gain_source` 1 (the default): the rig preset's chapter 2 tuning for the
+/// load and the recruitment, the same gains `SystemParams::chapter2_lift_with_gains`
+/// uses for the gain set.
 #[test]
 fn gain_source_1_is_the_chapter2_lift_tuning_for_the_load() {
     for (load, mode, rec) in [
@@ -108,13 +116,14 @@ fn gain_source_1_is_the_chapter2_lift_tuning_for_the_load() {
             ..FmuParams::default()
         };
         let ours = p.system_params().unwrap();
-        let theirs = SystemParams::chapter2_lift(load, rec).unwrap();
+        let theirs = SystemParams::chapter2_lift_with_gains(load, rec, HW).unwrap();
         assert_eq!(ours.controller, theirs.controller, "{load} kg");
     }
 }
 
 /// `controller.gain_source` 2: the chapter 3 tuning for the controller mode, as
-/// `SystemParams::chapter3` builds it (SEM on one valve at 7.6 bar).
+/// `SystemParams::chapter3_with_gains` builds it (SEM on one valve at 7.6 bar); with a
+/// feedforward controller gain source 1 gives the same (the rig's only tuning for it).
 #[test]
 fn gain_source_2_is_the_chapter3_tuning_for_the_controller() {
     use hydromuscle_models::control::ControllerKind;
@@ -132,8 +141,16 @@ fn gain_source_2_is_the_chapter3_tuning_for_the_controller() {
             ..FmuParams::default()
         };
         let ours = p.system_params().unwrap();
-        let theirs = SystemParams::chapter3(kind, ReferenceParams::External).unwrap();
+        let theirs =
+            SystemParams::chapter3_with_gains(kind, ReferenceParams::External, HW).unwrap();
         assert_eq!(ours.controller, theirs.controller, "{kind:?}");
+        if mode > 0 {
+            let one = FmuParams {
+                gain_source: 1,
+                ..p
+            };
+            assert_eq!(one.system_params().unwrap().controller, ours.controller);
+        }
     }
 }
 
@@ -146,36 +163,37 @@ fn gain_source_errors_name_the_parameter() {
     });
     assert!(e.contains("controller.gain_source"), "{e}");
     let e = bad(FmuParams {
-        gain_source: 1,
-        controller_mode: 2,
+        anti_windup: 2,
         ..FmuParams::default()
     });
-    assert!(
-        e.contains("controller.gain_source") && e.contains("controller.mode"),
-        "{e}"
-    );
+    assert!(e.contains("controller.anti_windup"), "{e}");
+    let e = bad(FmuParams {
+        feedforward_entry: 5,
+        ..FmuParams::default()
+    });
+    assert!(e.contains("controller.feedforward_entry"), "{e}");
 }
 
-/// `controller.gain_set` = 1 gives the models' hardware gain set (`studies::rig_gains`):
-/// the same controller as `SystemParams::chapter2_lift_with_gains` with
-/// `GainSet::HardwareUltimateGain`, and the cascade's outer loop scaled with the inner
-/// gain kept; an unknown code is an error naming the parameter.
+/// `controller.gain_set` = 1 (the default) gives the models' hardware gain set
+/// (`studies::rig_gains`), 0 the simulated tuning: the same controllers as
+/// `SystemParams::chapter2_lift_with_gains`, and the cascade's outer loop scaled by `r`
+/// with the inner gain kept; an unknown code is an error naming the parameter.
 #[test]
 fn gain_set_1_is_the_models_hardware_ultimate_gain_set() {
     use hydromuscle_models::control::ControllerParams;
     use hydromuscle_models::studies::rig_gains::GainSet;
-    let p = FmuParams {
-        gain_set: 1,
-        ..FmuParams::default()
-    };
-    let ours = p.system_params().unwrap();
-    let theirs = SystemParams::chapter2_lift_with_gains(
-        4.54,
-        RecruitmentParams::seed_variable(3),
-        GainSet::HardwareUltimateGain,
-    )
-    .unwrap();
-    assert_eq!(ours.controller, theirs.controller);
+    assert_eq!(FmuParams::default().gain_set, 1);
+    for (code, set) in [(0, GainSet::SimulatedTuning), (1, HW)] {
+        let p = FmuParams {
+            gain_set: code,
+            ..FmuParams::default()
+        };
+        let ours = p.system_params().unwrap();
+        let theirs =
+            SystemParams::chapter2_lift_with_gains(4.54, RecruitmentParams::seed_variable(3), set)
+                .unwrap();
+        assert_eq!(ours.controller, theirs.controller, "{set:?}");
+    }
     let r = GainSet::HardwareUltimateGain.ratio().unwrap();
     let cascade = |gain_set| {
         FmuParams {
@@ -190,7 +208,8 @@ fn gain_set_1_is_the_models_hardware_ultimate_gain_set() {
         (ControllerParams::PiPFeedforward(sim), ControllerParams::PiPFeedforward(hw)) => {
             assert_eq!(hw.inner, sim.inner);
             let (s, h) = (sim.outer.lookup(0), hw.outer.lookup(0));
-            assert!((h.kp / s.kp - r).abs() < 1e-12 && (h.ki / s.ki - r).abs() < 1e-12);
+            // the preset records the simulated gains to 7 digits
+            assert!((h.kp / s.kp / r - 1.0).abs() < 1e-5 && (h.ki / s.ki / r - 1.0).abs() < 1e-5);
         }
         other => panic!("not cascades: {other:?}"),
     }
@@ -202,9 +221,9 @@ fn gain_set_1_is_the_models_hardware_ultimate_gain_set() {
     assert!(e.contains("controller.gain_set"), "{e}");
 }
 
-/// `controller.gain_set` set through the FMI variable table reaches the run: the FMU
-/// run with gain set 1 equals the bare `System` with the hardware gain set, and differs
-/// from the default run.
+/// `controller.gain_set` set through the FMI variable table reaches the run: the default
+/// FMU run (gain set 1) equals the bare `System` with the hardware gain set, and the run
+/// with gain set 0 (the simulated tuning) differs from it.
 #[test]
 fn gain_set_parameter_reaches_the_run() {
     use hydromuscle_fmu::simulate;
@@ -216,8 +235,8 @@ fn gain_set_parameter_reaches_the_run() {
         let last = run.rows.last().unwrap();
         last[run.names.iter().position(|c| c == "arm.angle").unwrap()]
     };
-    let hw = angle(&[("controller.gain_set", 1.0)]);
-    let sim = angle(&[]);
+    let hw = angle(&[]);
+    let sim = angle(&[("controller.gain_set", 0.0)]);
     let p = FmuParams {
         gain_set: 1,
         ..FmuParams::default()
@@ -264,7 +283,8 @@ fn gain_set_scales_the_preset_tuning_of_each_gain_source() {
         (ControllerParams::PiPFeedforward(sim), ControllerParams::PiPFeedforward(h)) => {
             assert_eq!(h.inner, sim.inner);
             let (s, h) = (sim.outer.lookup(0), h.outer.lookup(0));
-            assert!((h.kp / s.kp - r).abs() < 1e-12 && (h.ki / s.ki - r).abs() < 1e-12);
+            // the preset records the simulated gains to 7 digits
+            assert!((h.kp / s.kp / r - 1.0).abs() < 1e-5 && (h.ki / s.ki / r - 1.0).abs() < 1e-5);
         }
         other => panic!("not cascades: {other:?}"),
     }

@@ -19,7 +19,7 @@ fn q(v: f64, unit: &str, src: &str) -> String {
     format!("{{ value = {v:.6e}, unit = \"{unit}\", source = \"{src}\" }}")
 }
 
-fn tuned(u: UltimateGain, kp_u: &str, ki_u: &str, ku_u: &str, what: &str) -> String {
+fn tuned(u: UltimateGain, kp_u: &str, ki_u: &str, ku_u: &str, what: &str, pu_src: &str) -> String {
     let g = tyreus_luyben_pi(u);
     let src = format!(
         "Tyreus-Luyben (Kc = Ku/3.2, tau_I = 2.2 Pu) from the hardware ultimate point of {what}: Ku = {:.4e}, Pu = {:.4} s",
@@ -30,11 +30,7 @@ fn tuned(u: UltimateGain, kp_u: &str, ki_u: &str, ku_u: &str, what: &str) -> Str
         q(g.kp, kp_u, &src),
         q(g.ki, ki_u, &src),
         q(u.gain, ku_u, "hardware ultimate gain"),
-        q(
-            u.period,
-            "s",
-            "hardware ultimate period (the rig's unmodelled lag: common to every loop)"
-        ),
+        q(u.period, "s", pu_src),
         q(0.0, "deg", "operating angle of the chapter 3 tests"),
     )
 }
@@ -100,7 +96,8 @@ fn main() {
             "V/rad",
             "V/rad/s",
             "V/rad",
-            "the chapter 3 SEM at 7.6 bar, 4.54 kg"
+            "the chapter 3 SEM at 7.6 bar, 4.54 kg",
+            "hardware ultimate period (the rig's unmodelled lag: common to the PI and every chapter 2 loop)"
         )
     );
     let outer = UltimateGain {
@@ -116,7 +113,8 @@ fn main() {
             "Pa/rad",
             &format!(
                 "the cascade's outer loop (inner P fixed): r = K_u,hw / K_u,sim of the PI = {r:.4} times its simulated ultimate gain, at its simulated period"
-            )
+            ),
+            "the cascade outer loop's simulated ultimate period (the pressure-controlled arm is not the PI's integrator plant)"
         )
     );
     eprintln!(

@@ -82,7 +82,7 @@ pub fn beyond(figures: &Path, runs: &[Run]) -> Result<Section> {
         .map(|n| Ok((n as f64, 100.0 * average_operating_efficiency(n)?)))
         .collect::<Result<_>>()?;
     let (g, f) = silicone_bundle_force()?;
-    let lever = RigLever::thesis_arm();
+    let lever = RigLever::thesis_arm()?;
     let mut split = Vec::new();
     for n in [1usize, 2, 3, 6] {
         let st = RecruitmentLevelStatics::new(g, f.clone(), 6 / n)?;

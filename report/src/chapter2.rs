@@ -195,7 +195,7 @@ pub fn chapter2(figures: &Path, runs: &[Run]) -> Result<(Section, Chapter2Claims
     );
 
     // Fig 2.10 and the model curve of Fig 2.16
-    let (p_s, lever) = (psi(120.0), RigLever::thesis_arm());
+    let (p_s, lever) = (psi(120.0), RigLever::thesis_arm()?);
     let study = RecruitmentStudy::new(st.clone(), 3, p_s, 1.0)?;
     let (mut v_pts, mut s_pts) = (Vec::new(), Vec::new());
     for m in (0..=48).map(|k| 4.25 * k as f64) {

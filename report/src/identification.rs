@@ -54,7 +54,7 @@ pub fn braid_angle_from_lift() -> Result<BraidAngleEstimate> {
         r0,
         l0,
         fibers,
-        &RigLever::thesis_arm(),
+        &RigLever::thesis_arm()?,
         &angles,
         &volumes,
     )?)

@@ -49,9 +49,10 @@ pub struct Options {
 pub const REDUCED_SINES: [usize; 4] = [2, 3, 4, 8];
 /// Sine frequencies of the full report: 1/8 .. 1 Hz (Fig 3.11).
 pub const FULL_SINES: [usize; 8] = [1, 2, 3, 4, 5, 6, 7, 8];
-/// Duration of the step runs in the full report, s: long enough after the step at 5.4 s
-/// to see the thesis's 7.5 s settling times (the shipped files stop at 10 s).
-pub const FULL_STEP_DURATION: f64 = 16.0;
+/// Duration of the step runs in the full report, s: long enough after the step at 9.4 s
+/// (Eq 3.9's 5.4 s of rest after the 4 s start-up ramp) to see the thesis's 7.5 s
+/// settling times and beyond.
+pub const FULL_STEP_DURATION: f64 = 24.0;
 
 /// The report as generated.
 #[derive(Clone, Debug)]

@@ -159,7 +159,7 @@ fn bench(steps: usize, dt: f64, fmu: Option<std::path::PathBuf>, fmi: u8) -> Res
                 initial_angle: Some(5f64.to_radians()),
                 ..RigOptions::default()
             })?;
-            let f = rig.sidecar().static_tension(load, rig.gravity());
+            let f = hydromuscle_testbed::reduced_arm::ReducedArm::from_rig(&rig).holding_tension();
             let driver =
                 ConstantTension::recruited(f, 6, 2, 1, rig.sidecar().bundle.active_length)?;
             bench_with(Testbed::new(rig, driver)?, steps, "constant tensions")

@@ -423,7 +423,7 @@ mod tests {
             ..RigOptions::default()
         })
         .unwrap();
-        let f = rig.sidecar().static_tension(load, rig.gravity());
+        let f = crate::reduced_arm::ReducedArm::from_rig(&rig).holding_tension();
         let d = ConstantTension::recruited(f, 6, 2, 1, rig.sidecar().bundle.active_length).unwrap();
         assert_eq!(d.fiber_count(), 6);
         let mut tb = Testbed::new(rig, d).unwrap();

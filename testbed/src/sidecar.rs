@@ -191,7 +191,9 @@ impl MuscleSidecar {
         self.stroke(theta) / self.bundle.active_length
     }
 
-    /// Static bundle tension that holds a load of `mass` kg, F = m g L / R, N.
+    /// The load's part of the static bundle tension, F = m g L / R, N (the seed's 578 N at
+    /// 4.54 kg, 1157 N at 9.07 kg); the arm's own moment adds to it
+    /// (`ReducedArm::holding_tension`).
     pub fn static_tension(&self, mass: f64, gravity: f64) -> f64 {
         mass * gravity * self.arm.load_distance / self.arm.lever_arm
     }

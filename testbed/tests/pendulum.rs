@@ -30,7 +30,7 @@ fn compare(
     })
     .unwrap();
     let model = ReducedArm::from_rig(&rig);
-    let f = tension_fraction * 9.81 * load * 0.46 / 0.0356;
+    let f = tension_fraction * model.holding_tension();
     let mut tb =
         Testbed::new(rig, ConstantTension::recruited(f, 6, 2, 3, 0.1778).unwrap()).unwrap();
     let (mut th, mut w) = (theta0_deg.to_radians(), 0.0);
@@ -73,18 +73,25 @@ fn compare(
 }
 
 #[test]
-fn reduced_model_is_balanced_like_the_urdf_says() {
+fn reduced_model_carries_the_arms_own_moment_like_the_urdf_says() {
     let rig = Rig::thesis(RigOptions {
         load_mass: Some(0.0),
         ..RigOptions::default()
     })
     .unwrap();
     let m = ReducedArm::from_rig(&rig);
-    // counterweight balances the arm and the carriage: M_a x_a + m_c R = 0
+    // the counterweight balances the carriage only: the arm-fixed bodies' moment plus the
+    // carriage's is the arm link's own, m_arm x_arm (urdf/arm.urdf)
+    let arm = rig.world.bodies[rig.bodies().arm]
+        .mass_properties()
+        .local_mprops;
+    let own = arm.mass() as f64 * arm.local_com.x as f64;
+    assert!(own > 0.4, "{own} kg m");
     assert!(
-        (m.arm_mass * m.arm_com_x + m.carriage_mass * m.lever_arm).abs() < 1e-5,
+        (m.arm_mass * m.arm_com_x + m.carriage_mass * m.lever_arm - own).abs() < 1e-5,
         "{m:?}"
     );
+    assert!((m.holding_tension() - m.gravity * own / m.lever_arm).abs() < 1e-3);
     assert!((m.carriage_mass - 0.420156).abs() < 1e-4);
 }
 

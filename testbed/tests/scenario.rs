@@ -34,9 +34,10 @@ fn shipped_scenarios_are_valid() {
             assert!(((off - amp) - -25.0).abs() < 1e-6 && ((off + amp) - 5.0).abs() < 1e-6);
         } else if s.name.starts_with("ch3_step_") {
             steps += 1;
-            // Eq 3.9: 10 deg about 0 deg at 5.4 s, tau = 0.04 s
+            // Eq 3.9: 10 deg about 0 deg, tau = 0.04 s, after its 5.4 s of rest at -5 deg
+            // following the 4 s start-up ramp (midpoint at 9.4 s)
             assert_eq!(p("reference.step.height").to_degrees().round(), 10.0);
-            assert_eq!(p("reference.step.time"), 5.4);
+            assert_eq!(p("reference.step.time"), 9.4);
             assert!((p("reference.step.rise_time") - 2.0 * 0.8f64.atanh() * 0.04).abs() < 1e-9);
         } else if s.name.starts_with("ch3_sine_") {
             sines += 1;

@@ -1,6 +1,8 @@
 //! Static holds (sec 2.6.1, 3.2): at every thesis load and over the stroke, the constant
-//! bundle tension F = m g L / R holds the arm, and 1 % less or more lets it fall or lift.
+//! bundle tension F = (m g L + M_a) / R (the load's m g L / R, 578 N at 4.54 kg, plus the
+//! arm's own moment M_a over R) holds the arm, and 1 % less or more lets it fall or lift.
 
+use hydromuscle_testbed::reduced_arm::ReducedArm;
 use hydromuscle_testbed::*;
 
 const LOADS: [f64; 5] = [0.0, 2.27, 4.54, 6.80, 9.07];
@@ -23,16 +25,24 @@ fn run(load: f64, theta_deg: f64, tension: f64, steps: usize) -> f64 {
 fn static_tension_holds_every_load_within_one_percent() {
     for &m in &LOADS {
         for theta in [-25.0, -10.0, 5.0] {
-            let f = 9.81 * m * 0.46 / 0.0356;
+            let rig = Rig::thesis(RigOptions {
+                load_mass: Some(m),
+                ..RigOptions::frictionless()
+            })
+            .unwrap();
+            let f = ReducedArm::from_rig(&rig).holding_tension();
+            // the load's part is the seed's m g L / R, the rest the arm's own weight
+            let arm_part = f - rig.sidecar().static_tension(m, rig.gravity());
+            assert!(arm_part > 100.0 && arm_part < 150.0, "{arm_part} N");
             // exact tension: the arm stays (drift over 0.5 s well below 0.01 deg)
             let drift = run(m, theta, f, 500);
             assert!(
                 drift.abs() < 0.01f64.to_radians(),
                 "m {m} theta {theta}: drift {drift}"
             );
-            if m > 0.0 {
+            {
                 // 1 % too little falls, 1 % too much lifts: the equilibrium tension is
-                // within 1 % of m g L / R
+                // within 1 % of (m g L + M_a) / R
                 let down = run(m, theta, 0.99 * f, 300);
                 let up = run(m, theta, 1.01 * f, 300);
                 assert!(
@@ -45,11 +55,12 @@ fn static_tension_holds_every_load_within_one_percent() {
 }
 
 #[test]
-fn unloaded_arm_is_balanced_by_the_counterweight() {
-    // zero tension, zero load: the counterweight balances arm and carriage
+fn unloaded_arm_falls_without_tension() {
+    // the arm's own weight is not balanced (sec 2.6.2: the bundle lifts "the robot arm and
+    // load"): with no load and no tension the arm falls from every angle
     for theta in [-30.0, 0.0, 10.0] {
-        let drift = run(0.0, theta, 0.0, 1000);
-        assert!(drift.abs() < 2e-3, "theta {theta}: drift {drift}");
+        let drift = run(0.0, theta, 0.0, 200);
+        assert!(drift < -0.01, "theta {theta}: drift {drift}");
     }
 }
 

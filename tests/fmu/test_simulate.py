@@ -1,6 +1,6 @@
 """fmpy.simulate_fmu runs both archives with the built-in arm (the default experiment:
 a 4 s start-up ramp from rest, then the 1/4 Hz lift of sec 2.6 at 4.54 kg, variable
-recruitment, per-level PI gains) and reproduces
+recruitment, the rig's hardware-set tuning) and reproduces
 the reference results that the Rust in-process loop wrote into the archive."""
 import math
 
@@ -56,10 +56,11 @@ def test_default_experiment_is_a_meaningful_closed_loop_lift(runs):
     assert rms(err) < 8.0, rms(err)
     assert math.degrees(th[late].max()) > 2.0
     assert math.degrees(th[late].min()) < -20.0
-    # Variable recruitment uses every level and shifts back down on the way down.
+    # Variable recruitment at 4.54 kg uses RL1 and RL2, not RL3 (Table 2.2: 27/73/0), and
+    # shifts up and back down each cycle (the rig's tuning, the default).
     lvl = r["recruitment.level"]
-    assert lvl.max() == 3 and lvl[late].min() == 1
-    assert r["recruitment.shift_count"][-1] >= 6
+    assert lvl[late].max() == 2 and lvl[late].min() == 1
+    assert r["recruitment.shift_count"][-1] >= 4
     # Holding 4.54 kg at L = 0.46 m over R = 35.6 mm takes about 578 N on average
     # (sec 3.2); over the lift the mean bundle tension is of that order.
     mean_f = float(np.mean(r["bundle.tension"][late]))

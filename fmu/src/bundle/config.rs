@@ -8,8 +8,9 @@ pub const MODEL_NAME: &str = "HydraulicMuscleBundle";
 /// Description in modelDescription.xml.
 pub const MODEL_DESCRIPTION: &str = "Variable-recruitment bundle of hydraulic McKibben muscles with servovalves, supply, orderly recruitment state machine and PI / PI+FF / PI-P+FF angle control; optional built-in 1-DOF arm";
 /// Default experiment: the 4 s start-up ramp from rest, then three periods of the 1/4 Hz
-/// lift of sec 2.6 at 4.54 kg with variable recruitment and the per-level PI gains, to
-/// 16 s; 1 ms communication step.
+/// lift of sec 2.6 at 4.54 kg with variable recruitment in the shipped scenarios'
+/// configuration (the rig's tuning for the load from the hardware gain set, the rig's
+/// 20 ms pressure filter on the recruitment machine), to 16 s; 1 ms communication step.
 pub const DEFAULT_EXPERIMENT: DefaultExperiment = DefaultExperiment {
     start: 0.0,
     stop: 16.0,

@@ -9,6 +9,7 @@ use hydromuscle_models::control::cascade::CascadeParams;
 use hydromuscle_models::control::feedforward::FeedforwardParams;
 use hydromuscle_models::control::gain_table::GainTable;
 use hydromuscle_models::control::pi::PiGains;
+use hydromuscle_models::control::{AntiWindup, ControlOptions, FeedforwardEntry};
 use hydromuscle_models::error::{self, Result};
 use hydromuscle_models::physics::arm::ArmParams;
 use hydromuscle_models::physics::bundle::BundleParams;
@@ -28,8 +29,11 @@ use crate::bundle::config::{MAX_FIBERS, MAX_UNITS};
 pub enum GainSource {
     /// The `controller.level[i].*` parameters.
     Parameters = 0,
-    /// The rig preset's chapter 2 lift tuning for `arm.load_mass` (nearest tuned load)
-    /// and the recruitment mode: the SEM's set, one set per level, or the fixed level's.
+    /// The rig's tuning for this configuration (the default): with PI
+    /// (`controller.mode` 0) the rig preset's chapter 2 lift tuning for `arm.load_mass`
+    /// (nearest tuned load) and the recruitment mode (the SEM's set, one set per level, or
+    /// the fixed level's); with the feedforward controllers the chapter 3 tuning (the
+    /// only one the rig has for them).
     Chapter2Lift = 1,
     /// The rig preset's chapter 3 tuning (SEM at 7.6 bar, 4.54 kg) for `controller.mode`,
     /// with the feedforward and inner gain derived from this bundle and arm.
@@ -102,6 +106,9 @@ pub struct FmuParams {
     pub post_downshift_fraction: f64,
     /// Minimum dwell between shifts, s.
     pub min_dwell: f64,
+    /// Time constant of the low-pass filter on the pressures the recruitment machine
+    /// reads, s (0: unfiltered, the seed's; default: the rig configuration's 20 ms).
+    pub pressure_filter: f64,
     /// Pre-fill threshold, fraction of P_S (0: off; future direction 4).
     pub prefill_threshold: f64,
     /// Pressure the pre-filled next unit is held at, fraction of P_S.
@@ -115,6 +122,15 @@ pub struct FmuParams {
     /// Gain set (0 simulated tuning; 1 hardware ultimate gain: the PI and outer-loop
     /// gains of whichever source times the models' `r`, `studies::rig_gains`).
     pub gain_set: i32,
+    /// Anti-windup (`controller.anti_windup`): 0 none (the seed's), 1 conditional
+    /// integration.
+    pub anti_windup: i32,
+    /// Hold the integral while an active unit is at the supply pressure.
+    pub pressure_saturation_hold: bool,
+    /// Limit the cascade's pressure reference to `[0, P_S]`.
+    pub limit_pressure_reference: bool,
+    /// Where the feedforward enters the cascade (0 valve, 1 pressure reference).
+    pub feedforward_entry: i32,
     /// Per-level PI kp, V/rad.
     pub pi_kp: [f64; MAX_UNITS],
     /// Per-level PI ki, V/(rad s).
@@ -161,6 +177,10 @@ pub struct FmuParams {
     pub lever_arm: f64,
     /// Full-length angle `theta_0`, rad.
     pub theta0: f64,
+    /// Mass of the arm itself (load excluded), kg.
+    pub arm_mass: f64,
+    /// Distance of the arm's centre of mass from the joint along the arm, m.
+    pub arm_com_distance: f64,
     /// Arm inertia, kg m^2.
     pub arm_inertia: f64,
     /// Initial arm angle, rad.
@@ -205,15 +225,23 @@ impl Default for FmuParams {
         // Gains: the rig's tuned preset (models `studies::rig_gains`): chapter 2 PI per
         // recruitment level at 4.54 kg (Tyreus-Luyben from simulated ultimate-gain tests),
         // chapter 3 cascade outer loop, inner gain from the valve's pressure sensitivity.
-        let pi = rig_gains::chapter2_pi(4.54, &RecruitmentParams::seed_variable(b.units))
-            .expect("compiled-in gains preset is valid (tested)");
-        let g3 = rig_gains::rig_gains()
-            .expect("compiled-in gains preset is valid (tested)")
-            .chapter3;
-        let outer = g3
-            .cascade_outer
-            .gains("Pa/rad", "Pa/rad/s")
-            .expect("compiled-in gains preset is valid (tested)");
+        let pi = rig_gains::chapter2_pi_with(
+            4.54,
+            &RecruitmentParams::seed_variable(b.units),
+            GainSet::HardwareUltimateGain,
+        )
+        .expect("compiled-in gains presets are valid (tested)");
+        let outer = match rig_gains::chapter3_controller_with(
+            ControllerKind::PiPFeedforward,
+            &b,
+            &arm,
+            GainSet::HardwareUltimateGain,
+        )
+        .expect("compiled-in gains presets are valid (tested)")
+        {
+            ControllerParams::PiPFeedforward(c) => *c.outer.lookup(0),
+            _ => unreachable!("chapter3_controller_with(PiPFeedforward) is a cascade"),
+        };
         let inner = rig_gains::rig_inner_gain(&b);
         let level = |i: usize| pi.levels[i.min(pi.levels.len() - 1)];
         Self {
@@ -257,11 +285,16 @@ impl Default for FmuParams {
             upshift_fraction: hydromuscle_models::recruitment::SEED_UPSHIFT_FRACTION,
             post_downshift_fraction: hydromuscle_models::recruitment::SEED_POST_DOWNSHIFT_FRACTION,
             min_dwell: 0.0,
+            pressure_filter: hydromuscle_models::studies::system_presets::RIG_PRESSURE_FILTER,
             prefill_threshold: 0.0,
             prefill_pressure: hydromuscle_models::recruitment::DEFAULT_PREFILL_PRESSURE,
             controller_mode: 0,
-            gain_source: GainSource::Parameters as i32,
-            gain_set: 0,
+            gain_source: GainSource::Chapter2Lift as i32,
+            gain_set: GainSet::HardwareUltimateGain.code() as i32,
+            anti_windup: AntiWindup::None.code() as i32,
+            pressure_saturation_hold: false,
+            limit_pressure_reference: false,
+            feedforward_entry: FeedforwardEntry::Valve.code() as i32,
             pi_kp: std::array::from_fn(|i| level(i).kp),
             pi_ki: std::array::from_fn(|i| level(i).ki),
             outer_kp: [outer.kp; MAX_UNITS],
@@ -285,6 +318,8 @@ impl Default for FmuParams {
             load_distance: arm.load_distance,
             lever_arm: arm.lever_arm,
             theta0: arm.theta0,
+            arm_mass: arm.arm_mass,
+            arm_com_distance: arm.arm_com_distance,
             arm_inertia: arm.arm_inertia,
             initial_angle: arm.initial_angle,
         }
@@ -376,10 +411,26 @@ impl FmuParams {
         a.load_distance = self.load_distance;
         a.lever_arm = self.lever_arm;
         a.theta0 = self.theta0;
+        a.arm_mass = self.arm_mass;
+        a.arm_com_distance = self.arm_com_distance;
         a.arm_inertia = self.arm_inertia;
         a.initial_angle = self.initial_angle;
         a.lower_stop = self.theta0;
         Ok(a)
+    }
+
+    /// How the controller handles its limits (the `controller.*` options; the defaults are
+    /// the seed's, [`ControlOptions::seed`]).
+    pub fn control_options(&self) -> Result<ControlOptions> {
+        Ok(ControlOptions {
+            anti_windup: AntiWindup::from_code("controller.anti_windup", self.anti_windup as i64)?,
+            hold_at_pressure_saturation: self.pressure_saturation_hold,
+            limit_pressure_reference: self.limit_pressure_reference,
+            feedforward_entry: FeedforwardEntry::from_code(
+                "controller.feedforward_entry",
+                self.feedforward_entry as i64,
+            )?,
+        })
     }
 
     /// The controller from the mode, the gain source (`controller.gain_source`: the
@@ -391,20 +442,11 @@ impl FmuParams {
     pub fn controller(&self, recruitment: &RecruitmentParams) -> Result<ControllerParams> {
         let set = GainSet::from_code("controller.gain_set", self.gain_set as i64)?;
         match self.gain_source {
-            0 => Ok(self.controller_from_parameters(set.ratio()?)),
-            1 => {
-                if self.controller_mode != 0 {
-                    return Err(error::out_of_range(
-                        "controller.gain_source",
-                        1.0,
-                        "1 (chapter 2 lift tuning) has PI gains only: needs controller.mode = 0",
-                    ));
-                }
-                Ok(ControllerParams::Pi {
-                    gains: rig_gains::chapter2_pi_with(self.load_mass, recruitment, set)?,
-                })
-            }
-            2 => {
+            0 => Ok(self.controller_from_parameters()),
+            1 if self.controller_mode == 0 => Ok(ControllerParams::Pi {
+                gains: rig_gains::chapter2_pi_with(self.load_mass, recruitment, set)?,
+            }),
+            1 | 2 => {
                 let kind = match self.controller_mode {
                     0 => ControllerKind::Pi,
                     1 => ControllerKind::PiFeedforward,
@@ -420,15 +462,15 @@ impl FmuParams {
         }
     }
 
-    /// The controller from the per-level gain parameters, PI and outer-loop gains times
-    /// `r` (the gain set's ratio).
-    fn controller_from_parameters(&self, r: f64) -> ControllerParams {
+    /// The controller from the per-level gain parameters, as they are (the gain set
+    /// applies to the rig's tunings, not to gains given by hand).
+    fn controller_from_parameters(&self) -> ControllerParams {
         let n = self.levels();
         let pi = GainTable::per_level(
             (0..n)
                 .map(|i| PiGains {
-                    kp: r * self.pi_kp[i],
-                    ki: r * self.pi_ki[i],
+                    kp: self.pi_kp[i],
+                    ki: self.pi_ki[i],
                 })
                 .collect(),
         );
@@ -453,8 +495,8 @@ impl FmuParams {
                 outer: GainTable::per_level(
                     (0..n)
                         .map(|i| PiGains {
-                            kp: r * self.outer_kp[i],
-                            ki: r * self.outer_ki[i],
+                            kp: self.outer_kp[i],
+                            ki: self.outer_ki[i],
                         })
                         .collect(),
                 ),
@@ -508,6 +550,7 @@ impl FmuParams {
                     self.post_downshift_fraction,
                 );
                 t.min_dwell = self.min_dwell;
+                t.pressure_filter = self.pressure_filter;
                 t.prefill_threshold = self.prefill_threshold;
                 t.prefill_pressure = self.prefill_pressure;
                 RecruitmentParams::Variable(t)
@@ -538,6 +581,7 @@ impl FmuParams {
                 PlantMode::BuiltInArm
             },
             control_period: self.control_period,
+            control_options: self.control_options()?,
         })
     }
 }

@@ -187,6 +187,11 @@ pub fn rows() -> Vec<Variable<Access>> {
             .unit("s")
             .min(0.0)
             .description("Minimum time between shifts (the seed uses none)"),
+        param("recruitment.pressure_filter", rp!(pressure_filter))
+            .fixed()
+            .unit("s")
+            .range(0.0, 1.0)
+            .description("Time constant of the low-pass filter on the unit pressures the recruitment machine reads (0: unfiltered, the seed's; default 0.02 s, the rig configuration: the simulated oil column rings in milliseconds after a shift where the rig's measured pressures did not)"),
         param("recruitment.prefill_threshold", rp!(prefill_threshold))
             .fixed()
             .unit("1")
@@ -206,12 +211,36 @@ pub fn rows() -> Vec<Variable<Access>> {
             .fixed()
             .integer()
             .range(0.0, 2.0)
-            .description("0 the controller.level[i] gains, 1 the rig preset's chapter 2 lift tuning for arm.load_mass and the recruitment mode (Tyreus-Luyben, sec 2.5.2-2.5.3), 2 the rig preset's chapter 3 tuning for controller.mode (sec 3.3)"),
+            .description("0 the controller.level[i] gains, 1 (default) the rig's tuning: with PI the preset's chapter 2 lift tuning for arm.load_mass and the recruitment mode (Tyreus-Luyben, sec 2.5.2-2.5.3), with PI+FF or PI-P+FF the chapter 3 tuning; 2 the rig preset's chapter 3 tuning for controller.mode (sec 3.3)"),
         param("controller.gain_set", ip!(gain_set))
             .fixed()
             .integer()
             .range(0.0, 1.0)
-            .description("0 simulated tuning (the gains of controller.gain_source as they are), 1 hardware ultimate gain: the source's PI and outer-loop gains times r = Ku_hw/Ku_sim identified from Fig 3.11 (-11 dB at 1 Hz); inner gain kept"),
+            .description("0 simulated tuning (the gains of controller.gain_source as they are), 1 (default) hardware ultimate gain: the source's PI and outer-loop gains times r = Ku_hw/Ku_sim identified from Fig 3.11 (-11 dB at 1 Hz); inner gain kept"),
+        param("controller.anti_windup", ip!(anti_windup))
+            .fixed()
+            .integer()
+            .range(0.0, 1.0)
+            .description("0 none (the seed's PI winds up, sec 3.5.3), 1 conditional integration: the integral holds while the valve command (or the limited pressure reference) is saturated in the direction the error pushes"),
+        param(
+            "controller.pressure_saturation_hold",
+            Access::Bool(|p| p.pressure_saturation_hold, |p, x| p.pressure_saturation_hold = x),
+        )
+        .fixed()
+        .boolean()
+        .description("Hold the (outer) integral while an active unit is at 98 % of the measured supply pressure and the error asks for more force (off: the seed's)"),
+        param(
+            "controller.limit_pressure_reference",
+            Access::Bool(|p| p.limit_pressure_reference, |p, x| p.limit_pressure_reference = x),
+        )
+        .fixed()
+        .boolean()
+        .description("Limit the cascade's pressure reference to [0, P_S] (off: the seed's, the outer PI's output is the pressure reference, sec 3.3.3)"),
+        param("controller.feedforward_entry", ip!(feedforward_entry))
+            .fixed()
+            .integer()
+            .range(0.0, 1.0)
+            .description("Where the feedforward enters the cascade: 0 added to the valve command after the inner P loop (the seed's reading of Fig 3.5), 1 added to the pressure reference as u_ff / K_P"),
         param("controller.period", rp!(control_period))
             .fixed()
             .unit("s")
@@ -290,11 +319,21 @@ pub fn rows() -> Vec<Variable<Access>> {
             .unit("rad")
             .range(-1.57, 1.57)
             .description("Arm angle at which the muscles are at full length (Eq 3.2; derived: -40 deg)"),
+        param("arm.arm_mass", rp!(arm_mass))
+            .fixed()
+            .unit("kg")
+            .range(0.0, 100.0)
+            .description("Mass of the arm itself, load excluded (its weight is part of what the bundle lifts, sec 2.6.2; fitted moment m_a g l_a, preset arm_rig)"),
+        param("arm.arm_com_distance", rp!(arm_com_distance))
+            .fixed()
+            .unit("m")
+            .range(-2.0, 2.0)
+            .description("Distance of the arm's centre of mass from the elbow along the arm (estimated from the rig, preset arm_rig)"),
         param("arm.arm_inertia", rp!(arm_inertia))
             .fixed()
             .unit("kg.m2")
             .min(1e-6)
-            .description("Inertia of the bare arm and counterweight about the elbow"),
+            .description("Inertia of the arm itself about the elbow (the load's m L^2 is added)"),
         param("arm.initial_angle", rp!(initial_angle))
             .fixed()
             .unit("rad")

@@ -63,9 +63,12 @@ pub struct RigBodies {
 ///     },
 /// )?;
 /// assert_eq!(rig.fiber_count(), 6);
-/// // the load's static tension m g L / R, shared by the six fibers, holds the arm
-/// let f = rig.sidecar().static_tension(rig.load_mass(), rig.gravity());
-/// assert!((f - 578.0).abs() < 5.0, "{f} N");
+/// // the load's part of the static tension is the seed's m g L / R = 578 N; with the
+/// // arm's own moment it is the tension that holds the arm, shared by the six fibers
+/// let load_part = rig.sidecar().static_tension(rig.load_mass(), rig.gravity());
+/// assert!((load_part - 578.0).abs() < 5.0, "{load_part} N");
+/// let f = hydromuscle_testbed::reduced_arm::ReducedArm::from_rig(&rig).holding_tension();
+/// assert!(f > load_part);
 /// let mut chords = Vec::new();
 /// for _ in 0..200 {
 ///     rig.chords(&mut chords);

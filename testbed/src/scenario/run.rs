@@ -11,6 +11,7 @@ use crate::fmu_archive::FmiVersion;
 use crate::fmu_driver::{FmuDriver, FmuDriverOptions};
 use crate::measure::{SineResponse, StepResponse, sine_response, step_response};
 use crate::observer::{RunObserver, StepView};
+use crate::reduced_arm::ReducedArm;
 use crate::rig::{Rig, RigOptions};
 use crate::testbed::Testbed;
 use serde::{Deserialize, Serialize};
@@ -34,7 +35,8 @@ pub struct RunSummary {
     pub angle_range_deg: [f64; 2],
     /// Mean bundle tension, N.
     pub mean_tension: f64,
-    /// Static tension m g L / R of the load, N.
+    /// Static tension that holds arm and load (the load's m g L / R plus the arm's own
+    /// moment over R; `ReducedArm::holding_tension`), N.
     pub static_tension: f64,
     /// Largest yoke residual |q - R sin theta|, m.
     pub max_yoke_error: f64,
@@ -80,7 +82,7 @@ impl Scenario {
             initial_angle: Some(self.initial_angle_deg.to_radians()),
             ..RigOptions::default()
         })?;
-        let static_tension = rig.sidecar().static_tension(self.load_mass, rig.gravity());
+        let static_tension = ReducedArm::from_rig(&rig).holding_tension();
         let dir = out.join(&self.name);
         std::fs::create_dir_all(&dir).map_err(|source| TestbedError::Io {
             path: dir.clone(),
