@@ -1,7 +1,8 @@
 //! `hydromuscle-report`: reruns the thesis's experiments and writes `REPORT.md`.
 
 use clap::Parser;
-use hydromuscle_report::{Options, generate};
+use hydromuscle_report::tradeoff::SweepSource;
+use hydromuscle_report::{Options, generate, ledger};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -26,6 +27,20 @@ struct Cli {
     /// Parallel scenario runs (default: the available cores).
     #[arg(long)]
     jobs: Option<usize>,
+    /// Embed this finished design-study folder as the trade-off section instead of
+    /// running the full study (`hydromuscle-sweep run ... --plot` wrote it).
+    #[arg(long)]
+    sweep_from: Option<PathBuf>,
+    /// No trade-off section (the full report otherwise runs the full study,
+    /// `studies/recruitment_tradeoff.toml`, through `--sweep-command`).
+    #[arg(long)]
+    no_sweep: bool,
+    /// The design-study command the full report runs.
+    #[arg(long, default_value = ".venv/bin/hydromuscle-sweep")]
+    sweep_command: PathBuf,
+    /// The study file the full report runs.
+    #[arg(long, default_value = "studies/recruitment_tradeoff.toml")]
+    sweep_study: PathBuf,
 }
 
 fn main() -> ExitCode {
@@ -35,7 +50,18 @@ fn main() -> ExitCode {
             .map(|n| n.get())
             .unwrap_or(1)
     });
+    let sweep = if cli.no_sweep || (cli.reduced && cli.sweep_from.is_none()) {
+        SweepSource::Skip
+    } else if let Some(dir) = cli.sweep_from {
+        SweepSource::From(dir)
+    } else {
+        SweepSource::Run {
+            command: cli.sweep_command,
+            study: cli.sweep_study,
+        }
+    };
     let o = Options {
+        sweep,
         reduced: cli.reduced,
         out: cli.out,
         fmu_dir: cli.fmu_dir,
@@ -45,17 +71,38 @@ fn main() -> ExitCode {
     };
     match generate(&o) {
         Ok(r) => {
-            let rows = r.sections.iter().flat_map(|s| &s.rows);
             println!(
                 "{}: {} runs in {:.1} s, {:.1} s in all; {}",
                 r.markdown_path.display(),
                 r.run_count,
                 r.runs_wall,
                 r.total_wall,
-                hydromuscle_report::band::Tally::of(rows)
+                hydromuscle_report::band::Tally::of(r.rows())
             );
-            for (c, ok) in r.claims() {
-                println!("  {:64} {}", c, if ok { "holds" } else { "DOES NOT HOLD" });
+            for c in r.claims() {
+                println!(
+                    "  {:68} {}",
+                    c.text,
+                    if c.holds { "holds" } else { "DOES NOT HOLD" }
+                );
+            }
+            if o.reduced {
+                // the expectation file is the reduced report's: say what moved
+                match ledger::parse(ledger::EXPECTED, ledger::EXPECTED_PATH) {
+                    Ok(expected) => {
+                        let c = ledger::compare(&expected, &r.ledger(), |_| true);
+                        if c.fails() || !c.entered.is_empty() {
+                            println!(
+                                "against {} (the reduced report's expectation):\n{}",
+                                ledger::EXPECTED_PATH,
+                                c.describe()
+                            );
+                        } else {
+                            println!("every row as {} expects", ledger::EXPECTED_PATH);
+                        }
+                    }
+                    Err(e) => eprintln!("error: {e}"),
+                }
             }
             ExitCode::SUCCESS
         }
