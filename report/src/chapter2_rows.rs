@@ -387,11 +387,9 @@ pub fn rows(n: &Chapter2Numbers) -> Result<Vec<Row>> {
             )
             .maybe(ours.clone().ok(), ours.err().unwrap_or_default())
             .digits(1);
-            rows.push(if *thesis == 0.0 || *thesis == 100.0 {
-                row.kind(which_levels())
-            } else {
-                row
-            });
+            // every cell is a target of the rig calibration (models
+            // studies::rig_calibration), not only the 0 and 100 % ones
+            rows.push(row.kind(which_levels()));
         }
     }
     Ok(rows)
@@ -463,7 +461,7 @@ mod tests {
             crate::band::Ours::Missing("the VR run reports no recruitment level".into())
         );
         assert_eq!(get("ch2.table_2_2.2.27kg.rl3").kind.name(), "calibrated");
-        assert_eq!(get("ch2.table_2_2.4.54kg.rl2").kind.name(), "predicted");
+        assert_eq!(get("ch2.table_2_2.4.54kg.rl2").kind.name(), "calibrated");
         let ids: std::collections::HashSet<_> = rows.iter().map(|r| r.id.as_str()).collect();
         assert_eq!(ids.len(), rows.len(), "row ids are unique");
         // every calibrated row names preset values that exist (a renamed key fails here,
