@@ -94,12 +94,13 @@ fn eq26() -> Kind {
 
 fn which_levels() -> Kind {
     Kind::calibrated(
-        "which levels a load uses (Table 2.2's 0 and 100 % entries): the bundle's force \
-         constants were chosen so that RL1 lifts 2.27 kg but not 4.54 kg to +5 deg, RL2 \
-         4.54 kg but not 6.80 kg, and RL3 9.07 kg at 827 kPa (preset header)",
+        "Table 2.2: the bundle's contraction constants and the arm's own moment were \
+         fitted by least squares to Table 2.2's cells with the SEM average, the 827 kPa \
+         capacity and Fig 2.5's free strain (models studies::rig_calibration)",
         &[
             ("silicone_bundle_force", "contraction.kappa_f"),
             ("silicone_bundle_force", "contraction.kappa_eps"),
+            ("arm_rig", "arm.arm_mass"),
         ],
     )
 }
@@ -262,7 +263,16 @@ pub fn rows(n: &Chapter2Numbers) -> Result<Vec<Row>> {
             "%",
         )
         .maybe(sem.map(|x| 100.0 * x), why(0))
-        .digits(1),
+        .digits(1)
+        .kind(Kind::fitted(
+            "the one fitted average: the arm's own moment m_a g l_a was fitted with the \
+             bundle's force constants to it and Table 2.2 (models studies::rig_calibration); \
+             the VR average stays a prediction",
+            &[
+                ("arm_rig", "arm.arm_mass"),
+                ("arm_rig", "arm.arm_com_distance"),
+            ],
+        )),
     );
     rows.push(
         Row::new(
@@ -377,11 +387,9 @@ pub fn rows(n: &Chapter2Numbers) -> Result<Vec<Row>> {
             )
             .maybe(ours.clone().ok(), ours.err().unwrap_or_default())
             .digits(1);
-            rows.push(if *thesis == 0.0 || *thesis == 100.0 {
-                row.kind(which_levels())
-            } else {
-                row
-            });
+            // every cell is a target of the rig calibration (models
+            // studies::rig_calibration), not only the 0 and 100 % ones
+            rows.push(row.kind(which_levels()));
         }
     }
     Ok(rows)
@@ -453,7 +461,7 @@ mod tests {
             crate::band::Ours::Missing("the VR run reports no recruitment level".into())
         );
         assert_eq!(get("ch2.table_2_2.2.27kg.rl3").kind.name(), "calibrated");
-        assert_eq!(get("ch2.table_2_2.4.54kg.rl2").kind.name(), "predicted");
+        assert_eq!(get("ch2.table_2_2.4.54kg.rl2").kind.name(), "calibrated");
         let ids: std::collections::HashSet<_> = rows.iter().map(|r| r.id.as_str()).collect();
         assert_eq!(ids.len(), rows.len(), "row ids are unique");
         // every calibrated row names preset values that exist (a renamed key fails here,

@@ -411,9 +411,10 @@ pub fn chapter3(
 /// identified from.
 pub fn hardware_gain_fit() -> Kind {
     Kind::fitted(
-        "the hardware gain set's one ratio r = Ku_hw / Ku_sim was identified from this \
-         point (bisection on the models' chapter 3 PI loop, -11 dB at 1 Hz)",
-        &[("hardware_gains", "ratio")],
+        "the hardware gain set's ultimate gain Ku_hw of the chapter 3 PI was identified \
+         from this point (bisection on the models' chapter 3 PI loop at Pu_hw, -11 dB at \
+         1 Hz; studies::hardware_ultimate)",
+        &[("hardware_gains", "ultimate_gain")],
     )
 }
 

@@ -58,10 +58,10 @@ pub struct Options {
 pub const REDUCED_SINES: [usize; 4] = [2, 3, 4, 8];
 /// Sine frequencies of the full report: 1/8 .. 1 Hz (Fig 3.11).
 pub const FULL_SINES: [usize; 8] = [1, 2, 3, 4, 5, 6, 7, 8];
-/// Duration of the step runs, s (both reports): long enough after the step at 5.4 s to
-/// see the thesis's 7.5 s settling times (the shipped files stop at 10 s, where a
-/// settling time over 4.6 s would read "not settled").
-pub const STEP_DURATION: f64 = 16.0;
+/// Duration of the step runs, s (both reports): long enough after the step at 9.4 s
+/// (Eq 3.9's 5.4 s of rest after the 4 s start-up ramp) to see the thesis's 7.5 s
+/// settling times and beyond (the shipped files stop at 20 s).
+pub const STEP_DURATION: f64 = 24.0;
 
 /// The report as generated.
 #[derive(Clone, Debug)]
@@ -300,10 +300,14 @@ impl Report {
              plausible unstated plant parameter closes that gap \
              (`examples/plant_sensitivity`). The scenarios therefore run the *hardware \
              ultimate-gain* set (`controller.gain_set` = 1, models `studies::rig_gains`, \
-             preset `hardware_gains`): every Tyreus-Luyben loop from r Ku_sim with the \
-             simulated Pu, where r = Ku_hw / Ku_sim is one number identified from one \
-             thesis point (PI at 1 Hz: -11 dB, Fig 3.11): the `fitted` row \
-             `ch3.pi.magnitude_1hz`. With the simulated tuning (`controller.gain_set` \
+             preset `hardware_gains`): the rig's ultimate point of the chapter 3 PI, Ku_hw \
+             identified from one thesis point (PI at 1 Hz: -11 dB, Fig 3.11; the `fitted` \
+             row `ch3.pi.magnitude_1hz`) at Pu_hw, every other loop derived from it \
+             (chapter 2 loops by their plant's integrator gain). The arm's own weight \
+             (preset `arm_rig`: 4.50 N m) and the bundle's contraction constants are one \
+             calibration, fitted by least squares to Table 2.2, the SEM's 39 % average \
+             (the `fitted` row `ch2.lift_efficiency_avg.sem`), the 827 kPa capacity and \
+             Fig 2.5's free strain (models `studies::rig_calibration`). With the simulated tuning (`controller.gain_set` \
              = 0) the loops are about ten times stiffer: PI lags 2 deg at 1/4 Hz and the \
              recruitment level chatters (~60 shifts per cycle at 4.54 kg; \
              `cargo run --release -p hydromuscle-models --example closed_loop_report` prints \

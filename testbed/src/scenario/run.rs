@@ -18,6 +18,7 @@ use crate::fmu_archive::FmiVersion;
 use crate::fmu_driver::{FmuDriver, FmuDriverOptions, ParamValue};
 use crate::measure::{SineResponse, StepResponse, sine_response, step_response};
 use crate::observer::{RunObserver, StepView};
+use crate::reduced_arm::ReducedArm;
 use crate::rig::{Rig, RigOptions};
 use crate::run_folder::{RunFolder, RunStatus};
 use crate::testbed::Testbed;
@@ -51,7 +52,8 @@ pub struct RunSummary {
     pub angle_range_deg: [f64; 2],
     /// Mean bundle tension, N.
     pub mean_tension: f64,
-    /// Static tension m g L / R of the load, N.
+    /// Static tension that holds arm and load (the load's m g L / R plus the arm's own
+    /// moment over R; `ReducedArm::holding_tension`), N.
     pub static_tension: f64,
     /// Largest yoke residual |q - R sin theta|, m.
     pub max_yoke_error: f64,
@@ -149,7 +151,7 @@ impl Scenario {
                 None => e,
             }
         })?;
-        let static_tension = rig.sidecar().static_tension(self.load_mass, rig.gravity());
+        let static_tension = ReducedArm::from_rig(&rig).holding_tension();
         let dir = folder.staging();
         match &self.driver {
             DriverSpec::Constant {
