@@ -15,7 +15,7 @@
 //! | layer | modules | what |
 //! |---|---|---|
 //! | 4 | [`studies`] | everything that runs a [`System`] or reproduces a figure; the rig's set-ups and tuned gains |
-//! | 3 | [`system`], [`recruitment`], [`reference`](mod@reference) | the closed loop the FMU wraps, its recruitment state machine and reference trajectories |
+//! | 3 | [`system`], [`recruitment_controller`], [`recruitment`], [`reference`](mod@reference) | the closed loop the FMU wraps; the recruitment controller it runs at 1 kHz (state machine, angle controller, reference), which the controller FMU runs alone; the state machine and reference trajectories |
 //! | 2 | [`control`] | the control laws: PI, feedforward, cascade, gain tables, Tyreus-Luyben and the ultimate-gain search |
 //! | 1 | [`physics`] | the components: geometry, force, fluid, valve, supply, fiber, motor unit, bundle, energy, arm |
 //! | 0 | [`error`], [`units`], [`presets`], [`quadrature`] | the vocabulary every layer shares |
@@ -28,6 +28,7 @@ pub mod physics;
 pub mod presets;
 pub mod quadrature;
 pub mod recruitment;
+pub mod recruitment_controller;
 pub mod reference;
 pub mod studies;
 pub mod system;
@@ -41,4 +42,4 @@ pub use recruitment::{RecruitmentParams, RecruitmentThresholds};
 pub use reference::ReferenceParams;
 pub use studies::lift::{LiftMetrics, LiftOptions, run_lift};
 pub use studies::rig_gains::GainSet;
-pub use system::{ExternalInputs, PlantMode, System, SystemOutputs, SystemParams};
+pub use system::{CommandSource, ExternalInputs, PlantMode, System, SystemOutputs, SystemParams};

@@ -20,6 +20,13 @@
 //! rate come from outside through [`System::set_inputs`] (a 3D plant, the testbed);
 //! empty chord slices mean "derive the chords from the angle by Eq 3.2".
 //!
+//! Commands. By default ([`CommandSource::Internal`]) the valve commands are the
+//! recruitment controller's ([`crate::recruitment_controller`]: state machine, angle
+//! controller, Table 2.1), sampled as above. With [`CommandSource::External`] a
+//! controller outside sets each unit's command ([`System::set_valve_commands`]), held
+//! from the call on; the state machine then only observes the pressures and reports its
+//! level (or the level, too, is set from outside).
+//!
 //! Energy. Besides the bundle's [`EnergyLedger`], the system accumulates the two
 //! integrals the thesis's efficiency uses: the positive mechanical work (Eq 2.19,
 //! `F R cos(theta) theta_dot` where it is positive) and the fluid energy from the
@@ -47,23 +54,20 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::control::{ControlInputs, ControlOutput, Controller, ControllerParams, ReferenceSample};
+use crate::control::{ControlOutput, Controller, ControllerParams, ReferenceSample};
 use crate::error::{self, ModelError, Result};
 use crate::physics::arm::{Arm, ArmParams};
 use crate::physics::bundle::{Bundle, BundleInputs, BundleParams};
 use crate::physics::energy::EnergyLedger;
 use crate::physics::supply::SupplyModel;
+use crate::physics::valve::VENT_COMMAND;
 use crate::recruitment::{RecruitmentMachine, RecruitmentParams, ShiftEvent};
+use crate::recruitment_controller::{
+    Measurements, RecruitmentController, RecruitmentControllerParams, ThresholdPressure,
+};
 use crate::reference::ReferenceParams;
 
-/// An active motor unit whose measured pressure is at least this fraction of the
-/// measured supply pressure is saturated: its valve has (almost) no pressure drop left
-/// to drive more flow (the orifice flow `~ sqrt(P_S - P)` is 20 % of the flow at
-/// `P_S / 2` here), so the angle controller's integral stops winding up
-/// ([`crate::control::ControlInputs::pressure_saturated`]). Without it the integral
-/// grows while a newly recruited, buckled unit fills (the upshift lag of sec 2.6.1) and
-/// throws the arm up when that unit pulls.
-pub const PRESSURE_SATURATION_FRACTION: f64 = 0.98;
+pub use crate::recruitment_controller::PRESSURE_SATURATION_FRACTION;
 
 /// Smallest plant step, s (the bundle's lower limit).
 pub const MIN_STEP: f64 = 1e-5;
@@ -76,6 +80,26 @@ pub enum PlantMode {
     External,
     /// The reduced 1-DOF arm of [`crate::physics::arm`] is integrated inside.
     BuiltInArm,
+}
+
+/// Where the valve commands come from.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CommandSource {
+    /// The recruitment controller ([`crate::recruitment_controller`]): state machine,
+    /// angle controller and Table 2.1's valve commands.
+    #[default]
+    Internal,
+    /// A controller outside (a user's MPC, another FMU): each unit's valve command is an
+    /// input ([`System::set_valve_commands`], V, in the valve's +-10 V; -5 V vents,
+    /// Table 2.1), held from the call on. The recruitment state machine still runs on
+    /// the measured pressures as an observer and reports its level, unless
+    /// `external_level`: then the level is an input too
+    /// ([`System::set_recruitment_level`]).
+    External {
+        /// The recruitment level is given from outside, not observed.
+        external_level: bool,
+    },
 }
 
 /// Everything that defines a system.
@@ -97,6 +121,9 @@ pub struct SystemParams {
     pub plant: PlantMode,
     /// Controller sample period `T`, s (1 ms on the rig).
     pub control_period: f64,
+    /// Where the valve commands come from (internal recruitment controller, or outside).
+    #[serde(default)]
+    pub commands: CommandSource,
 }
 
 impl SystemParams {
@@ -114,6 +141,27 @@ impl SystemParams {
             "must lie in [0.1 ms, 100 ms]",
         )?;
         Ok(())
+    }
+
+    /// The parameters of the recruitment controller this system runs (and the
+    /// controller FMU runs alone). The supply pressure the recruitment thresholds are
+    /// fractions of is the measured rail pressure (sec 2.5.4), except with a
+    /// load-sensing pump, whose rail follows the highest unit pressure plus a margin:
+    /// there a unit saturates only when the rail reaches the pump's maximum pressure,
+    /// which the thresholds then refer to ([`ThresholdPressure::Fixed`]).
+    pub fn recruitment_controller(&self) -> RecruitmentControllerParams {
+        let n_units = self.bundle.units.max(1);
+        RecruitmentControllerParams {
+            recruitment: self.recruitment.clone(),
+            controller: self.controller.clone(),
+            reference: self.reference.clone(),
+            control_period: self.control_period,
+            threshold_pressure: match self.bundle.supply.model {
+                SupplyModel::LoadSensing { .. } => ThresholdPressure::Fixed(self.bundle.supply.pressure),
+                _ => ThresholdPressure::Measured,
+            },
+            fibers_per_unit: (self.bundle.units * self.bundle.fibers_per_unit) / n_units,
+        }
     }
 }
 
@@ -194,23 +242,23 @@ pub struct System {
     params: SystemParams,
     bundle: Bundle,
     arm: Arm,
-    recruitment: RecruitmentMachine,
-    controller: Controller,
+    /// State machine, angle controller and reference, sampled every control period
+    /// (with [`CommandSource::External`] only its state machine runs, as an observer).
+    control: RecruitmentController,
     time: f64,
-    /// Index of the next controller sample (`t = k T`).
-    next_sample: u64,
+    /// Valve commands the plant holds, V.
     commands: Vec<f64>,
     /// Unit pressures read at the latest sample (buffer), Pa.
     pressures: Vec<f64>,
-    reference: ReferenceSample,
     external_reference: ReferenceSample,
+    /// The recruitment level given from outside ([`CommandSource::External`] with
+    /// `external_level`).
+    external_level: Option<usize>,
     measured_angle: f64,
     measured_rate: f64,
     chords: Vec<f64>,
     chord_rates: Vec<f64>,
     external_chords: bool,
-    shift_events: Vec<ShiftEvent>,
-    shift_count: usize,
     positive_work: f64,
     supply_energy: f64,
     mechanical_power: f64,
@@ -224,38 +272,39 @@ impl System {
         let bundle = Bundle::new(params.bundle.clone())?;
         let n_units = bundle.unit_count();
         let n_fibers = bundle.fiber_count();
-        let recruitment = RecruitmentMachine::new(params.recruitment.clone(), n_units)?;
-        let controller = Controller::new(params.controller.clone(), params.control_period)?;
         let arm = Arm::new(params.arm.clone())?;
         let l0 = Self::rest_length(&params.bundle);
         let (angle, rate) = (arm.angle(), arm.rate());
         let x = params.arm.stroke(angle);
-        let mut s = Self {
+        let external_reference = ReferenceSample { angle, rate: 0.0 };
+        let control =
+            RecruitmentController::new(params.recruitment_controller(), n_units, external_reference)?;
+        let (commands, external_level) = match params.commands {
+            CommandSource::Internal => (control.commands().to_vec(), None),
+            CommandSource::External { external_level } => (
+                vec![VENT_COMMAND; n_units],
+                external_level.then_some(control.recruitment().level()),
+            ),
+        };
+        Ok(Self {
             bundle,
-            recruitment,
-            controller,
+            control,
             time: 0.0,
-            next_sample: 0,
-            commands: vec![0.0; n_units],
+            commands,
             pressures: vec![0.0; n_units],
-            reference: ReferenceSample::default(),
-            external_reference: ReferenceSample { angle, rate: 0.0 },
+            external_reference,
+            external_level,
             measured_angle: angle,
             measured_rate: rate,
             chords: vec![l0 - x; n_fibers],
             chord_rates: vec![0.0; n_fibers],
             external_chords: false,
-            shift_events: Vec::new(),
-            shift_count: 0,
             positive_work: 0.0,
             supply_energy: 0.0,
             mechanical_power: 0.0,
             arm,
             params,
-        };
-        s.reference = s.params.reference.sample(0.0, s.external_reference);
-        s.recruitment.valve_commands(0.0, &mut s.commands)?;
-        Ok(s)
+        })
     }
 
     /// Rest (full) length `l0` of every fiber, m.
@@ -285,36 +334,36 @@ impl System {
 
     /// The controller.
     pub fn controller(&self) -> &Controller {
-        &self.controller
+        self.control.controller()
     }
 
     /// Mutable access to the controller (e.g. to preset its integral).
     pub fn controller_mut(&mut self) -> &mut Controller {
-        &mut self.controller
+        self.control.controller_mut()
     }
 
     /// The recruitment state machine.
     pub fn recruitment(&self) -> &RecruitmentMachine {
-        &self.recruitment
+        self.control.recruitment()
+    }
+
+    /// The recruitment controller (state machine, angle controller, reference).
+    pub fn recruitment_controller(&self) -> &RecruitmentController {
+        &self.control
     }
 
     /// Replaces the controller (new architecture or gains), keeping the error
     /// integral when the new one is compatible; used by the tuning tests, which switch a
     /// settled loop to P-only.
     pub fn set_controller(&mut self, params: ControllerParams, keep_integral: bool) -> Result<()> {
-        let integral = self.controller.integral();
-        let mut c = Controller::new(params.clone(), self.params.control_period)?;
-        if keep_integral {
-            c.set_integral(integral)?;
-        }
-        self.controller = c;
+        self.control.set_controller(params.clone(), keep_integral)?;
         self.params.controller = params;
         Ok(())
     }
 
     /// Replaces the reference trajectory (takes effect at the next sample).
     pub fn set_reference(&mut self, reference: ReferenceParams) -> Result<()> {
-        reference.validate()?;
+        self.control.set_reference(reference.clone())?;
         self.params.reference = reference;
         Ok(())
     }
@@ -322,6 +371,65 @@ impl System {
     /// Current time, s.
     pub fn time(&self) -> f64 {
         self.time
+    }
+
+    /// Sets each unit's valve command (V) with [`CommandSource::External`], held from
+    /// now on. A command outside the valve's input range (`+-` the valve's command
+    /// limit, 10 V) or not finite is an error naming `valve_commands[u]`; so is the wrong
+    /// count, or calling it with the internal controller.
+    pub fn set_valve_commands(&mut self, commands: &[f64]) -> Result<()> {
+        if self.params.commands == CommandSource::Internal {
+            return Err(error::out_of_range(
+                "valve_commands",
+                commands.first().copied().unwrap_or(0.0),
+                "the system's own recruitment controller sets the valve commands (CommandSource::Internal)",
+            ));
+        }
+        let n = self.bundle.unit_count();
+        if commands.len() != n {
+            return Err(ModelError::WrongLength {
+                name: "valve_commands".to_string(),
+                expected: n,
+                got: commands.len(),
+            });
+        }
+        let lim = self.params.bundle.valve.command_limit;
+        for (u, &c) in commands.iter().enumerate() {
+            let name = format!("valve_commands[{u}]");
+            error::finite(&name, c)?;
+            error::in_closed_range(
+                &name,
+                c,
+                -lim,
+                lim,
+                &format!("must lie in the valve's input range [-{lim}, {lim}] V (-5 V vents, Table 2.1)"),
+            )?;
+        }
+        self.commands.copy_from_slice(commands);
+        Ok(())
+    }
+
+    /// Sets the recruitment level reported with [`CommandSource::External`] and
+    /// `external_level` (`1..=` the number of units); an error names
+    /// `recruitment_level` otherwise.
+    pub fn set_recruitment_level(&mut self, level: usize) -> Result<()> {
+        if self.external_level.is_none() {
+            return Err(error::out_of_range(
+                "recruitment_level",
+                level as f64,
+                "the level is the system's own state machine's (not CommandSource::External with external_level)",
+            ));
+        }
+        let n = self.bundle.unit_count();
+        if !(1..=n).contains(&level) {
+            return Err(error::out_of_range(
+                "recruitment_level",
+                level as f64,
+                &format!("must lie in 1..={n} (the bundle's motor units)"),
+            ));
+        }
+        self.external_level = Some(level);
+        Ok(())
     }
 
     /// Sets the external inputs; checks every value (NaN and wrong lengths are errors
@@ -404,12 +512,10 @@ impl System {
             ));
         }
         let t_end = self.time + h;
-        let period = self.params.control_period;
         while t_end - self.time > 1e-12 {
-            let t_sample = self.next_sample as f64 * period;
+            let t_sample = self.control.next_sample_time();
             if self.time >= t_sample - MIN_STEP * 0.999 {
-                self.control_sample(t_sample)?;
-                self.next_sample += 1;
+                self.control_sample()?;
                 continue;
             }
             let mut seg_end = t_sample.min(t_end);
@@ -423,61 +529,38 @@ impl System {
         Ok(())
     }
 
-    /// One controller sample at instant `t`.
-    fn control_sample(&mut self, t: f64) -> Result<()> {
-        self.reference = self.params.reference.sample(t, self.external_reference);
+    /// One sample of the recruitment controller at its next sample instant, with the
+    /// pressures and angle measured now: with [`CommandSource::Internal`] it sets the
+    /// valve commands; with an external controller only its state machine observes
+    /// (nothing at all when the level too is external).
+    fn control_sample(&mut self) -> Result<()> {
         let n_units = self.bundle.unit_count();
         let mut p = std::mem::take(&mut self.pressures);
         p.clear();
         p.extend((0..n_units).map(|u| self.bundle.unit_pressure(u)));
-        let ps = self.bundle.supply_pressure();
-        let ps_rec = self.recruitment_reference_pressure(ps);
-        let shift = self.recruitment.update(t, &p, ps_rec);
-        self.pressures = p;
-        let p = &self.pressures;
-        if let Some(ev) = shift? {
-            self.shift_count += 1;
-            self.shift_events.push(ev);
-        }
-        let level = self.recruitment.level();
-        let fibers_per_unit = self.bundle.fiber_count() / n_units;
-        let (angle, _rate) = match self.params.plant {
-            PlantMode::BuiltInArm => (self.arm.angle(), self.arm.rate()),
-            PlantMode::External => (self.measured_angle, self.measured_rate),
+        let angle = match self.params.plant {
+            PlantMode::BuiltInArm => self.arm.angle(),
+            PlantMode::External => self.measured_angle,
         };
-        let inputs = ControlInputs {
-            reference: self.reference,
+        let m = Measurements {
             angle,
-            pressure: self.recruitment.effective_pressure(p),
-            gain_index: self.recruitment.gain_index(),
-            active_fibers: level * fibers_per_unit,
-            pressure_saturated: p[..level]
-                .iter()
-                .any(|&pu| pu >= PRESSURE_SATURATION_FRACTION * ps),
+            unit_pressures: &p,
+            supply_pressure: self.bundle.supply_pressure(),
+            external_reference: self.external_reference,
         };
-        let out = self.controller.sample(&inputs);
-        self.recruitment.valve_commands_with_prefill(
-            out.command,
-            &self.pressures,
-            ps_rec,
-            crate::control::VALVE_COMMAND_LIMIT,
-            &mut self.commands,
-        )?;
-        Ok(())
-    }
-
-    /// The supply pressure the recruitment thresholds are fractions of: the measured
-    /// rail pressure `ps` (sec 2.5.4), except with a load-sensing pump, whose rail
-    /// follows the highest unit pressure plus a margin, so that every active unit sits
-    /// near the measured rail whatever the load: there a unit saturates only when the
-    /// rail reaches the pump's maximum pressure, which the thresholds then refer to.
-    /// (Against the measured rail the machine climbed to the top level at 2.27 kg;
-    /// regression test `load_sensing_supply_raises_lift_efficiency` in tests/thesis_ch2_lift.rs.)
-    fn recruitment_reference_pressure(&self, ps: f64) -> f64 {
-        match self.params.bundle.supply.model {
-            SupplyModel::LoadSensing { .. } => self.params.bundle.supply.pressure,
-            _ => ps,
-        }
+        let r = match self.params.commands {
+            CommandSource::Internal => self.control.sample(&m).map(|()| {
+                self.commands.copy_from_slice(self.control.commands());
+            }),
+            CommandSource::External {
+                external_level: false,
+            } => self.control.sample_level(&m),
+            CommandSource::External {
+                external_level: true,
+            } => self.control.skip_sample(),
+        };
+        self.pressures = p;
+        r
     }
 
     /// One plant step of `dt` with the held valve commands.
@@ -538,7 +621,7 @@ impl System {
 
     /// Recruitment shifts since the last call (the FMU logs them).
     pub fn take_shift_events(&mut self) -> Vec<ShiftEvent> {
-        std::mem::take(&mut self.shift_events)
+        self.control.take_shift_events()
     }
 
     /// Positive mechanical work since the start (Eq 2.19), J.
@@ -564,12 +647,15 @@ impl System {
         let b = &self.bundle;
         let (nf, nu) = (b.fiber_count(), b.unit_count());
         o.time = self.time;
-        o.reference_angle = self.reference.angle;
-        o.reference_rate = self.reference.rate;
+        let reference = self.control.reference();
+        o.reference_angle = reference.angle;
+        o.reference_rate = reference.rate;
         o.angle = self.measured_angle;
         o.angular_rate = self.measured_rate;
-        o.recruitment_level = self.recruitment.level();
-        o.shift_count = self.shift_count;
+        o.recruitment_level = self
+            .external_level
+            .unwrap_or_else(|| self.control.recruitment().level());
+        o.shift_count = self.control.shift_count();
         o.fiber_tension.clear();
         o.fiber_tension.extend((0..nf).map(|i| b.fiber_tension(i)));
         o.fiber_own_length.clear();
@@ -595,7 +681,10 @@ impl System {
         o.mechanical_power = self.mechanical_power;
         o.positive_mechanical_work = self.positive_work;
         o.supply_energy = self.supply_energy;
-        o.control = self.controller.last_output();
+        o.control = match self.params.commands {
+            CommandSource::Internal => self.control.last_output(),
+            CommandSource::External { .. } => ControlOutput::default(),
+        };
         o.ledger = b.ledger().clone();
     }
 }

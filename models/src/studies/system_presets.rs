@@ -10,7 +10,7 @@ use crate::physics::bundle::BundleParams;
 use crate::physics::supply::SupplyParams;
 use crate::recruitment::RecruitmentParams;
 use crate::reference::{ReferenceParams, SineReference};
-use crate::system::{PlantMode, SystemParams};
+use crate::system::{CommandSource, PlantMode, SystemParams};
 use crate::units;
 
 use super::rig_gains::{GainSet, chapter2_pi_with, chapter3_controller_with};
@@ -56,6 +56,7 @@ impl SystemParams {
                 .ramped_from(start, STARTUP_RAMP),
             plant: PlantMode::BuiltInArm,
             control_period: 1e-3,
+            commands: CommandSource::Internal,
         })
     }
 
@@ -92,6 +93,7 @@ impl SystemParams {
             reference,
             plant: PlantMode::BuiltInArm,
             control_period: 1e-3,
+            commands: CommandSource::Internal,
         })
     }
 }

@@ -1,0 +1,300 @@
+//! The recruitment controller of the rig (sec 2.5.3-2.5.4, Fig 2.13, Table 2.1): the
+//! part of the closed loop that runs on the real-time computer at 1 kHz.
+//!
+//! At each sample instant `t_k = k T` (`T` the control period, 1 ms on the rig, sec 3.2)
+//! it reads the measured arm angle, the unit pressures and the supply pressure, lets the
+//! orderly recruitment state machine ([`crate::recruitment`]) choose the level, runs
+//! the angle controller ([`crate::control`]) with that level's gains, and writes the
+//! valve commands of Table 2.1 (active units: the controller's voltage; inactive: -5 V,
+//! vent), which the plant holds until the next instant (zero-order hold).
+//!
+//! [`crate::system::System`] runs one beside its bundle; the FMU `RecruitmentController`
+//! runs one alone, with the measurements as inputs, so that a system tool can put it in
+//! front of another plant, or another controller in front of this bundle. Both run
+//! exactly this code, so the two-archive system and the single archive compute the same
+//! commands from the same measurements.
+//!
+//! Anti-windup: besides valve-command saturation, the PI integral holds (in the
+//! direction that asks for more force) while an active unit's measured pressure is at
+//! least [`PRESSURE_SATURATION_FRACTION`] of the measured supply pressure.
+
+use serde::{Deserialize, Serialize};
+
+use crate::control::{
+    ControlInputs, ControlOutput, Controller, ControllerParams, ReferenceSample,
+    VALVE_COMMAND_LIMIT,
+};
+use crate::error::{self, ModelError, Result};
+use crate::recruitment::{RecruitmentMachine, RecruitmentParams, ShiftEvent};
+use crate::reference::ReferenceParams;
+
+/// An active motor unit whose measured pressure is at least this fraction of the
+/// measured supply pressure is saturated: its valve has (almost) no pressure drop left
+/// to drive more flow (the orifice flow `~ sqrt(P_S - P)` is 20 % of the flow at
+/// `P_S / 2` here), so the angle controller's integral stops winding up
+/// ([`crate::control::ControlInputs::pressure_saturated`]). Without it the integral
+/// grows while a newly recruited, buckled unit fills (the upshift lag of sec 2.6.1) and
+/// throws the arm up when that unit pulls.
+pub const PRESSURE_SATURATION_FRACTION: f64 = 0.98;
+
+/// What the recruitment thresholds are fractions of.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ThresholdPressure {
+    /// The measured supply rail pressure (sec 2.5.4).
+    Measured,
+    /// A fixed pressure, Pa: with a load-sensing pump the rail follows the highest unit
+    /// pressure plus a margin, so against the measured rail every active unit sits near
+    /// 100 % whatever the load; the thresholds then refer to the pump's maximum
+    /// pressure. (Against the measured rail the machine climbed to the top level at
+    /// 2.27 kg; regression test `load_sensing_supply_raises_lift_efficiency` in
+    /// tests/thesis_ch2_lift.rs.)
+    Fixed(f64),
+}
+
+/// Everything that defines a recruitment controller.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RecruitmentControllerParams {
+    /// SEM, variable or fixed recruitment.
+    pub recruitment: RecruitmentParams,
+    /// Controller architecture and gains.
+    pub controller: ControllerParams,
+    /// Reference trajectory.
+    pub reference: ReferenceParams,
+    /// Sample period `T`, s (1 ms on the rig).
+    pub control_period: f64,
+    /// What the recruitment thresholds are fractions of.
+    pub threshold_pressure: ThresholdPressure,
+    /// Fibers per motor unit (the feedforward's flow demand counts the active fibers).
+    pub fibers_per_unit: usize,
+}
+
+/// What the controller measures at a sample.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Measurements<'a> {
+    /// Measured arm angle, rad.
+    pub angle: f64,
+    /// Gauge pressure of each motor unit, Pa.
+    pub unit_pressures: &'a [f64],
+    /// Measured supply rail pressure, Pa.
+    pub supply_pressure: f64,
+    /// Desired angle and rate from outside (used with [`ReferenceParams::External`]).
+    pub external_reference: ReferenceSample,
+}
+
+/// The recruitment controller: state machine, angle controller and reference, sampled
+/// every control period.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct RecruitmentController {
+    params: RecruitmentControllerParams,
+    recruitment: RecruitmentMachine,
+    controller: Controller,
+    /// Index of the next sample (`t = k T`).
+    next_sample: u64,
+    commands: Vec<f64>,
+    reference: ReferenceSample,
+    shift_events: Vec<ShiftEvent>,
+    shift_count: usize,
+}
+
+impl RecruitmentController {
+    /// A controller for `n_units` motor units before its first sample (at `t = 0`):
+    /// recruitment in its startup state, zero integral, the commands of Table 2.1 for a
+    /// zero controller output, the reference sampled at `t = 0` (an external one at
+    /// `initial_reference`).
+    pub fn new(
+        params: RecruitmentControllerParams,
+        n_units: usize,
+        initial_reference: ReferenceSample,
+    ) -> Result<Self> {
+        params.reference.validate()?;
+        error::in_closed_range(
+            "control_period",
+            params.control_period,
+            1e-4,
+            0.1,
+            "must lie in [0.1 ms, 100 ms]",
+        )?;
+        if params.fibers_per_unit == 0 {
+            return Err(error::out_of_range(
+                "fibers_per_unit",
+                0.0,
+                "must be at least 1",
+            ));
+        }
+        if let ThresholdPressure::Fixed(p) = params.threshold_pressure {
+            error::positive("threshold_pressure", p)?;
+        }
+        let recruitment = RecruitmentMachine::new(params.recruitment.clone(), n_units)?;
+        let controller = Controller::new(params.controller.clone(), params.control_period)?;
+        let mut commands = vec![0.0; n_units];
+        recruitment.valve_commands(0.0, &mut commands)?;
+        let reference = params.reference.sample(0.0, initial_reference);
+        Ok(Self {
+            params,
+            recruitment,
+            controller,
+            next_sample: 0,
+            commands,
+            reference,
+            shift_events: Vec::new(),
+            shift_count: 0,
+        })
+    }
+
+    /// Parameters.
+    pub fn params(&self) -> &RecruitmentControllerParams {
+        &self.params
+    }
+
+    /// The recruitment state machine.
+    pub fn recruitment(&self) -> &RecruitmentMachine {
+        &self.recruitment
+    }
+
+    /// The angle controller.
+    pub fn controller(&self) -> &Controller {
+        &self.controller
+    }
+
+    /// Mutable access to the angle controller (e.g. to preset its integral).
+    pub fn controller_mut(&mut self) -> &mut Controller {
+        &mut self.controller
+    }
+
+    /// Time of the next sample `k T`, s.
+    pub fn next_sample_time(&self) -> f64 {
+        self.next_sample as f64 * self.params.control_period
+    }
+
+    /// Valve commands of the latest sample (held until the next), V.
+    pub fn commands(&self) -> &[f64] {
+        &self.commands
+    }
+
+    /// Desired angle and rate at the latest sample.
+    pub fn reference(&self) -> ReferenceSample {
+        self.reference
+    }
+
+    /// Output of the angle controller at the latest sample.
+    pub fn last_output(&self) -> ControlOutput {
+        self.controller.last_output()
+    }
+
+    /// Number of recruitment shifts so far.
+    pub fn shift_count(&self) -> usize {
+        self.shift_count
+    }
+
+    /// Recruitment shifts since the last call (for logging).
+    pub fn take_shift_events(&mut self) -> Vec<ShiftEvent> {
+        std::mem::take(&mut self.shift_events)
+    }
+
+    /// Replaces the angle controller (new architecture or gains), keeping the error
+    /// integral if `keep_integral`.
+    pub fn set_controller(&mut self, params: ControllerParams, keep_integral: bool) -> Result<()> {
+        let integral = self.controller.integral();
+        let mut c = Controller::new(params.clone(), self.params.control_period)?;
+        if keep_integral {
+            c.set_integral(integral)?;
+        }
+        self.controller = c;
+        self.params.controller = params;
+        Ok(())
+    }
+
+    /// Replaces the reference trajectory (takes effect at the next sample).
+    pub fn set_reference(&mut self, reference: ReferenceParams) -> Result<()> {
+        reference.validate()?;
+        self.params.reference = reference;
+        Ok(())
+    }
+
+    fn check(&self, m: &Measurements) -> Result<()> {
+        let n = self.recruitment.unit_count();
+        if m.unit_pressures.len() != n {
+            return Err(ModelError::WrongLength {
+                name: "unit_pressures".to_string(),
+                expected: n,
+                got: m.unit_pressures.len(),
+            });
+        }
+        error::finite("angle", m.angle)?;
+        error::finite_slice("unit_pressures", m.unit_pressures, n)?;
+        error::finite("supply_pressure", m.supply_pressure)?;
+        error::finite("reference_angle", m.external_reference.angle)?;
+        error::finite("reference_rate", m.external_reference.rate)?;
+        Ok(())
+    }
+
+    /// The recruitment machine's part of a sample: the level from the measured
+    /// pressures; returns the sample time. The thresholds are fractions of a supply
+    /// pressure, so while the measured one is not positive (no supply yet, or an
+    /// importer's unset input) the level is held.
+    fn update_level(&mut self, m: &Measurements) -> Result<f64> {
+        self.check(m)?;
+        let t = self.next_sample_time();
+        let ps_thresholds = match self.params.threshold_pressure {
+            ThresholdPressure::Measured => m.supply_pressure,
+            ThresholdPressure::Fixed(p) => p,
+        };
+        if ps_thresholds > 0.0
+            && let Some(ev) = self.recruitment.update(t, m.unit_pressures, ps_thresholds)?
+        {
+            self.shift_count += 1;
+            self.shift_events.push(ev);
+        }
+        Ok(t)
+    }
+
+    /// One sample at the next sample instant: level, reference, controller, commands.
+    pub fn sample(&mut self, m: &Measurements) -> Result<()> {
+        let t = self.update_level(m)?;
+        self.reference = self.params.reference.sample(t, m.external_reference);
+        let level = self.recruitment.level();
+        let p = m.unit_pressures;
+        let ps = m.supply_pressure;
+        let inputs = ControlInputs {
+            reference: self.reference,
+            angle: m.angle,
+            pressure: self.recruitment.effective_pressure(p),
+            gain_index: self.recruitment.gain_index(),
+            active_fibers: level * self.params.fibers_per_unit,
+            pressure_saturated: ps > 0.0
+                && p[..level]
+                    .iter()
+                    .any(|&pu| pu >= PRESSURE_SATURATION_FRACTION * ps),
+        };
+        let out = self.controller.sample(&inputs);
+        let ps_thresholds = match self.params.threshold_pressure {
+            ThresholdPressure::Measured => ps,
+            ThresholdPressure::Fixed(p) => p,
+        };
+        self.recruitment.valve_commands_with_prefill(
+            out.command,
+            p,
+            ps_thresholds,
+            VALVE_COMMAND_LIMIT,
+            &mut self.commands,
+        )?;
+        self.next_sample += 1;
+        Ok(())
+    }
+
+    /// A sample of the state machine alone (the level as an observer of a plant driven
+    /// by another controller): no reference, no control law, commands unchanged.
+    pub fn sample_level(&mut self, m: &Measurements) -> Result<()> {
+        self.update_level(m)?;
+        self.next_sample += 1;
+        Ok(())
+    }
+
+    /// Passes the next sample instant without sampling (the level and commands come
+    /// from outside).
+    pub fn skip_sample(&mut self) -> Result<()> {
+        self.next_sample += 1;
+        Ok(())
+    }
+}
