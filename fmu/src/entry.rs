@@ -65,10 +65,17 @@ pub fn check_token<M: FmuModel>(
     let token = instantiation_token::<M>();
     match given {
         Some(g) if g == token => Ok(()),
-        g => inst.fail(
-            call,
-            format!("{what} {g:?} does not match this binary's {token}"),
-        ),
+        g => {
+            let served = if crate::dispatch::serves::<M>() {
+                crate::dispatch::served_tokens()
+            } else {
+                format!("{} {token}", M::MODEL_NAME)
+            };
+            inst.fail(
+                call,
+                format!("{what} {g:?} is not the token of a model this binary serves ({served}): the modelDescription.xml is not this binary's"),
+            )
+        }
     }
 }
 

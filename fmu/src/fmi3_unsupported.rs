@@ -26,15 +26,16 @@ macro_rules! unsupported_fmi3 {
                 nValueReferences: usize,
                 $(_: $gt),*
             ) -> fmi3Status {
-                unsafe {
-                    no_such_type::<crate::ExportedModel>(
+                let (served, instance) = unsafe { crate::dispatch::open(instance) };
+                crate::with_served!(served, M => unsafe {
+                    no_such_type::<M>(
                         instance,
                         stringify!($get),
                         valueReferences,
                         nValueReferences,
                         $tyname,
                     )
-                }
+                })
             }
         )*
         $(
@@ -43,7 +44,10 @@ macro_rules! unsupported_fmi3 {
             #[unsafe(no_mangle)]
             pub unsafe extern "C" fn $name(instance: fmi3Instance, $(_: $t),*) -> fmi3Status {
                 let message = "not supported by this co-simulation FMU";
-                unsafe { unsupported::<crate::ExportedModel>(instance, stringify!($name), message) }
+                let (served, instance) = unsafe { crate::dispatch::open(instance) };
+                crate::with_served!(served, M => unsafe {
+                    unsupported::<M>(instance, stringify!($name), message)
+                })
             }
         )*
     };

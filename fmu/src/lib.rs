@@ -1,8 +1,12 @@
-//! `HydraulicMuscleBundle`: the hydromuscle bundle, its servovalves, supply, recruitment
-//! state machine and controllers as an FMI 2.0 and FMI 3.0 co-simulation FMU.
+//! The hydromuscle FMUs: `HydraulicMuscleBundle` (the bundle, its servovalves, supply,
+//! recruitment state machine and controllers, optionally with the built-in arm),
+//! `MuscleArm` (the arm, load and yoke as a plant) and `RecruitmentController` (the
+//! state machine and the angle controllers alone), as FMI 2.0 and FMI 3.0 co-simulation
+//! FMUs.
 //!
-//! One `cdylib` exports both APIs (34 FMI 2 functions, 75 FMI 3 functions); the
-//! `hydromuscle-fmu-package` binary writes one archive per version. The crate follows the
+//! One `cdylib` exports both APIs (34 FMI 2 functions, 75 FMI 3 functions) for the three
+//! models, the instantiation token choosing the model (`dispatch.rs`); the
+//! `hydromuscle-fmu-package` binary writes two archives per model. The crate follows the
 //! Reference FMUs: model-agnostic glue written once against the [`model::FmuModel`]
 //! trait, and one folder per model.
 //!
@@ -13,9 +17,11 @@
 //!   `fmi2.rs` / `fmi3.rs` / `fmi3_unsupported.rs` (the entry points),
 //!   `model_description.rs` (XML and token from the table), `package.rs` (archives),
 //!   `simulate.rs` (in-process master loop);
-//! - model: `bundle/` (`HydraulicMuscleBundle` around `hydromuscle_models::system`).
+//! - models: `bundle/` (`HydraulicMuscleBundle` around `hydromuscle_models::system`),
+//!   `arm/` (`MuscleArm` around `hydromuscle_models::physics::arm`), `controller/`
+//!   (`RecruitmentController` around `hydromuscle_models::recruitment_controller`).
 //!
-//! [`ExportedModel`] names the one model the shared library's C symbols serve. No global
+//! [`dispatch::Served`] lists the models the shared library's C symbols serve. No global
 //! mutable state: every instance owns its model, so instances may run on separate threads.
 
 #![warn(missing_docs)]
@@ -23,7 +29,10 @@
 #[macro_use]
 mod export;
 
+pub mod arm;
 pub mod bundle;
+pub mod controller;
+pub mod dispatch;
 mod entry;
 pub mod ffi;
 pub mod fmi2;
@@ -41,7 +50,3 @@ pub mod types;
 pub mod variables;
 
 pub use fmi3_unsupported::*;
-
-/// The model behind the library's exported C symbols (`fmi2*`, `fmi3*`), as `config.h`
-/// picks the model a Reference FMU binary is built for.
-pub type ExportedModel = bundle::HydraulicMuscleBundle;

@@ -271,6 +271,23 @@ impl<A> Variable<A> {
         self
     }
 
+    /// The same row with another model's access key (a model that serves some of
+    /// another model's variables with the same meaning).
+    pub fn map_access<B>(self, f: impl FnOnce(A) -> B) -> Variable<B> {
+        Variable {
+            name: self.name,
+            vr: self.vr,
+            causality: self.causality,
+            variability: self.variability,
+            ty: self.ty,
+            start: self.start,
+            min: self.min,
+            max: self.max,
+            description: self.description,
+            access: f(self.access),
+        }
+    }
+
     /// Whether the importer may set it at all.
     pub fn settable(&self) -> bool {
         matches!(self.causality, Causality::Parameter | Causality::Input)

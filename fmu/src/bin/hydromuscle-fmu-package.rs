@@ -1,14 +1,16 @@
-//! Writes `HydraulicMuscleBundle-fmi2.fmu` and `HydraulicMuscleBundle-fmi3.fmu` (the
-//! archives of the library's `ExportedModel`).
+//! Writes the FMI 2 and FMI 3 archives of every model the library serves
+//! (`HydraulicMuscleBundle`, `MuscleArm`, `RecruitmentController`: `<Model>-fmi2.fmu`,
+//! `<Model>-fmi3.fmu`), each with the same shared library under its model's name.
 //!
 //! Usage: `hydromuscle-fmu-package [--lib PATH] [--out DIR]`. The library defaults to
 //! `libhydromuscle_fmu.so` next to this executable (both land in cargo's target folder),
 //! the output folder to `build/fmu`.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
-use hydromuscle_fmu::ExportedModel;
+use hydromuscle_fmu::dispatch::SERVED;
 use hydromuscle_fmu::model::FmuModel;
+use hydromuscle_fmu::with_served;
 use hydromuscle_fmu::package::{REFERENCE_RECORD_EVERY, documentation_html, write_archive};
 use hydromuscle_fmu::simulate;
 use hydromuscle_fmu::types::FmiVersion;
@@ -44,23 +46,35 @@ fn main() {
         );
         std::process::exit(1);
     }
-    let e = ExportedModel::DEFAULT_EXPERIMENT;
-    let series = match simulate::run::<ExportedModel>(e.stop, e.step, REFERENCE_RECORD_EVERY, &[]) {
-        Ok(s) => s,
-        Err(e) => {
-            eprintln!("default experiment failed: {e}");
-            std::process::exit(1);
-        }
-    };
-    let csv = series.to_csv();
-    let doc = documentation_html::<ExportedModel>();
-    for v in [FmiVersion::Fmi2, FmiVersion::Fmi3] {
-        match write_archive::<ExportedModel>(v, &lib, &out, &doc, &csv) {
-            Ok(p) => println!("{}", p.display()),
+    for served in SERVED {
+        let written = with_served!(served, M => package::<M>(&lib, &out));
+        match written {
+            Ok(paths) => {
+                for p in paths {
+                    println!("{}", p.display());
+                }
+            }
             Err(e) => {
-                eprintln!("writing the {v:?} archive failed: {e}");
+                eprintln!("{}: {e}", served.model_name());
                 std::process::exit(1);
             }
         }
     }
+}
+
+/// Both archives of model `M`: its default experiment's reference results, its
+/// documentation page, the library under its name.
+fn package<M: FmuModel>(lib: &Path, out: &Path) -> Result<Vec<PathBuf>, String> {
+    let e = M::DEFAULT_EXPERIMENT;
+    let series = simulate::run::<M>(e.stop, e.step, REFERENCE_RECORD_EVERY, &[])
+        .map_err(|e| format!("default experiment failed: {e}"))?;
+    let csv = series.to_csv();
+    let doc = documentation_html::<M>();
+    let mut paths = Vec::new();
+    for v in [FmiVersion::Fmi2, FmiVersion::Fmi3] {
+        let p = write_archive::<M>(v, lib, out, &doc, &csv)
+            .map_err(|e| format!("writing the {v:?} archive failed: {e}"))?;
+        paths.push(p);
+    }
+    Ok(paths)
 }

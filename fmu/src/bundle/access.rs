@@ -34,6 +34,10 @@ pub enum Input {
     Chord(usize),
     /// Chord rate of fiber `i`.
     ChordRate(usize),
+    /// Valve command of unit `u` (0-based) from an external controller.
+    ValveCommand(usize),
+    /// Recruitment level from an external controller (an integer).
+    Level,
 }
 
 /// An output.

@@ -18,10 +18,14 @@ use hydromuscle_models::physics::supply::SupplyModel;
 use hydromuscle_models::recruitment::{RecruitmentParams, RecruitmentThresholds};
 use hydromuscle_models::reference::{ReferenceParams, SineReference, SmoothStepReference};
 use hydromuscle_models::studies::rig_gains::{self, GainSet};
-use hydromuscle_models::system::{PlantMode, SystemParams};
+use hydromuscle_models::system::{CommandSource, PlantMode, SystemParams};
 use serde::{Deserialize, Serialize};
 
 use crate::bundle::config::{MAX_FIBERS, MAX_UNITS};
+
+/// `controller.mode` of an external controller: each unit's valve command is an input
+/// (`unit[k].valve_command_input`, V, in +-10 V, -5 V vents, Table 2.1).
+pub const EXTERNAL_CONTROLLER: i32 = 3;
 
 /// Where the controller's gains come from (`controller.gain_source`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -106,8 +110,12 @@ pub struct FmuParams {
     pub prefill_threshold: f64,
     /// Pressure the pre-filled next unit is held at, fraction of P_S.
     pub prefill_pressure: f64,
-    /// Controller mode (0 PI, 1 PI+FF, 2 PI-P+FF).
+    /// Controller mode (0 PI, 1 PI+FF, 2 PI-P+FF, 3 external: the per-unit valve
+    /// commands are inputs, [`EXTERNAL_CONTROLLER`]).
     pub controller_mode: i32,
+    /// With the external controller (mode 3): the recruitment level is an input too
+    /// (otherwise the bundle's own state machine observes the pressures and reports it).
+    pub external_level: bool,
     /// Where the gains come from: 0 the `controller.level[i].*` parameters, 1 the rig
     /// preset's chapter 2 lift tuning for this load and recruitment, 2 the rig preset's
     /// chapter 3 tuning for this controller mode ([`GainSource`]).
@@ -260,6 +268,7 @@ impl Default for FmuParams {
             prefill_threshold: 0.0,
             prefill_pressure: hydromuscle_models::recruitment::DEFAULT_PREFILL_PRESSURE,
             controller_mode: 0,
+            external_level: false,
             gain_source: GainSource::Parameters as i32,
             gain_set: 0,
             pi_kp: std::array::from_fn(|i| level(i).kp),
@@ -390,6 +399,10 @@ impl FmuParams {
     /// is kept.
     pub fn controller(&self, recruitment: &RecruitmentParams) -> Result<ControllerParams> {
         let set = GainSet::from_code("controller.gain_set", self.gain_set as i64)?;
+        if self.controller_mode == EXTERNAL_CONTROLLER {
+            // Not run: the commands come from outside (the system holds a valid law).
+            return Ok(self.controller_from_parameters(set.ratio()?));
+        }
         match self.gain_source {
             0 => Ok(self.controller_from_parameters(set.ratio()?)),
             1 => {
@@ -496,10 +509,9 @@ impl FmuParams {
         }
     }
 
-    /// The nested `SystemParams` (validated by `System::new`, whose errors name the
-    /// parameter).
-    pub fn system_params(&self) -> Result<SystemParams> {
-        let recruitment = match self.recruitment_mode {
+    /// The recruitment state machine's parameters.
+    pub fn recruitment(&self) -> Result<RecruitmentParams> {
+        Ok(match self.recruitment_mode {
             0 => RecruitmentParams::Sem,
             1 => {
                 let mut t = RecruitmentThresholds::orderly(
@@ -524,7 +536,25 @@ impl FmuParams {
                     level: self.fixed_level as usize,
                 }
             }
-        };
+        })
+    }
+
+    /// Where the valve commands come from: the recruitment controller, or the inputs
+    /// with `controller.mode` = [`EXTERNAL_CONTROLLER`].
+    pub fn command_source(&self) -> CommandSource {
+        if self.controller_mode == EXTERNAL_CONTROLLER {
+            CommandSource::External {
+                external_level: self.external_level,
+            }
+        } else {
+            CommandSource::Internal
+        }
+    }
+
+    /// The nested `SystemParams` (validated by `System::new`, whose errors name the
+    /// parameter).
+    pub fn system_params(&self) -> Result<SystemParams> {
+        let recruitment = self.recruitment()?;
         let controller = self.controller(&recruitment)?;
         Ok(SystemParams {
             bundle: self.bundle()?,
@@ -538,6 +568,7 @@ impl FmuParams {
                 PlantMode::BuiltInArm
             },
             control_period: self.control_period,
+            commands: self.command_source(),
         })
     }
 }

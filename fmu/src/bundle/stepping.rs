@@ -7,11 +7,14 @@
 use std::sync::OnceLock;
 
 use hydromuscle_models::error::{self, ModelError, Result};
-use hydromuscle_models::system::{ExternalInputs, System, SystemOutputs};
+use hydromuscle_models::physics::valve::VENT_COMMAND;
+use hydromuscle_models::system::{CommandSource, ExternalInputs, System, SystemOutputs};
 use serde::{Deserialize, Serialize};
 
 use crate::bundle::access::{Access, Input, Output};
-use crate::bundle::config::{DEFAULT_EXPERIMENT, MAX_FIBERS, MODEL_DESCRIPTION, MODEL_NAME};
+use crate::bundle::config::{
+    DEFAULT_EXPERIMENT, MAX_FIBERS, MAX_UNITS, MODEL_DESCRIPTION, MODEL_NAME,
+};
 use crate::bundle::params::FmuParams;
 use crate::bundle::units::UNITS;
 use crate::bundle::variables::rows;
@@ -29,6 +32,10 @@ pub struct HydraulicMuscleBundle {
     reference_rate: f64,
     chords: Vec<f64>,
     chord_rates: Vec<f64>,
+    /// Valve commands from an external controller (`controller.mode` = 3), V.
+    valve_commands: Vec<f64>,
+    /// Recruitment level from an external controller.
+    level_input: i32,
     system: Option<System>,
     outputs: SystemOutputs,
     params_dirty: bool,
@@ -53,6 +60,8 @@ impl HydraulicMuscleBundle {
             reference_rate: 0.0,
             chords: vec![params.l0; MAX_FIBERS],
             chord_rates: vec![0.0; MAX_FIBERS],
+            valve_commands: vec![VENT_COMMAND; MAX_UNITS],
+            level_input: 1,
             params,
             system: None,
             outputs: SystemOutputs::default(),
@@ -87,6 +96,15 @@ impl HydraulicMuscleBundle {
             reference_rate: self.reference_rate,
         })
         .map_err(|e| rename_input(e, n))?;
+        if let CommandSource::External { external_level } = s.params().commands {
+            let nu = s.bundle().unit_count();
+            s.set_valve_commands(&self.valve_commands[..nu])
+                .map_err(|e| rename_input(e, n))?;
+            if external_level {
+                s.set_recruitment_level(self.level_input as usize)
+                    .map_err(|e| rename_input(e, n))?;
+            }
+        }
         self.inputs_dirty = false;
         Ok(())
     }
@@ -122,6 +140,7 @@ impl FmuModel for HydraulicMuscleBundle {
             Access::Int(g, _) => Value::Integer(g(&self.params)),
             Access::Bool(g, _) => Value::Boolean(g(&self.params)),
             Access::LevelGain(g, i) => Value::Real(g.of(&self.params, i)),
+            Access::In(Input::Level) => Value::Integer(self.level_input),
             Access::In(i) => Value::Real(match i {
                 Input::Angle => self.angle,
                 Input::Rate => self.rate,
@@ -129,6 +148,8 @@ impl FmuModel for HydraulicMuscleBundle {
                 Input::ReferenceRate => self.reference_rate,
                 Input::Chord(k) => self.chords[k],
                 Input::ChordRate(k) => self.chord_rates[k],
+                Input::ValveCommand(u) => self.valve_commands[u],
+                Input::Level => unreachable!("handled above"),
             }),
             Access::Out(out) => match out {
                 Output::Level => Value::Integer(o.recruitment_level as i32),
@@ -189,6 +210,11 @@ impl FmuModel for HydraulicMuscleBundle {
                 *g.of_mut(&mut self.params, i) = x;
                 self.params_dirty = true;
             }
+            (Access::In(Input::Level), Value::Integer(x)) => {
+                self.level_input = x;
+                self.inputs_dirty = true;
+                return Ok(());
+            }
             (Access::In(i), Value::Real(x)) => {
                 match i {
                     Input::Angle => self.angle = x,
@@ -197,6 +223,14 @@ impl FmuModel for HydraulicMuscleBundle {
                     Input::ReferenceRate => self.reference_rate = x,
                     Input::Chord(k) => self.chords[k] = x,
                     Input::ChordRate(k) => self.chord_rates[k] = x,
+                    Input::ValveCommand(u) => self.valve_commands[u] = x,
+                    Input::Level => {
+                        return Err(error::out_of_range(
+                            "recruitment.level_input",
+                            x,
+                            "is an integer",
+                        ));
+                    }
                 }
                 self.inputs_dirty = true;
                 return Ok(());
@@ -260,7 +294,7 @@ impl FmuModel for HydraulicMuscleBundle {
             p.units,
             p.fibers_per_unit,
             s(p.recruitment_mode, &["SEM", "variable", "fixed"]),
-            s(p.controller_mode, &["PI", "PI+FF", "PI-P+FF"]),
+            s(p.controller_mode, &["PI", "PI+FF", "PI-P+FF", "external"]),
             s(
                 p.reference_mode,
                 &["external", "sine", "smooth step", "constant"]
@@ -297,8 +331,8 @@ impl FmuModel for HydraulicMuscleBundle {
     }
 }
 
-/// Renames the model's per-fiber input names (`chords[3]`, 0-based) to the FMI
-/// variable names (`fiber[4].chord_input`, 1-based).
+/// Renames the model's input names (`chords[3]`, `valve_commands[0]`, 0-based) to the
+/// FMI variable names (`fiber[4].chord_input`, `unit[1].valve_command_input`, 1-based).
 fn rename_input(e: ModelError, _n: usize) -> ModelError {
     let map = |name: &str| -> String {
         if let Some(rest) = name.strip_prefix("chords[")
@@ -310,6 +344,14 @@ fn rename_input(e: ModelError, _n: usize) -> ModelError {
             && let Ok(i) = rest.trim_end_matches(']').parse::<usize>()
         {
             return format!("fiber[{}].chord_rate_input", i + 1);
+        }
+        if let Some(rest) = name.strip_prefix("valve_commands[")
+            && let Ok(u) = rest.trim_end_matches(']').parse::<usize>()
+        {
+            return format!("unit[{}].valve_command_input", u + 1);
+        }
+        if name == "recruitment_level" {
+            return "recruitment.level_input".to_string();
         }
         name.to_string()
     };

@@ -1,4 +1,4 @@
-//! The units of the bundle's variables: SI units with their base-unit exponents, the
+//! The units of the bundle's variables (the arm and the controller use the same list): SI units with their base-unit exponents, the
 //! declared types that carry them in modelDescription.xml, and display units (bar, psi,
 //! deg, mm, lbf, ...).
 
@@ -115,6 +115,13 @@ pub const UNITS: &[UnitDef] = &[
         quantity: "Dimensionless",
         base: [0, 0, 0, 0, 0],
         display: &[("%", 100.0)],
+    },
+    UnitDef {
+        name: "N.m",
+        type_name: "Torque",
+        quantity: "Torque",
+        base: [1, 2, -2, 0, 0],
+        display: &[],
     },
     UnitDef {
         name: "kg.m2",

@@ -12,6 +12,7 @@
 use crate::bundle::access::{Access, Gain, Input, Output};
 use crate::bundle::config::{MAX_FIBERS, MAX_UNITS};
 use crate::variables::{Variable, independent, input, output, param};
+use hydromuscle_models::control::VALVE_COMMAND_LIMIT;
 
 macro_rules! rp {
     ($field:ident) => {
@@ -200,8 +201,8 @@ pub fn rows() -> Vec<Variable<Access>> {
         param("controller.mode", ip!(controller_mode))
             .fixed()
             .integer()
-            .range(0.0, 2.0)
-            .description("0 PI (sec 3.3.1), 1 PI + feedforward (Eq 3.7), 2 cascaded PI-P + feedforward (sec 3.3.3)"),
+            .range(0.0, 3.0)
+            .description("0 PI (sec 3.3.1), 1 PI + feedforward (Eq 3.7), 2 cascaded PI-P + feedforward (sec 3.3.3), 3 external controller: each unit's valve command is the input unit[k].valve_command_input (V, +-10 V, -5 V vents, Table 2.1)"),
         param("controller.gain_source", ip!(gain_source))
             .fixed()
             .integer()
@@ -302,6 +303,12 @@ pub fn rows() -> Vec<Variable<Access>> {
             .description("Initial arm angle (at rest on the lower stop)"),
     ]);
     v.push(
+        param("recruitment.external_level", Access::Bool(|p| p.external_level, |p, x| p.external_level = x))
+            .fixed()
+            .boolean()
+            .description("External controller (controller.mode = 3): the recruitment level is the input recruitment.level_input; false: the bundle's own state machine observes the unit pressures and reports its level"),
+    );
+    v.push(
         param("plant.external_chords", Access::Bool(|p| p.external_chords, |p, x| p.external_chords = x))
             .fixed()
             .boolean()
@@ -387,6 +394,22 @@ pub fn rows() -> Vec<Variable<Access>> {
             .description(format!("Rate of change of the chord of fiber {k}")),
         );
     }
+    for u in 0..MAX_UNITS {
+        let k = u + 1;
+        v.push(
+            input(format!("unit[{k}].valve_command_input"), Access::In(Input::ValveCommand(u)))
+                .unit("V")
+                .range(-VALVE_COMMAND_LIMIT, VALVE_COMMAND_LIMIT)
+                .description(format!("Valve command of unit {k} from an external controller (controller.mode = 3), held over the step; -5 V vents (Table 2.1)")),
+        );
+    }
+    v.push(
+        input("recruitment.level_input", Access::In(Input::Level))
+            .discrete()
+            .integer()
+            .range(1.0, MAX_UNITS as f64)
+            .description("Recruitment level from an external controller (controller.mode = 3 with recruitment.external_level), reported as recruitment.level"),
+    );
     fn out(name: impl Into<String>, o: Output) -> Variable<Access> {
         output(name, Access::Out(o))
     }

@@ -1,0 +1,336 @@
+//! The arm model behind one `MuscleArm` instance ([`MuscleArm`]): its parameters
+//! ([`ArmFmuParams`]), the held tension inputs, the `hydromuscle_models` arm (built at
+//! initialisation) and its implementation of the glue's [`FmuModel`].
+
+use std::sync::OnceLock;
+
+use hydromuscle_models::error::{ModelError, Result};
+use hydromuscle_models::physics::arm::{Arm, ArmParams};
+use hydromuscle_models::physics::bundle::BundleParams;
+use serde::{Deserialize, Serialize};
+
+use crate::arm::variables::{ArmAccess, ArmInput, ArmOutput, rows};
+use crate::arm::{DEFAULT_EXPERIMENT, DEFAULT_TENSION_FACTOR, MODEL_DESCRIPTION, MODEL_NAME};
+use crate::bundle::config::MAX_FIBERS;
+use crate::bundle::units::UNITS;
+use crate::model::{DefaultExperiment, FmuModel};
+use crate::variables::{Value, VariableTable};
+
+/// The arm's parameters (SI); the defaults are the rig (preset `arm_rig`, 4.54 kg) and
+/// the silicone bundle's fiber length and count.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ArmFmuParams {
+    /// Load mass, kg.
+    pub load_mass: f64,
+    /// Load distance from the joint, m.
+    pub load_distance: f64,
+    /// Lever arm `R`, m.
+    pub lever_arm: f64,
+    /// Full-length angle `theta_0` (also the lower stop), rad.
+    pub theta0: f64,
+    /// Arm inertia, kg m^2.
+    pub arm_inertia: f64,
+    /// Initial arm angle, rad.
+    pub initial_angle: f64,
+    /// Viscous joint damping, N m s/rad.
+    pub viscous_damping: f64,
+    /// Coulomb joint friction, N m.
+    pub coulomb_friction: f64,
+    /// Upper stop, rad.
+    pub upper_stop: f64,
+    /// Full fiber length `l0`, m.
+    pub l0: f64,
+    /// Fibers whose chords are output.
+    pub fibers: i32,
+    /// The arm is pulled by the sum of the per-fiber tensions.
+    pub per_fiber: bool,
+}
+
+impl Default for ArmFmuParams {
+    fn default() -> Self {
+        let a = ArmParams::rig(4.54).expect("compiled-in arm preset is valid (tested)");
+        let b = BundleParams::silicone_bundle();
+        Self {
+            load_mass: a.load_mass,
+            load_distance: a.load_distance,
+            lever_arm: a.lever_arm,
+            theta0: a.theta0,
+            arm_inertia: a.arm_inertia,
+            initial_angle: a.initial_angle,
+            viscous_damping: a.viscous_damping,
+            coulomb_friction: a.coulomb_friction,
+            upper_stop: a.upper_stop,
+            l0: b.geometry.l0,
+            fibers: (b.units * b.fibers_per_unit) as i32,
+            per_fiber: false,
+        }
+    }
+}
+
+impl ArmFmuParams {
+    /// The models' arm: the rig preset with these values (the lower stop at
+    /// `theta_0`, as in the bundle archive's built-in arm); errors name the parameter.
+    pub fn arm_params(&self) -> Result<ArmParams> {
+        let mut a = ArmParams::rig(self.load_mass)?;
+        a.load_distance = self.load_distance;
+        a.lever_arm = self.lever_arm;
+        a.theta0 = self.theta0;
+        a.arm_inertia = self.arm_inertia;
+        a.initial_angle = self.initial_angle;
+        a.lower_stop = self.theta0;
+        a.viscous_damping = self.viscous_damping;
+        a.coulomb_friction = self.coulomb_friction;
+        a.upper_stop = self.upper_stop;
+        a.validate()?;
+        Ok(a)
+    }
+}
+
+/// Which stop the arm rests on (for the `logEvents` messages).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+enum Contact {
+    Free,
+    Lower,
+    Upper,
+}
+
+/// The model behind one `MuscleArm` instance.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct MuscleArm {
+    params: ArmFmuParams,
+    tension: f64,
+    fiber_tensions: Vec<f64>,
+    arm: Option<Arm>,
+    /// Tension applied over the latest step, N.
+    applied: f64,
+    mechanical_power: f64,
+    positive_work: f64,
+    contact: Contact,
+    params_dirty: bool,
+}
+
+impl Default for MuscleArm {
+    fn default() -> Self {
+        let params = ArmFmuParams::default();
+        let holding = params
+            .arm_params()
+            .map(|a| a.holding_tension())
+            .unwrap_or(0.0);
+        Self {
+            params,
+            tension: DEFAULT_TENSION_FACTOR * holding,
+            fiber_tensions: vec![0.0; MAX_FIBERS],
+            arm: None,
+            applied: 0.0,
+            mechanical_power: 0.0,
+            positive_work: 0.0,
+            contact: Contact::Free,
+            params_dirty: true,
+        }
+    }
+}
+
+impl MuscleArm {
+    /// The arm, once initialised.
+    pub fn arm(&self) -> Option<&Arm> {
+        self.arm.as_ref()
+    }
+
+    /// The tension the inputs ask for, N.
+    fn input_tension(&self) -> f64 {
+        if self.params.per_fiber {
+            let n = (self.params.fibers.max(0) as usize).min(MAX_FIBERS);
+            self.fiber_tensions[..n].iter().sum()
+        } else {
+            self.tension
+        }
+    }
+
+    fn contact_of(a: &Arm) -> Contact {
+        let p = a.params();
+        if a.angle() <= p.lower_stop {
+            Contact::Lower
+        } else if a.angle() >= p.upper_stop {
+            Contact::Upper
+        } else {
+            Contact::Free
+        }
+    }
+}
+
+impl FmuModel for MuscleArm {
+    type Access = ArmAccess;
+    type Error = ModelError;
+
+    const MODEL_NAME: &'static str = MODEL_NAME;
+    const DESCRIPTION: &'static str = MODEL_DESCRIPTION;
+    const DEFAULT_EXPERIMENT: DefaultExperiment = DEFAULT_EXPERIMENT;
+    const EVENTS: &'static str = "the arm reaching or leaving a hard stop";
+    const DOCUMENTATION_HTML: &'static str = include_str!("documentation.html");
+
+    fn table() -> &'static VariableTable<ArmAccess> {
+        static TABLE: OnceLock<VariableTable<ArmAccess>> = OnceLock::new();
+        TABLE.get_or_init(|| {
+            let fresh = Self::default();
+            VariableTable::new(UNITS, rows(), |a| fresh.get(a))
+        })
+    }
+
+    fn get(&self, a: ArmAccess) -> Value {
+        let p = &self.params;
+        let n = (p.fibers.max(0) as usize).min(MAX_FIBERS);
+        match a {
+            ArmAccess::Time => Value::Real(0.0),
+            ArmAccess::Real(g, _) => Value::Real(g(p)),
+            ArmAccess::Int(g, _) => Value::Integer(g(p)),
+            ArmAccess::Bool(g, _) => Value::Boolean(g(p)),
+            ArmAccess::In(ArmInput::Tension) => Value::Real(self.tension),
+            ArmAccess::In(ArmInput::FiberTension(i)) => Value::Real(self.fiber_tensions[i]),
+            ArmAccess::Out(o) => {
+                let Some(arm) = self.arm.as_ref() else {
+                    return Value::Real(0.0);
+                };
+                let ap = arm.params();
+                let (th, w) = (arm.angle(), arm.rate());
+                Value::Real(match o {
+                    ArmOutput::Angle => th,
+                    ArmOutput::Rate => w,
+                    ArmOutput::Stroke => arm.stroke(),
+                    ArmOutput::StrokeRate => arm.stroke_rate(),
+                    ArmOutput::Chord(i) if i < n => p.l0 - arm.stroke(),
+                    ArmOutput::ChordRate(i) if i < n => -arm.stroke_rate(),
+                    ArmOutput::Chord(_) | ArmOutput::ChordRate(_) => 0.0,
+                    ArmOutput::Tension => self.applied,
+                    ArmOutput::TendonTorque => ap.tendon_torque(self.applied, th),
+                    ArmOutput::GravityTorque => ap.gravity_torque(th),
+                    ArmOutput::HoldingTension => ap.holding_tension(),
+                    ArmOutput::MechanicalPower => self.mechanical_power,
+                    ArmOutput::PositiveWork => self.positive_work,
+                    ArmOutput::TendonWork => arm.tendon_work(),
+                    ArmOutput::Dissipated => arm.dissipated_energy(),
+                    ArmOutput::MechanicalEnergy => arm.mechanical_energy(),
+                })
+            }
+        }
+    }
+
+    fn set(&mut self, a: ArmAccess, v: Value, _running: bool) -> Result<()> {
+        match (a, v) {
+            (ArmAccess::Real(_, s), Value::Real(x)) => {
+                s(&mut self.params, x);
+                self.params_dirty = true;
+            }
+            (ArmAccess::Int(_, s), Value::Integer(x)) => {
+                s(&mut self.params, x);
+                self.params_dirty = true;
+            }
+            (ArmAccess::Bool(_, s), Value::Boolean(x)) => {
+                s(&mut self.params, x);
+                self.params_dirty = true;
+            }
+            (ArmAccess::In(ArmInput::Tension), Value::Real(x)) => self.tension = x,
+            (ArmAccess::In(ArmInput::FiberTension(i)), Value::Real(x)) => {
+                self.fiber_tensions[i] = x
+            }
+            _ => {
+                return Err(hydromuscle_models::error::out_of_range(
+                    "value",
+                    0.0,
+                    "type does not match the variable",
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    fn initialize(&mut self) -> Result<()> {
+        let arm = Arm::new(self.params.arm_params()?)?;
+        self.contact = Self::contact_of(&arm);
+        self.arm = Some(arm);
+        self.applied = self.input_tension();
+        self.params_dirty = false;
+        Ok(())
+    }
+
+    fn ensure_outputs(&mut self) -> Result<()> {
+        if self.arm.is_none() || self.params_dirty {
+            self.initialize()?;
+        }
+        self.applied = self.input_tension();
+        Ok(())
+    }
+
+    fn advance(&mut self, h: f64) -> Result<Vec<String>> {
+        if self.arm.is_none() {
+            self.initialize()?;
+        }
+        let f = self.input_tension();
+        let arm = self.arm.as_mut().expect("initialised");
+        let x0 = arm.stroke();
+        arm.step(h, f)?;
+        let work = f * (arm.stroke() - x0);
+        self.applied = f;
+        self.mechanical_power = work / h;
+        if work > 0.0 {
+            self.positive_work += work;
+        }
+        let contact = Self::contact_of(arm);
+        let mut events = Vec::new();
+        if contact != self.contact {
+            let what = match contact {
+                Contact::Free => "left the stop",
+                Contact::Lower => "reached the lower stop",
+                Contact::Upper => "reached the upper stop",
+            };
+            events.push(format!(
+                "arm {what} at {:.2} deg (tension {f:.1} N)",
+                arm.angle().to_degrees()
+            ));
+            self.contact = contact;
+        }
+        Ok(events)
+    }
+
+    fn describe_configuration(&self) -> String {
+        let p = &self.params;
+        format!(
+            "load {} kg at {} m, R = {} m, theta_0 = {:.2} deg, {} fibers of l0 = {} m, tension from {}",
+            p.load_mass,
+            p.load_distance,
+            p.lever_arm,
+            p.theta0.to_degrees(),
+            p.fibers,
+            p.l0,
+            if p.per_fiber {
+                "the per-fiber inputs"
+            } else {
+                "bundle.tension"
+            }
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_table_is_sound_and_every_variable_reads_its_declared_type() {
+        let t = MuscleArm::table();
+        assert_eq!(t.problems(), Vec::<String>::new());
+        let mut fresh = MuscleArm::default();
+        fresh.ensure_outputs().unwrap();
+        for v in t.variables() {
+            assert!(fresh.get(v.access).is_of(v.ty), "{}", v.name);
+        }
+    }
+
+    #[test]
+    fn the_default_arm_is_the_bundle_archives_built_in_arm() {
+        let built_in = crate::bundle::FmuParams::default()
+            .system_params()
+            .unwrap()
+            .arm;
+        assert_eq!(ArmFmuParams::default().arm_params().unwrap(), built_in);
+    }
+}

@@ -1,0 +1,302 @@
+//! The controller behind one `RecruitmentController` instance ([`RecruitmentController`]):
+//! the bundle archive's parameter set (the shared part is settable), the held
+//! measurements, the models' recruitment controller (built at initialisation) and its
+//! implementation of the glue's [`FmuModel`].
+//!
+//! Timing: the controller samples at `t_k = k T` with the measurements held since the
+//! inputs were last set; a step `t -> t + h` takes every sample instant the bundle
+//! archive's system would take in it (`hydromuscle_models::system`: the instants in
+//! `[t, t + h)`, except one closer than its 10 us minimum step to `t + h`, taken at the
+//! start of the next step), so the commands over a step are the ones the single archive
+//! holds over it.
+
+use std::sync::OnceLock;
+
+use hydromuscle_models::control::ReferenceSample;
+use hydromuscle_models::error::{self, ModelError, Result};
+use hydromuscle_models::recruitment_controller::{self as rc, Measurements};
+use hydromuscle_models::system::MIN_STEP;
+use serde::{Deserialize, Serialize};
+
+use crate::bundle::config::MAX_UNITS;
+use crate::bundle::units::UNITS;
+use crate::bundle::{Access, FmuParams};
+use crate::controller::variables::{ControllerAccess, ControllerInput, ControllerOutput, rows};
+use crate::controller::{DEFAULT_EXPERIMENT, MODEL_DESCRIPTION, MODEL_NAME};
+use crate::model::{DefaultExperiment, FmuModel};
+use crate::variables::{Value, VariableTable};
+
+/// The model behind one `RecruitmentController` instance.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct RecruitmentController {
+    params: FmuParams,
+    angle: f64,
+    reference_angle: f64,
+    reference_rate: f64,
+    pressures: Vec<f64>,
+    supply_pressure: f64,
+    control: Option<rc::RecruitmentController>,
+    time: f64,
+    params_dirty: bool,
+}
+
+impl Default for RecruitmentController {
+    fn default() -> Self {
+        let params = FmuParams::default();
+        Self {
+            angle: params.initial_angle,
+            reference_angle: params.initial_angle,
+            reference_rate: 0.0,
+            pressures: vec![0.0; MAX_UNITS],
+            supply_pressure: params.supply_pressure,
+            params,
+            control: None,
+            time: 0.0,
+            params_dirty: true,
+        }
+    }
+}
+
+impl RecruitmentController {
+    /// The models' recruitment controller, once initialised.
+    pub fn control(&self) -> Option<&rc::RecruitmentController> {
+        self.control.as_ref()
+    }
+
+    fn measurements(&self, n_units: usize) -> Measurements<'_> {
+        Measurements {
+            angle: self.angle,
+            unit_pressures: &self.pressures[..n_units],
+            supply_pressure: self.supply_pressure,
+            external_reference: ReferenceSample {
+                angle: self.reference_angle,
+                rate: self.reference_rate,
+            },
+        }
+    }
+}
+
+/// Names the FMI input of a measurement the models' controller refused.
+fn rename_input(e: ModelError) -> ModelError {
+    let map = |name: &str| -> String {
+        if let Some(rest) = name.strip_prefix("unit_pressures[")
+            && let Ok(u) = rest.trim_end_matches(']').parse::<usize>()
+        {
+            return format!("unit[{}].pressure", u + 1);
+        }
+        match name {
+            "supply_pressure" => "supply.rail_pressure".to_string(),
+            other => other.to_string(),
+        }
+    };
+    match e {
+        ModelError::NotFinite { name, value } => ModelError::NotFinite {
+            name: map(&name),
+            value,
+        },
+        other => other,
+    }
+}
+
+impl FmuModel for RecruitmentController {
+    type Access = ControllerAccess;
+    type Error = ModelError;
+
+    const MODEL_NAME: &'static str = MODEL_NAME;
+    const DESCRIPTION: &'static str = MODEL_DESCRIPTION;
+    const DEFAULT_EXPERIMENT: DefaultExperiment = DEFAULT_EXPERIMENT;
+    const EVENTS: &'static str = "recruitment-level shifts";
+    const DOCUMENTATION_HTML: &'static str = include_str!("documentation.html");
+
+    fn table() -> &'static VariableTable<ControllerAccess> {
+        static TABLE: OnceLock<VariableTable<ControllerAccess>> = OnceLock::new();
+        TABLE.get_or_init(|| {
+            let fresh = Self::default();
+            VariableTable::new(UNITS, rows(), |a| fresh.get(a))
+        })
+    }
+
+    fn get(&self, a: ControllerAccess) -> Value {
+        match a {
+            ControllerAccess::Time => Value::Real(self.time),
+            ControllerAccess::Param(p) => match p {
+                Access::Real(g, _) => Value::Real(g(&self.params)),
+                Access::Int(g, _) => Value::Integer(g(&self.params)),
+                Access::Bool(g, _) => Value::Boolean(g(&self.params)),
+                Access::LevelGain(g, i) => Value::Real(g.of(&self.params, i)),
+                _ => Value::Real(0.0),
+            },
+            ControllerAccess::In(i) => Value::Real(match i {
+                ControllerInput::Angle => self.angle,
+                ControllerInput::ReferenceAngle => self.reference_angle,
+                ControllerInput::ReferenceRate => self.reference_rate,
+                ControllerInput::Pressure(u) => self.pressures[u],
+                ControllerInput::SupplyPressure => self.supply_pressure,
+            }),
+            ControllerAccess::Out(o) => {
+                let Some(c) = self.control.as_ref() else {
+                    return match o {
+                        ControllerOutput::Level | ControllerOutput::Shifts => Value::Integer(0),
+                        _ => Value::Real(0.0),
+                    };
+                };
+                let last = c.last_output();
+                match o {
+                    ControllerOutput::Level => Value::Integer(c.recruitment().level() as i32),
+                    ControllerOutput::Shifts => Value::Integer(c.shift_count() as i32),
+                    ControllerOutput::Command(u) => {
+                        Value::Real(c.commands().get(u).copied().unwrap_or(0.0))
+                    }
+                    ControllerOutput::ReferenceAngle => Value::Real(c.reference().angle),
+                    ControllerOutput::ReferenceRate => Value::Real(c.reference().rate),
+                    ControllerOutput::ControlCommand => Value::Real(last.command),
+                    ControllerOutput::Feedforward => Value::Real(last.feedforward),
+                    ControllerOutput::PressureReference => Value::Real(last.pressure_reference),
+                    ControllerOutput::Error => Value::Real(last.error),
+                }
+            }
+        }
+    }
+
+    fn set(&mut self, a: ControllerAccess, v: Value, running: bool) -> Result<()> {
+        match (a, v) {
+            (ControllerAccess::In(i), Value::Real(x)) => {
+                match i {
+                    ControllerInput::Angle => self.angle = x,
+                    ControllerInput::ReferenceAngle => self.reference_angle = x,
+                    ControllerInput::ReferenceRate => self.reference_rate = x,
+                    ControllerInput::Pressure(u) => self.pressures[u] = x,
+                    ControllerInput::SupplyPressure => self.supply_pressure = x,
+                }
+                return Ok(());
+            }
+            (ControllerAccess::Param(p), v) => {
+                match (p, v) {
+                    (Access::Real(_, s), Value::Real(x)) => s(&mut self.params, x),
+                    (Access::Int(_, s), Value::Integer(x)) => s(&mut self.params, x),
+                    (Access::Bool(_, s), Value::Boolean(x)) => s(&mut self.params, x),
+                    (Access::LevelGain(g, i), Value::Real(x)) => *g.of_mut(&mut self.params, i) = x,
+                    _ => {
+                        return Err(error::out_of_range(
+                            "value",
+                            0.0,
+                            "type does not match the variable",
+                        ));
+                    }
+                }
+                self.params_dirty = true;
+            }
+            _ => {
+                return Err(error::out_of_range(
+                    "value",
+                    0.0,
+                    "type does not match the variable",
+                ));
+            }
+        }
+        if running {
+            // Only tunable parameters reach here while stepping: reference and gains.
+            let p = self.params.clone();
+            if let Some(c) = self.control.as_mut() {
+                c.set_reference(p.reference())?;
+                let law = p.controller(&c.params().recruitment)?;
+                c.set_controller(law, true)?;
+            }
+            self.params_dirty = false;
+        }
+        Ok(())
+    }
+
+    fn initialize(&mut self) -> Result<()> {
+        let sp = self.params.system_params()?;
+        sp.validate()?;
+        let initial = ReferenceSample {
+            angle: sp.arm.initial_angle,
+            rate: 0.0,
+        };
+        let n_units = sp.bundle.units;
+        self.control = Some(rc::RecruitmentController::new(
+            sp.recruitment_controller(),
+            n_units,
+            initial,
+        )?);
+        self.time = 0.0;
+        self.params_dirty = false;
+        Ok(())
+    }
+
+    fn ensure_outputs(&mut self) -> Result<()> {
+        if self.control.is_none() || self.params_dirty {
+            self.initialize()?;
+        }
+        Ok(())
+    }
+
+    fn advance(&mut self, h: f64) -> Result<Vec<String>> {
+        if self.control.is_none() {
+            self.initialize()?;
+        }
+        let (t, t_end) = (self.time, self.time + h);
+        let mut c = self.control.take().expect("initialised");
+        let n = c.recruitment().unit_count();
+        let r = (|| {
+            loop {
+                let ts = c.next_sample_time();
+                if !(ts <= t + 0.999 * MIN_STEP || t_end - ts >= MIN_STEP) {
+                    return Ok(());
+                }
+                c.sample(&self.measurements(n)).map_err(rename_input)?;
+            }
+        })();
+        let events = c.take_shift_events();
+        self.control = Some(c);
+        r?;
+        self.time = t_end;
+        Ok(events
+            .into_iter()
+            .map(|e| {
+                format!(
+                    "recruitment shift RL{} -> RL{} at t = {:.4} s (effective pressure {:.0} Pa, supply {:.0} Pa)",
+                    e.from, e.to, e.time, e.effective_pressure, e.supply_pressure
+                )
+            })
+            .collect())
+    }
+
+    fn describe_configuration(&self) -> String {
+        let p = &self.params;
+        let s = |m: i32, names: &[&str]| names.get(m as usize).copied().unwrap_or("?").to_string();
+        format!(
+            "{} units x {} fibers, recruitment {}, controller {}, reference {}, period {} s",
+            p.units,
+            p.fibers_per_unit,
+            s(p.recruitment_mode, &["SEM", "variable", "fixed"]),
+            s(p.controller_mode, &["PI", "PI+FF", "PI-P+FF"]),
+            s(p.reference_mode, &["external", "sine", "smooth step", "constant"]),
+            p.control_period
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_table_is_sound_and_shares_the_bundles_parameters() {
+        let t = RecruitmentController::table();
+        assert_eq!(t.problems(), Vec::<String>::new());
+        let b = crate::bundle::HydraulicMuscleBundle::table();
+        for v in t.variables().iter().filter(|v| v.settable()) {
+            if let Some(bv) = b.by_name(&v.name)
+                && bv.causality == crate::variables::Causality::Parameter
+            {
+                assert_eq!(v.start, bv.start, "{}", v.name);
+                assert_eq!(v.variability, bv.variability, "{}", v.name);
+            }
+        }
+        assert!(t.by_name("controller.level[6].inner.kp").is_some());
+        assert!(t.by_name("recruitment.external_level").is_none());
+        assert_eq!(t.by_name("controller.mode").unwrap().max, Some(2.0));
+    }
+}
