@@ -1,8 +1,15 @@
 #!/usr/bin/env bash
-# Builds the FMU library (release) and packages HydraulicMuscleBundle-fmi2.fmu and
-# HydraulicMuscleBundle-fmi3.fmu into build/fmu/.
+# Builds the FMU library (release) and packages the archives of its three models into
+# build/fmu/ (HydraulicMuscleBundle, MuscleArm, RecruitmentController; -fmi2.fmu and
+# -fmi3.fmu each), then the system ssp/HydraulicArm.ssp (the FMI 2 archives wired by
+# SSP 1.0). The licence texts come from `cargo metadata` (offline, locked: the crates
+# are already fetched by the build).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo build --release --locked -p hydromuscle-fmu
 target="${CARGO_TARGET_DIR:-target}"
-"$target/release/hydromuscle-fmu-package" --lib "$target/release/libhydromuscle_fmu.so" --out build/fmu
+cargo metadata --format-version 1 --locked --offline --filter-platform x86_64-unknown-linux-gnu \
+    > "$target/hydromuscle-fmu-metadata.json"
+"$target/release/hydromuscle-fmu-package" --lib "$target/release/libhydromuscle_fmu.so" --out build/fmu \
+    --metadata "$target/hydromuscle-fmu-metadata.json" --tested-with tests/requirements.txt
+"$target/release/hydromuscle-fmu-ssp" --fmu-dir build/fmu --out ssp/HydraulicArm.ssp

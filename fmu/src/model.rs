@@ -49,6 +49,10 @@ pub trait FmuModel: Default + Clone + Serialize + DeserializeOwned + 'static {
     /// conventions; the glue adds the title and the table of every variable).
     const DOCUMENTATION_HTML: &'static str;
 
+    /// The outputs the compact reference results (`{Model}_ref.csv`, the FMI Cross-Check
+    /// rules' "at most 10 of the important variables") show; empty: the first ten.
+    const REFERENCE_OUTPUTS: &'static [&'static str] = &[];
+
     /// The variable table (built once, immutable).
     fn table() -> &'static VariableTable<Self::Access>;
 

@@ -45,6 +45,66 @@ pub fn instantiation_token<M: FmuModel>() -> String {
     )
 }
 
+/// Who made the archive, under which terms, with what and when: `author`, `version`
+/// (the crate's, from Cargo), `copyright`, `license` (the crate's SPDX expression; the
+/// texts are in documentation/licenses/), `generationTool`, `generationDateAndTime`
+/// ([`generation_date_and_time`]).
+pub fn metadata_attributes() -> String {
+    let when = generation_date_and_time();
+    format!(
+        " author=\"{}\" version=\"{}\" copyright=\"{}\" license=\"{}\" generationTool=\"hydromuscle-fmu {}\" generationDateAndTime=\"{when}\"",
+        xml_escape(&authors()),
+        env!("CARGO_PKG_VERSION"),
+        xml_escape(&format!("Copyright (C) {} {}", &when[..4], authors())),
+        xml_escape(&format!(
+            "{} (texts of this code and of the statically linked crates: documentation/licenses/license.txt)",
+            env!("CARGO_PKG_LICENSE")
+        )),
+        env!("CARGO_PKG_VERSION"),
+    )
+}
+
+fn authors() -> String {
+    env!("CARGO_PKG_AUTHORS").replace(':', ", ")
+}
+
+/// The time the description is generated, UTC, ISO 8601 (`xs:dateTime`, e.g.
+/// `2025-06-12T19:14:14Z`): `SOURCE_DATE_EPOCH` (s since 1970, the reproducible-builds
+/// convention) if set, else now.
+pub fn generation_date_and_time() -> String {
+    let secs = std::env::var("SOURCE_DATE_EPOCH")
+        .ok()
+        .and_then(|s| s.trim().parse::<i64>().ok())
+        .unwrap_or_else(|| {
+            std::time::SystemTime::now()
+                .duration_since(std::time::UNIX_EPOCH)
+                .map(|d| d.as_secs() as i64)
+                .unwrap_or(0)
+        });
+    utc_date_time(secs)
+}
+
+/// Seconds since 1970-01-01T00:00:00Z as `YYYY-MM-DDThh:mm:ssZ` (proleptic Gregorian).
+pub fn utc_date_time(secs: i64) -> String {
+    let (days, rem) = (secs.div_euclid(86_400), secs.rem_euclid(86_400));
+    // civil date from days since the epoch (H. Hinnant's algorithm)
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z.rem_euclid(146_097);
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let d = doy - (153 * mp + 2) / 5 + 1;
+    let m = if mp < 10 { mp + 3 } else { mp - 9 };
+    let y = yoe + era * 400 + i64::from(m <= 2);
+    format!(
+        "{y:04}-{m:02}-{d:02}T{:02}:{:02}:{:02}Z",
+        rem / 3600,
+        rem % 3600 / 60,
+        rem % 60
+    )
+}
+
 fn fnv1a(bytes: &[u8], offset: u64) -> u64 {
     bytes.iter().fold(offset, |h, &c| {
         (h ^ c as u64).wrapping_mul(0x0100_0000_01b3)
@@ -189,12 +249,11 @@ pub fn fmi2_model_description<M: FmuModel>() -> String {
     let mut x = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
     let _ = writeln!(
         x,
-        "<fmiModelDescription fmiVersion=\"2.0\" modelName=\"{}\" guid=\"{}\" description=\"{}\" author=\"hydromuscle\" version=\"{}\" generationTool=\"hydromuscle-fmu {}\" variableNamingConvention=\"structured\" numberOfEventIndicators=\"0\">",
+        "<fmiModelDescription fmiVersion=\"2.0\" modelName=\"{}\" guid=\"{}\" description=\"{}\"{} variableNamingConvention=\"structured\" numberOfEventIndicators=\"0\">",
         M::MODEL_NAME,
         instantiation_token::<M>(),
         xml_escape(M::DESCRIPTION),
-        env!("CARGO_PKG_VERSION"),
-        env!("CARGO_PKG_VERSION"),
+        metadata_attributes(),
     );
     let _ = writeln!(
         x,
@@ -278,12 +337,11 @@ pub fn fmi3_model_description<M: FmuModel>() -> String {
     let mut x = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
     let _ = writeln!(
         x,
-        "<fmiModelDescription fmiVersion=\"3.0\" modelName=\"{}\" instantiationToken=\"{}\" description=\"{}\" author=\"hydromuscle\" version=\"{}\" generationTool=\"hydromuscle-fmu {}\" variableNamingConvention=\"structured\">",
+        "<fmiModelDescription fmiVersion=\"3.0\" modelName=\"{}\" instantiationToken=\"{}\" description=\"{}\"{} variableNamingConvention=\"structured\">",
         M::MODEL_NAME,
         instantiation_token::<M>(),
         xml_escape(M::DESCRIPTION),
-        env!("CARGO_PKG_VERSION"),
-        env!("CARGO_PKG_VERSION"),
+        metadata_attributes(),
     );
     let _ = writeln!(
         x,
@@ -356,4 +414,17 @@ pub fn fmi3_model_description<M: FmuModel>() -> String {
     }
     x.push_str("  </ModelStructure>\n</fmiModelDescription>\n");
     x
+}
+
+#[cfg(test)]
+mod tests {
+    use super::utc_date_time;
+
+    #[test]
+    fn utc_date_time_is_iso_8601_in_utc() {
+        assert_eq!(utc_date_time(0), "1970-01-01T00:00:00Z");
+        assert_eq!(utc_date_time(951_782_400), "2000-02-29T00:00:00Z");
+        assert_eq!(utc_date_time(1_749_755_654), "2025-06-12T19:14:14Z");
+        assert_eq!(utc_date_time(-1), "1969-12-31T23:59:59Z");
+    }
 }

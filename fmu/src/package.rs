@@ -10,7 +10,8 @@ use zip::write::SimpleFileOptions;
 use crate::model::FmuModel;
 use crate::model_description::{fmi2_model_description, fmi3_model_description, xml_escape};
 use crate::types::FmiVersion;
-use crate::variables::{Value, VarType};
+use crate::simulate::Series;
+use crate::variables::{Causality, Value, VarType};
 
 /// The reference results record every output each this many communication steps of the
 /// default experiment.
@@ -50,6 +51,28 @@ pub fn write_archive<M: FmuModel>(
     documentation_html: &str,
     reference_csv: &str,
 ) -> std::io::Result<PathBuf> {
+    let files = [
+        (
+            "documentation/index.html".to_string(),
+            documentation_html.as_bytes().to_vec(),
+        ),
+        (
+            "documentation/reference_results.csv".to_string(),
+            reference_csv.as_bytes().to_vec(),
+        ),
+    ];
+    write_archive_with::<M>(version, library, out_dir, &files)
+}
+
+/// Writes model `M`'s archive for `version` into `out_dir`: modelDescription.xml, the
+/// shared library `library` as `binaries/<platform>/<Model>.so`, and `files` (archive
+/// path, content) in the order given. Returns its path.
+pub fn write_archive_with<M: FmuModel>(
+    version: FmiVersion,
+    library: &Path,
+    out_dir: &Path,
+    files: &[(String, Vec<u8>)],
+) -> std::io::Result<PathBuf> {
     std::fs::create_dir_all(out_dir)?;
     let path = out_dir.join(archive_name::<M>(version));
     let lib = std::fs::read(library)?;
@@ -63,12 +86,130 @@ pub fn write_archive<M: FmuModel>(
         opts,
     )?;
     z.write_all(&lib)?;
-    z.start_file("documentation/index.html", opts)?;
-    z.write_all(documentation_html.as_bytes())?;
-    z.start_file("documentation/reference_results.csv", opts)?;
-    z.write_all(reference_csv.as_bytes())?;
+    for (name, bytes) in files {
+        z.start_file(name.as_str(), opts)?;
+        z.write_all(bytes)?;
+    }
     z.finish()?;
     Ok(path)
+}
+
+/// Folder of the FMI-LS-REF layered standard in an archive (its manifest and the
+/// reference files).
+pub const LS_REF_DIR: &str = "extra/org.fmi-standard.fmi-ls-ref";
+
+/// The outputs `{Model}_ref.csv` shows: [`FmuModel::REFERENCE_OUTPUTS`], or the first ten.
+pub fn reference_outputs<M: FmuModel>() -> Vec<String> {
+    if M::REFERENCE_OUTPUTS.is_empty() {
+        M::table()
+            .variables()
+            .iter()
+            .filter(|v| v.causality == Causality::Output)
+            .take(10)
+            .map(|v| v.name.clone())
+            .collect()
+    } else {
+        M::REFERENCE_OUTPUTS.iter().map(|s| s.to_string()).collect()
+    }
+}
+
+/// The reference results in the layout of the FMI Cross-Check rules (FMI compatibility
+/// information, rules 4.1 sec 9.1.4 and appendix B), with the FMI-LS-REF manifest that
+/// names their roles, all under [`LS_REF_DIR`]:
+///
+/// - `{Model}_ref.csv`: time and at most ten important outputs of the default
+///   experiment, names quoted, numbers unquoted, booleans 0/1;
+/// - `{Model}_ref.opt`: `StartTime`, `StopTime`, `StepSize`, `RelTol` and
+///   `OutputIntervalLength` to reproduce them;
+/// - `{Model}_in.csv`: the inputs (held at their start values over the experiment);
+/// - `fmi-ls-manifest.xml` (FMI-LS-REF 1.0.0-alpha.1): each file's MIME type and role.
+///
+/// `series` is the default experiment recorded every [`REFERENCE_RECORD_EVERY`] steps
+/// (`simulate::run`); `tested_with` lists the importers the archives are tested with, for
+/// `documentation/fmi-ls-ref.html`. Returns (archive path, content).
+pub fn reference_files<M: FmuModel>(series: &Series, tested_with: &[String]) -> Result<Vec<(String, Vec<u8>)>, String> {
+    let name = M::MODEL_NAME;
+    let e = M::DEFAULT_EXPERIMENT;
+    let outputs = reference_outputs::<M>();
+    if outputs.len() > 10 {
+        return Err(format!("{name}: {} reference outputs, the rules recommend at most 10", outputs.len()));
+    }
+    let mut columns = vec![series.column("time").ok_or("the series has no time")?];
+    for o in &outputs {
+        columns.push(series.column(o).ok_or_else(|| format!("{name}: no output `{o}` in the series"))?);
+    }
+    let mut csv = std::iter::once("time".to_string())
+        .chain(outputs.iter().cloned())
+        .map(|n| format!("\"{n}\""))
+        .collect::<Vec<_>>()
+        .join(",");
+    csv.push('\n');
+    for r in 0..columns[0].len() {
+        let row: Vec<String> = columns.iter().map(|c| format!("{:?}", c[r])).collect();
+        csv.push_str(&row.join(","));
+        csv.push('\n');
+    }
+    let interval = e.step * REFERENCE_RECORD_EVERY as f64;
+    let opt = format!(
+        "StartTime, {:?}\nStopTime, {:?}\nStepSize, {:?}\nRelTol, 0.0001\nOutputIntervalLength, {:?}\n",
+        e.start, e.stop, e.step, interval
+    );
+    let inputs: Vec<_> = M::table()
+        .variables()
+        .iter()
+        .filter(|v| v.causality == Causality::Input)
+        .collect();
+    let mut input_csv = std::iter::once("\"time\"".to_string())
+        .chain(inputs.iter().map(|v| format!("\"{}\"", v.name)))
+        .collect::<Vec<_>>()
+        .join(",");
+    input_csv.push('\n');
+    for t in [e.start, e.stop] {
+        let mut row = vec![format!("{t:?}")];
+        for v in &inputs {
+            row.push(match v.start {
+                Some(Value::Real(x)) => format!("{x:?}"),
+                Some(Value::Integer(i)) => i.to_string(),
+                Some(Value::Boolean(b)) => (b as i32).to_string(),
+                None => "0".to_string(),
+            });
+        }
+        input_csv.push_str(&row.join(","));
+        input_csv.push('\n');
+    }
+    let related = |ty: &str, source: &str, role: &str, description: &str| {
+        format!(
+            "  <Related type=\"{ty}\" source=\"{}\" role=\"{role}\" description=\"{}\"/>\n",
+            xml_escape(source),
+            xml_escape(description)
+        )
+    };
+    let mut manifest = String::from(
+        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<fmiReferences xmlns:fmi-ls=\"http://fmi-standard.org/fmi-ls-manifest\" fmi-ls:fmi-ls-name=\"org.fmi-standard.fmi-ls-ref\" fmi-ls:fmi-ls-version=\"1.0.0-alpha.1\" fmi-ls:fmi-ls-description=\"Layered Standard providing information on related files included in an FMU.\">\n",
+    );
+    manifest.push_str(&related("text/csv", &format!("{name}_ref.csv"), "result", &format!("Reference results of the default experiment ({} .. {} s, step {} s): time and {} outputs every {interval} s (FMI Cross-Check rules)", e.start, e.stop, e.step, outputs.len())));
+    manifest.push_str(&related("text/csv", &format!("{name}_ref.opt"), "experiment/validation", "FMI Cross-Check options that reproduce the reference results: StartTime, StopTime, StepSize, RelTol, OutputIntervalLength"));
+    manifest.push_str(&related("text/csv", &format!("{name}_in.csv"), "testcase", "Inputs of the reference run (held at their start values)"));
+    manifest.push_str(&related("text/csv", "../../documentation/reference_results.csv", "result", "Every output of the default experiment at the same interval"));
+    manifest.push_str(&related("text/html", "../../documentation/index.html", "document", "Modes, conventions and every variable"));
+    manifest.push_str(&related("text/plain", "../../documentation/licenses/license.txt", "document", "Licences of this code and of the statically linked crates"));
+    manifest.push_str("</fmiReferences>\n");
+    let tested: String = tested_with.iter().map(|t| format!("<li>{}</li>", xml_escape(t))).collect();
+    let doc = format!(
+        "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>{name}: reference results</title></head><body>\n<h1>{name}: reference results (FMI-LS-REF)</h1>\n<p>The folder <code>{LS_REF_DIR}/</code> holds the reference results of the default experiment in the layout of the FMI Cross-Check rules: <code>{name}_ref.csv</code> (time and {} outputs: {}), <code>{name}_ref.opt</code> (start {} s, stop {} s, communication step {} s, output interval {interval} s), <code>{name}_in.csv</code> (the inputs, at their start values), and <code>fmi-ls-manifest.xml</code>, which names each file's role. <code>documentation/reference_results.csv</code> has every output. The results come from this library's own master loop (FMI 2 calls in process, the communication points t<sub>k</sub> = t<sub>0</sub> + k h); an importer stepping the same grid gets them to the last bit, because the model counts integer nanoseconds.</p>\n<p>Tested with (scripts/test.sh loads the binary in each):</p><ul>{tested}</ul>\n</body></html>\n",
+        outputs.len(),
+        xml_escape(&outputs.join(", ")),
+        e.start,
+        e.stop,
+        e.step
+    );
+    Ok(vec![
+        (format!("{LS_REF_DIR}/fmi-ls-manifest.xml"), manifest.into_bytes()),
+        (format!("{LS_REF_DIR}/{name}_ref.csv"), csv.into_bytes()),
+        (format!("{LS_REF_DIR}/{name}_ref.opt"), opt.into_bytes()),
+        (format!("{LS_REF_DIR}/{name}_in.csv"), input_csv.into_bytes()),
+        ("documentation/fmi-ls-ref.html".to_string(), doc.into_bytes()),
+    ])
 }
 
 /// documentation/index.html: the model's own page (`FmuModel::DOCUMENTATION_HTML`)
@@ -127,6 +268,6 @@ pub fn documentation_html<M: FmuModel>() -> String {
     }
     let step_ms = M::DEFAULT_EXPERIMENT.step * 1e3;
     let interval_ms = step_ms * REFERENCE_RECORD_EVERY as f64;
-    s.push_str(&format!("</table>\n<p>Reference results of the default experiment: <code>reference_results.csv</code> (every output, {interval_ms} ms interval, {step_ms} ms communication step).</p>\n</body></html>\n"));
+    s.push_str(&format!("</table>\n<p>Reference results of the default experiment: <code>reference_results.csv</code> (every output, {interval_ms} ms interval, {step_ms} ms communication step); in the layout of the FMI Cross-Check rules with the FMI-LS-REF manifest: <a href=\"fmi-ls-ref.html\">fmi-ls-ref.html</a>. Licences: <a href=\"licenses/license.txt\">licenses/license.txt</a>.</p>\n</body></html>\n"));
     s
 }

@@ -167,6 +167,7 @@ impl FmuModel for MuscleArm {
     const DEFAULT_EXPERIMENT: DefaultExperiment = DEFAULT_EXPERIMENT;
     const EVENTS: &'static str = "the arm reaching or leaving a hard stop";
     const DOCUMENTATION_HTML: &'static str = include_str!("documentation.html");
+    const REFERENCE_OUTPUTS: &'static [&'static str] = &["arm.angle", "arm.angular_rate", "yoke.stroke", "fiber[1].chord", "arm.tension", "arm.tendon_torque", "power.mechanical", "energy.positive_work", "energy.dissipated", "energy.mechanical"];
 
     fn table() -> &'static VariableTable<ArmAccess> {
         static TABLE: OnceLock<VariableTable<ArmAccess>> = OnceLock::new();

@@ -1,0 +1,171 @@
+//! Writes the FMI 2 and FMI 3 archives of every model the library serves
+//! (`HydraulicMuscleBundle`, `MuscleArm`, `RecruitmentController`: `<Model>-fmi2.fmu`,
+//! `<Model>-fmi3.fmu`), each with the same shared library under its model's name, and
+//! complete to the FMI packaging rules: modelDescription.xml with author, version,
+//! copyright, licence, generation tool and time; the icon (FMI 2 `model.png`, FMI 3
+//! `terminalsAndIcons/`); `documentation/index.html`; the licence texts of the
+//! statically linked crates (`documentation/licenses/`, from `cargo metadata`); the
+//! reference results (`documentation/reference_results.csv`, and the FMI Cross-Check
+//! layout with the FMI-LS-REF manifest under `extra/org.fmi-standard.fmi-ls-ref/`).
+//!
+//! Usage: `hydromuscle-fmu-package [--lib PATH] [--out DIR] [--metadata FILE]
+//! [--tested-with FILE]`. The library defaults to `libhydromuscle_fmu.so` next to this
+//! executable (both land in cargo's target folder), the output folder to `build/fmu`;
+//! `--metadata` is the output of `cargo metadata --format-version 1` (default: run it,
+//! offline and locked); `--tested-with` a pip requirements file whose pins name the
+//! importers the tests run (listed in `documentation/fmi-ls-ref.html`).
+
+mod icon;
+mod licenses;
+
+use std::path::{Path, PathBuf};
+
+use hydromuscle_fmu::dispatch::SERVED;
+use hydromuscle_fmu::model::FmuModel;
+use hydromuscle_fmu::package::{
+    REFERENCE_RECORD_EVERY, documentation_html, reference_files, write_archive_with,
+};
+use hydromuscle_fmu::simulate;
+use hydromuscle_fmu::types::FmiVersion;
+use hydromuscle_fmu::with_served;
+
+struct Options {
+    lib: PathBuf,
+    out: PathBuf,
+    metadata: Option<PathBuf>,
+    tested_with: Option<PathBuf>,
+}
+
+fn parse_args() -> Result<Options, String> {
+    let mut lib: Option<PathBuf> = None;
+    let mut out = PathBuf::from("build/fmu");
+    let (mut metadata, mut tested_with) = (None, None);
+    let mut args = std::env::args().skip(1);
+    while let Some(a) = args.next() {
+        let mut value = |what: &str| args.next().map(PathBuf::from).ok_or(format!("{what} needs a value"));
+        match a.as_str() {
+            "--lib" => lib = Some(value("--lib")?),
+            "--out" => out = value("--out")?,
+            "--metadata" => metadata = Some(value("--metadata")?),
+            "--tested-with" => tested_with = Some(value("--tested-with")?),
+            "-h" | "--help" => {
+                println!("usage: hydromuscle-fmu-package [--lib PATH] [--out DIR] [--metadata FILE] [--tested-with FILE]");
+                std::process::exit(0);
+            }
+            other => return Err(format!("unknown argument `{other}` (try --help)")),
+        }
+    }
+    let lib = match lib {
+        Some(l) => l,
+        None => std::env::current_exe()
+            .map_err(|e| format!("current executable: {e}"))?
+            .parent()
+            .ok_or("executable folder")?
+            .join("libhydromuscle_fmu.so"),
+    };
+    if !lib.is_file() {
+        return Err(format!(
+            "shared library {} not found: build it with `cargo build --release -p hydromuscle-fmu`",
+            lib.display()
+        ));
+    }
+    Ok(Options { lib, out, metadata, tested_with })
+}
+
+fn cargo_metadata(path: Option<&Path>) -> Result<String, String> {
+    if let Some(p) = path {
+        return std::fs::read_to_string(p).map_err(|e| format!("{}: {e}", p.display()));
+    }
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let out = std::process::Command::new(cargo)
+        .args(["metadata", "--format-version", "1", "--locked", "--offline", "--filter-platform", "x86_64-unknown-linux-gnu"])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .map_err(|e| format!("running cargo metadata: {e}"))?;
+    if !out.status.success() {
+        return Err(format!("cargo metadata failed: {}", String::from_utf8_lossy(&out.stderr)));
+    }
+    String::from_utf8(out.stdout).map_err(|e| format!("cargo metadata: {e}"))
+}
+
+/// The importers the tests run: the pins of the requirements file, and the Rust `fmi`
+/// crate's locked version.
+fn tested_with(requirements: Option<&Path>, metadata: &str) -> Result<Vec<String>, String> {
+    let mut out = Vec::new();
+    if let Some(p) = requirements {
+        let text = std::fs::read_to_string(p).map_err(|e| format!("{}: {e}", p.display()))?;
+        for line in text.lines().map(str::trim) {
+            if line.is_empty() || line.starts_with('#') {
+                continue;
+            }
+            let what = match line.split("==").next().unwrap_or("") {
+                "fmpy" => "FMPy (fmpy validate, simulate_fmu, FMU2Slave/FMU3Slave master loops, fmpy.ssp.simulate_ssp)",
+                "fmu-manipulation-toolbox" => "FMU Manipulation Toolbox (fmutool -check)",
+                "libcosimpy" => "libcosimpy, the Open Simulation Platform's libcosim (FMI 2: CosimExecution, from_ssp_file)",
+                _ => continue,
+            };
+            out.push(format!("{line}: {what}"));
+        }
+    }
+    let m: serde_json::Value = serde_json::from_str(metadata).map_err(|e| format!("cargo metadata: {e}"))?;
+    if let Some(v) = m["packages"].as_array().into_iter().flatten().find(|p| p["name"] == "fmi").and_then(|p| p["version"].as_str()) {
+        out.push(format!("fmi=={v} (Rust crate): the rapier testbed's importer, FMI 2 and 3"));
+    }
+    Ok(out)
+}
+
+/// Both archives of model `M`.
+fn package<M: FmuModel>(o: &Options, license_files: &[(String, Vec<u8>)], tested: &[String]) -> Result<Vec<PathBuf>, String> {
+    let e = M::DEFAULT_EXPERIMENT;
+    let series = simulate::run::<M>(e.stop, e.step, REFERENCE_RECORD_EVERY, &[])
+        .map_err(|e| format!("default experiment failed: {e}"))?;
+    let pictogram = icon::shapes(M::MODEL_NAME);
+    let png = icon::png(&icon::raster(&pictogram, 128), 128, 128);
+    let mut common = vec![
+        ("documentation/index.html".to_string(), documentation_html::<M>().into_bytes()),
+        ("documentation/reference_results.csv".to_string(), series.to_csv().into_bytes()),
+        ("documentation/diagram.png".to_string(), png.clone()),
+    ];
+    common.extend(reference_files::<M>(&series, tested)?);
+    common.extend(license_files.iter().cloned());
+    let mut paths = Vec::new();
+    for v in [FmiVersion::Fmi2, FmiVersion::Fmi3] {
+        let mut files = match v {
+            FmiVersion::Fmi2 => vec![("model.png".to_string(), png.clone())],
+            FmiVersion::Fmi3 => vec![
+                ("terminalsAndIcons/terminalsAndIcons.xml".to_string(), icon::terminals_and_icons_xml().into_bytes()),
+                ("terminalsAndIcons/icon.png".to_string(), png.clone()),
+                ("terminalsAndIcons/icon.svg".to_string(), icon::svg(&pictogram, M::MODEL_NAME).into_bytes()),
+            ],
+        };
+        files.extend(common.iter().cloned());
+        let p = write_archive_with::<M>(v, &o.lib, &o.out, &files)
+            .map_err(|e| format!("writing the {v:?} archive failed: {e}"))?;
+        paths.push(p);
+    }
+    Ok(paths)
+}
+
+fn run() -> Result<(), String> {
+    let o = parse_args()?;
+    let metadata = cargo_metadata(o.metadata.as_deref())?;
+    let crates = licenses::linked_crates(&metadata, "hydromuscle-fmu")?;
+    let tested = tested_with(o.tested_with.as_deref(), &metadata)?;
+    for served in SERVED {
+        let name = served.model_name();
+        let binary = format!("{name}.so");
+        let lic = licenses::license_files(&crates, &binary);
+        let paths = with_served!(served, M => package::<M>(&o, &lic, &tested)).map_err(|e| format!("{name}: {e}"))?;
+        for p in paths {
+            println!("{}", p.display());
+        }
+    }
+    Ok(())
+}
+
+fn main() {
+    if let Err(e) = run() {
+        eprintln!("hydromuscle-fmu-package: {e}");
+        std::process::exit(1);
+    }
+}
