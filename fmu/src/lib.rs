@@ -16,7 +16,7 @@
 //!   `entry.rs` (bodies both versions share), `export.rs` (the `export!` macro),
 //!   `fmi2.rs` / `fmi3.rs` / `fmi3_unsupported.rs` (the entry points),
 //!   `model_description.rs` (XML and token from the table), `package.rs` (archives),
-//!   `simulate.rs` (in-process master loop);
+//!   `simulate.rs` (in-process master loop), `ssp.rs` (the system of the three archives);
 //! - models: `bundle/` (`HydraulicMuscleBundle` around `hydromuscle_models::system`),
 //!   `arm/` (`MuscleArm` around `hydromuscle_models::physics::arm`), `controller/`
 //!   (`RecruitmentController` around `hydromuscle_models::recruitment_controller`).
@@ -44,6 +44,7 @@ pub mod model;
 pub mod model_description;
 pub mod package;
 pub mod simulate;
+pub mod ssp;
 pub mod state;
 pub mod state_machine;
 pub mod types;
