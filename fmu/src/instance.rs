@@ -209,9 +209,17 @@ impl<M: FmuModel> Instance<M> {
         extract: impl Fn(Value) -> Option<T>,
     ) -> FmiResult {
         self.check_state(call, mask::GET)?;
-        self.model
-            .ensure_outputs()
-            .or_else(|e| self.fail(call, e.to_string()))?;
+        // Only outputs need the model brought up to date: a parameter reads back what was
+        // set even while the parameters set so far are not (yet) a consistent model.
+        let table = self.table();
+        let wants_outputs = vrs
+            .iter()
+            .any(|vr| table.get(*vr).is_some_and(|v| v.causality == Causality::Output));
+        if wants_outputs {
+            self.model
+                .ensure_outputs()
+                .or_else(|e| self.fail(call, e.to_string()))?;
+        }
         for (vr, o) in vrs.iter().zip(out.iter_mut()) {
             match extract(self.get_value(call, *vr)?) {
                 Some(x) => *o = x,
