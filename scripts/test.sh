@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The project's test command (README): installs what the tests need, builds the FMUs,
 # then runs every Rust test, the testbed's end-to-end runs through the archives, and
-# the importer tests under tests/.
+# the dynamic validation of every archive, and the importer tests under tests/
+# (fmpy, fmutool, libcosim, the SSP system).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/setup.sh
@@ -11,4 +12,6 @@ cargo test --workspace --locked --release
 HYDROMUSCLE_FMU_DIR="$PWD/build/fmu" cargo test --workspace --locked --release --test fmu_end_to_end -- --ignored
 # The reduced reproduction report through the archive, asserting the thesis's claims.
 HYDROMUSCLE_FMU_DIR="$PWD/build/fmu" cargo test --locked --release -p hydromuscle-report --test reduced_report -- --ignored
+# Dynamic validation of every archive (a report table; fails on any failed check).
+.venv/bin/python tests/fmu/validate_dynamic.py build/fmu/*.fmu
 .venv/bin/python -m pytest tests -q

@@ -1,7 +1,7 @@
 //! FMI 2.0 co-simulation entry points: the 25 common and 9 co-simulation functions of
 //! `fmi2Functions.h`, each written once with [`export!`](crate::export): generic over
 //! the model as `Fmi2::<M>::fmi2Xxx`, and exported as the C symbol `fmi2Xxx` for
-//! `crate::ExportedModel`. Each checks its pointers, runs inside [`with_instance`]
+//! the model of the call (`crate::dispatch`). Each checks its pointers, runs inside [`with_instance`]
 //! (instance handle, `catch_unwind`) and delegates to [`Instance`].
 //!
 //! Safety of every function: the pointers are null or valid as the FMI 2.0 standard

@@ -212,9 +212,11 @@ impl<M: FmuModel> Instance<M> {
         // Only outputs need the model brought up to date: a parameter reads back what was
         // set even while the parameters set so far are not (yet) a consistent model.
         let table = self.table();
-        let wants_outputs = vrs
-            .iter()
-            .any(|vr| table.get(*vr).is_some_and(|v| v.causality == Causality::Output));
+        let wants_outputs = vrs.iter().any(|vr| {
+            table
+                .get(*vr)
+                .is_some_and(|v| v.causality == Causality::Output)
+        });
         if wants_outputs {
             self.model
                 .ensure_outputs()

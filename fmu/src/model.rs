@@ -2,8 +2,8 @@
 //! machine, logging, value checks, FMU state, the exports, modelDescription.xml, the
 //! archives) is written once against it, the way the Reference FMUs keep
 //! `src/fmi3Functions.c` apart from each model's `config.h` and `model.c`; a model is a
-//! folder implementing it (`bundle/`). The crate root's `ExportedModel` names the one
-//! model the shared library exports.
+//! folder implementing it (`bundle/`, `arm/`, `controller/`). `dispatch.rs` names the
+//! models the shared library serves.
 
 use std::fmt::{Debug, Display};
 

@@ -9,8 +9,8 @@ use zip::write::SimpleFileOptions;
 
 use crate::model::FmuModel;
 use crate::model_description::{fmi2_model_description, fmi3_model_description, xml_escape};
-use crate::types::FmiVersion;
 use crate::simulate::Series;
+use crate::types::FmiVersion;
 use crate::variables::{Causality, Value, VarType};
 
 /// The reference results record every output each this many communication steps of the
@@ -127,16 +127,26 @@ pub fn reference_outputs<M: FmuModel>() -> Vec<String> {
 /// `series` is the default experiment recorded every [`REFERENCE_RECORD_EVERY`] steps
 /// (`simulate::run`); `tested_with` lists the importers the archives are tested with, for
 /// `documentation/fmi-ls-ref.html`. Returns (archive path, content).
-pub fn reference_files<M: FmuModel>(series: &Series, tested_with: &[String]) -> Result<Vec<(String, Vec<u8>)>, String> {
+pub fn reference_files<M: FmuModel>(
+    series: &Series,
+    tested_with: &[String],
+) -> Result<Vec<(String, Vec<u8>)>, String> {
     let name = M::MODEL_NAME;
     let e = M::DEFAULT_EXPERIMENT;
     let outputs = reference_outputs::<M>();
     if outputs.len() > 10 {
-        return Err(format!("{name}: {} reference outputs, the rules recommend at most 10", outputs.len()));
+        return Err(format!(
+            "{name}: {} reference outputs, the rules recommend at most 10",
+            outputs.len()
+        ));
     }
     let mut columns = vec![series.column("time").ok_or("the series has no time")?];
     for o in &outputs {
-        columns.push(series.column(o).ok_or_else(|| format!("{name}: no output `{o}` in the series"))?);
+        columns.push(
+            series
+                .column(o)
+                .ok_or_else(|| format!("{name}: no output `{o}` in the series"))?,
+        );
     }
     let mut csv = std::iter::once("time".to_string())
         .chain(outputs.iter().cloned())
@@ -189,12 +199,35 @@ pub fn reference_files<M: FmuModel>(series: &Series, tested_with: &[String]) -> 
     );
     manifest.push_str(&related("text/csv", &format!("{name}_ref.csv"), "result", &format!("Reference results of the default experiment ({} .. {} s, step {} s): time and {} outputs every {interval} s (FMI Cross-Check rules)", e.start, e.stop, e.step, outputs.len())));
     manifest.push_str(&related("text/csv", &format!("{name}_ref.opt"), "experiment/validation", "FMI Cross-Check options that reproduce the reference results: StartTime, StopTime, StepSize, RelTol, OutputIntervalLength"));
-    manifest.push_str(&related("text/csv", &format!("{name}_in.csv"), "testcase", "Inputs of the reference run (held at their start values)"));
-    manifest.push_str(&related("text/csv", "../../documentation/reference_results.csv", "result", "Every output of the default experiment at the same interval"));
-    manifest.push_str(&related("text/html", "../../documentation/index.html", "document", "Modes, conventions and every variable"));
-    manifest.push_str(&related("text/plain", "../../documentation/licenses/license.txt", "document", "Licences of this code and of the statically linked crates"));
+    manifest.push_str(&related(
+        "text/csv",
+        &format!("{name}_in.csv"),
+        "testcase",
+        "Inputs of the reference run (held at their start values)",
+    ));
+    manifest.push_str(&related(
+        "text/csv",
+        "../../documentation/reference_results.csv",
+        "result",
+        "Every output of the default experiment at the same interval",
+    ));
+    manifest.push_str(&related(
+        "text/html",
+        "../../documentation/index.html",
+        "document",
+        "Modes, conventions and every variable",
+    ));
+    manifest.push_str(&related(
+        "text/plain",
+        "../../documentation/licenses/license.txt",
+        "document",
+        "Licences of this code and of the statically linked crates",
+    ));
     manifest.push_str("</fmiReferences>\n");
-    let tested: String = tested_with.iter().map(|t| format!("<li>{}</li>", xml_escape(t))).collect();
+    let tested: String = tested_with
+        .iter()
+        .map(|t| format!("<li>{}</li>", xml_escape(t)))
+        .collect();
     let doc = format!(
         "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>{name}: reference results</title></head><body>\n<h1>{name}: reference results (FMI-LS-REF)</h1>\n<p>The folder <code>{LS_REF_DIR}/</code> holds the reference results of the default experiment in the layout of the FMI Cross-Check rules: <code>{name}_ref.csv</code> (time and {} outputs: {}), <code>{name}_ref.opt</code> (start {} s, stop {} s, communication step {} s, output interval {interval} s), <code>{name}_in.csv</code> (the inputs, at their start values), and <code>fmi-ls-manifest.xml</code>, which names each file's role. <code>documentation/reference_results.csv</code> has every output. The results come from this library's own master loop (FMI 2 calls in process, the communication points t<sub>k</sub> = t<sub>0</sub> + k h); an importer stepping the same grid gets them to the last bit, because the model counts integer nanoseconds.</p>\n<p>Tested with (scripts/test.sh loads the binary in each):</p><ul>{tested}</ul>\n</body></html>\n",
         outputs.len(),
@@ -204,11 +237,20 @@ pub fn reference_files<M: FmuModel>(series: &Series, tested_with: &[String]) -> 
         e.step
     );
     Ok(vec![
-        (format!("{LS_REF_DIR}/fmi-ls-manifest.xml"), manifest.into_bytes()),
+        (
+            format!("{LS_REF_DIR}/fmi-ls-manifest.xml"),
+            manifest.into_bytes(),
+        ),
         (format!("{LS_REF_DIR}/{name}_ref.csv"), csv.into_bytes()),
         (format!("{LS_REF_DIR}/{name}_ref.opt"), opt.into_bytes()),
-        (format!("{LS_REF_DIR}/{name}_in.csv"), input_csv.into_bytes()),
-        ("documentation/fmi-ls-ref.html".to_string(), doc.into_bytes()),
+        (
+            format!("{LS_REF_DIR}/{name}_in.csv"),
+            input_csv.into_bytes(),
+        ),
+        (
+            "documentation/fmi-ls-ref.html".to_string(),
+            doc.into_bytes(),
+        ),
     ])
 }
 

@@ -48,13 +48,48 @@ pub const CONNECTIONS: &[(&str, &str, &str, &str)] = &[
     ("Arm", "arm.angle", "Bundle", "angle"),
     ("Arm", "arm.angular_rate", "Bundle", "angular_rate"),
     ("Bundle", "bundle.tension", "Arm", "bundle.tension"),
-    ("Bundle", "unit[1].pressure", "Controller", "unit[1].pressure"),
-    ("Bundle", "unit[2].pressure", "Controller", "unit[2].pressure"),
-    ("Bundle", "unit[3].pressure", "Controller", "unit[3].pressure"),
-    ("Bundle", "supply.rail_pressure", "Controller", "supply.rail_pressure"),
-    ("Controller", "unit[1].valve_command", "Bundle", "unit[1].valve_command_input"),
-    ("Controller", "unit[2].valve_command", "Bundle", "unit[2].valve_command_input"),
-    ("Controller", "unit[3].valve_command", "Bundle", "unit[3].valve_command_input"),
+    (
+        "Bundle",
+        "unit[1].pressure",
+        "Controller",
+        "unit[1].pressure",
+    ),
+    (
+        "Bundle",
+        "unit[2].pressure",
+        "Controller",
+        "unit[2].pressure",
+    ),
+    (
+        "Bundle",
+        "unit[3].pressure",
+        "Controller",
+        "unit[3].pressure",
+    ),
+    (
+        "Bundle",
+        "supply.rail_pressure",
+        "Controller",
+        "supply.rail_pressure",
+    ),
+    (
+        "Controller",
+        "unit[1].valve_command",
+        "Bundle",
+        "unit[1].valve_command_input",
+    ),
+    (
+        "Controller",
+        "unit[2].valve_command",
+        "Bundle",
+        "unit[2].valve_command_input",
+    ),
+    (
+        "Controller",
+        "unit[3].valve_command",
+        "Bundle",
+        "unit[3].valve_command_input",
+    ),
 ];
 
 /// A parameter set: file name under `resources/`, set name, description, values
@@ -111,7 +146,9 @@ pub fn experiment_sets() -> Vec<ParameterSet> {
         .map(|&m| ParameterSet {
             file: format!("load_{m:.2}kg.ssv"),
             name: format!("load {m:.2} kg"),
-            description: format!("Load of {m:.2} kg on the arm (sec 2.6.1); the controller picks its tuning for it"),
+            description: format!(
+                "Load of {m:.2} kg on the arm (sec 2.6.1); the controller picks its tuning for it"
+            ),
             values: vec![
                 ("Arm.arm.load_mass".into(), Value::Real(m)),
                 ("Controller.arm.load_mass".into(), Value::Real(m)),
@@ -119,8 +156,16 @@ pub fn experiment_sets() -> Vec<ParameterSet> {
         })
         .collect();
     for (mode, tag, what) in [
-        (1, "vr", "variable recruitment: 3 motor units of 2 fibers, orderly state machine (sec 2.5.4)"),
-        (0, "sem", "single equivalent muscle: all six fibers on one valve (sec 2.5.2)"),
+        (
+            1,
+            "vr",
+            "variable recruitment: 3 motor units of 2 fibers, orderly state machine (sec 2.5.4)",
+        ),
+        (
+            0,
+            "sem",
+            "single equivalent muscle: all six fibers on one valve (sec 2.5.2)",
+        ),
     ] {
         sets.push(ParameterSet {
             file: format!("recruitment_{tag}.ssv"),
@@ -152,7 +197,10 @@ fn served(component: &str) -> Result<Served, String> {
 }
 
 /// Causality, type and unit of `variable` of `component`'s model.
-fn variable(component: &str, variable: &str) -> Result<(Causality, VarType, Option<&'static UnitDef>), String> {
+fn variable(
+    component: &str,
+    variable: &str,
+) -> Result<(Causality, VarType, Option<&'static UnitDef>), String> {
     let s = served(component)?;
     with_served!(s, M => {
         let t = M::table();
@@ -175,10 +223,14 @@ fn type_element(ty: VarType) -> String {
     }
 }
 
+/// A connector of a component: name, kind (`input`, `output`), type.
+pub type Connector = (String, &'static str, VarType);
+
 /// Checks every connection (output to input, same type and unit); returns each
-/// component's connectors (name, kind, type) in first-use order.
-pub fn connectors() -> Result<Vec<(&'static str, Vec<(String, &'static str, VarType)>)>, String> {
-    let mut out: Vec<(&str, Vec<(String, &str, VarType)>)> = COMPONENTS.iter().map(|(n, _)| (*n, Vec::new())).collect();
+/// component's connectors in first-use order.
+pub fn connectors() -> Result<Vec<(&'static str, Vec<Connector>)>, String> {
+    let mut out: Vec<(&str, Vec<Connector>)> =
+        COMPONENTS.iter().map(|(n, _)| (*n, Vec::new())).collect();
     for &(sc, so, ec, ei) in CONNECTIONS {
         let (c1, t1, _) = variable(sc, so)?;
         let (c2, t2, _) = variable(ec, ei)?;
@@ -207,7 +259,9 @@ fn check_set(set: &ParameterSet, component: Option<&str>) -> Result<(), String> 
     for (name, value) in &set.values {
         let (c, v) = match component {
             Some(c) => (c, name.as_str()),
-            None => name.split_once('.').ok_or_else(|| format!("{}: `{name}` names no component", set.file))?,
+            None => name
+                .split_once('.')
+                .ok_or_else(|| format!("{}: `{name}` names no component", set.file))?,
         };
         let s = served(c)?;
         with_served!(s, M => {
@@ -247,7 +301,11 @@ pub fn ssv(set: &ParameterSet) -> String {
             Value::Integer(i) => format!("<ssv:Integer value=\"{i}\"/>"),
             Value::Boolean(b) => format!("<ssv:Boolean value=\"{b}\"/>"),
         };
-        let _ = writeln!(s, "    <ssv:Parameter name=\"{}\">{v}</ssv:Parameter>", xml_escape(name));
+        let _ = writeln!(
+            s,
+            "    <ssv:Parameter name=\"{}\">{v}</ssv:Parameter>",
+            xml_escape(name)
+        );
     }
     s.push_str("  </ssv:Parameters>\n</ssv:ParameterSet>\n");
     s
@@ -263,7 +321,11 @@ fn unit_definitions(units: &[&UnitDef]) -> String {
                 let _ = write!(base, " {n}=\"{e}\"");
             }
         }
-        let _ = writeln!(s, "    <ssc:Unit name=\"{}\"><ssc:BaseUnit{base}/></ssc:Unit>", xml_escape(u.name));
+        let _ = writeln!(
+            s,
+            "    <ssc:Unit name=\"{}\"><ssc:BaseUnit{base}/></ssc:Unit>",
+            xml_escape(u.name)
+        );
     }
     s.push_str("  </ssd:Units>\n");
     s
@@ -284,7 +346,9 @@ pub fn system_structure() -> Result<String, String> {
     let _ = writeln!(
         x,
         "<ssd:SystemStructureDescription xmlns:ssc=\"http://ssp-standard.org/SSP1/SystemStructureCommon\" xmlns:ssd=\"http://ssp-standard.org/SSP1/SystemStructureDescription\" xmlns:ssv=\"http://ssp-standard.org/SSP1/SystemStructureParameterValues\" xmlns:osp=\"http://opensimulationplatform.com/SSP/OSPAnnotations\" version=\"1.0\" name=\"HydraulicArm\" description=\"{}\"{}>",
-        xml_escape("The thesis's rig as a system of three FMUs: RecruitmentController (state machine and angle controller) -> HydraulicMuscleBundle (valves, supply, motor units, fibers) -> MuscleArm (arm, load, Scotch yoke), fed back by the arm angle and the unit and supply pressures"),
+        xml_escape(
+            "The thesis's rig as a system of three FMUs: RecruitmentController (state machine and angle controller) -> HydraulicMuscleBundle (valves, supply, motor units, fibers) -> MuscleArm (arm, load, Scotch yoke), fed back by the arm angle and the unit and supply pressures"
+        ),
         ssp_metadata()
     );
     x.push_str("  <ssd:System name=\"HydraulicArm\" description=\"Chapter 2 lift (sec 2.6.1): 1/4 Hz, -25..+5 deg\">\n");
@@ -296,7 +360,10 @@ pub fn system_structure() -> Result<String, String> {
     let sets = component_sets();
     for ((name, served), (_, cs)) in COMPONENTS.iter().zip(&conns) {
         let file = with_served!(*served, M => archive_name::<M>(FmiVersion::Fmi2));
-        let _ = writeln!(x, "      <ssd:Component name=\"{name}\" type=\"application/x-fmu-sharedlibrary\" source=\"resources/{file}\">");
+        let _ = writeln!(
+            x,
+            "      <ssd:Component name=\"{name}\" type=\"application/x-fmu-sharedlibrary\" source=\"resources/{file}\">"
+        );
         x.push_str("        <ssd:Connectors>\n");
         for (n, kind, ty) in cs {
             if let (_, _, Some(u)) = variable(name, n)?
@@ -304,11 +371,20 @@ pub fn system_structure() -> Result<String, String> {
             {
                 units.push(u);
             }
-            let _ = writeln!(x, "          <ssd:Connector name=\"{}\" kind=\"{kind}\">{}</ssd:Connector>", xml_escape(n), type_element(*ty));
+            let _ = writeln!(
+                x,
+                "          <ssd:Connector name=\"{}\" kind=\"{kind}\">{}</ssd:Connector>",
+                xml_escape(n),
+                type_element(*ty)
+            );
         }
         x.push_str("        </ssd:Connectors>\n");
         if let Some((_, set)) = sets.iter().find(|(c, _)| c == name) {
-            let _ = writeln!(x, "        <ssd:ParameterBindings>\n          <ssd:ParameterBinding source=\"resources/{}\"/>\n        </ssd:ParameterBindings>", set.file);
+            let _ = writeln!(
+                x,
+                "        <ssd:ParameterBindings>\n          <ssd:ParameterBinding source=\"resources/{}\"/>\n        </ssd:ParameterBindings>",
+                set.file
+            );
         }
         x.push_str("      </ssd:Component>\n");
     }
@@ -335,11 +411,22 @@ pub fn system_structure() -> Result<String, String> {
 fn documentation() -> String {
     let mut rows = String::new();
     for &(sc, so, ec, ei) in CONNECTIONS {
-        let _ = write!(rows, "<tr><td>{sc}.<code>{}</code></td><td>{ec}.<code>{}</code></td></tr>", xml_escape(so), xml_escape(ei));
+        let _ = write!(
+            rows,
+            "<tr><td>{sc}.<code>{}</code></td><td>{ec}.<code>{}</code></td></tr>",
+            xml_escape(so),
+            xml_escape(ei)
+        );
     }
     let sets: String = experiment_sets()
         .iter()
-        .map(|s| format!("<li><code>resources/{}</code>: {}</li>", s.file, xml_escape(&s.description)))
+        .map(|s| {
+            format!(
+                "<li><code>resources/{}</code>: {}</li>",
+                s.file,
+                xml_escape(&s.description)
+            )
+        })
         .collect();
     format!(
         "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>HydraulicArm</title></head><body>\n<h1>HydraulicArm: controller, bundle and arm as three FMUs</h1>\n<p>SSP 1.0. <code>SystemStructure.ssd</code> wires <code>resources/RecruitmentController-fmi2.fmu</code> (Controller), <code>resources/HydraulicMuscleBundle-fmi2.fmu</code> (Bundle, external plant and external controller) and <code>resources/MuscleArm-fmi2.fmu</code> (Arm). Default experiment: {STOP_TIME} s at a {STEP} s communication step (the controller's period). With a fixed-step master that steps every FMU from the values of the previous communication point (libcosim, fmpy) the valve commands reach the bundle one step after the controller computed them, and the bundle sees the arm one step late: at 1 ms the arm angle stays within a few hundredths of a degree RMS of the single archive with its built-in arm; at 2 ms and more the loop's delay grows (see the repository's README).</p>\n<h2>Connections</h2><table><tr><th>from (output)</th><th>to (input)</th></tr>{rows}</table>\n<h2>Parameter sets</h2><p>Bound by the description: <code>resources/Bundle.ssv</code> and <code>resources/Controller.ssv</code> (components), <code>resources/load_4.54kg.ssv</code> and <code>resources/recruitment_vr.ssv</code> (system). Alternatives to bind instead:</p><ul>{sets}</ul>\n</body></html>\n"
@@ -356,14 +443,16 @@ pub fn write_ssp(fmu_dir: &Path, out: &Path) -> Result<PathBuf, String> {
     let mut z = zip::ZipWriter::new(file);
     let opts = SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
     let mut put = |name: &str, bytes: &[u8]| -> Result<(), String> {
-        z.start_file(name, opts).map_err(|e| format!("{name}: {e}"))?;
+        z.start_file(name, opts)
+            .map_err(|e| format!("{name}: {e}"))?;
         z.write_all(bytes).map_err(|e| format!("{name}: {e}"))
     };
     put("SystemStructure.ssd", ssd.as_bytes())?;
     for (_, s) in COMPONENTS {
         let name = with_served!(s, M => archive_name::<M>(FmiVersion::Fmi2));
         let p = fmu_dir.join(&name);
-        let bytes = std::fs::read(&p).map_err(|e| format!("{}: {e} (run the packager first)", p.display()))?;
+        let bytes = std::fs::read(&p)
+            .map_err(|e| format!("{}: {e} (run the packager first)", p.display()))?;
         put(&format!("resources/{name}"), &bytes)?;
     }
     for (_, set) in component_sets() {

@@ -20,12 +20,17 @@ use hydromuscle_fmu::variables::Value;
 
 #[test]
 fn a_parameter_reads_back_while_the_parameter_set_is_inconsistent() {
-    let mut inst = Instance::<HydraulicMuscleBundle>::new("regression", FmiVersion::Fmi2, Logger::None, false);
+    let mut inst =
+        Instance::<HydraulicMuscleBundle>::new("regression", FmiVersion::Fmi2, Logger::None, false);
     let t = HydraulicMuscleBundle::table();
     let units = t.by_name("bundle.units").unwrap().vr;
     let fpu = t.by_name("bundle.fibers_per_unit").unwrap().vr;
-    inst.set_values("SetInteger", &[units, fpu], [Value::Integer(6), Value::Integer(12)].into_iter())
-        .expect("in range each");
+    inst.set_values(
+        "SetInteger",
+        &[units, fpu],
+        [Value::Integer(6), Value::Integer(12)].into_iter(),
+    )
+    .expect("in range each");
     inst.enter_initialization_mode().unwrap();
     let mut out = [0i32; 2];
     inst.get_integers("GetInteger", &[units, fpu], &mut out)
@@ -35,6 +40,13 @@ fn a_parameter_reads_back_while_the_parameter_set_is_inconsistent() {
     let tension = t.by_name("bundle.tension").unwrap().vr;
     let mut x = [0.0];
     assert!(inst.get_reals("GetReal", &[tension], &mut x).is_err());
-    assert!(inst.last_error().contains("bundle.fibers_per_unit"), "{}", inst.last_error());
-    assert!(inst.exit_initialization_mode("ExitInitializationMode").is_err());
+    assert!(
+        inst.last_error().contains("bundle.fibers_per_unit"),
+        "{}",
+        inst.last_error()
+    );
+    assert!(
+        inst.exit_initialization_mode("ExitInitializationMode")
+            .is_err()
+    );
 }

@@ -15,8 +15,12 @@ use hydromuscle_fmu::model_description::instantiation_token;
 use hydromuscle_fmu::variables::Value;
 
 fn set<M: FmuModel>(m: &mut M, name: &str, v: Value, running: bool) {
-    let var = M::table().by_name(name).unwrap_or_else(|| panic!("{} has no {name}", M::MODEL_NAME));
-    m.set(var.access, v, running).map_err(|e| e.to_string()).unwrap();
+    let var = M::table()
+        .by_name(name)
+        .unwrap_or_else(|| panic!("{} has no {name}", M::MODEL_NAME));
+    m.set(var.access, v, running)
+        .map_err(|e| e.to_string())
+        .unwrap();
 }
 
 fn real<M: FmuModel>(m: &mut M, name: &str) -> f64 {
@@ -63,7 +67,11 @@ fn system(t_end: f64, h: f64, gauss_seidel: bool) -> Vec<f64> {
     c.initialize().map_err(|e| e.to_string()).unwrap();
     b.initialize().map_err(|e| e.to_string()).unwrap();
     a.initialize().map_err(|e| e.to_string()).unwrap();
-    fn to_controller(c: &mut RecruitmentController, b: &mut HydraulicMuscleBundle, a: &mut MuscleArm) {
+    fn to_controller(
+        c: &mut RecruitmentController,
+        b: &mut HydraulicMuscleBundle,
+        a: &mut MuscleArm,
+    ) {
         let angle = real(a, "arm.angle");
         set(c, "angle", Value::Real(angle), true);
         for k in 1..=3 {
@@ -79,7 +87,12 @@ fn system(t_end: f64, h: f64, gauss_seidel: bool) -> Vec<f64> {
         set(b, "angular_rate", Value::Real(rate), true);
         for k in 1..=3 {
             let u = real(c, &format!("unit[{k}].valve_command"));
-            set(b, &format!("unit[{k}].valve_command_input"), Value::Real(u), true);
+            set(
+                b,
+                &format!("unit[{k}].valve_command_input"),
+                Value::Real(u),
+                true,
+            );
         }
     }
     fn to_arm(b: &mut HydraulicMuscleBundle, a: &mut MuscleArm) {
@@ -127,15 +140,24 @@ fn the_three_models_stepped_in_order_repeat_the_single_archive() {
     let got = system(t, h, true);
     let (rms, max) = rms_deg(&got, &want);
     // only the plant step's rounding differs (its length from the sample instants)
-    assert!(max < 0.01, "Gauss-Seidel: RMS {rms:.5} deg, max {max:.5} deg");
-    assert!(want.iter().cloned().fold(f64::MIN, f64::max).to_degrees() > 0.0, "the load is lifted");
+    assert!(
+        max < 0.01,
+        "Gauss-Seidel: RMS {rms:.5} deg, max {max:.5} deg"
+    );
+    assert!(
+        want.iter().cloned().fold(f64::MIN, f64::max).to_degrees() > 0.0,
+        "the load is lifted"
+    );
 }
 
 #[test]
 fn stepped_from_the_previous_values_at_1_ms_the_system_stays_within_half_a_degree() {
     let (t, h) = (8.0, 1e-3);
     let (rms, max) = rms_deg(&system(t, h, false), &single(t, h));
-    assert!(rms < 0.5, "Jacobi at 1 ms: RMS {rms:.4} deg, max {max:.4} deg");
+    assert!(
+        rms < 0.5,
+        "Jacobi at 1 ms: RMS {rms:.4} deg, max {max:.4} deg"
+    );
 }
 
 #[test]
@@ -151,10 +173,17 @@ fn each_token_picks_its_model() {
     }
     assert_eq!(
         SERVED.map(|s| s.model_name()),
-        ["HydraulicMuscleBundle", "MuscleArm", "RecruitmentController"]
+        [
+            "HydraulicMuscleBundle",
+            "MuscleArm",
+            "RecruitmentController"
+        ]
     );
     assert!(tokens[0] != tokens[1] && tokens[1] != tokens[2]);
-    assert_eq!(Served::from_token(Some("{00000000-0000-0000-0000-000000000000}")), None);
+    assert_eq!(
+        Served::from_token(Some("{00000000-0000-0000-0000-000000000000}")),
+        None
+    );
     assert_eq!(Served::from_token(None), None);
 }
 
@@ -163,10 +192,18 @@ fn external_commands_are_held_and_the_bundles_own_law_does_not_run() {
     let mut b = HydraulicMuscleBundle::default();
     set(&mut b, "controller.mode", Value::Integer(3), false);
     b.initialize().map_err(|e| e.to_string()).unwrap();
-    set(&mut b, "unit[1].valve_command_input", Value::Real(6.0), true);
+    set(
+        &mut b,
+        "unit[1].valve_command_input",
+        Value::Real(6.0),
+        true,
+    );
     b.advance(0.05).map_err(|e| e.to_string()).unwrap();
     assert_eq!(real(&mut b, "unit[1].valve_command"), 6.0);
     assert_eq!(real(&mut b, "unit[2].valve_command"), -5.0);
-    assert!(real(&mut b, "unit[1].pressure") > 1e4, "the user's 6 V fills unit 1");
+    assert!(
+        real(&mut b, "unit[1].pressure") > 1e4,
+        "the user's 6 V fills unit 1"
+    );
     assert_eq!(real(&mut b, "control.command"), 0.0);
 }

@@ -241,7 +241,9 @@ impl RecruitmentController {
             ThresholdPressure::Fixed(p) => p,
         };
         if ps_thresholds > 0.0
-            && let Some(ev) = self.recruitment.update(t, m.unit_pressures, ps_thresholds)?
+            && let Some(ev) = self
+                .recruitment
+                .update(t, m.unit_pressures, ps_thresholds)?
         {
             self.shift_count += 1;
             self.shift_events.push(ev);

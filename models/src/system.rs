@@ -157,7 +157,9 @@ impl SystemParams {
             reference: self.reference.clone(),
             control_period: self.control_period,
             threshold_pressure: match self.bundle.supply.model {
-                SupplyModel::LoadSensing { .. } => ThresholdPressure::Fixed(self.bundle.supply.pressure),
+                SupplyModel::LoadSensing { .. } => {
+                    ThresholdPressure::Fixed(self.bundle.supply.pressure)
+                }
                 _ => ThresholdPressure::Measured,
             },
             fibers_per_unit: (self.bundle.units * self.bundle.fibers_per_unit) / n_units,
@@ -277,8 +279,11 @@ impl System {
         let (angle, rate) = (arm.angle(), arm.rate());
         let x = params.arm.stroke(angle);
         let external_reference = ReferenceSample { angle, rate: 0.0 };
-        let control =
-            RecruitmentController::new(params.recruitment_controller(), n_units, external_reference)?;
+        let control = RecruitmentController::new(
+            params.recruitment_controller(),
+            n_units,
+            external_reference,
+        )?;
         let (commands, external_level) = match params.commands {
             CommandSource::Internal => (control.commands().to_vec(), None),
             CommandSource::External { external_level } => (
@@ -402,7 +407,9 @@ impl System {
                 c,
                 -lim,
                 lim,
-                &format!("must lie in the valve's input range [-{lim}, {lim}] V (-5 V vents, Table 2.1)"),
+                &format!(
+                    "must lie in the valve's input range [-{lim}, {lim}] V (-5 V vents, Table 2.1)"
+                ),
             )?;
         }
         self.commands.copy_from_slice(commands);

@@ -13,16 +13,19 @@
 //! | file | content |
 //! |---|---|
 //! | `mod.rs` | name, description, default experiment |
+//! | `params.rs` | [`ArmFmuParams`] and the models' `ArmParams` built from them |
 //! | `variables.rs` | the access keys and the rows of the table |
-//! | `stepping.rs` | [`MuscleArm`]: parameters, held inputs, the `FmuModel` implementation |
+//! | `stepping.rs` | [`MuscleArm`]: held inputs, the arm, the `FmuModel` implementation |
 //! | `documentation.html` | the model's part of documentation/index.html |
 
+pub mod params;
 pub mod stepping;
 pub mod variables;
 
 use crate::model::DefaultExperiment;
 
-pub use stepping::{ArmFmuParams, MuscleArm};
+pub use params::ArmFmuParams;
+pub use stepping::MuscleArm;
 pub use variables::{ArmAccess, ArmInput, ArmOutput};
 
 /// Model name and FMI model identifier.

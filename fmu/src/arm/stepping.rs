@@ -1,90 +1,20 @@
 //! The arm model behind one `MuscleArm` instance ([`MuscleArm`]): its parameters
-//! ([`ArmFmuParams`]), the held tension inputs, the `hydromuscle_models` arm (built at
+//! (`ArmFmuParams`), the held tension inputs, the `hydromuscle_models` arm (built at
 //! initialisation) and its implementation of the glue's [`FmuModel`].
 
 use std::sync::OnceLock;
 
 use hydromuscle_models::error::{ModelError, Result};
-use hydromuscle_models::physics::arm::{Arm, ArmParams};
-use hydromuscle_models::physics::bundle::BundleParams;
+use hydromuscle_models::physics::arm::Arm;
 use serde::{Deserialize, Serialize};
 
+use crate::arm::params::ArmFmuParams;
 use crate::arm::variables::{ArmAccess, ArmInput, ArmOutput, rows};
 use crate::arm::{DEFAULT_EXPERIMENT, DEFAULT_TENSION_FACTOR, MODEL_DESCRIPTION, MODEL_NAME};
 use crate::bundle::config::MAX_FIBERS;
 use crate::bundle::units::UNITS;
 use crate::model::{DefaultExperiment, FmuModel};
 use crate::variables::{Value, VariableTable};
-
-/// The arm's parameters (SI); the defaults are the rig (preset `arm_rig`, 4.54 kg) and
-/// the silicone bundle's fiber length and count.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct ArmFmuParams {
-    /// Load mass, kg.
-    pub load_mass: f64,
-    /// Load distance from the joint, m.
-    pub load_distance: f64,
-    /// Lever arm `R`, m.
-    pub lever_arm: f64,
-    /// Full-length angle `theta_0` (also the lower stop), rad.
-    pub theta0: f64,
-    /// Arm inertia, kg m^2.
-    pub arm_inertia: f64,
-    /// Initial arm angle, rad.
-    pub initial_angle: f64,
-    /// Viscous joint damping, N m s/rad.
-    pub viscous_damping: f64,
-    /// Coulomb joint friction, N m.
-    pub coulomb_friction: f64,
-    /// Upper stop, rad.
-    pub upper_stop: f64,
-    /// Full fiber length `l0`, m.
-    pub l0: f64,
-    /// Fibers whose chords are output.
-    pub fibers: i32,
-    /// The arm is pulled by the sum of the per-fiber tensions.
-    pub per_fiber: bool,
-}
-
-impl Default for ArmFmuParams {
-    fn default() -> Self {
-        let a = ArmParams::rig(4.54).expect("compiled-in arm preset is valid (tested)");
-        let b = BundleParams::silicone_bundle();
-        Self {
-            load_mass: a.load_mass,
-            load_distance: a.load_distance,
-            lever_arm: a.lever_arm,
-            theta0: a.theta0,
-            arm_inertia: a.arm_inertia,
-            initial_angle: a.initial_angle,
-            viscous_damping: a.viscous_damping,
-            coulomb_friction: a.coulomb_friction,
-            upper_stop: a.upper_stop,
-            l0: b.geometry.l0,
-            fibers: (b.units * b.fibers_per_unit) as i32,
-            per_fiber: false,
-        }
-    }
-}
-
-impl ArmFmuParams {
-    /// The models' arm: the rig preset with these values (the lower stop at
-    /// `theta_0`, as in the bundle archive's built-in arm); errors name the parameter.
-    pub fn arm_params(&self) -> Result<ArmParams> {
-        let mut a = ArmParams::rig(self.load_mass)?;
-        a.load_distance = self.load_distance;
-        a.lever_arm = self.lever_arm;
-        a.theta0 = self.theta0;
-        a.arm_inertia = self.arm_inertia;
-        a.initial_angle = self.initial_angle;
-        a.lower_stop = self.theta0;
-        a.viscous_damping = self.viscous_damping;
-        a.coulomb_friction = self.coulomb_friction;
-        a.upper_stop = self.upper_stop;
-        a.validate()?;
-        Ok(a)
-    }
-}
 
 /// Which stop the arm rests on (for the `logEvents` messages).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -167,7 +97,18 @@ impl FmuModel for MuscleArm {
     const DEFAULT_EXPERIMENT: DefaultExperiment = DEFAULT_EXPERIMENT;
     const EVENTS: &'static str = "the arm reaching or leaving a hard stop";
     const DOCUMENTATION_HTML: &'static str = include_str!("documentation.html");
-    const REFERENCE_OUTPUTS: &'static [&'static str] = &["arm.angle", "arm.angular_rate", "yoke.stroke", "fiber[1].chord", "arm.tension", "arm.tendon_torque", "power.mechanical", "energy.positive_work", "energy.dissipated", "energy.mechanical"];
+    const REFERENCE_OUTPUTS: &'static [&'static str] = &[
+        "arm.angle",
+        "arm.angular_rate",
+        "yoke.stroke",
+        "fiber[1].chord",
+        "arm.tension",
+        "arm.tendon_torque",
+        "power.mechanical",
+        "energy.positive_work",
+        "energy.dissipated",
+        "energy.mechanical",
+    ];
 
     fn table() -> &'static VariableTable<ArmAccess> {
         static TABLE: OnceLock<VariableTable<ArmAccess>> = OnceLock::new();

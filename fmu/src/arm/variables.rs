@@ -3,7 +3,7 @@
 //! `arm.*`, plus friction, the upper stop and the fiber count), the inputs (bundle
 //! tension, per-fiber tensions) and the outputs.
 
-use crate::arm::stepping::ArmFmuParams;
+use crate::arm::params::ArmFmuParams;
 use crate::bundle::config::MAX_FIBERS;
 use crate::variables::{Variable, independent, input, output, param};
 
@@ -146,9 +146,14 @@ pub fn rows() -> Vec<Variable<ArmAccess>> {
     for i in 0..MAX_FIBERS {
         let k = i + 1;
         v.push(
-            input(format!("fiber[{k}].tension"), ArmAccess::In(ArmInput::FiberTension(i)))
-                .unit("N")
-                .description(format!("Tension of fiber {k} (used with tension.per_fiber)")),
+            input(
+                format!("fiber[{k}].tension"),
+                ArmAccess::In(ArmInput::FiberTension(i)),
+            )
+            .unit("N")
+            .description(format!(
+                "Tension of fiber {k} (used with tension.per_fiber)"
+            )),
         );
     }
     fn out(name: impl Into<String>, o: ArmOutput) -> Variable<ArmAccess> {
@@ -173,7 +178,9 @@ pub fn rows() -> Vec<Variable<ArmAccess>> {
         v.push(
             out(format!("fiber[{k}].chord"), ArmOutput::Chord(i))
                 .unit("m")
-                .description(format!("Chord of fiber {k}: l0 - x (0 beyond bundle.fibers)")),
+                .description(format!(
+                    "Chord of fiber {k}: l0 - x (0 beyond bundle.fibers)"
+                )),
         );
         v.push(
             out(format!("fiber[{k}].chord_rate"), ArmOutput::ChordRate(i))

@@ -119,7 +119,18 @@ impl FmuModel for HydraulicMuscleBundle {
     const DEFAULT_EXPERIMENT: DefaultExperiment = DEFAULT_EXPERIMENT;
     const EVENTS: &'static str = "recruitment-level shifts";
     const DOCUMENTATION_HTML: &'static str = include_str!("documentation.html");
-    const REFERENCE_OUTPUTS: &'static [&'static str] = &["arm.angle", "reference.angle", "recruitment.level", "bundle.tension", "unit[1].pressure", "unit[2].pressure", "unit[3].pressure", "supply.rail_pressure", "power.fluid", "energy.positive_work"];
+    const REFERENCE_OUTPUTS: &'static [&'static str] = &[
+        "arm.angle",
+        "reference.angle",
+        "recruitment.level",
+        "bundle.tension",
+        "unit[1].pressure",
+        "unit[2].pressure",
+        "unit[3].pressure",
+        "supply.rail_pressure",
+        "power.fluid",
+        "energy.positive_work",
+    ];
 
     /// The variable table (built once; immutable); parameters and inputs start at a fresh
     /// model's values.

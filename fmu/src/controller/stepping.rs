@@ -107,7 +107,16 @@ impl FmuModel for RecruitmentController {
     const DEFAULT_EXPERIMENT: DefaultExperiment = DEFAULT_EXPERIMENT;
     const EVENTS: &'static str = "recruitment-level shifts";
     const DOCUMENTATION_HTML: &'static str = include_str!("documentation.html");
-    const REFERENCE_OUTPUTS: &'static [&'static str] = &["reference.angle", "reference.rate", "recruitment.level", "unit[1].valve_command", "unit[2].valve_command", "unit[3].valve_command", "control.command", "control.error"];
+    const REFERENCE_OUTPUTS: &'static [&'static str] = &[
+        "reference.angle",
+        "reference.rate",
+        "recruitment.level",
+        "unit[1].valve_command",
+        "unit[2].valve_command",
+        "unit[3].valve_command",
+        "control.command",
+        "control.error",
+    ];
 
     fn table() -> &'static VariableTable<ControllerAccess> {
         static TABLE: OnceLock<VariableTable<ControllerAccess>> = OnceLock::new();
@@ -273,7 +282,10 @@ impl FmuModel for RecruitmentController {
             p.fibers_per_unit,
             s(p.recruitment_mode, &["SEM", "variable", "fixed"]),
             s(p.controller_mode, &["PI", "PI+FF", "PI-P+FF"]),
-            s(p.reference_mode, &["external", "sine", "smooth step", "constant"]),
+            s(
+                p.reference_mode,
+                &["external", "sine", "smooth step", "constant"]
+            ),
             p.control_period
         )
     }

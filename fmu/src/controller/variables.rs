@@ -3,9 +3,9 @@
 //! with `controller.mode` limited to the three laws), the inputs (measured angle,
 //! external reference, unit pressures, supply pressure) and the outputs.
 
+use crate::bundle::Access;
 use crate::bundle::config::MAX_UNITS;
 use crate::bundle::variables as bundle_rows;
-use crate::bundle::Access;
 use crate::controller::shares;
 use crate::variables::{Causality, Variable, independent, input, output};
 
@@ -86,19 +86,30 @@ pub fn rows() -> Vec<Variable<ControllerAccess>> {
         input("angle", ControllerAccess::In(ControllerInput::Angle))
             .unit("rad")
             .description("Measured arm angle (the MuscleArm output arm.angle)"),
-        input("reference_angle", ControllerAccess::In(ControllerInput::ReferenceAngle))
-            .unit("rad")
-            .description("Desired angle (reference.mode = 0)"),
-        input("reference_rate", ControllerAccess::In(ControllerInput::ReferenceRate))
-            .unit("rad/s")
-            .description("Desired angular rate (reference.mode = 0)"),
+        input(
+            "reference_angle",
+            ControllerAccess::In(ControllerInput::ReferenceAngle),
+        )
+        .unit("rad")
+        .description("Desired angle (reference.mode = 0)"),
+        input(
+            "reference_rate",
+            ControllerAccess::In(ControllerInput::ReferenceRate),
+        )
+        .unit("rad/s")
+        .description("Desired angular rate (reference.mode = 0)"),
     ]);
     for u in 0..MAX_UNITS {
         let k = u + 1;
         v.push(
-            input(format!("unit[{k}].pressure"), ControllerAccess::In(ControllerInput::Pressure(u)))
-                .unit("Pa")
-                .description(format!("Measured gauge pressure of motor unit {k} (the bundle output of the same name)")),
+            input(
+                format!("unit[{k}].pressure"),
+                ControllerAccess::In(ControllerInput::Pressure(u)),
+            )
+            .unit("Pa")
+            .description(format!(
+                "Measured gauge pressure of motor unit {k} (the bundle output of the same name)"
+            )),
         );
     }
     v.push(
@@ -139,9 +150,12 @@ pub fn rows() -> Vec<Variable<ControllerAccess>> {
         out("control.feedforward", ControllerOutput::Feedforward)
             .unit("V")
             .description("Feedforward part u_ff = Q_m / K_q0 (Eq 3.7)"),
-        out("control.pressure_reference", ControllerOutput::PressureReference)
-            .unit("Pa")
-            .description("Pressure reference of the cascade (mode 2)"),
+        out(
+            "control.pressure_reference",
+            ControllerOutput::PressureReference,
+        )
+        .unit("Pa")
+        .description("Pressure reference of the cascade (mode 2)"),
         out("control.error", ControllerOutput::Error)
             .unit("rad")
             .description("Angle tracking error at the latest sample"),

@@ -17,9 +17,21 @@ pub type Rgba = [u8; 4];
 #[derive(Clone, Copy, Debug)]
 pub enum Shape {
     /// A rectangle with rounded corners (radius `r`).
-    Rect { x: f32, y: f32, w: f32, h: f32, r: f32, fill: Rgba },
+    Rect {
+        x: f32,
+        y: f32,
+        w: f32,
+        h: f32,
+        r: f32,
+        fill: Rgba,
+    },
     /// A line of width `w` with round caps.
-    Line { a: (f32, f32), b: (f32, f32), w: f32, color: Rgba },
+    Line {
+        a: (f32, f32),
+        b: (f32, f32),
+        w: f32,
+        color: Rgba,
+    },
     /// A filled disc.
     Disc { c: (f32, f32), r: f32, fill: Rgba },
 }
@@ -31,7 +43,12 @@ const LOAD: Rgba = [120, 120, 128, 255];
 
 fn polyline(points: &[(f32, f32)], w: f32, color: Rgba, out: &mut Vec<Shape>) {
     for p in points.windows(2) {
-        out.push(Shape::Line { a: p[0], b: p[1], w, color });
+        out.push(Shape::Line {
+            a: p[0],
+            b: p[1],
+            w,
+            color,
+        });
     }
 }
 
@@ -40,8 +57,22 @@ pub fn shapes(name: &str) -> Vec<Shape> {
     let mut s = Vec::new();
     match name {
         "HydraulicMuscleBundle" => {
-            s.push(Shape::Rect { x: 18.0, y: 8.0, w: 64.0, h: 10.0, r: 2.0, fill: STEEL });
-            s.push(Shape::Rect { x: 26.0, y: 80.0, w: 48.0, h: 10.0, r: 2.0, fill: STEEL });
+            s.push(Shape::Rect {
+                x: 18.0,
+                y: 8.0,
+                w: 64.0,
+                h: 10.0,
+                r: 2.0,
+                fill: STEEL,
+            });
+            s.push(Shape::Rect {
+                x: 26.0,
+                y: 80.0,
+                w: 48.0,
+                h: 10.0,
+                r: 2.0,
+                fill: STEEL,
+            });
             for i in 0..6 {
                 let top = 24.0 + i as f32 * 10.4;
                 let bottom = 31.0 + i as f32 * 7.6;
@@ -50,32 +81,121 @@ pub fn shapes(name: &str) -> Vec<Shape> {
                     // slack: longer than its chord, bowed outward
                     let bow = if i % 2 == 0 { 9.0 } else { 12.0 };
                     let mid = (top + bottom) / 2.0 + bow;
-                    polyline(&[(top, 18.0), (mid - 2.0, 38.0), (mid, 50.0), (mid - 2.0, 62.0), (bottom, 80.0)], 3.0, color, &mut s);
+                    polyline(
+                        &[
+                            (top, 18.0),
+                            (mid - 2.0, 38.0),
+                            (mid, 50.0),
+                            (mid - 2.0, 62.0),
+                            (bottom, 80.0),
+                        ],
+                        3.0,
+                        color,
+                        &mut s,
+                    );
                 } else {
-                    polyline(&[(top, 18.0), ((top + bottom) / 2.0 - 1.5, 49.0), (bottom, 80.0)], 5.0, color, &mut s);
+                    polyline(
+                        &[
+                            (top, 18.0),
+                            ((top + bottom) / 2.0 - 1.5, 49.0),
+                            (bottom, 80.0),
+                        ],
+                        5.0,
+                        color,
+                        &mut s,
+                    );
                 }
             }
         }
         "MuscleArm" => {
             // bundle (vertical) pulling the tendon at R, the arm and its load
-            s.push(Shape::Rect { x: 30.0, y: 6.0, w: 14.0, h: 34.0, r: 4.0, fill: UNIT[0] });
-            s.push(Shape::Line { a: (37.0, 40.0), b: (37.0, 60.0), w: 2.5, color: DARK });
-            s.push(Shape::Line { a: (22.0, 66.0), b: (90.0, 50.0), w: 7.0, color: STEEL });
-            s.push(Shape::Disc { c: (22.0, 66.0), r: 7.0, fill: DARK });
-            s.push(Shape::Rect { x: 10.0, y: 72.0, w: 24.0, h: 8.0, r: 1.0, fill: DARK });
-            s.push(Shape::Line { a: (84.0, 52.0), b: (84.0, 66.0), w: 2.0, color: DARK });
-            s.push(Shape::Rect { x: 74.0, y: 66.0, w: 20.0, h: 20.0, r: 2.0, fill: LOAD });
+            s.push(Shape::Rect {
+                x: 30.0,
+                y: 6.0,
+                w: 14.0,
+                h: 34.0,
+                r: 4.0,
+                fill: UNIT[0],
+            });
+            s.push(Shape::Line {
+                a: (37.0, 40.0),
+                b: (37.0, 60.0),
+                w: 2.5,
+                color: DARK,
+            });
+            s.push(Shape::Line {
+                a: (22.0, 66.0),
+                b: (90.0, 50.0),
+                w: 7.0,
+                color: STEEL,
+            });
+            s.push(Shape::Disc {
+                c: (22.0, 66.0),
+                r: 7.0,
+                fill: DARK,
+            });
+            s.push(Shape::Rect {
+                x: 10.0,
+                y: 72.0,
+                w: 24.0,
+                h: 8.0,
+                r: 1.0,
+                fill: DARK,
+            });
+            s.push(Shape::Line {
+                a: (84.0, 52.0),
+                b: (84.0, 66.0),
+                w: 2.0,
+                color: DARK,
+            });
+            s.push(Shape::Rect {
+                x: 74.0,
+                y: 66.0,
+                w: 20.0,
+                h: 20.0,
+                r: 2.0,
+                fill: LOAD,
+            });
         }
         _ => {
             // recruitment levels RL1..RL3 as a staircase, and the valve-command arrow
-            s.push(Shape::Rect { x: 6.0, y: 14.0, w: 62.0, h: 72.0, r: 8.0, fill: [235, 238, 242, 255] });
+            s.push(Shape::Rect {
+                x: 6.0,
+                y: 14.0,
+                w: 62.0,
+                h: 72.0,
+                r: 8.0,
+                fill: [235, 238, 242, 255],
+            });
             for (k, color) in UNIT.iter().enumerate() {
                 let h = 18.0 + 16.0 * k as f32;
-                s.push(Shape::Rect { x: 14.0 + 17.0 * k as f32, y: 78.0 - h, w: 13.0, h, r: 1.5, fill: *color });
+                s.push(Shape::Rect {
+                    x: 14.0 + 17.0 * k as f32,
+                    y: 78.0 - h,
+                    w: 13.0,
+                    h,
+                    r: 1.5,
+                    fill: *color,
+                });
             }
-            s.push(Shape::Line { a: (68.0, 50.0), b: (92.0, 50.0), w: 5.0, color: DARK });
-            s.push(Shape::Line { a: (92.0, 50.0), b: (82.0, 41.0), w: 5.0, color: DARK });
-            s.push(Shape::Line { a: (92.0, 50.0), b: (82.0, 59.0), w: 5.0, color: DARK });
+            s.push(Shape::Line {
+                a: (68.0, 50.0),
+                b: (92.0, 50.0),
+                w: 5.0,
+                color: DARK,
+            });
+            s.push(Shape::Line {
+                a: (92.0, 50.0),
+                b: (82.0, 41.0),
+                w: 5.0,
+                color: DARK,
+            });
+            s.push(Shape::Line {
+                a: (92.0, 50.0),
+                b: (82.0, 59.0),
+                w: 5.0,
+                color: DARK,
+            });
         }
     }
     s
@@ -106,15 +226,30 @@ pub fn svg(shapes: &[Shape], title: &str) -> String {
 
 fn covers(sh: &Shape, x: f32, y: f32) -> bool {
     match *sh {
-        Shape::Rect { x: rx, y: ry, w, h, r, .. } => {
+        Shape::Rect {
+            x: rx,
+            y: ry,
+            w,
+            h,
+            r,
+            ..
+        } => {
             let cx = x.clamp(rx + r, rx + w - r);
             let cy = y.clamp(ry + r, ry + h - r);
-            x >= rx && x <= rx + w && y >= ry && y <= ry + h && (x - cx).powi(2) + (y - cy).powi(2) <= r * r
+            x >= rx
+                && x <= rx + w
+                && y >= ry
+                && y <= ry + h
+                && (x - cx).powi(2) + (y - cy).powi(2) <= r * r
         }
         Shape::Line { a, b, w, .. } => {
             let (dx, dy) = (b.0 - a.0, b.1 - a.1);
             let l2 = dx * dx + dy * dy;
-            let t = if l2 > 0.0 { (((x - a.0) * dx + (y - a.1) * dy) / l2).clamp(0.0, 1.0) } else { 0.0 };
+            let t = if l2 > 0.0 {
+                (((x - a.0) * dx + (y - a.1) * dy) / l2).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
             let (px, py) = (a.0 + t * dx, a.1 + t * dy);
             (x - px).powi(2) + (y - py).powi(2) <= (w / 2.0).powi(2)
         }
@@ -154,7 +289,11 @@ pub fn raster(shapes: &[Shape], size: usize) -> Vec<u8> {
             let alpha = acc[3] / n;
             let o = (py * size + px) * 4;
             for k in 0..3 {
-                img[o + k] = if acc[3] > 0.0 { (acc[k] * 255.0 / acc[3]).round() as u8 } else { 0 };
+                img[o + k] = if acc[3] > 0.0 {
+                    (acc[k] * 255.0 / acc[3]).round() as u8
+                } else {
+                    0
+                };
             }
             img[o + 3] = alpha.round() as u8;
         }
@@ -167,7 +306,11 @@ fn crc32(bytes: &[u8]) -> u32 {
     for &b in bytes {
         c ^= b as u32;
         for _ in 0..8 {
-            c = if c & 1 != 0 { 0xedb8_8320 ^ (c >> 1) } else { c >> 1 };
+            c = if c & 1 != 0 {
+                0xedb8_8320 ^ (c >> 1)
+            } else {
+                c >> 1
+            };
         }
     }
     !c
@@ -236,10 +379,17 @@ mod tests {
 
     #[test]
     fn every_model_has_a_pictogram_that_covers_part_of_the_canvas() {
-        for name in ["HydraulicMuscleBundle", "MuscleArm", "RecruitmentController"] {
+        for name in [
+            "HydraulicMuscleBundle",
+            "MuscleArm",
+            "RecruitmentController",
+        ] {
             let img = raster(&shapes(name), 32);
             let opaque = img.chunks(4).filter(|p| p[3] > 0).count();
-            assert!(opaque > 100 && opaque < 32 * 32, "{name}: {opaque} opaque pixels");
+            assert!(
+                opaque > 100 && opaque < 32 * 32,
+                "{name}: {opaque} opaque pixels"
+            );
         }
     }
 }

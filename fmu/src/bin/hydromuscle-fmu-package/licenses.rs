@@ -35,7 +35,10 @@ fn is_license_file(name: &str) -> bool {
         .any(|p| n.starts_with(p))
 }
 
-fn read_license_files(dir: &Path, license_file: Option<&str>) -> Result<Vec<(String, Vec<u8>)>, String> {
+fn read_license_files(
+    dir: &Path,
+    license_file: Option<&str>,
+) -> Result<Vec<(String, Vec<u8>)>, String> {
     let mut names = BTreeSet::new();
     let entries = std::fs::read_dir(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     for e in entries.flatten() {
@@ -52,7 +55,16 @@ fn read_license_files(dir: &Path, license_file: Option<&str>) -> Result<Vec<(Str
         .map(|n| {
             let p = dir.join(&n);
             std::fs::read(&p)
-                .map(|t| (Path::new(&n).file_name().unwrap_or_default().to_string_lossy().into_owned(), t))
+                .map(|t| {
+                    (
+                        Path::new(&n)
+                            .file_name()
+                            .unwrap_or_default()
+                            .to_string_lossy()
+                            .into_owned(),
+                        t,
+                    )
+                })
                 .map_err(|e| format!("{}: {e}", p.display()))
         })
         .collect()
@@ -61,7 +73,11 @@ fn read_license_files(dir: &Path, license_file: Option<&str>) -> Result<Vec<(Str
 /// The crates `root` links, from `cargo metadata --format-version 1` output.
 pub fn linked_crates(metadata: &str, root: &str) -> Result<Vec<Crate>, String> {
     let m: Value = serde_json::from_str(metadata).map_err(|e| format!("cargo metadata: {e}"))?;
-    let workspace_root = PathBuf::from(m["workspace_root"].as_str().ok_or("cargo metadata: no workspace_root")?);
+    let workspace_root = PathBuf::from(
+        m["workspace_root"]
+            .as_str()
+            .ok_or("cargo metadata: no workspace_root")?,
+    );
     let packages: BTreeMap<&str, &Value> = m["packages"]
         .as_array()
         .ok_or("cargo metadata: no packages")?
@@ -81,7 +97,11 @@ pub fn linked_crates(metadata: &str, root: &str) -> Result<Vec<Crate>, String> {
         .ok_or_else(|| format!("cargo metadata: no package {root}"))?;
     let is_proc_macro = |p: &Value| {
         p["targets"].as_array().is_some_and(|ts| {
-            ts.iter().any(|t| t["kind"].as_array().is_some_and(|k| k.iter().any(|k| k == "proc-macro")))
+            ts.iter().any(|t| {
+                t["kind"]
+                    .as_array()
+                    .is_some_and(|k| k.iter().any(|k| k == "proc-macro"))
+            })
         })
     };
     let mut seen = BTreeSet::new();
@@ -90,12 +110,16 @@ pub fn linked_crates(metadata: &str, root: &str) -> Result<Vec<Crate>, String> {
         if !seen.insert(id) {
             continue;
         }
-        let node = nodes.get(id).ok_or_else(|| format!("cargo metadata: {id} not in the resolve graph"))?;
+        let node = nodes
+            .get(id)
+            .ok_or_else(|| format!("cargo metadata: {id} not in the resolve graph"))?;
         for d in node["deps"].as_array().into_iter().flatten() {
             let normal = d["dep_kinds"]
                 .as_array()
                 .is_some_and(|ks| ks.iter().any(|k| k["kind"].is_null()));
-            let Some(pkg) = d["pkg"].as_str() else { continue };
+            let Some(pkg) = d["pkg"].as_str() else {
+                continue;
+            };
             if normal && packages.get(pkg).is_some_and(|p| !is_proc_macro(p)) {
                 stack.push(pkg);
             }
@@ -106,7 +130,11 @@ pub fn linked_crates(metadata: &str, root: &str) -> Result<Vec<Crate>, String> {
         let p = packages[id];
         let name = p["name"].as_str().unwrap_or("?").to_string();
         let version = p["version"].as_str().unwrap_or("?").to_string();
-        let manifest = PathBuf::from(p["manifest_path"].as_str().ok_or("cargo metadata: no manifest_path")?);
+        let manifest = PathBuf::from(
+            p["manifest_path"]
+                .as_str()
+                .ok_or("cargo metadata: no manifest_path")?,
+        );
         let dir = manifest.parent().unwrap_or(Path::new(".")).to_path_buf();
         let in_workspace = p["source"].is_null() && dir.starts_with(&workspace_root);
         let files = if in_workspace {
@@ -126,7 +154,10 @@ pub fn linked_crates(metadata: &str, root: &str) -> Result<Vec<Crate>, String> {
         crates.push(Crate {
             name,
             version,
-            license: p["license"].as_str().unwrap_or("(none declared)").to_string(),
+            license: p["license"]
+                .as_str()
+                .unwrap_or("(none declared)")
+                .to_string(),
             files,
         });
     }
@@ -148,7 +179,11 @@ pub fn license_files(crates: &[Crate], binary: &str) -> Vec<(String, Vec<u8>)> {
          are copied, as shipped in its package, into <crate>-<version>/.\n\n",
         env!("CARGO_PKG_LICENSE")
     );
-    let w = crates.iter().map(|c| c.name.len() + c.version.len() + 1).max().unwrap_or(10);
+    let w = crates
+        .iter()
+        .map(|c| c.name.len() + c.version.len() + 1)
+        .max()
+        .unwrap_or(10);
     let mut out = Vec::new();
     for c in crates {
         let dir = format!("{}-{}", c.name, c.version);
@@ -157,13 +192,23 @@ pub fn license_files(crates: &[Crate], binary: &str) -> Vec<(String, Vec<u8>)> {
             "{:<w$}  {}  [{}]\n",
             format!("{} {}", c.name, c.version),
             c.license,
-            names.iter().map(|n| format!("{dir}/{n}")).collect::<Vec<_>>().join(", ")
+            names
+                .iter()
+                .map(|n| format!("{dir}/{n}"))
+                .collect::<Vec<_>>()
+                .join(", ")
         ));
         for (n, t) in &c.files {
             out.push((format!("documentation/licenses/{dir}/{n}"), t.clone()));
         }
     }
-    out.insert(0, ("documentation/licenses/license.txt".to_string(), index.into_bytes()));
+    out.insert(
+        0,
+        (
+            "documentation/licenses/license.txt".to_string(),
+            index.into_bytes(),
+        ),
+    );
     out
 }
 
@@ -173,7 +218,16 @@ mod tests {
 
     #[test]
     fn licence_files_are_recognised_by_their_usual_names() {
-        for n in ["LICENSE", "LICENSE-MIT", "license.txt", "LICENCE", "COPYING", "NOTICE", "UNLICENSE", "LICENSE-APACHE.md"] {
+        for n in [
+            "LICENSE",
+            "LICENSE-MIT",
+            "license.txt",
+            "LICENCE",
+            "COPYING",
+            "NOTICE",
+            "UNLICENSE",
+            "LICENSE-APACHE.md",
+        ] {
             assert!(is_license_file(n), "{n}");
         }
         for n in ["Cargo.toml", "README.md", "src"] {

@@ -42,14 +42,20 @@ fn parse_args() -> Result<Options, String> {
     let (mut metadata, mut tested_with) = (None, None);
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
-        let mut value = |what: &str| args.next().map(PathBuf::from).ok_or(format!("{what} needs a value"));
+        let mut value = |what: &str| {
+            args.next()
+                .map(PathBuf::from)
+                .ok_or(format!("{what} needs a value"))
+        };
         match a.as_str() {
             "--lib" => lib = Some(value("--lib")?),
             "--out" => out = value("--out")?,
             "--metadata" => metadata = Some(value("--metadata")?),
             "--tested-with" => tested_with = Some(value("--tested-with")?),
             "-h" | "--help" => {
-                println!("usage: hydromuscle-fmu-package [--lib PATH] [--out DIR] [--metadata FILE] [--tested-with FILE]");
+                println!(
+                    "usage: hydromuscle-fmu-package [--lib PATH] [--out DIR] [--metadata FILE] [--tested-with FILE]"
+                );
                 std::process::exit(0);
             }
             other => return Err(format!("unknown argument `{other}` (try --help)")),
@@ -69,7 +75,12 @@ fn parse_args() -> Result<Options, String> {
             lib.display()
         ));
     }
-    Ok(Options { lib, out, metadata, tested_with })
+    Ok(Options {
+        lib,
+        out,
+        metadata,
+        tested_with,
+    })
 }
 
 fn cargo_metadata(path: Option<&Path>) -> Result<String, String> {
@@ -78,12 +89,23 @@ fn cargo_metadata(path: Option<&Path>) -> Result<String, String> {
     }
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let out = std::process::Command::new(cargo)
-        .args(["metadata", "--format-version", "1", "--locked", "--offline", "--filter-platform", "x86_64-unknown-linux-gnu"])
+        .args([
+            "metadata",
+            "--format-version",
+            "1",
+            "--locked",
+            "--offline",
+            "--filter-platform",
+            "x86_64-unknown-linux-gnu",
+        ])
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .output()
         .map_err(|e| format!("running cargo metadata: {e}"))?;
     if !out.status.success() {
-        return Err(format!("cargo metadata failed: {}", String::from_utf8_lossy(&out.stderr)));
+        return Err(format!(
+            "cargo metadata failed: {}",
+            String::from_utf8_lossy(&out.stderr)
+        ));
     }
     String::from_utf8(out.stdout).map_err(|e| format!("cargo metadata: {e}"))
 }
@@ -99,31 +121,54 @@ fn tested_with(requirements: Option<&Path>, metadata: &str) -> Result<Vec<String
                 continue;
             }
             let what = match line.split("==").next().unwrap_or("") {
-                "fmpy" => "FMPy (fmpy validate, simulate_fmu, FMU2Slave/FMU3Slave master loops, fmpy.ssp.simulate_ssp)",
+                "fmpy" => {
+                    "FMPy (fmpy validate, simulate_fmu, FMU2Slave/FMU3Slave master loops, fmpy.ssp.simulate_ssp)"
+                }
                 "fmu-manipulation-toolbox" => "FMU Manipulation Toolbox (fmutool -check)",
-                "libcosimpy" => "libcosimpy, the Open Simulation Platform's libcosim (FMI 2: CosimExecution, from_ssp_file)",
+                "libcosimpy" => {
+                    "libcosimpy, the Open Simulation Platform's libcosim (FMI 2: CosimExecution, from_ssp_file)"
+                }
                 _ => continue,
             };
             out.push(format!("{line}: {what}"));
         }
     }
-    let m: serde_json::Value = serde_json::from_str(metadata).map_err(|e| format!("cargo metadata: {e}"))?;
-    if let Some(v) = m["packages"].as_array().into_iter().flatten().find(|p| p["name"] == "fmi").and_then(|p| p["version"].as_str()) {
-        out.push(format!("fmi=={v} (Rust crate): the rapier testbed's importer, FMI 2 and 3"));
+    let m: serde_json::Value =
+        serde_json::from_str(metadata).map_err(|e| format!("cargo metadata: {e}"))?;
+    if let Some(v) = m["packages"]
+        .as_array()
+        .into_iter()
+        .flatten()
+        .find(|p| p["name"] == "fmi")
+        .and_then(|p| p["version"].as_str())
+    {
+        out.push(format!(
+            "fmi=={v} (Rust crate): the rapier testbed's importer, FMI 2 and 3"
+        ));
     }
     Ok(out)
 }
 
 /// Both archives of model `M`.
-fn package<M: FmuModel>(o: &Options, license_files: &[(String, Vec<u8>)], tested: &[String]) -> Result<Vec<PathBuf>, String> {
+fn package<M: FmuModel>(
+    o: &Options,
+    license_files: &[(String, Vec<u8>)],
+    tested: &[String],
+) -> Result<Vec<PathBuf>, String> {
     let e = M::DEFAULT_EXPERIMENT;
     let series = simulate::run::<M>(e.stop, e.step, REFERENCE_RECORD_EVERY, &[])
         .map_err(|e| format!("default experiment failed: {e}"))?;
     let pictogram = icon::shapes(M::MODEL_NAME);
     let png = icon::png(&icon::raster(&pictogram, 128), 128, 128);
     let mut common = vec![
-        ("documentation/index.html".to_string(), documentation_html::<M>().into_bytes()),
-        ("documentation/reference_results.csv".to_string(), series.to_csv().into_bytes()),
+        (
+            "documentation/index.html".to_string(),
+            documentation_html::<M>().into_bytes(),
+        ),
+        (
+            "documentation/reference_results.csv".to_string(),
+            series.to_csv().into_bytes(),
+        ),
         ("documentation/diagram.png".to_string(), png.clone()),
     ];
     common.extend(reference_files::<M>(&series, tested)?);
@@ -133,9 +178,15 @@ fn package<M: FmuModel>(o: &Options, license_files: &[(String, Vec<u8>)], tested
         let mut files = match v {
             FmiVersion::Fmi2 => vec![("model.png".to_string(), png.clone())],
             FmiVersion::Fmi3 => vec![
-                ("terminalsAndIcons/terminalsAndIcons.xml".to_string(), icon::terminals_and_icons_xml().into_bytes()),
+                (
+                    "terminalsAndIcons/terminalsAndIcons.xml".to_string(),
+                    icon::terminals_and_icons_xml().into_bytes(),
+                ),
                 ("terminalsAndIcons/icon.png".to_string(), png.clone()),
-                ("terminalsAndIcons/icon.svg".to_string(), icon::svg(&pictogram, M::MODEL_NAME).into_bytes()),
+                (
+                    "terminalsAndIcons/icon.svg".to_string(),
+                    icon::svg(&pictogram, M::MODEL_NAME).into_bytes(),
+                ),
             ],
         };
         files.extend(common.iter().cloned());
@@ -155,7 +206,8 @@ fn run() -> Result<(), String> {
         let name = served.model_name();
         let binary = format!("{name}.so");
         let lic = licenses::license_files(&crates, &binary);
-        let paths = with_served!(served, M => package::<M>(&o, &lic, &tested)).map_err(|e| format!("{name}: {e}"))?;
+        let paths = with_served!(served, M => package::<M>(&o, &lic, &tested))
+            .map_err(|e| format!("{name}: {e}"))?;
         for p in paths {
             println!("{}", p.display());
         }
