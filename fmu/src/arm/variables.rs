@@ -1,11 +1,12 @@
 //! The arm's access keys and the rows of its variable table, in value-reference order:
-//! `time`, the parameters (the same names, meanings and ranges as the bundle archive's
-//! `arm.*`, plus friction, the upper stop and the fiber count), the inputs (bundle
+//! `time`, the parameters (the bundle archive's `arm.*` rows themselves, plus friction,
+//! the upper stop and the fiber count), the inputs (bundle
 //! tension, per-fiber tensions) and the outputs.
 
 use crate::arm::params::ArmFmuParams;
 use crate::bundle::config::MAX_FIBERS;
-use crate::variables::{Variable, independent, input, output, param};
+use crate::bundle::variables as bundle_rows;
+use crate::variables::{Causality, Variable, independent, input, output, param};
 
 /// An input of the arm.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -74,42 +75,39 @@ macro_rules! rp {
     };
 }
 
+/// The access key of an arm parameter the bundle archive shares.
+fn shared(name: &str) -> Option<ArmAccess> {
+    Some(match name {
+        "arm.load_mass" => rp!(load_mass),
+        "arm.load_distance" => rp!(load_distance),
+        "arm.lever_arm" => rp!(lever_arm),
+        "arm.theta0" => rp!(theta0),
+        "arm.arm_inertia" => rp!(arm_inertia),
+        "arm.initial_angle" => rp!(initial_angle),
+        _ => return None,
+    })
+}
+
 /// Every row of the arm's table.
 pub fn rows() -> Vec<Variable<ArmAccess>> {
     let mut v = vec![
         independent("time", ArmAccess::Time)
             .unit("s")
             .description("Simulation time"),
-        param("arm.load_mass", rp!(load_mass))
-            .fixed()
-            .unit("kg")
-            .range(0.0, 100.0)
-            .description("Load mass on the arm (sec 2.6: 0..9.07 kg, chapter 3: 4.54 kg)"),
-        param("arm.load_distance", rp!(load_distance))
-            .fixed()
-            .unit("m")
-            .min(0.0)
-            .description("Distance of the load from the elbow (derived: 0.46 m)"),
-        param("arm.lever_arm", rp!(lever_arm))
-            .fixed()
-            .unit("m")
-            .min(1e-4)
-            .description("Tendon lever arm R of Eq 3.2 (derived: 35.6 mm)"),
-        param("arm.theta0", rp!(theta0))
-            .fixed()
-            .unit("rad")
-            .range(-1.57, 1.57)
-            .description("Arm angle at which the muscles are at full length, also the lower stop (Eq 3.2; derived: -40 deg)"),
-        param("arm.arm_inertia", rp!(arm_inertia))
-            .fixed()
-            .unit("kg.m2")
-            .min(1e-6)
-            .description("Inertia of the bare arm and counterweight about the elbow"),
-        param("arm.initial_angle", rp!(initial_angle))
-            .fixed()
-            .unit("rad")
-            .range(-1.57, 1.57)
-            .description("Initial arm angle (at rest on the lower stop)"),
+    ];
+    // The arm parameters the bundle archive has (its built-in arm): the same rows.
+    for row in bundle_rows::rows() {
+        if row.causality == Causality::Parameter && row.name.starts_with("arm.") {
+            let access = shared(&row.name).unwrap_or_else(|| {
+                panic!(
+                    "the bundle's arm parameter `{}` has no field in ArmFmuParams",
+                    row.name
+                )
+            });
+            v.push(row.map_access(|_| access));
+        }
+    }
+    v.extend([
         param("arm.viscous_damping", rp!(viscous_damping))
             .fixed()
             .unit("N.m.s/rad")
@@ -142,7 +140,7 @@ pub fn rows() -> Vec<Variable<ArmAccess>> {
         input("bundle.tension", ArmAccess::In(ArmInput::Tension))
             .unit("N")
             .description("Total tension of the bundle, held over the step (the HydraulicMuscleBundle output bundle.tension)"),
-    ];
+    ]);
     for i in 0..MAX_FIBERS {
         let k = i + 1;
         v.push(

@@ -8,6 +8,7 @@ use std::sync::OnceLock;
 
 use hydromuscle_models::error::{self, ModelError, Result};
 use hydromuscle_models::physics::valve::VENT_COMMAND;
+use hydromuscle_models::recruitment::ShiftEvent;
 use hydromuscle_models::system::{CommandSource, ExternalInputs, System, SystemOutputs};
 use serde::{Deserialize, Serialize};
 
@@ -331,16 +332,16 @@ impl FmuModel for HydraulicMuscleBundle {
         // Outputs are copied out lazily, on the next get: a master that reads only a few
         // variables every step does not pay for all of them.
         self.outputs_stale = true;
-        let events = s.take_shift_events();
-        let mut msgs = Vec::with_capacity(events.len());
-        for e in events {
-            msgs.push(format!(
-                "recruitment shift RL{} -> RL{} at t = {:.4} s (effective pressure {:.0} Pa, supply {:.0} Pa)",
-                e.from, e.to, e.time, e.effective_pressure, e.supply_pressure
-            ));
-        }
-        Ok(msgs)
+        Ok(s.take_shift_events().iter().map(shift_message).collect())
     }
+}
+
+/// The `logEvents` message of a recruitment shift (the bundle's and the controller's).
+pub fn shift_message(e: &ShiftEvent) -> String {
+    format!(
+        "recruitment shift RL{} -> RL{} at t = {:.4} s (effective pressure {:.0} Pa, supply {:.0} Pa)",
+        e.from, e.to, e.time, e.effective_pressure, e.supply_pressure
+    )
 }
 
 /// Renames the model's input names (`chords[3]`, `valve_commands[0]`, 0-based) to the

@@ -19,6 +19,7 @@ use hydromuscle_models::system::MIN_STEP;
 use serde::{Deserialize, Serialize};
 
 use crate::bundle::config::MAX_UNITS;
+use crate::bundle::stepping::shift_message;
 use crate::bundle::units::UNITS;
 use crate::bundle::{Access, FmuParams};
 use crate::controller::variables::{ControllerAccess, ControllerInput, ControllerOutput, rows};
@@ -262,15 +263,7 @@ impl FmuModel for RecruitmentController {
         self.control = Some(c);
         r?;
         self.time = t_end;
-        Ok(events
-            .into_iter()
-            .map(|e| {
-                format!(
-                    "recruitment shift RL{} -> RL{} at t = {:.4} s (effective pressure {:.0} Pa, supply {:.0} Pa)",
-                    e.from, e.to, e.time, e.effective_pressure, e.supply_pressure
-                )
-            })
-            .collect())
+        Ok(events.iter().map(shift_message).collect())
     }
 
     fn describe_configuration(&self) -> String {
