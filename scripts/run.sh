@@ -22,7 +22,8 @@ cargo run --release --locked -p hydromuscle-testbed -- run scenarios/ch2_lift_4.
 # report fragment. --resume: a rerun only completes the table.
 .venv/bin/hydromuscle-sweep run studies/recruitment_tradeoff_reduced.toml --out run/tradeoff --resume --plot
 # The reproduction report (issue 6): every experiment of the thesis rerun, its numbers
-# beside ours: run/report/REPORT.md with figures/ and the run folders (~1 min), with the
-# trade-off section from the reduced study above (without --sweep-from the full report
-# runs the full 1710-case study, studies/recruitment_tradeoff.toml).
+# beside ours: run/report/REPORT.md with figures/ and the run folders (its 47 scenario
+# runs: 129 s on 2 cores at load ~16, 2026-12-17), with the trade-off section from the
+# reduced study above (without --sweep-from the full report runs the full 1710-case
+# study, studies/recruitment_tradeoff.toml).
 cargo run --release --locked -p hydromuscle-report -- --out run/report --sweep-from run/tradeoff
