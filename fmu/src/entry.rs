@@ -65,7 +65,7 @@ pub fn check_token<M: FmuModel>(
     let token = instantiation_token::<M>();
     match given {
         Some(g) if g == token => Ok(()),
-        g => {
+        Some(g) => {
             let served = if crate::dispatch::serves::<M>() {
                 crate::dispatch::served_tokens()
             } else {
@@ -73,9 +73,12 @@ pub fn check_token<M: FmuModel>(
             };
             inst.fail(
                 call,
-                format!("{what} {g:?} is not the token of a model this binary serves ({served}): the modelDescription.xml is not this binary's"),
+                format!(
+                    "{what} \"{g}\" does not match this binary's {token} (the modelDescription.xml read is not this binary's; the models this binary serves: {served})"
+                ),
             )
         }
+        None => inst.null(call, what),
     }
 }
 

@@ -12,6 +12,13 @@ use serde::de::DeserializeOwned;
 
 use crate::variables::{Value, VariableTable};
 
+/// Largest instance time the FMU supports, s (about 11.6 days): start, stop and every
+/// communication point lie in `[-MAX_TIME, MAX_TIME]`. The model's clock counts integer
+/// nanoseconds; up to here a double resolves a time to 0.12 ns, well inside the 1 ns
+/// tolerance on the communication point (at 1e9 s it would resolve only 0.12 us, and the
+/// clock overflows at 9.2e9 s).
+pub const MAX_TIME: f64 = 1e6;
+
 /// A model's default experiment (modelDescription.xml `<DefaultExperiment>`), s.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DefaultExperiment {
@@ -48,6 +55,15 @@ pub trait FmuModel: Default + Clone + Serialize + DeserializeOwned + 'static {
     /// The model's part of documentation/index.html (an HTML fragment: modes and
     /// conventions; the glue adds the title and the table of every variable).
     const DOCUMENTATION_HTML: &'static str;
+    /// Shortest communication step the model accepts, s (at least the 1 ns clock
+    /// resolution). `DoStep` refuses a shorter one before calling in, naming this bound,
+    /// and the instance stays usable.
+    const MIN_STEP: f64 = 1e-9;
+    /// Longest communication step the model accepts, s. A step's cost grows with its
+    /// length (a model sub-steps it), so this bounds how long one `DoStep` call can run;
+    /// `DoStep` refuses a longer one before calling in, naming this bound, and the
+    /// instance stays usable. At most [`MAX_TIME`].
+    const MAX_STEP: f64 = MAX_TIME;
 
     /// The outputs the compact reference results (`{Model}_ref.csv`, the FMI Cross-Check
     /// rules' "at most 10 of the important variables") show; empty: the first ten.
@@ -78,4 +94,40 @@ pub trait FmuModel: Default + Clone + Serialize + DeserializeOwned + 'static {
 
     /// One line describing the configuration, logged at initialisation.
     fn describe_configuration(&self) -> String;
+
+    /// Checks a model that came from outside (`DeserializeFMUstate`; required, there is
+    /// no default): well-formed bytes can still carry values no run of the model produces
+    /// (a shortened list, a parameter out of range, an index past a list's end, a
+    /// derived constant that no longer matches its parameters).
+    ///
+    /// The glue has already checked, before calling this, that the token matches, that
+    /// every `f64` anywhere in the model is finite ([`crate::finite`]), that the instance
+    /// time and clock are consistent and in range, and that every parameter and input
+    /// the table can read lies in its declared `min`/`max`. What is left is the model's
+    /// own knowledge: run the checks of initialisation on its parameters (the
+    /// relations between them) and the invariants of its state (one state per unit,
+    /// lengths that agree, indices in range, state built from these parameters), so
+    /// that a state that passes cannot make a later call fail or panic. Return an
+    /// error naming the part that is wrong; the glue refuses the state with it and the
+    /// instance keeps its own.
+    ///
+    /// A model whose state is a parameter struct and a few buffers:
+    ///
+    /// ```ignore
+    /// fn validate_state(&self) -> Result<(), String> {
+    ///     self.params.validate()?; // what ExitInitializationMode checks
+    ///     if self.pressures.len() != self.params.units {
+    ///         return Err(format!(
+    ///             "state.pressures has {} entries for {} units",
+    ///             self.pressures.len(),
+    ///             self.params.units
+    ///         ));
+    ///     }
+    ///     Ok(())
+    /// }
+    /// ```
+    ///
+    /// `tests/first_order_lag.rs` implements it for a one-state model;
+    /// `bundle/stepping.rs` delegates to `System::validate_state` of the models crate.
+    fn validate_state(&self) -> Result<(), Self::Error>;
 }

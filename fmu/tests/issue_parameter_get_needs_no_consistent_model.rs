@@ -8,14 +8,15 @@
 //! trip found it. Cause: every getter brought the whole model up to date
 //! (`FmuModel::ensure_outputs`, which builds the system from the parameters) before
 //! reading any variable. Fix: `Instance::get_typed` brings it up to date only when an
-//! output is asked for; the invalid set is still refused at `ExitInitializationMode`,
+//! output is asked for (before initialisation ends an output of such a set reads with a
+//! Warning, issue 12); the invalid set is still refused at `ExitInitializationMode`,
 //! naming the parameter.
 
 use hydromuscle_fmu::bundle::HydraulicMuscleBundle;
 use hydromuscle_fmu::instance::Instance;
 use hydromuscle_fmu::logging::Logger;
 use hydromuscle_fmu::model::FmuModel;
-use hydromuscle_fmu::types::FmiVersion;
+use hydromuscle_fmu::types::{FmiVersion, Status};
 use hydromuscle_fmu::variables::Value;
 
 #[test]
@@ -36,17 +37,21 @@ fn a_parameter_reads_back_while_the_parameter_set_is_inconsistent() {
     inst.get_integers("GetInteger", &[units, fpu], &mut out)
         .unwrap_or_else(|_| panic!("refused: {}", inst.last_error()));
     assert_eq!(out, [6, 12]);
-    // an output still needs the model, and the model refuses the set, by name
+    // an output still needs the model: before initialisation ends it reads with a
+    // Warning (its last values), and the model refuses the set, by name, at the exit
     let tension = t.by_name("bundle.tension").unwrap().vr;
     let mut x = [0.0];
-    assert!(inst.get_reals("GetReal", &[tension], &mut x).is_err());
-    assert!(
-        inst.last_error().contains("bundle.fibers_per_unit"),
-        "{}",
-        inst.last_error()
+    assert_eq!(
+        inst.get_reals("GetReal", &[tension], &mut x),
+        Err(Status::Warning)
     );
     assert!(
         inst.exit_initialization_mode("ExitInitializationMode")
             .is_err()
+    );
+    assert!(
+        inst.last_error().contains("bundle.fibers_per_unit"),
+        "{}",
+        inst.last_error()
     );
 }

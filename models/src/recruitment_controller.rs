@@ -69,6 +69,34 @@ pub struct RecruitmentControllerParams {
     pub fibers_per_unit: usize,
 }
 
+impl RecruitmentControllerParams {
+    /// The checks of [`RecruitmentController::new`]: the reference, the sample period in
+    /// `[0.1 ms, 100 ms]`, at least one fiber per unit, a positive fixed threshold
+    /// pressure. (The recruitment's and the controller's parameters are checked by the
+    /// parts they build.)
+    pub fn validate(&self) -> Result<()> {
+        self.reference.validate()?;
+        error::in_closed_range(
+            "control_period",
+            self.control_period,
+            1e-4,
+            0.1,
+            "must lie in [0.1 ms, 100 ms]",
+        )?;
+        if self.fibers_per_unit == 0 {
+            return Err(error::out_of_range(
+                "fibers_per_unit",
+                0.0,
+                "must be at least 1",
+            ));
+        }
+        if let ThresholdPressure::Fixed(p) = self.threshold_pressure {
+            error::positive("threshold_pressure", p)?;
+        }
+        Ok(())
+    }
+}
+
 /// What the controller measures at a sample.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Measurements<'a> {
@@ -107,24 +135,7 @@ impl RecruitmentController {
         n_units: usize,
         initial_reference: ReferenceSample,
     ) -> Result<Self> {
-        params.reference.validate()?;
-        error::in_closed_range(
-            "control_period",
-            params.control_period,
-            1e-4,
-            0.1,
-            "must lie in [0.1 ms, 100 ms]",
-        )?;
-        if params.fibers_per_unit == 0 {
-            return Err(error::out_of_range(
-                "fibers_per_unit",
-                0.0,
-                "must be at least 1",
-            ));
-        }
-        if let ThresholdPressure::Fixed(p) = params.threshold_pressure {
-            error::positive("threshold_pressure", p)?;
-        }
+        params.validate()?;
         let recruitment = RecruitmentMachine::new(params.recruitment.clone(), n_units)?;
         let controller = Controller::new(params.controller.clone(), params.control_period)?;
         let mut commands = vec![0.0; n_units];
@@ -140,6 +151,58 @@ impl RecruitmentController {
             shift_events: Vec::new(),
             shift_count: 0,
         })
+    }
+
+    /// Checks a controller that came from outside (a saved state) for `n_units` motor
+    /// units at time `time` (s): the checks of [`RecruitmentController::new`] on its
+    /// parameters, its state machine and angle controller built from them (same
+    /// parameters and sample period; [`RecruitmentMachine::validate_state`]), one valve
+    /// command per unit, each within the valve's +-10 V, and the next sample due within
+    /// two periods of `time`. A controller that passes cannot make a later sample index
+    /// out of range. (That every number is finite is the caller's check.) Errors name
+    /// the part.
+    pub fn validate_state(&self, n_units: usize, time: f64) -> Result<()> {
+        let p = &self.params;
+        p.validate()?;
+        p.recruitment.validate(n_units)?;
+        let same = |ok: bool, part: &str| {
+            error::state_check(ok, part, || {
+                format!("the parameters of `{part}` differ from the controller's")
+            })
+        };
+        same(self.recruitment.params() == &p.recruitment, "recruitment")?;
+        same(
+            self.controller.params() == &p.controller
+                && self.controller.period() == p.control_period,
+            "controller",
+        )?;
+        self.recruitment.validate_state(n_units)?;
+        if self.commands.len() != n_units {
+            return Err(ModelError::WrongLength {
+                name: "state.commands".to_string(),
+                expected: n_units,
+                got: self.commands.len(),
+            });
+        }
+        for (u, &c) in self.commands.iter().enumerate() {
+            error::state_check(
+                c.abs() <= VALVE_COMMAND_LIMIT,
+                &format!("state.commands[{u}]"),
+                || format!("{c} V lies outside the valve's +-{VALVE_COMMAND_LIMIT} V"),
+            )?;
+        }
+        let period = p.control_period;
+        let due = self.next_sample_time();
+        error::state_check(
+            time >= 0.0 && (due - time).abs() <= 2.0 * period,
+            "next_sample",
+            || {
+                format!(
+                    "sample {} (t = {due} s) is not due at t = {time} s",
+                    self.next_sample
+                )
+            },
+        )
     }
 
     /// Parameters.

@@ -140,6 +140,34 @@ impl SystemParams {
             0.1,
             "must lie in [0.1 ms, 100 ms]",
         )?;
+        if self.plant == PlantMode::BuiltInArm {
+            self.check_arm_stroke()?;
+        }
+        Ok(())
+    }
+
+    /// With the built-in arm every fiber's chord is `l0 - x`, `x` the stroke of Eq 3.2:
+    /// between the arm's stops the chord must stay inside the braid's range
+    /// ([`BundleParams::chord_range`]), or the first step would fail. The error names
+    /// `l0` and the arm parameters that set the stroke.
+    fn check_arm_stroke(&self) -> Result<()> {
+        let (a, l0) = (&self.arm, self.bundle.geometry.l0);
+        let (lo, hi) = self.bundle.chord_range();
+        for (stop, name) in [(a.upper_stop, "upper"), (a.lower_stop, "lower")] {
+            let chord = l0 - a.stroke(stop);
+            if !(lo..=hi).contains(&chord) {
+                return Err(error::out_of_range(
+                    "bundle.geometry.l0",
+                    l0,
+                    &format!(
+                        "with the built-in arm the fibers' chord l0 - R (sin theta - sin theta0) at the arm's {name} stop ({:.1} deg) is {chord:.4} m, outside the braid's range [{lo:.4}, {hi:.4}] m: change bundle.l0, arm.lever_arm (R = {} m) or arm.theta0 ({:.1} deg)",
+                        stop.to_degrees(),
+                        a.lever_arm,
+                        a.theta0.to_degrees()
+                    ),
+                ));
+            }
+        }
         Ok(())
     }
 
@@ -310,6 +338,55 @@ impl System {
             arm,
             params,
         })
+    }
+
+    /// Checks a system that came from outside (a deserialized FMU state): the checks of
+    /// [`System::new`] on its parameters, every part built from them (the bundle's, the
+    /// arm's and the recruitment controller's parameters equal the system's), one
+    /// command, pressure, chord and chord rate per unit and fiber, an external level in
+    /// `1..=n`, and each part's own invariants ([`Bundle::validate_state`],
+    /// [`RecruitmentController::validate_state`]: its next sample due within two periods
+    /// of the time). A state that
+    /// passes cannot make [`System::advance`] index out of range or loop without end.
+    /// (That every number is finite is the caller's check.)
+    pub fn validate_state(&self) -> Result<()> {
+        let p = &self.params;
+        p.validate()?;
+        p.recruitment.validate(p.bundle.units)?;
+        let same = |ok: bool, part: &str| {
+            error::state_check(ok, part, || {
+                format!("the parameters of `{part}` differ from the system's")
+            })
+        };
+        same(self.bundle.params() == &p.bundle, "bundle")?;
+        same(self.arm.params() == &p.arm, "arm")?;
+        same(
+            self.control.params() == &p.recruitment_controller(),
+            "recruitment controller",
+        )?;
+        self.bundle.validate_state()?;
+        let (n_units, n_fibers) = (self.bundle.unit_count(), self.bundle.fiber_count());
+        self.control.validate_state(n_units, self.time)?;
+        for (name, len, n) in [
+            ("commands", self.commands.len(), n_units),
+            ("pressures", self.pressures.len(), n_units),
+            ("chords", self.chords.len(), n_fibers),
+            ("chord_rates", self.chord_rates.len(), n_fibers),
+        ] {
+            if len != n {
+                return Err(ModelError::WrongLength {
+                    name: format!("state.{name}"),
+                    expected: n,
+                    got: len,
+                });
+            }
+        }
+        if let Some(level) = self.external_level {
+            error::state_check((1..=n_units).contains(&level), "external_level", || {
+                format!("level {level} must lie in 1..={n_units}")
+            })?;
+        }
+        Ok(())
     }
 
     /// Rest (full) length `l0` of every fiber, m.
@@ -499,11 +576,21 @@ impl System {
         self.chords_at_stroke(x, angle, rate);
     }
 
-    /// Chords `l0 - x` and chord rates at the stroke `x = stroke(angle)` (m).
+    /// Chords `l0 - x` and chord rates at the stroke `x = stroke(angle)` (m). With the
+    /// built-in arm the chord is kept inside the braid's range: the arm's stops are stiff
+    /// contacts that yield by a fraction of a milliradian under load, which must not pull
+    /// the fibers past their full stretch (the braid takes the load there; regression
+    /// test `built_in_arm_on_its_stop_does_not_overstretch_a_tight_braid` in
+    /// fmu/tests/issue_error_names_what_the_user_set.rs).
     fn chords_at_stroke(&mut self, x: f64, angle: f64, rate: f64) {
         let l0 = Self::rest_length(&self.params.bundle);
         let xd = self.params.arm.stroke_rate(angle, rate);
-        self.chords.fill(l0 - x);
+        let mut chord = l0 - x;
+        if self.params.plant == PlantMode::BuiltInArm {
+            let (lo, hi) = self.bundle.chord_range();
+            chord = chord.clamp(lo, hi);
+        }
+        self.chords.fill(chord);
         self.chord_rates.fill(-xd);
     }
 

@@ -4,7 +4,7 @@
 
 use std::sync::OnceLock;
 
-use hydromuscle_models::error::{ModelError, Result};
+use hydromuscle_models::error::{self, ModelError, Result};
 use hydromuscle_models::physics::arm::Arm;
 use serde::{Deserialize, Serialize};
 
@@ -96,6 +96,7 @@ impl FmuModel for MuscleArm {
     const DESCRIPTION: &'static str = MODEL_DESCRIPTION;
     const DEFAULT_EXPERIMENT: DefaultExperiment = DEFAULT_EXPERIMENT;
     const EVENTS: &'static str = "the arm reaching or leaving a hard stop";
+    const MAX_STEP: f64 = crate::bundle::config::MAX_STEP;
     const DOCUMENTATION_HTML: &'static str = include_str!("documentation.html");
     const REFERENCE_OUTPUTS: &'static [&'static str] = &[
         "arm.angle",
@@ -231,6 +232,41 @@ impl FmuModel for MuscleArm {
             self.contact = contact;
         }
         Ok(events)
+    }
+
+    /// Checks a deserialized arm: one tension input per fiber variable, and the arm (if
+    /// built) valid ([`Arm::validate_state`]), made from these parameters (while they are
+    /// current) and resting where its stop flag says. (The glue has checked that every
+    /// number is finite and, after this, that every parameter and input lies in its
+    /// declared range.) Errors name the part.
+    fn validate_state(&self) -> Result<()> {
+        if self.fiber_tensions.len() != MAX_FIBERS {
+            return Err(ModelError::WrongLength {
+                name: "fiber_tensions".to_string(),
+                expected: MAX_FIBERS,
+                got: self.fiber_tensions.len(),
+            });
+        }
+        error::state_check(self.positive_work >= 0.0, "positive_work", || {
+            format!("{} J of positive work must be >= 0", self.positive_work)
+        })?;
+        let Some(arm) = &self.arm else {
+            return Ok(());
+        };
+        arm.validate_state()?;
+        if !self.params_dirty {
+            let ap = self.params.arm_params()?;
+            error::state_check(arm.params() == &ap, "arm", || {
+                "the arm was not built from the state's parameters".to_string()
+            })?;
+        }
+        error::state_check(self.contact == Self::contact_of(arm), "contact", || {
+            format!(
+                "{:?} does not match the arm at {} rad",
+                self.contact,
+                arm.angle()
+            )
+        })
     }
 
     fn describe_configuration(&self) -> String {

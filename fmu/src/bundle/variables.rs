@@ -61,7 +61,7 @@ pub fn rows() -> Vec<Variable<Access>> {
         param("force.contraction.kappa_f", rp!(contraction_kappa_f))
             .fixed()
             .unit("1")
-            .range(0.0, 2.0)
+            .range(1e-3, 2.0)
             .description("Force constant kappa_F of the contraction branch (Eq 2.14)"),
         param("force.contraction.kappa_eps_a", rp!(contraction_kappa_eps_a))
             .fixed()
@@ -76,7 +76,7 @@ pub fn rows() -> Vec<Variable<Access>> {
         param("force.extension.kappa_f", rp!(extension_kappa_f))
             .fixed()
             .unit("1")
-            .range(0.0, 2.0)
+            .range(1e-3, 2.0)
             .description("Force constant kappa_F of the extension branch (hysteresis, sec 1.5.2)"),
         param("force.extension.kappa_eps_a", rp!(extension_kappa_eps_a))
             .fixed()
@@ -91,7 +91,7 @@ pub fn rows() -> Vec<Variable<Access>> {
         param("fiber.activation_pressure", rp!(activation_pressure))
             .fixed()
             .unit("Pa")
-            .min(0.0)
+            .min(1.0)
             .description("Activation pressure of the bladder: below it the free strain ramps to 0"),
         param("fiber.post_buckling_force", rp!(post_buckling_force))
             .fixed()
@@ -126,8 +126,8 @@ pub fn rows() -> Vec<Variable<Access>> {
         param("supply.droop", rp!(supply_droop))
             .fixed()
             .unit("1")
-            .range(0.0, 1.0)
-            .description("Relative pressure drop at the rated flow (model 1; sec 2.6.2: about 10 %)"),
+            .range(1e-3, 0.99)
+            .description("Relative pressure drop at the rated flow (model 1; sec 2.6.2: about 10 %), in (0, 1)"),
         param("supply.rated_flow", rp!(supply_rated_flow))
             .fixed()
             .unit("m3/s")
@@ -163,6 +163,16 @@ pub fn rows() -> Vec<Variable<Access>> {
             .unit("m3/(s.Pa)")
             .min(0.0)
             .description("Laminar leakage coefficient of each metering land"),
+        param("valve.relief_pressure", rp!(relief_pressure))
+            .fixed()
+            .unit("Pa")
+            .range(0.0, 1e8)
+            .description("Cracking pressure of the relief valve in each unit line, gauge; 0 (default): none, the thesis names none. 150 psi (1.034e6 Pa, 25 % above the 120 psi rail) is the estimate to model one: it bounds the pressure a falling load drives into a unit whose valve is closed (31 bar in the default experiment without it)"),
+        param("valve.relief_gain", rp!(relief_gain))
+            .fixed()
+            .unit("m3/(s.Pa)")
+            .range(1e-12, 1e-6)
+            .description("Override gain of the relief valves: flow per pressure above cracking (estimated: 10 L/min per bar)"),
         param("recruitment.mode", ip!(recruitment_mode))
             .fixed()
             .integer()
@@ -176,12 +186,12 @@ pub fn rows() -> Vec<Variable<Access>> {
         param("recruitment.upshift_fraction", rp!(upshift_fraction))
             .fixed()
             .unit("1")
-            .range(0.0, 1.0)
+            .range(0.01, 1.0)
             .description("Upshift when the effective pressure reaches this fraction of P_S (sec 2.5.4: 90 %)"),
         param("recruitment.post_downshift_fraction", rp!(post_downshift_fraction))
             .fixed()
             .unit("1")
-            .range(0.0, 1.0)
+            .range(0.01, 1.0)
             .description("Downshift from level i at this fraction x (i-1)/i of P_S (sec 2.5.4: 80 %)"),
         param("recruitment.min_dwell", rp!(min_dwell))
             .fixed()
@@ -289,8 +299,8 @@ pub fn rows() -> Vec<Variable<Access>> {
         param("arm.theta0", rp!(theta0))
             .fixed()
             .unit("rad")
-            .range(-1.57, 1.57)
-            .description("Arm angle at which the muscles are at full length (Eq 3.2; derived: -40 deg)"),
+            .range(-1.57, 0.52)
+            .description("Arm angle at which the muscles are at full length, the arm's lower stop (Eq 3.2; derived: -40 deg); below the upper stop at 30 deg"),
         param("arm.arm_inertia", rp!(arm_inertia))
             .fixed()
             .unit("kg.m2")
@@ -299,8 +309,8 @@ pub fn rows() -> Vec<Variable<Access>> {
         param("arm.initial_angle", rp!(initial_angle))
             .fixed()
             .unit("rad")
-            .range(-1.57, 1.57)
-            .description("Initial arm angle (at rest on the lower stop)"),
+            .range(-1.67, 0.62)
+            .description("Initial arm angle (default: at rest on the lower stop); within 0.1 rad of the stops arm.theta0 and 30 deg"),
     ]);
     v.push(
         param("recruitment.external_level", Access::Bool(|p| p.external_level, |p, x| p.external_level = x))
@@ -441,7 +451,7 @@ pub fn rows() -> Vec<Variable<Access>> {
             out(format!("fiber[{k}].tension"), Output::Tension(i))
                 .unit("N")
                 .description(format!(
-                    "Tension of fiber {k} (Eq 2.13-2.14; 0 while slack)"
+                    "Tension of fiber {k} (Eq 2.13-2.14); while slack (buckled) the post-buckling pushing force, <= 0 (-fiber.post_buckling_force)"
                 )),
             out(format!("fiber[{k}].own_length"), Output::OwnLength(i))
                 .unit("m")
@@ -500,9 +510,15 @@ pub fn rows() -> Vec<Variable<Access>> {
         out("energy.supply", Output::SupplyEnergy)
             .unit("J")
             .description("Fluid energy from the supply rail since the start (Eq 2.20)"),
+        out("efficiency.total", Output::Efficiency)
+            .unit("1")
+            .description("Total efficiency since the start, Eq 2.16 without the factor 100: energy.positive_work / energy.supply (0 before any supply energy); for a window (e.g. whole lift cycles after the start-up ramp) divide the two accumulators' increments over it"),
         out("energy.throttling_loss", Output::ThrottlingLoss)
             .unit("J")
             .description("Throttling loss in the valve orifices since the start"),
+        out("energy.unit_relief_loss", Output::UnitReliefLoss)
+            .unit("J")
+            .description("Part of energy.throttling_loss over the unit lines' relief valves since the start (0 while no unit reached valve.relief_pressure, and with no relief valves)"),
         out("energy.transduction_loss", Output::TransductionLoss)
             .unit("J")
             .description("Muscle transduction loss (friction, bladder) since the start"),

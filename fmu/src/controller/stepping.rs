@@ -107,6 +107,7 @@ impl FmuModel for RecruitmentController {
     const DESCRIPTION: &'static str = MODEL_DESCRIPTION;
     const DEFAULT_EXPERIMENT: DefaultExperiment = DEFAULT_EXPERIMENT;
     const EVENTS: &'static str = "recruitment-level shifts";
+    const MAX_STEP: f64 = crate::bundle::config::MAX_STEP;
     const DOCUMENTATION_HTML: &'static str = include_str!("documentation.html");
     const REFERENCE_OUTPUTS: &'static [&'static str] = &[
         "reference.angle",
@@ -264,6 +265,42 @@ impl FmuModel for RecruitmentController {
         r?;
         self.time = t_end;
         Ok(events.iter().map(shift_message).collect())
+    }
+
+    /// Checks a deserialized controller: one pressure input per unit variable, a time
+    /// not negative, and the models' controller (if built) valid for its units at this
+    /// time ([`rc::RecruitmentController::validate_state`]: its next sample due) and,
+    /// while the parameters are current, made from them. (The glue has checked that every
+    /// number is finite and, after this, that every parameter and input lies in its
+    /// declared range.) Errors name the part.
+    fn validate_state(&self) -> Result<()> {
+        if self.pressures.len() != MAX_UNITS {
+            return Err(ModelError::WrongLength {
+                name: "pressure_inputs".to_string(),
+                expected: MAX_UNITS,
+                got: self.pressures.len(),
+            });
+        }
+        error::state_check(self.time >= 0.0, "time", || {
+            format!("{} s must be >= 0", self.time)
+        })?;
+        let Some(c) = &self.control else {
+            return Ok(());
+        };
+        let n_units = c.recruitment().unit_count();
+        error::state_check((1..=MAX_UNITS).contains(&n_units), "control.units", || {
+            format!("{n_units} units must lie in 1..={MAX_UNITS}")
+        })?;
+        c.validate_state(n_units, self.time)?;
+        if !self.params_dirty {
+            let sp = self.params.system_params()?;
+            error::state_check(
+                c.params() == &sp.recruitment_controller() && n_units == sp.bundle.units,
+                "control",
+                || "the controller was not built from the state's parameters".to_string(),
+            )?;
+        }
+        Ok(())
     }
 
     fn describe_configuration(&self) -> String {
