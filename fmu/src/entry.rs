@@ -65,12 +65,19 @@ pub fn check_token<M: FmuModel>(
     let token = instantiation_token::<M>();
     match given {
         Some(g) if g == token => Ok(()),
-        Some(g) => inst.fail(
-            call,
-            format!(
-                "{what} \"{g}\" does not match this binary's {token} (the modelDescription.xml read is not this binary's)"
-            ),
-        ),
+        Some(g) => {
+            let served = if crate::dispatch::serves::<M>() {
+                crate::dispatch::served_tokens()
+            } else {
+                format!("{} {token}", M::MODEL_NAME)
+            };
+            inst.fail(
+                call,
+                format!(
+                    "{what} \"{g}\" does not match this binary's {token} (the modelDescription.xml read is not this binary's; the models this binary serves: {served})"
+                ),
+            )
+        }
         None => inst.null(call, what),
     }
 }

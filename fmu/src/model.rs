@@ -2,8 +2,8 @@
 //! machine, logging, value checks, FMU state, the exports, modelDescription.xml, the
 //! archives) is written once against it, the way the Reference FMUs keep
 //! `src/fmi3Functions.c` apart from each model's `config.h` and `model.c`; a model is a
-//! folder implementing it (`bundle/`). The crate root's `ExportedModel` names the one
-//! model the shared library exports.
+//! folder implementing it (`bundle/`, `arm/`, `controller/`). `dispatch.rs` names the
+//! models the shared library serves.
 
 use std::fmt::{Debug, Display};
 
@@ -64,6 +64,10 @@ pub trait FmuModel: Default + Clone + Serialize + DeserializeOwned + 'static {
     /// `DoStep` refuses a longer one before calling in, naming this bound, and the
     /// instance stays usable. At most [`MAX_TIME`].
     const MAX_STEP: f64 = MAX_TIME;
+
+    /// The outputs the compact reference results (`{Model}_ref.csv`, the FMI Cross-Check
+    /// rules' "at most 10 of the important variables") show; empty: the first ten.
+    const REFERENCE_OUTPUTS: &'static [&'static str] = &[];
 
     /// The variable table (built once, immutable).
     fn table() -> &'static VariableTable<Self::Access>;

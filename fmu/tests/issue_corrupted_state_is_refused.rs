@@ -99,8 +99,12 @@ fn a_corrupted_well_formed_state_is_refused_by_name_and_the_instance_stays_usabl
         ),
         (
             "a shortened upshift list (the state machine's copy)",
-            corrupt(&bytes, "model.system.recruitment.params.upshift", shorten),
-            "the parameters of `recruitment` differ from the system's",
+            corrupt(
+                &bytes,
+                "model.system.control.recruitment.params.upshift",
+                shorten,
+            ),
+            "the parameters of `recruitment` differ from the controller's",
         ),
         (
             "a NaN chord",
@@ -138,14 +142,16 @@ fn a_corrupted_well_formed_state_is_refused_by_name_and_the_instance_stays_usabl
         ),
         (
             "a recruitment level beyond the units",
-            corrupt(&bytes, "model.system.recruitment.level", |v| {
+            corrupt(&bytes, "model.system.control.recruitment.level", |v| {
                 *v = Value::from(7)
             }),
             "state `recruitment.level`: level 7 must lie in 1..=3",
         ),
         (
             "a controller sample long overdue (would loop for every missed sample)",
-            corrupt(&bytes, "model.system.next_sample", |v| *v = Value::from(0)),
+            corrupt(&bytes, "model.system.control.next_sample", |v| {
+                *v = Value::from(0)
+            }),
             "state `next_sample`",
         ),
         (

@@ -49,6 +49,7 @@ const EXACT: &[(&str, &str)] = &[
     ("reference.from", "arm.initial_angle"),
     ("reference.duration", "reference.startup_ramp"),
     ("recruitment.level", "recruitment.fixed_level"),
+    ("recruitment_level", "recruitment.level_input"),
 ];
 
 /// The FMI variable for a name in a models error; `chords_are_inputs`: whether the
@@ -76,6 +77,9 @@ pub fn fmu_name(name: &str, chords_are_inputs: bool) -> String {
         if let Some(i) = name.strip_prefix(from).and_then(index) {
             return format!("controller.level[{}].{to}", i + 1);
         }
+    }
+    if let Some(u) = name.strip_prefix("valve_commands").and_then(index) {
+        return format!("unit[{}].valve_command_input", u + 1);
     }
     for (from, input, derived) in [
         ("chords", "chord_input", "chord"),
@@ -162,6 +166,14 @@ mod tests {
             assert_eq!(fmu_name(from, true), to);
         }
         assert_eq!(fmu_name("chords[0]", true), "fiber[1].chord_input");
+        assert_eq!(
+            fmu_name("valve_commands[2]", false),
+            "unit[3].valve_command_input"
+        );
+        assert_eq!(
+            fmu_name("recruitment_level", false),
+            "recruitment.level_input"
+        );
         assert!(fmu_name("chords[0]", false).starts_with("fiber[1].chord (from the arm angle"));
         assert_eq!(
             fmu_name("recruitment.upshift[1]", true),

@@ -7,12 +7,14 @@
 use std::sync::OnceLock;
 
 use hydromuscle_models::error::{self, ModelError, Result};
-use hydromuscle_models::system::{ExternalInputs, System, SystemOutputs};
+use hydromuscle_models::physics::valve::VENT_COMMAND;
+use hydromuscle_models::recruitment::ShiftEvent;
+use hydromuscle_models::system::{CommandSource, ExternalInputs, System, SystemOutputs};
 use serde::{Deserialize, Serialize};
 
 use crate::bundle::access::{Access, Input, Output};
 use crate::bundle::config::{
-    DEFAULT_EXPERIMENT, MAX_FIBERS, MAX_STEP, MODEL_DESCRIPTION, MODEL_NAME,
+    DEFAULT_EXPERIMENT, MAX_FIBERS, MAX_STEP, MAX_UNITS, MODEL_DESCRIPTION, MODEL_NAME,
 };
 use crate::bundle::names::fmu_error;
 use crate::bundle::params::FmuParams;
@@ -32,6 +34,10 @@ pub struct HydraulicMuscleBundle {
     reference_rate: f64,
     chords: Vec<f64>,
     chord_rates: Vec<f64>,
+    /// Valve commands from an external controller (`controller.mode` = 3), V.
+    valve_commands: Vec<f64>,
+    /// Recruitment level from an external controller.
+    level_input: i32,
     system: Option<System>,
     outputs: SystemOutputs,
     params_dirty: bool,
@@ -56,6 +62,8 @@ impl HydraulicMuscleBundle {
             reference_rate: 0.0,
             chords: vec![params.l0; MAX_FIBERS],
             chord_rates: vec![0.0; MAX_FIBERS],
+            valve_commands: vec![VENT_COMMAND; MAX_UNITS],
+            level_input: 1,
             params,
             system: None,
             outputs: SystemOutputs::default(),
@@ -96,6 +104,15 @@ impl HydraulicMuscleBundle {
             reference_rate: self.reference_rate,
         })
         .map_err(|e| fmu_error(e, ext))?;
+        if let CommandSource::External { external_level } = s.params().commands {
+            let nu = s.bundle().unit_count();
+            s.set_valve_commands(&self.valve_commands[..nu])
+                .map_err(|e| fmu_error(e, ext))?;
+            if external_level {
+                s.set_recruitment_level(self.level_input as usize)
+                    .map_err(|e| fmu_error(e, ext))?;
+            }
+        }
         self.inputs_dirty = false;
         Ok(())
     }
@@ -110,6 +127,18 @@ impl FmuModel for HydraulicMuscleBundle {
     const DEFAULT_EXPERIMENT: DefaultExperiment = DEFAULT_EXPERIMENT;
     const EVENTS: &'static str = "recruitment-level shifts";
     const DOCUMENTATION_HTML: &'static str = include_str!("documentation.html");
+    const REFERENCE_OUTPUTS: &'static [&'static str] = &[
+        "arm.angle",
+        "reference.angle",
+        "recruitment.level",
+        "bundle.tension",
+        "unit[1].pressure",
+        "unit[2].pressure",
+        "unit[3].pressure",
+        "supply.rail_pressure",
+        "power.fluid",
+        "energy.positive_work",
+    ];
     const MIN_STEP: f64 = hydromuscle_models::system::MIN_STEP;
     const MAX_STEP: f64 = MAX_STEP;
 
@@ -133,6 +162,7 @@ impl FmuModel for HydraulicMuscleBundle {
             Access::Int(g, _) => Value::Integer(g(&self.params)),
             Access::Bool(g, _) => Value::Boolean(g(&self.params)),
             Access::LevelGain(g, i) => Value::Real(g.of(&self.params, i)),
+            Access::In(Input::Level) => Value::Integer(self.level_input),
             Access::In(i) => Value::Real(match i {
                 Input::Angle => self.angle,
                 Input::Rate => self.rate,
@@ -140,6 +170,8 @@ impl FmuModel for HydraulicMuscleBundle {
                 Input::ReferenceRate => self.reference_rate,
                 Input::Chord(k) => self.chords[k],
                 Input::ChordRate(k) => self.chord_rates[k],
+                Input::ValveCommand(u) => self.valve_commands[u],
+                Input::Level => unreachable!("handled above"),
             }),
             Access::Out(out) => match out {
                 Output::Level => Value::Integer(o.recruitment_level as i32),
@@ -208,6 +240,11 @@ impl FmuModel for HydraulicMuscleBundle {
                 *g.of_mut(&mut self.params, i) = x;
                 self.params_dirty = true;
             }
+            (Access::In(Input::Level), Value::Integer(x)) => {
+                self.level_input = x;
+                self.inputs_dirty = true;
+                return Ok(());
+            }
             (Access::In(i), Value::Real(x)) => {
                 match i {
                     Input::Angle => self.angle = x,
@@ -216,6 +253,14 @@ impl FmuModel for HydraulicMuscleBundle {
                     Input::ReferenceRate => self.reference_rate = x,
                     Input::Chord(k) => self.chords[k] = x,
                     Input::ChordRate(k) => self.chord_rates[k] = x,
+                    Input::ValveCommand(u) => self.valve_commands[u] = x,
+                    Input::Level => {
+                        return Err(error::out_of_range(
+                            "recruitment.level_input",
+                            x,
+                            "is an integer",
+                        ));
+                    }
                 }
                 self.inputs_dirty = true;
                 return Ok(());
@@ -284,7 +329,7 @@ impl FmuModel for HydraulicMuscleBundle {
             p.units,
             p.fibers_per_unit,
             s(p.recruitment_mode, &["SEM", "variable", "fixed"]),
-            s(p.controller_mode, &["PI", "PI+FF", "PI-P+FF"]),
+            s(p.controller_mode, &["PI", "PI+FF", "PI-P+FF", "external"]),
             s(
                 p.reference_mode,
                 &["external", "sine", "smooth step", "constant"]
@@ -355,16 +400,16 @@ impl FmuModel for HydraulicMuscleBundle {
         // Outputs are copied out lazily, on the next get: a master that reads only a few
         // variables every step does not pay for all of them.
         self.outputs_stale = true;
-        let events = s.take_shift_events();
-        let mut msgs = Vec::with_capacity(events.len());
-        for e in events {
-            msgs.push(format!(
-                "recruitment shift RL{} -> RL{} at t = {:.4} s (effective pressure {:.0} Pa, supply {:.0} Pa)",
-                e.from, e.to, e.time, e.effective_pressure, e.supply_pressure
-            ));
-        }
-        Ok(msgs)
+        Ok(s.take_shift_events().iter().map(shift_message).collect())
     }
+}
+
+/// The `logEvents` message of a recruitment shift (the bundle's and the controller's).
+pub fn shift_message(e: &ShiftEvent) -> String {
+    format!(
+        "recruitment shift RL{} -> RL{} at t = {:.4} s (effective pressure {:.0} Pa, supply {:.0} Pa)",
+        e.from, e.to, e.time, e.effective_pressure, e.supply_pressure
+    )
 }
 
 #[cfg(test)]

@@ -327,6 +327,26 @@ impl Arm {
         })
     }
 
+    /// Checks an arm that came from outside (a saved state): its parameters are valid,
+    /// its angle lies within 0.1 rad of the stops (the bound of
+    /// [`ArmParams::initial_angle`]; the stops' springs hold it within well under a
+    /// degree) and the dissipated energy is not negative. (That every number is finite
+    /// is the caller's check.) Errors name the part.
+    pub fn validate_state(&self) -> Result<()> {
+        let p = &self.params;
+        p.validate()?;
+        let (lo, hi) = (p.lower_stop - 0.1, p.upper_stop + 0.1);
+        error::state_check((lo..=hi).contains(&self.angle), "arm.angle", || {
+            format!(
+                "{} rad lies more than 0.1 rad beyond the stops [{}, {}] rad",
+                self.angle, p.lower_stop, p.upper_stop
+            )
+        })?;
+        error::state_check(self.dissipated >= 0.0, "arm.dissipated", || {
+            format!("{} J dissipated must be >= 0", self.dissipated)
+        })
+    }
+
     /// Parameters.
     pub fn params(&self) -> &ArmParams {
         &self.params

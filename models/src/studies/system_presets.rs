@@ -10,7 +10,7 @@ use crate::physics::bundle::BundleParams;
 use crate::physics::supply::SupplyParams;
 use crate::recruitment::{RecruitmentParams, RecruitmentThresholds};
 use crate::reference::{ReferenceParams, SineReference};
-use crate::system::{PlantMode, SystemParams};
+use crate::system::{CommandSource, PlantMode, SystemParams};
 use crate::units;
 
 use super::rig_gains::{GainSet, chapter2_pi_with, chapter3_controller_with};
@@ -76,6 +76,7 @@ impl SystemParams {
             plant: PlantMode::BuiltInArm,
             control_period: 1e-3,
             control_options: ControlOptions::seed(),
+            commands: CommandSource::Internal,
         })
     }
 
@@ -113,6 +114,7 @@ impl SystemParams {
             plant: PlantMode::BuiltInArm,
             control_period: 1e-3,
             control_options: ControlOptions::seed(),
+            commands: CommandSource::Internal,
         })
     }
 }
