@@ -118,29 +118,47 @@ fn main() {
         assert_eq!(free_state(c, &mut saved), FMI2_OK);
         free(c);
 
-        // The same run on the bare model (no FMI layer), to split the cost.
-        let params = hydromuscle_fmu::bundle::FmuParams::default()
-            .system_params()
-            .unwrap();
+        // The same run on the bare model (no FMI layer), to split the cost: the same
+        // parameters (controller.mode = 2) as the FMU above.
+        let params = hydromuscle_fmu::bundle::FmuParams {
+            controller_mode: 2,
+            ..hydromuscle_fmu::bundle::FmuParams::default()
+        }
+        .system_params()
+        .unwrap();
         let mut sys = hydromuscle_models::system::System::new(params).unwrap();
         for _ in 0..warm {
             sys.advance(h).unwrap();
         }
         let saved = sys.clone();
         let mut bare = Vec::new();
+        let mut counters = Vec::new();
         for _ in 0..12 {
             sys = saved.clone();
+            sys.reset_solver_counters();
             let t0 = Instant::now();
             for _ in 0..batch {
                 sys.advance(h).unwrap();
             }
             bare.push(t0.elapsed().as_secs_f64() / batch as f64);
+            counters.push(sys.solver_counters());
         }
         bare.sort_by(|a, b| a.partial_cmp(b).unwrap());
         let m = bare[bare.len() / 2];
         println!(
             "the bare System::advance (models crate linked into this benchmark, no FMI layer): median {:.3} us/step",
             m * 1e6
+        );
+        // every batch simulates the same second: the counters of one batch
+        let c = counters[0];
+        let per = |x: u64| x as f64 / c.steps.max(1) as f64;
+        println!(
+            "implicit solves per 1 ms step: {:.2} internal steps, {:.2} rail Newton iterations, {:.2} unit solves, {:.2} unit residual evaluations ({:.2} per unit solve)",
+            per(c.internal_steps),
+            per(c.rail_iterations),
+            per(c.unit_solves),
+            per(c.unit_evaluations),
+            c.unit_evaluations as f64 / c.unit_solves.max(1) as f64
         );
     }
 }

@@ -36,7 +36,7 @@ pub mod units;
 pub use control::{ControllerKind, ControllerParams};
 pub use error::{ModelError, Result};
 pub use physics::arm::ArmParams;
-pub use physics::bundle::{Bundle, BundleInputs, BundleParams};
+pub use physics::bundle::{Bundle, BundleInputs, BundleParams, SolverCounters};
 pub use recruitment::{RecruitmentParams, RecruitmentThresholds};
 pub use reference::ReferenceParams;
 pub use studies::lift::{LiftMetrics, LiftOptions, run_lift};

@@ -273,6 +273,17 @@ impl System {
         &self.bundle
     }
 
+    /// What the bundle's implicit solves did so far
+    /// ([`crate::physics::bundle::SolverCounters`]; not part of the state).
+    pub fn solver_counters(&self) -> crate::physics::bundle::SolverCounters {
+        self.bundle.solver_counters()
+    }
+
+    /// Starts the bundle's solver counters from zero.
+    pub fn reset_solver_counters(&mut self) {
+        self.bundle.reset_solver_counters();
+    }
+
     /// The built-in arm (its state is meaningful with [`PlantMode::BuiltInArm`]).
     pub fn arm(&self) -> &Arm {
         &self.arm

@@ -342,10 +342,10 @@ impl Arm {
         let inv_i = 1.0 / p.total_inertia();
         let (mut th, mut w) = (self.angle, self.rate);
         let (mut diss, mut work) = (0.0, 0.0);
-        // sin of the substep's start angle (the previous substep's end angle)
-        let mut sin_th = th.sin();
+        // sine and cosine of the substep's start angle (the previous substep's end angle),
+        // both from one sin_cos per substep
+        let (mut sin_th, mut c) = th.sin_cos();
         for _ in 0..n {
-            let c = th.cos();
             let conservative = (tension * p.lever_arm - p.load_mass * p.gravity * p.load_distance)
                 * c
                 + p.stop_stiffness_torque(th);
@@ -354,11 +354,12 @@ impl Arm {
             let th_new = th + h * w;
             // Work and dissipation over the substep, with the rate at its end (the rate
             // symplectic Euler moves the angle with).
-            let sin_new = th_new.sin();
+            let (sin_new, cos_new) = th_new.sin_cos();
             work += tension * p.lever_arm * (sin_new - sin_th);
             diss -= dissipative * h * w;
             th = th_new;
             sin_th = sin_new;
+            c = cos_new;
         }
         if !(th.is_finite() && w.is_finite()) {
             return Err(ModelError::Convergence {

@@ -23,7 +23,7 @@ use serde::{Deserialize, Serialize};
 use crate::error::{self, ModelError, Result};
 use crate::physics::energy::EnergyLedger;
 use crate::physics::fiber::{
-    FiberModel, FiberParams, FiberState, GeometryConstants, min_chord_strain,
+    FiberModel, FiberParams, FiberState, GeometryConstants, UnitTerms, min_chord_strain,
 };
 use crate::physics::fluid::{FluidParams, HoseParams};
 use crate::physics::force::MuscleForceModel;
@@ -144,6 +144,25 @@ pub struct BundleInputs<'a> {
     pub chord_rates: &'a [f64],
 }
 
+/// What the bundle's implicit solves did since it was made (or since
+/// [`Bundle::reset_solver_counters`]): for benchmarks and profiles. Not part of the
+/// state (a bundle restored from a saved state starts counting from zero).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct SolverCounters {
+    /// Calls of [`Bundle::step`] that succeeded.
+    pub steps: u64,
+    /// Internal steps (each outer step is split into steps of at most `max_internal_step`).
+    pub internal_steps: u64,
+    /// Newton iterations on the rail pressure (droop and fixed-pump supplies; each solves
+    /// every unit).
+    pub rail_iterations: u64,
+    /// Backward Euler pressure solves of a motor unit.
+    pub unit_solves: u64,
+    /// Residual evaluations of those solves (the fiber volumes, the fluid's specific
+    /// volume and the valve flow at one pressure).
+    pub unit_evaluations: u64,
+}
+
 /// Preallocated buffers of the step (not part of the state).
 #[derive(Clone, Debug, Default)]
 struct Scratch {
@@ -153,6 +172,11 @@ struct Scratch {
     backup_units: Vec<MotorUnitState>,
     backup_fibers: Vec<FiberState>,
     h: f64,
+    /// The internal step the spool decay below was computed for, s (0: none yet).
+    decay_h: f64,
+    /// `e^(-h/tau)` of the valves' spool lag at `decay_h`.
+    spool_decay: f64,
+    counters: SolverCounters,
 }
 
 /// A bundle's state: units, fibers, supply operating point and energy ledger.
@@ -249,6 +273,9 @@ impl Bundle {
                 backup_units: units.clone(),
                 backup_fibers: fibers.clone(),
                 h: 0.0,
+                decay_h: 0.0,
+                spool_decay: 0.0,
+                counters: SolverCounters::default(),
             },
             units,
             fibers,
@@ -288,21 +315,38 @@ impl Bundle {
         }
         let n_sub = n_sub as usize;
         let h = dt / n_sub as f64;
-        // Keep a copy of the mutable state (in preallocated buffers) so that an error
-        // leaves `self` unchanged.
-        self.scratch.backup_units.clone_from(&self.units);
-        self.scratch.backup_fibers.clone_from(&self.fibers);
-        let (supply, ledger) = (self.supply, self.ledger.clone());
-        for k in 1..=n_sub {
-            if let Err(e) = self.internal_step(h, k as f64 * h, inputs) {
-                self.units.clone_from(&self.scratch.backup_units);
-                self.fibers.clone_from(&self.scratch.backup_fibers);
-                (self.supply, self.ledger) = (supply, ledger);
-                return Err(e);
+        if n_sub == 1 {
+            // One internal step changes the state only in its commit, after every solve
+            // succeeded: an error leaves `self` as it was without a backup.
+            self.internal_step(h, h, inputs)?;
+        } else {
+            // Keep a copy of the mutable state (in preallocated buffers) so that an error
+            // leaves `self` unchanged.
+            self.scratch.backup_units.clone_from(&self.units);
+            self.scratch.backup_fibers.clone_from(&self.fibers);
+            let (supply, ledger) = (self.supply, self.ledger.clone());
+            for k in 1..=n_sub {
+                if let Err(e) = self.internal_step(h, k as f64 * h, inputs) {
+                    self.units.clone_from(&self.scratch.backup_units);
+                    self.fibers.clone_from(&self.scratch.backup_fibers);
+                    (self.supply, self.ledger) = (supply, ledger);
+                    return Err(e);
+                }
             }
         }
         self.time += dt;
+        self.scratch.counters.steps += 1;
         Ok(())
+    }
+
+    /// What the implicit solves did so far ([`SolverCounters`]).
+    pub fn solver_counters(&self) -> SolverCounters {
+        self.scratch.counters
+    }
+
+    /// Starts the [`SolverCounters`] from zero.
+    pub fn reset_solver_counters(&mut self) {
+        self.scratch.counters = SolverCounters::default();
     }
 
     fn solve_units(&mut self, p_s: f64) -> Result<(f64, f64)> {
@@ -322,6 +366,8 @@ impl Bundle {
             )?;
             q += s.flows.from_supply;
             dq += s.dsupply_flow_dps;
+            self.scratch.counters.unit_solves += 1;
+            self.scratch.counters.unit_evaluations += u64::from(s.evaluations);
             self.scratch.solutions[u] = s;
         }
         Ok((q, dq))
@@ -332,14 +378,20 @@ impl Bundle {
         for (i, c) in self.scratch.chords.iter_mut().enumerate() {
             *c = (inputs.chords[i] + inputs.chord_rates[i] * tau).clamp(c_lo, c_hi);
         }
+        if self.scratch.decay_h != h {
+            self.scratch.spool_decay = self.params.valve.spool_decay(h);
+            self.scratch.decay_h = h;
+        }
         for u in 0..self.params.units {
-            self.scratch.spools[u] =
-                self.params
-                    .valve
-                    .spool_step(self.units[u].spool, inputs.valve_commands[u], h);
+            self.scratch.spools[u] = self.params.valve.spool_step_with_decay(
+                self.units[u].spool,
+                inputs.valve_commands[u],
+                self.scratch.spool_decay,
+            );
             self.scratch.solutions[u].pressure = self.units[u].pressure;
         }
         self.scratch.h = h;
+        self.scratch.counters.internal_steps += 1;
         let p_max_unit = self
             .units
             .iter()
@@ -363,6 +415,7 @@ impl Bundle {
         let mut ps = self.supply.pressure;
         let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
         for it in 0..200 {
+            self.scratch.counters.rail_iterations += 1;
             let (q, dq) = self.solve_units(ps)?;
             let (g, dg) = supply.characteristic_residual(ps, q, dq);
             if g == 0.0 {
@@ -432,12 +485,25 @@ impl Bundle {
             led.supplied_volume += q.from_supply * h;
             led.returned_volume += q.to_tank * h;
             q_supply += q.from_supply;
-            // the free strain at `pu`, from the pressure solve's last evaluation
+            // the free strain at `pu`, from the pressure solve's last evaluation, and
+            // what the unit's fibers share at `pu` (computed once for all of them)
             let fs = sol.free_strain;
+            let chords = &self.scratch.chords[u * k..(u + 1) * k];
+            let terms = if chords.iter().any(|&c| fm.is_taut(c, fs)) {
+                fm.unit_terms(pu, sol.shared_exp)
+            } else {
+                UnitTerms::default()
+            };
             let mut v_fibers = 0.0;
             for i in u * k..(u + 1) * k {
                 let old = &self.fibers[i];
-                let new = fm.state(self.scratch.chords[i], inputs.chord_rates[i], pu, fs);
+                let new = fm.state_with(
+                    self.scratch.chords[i],
+                    inputs.chord_rates[i],
+                    pu,
+                    fs,
+                    &terms,
+                );
                 let w = new.tension * (old.chord - new.chord);
                 step_work += w;
                 led.mechanical_work += w;

@@ -287,7 +287,15 @@ impl<'a> FiberModel<'a> {
     /// Free (zero-tension) strain `eps_free(P)` with the activation ramp (module docs)
     /// and its derivative with respect to pressure, (1, 1/Pa).
     pub fn free_strain(&self, p: f64) -> (f64, f64) {
+        self.free_strain_and_exp(p).0
+    }
+
+    /// [`free_strain`](Self::free_strain) and the exponential `e^(-b P)` both branches'
+    /// `kappa_eps` share when they decay with the same `b` (the presets' case; NaN
+    /// otherwise), which [`FiberModel::unit_terms`] reuses at the same pressure.
+    pub fn free_strain_and_exp(&self, p: f64) -> ((f64, f64), f64) {
         let e_max = self.consts.max_strain;
+        let mut shared = f64::NAN;
         let ((ec, dc), (ee, de)) = match (
             &self.force.contraction.kappa_eps,
             &self.force.extension.kappa_eps,
@@ -299,6 +307,7 @@ impl<'a> FiberModel<'a> {
                 StrainCorrection::Exponential { a: ae, b: be },
             ) if bc.to_bits() == be.to_bits() => {
                 let ex = (-bc * p).exp();
+                shared = ex;
                 (
                     exponential_free_strain(*ac, *bc, ex, e_max),
                     exponential_free_strain(*ae, *be, ex, e_max),
@@ -315,7 +324,36 @@ impl<'a> FiberModel<'a> {
             d = 0.0;
         }
         let (r, dr) = self.activation(p);
-        (r * e, dr * e + r * d)
+        ((r * e, dr * e + r * d), shared)
+    }
+
+    /// What every fiber of a motor unit shares at the unit's pressure `p` (Pa): the
+    /// activation ramp and, per force-law branch, `kappa_eps(P)`, the branch's free strain
+    /// and `kappa_F(P) A0 P` (Eq 2.13), computed once per unit instead of once per fiber.
+    /// `shared_exp` is `e^(-b P)` from [`free_strain_and_exp`](Self::free_strain_and_exp)
+    /// at the same `p` (NaN: computed here).
+    pub fn unit_terms(&self, p: f64, shared_exp: f64) -> UnitTerms {
+        let (g, f) = (self.geometry, self.force);
+        let (activation, _) = self.activation(p);
+        let (kc, ke) = match (&f.contraction.kappa_eps, &f.extension.kappa_eps) {
+            (
+                StrainCorrection::Exponential { a: ac, b: bc },
+                StrainCorrection::Exponential { a: ae, b: be },
+            ) if bc.to_bits() == be.to_bits() => {
+                let ex = if shared_exp.is_nan() {
+                    (-bc * p).exp()
+                } else {
+                    shared_exp
+                };
+                (1.0 + ac * ex, 1.0 + ae * ex)
+            }
+            _ => (f.contraction.kappa_eps(g, p), f.extension.kappa_eps(g, p)),
+        };
+        UnitTerms {
+            activation,
+            contraction: LawTerms::new(&f.contraction, g, &self.consts, p, kc),
+            extension: LawTerms::new(&f.extension, g, &self.consts, p, ke),
+        }
     }
 
     /// The fiber at chord `chord` (m), chord rate `chord_rate` (m/s) and pressure `p`
@@ -324,14 +362,47 @@ impl<'a> FiberModel<'a> {
         let g = self.geometry;
         let ec = (g.l0 - chord) / g.l0;
         if ec <= free_strain {
-            let (r, _) = self.activation(p);
+            self.state_with(
+                chord,
+                chord_rate,
+                p,
+                free_strain,
+                &self.unit_terms(p, f64::NAN),
+            )
+        } else {
+            self.state_with(chord, chord_rate, p, free_strain, &UnitTerms::default())
+        }
+    }
+
+    /// Whether a fiber at chord `chord` (m) with free strain `free_strain` is taut (its
+    /// chord strain at most the free strain; else it is slack and buckles).
+    pub fn is_taut(&self, chord: f64, free_strain: f64) -> bool {
+        let g = self.geometry;
+        (g.l0 - chord) / g.l0 <= free_strain
+    }
+
+    /// [`state`](Self::state) with the unit's shared terms `terms` =
+    /// [`unit_terms`](Self::unit_terms)`(p, ..)` (the same arithmetic; a slack fiber
+    /// does not read them).
+    pub fn state_with(
+        &self,
+        chord: f64,
+        chord_rate: f64,
+        p: f64,
+        free_strain: f64,
+        terms: &UnitTerms,
+    ) -> FiberState {
+        let g = self.geometry;
+        let ec = (g.l0 - chord) / g.l0;
+        if ec <= free_strain {
+            let r = terms.activation;
             let e_law = if ec > 0.0 && r < 1.0 {
                 if r > 0.0 { ec / r } else { f64::INFINITY }
             } else {
                 ec
             };
             let tension = if e_law.is_finite() {
-                self.tension_at_rate(p, e_law, -chord_rate / g.l0)
+                self.tension_at_rate(p, e_law, -chord_rate / g.l0, terms)
             } else {
                 0.0
             };
@@ -362,24 +433,12 @@ impl<'a> FiberModel<'a> {
 
     /// [`MuscleForceModel::tension_at_rate`] at pressure `p` (Pa), law strain `eps` and
     /// strain rate `eps_dot` (1/s), N: the same arithmetic, with the geometry's
-    /// trigonometry taken from [`GeometryConstants`] and `kappa_eps(P)` of each branch
-    /// evaluated once (it enters both the free strain and the force), sharing the
-    /// exponential when both branches decay with the same pressure.
-    fn tension_at_rate(&self, p: f64, eps: f64, eps_dot: f64) -> f64 {
-        let (g, f) = (self.geometry, self.force);
+    /// trigonometry taken from [`GeometryConstants`] and the pressure's part of each
+    /// branch (`kappa_eps(P)`, `kappa_F(P) A0 P`) from the unit's `terms`.
+    fn tension_at_rate(&self, p: f64, eps: f64, eps_dot: f64, terms: &UnitTerms) -> f64 {
         let w = 0.5 * (1.0 - (eps_dot / self.params.rate_scale).tanh());
-        let (kc, ke) = match (&f.contraction.kappa_eps, &f.extension.kappa_eps) {
-            (
-                StrainCorrection::Exponential { a: ac, b: bc },
-                StrainCorrection::Exponential { a: ae, b: be },
-            ) if bc.to_bits() == be.to_bits() => {
-                let ex = (-bc * p).exp();
-                (1.0 + ac * ex, 1.0 + ae * ex)
-            }
-            _ => (f.contraction.kappa_eps(g, p), f.extension.kappa_eps(g, p)),
-        };
-        let fc = law_tension(&f.contraction, g, &self.consts, p, eps, kc);
-        let fe = law_tension(&f.extension, g, &self.consts, p, eps, ke);
+        let fc = terms.contraction.tension(&self.consts, p, eps);
+        let fe = terms.extension.tension(&self.consts, p, eps);
         fc + w * (fe - fc)
     }
 
@@ -399,34 +458,69 @@ impl<'a> FiberModel<'a> {
     }
 }
 
-/// [`ForceLaw::tension`] (Eq 1.17 / 2.13) given the geometry constants `k` of `g` and
-/// `kappa = law.kappa_eps(g, p)`, N: the same operations in the same order.
-fn law_tension(
-    law: &ForceLaw,
-    g: &MuscleGeometry,
-    k: &GeometryConstants,
-    p: f64,
-    eps: f64,
-    kappa: f64,
-) -> f64 {
-    if p <= 0.0 {
-        return 0.0;
+/// What the fibers of one motor unit share at the unit's pressure (Pa): the activation
+/// ramp and the pressure's part of each force-law branch ([`FiberModel::unit_terms`]).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct UnitTerms {
+    /// Activation ramp `min(1, max(0, P / P_act))`.
+    pub activation: f64,
+    /// Contraction branch.
+    pub contraction: LawTerms,
+    /// Extension branch.
+    pub extension: LawTerms,
+}
+
+/// The pressure's part of one force-law branch at one pressure `P`.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct LawTerms {
+    /// `kappa_eps(P)` (may be infinite: the branch cannot contract).
+    pub kappa: f64,
+    /// The branch's free strain `eps_max / kappa_eps(P)` (0 where it cannot contract).
+    pub free_strain: f64,
+    /// `kappa_F(P) A0 P`, N.
+    pub force_scale: f64,
+}
+
+impl LawTerms {
+    /// The terms of `law` at pressure `p` with `kappa = law.kappa_eps(g, p)`.
+    fn new(law: &ForceLaw, g: &MuscleGeometry, k: &GeometryConstants, p: f64, kappa: f64) -> Self {
+        if p <= 0.0 {
+            return Self {
+                kappa,
+                free_strain: 0.0,
+                force_scale: 0.0,
+            };
+        }
+        let free_strain = if kappa.is_finite() && kappa > 0.0 {
+            k.max_strain / kappa
+        } else {
+            0.0
+        };
+        Self {
+            kappa,
+            free_strain,
+            force_scale: law.kappa_f(g, p) * g.area0() * p,
+        }
     }
-    let free_strain = if kappa.is_finite() && kappa > 0.0 {
-        k.max_strain / kappa
-    } else {
-        0.0
-    };
-    if eps > 0.0 && eps >= free_strain {
-        return 0.0;
+
+    /// [`ForceLaw::tension`] (Eq 1.17 / 2.13) at pressure `p` (Pa) and law strain `eps`
+    /// given these terms and the geometry constants `k`, N: the same operations in the
+    /// same order.
+    fn tension(&self, k: &GeometryConstants, p: f64, eps: f64) -> f64 {
+        if p <= 0.0 {
+            return 0.0;
+        }
+        if eps > 0.0 && eps >= self.free_strain {
+            return 0.0;
+        }
+        let s = if self.kappa.is_finite() {
+            1.0 - self.kappa * eps
+        } else {
+            1.0
+        };
+        let f = self.force_scale * (k.a * s * s - k.b);
+        f.max(0.0)
     }
-    let s = if kappa.is_finite() {
-        1.0 - kappa * eps
-    } else {
-        1.0
-    };
-    let f = law.kappa_f(g, p) * g.area0() * p * (k.a * s * s - k.b);
-    f.max(0.0)
 }
 
 fn check_law(law: &ForceLaw, prefix: &str) -> Result<()> {

@@ -67,6 +67,12 @@ pub struct UnitSolution {
     /// The fibers' free strain `eps_free(P)` at the new pressure
     /// ([`FiberModel::free_strain`]), dimensionless.
     pub free_strain: f64,
+    /// `e^(-b P)` at the new pressure, shared by both force-law branches
+    /// ([`FiberModel::free_strain_and_exp`]; NaN when the branches do not share it).
+    pub shared_exp: f64,
+    /// Residual evaluations the solve took (each one fiber volume per fiber, the fluid's
+    /// specific volume and the valve flow), for the solver counters.
+    pub evaluations: u32,
 }
 
 /// Everything the pressure solve of a unit needs (borrowed from the bundle parameters).
@@ -127,21 +133,24 @@ impl MotorUnitModel<'_> {
         guess: f64,
     ) -> Result<UnitSolution> {
         let scale = (p_s - p_t).abs().max(1e5);
-        // residual, its slope and the free strain at `p` (kept for the fibers' update)
+        // residual, its slope and the free strain at `p` with its shared exponential
+        // (kept for the fibers' update)
         let residual = |p: f64| {
-            let fs = self.fiber.free_strain(p);
+            let (fs, ex) = self.fiber.free_strain_and_exp(p);
             let (m, dm) = self.content_at(p, chords, fs);
             let (q, dq) = self.valve.flow_and_slope(spool, p, p_s, p_t);
-            (m - content_old - dt * q, dm - dt * dq, fs.0)
+            (m - content_old - dt * q, dm - dt * dq, (fs.0, ex))
         };
         let (mut lo, mut hi) = (f64::NEG_INFINITY, f64::INFINITY);
         let mut p = guess;
         let mut found = None;
+        let mut evaluations = 0;
         // until the root is bracketed, steps may grow geometrically (a unit squeezed
         // shut or emptied by extreme chords can sit far from the supply range)
         let mut reach = 4.0 * scale;
         for it in 0..200 {
             let (r, dr, fs) = residual(p);
+            evaluations += 1;
             if r == 0.0 {
                 found = Some((p, dr, fs));
                 break;
@@ -181,7 +190,7 @@ impl MotorUnitModel<'_> {
             }
             p = next;
         }
-        let (p, dr, free_strain) = found.ok_or_else(|| ModelError::Convergence {
+        let (p, dr, (free_strain, shared_exp)) = found.ok_or_else(|| ModelError::Convergence {
             solver: "motor unit pressure (backward Euler)".into(),
             reason: format!("no root after 200 iterations near {p} Pa"),
         })?;
@@ -198,6 +207,8 @@ impl MotorUnitModel<'_> {
             flows,
             dsupply_flow_dps: a * (1.0 - dp_dps),
             free_strain,
+            shared_exp,
+            evaluations,
         })
     }
 }

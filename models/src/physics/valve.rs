@@ -104,8 +104,20 @@ impl ValveParams {
     /// Spool position after `dt` (s) with the command `u` (V) held: exact solution of the
     /// first-order lag toward the saturated command.
     pub fn spool_step(&self, x: f64, u: f64, dt: f64) -> f64 {
+        self.spool_step_with_decay(x, u, self.spool_decay(dt))
+    }
+
+    /// The lag's decay over `dt` (s), `e^(-dt/tau)`: what [`spool_step`](Self::spool_step)
+    /// multiplies the distance to the target by (a caller stepping many valves at one
+    /// `dt` computes it once).
+    pub fn spool_decay(&self, dt: f64) -> f64 {
+        (-dt / self.time_constant()).exp()
+    }
+
+    /// [`spool_step`](Self::spool_step) given `decay = spool_decay(dt)`.
+    pub fn spool_step_with_decay(&self, x: f64, u: f64, decay: f64) -> f64 {
         let target = self.saturate(u);
-        target + (x - target) * (-dt / self.time_constant()).exp()
+        target + (x - target) * decay
     }
 
     /// Regularised orifice function `g(dP) = dP / sqrt(|dP| + dP_t)`, sqrt(Pa).
@@ -135,15 +147,29 @@ impl ValveParams {
     }
 
     /// Flow and its derivative with respect to the unit pressure `p` (m^3/s/Pa, <= 0).
+    ///
+    /// The same arithmetic as [`flows`](Self::flows) and [`orifice_slope`](Self::orifice_slope)
+    /// (the value differs at most in the sign of an exact zero), evaluating only the open
+    /// metering land's orifice and sharing its square root between flow and slope: the
+    /// pressure solves call this at every iteration.
     pub fn flow_and_slope(&self, x: f64, p: f64, p_s: f64, p_t: f64) -> (f64, f64) {
-        let f = self.flows(x, p, p_s, p_t);
+        let ds = p_s - p;
+        let dt = p - p_t;
+        let mut from_supply = self.leakage * ds;
+        let mut to_tank = self.leakage * dt;
         let mut dq = -2.0 * self.leakage;
         if x > 0.0 {
-            dq -= self.cv * x * self.orifice_slope(p_s - p);
+            let s = ds.abs() + self.transition_pressure;
+            let root = s.sqrt();
+            from_supply = self.cv * x * (ds / root) + self.leakage * ds;
+            dq -= self.cv * x * ((0.5 * ds.abs() + self.transition_pressure) / (s * root));
         } else if x < 0.0 {
-            dq += self.cv * x * self.orifice_slope(p - p_t);
+            let s = dt.abs() + self.transition_pressure;
+            let root = s.sqrt();
+            to_tank = self.cv * (-x) * (dt / root) + self.leakage * dt;
+            dq += self.cv * x * ((0.5 * dt.abs() + self.transition_pressure) / (s * root));
         }
-        (f.net(), dq)
+        (from_supply - to_tank, dq)
     }
 
     /// Null flow gain `K_q0 = c_v sqrt(P_S / 2)` (Eq 3.5), m^3/s/V, for tank pressure 0
