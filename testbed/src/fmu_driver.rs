@@ -89,6 +89,58 @@ pub struct FmuDriver {
     real_out: Vec<f64>,
     real_out_refs: Vec<u32>,
     names: std::collections::HashMap<String, u32>,
+    /// The slack flags of the last step (FMI 3 booleans; FMI 2 reads them as integers).
+    slack: Vec<bool>,
+    slack_fmi2: Vec<i32>,
+    /// The extra signals ([`FMU_CHANNELS`] and the units' pressures and commands that the
+    /// model declares), resolved once at [`FmuDriver::open`]: each step reads every real
+    /// one with one getter call and the integer ones with another, into these buffers.
+    channels: Channels,
+}
+
+/// The driver's extra signals, in [`MuscleDriver::channels`] order.
+#[derive(Clone, Debug, Default)]
+struct Channels {
+    /// CSV column name of each.
+    columns: Vec<String>,
+    /// Per channel: `Ok(i)` = the i-th real read, `Err(i)` = the i-th integer read.
+    slots: Vec<std::result::Result<usize, usize>>,
+    real_refs: Vec<u32>,
+    int_refs: Vec<u32>,
+    reals: Vec<f64>,
+    ints: Vec<i32>,
+}
+
+impl Channels {
+    /// The channels of a model with these variable names (integer: `recruitment.level`).
+    fn resolve(names: &std::collections::HashMap<String, u32>) -> Self {
+        let mut c = Self::default();
+        let mut add = |name: &str, column: String| {
+            let Some(&vr) = names.get(name) else { return };
+            c.columns.push(column);
+            if name == "recruitment.level" {
+                c.slots.push(Err(c.int_refs.len()));
+                c.int_refs.push(vr);
+            } else {
+                c.slots.push(Ok(c.real_refs.len()));
+                c.real_refs.push(vr);
+            }
+        };
+        for (n, col) in FMU_CHANNELS {
+            add(n, col.to_string());
+        }
+        for k in 1..=12 {
+            for (f, col) in [
+                ("pressure", "pressure_Pa"),
+                ("valve_command", "valve_command_V"),
+            ] {
+                add(&format!("unit[{k}].{f}"), format!("unit{k}_{col}"));
+            }
+        }
+        c.reals = vec![0.0; c.real_refs.len()];
+        c.ints = vec![0; c.int_refs.len()];
+        c
+    }
 }
 
 fn err(archive: &Path, message: impl Into<String>) -> TestbedError {
@@ -237,6 +289,7 @@ impl FmuDriver {
         real_in_refs.extend(&refs.chord_rate);
         let mut real_out_refs = refs.tension.clone();
         real_out_refs.extend(&refs.own_length);
+        let channels = Channels::resolve(&names);
         Ok(Self {
             backend,
             archive: archive.to_path_buf(),
@@ -245,8 +298,11 @@ impl FmuDriver {
             real_in_refs,
             real_out: vec![0.0; real_out_refs.len()],
             real_out_refs,
+            slack: vec![false; refs.slack.len()],
+            slack_fmi2: vec![0; refs.slack.len()],
             refs,
             names,
+            channels,
         })
     }
 
@@ -344,44 +400,42 @@ pub const FMU_CHANNELS: [(&str, &str); 6] = [
     ("power.mechanical", "mechanical_power_W"),
 ];
 
-impl FmuDriver {
-    fn channel_names(&self) -> Vec<(String, String)> {
-        let mut v: Vec<(String, String)> = FMU_CHANNELS
-            .iter()
-            .filter(|(n, _)| self.names.contains_key(*n))
-            .map(|(n, c)| (n.to_string(), c.to_string()))
-            .collect();
-        for k in 1..=12 {
-            for (f, c) in [
-                ("pressure", "pressure_Pa"),
-                ("valve_command", "valve_command_V"),
-            ] {
-                let name = format!("unit[{k}].{f}");
-                if self.names.contains_key(&name) {
-                    v.push((name, format!("unit{k}_{c}")));
-                }
-            }
-        }
-        v
-    }
-}
-
 impl MuscleDriver for FmuDriver {
     fn fiber_count(&self) -> usize {
         self.refs.tension.len()
     }
 
     fn channels(&self) -> Vec<String> {
-        self.channel_names().into_iter().map(|(_, c)| c).collect()
+        self.channels.columns.clone()
     }
 
+    /// One getter call for the real channels and one for the integer one
+    /// (`recruitment.level`), into buffers sized at [`FmuDriver::open`]: no lookup, no
+    /// allocation per step.
     fn read_channels(&mut self, out: &mut [f64]) -> Result<()> {
-        // recruitment.level is an integer variable; read it as such
-        for (o, (name, _)) in out.iter_mut().zip(self.channel_names()) {
-            *o = if name == "recruitment.level" {
-                self.integer(&name)? as f64
-            } else {
-                self.real(&name)?
+        let c = &mut self.channels;
+        let status = match &mut self.backend {
+            Backend::Fmi2 { inst, .. } => inst
+                .get_real(&c.real_refs, &mut c.reals)
+                .and_then(|_| inst.get_integer(&c.int_refs, &mut c.ints))
+                .map(|_| ())
+                .map_err(|e| format!("{e:?}")),
+            Backend::Fmi3 { inst, .. } => inst
+                .get_float64(&c.real_refs, &mut c.reals)
+                .and_then(|_| inst.get_int32(&c.int_refs, &mut c.ints))
+                .map(|_| ())
+                .map_err(|e| format!("{e:?}")),
+        };
+        status.map_err(|e| {
+            err(
+                &self.archive,
+                format!("reading the channels at t = {} s: {e}", self.time),
+            )
+        })?;
+        for (o, slot) in out.iter_mut().zip(&c.slots) {
+            *o = match *slot {
+                Ok(i) => c.reals[i],
+                Err(i) => c.ints[i] as f64,
             };
         }
         Ok(())
@@ -400,40 +454,52 @@ impl MuscleDriver for FmuDriver {
         self.real_in[1] = inputs.joint_rate;
         self.real_in[2..2 + n].copy_from_slice(inputs.chords);
         self.real_in[2 + n..].copy_from_slice(inputs.chord_rates);
-        let archive = self.archive.clone();
+        // disjoint borrows: the error message names the archive while the instance is
+        // borrowed mutably (no clone of the path per step)
+        let Self {
+            backend,
+            archive,
+            time,
+            real_in,
+            real_in_refs,
+            real_out,
+            real_out_refs,
+            refs,
+            slack,
+            slack_fmi2,
+            ..
+        } = self;
         let e = |what: &str, x: &dyn std::fmt::Debug| {
-            err(&archive, format!("{what} at t = {} s: {x:?}", self.time))
+            err(archive, format!("{what} at t = {time} s: {x:?}"))
         };
-        let mut slack = vec![false; n];
-        match &mut self.backend {
+        match backend {
             Backend::Fmi2 { inst, .. } => {
-                inst.set_real(&self.real_in_refs, &self.real_in)
+                inst.set_real(real_in_refs, real_in)
                     .map_err(|x| e("setReal", &x))?;
-                inst.do_step(self.time, inputs.dt, true)
+                inst.do_step(*time, inputs.dt, true)
                     .map_err(|x| e("doStep", &x))?;
-                inst.get_real(&self.real_out_refs, &mut self.real_out)
+                inst.get_real(real_out_refs, real_out)
                     .map_err(|x| e("getReal", &x))?;
-                let mut b = vec![0; n];
-                inst.get_boolean(&self.refs.slack, &mut b)
+                inst.get_boolean(&refs.slack, slack_fmi2)
                     .map_err(|x| e("getBoolean", &x))?;
-                for (s, v) in slack.iter_mut().zip(b) {
+                for (s, &v) in slack.iter_mut().zip(slack_fmi2.iter()) {
                     *s = v != 0;
                 }
             }
             Backend::Fmi3 { inst, .. } => {
-                inst.set_float64(&self.real_in_refs, &self.real_in)
+                inst.set_float64(real_in_refs, real_in)
                     .map_err(|x| e("setFloat64", &x))?;
                 let (mut ev, mut term, mut early, mut last) = (false, false, false, 0.0);
                 inst.do_step(
-                    self.time, inputs.dt, true, &mut ev, &mut term, &mut early, &mut last,
+                    *time, inputs.dt, true, &mut ev, &mut term, &mut early, &mut last,
                 )
                 .map_err(|x| e("doStep", &x))?;
                 if term {
                     return Err(e("doStep", &"the FMU asked to terminate"));
                 }
-                inst.get_float64(&self.real_out_refs, &mut self.real_out)
+                inst.get_float64(real_out_refs, real_out)
                     .map_err(|x| e("getFloat64", &x))?;
-                inst.get_boolean(&self.refs.slack, &mut slack)
+                inst.get_boolean(&refs.slack, slack)
                     .map_err(|x| e("getBoolean", &x))?;
             }
         }
@@ -442,7 +508,7 @@ impl MuscleDriver for FmuDriver {
             *o = FiberOutput {
                 tension: self.real_out[i],
                 own_length: self.real_out[n + i],
-                slack: slack[i],
+                slack: self.slack[i],
             };
         }
         Ok(())
