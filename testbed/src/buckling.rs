@@ -17,7 +17,7 @@
 
 use crate::driver::FiberOutput;
 use crate::error::{Result, TestbedError, positive};
-use crate::rig::{Chord, Rig};
+use crate::rig::{Chord, Rig, RigPart};
 use rapier3d::glamx::DVec3;
 use rapier3d::parry::bounding_volume::{Aabb, BoundingVolume};
 use rapier3d::parry::query;
@@ -63,7 +63,8 @@ pub struct FiberShape {
     pub radius: f64,
     /// The fiber is slack (bowed).
     pub slack: bool,
-    /// Smallest clearance found to other fibers and the rig, m (negative: interference).
+    /// Smallest clearance found to other fibers and the rig, m (negative: interference;
+    /// where bounding boxes are already apart, their gap: a lower bound).
     pub min_clearance: f64,
 }
 
@@ -101,23 +102,112 @@ fn mode_offset(u: f64) -> f64 {
 
 /// The first mode sampled at the N + 1 polyline parameters u_k = k / N: the offsets
 /// (1 - cos 2 pi u_k) / 2 and their differences, computed once per segment count (the
-/// shaper keeps one; the cosines were most of a shape's cost).
+/// shaper keeps one; the cosines were most of a shape's cost), and the inverse of the
+/// polyline's length function for the amplitude's first guess.
+///
+/// The polyline over chord c with amplitude A has length L = c F(A / c) with
+/// F(x) = (1/N) sum_k sqrt(1 + N^2 dg_k^2 x^2): one function of x for every chord. The
+/// table holds x at s = sqrt(l / c - 1) on a uniform grid with dx/ds (cubic Hermite
+/// interpolation), so the amplitude Newton iteration starts within ~1e-10 of the root and
+/// converges in one or two steps instead of five or six.
 #[derive(Clone, Debug, PartialEq)]
 struct ModeTable {
     offsets: Vec<f64>,
     dg: Vec<f64>,
+    /// dg_k^2.
+    dg2: Vec<f64>,
+    /// x = A / c at s_j = j / INVERSE_PER_UNIT_S, j = 0..=INVERSE_POINTS, and dx/ds there.
+    inverse: Vec<(f64, f64)>,
 }
+
+/// Grid points of the table's inverse per unit of s = sqrt(l / c - 1).
+const INVERSE_PER_UNIT_S: f64 = 64.0;
+/// Grid intervals of the inverse: s in [0, 2] (own length up to five chords).
+const INVERSE_POINTS: usize = 128;
 
 impl ModeTable {
     fn new(segments: usize) -> Self {
         let ns = segments as f64;
         let offsets: Vec<f64> = (0..=segments).map(|k| mode_offset(k as f64 / ns)).collect();
-        let dg = offsets.windows(2).map(|w| w[1] - w[0]).collect();
-        Self { offsets, dg }
+        let dg: Vec<f64> = offsets.windows(2).map(|w| w[1] - w[0]).collect();
+        let dg2 = dg.iter().map(|g| g * g).collect();
+        let mut table = Self {
+            offsets,
+            dg,
+            dg2,
+            inverse: Vec::new(),
+        };
+        // x(s) by Newton on F(x) = 1 + s^2 from the previous grid point, and
+        // dx/ds = 2 s / F'(x) (implicit function)
+        let mut x = 0.0;
+        let mut inverse = Vec::with_capacity(INVERSE_POINTS + 1);
+        for j in 0..=INVERSE_POINTS {
+            let s = j as f64 / INVERSE_PER_UNIT_S;
+            let y = 1.0 + s * s;
+            if j > 0 {
+                x = x.max(2.0 / std::f64::consts::PI * s);
+                for _ in 0..100 {
+                    let (f, df) = table.length_ratio(x);
+                    let step = (f - y) / df.max(1e-300);
+                    x = (x - step).max(0.0);
+                    if step.abs() < 1e-15 * x {
+                        break;
+                    }
+                }
+            }
+            // F'(0) = 0: at s = 0 the small-amplitude limit of dx/ds
+            let slope = if j == 0 {
+                table.small_amplitude_slope()
+            } else {
+                2.0 * s / table.length_ratio(x).1
+            };
+            inverse.push((x, slope));
+        }
+        table.inverse = inverse;
+        table
+    }
+
+    /// F(x) and F'(x) of the polyline's length (type docs).
+    fn length_ratio(&self, x: f64) -> (f64, f64) {
+        let ns = self.segments() as f64;
+        let (mut f, mut df) = (0.0, 0.0);
+        for g2 in &self.dg2 {
+            let q = ns * ns * g2;
+            let r = (1.0 + q * x * x).sqrt();
+            f += r;
+            df += q * x / r;
+        }
+        (f / ns, df / ns)
+    }
+
+    /// lim_{s->0} dx/ds: F(x) ~ 1 + S x^2 / 2 with S = N sum dg_k^2, so x ~ s sqrt(2 / S)
+    /// (the continuous mode has S = pi^2 / 2, x ~ 2 s / pi).
+    fn small_amplitude_slope(&self) -> f64 {
+        let ns = self.segments() as f64;
+        let sum: f64 = ns * self.dg2.iter().sum::<f64>();
+        (2.0 / sum).sqrt()
     }
 
     fn segments(&self) -> usize {
         self.dg.len()
+    }
+
+    /// First guess of x = A / c for l / c = `ratio` (> 1): the table's inverse, cubic
+    /// Hermite; past its end the small-amplitude estimate.
+    fn amplitude_ratio_guess(&self, ratio: f64) -> f64 {
+        let s = (ratio - 1.0).max(0.0).sqrt();
+        let t = s * INVERSE_PER_UNIT_S;
+        let j = t.floor() as usize;
+        if j >= INVERSE_POINTS {
+            return 2.0 / std::f64::consts::PI * s;
+        }
+        let (u, h) = (t - j as f64, 1.0 / INVERSE_PER_UNIT_S);
+        let ((x0, d0), (x1, d1)) = (self.inverse[j], self.inverse[j + 1]);
+        let (u2, u3) = (u * u, u * u * u);
+        (2.0 * u3 - 3.0 * u2 + 1.0) * x0
+            + (u3 - 2.0 * u2 + u) * h * d0
+            + (-2.0 * u3 + 3.0 * u2) * x1
+            + (u3 - u2) * h * d1
     }
 
     /// Amplitude A whose polyline over chord `c` has length `own_length` (0 when c >= l).
@@ -126,21 +216,21 @@ impl ModeTable {
             return 0.0;
         }
         let h = c / self.segments() as f64;
-        // Newton on L(A) = sum sqrt(h^2 + A^2 dg^2) = l, from the small-amplitude estimate
-        // l - c = pi^2 A^2 / (4 c); L is convex and increasing, so Newton from either side
-        // converges monotonically after one step.
-        let mut amp = 2.0 / std::f64::consts::PI * (c * (own_length - c)).sqrt();
+        // Newton on L(A) = sum sqrt(h^2 + A^2 dg^2) = l from the table's guess; L is convex
+        // and increasing, so Newton converges monotonically after one step. A step below
+        // 1e-8 l leaves an error of order step^2 / c, far below 1e-13 l.
+        let mut amp = c * self.amplitude_ratio_guess(own_length / c);
         for _ in 0..60 {
             let (mut l, mut dl) = (0.0, 0.0);
-            for g in &self.dg {
-                let s = (h * h + amp * amp * g * g).sqrt();
+            for g2 in &self.dg2 {
+                let s = (h * h + amp * amp * g2).sqrt();
                 l += s;
-                dl += amp * g * g / s;
+                dl += amp * g2 / s;
             }
             let step = (l - own_length) / dl.max(1e-12);
             amp -= step;
             amp = amp.max(0.0);
-            if step.abs() < 1e-13 * own_length {
+            if step.abs() < 1e-8 * own_length {
                 break;
             }
         }
@@ -252,6 +342,28 @@ struct ChunkBox {
     last: usize,
 }
 
+/// A shaped fiber's bounding box and its chunks' (computed once per shape).
+struct FiberBoxes {
+    lo: DVec3,
+    hi: DVec3,
+    chunks: Vec<ChunkBox>,
+}
+
+impl FiberBoxes {
+    fn of(points: &[DVec3]) -> Self {
+        let (mut lo, mut hi) = (points[0], points[0]);
+        for q in points {
+            lo = lo.min(*q);
+            hi = hi.max(*q);
+        }
+        Self {
+            lo,
+            hi,
+            chunks: chunk_boxes(points),
+        }
+    }
+}
+
 /// Boxes of chunks of 4 segments along a polyline.
 fn chunk_boxes(points: &[DVec3]) -> Vec<ChunkBox> {
     let mut out = Vec::with_capacity(points.len() / 4 + 1);
@@ -327,13 +439,13 @@ impl BundleShaper {
     }
 
     fn obstacles(rig: &Rig) -> Vec<Obstacle> {
-        let bodies = rig.bodies();
         rig.world
             .colliders
             .iter()
             .map(|(_, c)| {
                 let parent = c.parent();
-                let is_cap = parent == Some(bodies.upper_cap) || parent == Some(bodies.lower_cap);
+                let part = rig.collider_part(c);
+                let is_cap = part == RigPart::UpperCap || part == RigPart::LowerCap;
                 // the pose from the parent body: rapier moves colliders only while stepping
                 let pose = match (parent, c.position_wrt_parent()) {
                     (Some(p), Some(rel)) => *rig.world.bodies[p].position() * *rel,
@@ -342,7 +454,9 @@ impl BundleShaper {
                 Obstacle {
                     shape: c.shared_shape().clone(),
                     pose,
-                    aabb: c.shape().compute_aabb(&pose),
+                    // the local box moved with the pose: a little larger than the
+                    // shape's tight world box for a turned shape, never smaller
+                    aabb: c.shape().compute_local_aabb().transform_by(&pose),
                     is_cap,
                 }
             })
@@ -382,12 +496,14 @@ impl BundleShaper {
         let p = &self.params;
         // taut fibers first: straight tubes at their own length
         let mut shapes: Vec<Option<FiberShape>> = vec![None; n];
+        let mut boxes: Vec<Option<FiberBoxes>> = (0..n).map(|_| None).collect();
         for (i, (c, o)) in chords.iter().zip(outputs).enumerate() {
             if !(o.slack && o.own_length > c.length) {
                 let radius =
                     braid_radius(c.length, self.rest_length, self.rest_radius, self.alpha0);
                 checked_chord(c.upper, c.lower)?;
                 let points = self.table.points(c.upper, c.lower, DVec3::ZERO, 0.0);
+                boxes[i] = Some(FiberBoxes::of(&points));
                 shapes[i] = Some(FiberShape {
                     points,
                     own_length: c.length,
@@ -432,7 +548,7 @@ impl BundleShaper {
                 let turn = sign * ((k + 1) / 2) as f64 * p.plane_step_deg.to_radians();
                 let dir = rotate_about(n0, e, turn);
                 let points = self.table.points(c.upper, c.lower, dir, amplitude);
-                let margin = self.clearance(&points, radius, &shapes, obstacles);
+                let margin = self.clearance(&points, radius, &shapes, &boxes, obstacles);
                 let candidate = FiberShape {
                     points,
                     own_length: o.own_length,
@@ -450,6 +566,7 @@ impl BundleShaper {
                     break;
                 }
             }
+            boxes[i] = best.as_ref().map(|b| FiberBoxes::of(&b.points));
             shapes[i] = best;
         }
         Ok(shapes
@@ -465,6 +582,7 @@ impl BundleShaper {
         points: &[DVec3],
         radius: f64,
         others: &[Option<FiberShape>],
+        other_boxes: &[Option<FiberBoxes>],
         obstacles: &[Obstacle],
     ) -> f64 {
         let p = &self.params;
@@ -475,11 +593,19 @@ impl BundleShaper {
             hi = hi.max(*q);
         }
         let mine = chunk_boxes(points);
-        for other in others.iter().flatten() {
+        for (other, theirs) in others.iter().zip(other_boxes) {
+            let (Some(other), Some(theirs)) = (other, theirs) else {
+                continue;
+            };
             let need = radius + other.radius + p.clearance;
-            let theirs = chunk_boxes(&other.points);
+            // whole fibers apart by at least `need`: their gap is the clearance's lower bound
+            let gap = box_gap(lo, hi, theirs.lo, theirs.hi);
+            if gap >= need {
+                margin = margin.min(gap - need);
+                continue;
+            }
             for a in &mine {
-                for b in &theirs {
+                for b in &theirs.chunks {
                     // cheap reject: chunk bounding boxes apart by at least `need`
                     let gap = box_gap(a.lo, a.hi, b.lo, b.hi);
                     if gap >= need {
@@ -560,6 +686,29 @@ mod tests {
             DVec3::new(0.0, 1.0, 0.5),
         );
         assert!((d - 0.5).abs() < 1e-12);
+    }
+
+    /// The table's first guess lands close to the root and the Newton polish stops early
+    /// only where the remaining error is far below 1e-13 of the own length.
+    #[test]
+    fn amplitude_makes_the_polyline_as_long_as_the_fiber() {
+        let t = ModeTable::new(32);
+        let c = 0.15;
+        for k in 0..400 {
+            let l = c * (1.0 + 1e-6 + 4.5 * (k as f64 / 400.0).powi(2));
+            let amp = t.amplitude(c, l);
+            let pts = t.points(DVec3::ZERO, DVec3::new(0.0, 0.0, -c), DVec3::X, amp);
+            let err = (polyline_length(&pts) / l - 1.0).abs();
+            assert!(
+                err < 1e-13,
+                "l / c = {}: relative length error {err:e}",
+                l / c
+            );
+            let guess = c * t.amplitude_ratio_guess(l / c);
+            if l / c < 5.0 {
+                assert!((guess / amp - 1.0).abs() < 1e-6, "guess {guess} vs {amp}");
+            }
+        }
     }
 
     #[test]

@@ -31,6 +31,6 @@ pub mod video;
 pub use driver::{ConstantTension, DriverInputs, FiberOutput, MuscleDriver};
 pub use error::{Result, TestbedError};
 pub use observer::{RunObserver, StepView, Tee};
-pub use rig::{Chord, Rig, RigOptions};
+pub use rig::{Chord, Rig, RigOptions, RigPart};
 pub use sidecar::MuscleSidecar;
 pub use testbed::Testbed;

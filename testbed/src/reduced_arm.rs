@@ -85,7 +85,11 @@ impl ReducedArm {
             mx += mass * local.x as f64;
             mz += mass * local.z as f64;
         }
-        let carriage_mass = [b.lower_cap, b.tendon]
+        // the lower cap and the tendon share one body when the loader folded the fixed
+        // tendon into the cap: count it once
+        let mut carriage = vec![b.lower_cap, b.tendon];
+        carriage.dedup();
+        let carriage_mass = carriage
             .iter()
             .map(|h| rig.world.bodies[*h].mass_properties().local_mprops.mass() as f64)
             .sum();

@@ -18,7 +18,7 @@
 use crate::buckling::{BucklingParams, BundleShaper, braid_radius};
 use crate::driver::FiberOutput;
 use crate::error::{Result, TestbedError};
-use crate::rig::{Chord, Rig};
+use crate::rig::{Chord, Rig, RigPart};
 use hydromuscle_render::demo::colours;
 use hydromuscle_render::{
     Body, Camera, Fiber, FiberColour, FiberRadius, Floor, Overlay, Pose, PressureScale, Scene,
@@ -154,7 +154,6 @@ impl SceneBuilder {
     /// pressure P_S, Pa).
     pub fn new(rig: &Rig, supply_pa: f64) -> Result<Self> {
         crate::error::positive("supply pressure", supply_pa)?;
-        let b = rig.bodies();
         let mut parts = Vec::new();
         let (mut lo, mut hi) = (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN));
         let mut floor = f32::MAX;
@@ -163,20 +162,15 @@ impl SceneBuilder {
             let Some((shape, turn)) = rapier_shape(c.shape().as_typed_shape()) else {
                 continue;
             };
-            let (name, colour) = if parent == b.frame {
-                ("frame", colours::FRAME)
-            } else if parent == b.upper_cap {
-                ("upper end cap (manifold)", colours::CAP)
-            } else if parent == b.lower_cap {
-                ("lower end cap", colours::CAP)
-            } else if parent == b.tendon {
-                ("tendon and yoke", colours::TENDON)
-            } else if parent == b.arm {
-                ("arm", colours::ARM)
-            } else if parent == b.load {
-                ("load", colours::LOAD)
-            } else {
-                ("counterweight", colours::COUNTERWEIGHT)
+            let part = rig.collider_part(c);
+            let (name, colour) = match part {
+                RigPart::Frame => ("frame", colours::FRAME),
+                RigPart::UpperCap => ("upper end cap (manifold)", colours::CAP),
+                RigPart::LowerCap => ("lower end cap", colours::CAP),
+                RigPart::Tendon => ("tendon and yoke", colours::TENDON),
+                RigPart::Arm => ("arm", colours::ARM),
+                RigPart::Load => ("load", colours::LOAD),
+                RigPart::Other => ("counterweight", colours::COUNTERWEIGHT),
             };
             let rel = c
                 .position_wrt_parent()
@@ -187,7 +181,7 @@ impl SceneBuilder {
             let aabb = c.shape().compute_aabb(&world);
             lo = lo.min(aabb.mins);
             hi = hi.max(aabb.maxs);
-            if parent == b.frame {
+            if part == RigPart::Frame {
                 floor = floor.min(aabb.mins.z);
             }
             parts.push(BodyPart {
@@ -440,7 +434,7 @@ mod tests {
             .unwrap();
         scene.validate().unwrap();
         let load = scene.bodies.iter().find(|b| b.name == "load").unwrap();
-        let p = tb.rig().world.bodies[tb.rig().bodies().load].translation();
+        let p = tb.rig().load_pose().translation;
         for k in 0..3 {
             assert!((load.pose.translation[k] - p.to_array()[k]).abs() < 1e-6);
         }

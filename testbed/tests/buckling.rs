@@ -77,7 +77,6 @@ fn outputs(chords: &[Chord], slack: &[bool], own: f64) -> Vec<FiberOutput> {
 /// Independent interference check: tubes of slack fibers against every other fiber's tube,
 /// interior centre-line points against the caps' shapes, whole tubes against other parts.
 fn assert_clear(rig: &Rig, shapes: &[FiberShape]) {
-    let b = rig.bodies();
     for (i, s) in shapes.iter().enumerate().filter(|(_, s)| s.slack) {
         for (j, o) in shapes.iter().enumerate() {
             if i == j {
@@ -100,7 +99,7 @@ fn assert_clear(rig: &Rig, shapes: &[FiberShape]) {
             }
         }
         for (_, c) in rig.world.colliders.iter() {
-            let cap = c.parent() == Some(b.upper_cap) || c.parent() == Some(b.lower_cap);
+            let cap = matches!(rig.collider_part(c), RigPart::UpperCap | RigPart::LowerCap);
             let n = s.points.len();
             if cap {
                 for p in &s.points[1..n - 1] {

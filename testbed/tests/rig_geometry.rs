@@ -98,9 +98,21 @@ fn urdf_dynamics_and_limits_are_read_back() {
 fn load_mass_is_replaced_per_scenario() {
     let mut rig = Rig::thesis(RigOptions::default()).unwrap();
     assert!((rig.load_mass() - 4.54).abs() < 1e-6);
+    // the fixed load link is folded into the arm: the body carrying it gains the difference
+    let before = rig.world.bodies[rig.bodies().load].mass();
     rig.set_load_mass(9.07).unwrap();
-    let load = rig.world.bodies[rig.bodies().load].mass();
-    assert!((load - 9.07).abs() < 1e-5);
+    let after = rig.world.bodies[rig.bodies().load].mass();
+    assert!(
+        (after - before - (9.07 - 4.54)).abs() < 1e-5,
+        "{before} -> {after} kg"
+    );
+    // and its centre of mass moves toward the load at L
+    let com = rig.world.bodies[rig.bodies().load].center_of_mass();
+    let load = rig.load_pose().translation;
+    assert!(
+        (com - load).length() < 0.1,
+        "{com:?} vs the load at {load:?}"
+    );
     assert!(rig.set_load_mass(-1.0).is_err());
 }
 

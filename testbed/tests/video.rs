@@ -41,7 +41,7 @@ fn assert_load_where_the_angle_says(frame: &Image, angle_deg: f64, load: f64, ti
         time,
         frame.width as f32 / frame.height as f32,
     );
-    let p = rig.world.bodies[rig.bodies().load].translation();
+    let p = rig.load_pose().translation;
     let px = cam
         .project(p.to_array(), frame.width, frame.height)
         .expect("load centre inside the image");
@@ -57,7 +57,7 @@ fn assert_load_where_the_angle_says(frame: &Image, angle_deg: f64, load: f64, ti
         ..RigOptions::default()
     })
     .unwrap();
-    let q = rig_up.world.bodies[rig_up.bodies().load].translation();
+    let q = rig_up.load_pose().translation;
     let qx = cam
         .project(q.to_array(), frame.width, frame.height)
         .unwrap();

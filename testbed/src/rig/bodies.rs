@@ -2,6 +2,7 @@
 //! ([`Rig`], [`RigBodies`]), the dynamics each joint has ([`JointDynamics`]), the fibers'
 //! attachment points on the end caps, the load at L and the motor-unit grouping.
 
+use super::fold::RigPart;
 use crate::error::{Result, TestbedError, non_negative};
 use crate::sidecar::MuscleSidecar;
 use rapier3d::glamx::DVec3;
@@ -29,15 +30,16 @@ pub struct JointDynamics {
 pub struct RigBodies {
     /// The fixed frame (multibody root).
     pub frame: RigidBodyHandle,
-    /// Upper manifold end cap (fixed to the frame).
+    /// Upper manifold end cap (fixed to the frame: the frame's body).
     pub upper_cap: RigidBodyHandle,
     /// Lower manifold end cap (on the carriage).
     pub lower_cap: RigidBodyHandle,
-    /// Tendon and yoke (fixed to the lower cap).
+    /// Tendon and yoke (fixed to the lower cap: the lower cap's body).
     pub tendon: RigidBodyHandle,
     /// The arm.
     pub arm: RigidBodyHandle,
-    /// The load at L.
+    /// The body carrying the load at L (fixed to the arm: the arm's body; the load's own
+    /// frame is [`Rig::load_pose`]).
     pub load: RigidBodyHandle,
 }
 
@@ -92,8 +94,18 @@ pub struct Rig {
     pub(super) upper_points: Vec<Vector>,
     pub(super) lower_points: Vec<Vector>,
     pub(super) load_mass: f64,
+    pub(super) load: LoadMount,
     pub(super) clamp: Option<f64>,
     pub(super) dt: f64,
+}
+
+/// Where the load sits: its pose in the body that carries it (the arm, when the loader
+/// folded the fixed load link into it) and the mass properties that body has besides the
+/// load (its own and those of its other folded links; zero for a load body of its own).
+#[derive(Clone, Copy, Debug)]
+pub(super) struct LoadMount {
+    pub pose: Pose,
+    pub base: MassProperties,
 }
 
 /// A point or vector of the sidecar (m) as rapier's `Vector`.
@@ -147,9 +159,17 @@ impl Rig {
         Ok(())
     }
 
-    /// Body handles.
+    /// Body handles. A link the loader folded into its parent (every link on a fixed
+    /// joint: upper cap into the frame, tendon into the lower cap, load and counterweight
+    /// into the arm) shares its parent's body; [`Rig::collider_part`] tells the parts'
+    /// colliders apart.
     pub fn bodies(&self) -> RigBodies {
         self.bodies
+    }
+
+    /// The part of the rig (URDF link) collider `c` belongs to.
+    pub fn collider_part(&self, c: &Collider) -> RigPart {
+        RigPart::from_code(c.user_data)
     }
 
     /// Elbow dynamics in use (URDF values unless overridden).
@@ -182,6 +202,11 @@ impl Rig {
         self.load_mass
     }
 
+    /// World pose of the load's frame (the URDF load link's), whichever body carries it.
+    pub fn load_pose(&self) -> Pose {
+        *self.world.bodies[self.bodies.load].position() * self.load.pose
+    }
+
     /// Replaces the load at L by `mass` kg of steel plates (sidecar plate radius and density).
     pub fn set_load_mass(&mut self, mass: f64) -> Result<()> {
         non_negative("load_mass", mass)?;
@@ -191,7 +216,10 @@ impl Rig {
             self.sidecar.arm.load_density,
         );
         let body = &mut self.world.bodies[self.bodies.load];
-        body.set_additional_mass_properties(props, true);
+        body.set_additional_mass_properties(
+            self.load.base + props.transform_by(&self.load.pose),
+            true,
+        );
         body.recompute_mass_properties_from_colliders(&self.world.colliders);
         self.load_mass = mass;
         Ok(())

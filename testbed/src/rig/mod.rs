@@ -3,7 +3,10 @@
 //!
 //! The URDF tree (frame -> upper cap, frame -> carriage -> lower cap -> tendon,
 //! frame -> elbow -> arm -> load, counterweight) becomes one rapier multibody with a fixed
-//! root: reduced coordinates hold the elbow pivot and the carriage guide exactly. The
+//! root: reduced coordinates hold the elbow pivot and the carriage guide exactly. Links on
+//! fixed joints are folded into their parents before the bodies are built (`fold.rs`), so
+//! the multibody has three bodies (frame with the upper cap, carriage with lower cap and
+//! tendon, arm with load and counterweight) for its two degrees of freedom. The
 //! Scotch yoke that closes the loop arm -> pin -> slot -> tendon is a one-axis impulse
 //! joint between two links of that multibody (rapier 0.36 builds one relative Jacobian for
 //! such loop closures). What the loader drops is added here: joint damping and dry
@@ -16,6 +19,8 @@
 //! - `bodies.rs`: [`Rig`] (the rapier world, the handles of its bodies and joints, the
 //!   attachment points), [`RigBodies`], [`JointDynamics`], the load at L
 //!   ([`load_mass_properties`]) and the motor-unit grouping;
+//! - `fold.rs`: fixed links folded into their parents at load time, [`RigPart`] (the
+//!   URDF link each collider came from);
 //! - `options.rs`: [`RigOptions`];
 //! - `urdf.rs`: assembly from URDF and sidecar ([`Rig::thesis`], [`Rig::from_files`],
 //!   [`Rig::from_strs`], [`THESIS_URDF`], [`THESIS_SIDECAR`]);
@@ -25,11 +30,13 @@
 
 mod attachments;
 mod bodies;
+mod fold;
 mod motion;
 mod options;
 mod urdf;
 
 pub use attachments::Chord;
 pub use bodies::{JointDynamics, Rig, RigBodies, load_mass_properties};
+pub use fold::RigPart;
 pub use options::RigOptions;
 pub use urdf::{THESIS_SIDECAR, THESIS_URDF};

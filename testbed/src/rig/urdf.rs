@@ -3,7 +3,10 @@
 //! loader drops (damping, friction, effort and velocity limits), the load and the initial
 //! pose. Errors name the file (and, for malformed XML, the line and column).
 
-use super::bodies::{JointDynamics, Rig, RigBodies, v3};
+use super::bodies::{JointDynamics, LoadMount, Rig, RigBodies, v3};
+use super::fold::{
+    DPose, RigPart, fold_fixed_links, host_mass_properties, inertial_mass_properties,
+};
 use super::options::RigOptions;
 use crate::error::{Result, TestbedError};
 use crate::sidecar::MuscleSidecar;
@@ -31,6 +34,16 @@ fn xml_error_position(text: &str) -> Option<(u64, u64)> {
         }
     }
     None
+}
+
+/// The mass properties of link `name`'s own `<inertial>` (zero if it has none).
+fn own_mass_properties(robot: &urdf_rs::Robot, name: &str) -> MassProperties {
+    robot
+        .links
+        .iter()
+        .find(|l| l.name == name)
+        .map(|l| inertial_mass_properties(&l.inertial))
+        .unwrap_or_default()
 }
 
 fn urdf_err(path: &Path, message: impl Into<String>) -> TestbedError {
@@ -128,7 +141,7 @@ impl Rig {
             .parent()
             .map(Path::to_path_buf)
             .unwrap_or_default();
-        let (robot, urdf_robot) = UrdfRobot::from_str(urdf, loader, &mesh_dir).map_err(|e| {
+        let urdf_robot = urdf_rs::read_from_string(urdf).map_err(|e| {
             let at = xml_error_position(urdf)
                 .map(|(line, column)| format!(" (XML error at line {line}, column {column})"))
                 .unwrap_or_default();
@@ -136,15 +149,24 @@ impl Rig {
         })?;
         let elbow_dynamics = joint_dynamics(&urdf_robot, &sidecar.arm.joint, urdf_path)?;
         let carriage_dynamics = joint_dynamics(&urdf_robot, &sidecar.carriage.joint, urdf_path)?;
+        // Fixed links ride on their parents (rig/fold.rs): fold them before rapier builds
+        // one body per link.
+        let folded = fold_fixed_links(&urdf_robot);
+        let robot = UrdfRobot::from_robot(&folded.robot, loader, &mesh_dir);
 
-        // Map URDF link / joint names to indices into the loader's output.
-        let link_pos = |name: &str| -> Result<usize> {
-            let urdf_index = urdf_robot
+        // Where each URDF link the sidecar names ended up: its host link's index into the
+        // loader's output and the link's pose in the host's frame.
+        let place = |name: &str| -> Result<(usize, DPose)> {
+            let p = folded
+                .place(name)
+                .ok_or_else(|| urdf_err(urdf_path, format!("no link named `{name}`")))?;
+            let urdf_index = folded
+                .robot
                 .links
                 .iter()
-                .position(|l| l.name == name)
-                .ok_or_else(|| urdf_err(urdf_path, format!("no link named `{name}`")))?;
-            robot
+                .position(|l| l.name == p.host)
+                .expect("hosts are links of the folded tree");
+            let i = robot
                 .links
                 .iter()
                 .position(|l| l.urdf_link_index == urdf_index)
@@ -153,10 +175,12 @@ impl Rig {
                         urdf_path,
                         format!("link `{name}` has no body (empty links are dropped)"),
                     )
-                })
+                })?;
+            Ok((i, p.pose))
         };
         let joint_pos = |name: &str| -> Result<usize> {
-            let urdf_index = urdf_robot
+            let urdf_index = folded
+                .robot
                 .joints
                 .iter()
                 .position(|j| j.name == name)
@@ -173,14 +197,14 @@ impl Rig {
             .position(|l| !urdf_robot.joints.iter().any(|j| j.child.link == l.name))
             .map(|i| urdf_robot.links[i].name.clone())
             .ok_or_else(|| urdf_err(urdf_path, "no root link"))?;
-        let idx = [
-            link_pos(&root)?,
-            link_pos(&sidecar.bundle.upper_link)?,
-            link_pos(&sidecar.bundle.lower_link)?,
-            link_pos(&sidecar.yoke.link)?,
-            link_pos(&sidecar.arm.link)?,
-            link_pos(&sidecar.arm.load_link)?,
-            link_pos(&sidecar.yoke.pin_link)?,
+        let places = [
+            place(&root)?,
+            place(&sidecar.bundle.upper_link)?,
+            place(&sidecar.bundle.lower_link)?,
+            place(&sidecar.yoke.link)?,
+            place(&sidecar.arm.link)?,
+            place(&sidecar.arm.load_link)?,
+            place(&sidecar.yoke.pin_link)?,
         ];
         let elbow_index = joint_pos(&sidecar.arm.joint)?;
         let carriage_index = joint_pos(&sidecar.carriage.joint)?;
@@ -189,22 +213,49 @@ impl Rig {
         world.gravity = Vector::new(0.0, 0.0, -(options.gravity as Real));
         world.integration_parameters.dt = options.dt as Real;
         world.integration_parameters.num_solver_iterations = options.solver_iterations;
+        // the folded tree's link index of each loader link (the loader is consumed below)
+        let link_urdf: Vec<usize> = robot.links.iter().map(|l| l.urdf_link_index).collect();
         let handles = robot.insert_using_multibody_joints(
             &mut world.bodies,
             &mut world.colliders,
             &mut world.multibody_joints,
             UrdfMultibodyOptions::DISABLE_SELF_CONTACTS,
         );
-        let h = |i: usize| handles.links[i].body;
+        // Each collider remembers the rig part (URDF link) it came from: a folded link
+        // shares its host's body.
+        for (host, link) in handles.links.iter().enumerate() {
+            let urdf_index = link_urdf[host];
+            let sources = &folded.collision_sources[urdf_index];
+            let host_name = &folded.robot.links[urdf_index].name;
+            for (k, c) in link.colliders.iter().enumerate() {
+                // one collider per <collision> of a primitive shape, in order
+                let source = if link.colliders.len() == sources.len() {
+                    &sources[k]
+                } else {
+                    host_name
+                };
+                if let Some(collider) = world.colliders.get_mut(c.handle) {
+                    collider.user_data = RigPart::of_link(source, &root, &sidecar).code();
+                }
+            }
+        }
+        let h = |i: usize| handles.links[places[i].0].body;
         let bodies = RigBodies {
-            frame: h(idx[0]),
-            upper_cap: h(idx[1]),
-            lower_cap: h(idx[2]),
-            tendon: h(idx[3]),
-            arm: h(idx[4]),
-            load: h(idx[5]),
+            frame: h(0),
+            upper_cap: h(1),
+            lower_cap: h(2),
+            tendon: h(3),
+            arm: h(4),
+            load: h(5),
         };
-        let pin_body = h(idx[6]);
+        let pin_body = h(6);
+        let (upper_pose, lower_pose, slot_pose, load_pose, pin_pose) = (
+            places[1].1,
+            places[2].1,
+            places[3].1,
+            places[5].1,
+            places[6].1,
+        );
         let elbow = handles.joints[elbow_index]
             .joint
             .ok_or_else(|| urdf_err(urdf_path, "elbow is not a multibody joint"))?;
@@ -212,17 +263,19 @@ impl Rig {
             .joint
             .ok_or_else(|| urdf_err(urdf_path, "carriage is not a multibody joint"))?;
 
-        // The Scotch yoke: lock the pin's position along the slot link's `locked_axis`.
-        let axis = v3(sidecar.yoke.locked_axis);
+        // The Scotch yoke: lock the pin's position along the slot link's `locked_axis`
+        // (slot and pin given in their links' frames, placed in their host bodies).
+        let slot_axis = v3(slot_pose.vector(sidecar.yoke.locked_axis));
+        let pin_axis = v3(pin_pose.vector(sidecar.yoke.locked_axis));
         let frame1 = Pose::from_parts(
-            v3(sidecar.yoke.slot_center),
-            GenericJoint::complete_ang_frame(axis),
+            v3(slot_pose.point(sidecar.yoke.slot_center)),
+            GenericJoint::complete_ang_frame(slot_axis),
         );
         let yoke_joint = GenericJointBuilder::new(JointAxesMask::LIN_X)
             .local_frame1(frame1)
             .local_frame2(Pose::from_parts(
-                v3(sidecar.yoke.pin),
-                GenericJoint::complete_ang_frame(axis),
+                v3(pin_pose.point(sidecar.yoke.pin)),
+                GenericJoint::complete_ang_frame(pin_axis),
             ))
             .contacts_enabled(false)
             .build();
@@ -238,8 +291,31 @@ impl Rig {
                 c.set_enabled(false);
             }
         }
-        let upper_points = sidecar.fibers.iter().map(|f| v3(f.upper)).collect();
-        let lower_points = sidecar.fibers.iter().map(|f| v3(f.lower)).collect();
+        let upper_points = sidecar
+            .fibers
+            .iter()
+            .map(|f| v3(upper_pose.point(f.upper)))
+            .collect();
+        let lower_points = sidecar
+            .fibers
+            .iter()
+            .map(|f| v3(lower_pose.point(f.lower)))
+            .collect();
+        // The load's host carries the other folded links' masses always and the load's
+        // as set per scenario (Rig::set_load_mass).
+        let load_host = folded
+            .place(&sidecar.arm.load_link)
+            .map(|p| p.host.clone())
+            .unwrap_or_default();
+        let load = LoadMount {
+            pose: load_pose.to_rapier(),
+            base: if load_host == sidecar.arm.load_link {
+                MassProperties::default()
+            } else {
+                host_mass_properties(&urdf_robot, &folded, &load_host, &[&sidecar.arm.load_link])
+                    + own_mass_properties(&urdf_robot, &load_host)
+            },
+        };
         let mut rig = Self {
             world,
             sidecar,
@@ -252,6 +328,7 @@ impl Rig {
             upper_points,
             lower_points,
             load_mass: 0.0,
+            load,
             clamp: None,
             dt: options.dt,
         };
@@ -264,6 +341,20 @@ impl Rig {
             rig.carriage_dynamics.friction = f;
         }
         rig.apply_joint_dynamics();
+        // Every host except the load's carries its folded links' masses (the load's host
+        // gets them with the load in set_load_mass below).
+        for (host, link) in handles.links.iter().enumerate() {
+            let urdf_index = link_urdf[host];
+            let name = &folded.robot.links[urdf_index].name;
+            if *name == load_host {
+                continue;
+            }
+            let extra = host_mass_properties(&urdf_robot, &folded, name, &[]);
+            if extra.mass() > 0.0 {
+                let own = own_mass_properties(&urdf_robot, name);
+                rig.world.bodies[link.body].set_additional_mass_properties(own + extra, false);
+            }
+        }
         // rapier computes mass properties lazily at the first step; do it now so that the
         // rig's masses can be read before stepping
         for (_, body) in rig.world.bodies.iter_mut() {
