@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
 # The testbed's speed beside MuJoCo's for a comparable arm (issue 4), on this machine:
-#  - `hydromuscle-testbed bench`: the rapier rig, six fibers, buckled shapes, one core;
+#  - `hydromuscle-testbed bench`: the rapier rig, six fibers, buckled shapes, one core,
+#    with constant tensions and with the HydraulicMuscleBundle FMU driving it (FMI 3);
+#  - `hydromuscle-testbed bench --scenario`: a whole `run` (rig, FMU, measurements,
+#    timeseries.csv, frames.csv; no plots) per step;
 #  - `bench/mujoco_arm.py`: the arm in MJCF with six spatial tendons, timed mj_step.
 # mujoco comes from PyPI into .venv (bench/requirements.txt). A benchmark, not a CI test:
 # wall-clock figures depend on the machine's load, so both print CPU time as well.
@@ -17,19 +20,46 @@ if ! cmp -s bench/requirements.txt .venv/bench-requirements.installed; then
 fi
 
 steps="${1:-20000}"
+scenario="${BENCH_SCENARIO:-scenarios/ch2_lift_4.54kg_vr.toml}"
 cargo build --release -q -p hydromuscle-testbed --bin hydromuscle-testbed
 target="${CARGO_TARGET_DIR:-target}"
-echo "== rapier testbed (hydromuscle-testbed bench --steps $steps)"
-rust_out="$("$target/release/hydromuscle-testbed" bench --steps "$steps")"
+fmu="${HYDROMUSCLE_FMU_DIR:-build/fmu}/HydraulicMuscleBundle-fmi3.fmu"
+if [ ! -f "$fmu" ]; then
+    ./scripts/build-fmu.sh
+fi
+tb="$target/release/hydromuscle-testbed"
+echo "== load: $(uptime)"
+echo "== rapier testbed, constant tensions (hydromuscle-testbed bench --steps $steps)"
+rust_out="$("$tb" bench --steps "$steps")"
 echo "$rust_out"
+echo
+echo "== rapier testbed, the FMU driving it (bench --fmu $fmu --steps $steps)"
+fmu_out="$("$tb" bench --fmu "$fmu" --steps "$steps")"
+echo "$fmu_out"
+echo
+echo "== the whole run loop (bench --scenario $scenario)"
+run_out="$("$tb" bench --scenario "$scenario")"
+echo "$run_out"
 echo
 echo "== MuJoCo (bench/mujoco_arm.py --steps $steps)"
 mj_out="$(.venv/bin/python bench/mujoco_arm.py --steps "$steps")"
 echo "$mj_out"
 echo
-echo "== side by side (us per 1 ms step, one core)"
-printf '%-44s %s\n' "testbed, driver + physics:" "$(grep '^driver + physics' <<<"$rust_out" | sed 's/^[^:]*: *//')"
-printf '%-44s %s\n' "testbed, + shapes per 30 fps frame:" "$(grep '^+ shapes per 30 fps' <<<"$rust_out" | sed 's/^[^:]*: *//')"
-printf '%-44s %s\n' "testbed, + shapes every step:" "$(grep '^+ shapes every step' <<<"$rust_out" | sed 's/^[^:]*: *//')"
+# the first figure (us, wall) after the label
+us() { grep "^$1" <<<"$2" | head -1 | sed 's/^[^:]*: *//' | awk '{print $1}'; }
+mj="$(us 'mj_step (nstep' "$mj_out")"
+row() { # label, figure line
+    local v ratio
+    v="$(grep "^$2" <<<"$3" | head -1 | sed 's/^[^:]*: *//')"
+    ratio="$(awk -v a="$(awk '{print $1}' <<<"$v")" -v b="$mj" 'BEGIN { if (b > 0) printf "%.2fx MuJoCo", a / b }')"
+    printf '%-44s %s  [%s]\n' "$1" "$v" "$ratio"
+}
+echo "== side by side (us per 1 ms step, one core; ratio to mj_step in this run)"
+row "testbed, constant tensions:" 'driver + physics' "$rust_out"
+row "testbed, + shapes per 30 fps frame:" '+ shapes per 30 fps' "$rust_out"
+row "testbed, + shapes every step:" '+ shapes every step' "$rust_out"
+row "testbed, FMU driving the rig:" 'driver + physics' "$fmu_out"
+row "testbed, FMU + shapes per 30 fps frame:" '+ shapes per 30 fps' "$fmu_out"
+row "whole run loop (FMU, measurements, CSV):" 'run per step' "$run_out"
 printf '%-44s %s\n' "MuJoCo, mj_step (C loop):" "$(grep '^mj_step (nstep' <<<"$mj_out" | sed 's/^[^:]*: *//')"
 printf '%-44s %s\n' "MuJoCo, mj_step + Python control:" "$(grep '^mj_step + Python' <<<"$mj_out" | sed 's/^[^:]*: *//')"

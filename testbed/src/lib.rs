@@ -7,6 +7,7 @@
 
 #![warn(missing_docs)]
 
+pub mod bench;
 pub mod buckling;
 pub mod driver;
 pub mod error;

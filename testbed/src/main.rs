@@ -1,14 +1,14 @@
 //! `hydromuscle-testbed`: command line of the rapier rig.
 //!
-//! - `bench`: steps per second of the full rig (six fibers, constant tensions, buckled
-//!   shapes of the slack fibers), headless on one core;
+//! - `bench`: the cost of a step of the full rig (six fibers, constant tensions or the FMU,
+//!   buckled shapes of the slack fibers) and of a whole scenario run, headless on one
+//!   core (`hydromuscle_testbed::bench`);
 //! - `run`: scenario files to run folders (timeseries.csv, summary.json, frames.csv), with
 //!   `--video` rendered while they run;
 //! - `render`: a run folder rendered afterwards from its frames.csv;
 //! - `hold`: the equilibrium tension at each thesis load and angle against m g L / R.
 
 use clap::{Parser, Subcommand};
-use hydromuscle_testbed::buckling::{BucklingParams, BundleShaper, polyline_length};
 use hydromuscle_testbed::fmu_archive::FmiVersion;
 use hydromuscle_testbed::fmu_driver::{FmuDriver, FmuDriverOptions, ParamValue};
 use hydromuscle_testbed::observer::Tee;
@@ -16,7 +16,6 @@ use hydromuscle_testbed::progress::Progress;
 use hydromuscle_testbed::video::{VideoOptions, VideoRecorder};
 use hydromuscle_testbed::*;
 use std::process::ExitCode;
-use std::time::Instant;
 
 #[derive(Parser)]
 #[command(
@@ -84,7 +83,8 @@ impl FrameArgs {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Print steps per second of the full rig with constant tensions.
+    /// Print the cost of one step of the full rig (constant tensions, or `--fmu`), of the
+    /// buckled shapes, and (with `--scenario`) of a whole scenario run per step.
     Bench {
         /// Timed steps (after as many warm-up steps).
         #[arg(long, default_value_t = 20_000)]
@@ -99,6 +99,10 @@ enum Command {
         /// FMI version of `--fmu` (2 or 3).
         #[arg(long, default_value_t = 3)]
         fmi: u8,
+        /// Instead, time the whole run of this scenario file (rig, FMU, measurements,
+        /// timeseries.csv and frames.csv; no plots) into a temporary folder.
+        #[arg(long)]
+        scenario: Option<std::path::PathBuf>,
     },
     /// Run one scenario file; results go to `<out>/<name>/` (timeseries.csv, summary.json).
     Run {
@@ -191,43 +195,13 @@ fn bench(steps: usize, dt: f64, fmu: Option<std::path::PathBuf>, fmi: u8) -> Res
     }
 }
 
-/// CPU seconds (user + system) of this process so far, from /proc/self/stat (0 elsewhere):
-/// beside wall time, a figure the machine's other load does not inflate.
-fn cpu_seconds() -> f64 {
-    let Ok(stat) = std::fs::read_to_string("/proc/self/stat") else {
-        return 0.0;
-    };
-    // after the ")" that ends the command name: utime and stime are fields 14 and 15
-    let rest = stat.rsplit_once(')').map(|(_, r)| r).unwrap_or("");
-    let f: Vec<&str> = rest.split_whitespace().collect();
-    let ticks: f64 = f.get(11).and_then(|s| s.parse().ok()).unwrap_or(0.0)
-        + f.get(12).and_then(|s| s.parse().ok()).unwrap_or(0.0);
-    ticks / 100.0
-}
-
 fn bench_with<D: MuscleDriver>(mut tb: Testbed<D>, steps: usize, what: &str) -> Result<()> {
-    let dt = tb.rig().dt();
-    let shaper = BundleShaper::new(tb.rig(), BucklingParams::default())?;
-    tb.run(steps)?;
-    let (start, cpu0) = (Instant::now(), cpu_seconds());
-    tb.run(steps)?;
-    let physics = start.elapsed().as_secs_f64() / steps as f64;
-    let physics_cpu = (cpu_seconds() - cpu0) / steps as f64;
-    let shape_calls = (steps / 10).max(100);
-    let start = Instant::now();
-    let mut arc_err: f64 = 0.0;
-    let mut slack = 0;
-    for _ in 0..shape_calls {
-        let shapes = shaper.shapes(tb.rig(), tb.chords(), tb.outputs())?;
-        for s in shapes.iter().filter(|s| s.slack) {
-            arc_err = arc_err.max((polyline_length(&s.points) / s.own_length - 1.0).abs());
-        }
-        slack = shapes.iter().filter(|s| s.slack).count();
-    }
-    let shape = start.elapsed().as_secs_f64() / shape_calls as f64;
+    let f = bench::rig_step(&mut tb, steps)?;
+    let (dt, physics, shape) = (f.dt, f.step.wall, f.shapes.wall);
     let both = physics + shape;
     println!(
-        "rig: 6 fibers ({slack} slack at the end), dt = {:.3} ms, driver: {what}, one core",
+        "rig: 6 fibers ({} slack at the end), dt = {:.3} ms, driver: {what}, one core",
+        f.slack,
         dt * 1e3
     );
     println!(
@@ -235,12 +209,13 @@ fn bench_with<D: MuscleDriver>(mut tb: Testbed<D>, steps: usize, what: &str) -> 
         physics * 1e6,
         1.0 / physics,
         dt / physics,
-        physics_cpu * 1e6
+        f.step.cpu * 1e6
     );
     println!(
-        "buckled shapes (all 6):   {:8.2} us per evaluation (max arc-length error {:.2e})",
+        "buckled shapes (all 6):   {:8.2} us per evaluation, {:.2} us CPU (max arc-length error {:.2e})",
         shape * 1e6,
-        arc_err
+        f.shapes.cpu * 1e6,
+        f.arc_error
     );
     println!(
         "+ shapes every step:        {:6.2} us  ({:9.0} steps/s, {:6.1}x real time)",
@@ -258,8 +233,28 @@ fn bench_with<D: MuscleDriver>(mut tb: Testbed<D>, steps: usize, what: &str) -> 
     );
     println!(
         "angle after {:.1} s: {:.4} deg",
-        tb.time(),
-        tb.rig().arm_angle().to_degrees()
+        f.time,
+        f.angle.to_degrees()
+    );
+    Ok(())
+}
+
+fn bench_run_loop(scenario: &std::path::Path) -> Result<()> {
+    let out = std::env::temp_dir();
+    let f = bench::run_loop(scenario, &out)?;
+    println!(
+        "whole run loop: scenario {} ({} steps of {:.3} ms: rig, FMU, measurements, timeseries.csv, frames.csv; no plots), one core",
+        f.name,
+        f.steps,
+        f.dt * 1e3
+    );
+    println!(
+        "run per step:             {:8.2} us  ({:9.0} steps/s, {:6.1}x real time), {:.2} us CPU (step loop alone {:.2} us wall)",
+        f.per_step.wall * 1e6,
+        1.0 / f.per_step.wall,
+        f.dt / f.per_step.wall,
+        f.per_step.cpu * 1e6,
+        f.loop_wall_per_step * 1e6
     );
     Ok(())
 }
@@ -518,7 +513,11 @@ fn main() -> ExitCode {
             dt,
             fmu,
             fmi,
-        } => bench(steps, dt, fmu, fmi),
+            scenario,
+        } => match scenario {
+            Some(path) => bench_run_loop(&path),
+            None => bench(steps, dt, fmu, fmi),
+        },
         Command::Hold => hold(),
         Command::Run {
             scenarios,
