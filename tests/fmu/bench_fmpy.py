@@ -1,8 +1,10 @@
 """Wall time of a 60 s fmpy simulation of HydraulicMuscleBundle (FMI 2, built-in arm,
 default configuration) at 1 ms output (= communication) interval, beside the same fmpy
 loop over a trivial FMU (one first-order lag, tests/fmu/bench/trivial_fmu.c, compiled here
-with gcc against fmpy's FMI 2 headers). Both record one output. Prints figures; asserts
-nothing. Usage: python tests/fmu/bench_fmpy.py [build/fmu/HydraulicMuscleBundle-fmi2.fmu]"""
+with gcc against fmpy's FMI 2 headers). Both record one output; a third row records
+fmpy's default (every output variable of the model). Three interleaved rounds, medians of
+wall and process CPU time (the machine's other load inflates wall time far more). Prints
+figures; asserts nothing. Usage: python tests/fmu/bench_fmpy.py [build/fmu/HydraulicMuscleBundle-fmi2.fmu]"""
 import subprocess
 import sys
 import tempfile
@@ -45,23 +47,32 @@ def build_trivial(tmp):
 
 def timed(fmu, output):
     simulate_fmu(fmu, stop_time=1.0, output_interval=INTERVAL, output=output)  # warm-up (extraction, imports)
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     r = simulate_fmu(fmu, stop_time=STOP, output_interval=INTERVAL, output=output)
-    return time.perf_counter() - t0, len(r)
+    return time.perf_counter() - t0, time.process_time() - c0, len(r), len(r.dtype.names) - 1
+
+
+def median(xs):
+    return sorted(xs)[len(xs) // 2]
 
 
 def main():
     hmb = sys.argv[1] if len(sys.argv) > 1 else str(ROOT / "build" / "fmu" / "HydraulicMuscleBundle-fmi2.fmu")
+    runs = {"trivial": [], "hmb": [], "hmb_all": []}
     with tempfile.TemporaryDirectory() as tmp:
         trivial = build_trivial(tmp)
-        t_triv, n1 = timed(trivial, ["y"])
-        t_hmb, n2 = timed(hmb, ["arm.angle"])
-        t_triv2, _ = timed(trivial, ["y"])
-    t_triv = min(t_triv, t_triv2)
-    print(f"fmpy simulate_fmu, {STOP:.0f} s at {INTERVAL * 1e3:.0f} ms output/communication interval, one recorded output:")
-    print(f"  trivial FMU:           {t_triv:.3f} s wall ({n1} samples, {t_triv / n1 * 1e6:.1f} us per step)")
-    print(f"  HydraulicMuscleBundle: {t_hmb:.3f} s wall ({n2} samples, {t_hmb / n2 * 1e6:.1f} us per step)")
-    print(f"  ratio: {t_hmb / t_triv:.2f}x (target <= 1.5x)")
+        for _ in range(3):
+            runs["trivial"].append(timed(trivial, ["y"]))
+            runs["hmb"].append(timed(hmb, ["arm.angle"]))
+            runs["hmb_all"].append(timed(hmb, None))
+    fig = {k: (median([r[0] for r in v]), median([r[1] for r in v]), v[0][2], v[0][3]) for k, v in runs.items()}
+    print(f"fmpy simulate_fmu, {STOP:.0f} s at {INTERVAL * 1e3:.0f} ms output/communication interval (medians of 3):")
+    for key, label in [("trivial", "trivial FMU, 1 output:"), ("hmb", "HydraulicMuscleBundle, 1:"), ("hmb_all", "HydraulicMuscleBundle, all:")]:
+        wall, cpu, n, outs = fig[key]
+        print(f"  {label:28s} {wall:.3f} s wall, {cpu:.3f} s CPU ({n} samples of {outs} outputs, {wall / n * 1e6:.1f} us wall, {cpu / n * 1e6:.1f} us CPU per step)")
+    t, h, a = fig["trivial"], fig["hmb"], fig["hmb_all"]
+    print(f"  ratio, one output: {h[0] / t[0]:.2f}x wall, {h[1] / t[1]:.2f}x CPU (target <= 1.2x)")
+    print(f"  ratio, fmpy's default outputs: {a[0] / t[0]:.2f}x wall, {a[1] / t[1]:.2f}x CPU")
 
 
 if __name__ == "__main__":
