@@ -1,6 +1,6 @@
 //! The command line's bad-input paths and its output on a pipe: a missing FMU archive, a
 //! malformed scenario file (path and line, labelled as a scenario), a malformed URDF (path
-//! and line), and no progress bars on a stderr that is not a terminal.
+//! and line), no progress bars on a stderr that is not a terminal, and `bench`'s rows.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -174,4 +174,34 @@ fn no_plots_is_honoured_when_a_run_renders() {
     };
     assert!(run("with", false) > 0, "a rendered run writes its plots");
     assert_eq!(run("without", true), 0, "--no-plots writes none");
+}
+
+/// `hydromuscle-testbed bench` works (a short run: the figures are not checked, only
+/// that every row `scripts/bench.sh` reads is printed), and a
+/// missing scenario file for `bench --scenario` is an error naming it.
+#[test]
+fn bench_prints_the_rows_bench_sh_reads() {
+    let o = exe().args(["bench", "--steps", "200"]).output().unwrap();
+    let (out, err) = text(&o);
+    assert!(o.status.success(), "{out}\n{err}");
+    for row in [
+        "driver + physics step:",
+        "buckled shapes (all 6):",
+        "+ shapes every step:",
+        "+ shapes per 30 fps frame:",
+    ] {
+        assert!(
+            out.lines().any(|l| l.starts_with(row)),
+            "no `{row}` in\n{out}"
+        );
+    }
+    let missing = scratch("bench").join("missing.toml");
+    let o = exe()
+        .args(["bench", "--scenario"])
+        .arg(&missing)
+        .output()
+        .unwrap();
+    let (out, err) = text(&o);
+    assert!(!o.status.success(), "{out}");
+    assert!(err.contains("missing.toml"), "{err}");
 }
