@@ -13,6 +13,7 @@ use hydromuscle_models::studies::operating_efficiency::average_operating_efficie
 use hydromuscle_models::studies::recruitment_efficiency::{Actuation, RecruitmentStudy};
 use hydromuscle_models::studies::recruitment_statics::{RecruitmentLevelStatics, RigLever};
 use hydromuscle_models::units::{deg, psi};
+use hydromuscle_testbed::palette;
 use hydromuscle_testbed::plot::{Figure, Legend, Panel, Series};
 use hydromuscle_testbed::scenario::{DriverSpec, Scenario};
 use std::path::Path;
@@ -190,14 +191,14 @@ pub fn beyond(figures: &Path, runs: &[Run]) -> Result<Section> {
                     "VR, closed loop",
                     unit_rows.iter().map(|r| (r.0 as f64, 100.0 * r.1)),
                 )
-                .color(1),
+                .rgb(palette::VR),
             )
             .series(
                 Series::line(
                     "SEM, closed loop",
                     unit_rows.iter().map(|r| (r.0 as f64, 100.0 * r.2)),
                 )
-                .color(0),
+                .rgb(palette::SEM),
             )
             .series(Series::dashed("Eq 2.6", eq.iter().copied()).color(2))
             .legend(Legend::LowerRight),
@@ -213,7 +214,8 @@ pub fn beyond(figures: &Path, runs: &[Run]) -> Result<Section> {
         "More motor units in closed loop: bundles of n units of two fibers, the rig's loads scaled by n/3, ideal 827 kPa rail",
         format!(
             "Closed-loop lifts of the models crate's built-in arm (`models::lift::run_lift`, \
-             every valve with the tuned SEM's gain per fiber, 2 measured cycles per load, \
+             simulated Tyreus-Luyben gains: every valve with the tuned SEM's gain per fiber, \
+             2 measured cycles per load, \
              loads 2.27/4.54/6.80 kg x n/3): {ut}. Eq 2.6 (throttling only) rises \
              monotonically; the closed loop gains less, because each extra level adds \
              shifts, buckled units to fill and transduction losses Eq 2.6 leaves out."
@@ -306,6 +308,7 @@ pub fn beyond(figures: &Path, runs: &[Run]) -> Result<Section> {
     let mut lines = Vec::new();
     let mut gain = [0.0f64; 2];
     let mut rms = [0.0f64; 2];
+    let mut counted = [0usize; 2];
     for (l, m) in LOADS {
         let mut row = format!("{l} kg:");
         for (k, kind) in ["sem", "vr"].iter().enumerate() {
@@ -313,14 +316,15 @@ pub fn beyond(figures: &Path, runs: &[Run]) -> Result<Section> {
             let Ok(ls) = find(runs, &format!("ch2_lift_{l}kg_{kind}_ls")) else {
                 continue;
             };
-            let (a, b) = (
-                fixed.summary.efficiency.unwrap_or(0.0),
-                ls.summary.efficiency.unwrap_or(0.0),
-            );
-            gain[k] += 100.0 * (b - a) / LOADS.len() as f64;
-            rms[k] += (ls.summary.rms_tracking_error_deg.unwrap_or(f64::NAN)
-                - fixed.summary.rms_tracking_error_deg.unwrap_or(f64::NAN))
-                / LOADS.len() as f64;
+            // a missing efficiency is never zero: the load is left out, and said so
+            let (Some(a), Some(b)) = (fixed.summary.efficiency, ls.summary.efficiency) else {
+                row.push_str(&format!(" {} no efficiency reported", kind.to_uppercase()));
+                continue;
+            };
+            counted[k] += 1;
+            gain[k] += 100.0 * (b - a);
+            rms[k] += ls.summary.rms_tracking_error_deg.unwrap_or(f64::NAN)
+                - fixed.summary.rms_tracking_error_deg.unwrap_or(f64::NAN);
             pts[2 * k].push((m, 100.0 * a));
             pts[2 * k + 1].push((m, 100.0 * b));
             row.push_str(&format!(
@@ -334,15 +338,20 @@ pub fn beyond(figures: &Path, runs: &[Run]) -> Result<Section> {
         }
         lines.push(row);
     }
+    for k in 0..2 {
+        // averages over the loads that report both efficiencies (NaN: none does)
+        gain[k] /= counted[k] as f64;
+        rms[k] /= counted[k] as f64;
+    }
     if !pts[1].is_empty() {
         let [a, b, c, d] = pts;
         Figure::new("Load-sensing supply: lift efficiency vs load", "load (kg)")
             .panel(
                 Panel::new("efficiency (%)")
-                    .series(Series::points("SEM, fixed 827 kPa", a).color(0))
-                    .series(Series::dashed("SEM, load-sensing", b).color(0))
-                    .series(Series::points("VR, fixed 827 kPa", c).color(1))
-                    .series(Series::dashed("VR, load-sensing", d).color(1))
+                    .series(Series::points("SEM, fixed 827 kPa", a).rgb(palette::SEM))
+                    .series(Series::dashed("SEM, load-sensing", b).rgb(palette::SEM))
+                    .series(Series::points("VR, fixed 827 kPa", c).rgb(palette::VR))
+                    .series(Series::dashed("VR, load-sensing", d).rgb(palette::VR))
                     .legend(Legend::LowerRight),
             )
             .save_png(&figures.join("beyond_load_sensing.png"))?;
@@ -352,7 +361,7 @@ pub fn beyond(figures: &Path, runs: &[Run]) -> Result<Section> {
             format!(
                 "{}. The pump holds the rail a margin above the highest unit pressure, so \
                  the throttling loss P_S - P_u that variable recruitment attacks shrinks for \
-                 both schemes: on average over the loads SEM gains {:+.0} points and VR \
+                 both schemes: on average over the loads with both runs' efficiencies SEM gains {:+.0} points and VR \
                  {:+.0} points. With the rail following the load the valves have a smaller \
                  pressure drop to work with; the mean RMS tracking error changes by \
                  {:+.2} deg for SEM and {:+.2} deg for VR.",
@@ -366,8 +375,12 @@ pub fn beyond(figures: &Path, runs: &[Run]) -> Result<Section> {
     }
     s.intro.push_str(
         " More motor units and pre-filling run closed loop in the models crate \
-         (`models::lift`, the FMU's built-in arm: the testbed rig has six fibers and the \
-         FMU exposes no pre-fill option); the load-sensing supply runs through the testbed.",
+         (`models::lift`, the FMU's built-in arm: the testbed rig has six fibers; the FMU \
+         offers pre-filling too, `recruitment.prefill_threshold` and \
+         `recruitment.prefill_pressure`) with the simulated Tyreus-Luyben gains \
+         (`GainSet::SimulatedTuning`, the models crate's default; the thesis-matching runs \
+         use the hardware set); the load-sensing supply runs through the testbed with the \
+         shipped lift scenarios' hardware gains (`controller.gain_set` = 1).",
     );
     Ok(s)
 }
