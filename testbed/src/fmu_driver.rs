@@ -101,6 +101,59 @@ pub struct FmuDriver {
     units: usize,
     /// Held while the import lives (after `backend`, so it is dropped after the folder).
     _unpack_lock: UnpackLock,
+    /// The slack flags of the last step (FMI 3 booleans; FMI 2 reads them as integers).
+    slack: Vec<bool>,
+    slack_fmi2: Vec<i32>,
+    /// The extra signals, resolved once at [`FmuDriver::open`]: each step reads every real
+    /// one with one getter call and the integer one with another, into these buffers.
+    channels: Channels,
+}
+
+/// The driver's extra signals ([`FMU_CHANNELS`] and the plumbed units' pressures and
+/// commands that the model declares), in [`MuscleDriver::channels`] order.
+#[derive(Clone, Debug, Default)]
+struct Channels {
+    /// CSV column name of each.
+    columns: Vec<String>,
+    /// Per channel: `Ok(i)` = the i-th real read, `Err(i)` = the i-th integer read.
+    slots: Vec<std::result::Result<usize, usize>>,
+    real_refs: Vec<u32>,
+    int_refs: Vec<u32>,
+    reals: Vec<f64>,
+    ints: Vec<i32>,
+}
+
+impl Channels {
+    /// The channels of a model with these variable names and `units` plumbed motor units
+    /// (integer: `recruitment.level`).
+    fn resolve(names: &std::collections::HashMap<String, u32>, units: usize) -> Self {
+        let mut c = Self::default();
+        let mut add = |name: &str, column: String| {
+            let Some(&vr) = names.get(name) else { return };
+            c.columns.push(column);
+            if name == "recruitment.level" {
+                c.slots.push(Err(c.int_refs.len()));
+                c.int_refs.push(vr);
+            } else {
+                c.slots.push(Ok(c.real_refs.len()));
+                c.real_refs.push(vr);
+            }
+        };
+        for (n, col) in FMU_CHANNELS {
+            add(n, col.to_string());
+        }
+        for k in 1..=units.min(12) {
+            for (f, col) in [
+                ("pressure", "pressure_Pa"),
+                ("valve_command", "valve_command_V"),
+            ] {
+                add(&format!("unit[{k}].{f}"), format!("unit{k}_{col}"));
+            }
+        }
+        c.reals = vec![0.0; c.real_refs.len()];
+        c.ints = vec![0; c.int_refs.len()];
+        c
+    }
 }
 
 fn err(archive: &Path, message: impl Into<String>) -> TestbedError {
@@ -276,6 +329,9 @@ impl FmuDriver {
             names,
             units: usize::MAX,
             _unpack_lock: unpack_lock,
+            slack: vec![false; fibers],
+            slack_fmi2: vec![0; fibers],
+            channels: Channels::default(),
         };
         // the motor units as plumbed (the SEM: one valve), so that the unit channels of
         // units the bundle does not have are not reported as zeros
@@ -283,6 +339,7 @@ impl FmuDriver {
             let per = driver.fibers_per_unit()?.max(1);
             driver.units = fibers.div_ceil(per);
         }
+        driver.channels = Channels::resolve(&driver.names, driver.units);
         Ok(driver)
     }
 
@@ -385,44 +442,42 @@ pub const FMU_CHANNELS: [(&str, &str); 6] = [
     ("power.mechanical", "mechanical_power_W"),
 ];
 
-impl FmuDriver {
-    fn channel_names(&self) -> Vec<(String, String)> {
-        let mut v: Vec<(String, String)> = FMU_CHANNELS
-            .iter()
-            .filter(|(n, _)| self.names.contains_key(*n))
-            .map(|(n, c)| (n.to_string(), c.to_string()))
-            .collect();
-        for k in 1..=self.units.min(12) {
-            for (f, c) in [
-                ("pressure", "pressure_Pa"),
-                ("valve_command", "valve_command_V"),
-            ] {
-                let name = format!("unit[{k}].{f}");
-                if self.names.contains_key(&name) {
-                    v.push((name, format!("unit{k}_{c}")));
-                }
-            }
-        }
-        v
-    }
-}
-
 impl MuscleDriver for FmuDriver {
     fn fiber_count(&self) -> usize {
         self.refs.tension.len()
     }
 
     fn channels(&self) -> Vec<String> {
-        self.channel_names().into_iter().map(|(_, c)| c).collect()
+        self.channels.columns.clone()
     }
 
+    /// One getter call for the real channels and one for the integer one
+    /// (`recruitment.level`), into buffers sized at [`FmuDriver::open`]: no lookup, no
+    /// allocation per step.
     fn read_channels(&mut self, out: &mut [f64]) -> Result<()> {
-        // recruitment.level is an integer variable; read it as such
-        for (o, (name, _)) in out.iter_mut().zip(self.channel_names()) {
-            *o = if name == "recruitment.level" {
-                self.integer(&name)? as f64
-            } else {
-                self.real(&name)?
+        let c = &mut self.channels;
+        let status = match &mut self.backend {
+            Backend::Fmi2 { inst, .. } => inst
+                .get_real(&c.real_refs, &mut c.reals)
+                .and_then(|_| inst.get_integer(&c.int_refs, &mut c.ints))
+                .map(|_| ())
+                .map_err(|e| format!("{e:?}")),
+            Backend::Fmi3 { inst, .. } => inst
+                .get_float64(&c.real_refs, &mut c.reals)
+                .and_then(|_| inst.get_int32(&c.int_refs, &mut c.ints))
+                .map(|_| ())
+                .map_err(|e| format!("{e:?}")),
+        };
+        status.map_err(|e| {
+            err(
+                &self.archive,
+                format!("reading the channels at t = {} s: {e}", self.time),
+            )
+        })?;
+        for (o, slot) in out.iter_mut().zip(&c.slots) {
+            *o = match *slot {
+                Ok(i) => c.reals[i],
+                Err(i) => c.ints[i] as f64,
             };
         }
         Ok(())
@@ -453,7 +508,7 @@ impl MuscleDriver for FmuDriver {
                 ),
             )
         };
-        let mut slack = vec![false; n];
+        let (slack, slack_fmi2) = (&mut self.slack, &mut self.slack_fmi2);
         match &mut self.backend {
             Backend::Fmi2 { inst, .. } => {
                 inst.set_real(&self.real_in_refs, &self.real_in)
@@ -462,10 +517,9 @@ impl MuscleDriver for FmuDriver {
                     .map_err(|x| e("doStep", &x))?;
                 inst.get_real(&self.real_out_refs, &mut self.real_out)
                     .map_err(|x| e("getReal", &x))?;
-                let mut b = vec![0; n];
-                inst.get_boolean(&self.refs.slack, &mut b)
+                inst.get_boolean(&self.refs.slack, slack_fmi2)
                     .map_err(|x| e("getBoolean", &x))?;
-                for (s, v) in slack.iter_mut().zip(b) {
+                for (s, &v) in slack.iter_mut().zip(slack_fmi2.iter()) {
                     *s = v != 0;
                 }
             }
@@ -482,7 +536,7 @@ impl MuscleDriver for FmuDriver {
                 }
                 inst.get_float64(&self.real_out_refs, &mut self.real_out)
                     .map_err(|x| e("getFloat64", &x))?;
-                inst.get_boolean(&self.refs.slack, &mut slack)
+                inst.get_boolean(&self.refs.slack, slack)
                     .map_err(|x| e("getBoolean", &x))?;
             }
         }
@@ -491,7 +545,7 @@ impl MuscleDriver for FmuDriver {
             *o = FiberOutput {
                 tension: self.real_out[i],
                 own_length: self.real_out[n + i],
-                slack: slack[i],
+                slack: self.slack[i],
             };
         }
         Ok(())

@@ -7,6 +7,7 @@
 
 #![warn(missing_docs)]
 
+pub mod bench;
 pub mod buckling;
 pub mod driver;
 pub mod error;
@@ -35,6 +36,6 @@ pub mod video;
 pub use driver::{ConstantTension, DriverInputs, FiberOutput, MuscleDriver};
 pub use error::{Result, TestbedError};
 pub use observer::{RunObserver, StepView, Tee};
-pub use rig::{Chord, Rig, RigOptions};
+pub use rig::{Chord, Rig, RigOptions, RigPart};
 pub use sidecar::MuscleSidecar;
 pub use testbed::Testbed;

@@ -61,7 +61,7 @@ fn assert_load_where_the_angle_says(
     .unwrap();
     let builder = SceneBuilder::new(&rig, 827e3).unwrap();
     let cam = builder.camera(camera, time, frame.width as f32 / frame.height as f32);
-    let p = rig.world.bodies[rig.bodies().load].translation();
+    let p = rig.load_pose().translation;
     let px = cam
         .project(p.to_array(), frame.width, frame.height)
         .expect("load centre inside the image");
@@ -77,7 +77,7 @@ fn assert_load_where_the_angle_says(
         ..RigOptions::default()
     })
     .unwrap();
-    let q = rig_up.world.bodies[rig_up.bodies().load].translation();
+    let q = rig_up.load_pose().translation;
     let qx = cam
         .project(q.to_array(), frame.width, frame.height)
         .unwrap();
