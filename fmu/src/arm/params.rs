@@ -20,6 +20,11 @@ pub struct ArmFmuParams {
     pub theta0: f64,
     /// Arm inertia, kg m^2.
     pub arm_inertia: f64,
+    /// Mass of the arm itself (load excluded), kg: its weight is part of what the
+    /// bundle lifts (sec 2.6.2).
+    pub arm_mass: f64,
+    /// Distance of the arm's centre of mass from the elbow along the arm, m.
+    pub arm_com_distance: f64,
     /// Initial arm angle, rad.
     pub initial_angle: f64,
     /// Viscous joint damping, N m s/rad.
@@ -46,6 +51,8 @@ impl Default for ArmFmuParams {
             lever_arm: a.lever_arm,
             theta0: a.theta0,
             arm_inertia: a.arm_inertia,
+            arm_mass: a.arm_mass,
+            arm_com_distance: a.arm_com_distance,
             initial_angle: a.initial_angle,
             viscous_damping: a.viscous_damping,
             coulomb_friction: a.coulomb_friction,
@@ -66,6 +73,8 @@ impl ArmFmuParams {
         a.lever_arm = self.lever_arm;
         a.theta0 = self.theta0;
         a.arm_inertia = self.arm_inertia;
+        a.arm_mass = self.arm_mass;
+        a.arm_com_distance = self.arm_com_distance;
         a.initial_angle = self.initial_angle;
         a.lower_stop = self.theta0;
         a.viscous_damping = self.viscous_damping;

@@ -83,6 +83,8 @@ fn shared(name: &str) -> Option<ArmAccess> {
         "arm.lever_arm" => rp!(lever_arm),
         "arm.theta0" => rp!(theta0),
         "arm.arm_inertia" => rp!(arm_inertia),
+        "arm.arm_mass" => rp!(arm_mass),
+        "arm.arm_com_distance" => rp!(arm_com_distance),
         "arm.initial_angle" => rp!(initial_angle),
         _ => return None,
     })
