@@ -28,26 +28,62 @@ fn max_of(run: &simulate::Series, name: &str) -> f64 {
         .fold(f64::MIN, f64::max)
 }
 
+/// The default experiment as it was when the symptom was seen: the simulated (stiff)
+/// gains (`controller.gain_set` = 0) with the model's earlier control limits
+/// (`ControlOptions::limited`). Since issue 11 the FMU's default is the hardware gain set
+/// with the seed's options, under which nothing opens (the test below).
+const ISSUE_12_CONFIGURATION: [(&str, f64); 4] = [
+    ("controller.gain_set", 0.0),
+    ("controller.anti_windup", 1.0),
+    ("controller.pressure_saturation_hold", 1.0),
+    ("controller.limit_pressure_reference", 1.0),
+];
+
 #[test]
 fn a_relief_valve_in_each_unit_line_bounds_the_default_experiments_pressures() {
-    let relieved =
-        simulate::run::<HydraulicMuscleBundle>(16.0, 1e-3, 1, &[("valve.relief_pressure", RELIEF)])
-            .unwrap();
-    for u in 1..=3 {
-        let p = max_of(&relieved, &format!("unit[{u}].pressure"));
-        eprintln!("unit {u}: peak {:.2} bar with the relief valve", p / 1e5);
-        // The override at the flow a caught arm drives: a few percent above cracking.
-        assert!(p < 1.05 * RELIEF, "unit {u}: {:.2} bar", p / 1e5);
-    }
+    let relieved = simulate::run::<HydraulicMuscleBundle>(
+        16.0,
+        1e-3,
+        1,
+        &[
+            &[("valve.relief_pressure", RELIEF)][..],
+            &ISSUE_12_CONFIGURATION,
+        ]
+        .concat(),
+    )
+    .unwrap();
     assert!(
         max_of(&relieved, "energy.unit_relief_loss") > 0.0,
         "it opens"
     );
-    // Without relief valves (the default) the same run reaches about 31 bar, and none
-    // is booked.
-    let bare = simulate::run::<HydraulicMuscleBundle>(8.0, 1e-3, 1, &[]).unwrap();
-    assert!(max_of(&bare, "unit[1].pressure") > 2.0 * RELIEF);
+    // Without relief valves (the default) the same run drives a caught unit far above
+    // the rail (about 31 bar before issue 11), and none is booked.
+    let bare =
+        simulate::run::<HydraulicMuscleBundle>(16.0, 1e-3, 1, &ISSUE_12_CONFIGURATION).unwrap();
     assert_eq!(max_of(&bare, "energy.unit_relief_loss"), 0.0);
+    for u in 1..=3 {
+        let name = format!("unit[{u}].pressure");
+        let (p, p_bare) = (max_of(&relieved, &name), max_of(&bare, &name));
+        eprintln!(
+            "unit {u}: peak {:.2} bar with the relief valve, {:.2} bar without",
+            p / 1e5,
+            p_bare / 1e5
+        );
+        // The override is cracking plus the flow the caught arm drives over the relief's
+        // gain: it stays within 20 % of cracking (10.5 bar before issue 11 gave the arm
+        // its own 4.50 N m weight, 12.2 bar since), and it takes away at least half of
+        // the pressure rise above cracking the bare unit line sees.
+        assert!(p < 1.2 * RELIEF, "unit {u}: {:.2} bar", p / 1e5);
+        if p_bare > RELIEF {
+            assert!(
+                p - RELIEF < 0.5 * (p_bare - RELIEF),
+                "unit {u}: {:.2} vs {:.2} bar",
+                p / 1e5,
+                p_bare / 1e5
+            );
+        }
+    }
+    assert!(max_of(&bare, "unit[1].pressure") > 2.0 * RELIEF);
 }
 
 /// Every shipped scenario that drives the FMU (`scenarios/*.toml`, `[driver] kind =
