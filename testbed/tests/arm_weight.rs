@@ -18,14 +18,17 @@ fn rig(load: f64) -> Rig {
     .unwrap()
 }
 
+/// The URDF's `arm` link itself (read from the file: since the rig folds the links on
+/// fixed joints into their parents, the rapier arm body also carries the counterweight
+/// and the load link, so its mass is not the link's).
 #[test]
 fn urdf_arm_link_has_the_presets_mass_and_centre_of_mass() {
     let preset = ArmParams::rig(0.0).unwrap();
-    let r = rig(0.0);
-    let arm = &r.world.bodies[r.bodies().arm];
-    let mp = arm.mass_properties().local_mprops;
-    let m = mp.mass() as f64;
-    let x = mp.local_com.x as f64;
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../urdf/arm.urdf");
+    let robot = rapier3d_urdf::urdf_rs::read_file(&path).unwrap();
+    let link = robot.links.iter().find(|l| l.name == "arm").unwrap();
+    let m = link.inertial.mass.value;
+    let x = link.inertial.origin.xyz.0[0];
     assert!(
         (m / preset.arm_mass - 1.0).abs() < 1e-5,
         "URDF arm {m} kg, preset {} kg",
