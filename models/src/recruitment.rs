@@ -401,6 +401,56 @@ impl RecruitmentMachine {
         Ok(Some(ev))
     }
 
+    /// Sets the level from a controller that plans the shifts itself (the MPC of
+    /// `crate::control::mpc`): returns the shift, if the level changes. Errors name the
+    /// level when it lies outside `1..=n`, or when the parameters fix the level (SEM,
+    /// fixed recruitment) and it differs.
+    pub fn command_level(
+        &mut self,
+        t: f64,
+        level: usize,
+        effective_pressure: f64,
+        supply_pressure: f64,
+    ) -> Result<Option<ShiftEvent>> {
+        if !(1..=self.n_units).contains(&level) {
+            return Err(error::out_of_range(
+                "recruitment.level",
+                level as f64,
+                &format!("must lie in 1..={}", self.n_units),
+            ));
+        }
+        if level == self.level {
+            return Ok(None);
+        }
+        if !matches!(self.params, RecruitmentParams::Variable(_)) {
+            return Err(error::out_of_range(
+                "recruitment.level",
+                level as f64,
+                &format!("the recruitment holds level {} (not variable)", self.level),
+            ));
+        }
+        let ev = ShiftEvent {
+            time: t,
+            from: self.level,
+            to: level,
+            effective_pressure,
+            supply_pressure,
+        };
+        self.level = level;
+        self.last_shift = Some(t);
+        self.prefilling = false;
+        Ok(Some(ev))
+    }
+
+    /// Levels a planning controller may choose: `1..=n` for variable recruitment, the
+    /// held level otherwise.
+    pub fn level_range(&self) -> (usize, usize) {
+        match self.params {
+            RecruitmentParams::Variable(_) => (1, self.n_units),
+            _ => (self.level, self.level),
+        }
+    }
+
     /// Whether the next unit is being pre-filled (module docs).
     pub fn prefilling(&self) -> bool {
         self.prefilling

@@ -47,6 +47,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::control::mpc::MpcInputs;
 use crate::control::{ControlInputs, ControlOutput, Controller, ControllerParams, ReferenceSample};
 use crate::error::{self, ModelError, Result};
 use crate::physics::arm::{Arm, ArmParams};
@@ -214,6 +215,9 @@ pub struct System {
     positive_work: f64,
     supply_energy: f64,
     mechanical_power: f64,
+    /// The reference over the MPC's horizon (buffer).
+    #[serde(skip)]
+    preview: Vec<ReferenceSample>,
 }
 
 impl System {
@@ -227,6 +231,15 @@ impl System {
         let recruitment = RecruitmentMachine::new(params.recruitment.clone(), n_units)?;
         let controller = Controller::new(params.controller.clone(), params.control_period)?;
         let arm = Arm::new(params.arm.clone())?;
+        if let ControllerParams::Mpc(m) = &params.controller {
+            if m.model.units != n_units {
+                return Err(error::out_of_range(
+                    "controller.mpc.model.units",
+                    m.model.units as f64,
+                    &format!("must equal the bundle's motor units ({n_units})"),
+                ));
+            }
+        }
         let l0 = Self::rest_length(&params.bundle);
         let (angle, rate) = (arm.angle(), arm.rate());
         let x = params.arm.stroke(angle);
@@ -250,6 +263,7 @@ impl System {
             positive_work: 0.0,
             supply_energy: 0.0,
             mechanical_power: 0.0,
+            preview: Vec::new(),
             arm,
             params,
         };
@@ -425,6 +439,9 @@ impl System {
 
     /// One controller sample at instant `t`.
     fn control_sample(&mut self, t: f64) -> Result<()> {
+        if self.controller.mpc().is_some() {
+            return self.mpc_sample(t);
+        }
         self.reference = self.params.reference.sample(t, self.external_reference);
         let n_units = self.bundle.unit_count();
         let mut p = std::mem::take(&mut self.pressures);
@@ -463,6 +480,58 @@ impl System {
             crate::control::VALVE_COMMAND_LIMIT,
             &mut self.commands,
         )?;
+        Ok(())
+    }
+
+    /// One sample of the MPC (`crate::control::mpc`): it reads every unit's pressure and
+    /// the reference over its horizon, chooses the level and writes every valve command.
+    fn mpc_sample(&mut self, t: f64) -> Result<()> {
+        self.reference = self.params.reference.sample(t, self.external_reference);
+        let n_units = self.bundle.unit_count();
+        self.pressures.clear();
+        self.pressures
+            .extend((0..n_units).map(|u| self.bundle.unit_pressure(u)));
+        let ps = self.bundle.supply_pressure();
+        let levels = self.recruitment.level_range();
+        let angle = match self.params.plant {
+            PlantMode::BuiltInArm => self.arm.angle(),
+            PlantMode::External => self.measured_angle,
+        };
+        let Some(mpc) = self.controller.mpc_mut() else {
+            return Ok(());
+        };
+        let (steps, dt) = (mpc.params().steps, mpc.params().step());
+        self.preview.clear();
+        for k in 0..=steps {
+            self.preview.push(
+                self.params
+                    .reference
+                    .sample(t + k as f64 * dt, self.external_reference),
+            );
+        }
+        let out = mpc.sample(
+            &MpcInputs {
+                time: t,
+                angle,
+                unit_pressures: &self.pressures,
+                supply_pressure: ps,
+                preview: &self.preview,
+                levels,
+            },
+            &mut self.commands,
+        )?;
+        let p_eff = self.recruitment.effective_pressure(&self.pressures);
+        if let Some(ev) = self.recruitment.command_level(t, out.level, p_eff, ps)? {
+            self.shift_count += 1;
+            self.shift_events.push(ev);
+        }
+        self.controller.set_last_output(ControlOutput {
+            command: out.command,
+            feedforward: 0.0,
+            feedback: out.command,
+            pressure_reference: 0.0,
+            error: self.reference.angle - angle,
+        });
         Ok(())
     }
 

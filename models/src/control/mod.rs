@@ -13,6 +13,7 @@
 pub mod cascade;
 pub mod feedforward;
 pub mod gain_table;
+pub mod mpc;
 pub mod pi;
 pub mod tuning;
 
@@ -23,6 +24,7 @@ use crate::error::{self, Result};
 pub use cascade::CascadeParams;
 pub use feedforward::FeedforwardParams;
 pub use gain_table::GainTable;
+pub use mpc::{Mpc, MpcParams};
 pub use pi::{PiGains, PiState};
 
 /// Valve input saturation, V (sec 3.4.2: the valve is driven from -10 to 10 V).
@@ -68,6 +70,9 @@ pub enum ControllerParams {
     },
     /// Cascaded PI-P plus feedforward (sec 3.3.3).
     PiPFeedforward(CascadeParams),
+    /// Model-predictive control that also plans the recruitment shifts ([`mpc`],
+    /// issue 16; beyond the thesis). The closed loop runs it through [`Controller::mpc_mut`].
+    Mpc(Box<MpcParams>),
 }
 
 impl ControllerParams {
@@ -80,15 +85,17 @@ impl ControllerParams {
                 feedforward.validate()
             }
             Self::PiPFeedforward(c) => c.validate(),
+            Self::Mpc(m) => m.validate(),
         }
     }
 
-    /// Short name: `pi`, `pi_ff` or `pi_p_ff`.
+    /// Short name: `pi`, `pi_ff`, `pi_p_ff` or `mpc`.
     pub fn name(&self) -> &'static str {
         match self {
             Self::Pi { .. } => "pi",
             Self::PiFeedforward { .. } => "pi_ff",
             Self::PiPFeedforward(_) => "pi_p_ff",
+            Self::Mpc(_) => "mpc",
         }
     }
 }
@@ -144,6 +151,9 @@ pub struct Controller {
     period: f64,
     pi: PiState,
     last: ControlOutput,
+    /// The MPC law's state (with [`ControllerParams::Mpc`]).
+    #[serde(default)]
+    mpc: Option<Box<Mpc>>,
 }
 
 impl Controller {
@@ -157,12 +167,33 @@ impl Controller {
             0.1,
             "must lie in [10 us, 100 ms]",
         )?;
+        let mpc = match &params {
+            ControllerParams::Mpc(m) => Some(Box::new(Mpc::new((**m).clone(), period, 1)?)),
+            _ => None,
+        };
         Ok(Self {
             params,
             period,
             pi: PiState::default(),
             last: ControlOutput::default(),
+            mpc,
         })
+    }
+
+    /// The MPC law, with [`ControllerParams::Mpc`] (the closed loop samples it instead
+    /// of [`Controller::sample`], since it also chooses the level).
+    pub fn mpc_mut(&mut self) -> Option<&mut Mpc> {
+        self.mpc.as_deref_mut()
+    }
+
+    /// The MPC law, with [`ControllerParams::Mpc`].
+    pub fn mpc(&self) -> Option<&Mpc> {
+        self.mpc.as_deref()
+    }
+
+    /// Records the output of a sample computed outside [`Controller::sample`] (the MPC's).
+    pub fn set_last_output(&mut self, out: ControlOutput) {
+        self.last = out;
     }
 
     /// Parameters.
@@ -191,7 +222,9 @@ impl Controller {
         self.last
     }
 
-    /// One sample: computes and returns the saturated valve voltage.
+    /// One sample: computes and returns the saturated valve voltage. With
+    /// [`ControllerParams::Mpc`] it returns the latest output unchanged: the MPC needs
+    /// every unit's pressure and the reference ahead ([`Mpc::sample`]).
     pub fn sample(&mut self, inp: &ControlInputs) -> ControlOutput {
         let e = inp.reference.angle - inp.angle;
         let lim = VALVE_COMMAND_LIMIT;
@@ -245,6 +278,7 @@ impl Controller {
                     error: e,
                 }
             }
+            ControllerParams::Mpc(_) => return self.last,
         };
         self.last = out;
         out

@@ -96,7 +96,22 @@ pub struct LiftMetrics {
     pub upshift_lag: f64,
     /// Upshifts whose unit was derecruited again before its fibers were taut.
     pub unfinished_upshifts: usize,
+    /// RMS tracking error over the [`POST_UPSHIFT_WINDOW`] after each upshift, rad (0
+    /// without upshifts; overlapping windows count once).
+    #[serde(default)]
+    pub post_upshift_rms: f64,
+    /// Median wall-clock time of the MPC's plan solves per MPC period, s (0 for the
+    /// other controllers).
+    #[serde(default)]
+    pub solve_time_median: f64,
+    /// Longest MPC plan solve, s (0 for the other controllers).
+    #[serde(default)]
+    pub solve_time_max: f64,
 }
+
+/// Window after an upshift over which [`LiftMetrics::post_upshift_rms`] is taken, s
+/// (issue 16: "the 0.5 s after each upshift").
+pub const POST_UPSHIFT_WINDOW: f64 = 0.5;
 
 impl LiftMetrics {
     /// Shifts per measured cycle.
@@ -181,12 +196,21 @@ pub fn measure_lift(p: SystemParams, options: &LiftOptions) -> Result<LiftMetric
     let (mut lag_sum, mut lag_n, mut unfinished) = (0.0, 0usize, 0usize);
     // fundamental Fourier coefficients of reference and angle
     let (mut rc, mut rs, mut ac, mut as_) = (0.0, 0.0, 0.0, 0.0);
+    // end of the latest post-upshift window; its squared errors and samples
+    let (mut window_end, mut se_up, mut n_up) = (f64::NEG_INFINITY, 0.0, 0usize);
+    let mut solve_times = Vec::new();
     for _ in 0..n {
         s.advance(h)?;
+        if let Some(o) = s.controller().mpc().map(|m| m.last_output())
+            && o.solved
+        {
+            solve_times.push(o.solve_time);
+        }
         for e in s.take_shift_events() {
             shifts += 1;
             if e.to > e.from {
                 upshifts += 1;
+                window_end = e.time + POST_UPSHIFT_WINDOW;
                 pending.push((e.time, e.to - 1));
             } else {
                 let before = pending.len();
@@ -211,6 +235,10 @@ pub fn measure_lift(p: SystemParams, options: &LiftOptions) -> Result<LiftMetric
         let a = s.arm().angle();
         time_in_level[s.recruitment().level() - 1] += 1.0 / n as f64;
         se += (r - a).powi(2);
+        if t <= window_end {
+            se_up += (r - a).powi(2);
+            n_up += 1;
+        }
         let (c, sn) = ((omega * t).cos(), (omega * t).sin());
         rc += r * c;
         rs += r * sn;
@@ -237,5 +265,26 @@ pub fn measure_lift(p: SystemParams, options: &LiftOptions) -> Result<LiftMetric
             0.0
         },
         unfinished_upshifts: unfinished,
+        post_upshift_rms: if n_up > 0 {
+            (se_up / n_up as f64).sqrt()
+        } else {
+            0.0
+        },
+        solve_time_median: median(&mut solve_times),
+        solve_time_max: solve_times.iter().copied().fold(0.0, f64::max),
     })
+}
+
+/// Median of `v` (sorted in place), 0 when empty.
+fn median(v: &mut [f64]) -> f64 {
+    if v.is_empty() {
+        return 0.0;
+    }
+    v.sort_by(f64::total_cmp);
+    let m = v.len() / 2;
+    if v.len() % 2 == 1 {
+        v[m]
+    } else {
+        0.5 * (v[m - 1] + v[m])
+    }
 }

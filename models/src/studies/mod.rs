@@ -26,6 +26,7 @@ pub mod frequency_response;
 pub mod hardware_ratio;
 pub mod identification;
 pub mod lift;
+pub mod mpc_recruitment;
 pub mod operating_efficiency;
 pub mod quasi_static;
 pub mod recruitment_efficiency;
