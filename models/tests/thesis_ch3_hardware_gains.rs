@@ -58,6 +58,7 @@ fn pi_of(c: &ControllerParams) -> PiGains {
             *gains.lookup(0)
         }
         ControllerParams::PiPFeedforward(c) => *c.outer.lookup(0),
+        ControllerParams::Mpc(_) => unreachable!("the chapter 3 presets have no MPC"),
     }
 }
 
