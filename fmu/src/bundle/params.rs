@@ -5,6 +5,7 @@
 
 use hydromuscle_models::control::ControllerKind;
 use hydromuscle_models::control::ControllerParams;
+use hydromuscle_models::control::MpcParams;
 use hydromuscle_models::control::cascade::CascadeParams;
 use hydromuscle_models::control::feedforward::FeedforwardParams;
 use hydromuscle_models::control::gain_table::GainTable;
@@ -17,6 +18,7 @@ use hydromuscle_models::physics::force::{ForceCorrection, ForceLaw, StrainCorrec
 use hydromuscle_models::physics::supply::SupplyModel;
 use hydromuscle_models::recruitment::{RecruitmentParams, RecruitmentThresholds};
 use hydromuscle_models::reference::{ReferenceParams, SineReference, SmoothStepReference};
+use hydromuscle_models::studies::mpc_recruitment;
 use hydromuscle_models::studies::rig_gains::{self, GainSet};
 use hydromuscle_models::system::{PlantMode, SystemParams};
 use serde::{Deserialize, Serialize};
@@ -106,8 +108,23 @@ pub struct FmuParams {
     pub prefill_threshold: f64,
     /// Pressure the pre-filled next unit is held at, fraction of P_S.
     pub prefill_pressure: f64,
-    /// Controller mode (0 PI, 1 PI+FF, 2 PI-P+FF).
+    /// Controller mode (0 PI, 1 PI+FF, 2 PI-P+FF, 4 MPC planning the recruitment;
+    /// 3 is the external controller of the system co-simulation work).
     pub controller_mode: i32,
+    /// MPC (mode 4): energy weight, rad^2 s / J.
+    pub mpc_energy_weight: f64,
+    /// MPC: cost of one shift, rad^2 s.
+    pub mpc_shift_weight: f64,
+    /// MPC: prediction horizon, s.
+    pub mpc_horizon: f64,
+    /// MPC: steps over the horizon.
+    pub mpc_steps: i32,
+    /// MPC: re-plan period, s.
+    pub mpc_period: f64,
+    /// MPC: inner 1 kHz loop on the angle's deviation from the plan, V/rad.
+    pub mpc_inner_gain: f64,
+    /// MPC: the controller's load estimate over `arm.load_mass` (1: exact).
+    pub mpc_load_factor: f64,
     /// Where the gains come from: 0 the `controller.level[i].*` parameters, 1 the rig
     /// preset's chapter 2 lift tuning for this load and recruitment, 2 the rig preset's
     /// chapter 3 tuning for this controller mode ([`GainSource`]).
@@ -187,6 +204,10 @@ impl Default for FmuParams {
         let arm = ArmParams::rig(4.54).expect("compiled-in arm preset is valid (tested)");
         let (ckf, ca, cb) = law_constants(&b.force.contraction);
         let (ekf, ea, eb) = law_constants(&b.force.extension);
+        let mpc_default = MpcParams::with_model(
+            mpc_recruitment::rig_mpc_model(&b, &arm, 1.0)
+                .expect("compiled-in bundle and arm presets give a valid MPC model (tested)"),
+        );
         let sine = SineReference::chapter2_lift();
         let (mut droop, mut rated, mut pump, mut relief, mut margin) =
             (0.1, 1.0e-4, 1.0e-4, 1.0e9, 1.0e5);
@@ -260,6 +281,13 @@ impl Default for FmuParams {
             prefill_threshold: 0.0,
             prefill_pressure: hydromuscle_models::recruitment::DEFAULT_PREFILL_PRESSURE,
             controller_mode: 0,
+            mpc_energy_weight: mpc_default.energy_weight,
+            mpc_shift_weight: mpc_default.shift_weight,
+            mpc_horizon: mpc_default.horizon,
+            mpc_steps: mpc_default.steps as i32,
+            mpc_period: mpc_default.period,
+            mpc_inner_gain: mpc_default.inner_gain,
+            mpc_load_factor: 1.0,
             gain_source: GainSource::Parameters as i32,
             gain_set: 0,
             pi_kp: std::array::from_fn(|i| level(i).kp),
@@ -389,6 +417,17 @@ impl FmuParams {
     /// (Tyreus-Luyben redone from `r K_u` with the same `P_u`); the inner pressure gain
     /// is kept.
     pub fn controller(&self, recruitment: &RecruitmentParams) -> Result<ControllerParams> {
+        match self.controller_mode {
+            4 => return self.mpc_controller(),
+            m if !(0..=2).contains(&m) => {
+                return Err(error::out_of_range(
+                    "controller.mode",
+                    m as f64,
+                    "must be 0 (PI), 1 (PI+FF), 2 (PI-P+FF) or 4 (MPC)",
+                ));
+            }
+            _ => {}
+        }
         let set = GainSet::from_code("controller.gain_set", self.gain_set as i64)?;
         match self.gain_source {
             0 => Ok(self.controller_from_parameters(set.ratio()?)),
@@ -418,6 +457,50 @@ impl FmuParams {
                 "must be 0 (parameters), 1 (chapter 2 lift tuning) or 2 (chapter 3 tuning)",
             )),
         }
+    }
+
+    /// The MPC (mode 4) on the controller's model of this bundle and arm
+    /// (`studies::mpc_recruitment::rig_mpc_model`, the load times
+    /// `controller.mpc.load_factor`); errors name the `controller.mpc.*` parameter.
+    fn mpc_controller(&self) -> Result<ControllerParams> {
+        let named = |e: hydromuscle_models::ModelError| match e {
+            hydromuscle_models::ModelError::OutOfRange {
+                name,
+                value,
+                reason,
+            } => hydromuscle_models::ModelError::OutOfRange {
+                name: format!("controller.{name}"),
+                value,
+                reason,
+            },
+            hydromuscle_models::ModelError::NotFinite { name, value } => {
+                hydromuscle_models::ModelError::NotFinite {
+                    name: format!("controller.{name}"),
+                    value,
+                }
+            }
+            e => e,
+        };
+        let model =
+            mpc_recruitment::rig_mpc_model(&self.bundle()?, &self.arm()?, self.mpc_load_factor)
+                .map_err(named)?;
+        let mut m = MpcParams::with_model(model);
+        m.energy_weight = self.mpc_energy_weight;
+        m.shift_weight = self.mpc_shift_weight;
+        m.horizon = self.mpc_horizon;
+        if self.mpc_steps < 0 {
+            return Err(error::out_of_range(
+                "controller.mpc.steps",
+                self.mpc_steps as f64,
+                "must lie in 2..=40",
+            ));
+        }
+        m.steps = self.mpc_steps as usize;
+        m.shift_candidates = m.shift_candidates.min(m.steps.max(1));
+        m.period = self.mpc_period;
+        m.inner_gain = self.mpc_inner_gain;
+        m.validate().map_err(named)?;
+        Ok(ControllerParams::Mpc(Box::new(m)))
     }
 
     /// The controller from the per-level gain parameters, PI and outer-loop gains times

@@ -260,7 +260,10 @@ impl FmuModel for HydraulicMuscleBundle {
             p.units,
             p.fibers_per_unit,
             s(p.recruitment_mode, &["SEM", "variable", "fixed"]),
-            s(p.controller_mode, &["PI", "PI+FF", "PI-P+FF"]),
+            s(
+                p.controller_mode,
+                &["PI", "PI+FF", "PI-P+FF", "external", "MPC"]
+            ),
             s(
                 p.reference_mode,
                 &["external", "sine", "smooth step", "constant"]

@@ -200,8 +200,43 @@ pub fn rows() -> Vec<Variable<Access>> {
         param("controller.mode", ip!(controller_mode))
             .fixed()
             .integer()
-            .range(0.0, 2.0)
-            .description("0 PI (sec 3.3.1), 1 PI + feedforward (Eq 3.7), 2 cascaded PI-P + feedforward (sec 3.3.3)"),
+            .range(0.0, 4.0)
+            .description("0 PI (sec 3.3.1), 1 PI + feedforward (Eq 3.7), 2 cascaded PI-P + feedforward (sec 3.3.3), 4 MPC that plans the recruitment shifts (beyond the thesis; controller.mpc.*)"),
+        param("controller.mpc.energy_weight", rp!(mpc_energy_weight))
+            .fixed()
+            .unit("rad2.s/J")
+            .min(0.0)
+            .description("MPC: weight of the fluid energy from the rail against the squared angle error (1e-5: 1 J weighs as a 1 deg error held 33 ms)"),
+        param("controller.mpc.shift_weight", rp!(mpc_shift_weight))
+            .fixed()
+            .unit("rad2.s")
+            .min(0.0)
+            .description("MPC: cost of one recruitment shift"),
+        param("controller.mpc.horizon", rp!(mpc_horizon))
+            .fixed()
+            .unit("s")
+            .range(0.02, 5.0)
+            .description("MPC: prediction horizon"),
+        param("controller.mpc.steps", ip!(mpc_steps))
+            .fixed()
+            .integer()
+            .range(2.0, 40.0)
+            .description("MPC: steps over the horizon"),
+        param("controller.mpc.period", rp!(mpc_period))
+            .fixed()
+            .unit("s")
+            .range(1e-4, 0.1)
+            .description("MPC: re-plan period (at most one horizon step; the valve commands are refreshed every controller.period by the inner loop)"),
+        param("controller.mpc.inner_gain", rp!(mpc_inner_gain))
+            .fixed()
+            .unit("V/rad")
+            .min(0.0)
+            .description("MPC: inner loop on the angle's deviation from the plan, every controller.period"),
+        param("controller.mpc.load_factor", rp!(mpc_load_factor))
+            .fixed()
+            .unit("1")
+            .range(0.1, 10.0)
+            .description("MPC: the controller's load estimate over arm.load_mass (1 exact; 1.1 a 10 % overestimate)"),
         param("controller.gain_source", ip!(gain_source))
             .fixed()
             .integer()

@@ -1,0 +1,108 @@
+//! `controller.mode` = 4: the MPC that plans the recruitment shifts (issue 16) in the
+//! FMU: its parameters reach the models' law, the built-in arm lifts under it, and bad
+//! weights, horizon, steps, rate and load estimate are errors naming the FMU parameter.
+
+use hydromuscle_fmu::bundle::FmuParams;
+use hydromuscle_models::control::ControllerParams;
+use hydromuscle_models::system::System;
+
+fn mpc() -> FmuParams {
+    FmuParams {
+        controller_mode: 4,
+        ..FmuParams::default()
+    }
+}
+
+#[test]
+fn mode_4_is_the_mpc_with_the_fmu_parameters_and_it_lifts_the_arm() {
+    let p = FmuParams {
+        mpc_energy_weight: 2e-5,
+        mpc_horizon: 0.5,
+        mpc_steps: 10,
+        mpc_load_factor: 1.1,
+        ..mpc()
+    };
+    let sp = p.system_params().unwrap();
+    let ControllerParams::Mpc(m) = &sp.controller else {
+        panic!("mode 4 is not the MPC: {:?}", sp.controller.name());
+    };
+    assert_eq!((m.energy_weight, m.horizon, m.steps), (2e-5, 0.5, 10));
+    assert!((m.model.load_mass - 1.1 * p.load_mass).abs() < 1e-12);
+    let mut s = System::new(sp).unwrap();
+    let start = s.outputs().angle;
+    s.advance(6.0).unwrap();
+    let o = s.outputs();
+    assert!(
+        o.angle > start + 0.2,
+        "lifted from {start} to {} rad",
+        o.angle
+    );
+    assert!((o.reference_angle - o.angle).abs() < 0.05, "tracks: {o:?}");
+}
+
+#[test]
+fn bad_mpc_parameters_are_errors_naming_the_fmu_parameter() {
+    let bad = |p: FmuParams| p.system_params().unwrap_err().to_string();
+    let cases = [
+        (
+            "controller.mpc.energy_weight",
+            FmuParams {
+                mpc_energy_weight: -1.0,
+                ..mpc()
+            },
+        ),
+        (
+            "controller.mpc.shift_weight",
+            FmuParams {
+                mpc_shift_weight: f64::NAN,
+                ..mpc()
+            },
+        ),
+        (
+            "controller.mpc.horizon",
+            FmuParams {
+                mpc_horizon: 0.0,
+                ..mpc()
+            },
+        ),
+        (
+            "controller.mpc.steps",
+            FmuParams {
+                mpc_steps: 1,
+                ..mpc()
+            },
+        ),
+        (
+            "controller.mpc.steps",
+            FmuParams {
+                mpc_steps: -3,
+                ..mpc()
+            },
+        ),
+        (
+            "controller.mpc.period",
+            FmuParams {
+                mpc_period: 0.5,
+                ..mpc()
+            },
+        ),
+        (
+            "controller.mpc.load_factor",
+            FmuParams {
+                mpc_load_factor: 0.0,
+                ..mpc()
+            },
+        ),
+        (
+            "controller.mode",
+            FmuParams {
+                controller_mode: 7,
+                ..mpc()
+            },
+        ),
+    ];
+    for (name, p) in cases {
+        let e = bad(p);
+        assert!(e.contains(name), "{name}: {e}");
+    }
+}
