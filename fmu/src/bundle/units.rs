@@ -193,4 +193,18 @@ pub const UNITS: &[UnitDef] = &[
         base: [-1, 4, 1, 0, 0],
         display: &[],
     },
+    UnitDef {
+        name: "rad2.s",
+        type_name: "SquaredAngleTime",
+        quantity: "SquaredAngleTime",
+        base: [0, 0, 1, 0, 2],
+        display: &[],
+    },
+    UnitDef {
+        name: "rad2.s/J",
+        type_name: "SquaredAngleTimePerEnergy",
+        quantity: "SquaredAngleTimePerEnergy",
+        base: [-1, -2, 3, 0, 2],
+        display: &[],
+    },
 ];

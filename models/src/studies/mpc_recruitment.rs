@@ -3,7 +3,8 @@
 //! The MPC of [`crate::control::mpc`] against the thesis's controllers with the seed's
 //! variable recruitment: PI (the chapter 2 rig's tuned gains), PI + FF and PI-P + FF
 //! (the chapter 3 gains, one table for every level; the feedforward counts the active
-//! fibers), and PI with the pre-fill of future direction 4. Each runs the lift of
+//! fibers; PI-P + FF also with the hardware ultimate-gain set the shipped scenarios
+//! use), and PI with the pre-fill of future direction 4. Each runs the lift of
 //! [`super::lift`] (1/4 Hz, -25 to +5 deg, the 827 kPa rig pump) and is measured by
 //! [`super::lift::measure_lift`]: RMS error over the cycle and over the 0.5 s after each
 //! upshift, phase lag, shifts per cycle, efficiency, and the MPC's solve time.
@@ -62,6 +63,9 @@ pub enum LiftController {
     PiFeedforward,
     /// PI-P + FF with the seed's variable recruitment.
     PiPFeedforward,
+    /// PI-P + FF with the hardware ultimate-gain set (the shipped scenarios' gains,
+    /// [`GainSet::HardwareUltimateGain`]) and the seed's variable recruitment.
+    PiPFeedforwardHardware,
     /// PI with the seed's recruitment and pre-fill from 70 % (future direction 4).
     PiPrefill,
     /// The MPC, planning the shifts.
@@ -70,10 +74,11 @@ pub enum LiftController {
 
 impl LiftController {
     /// Every controller of the comparison, in the report's order.
-    pub const ALL: [Self; 5] = [
+    pub const ALL: [Self; 6] = [
         Self::Pi,
         Self::PiFeedforward,
         Self::PiPFeedforward,
+        Self::PiPFeedforwardHardware,
         Self::PiPrefill,
         Self::Mpc,
     ];
@@ -84,6 +89,7 @@ impl LiftController {
             Self::Pi => "pi",
             Self::PiFeedforward => "pi_ff",
             Self::PiPFeedforward => "pi_p_ff",
+            Self::PiPFeedforwardHardware => "pi_p_ff_hw",
             Self::PiPrefill => "pi_prefill",
             Self::Mpc => "mpc",
         }
@@ -115,12 +121,20 @@ pub fn lift_system(
         _ => lift_params(load_mass, seed, &o)?,
     };
     let kind = match controller {
-        LiftController::PiFeedforward => Some(ControllerKind::PiFeedforward),
-        LiftController::PiPFeedforward => Some(ControllerKind::PiPFeedforward),
+        LiftController::PiFeedforward => {
+            Some((ControllerKind::PiFeedforward, GainSet::SimulatedTuning))
+        }
+        LiftController::PiPFeedforward => {
+            Some((ControllerKind::PiPFeedforward, GainSet::SimulatedTuning))
+        }
+        LiftController::PiPFeedforwardHardware => Some((
+            ControllerKind::PiPFeedforward,
+            GainSet::HardwareUltimateGain,
+        )),
         _ => None,
     };
-    if let Some(kind) = kind {
-        p.controller = chapter3_controller_with(kind, &p.bundle, &p.arm, GainSet::SimulatedTuning)?;
+    if let Some((kind, set)) = kind {
+        p.controller = chapter3_controller_with(kind, &p.bundle, &p.arm, set)?;
     }
     if controller == LiftController::Mpc {
         let mut m = MpcParams::with_model(rig_mpc_model(&p.bundle, &p.arm, load_factor)?);
