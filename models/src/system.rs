@@ -231,14 +231,14 @@ impl System {
         let recruitment = RecruitmentMachine::new(params.recruitment.clone(), n_units)?;
         let controller = Controller::new(params.controller.clone(), params.control_period)?;
         let arm = Arm::new(params.arm.clone())?;
-        if let ControllerParams::Mpc(m) = &params.controller {
-            if m.model.units != n_units {
-                return Err(error::out_of_range(
-                    "controller.mpc.model.units",
-                    m.model.units as f64,
-                    &format!("must equal the bundle's motor units ({n_units})"),
-                ));
-            }
+        if let ControllerParams::Mpc(m) = &params.controller
+            && m.model.units != n_units
+        {
+            return Err(error::out_of_range(
+                "controller.mpc.model.units",
+                m.model.units as f64,
+                &format!("must equal the bundle's motor units ({n_units})"),
+            ));
         }
         let l0 = Self::rest_length(&params.bundle);
         let (angle, rate) = (arm.angle(), arm.rate());

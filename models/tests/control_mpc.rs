@@ -206,7 +206,8 @@ fn bad_mpc_parameters_name_the_parameter() {
     let ControllerParams::Mpc(good) = p.controller else {
         unreachable!()
     };
-    let cases: [(&str, fn(&mut MpcParams)); 8] = [
+    type Spoil = fn(&mut MpcParams);
+    let cases: [(&str, Spoil); 8] = [
         ("mpc.energy_weight", |m| m.energy_weight = -1.0),
         ("mpc.shift_weight", |m| m.shift_weight = f64::NAN),
         ("mpc.smooth_weight", |m| m.smooth_weight = -1e-3),

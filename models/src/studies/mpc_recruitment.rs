@@ -34,7 +34,7 @@ use super::rig_gains::{GainSet, chapter3_controller_with};
 pub fn rig_mpc_model(bundle: &BundleParams, arm: &ArmParams, load_factor: f64) -> Result<MpcModel> {
     error::positive("mpc.load_factor", load_factor)?;
     let m = MpcModel {
-        geometry: bundle.geometry.clone(),
+        geometry: bundle.geometry,
         force: bundle.force.clone(),
         rate_scale: bundle.fiber.rate_scale,
         units: bundle.units,

@@ -396,8 +396,8 @@ impl Mpc {
         let pooled = (self.plan_command + self.params.inner_gain * (theta_plan - inp.angle))
             .clamp(-VALVE_COMMAND_LIMIT, VALVE_COMMAND_LIMIT);
         let full = self.params.model.fill_deficit(x);
-        for i in 0..u {
-            commands[i] = if i >= self.level {
+        for (i, c) in commands.iter_mut().enumerate() {
+            *c = if i >= self.level {
                 VENT
             } else if taut(self.fill[i], inp.unit_pressures[i], p_s, full) {
                 pooled

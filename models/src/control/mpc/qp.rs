@@ -132,9 +132,8 @@ impl PlanQp {
                 dense[r][k - 1] = a0;
                 dense[r][n + k - 1] = -a0;
             }
-            for j in 0..nv {
-                dense[r + 1][j] = -dense[r][j];
-            }
+            let negated: Vec<f64> = dense[r].iter().map(|v| -v).collect();
+            dense[r + 1] = negated;
         }
         let a = dense_to_csc(&dense, nv);
         let b = vec![0.0; rows];
