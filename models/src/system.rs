@@ -311,6 +311,15 @@ impl System {
         let n_units = bundle.unit_count();
         let n_fibers = bundle.fiber_count();
         let arm = Arm::new(params.arm.clone())?;
+        if let ControllerParams::Mpc(m) = &params.controller
+            && m.model.units != n_units
+        {
+            return Err(error::out_of_range(
+                "controller.mpc.model.units",
+                m.model.units as f64,
+                &format!("must equal the bundle's motor units ({n_units})"),
+            ));
+        }
         let l0 = Self::rest_length(&params.bundle);
         let (angle, rate) = (arm.angle(), arm.rate());
         let x = params.arm.stroke(angle);
