@@ -21,6 +21,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::control::mpc::MpcInputs;
 use crate::control::{
     ControlInputs, ControlOptions, ControlOutput, Controller, ControllerParams, ReferenceSample,
     VALVE_COMMAND_LIMIT,
@@ -130,6 +131,9 @@ pub struct RecruitmentController {
     reference: ReferenceSample,
     shift_events: Vec<ShiftEvent>,
     shift_count: usize,
+    /// The reference over the MPC's horizon (a buffer, refilled every MPC sample).
+    #[serde(skip)]
+    preview: Vec<ReferenceSample>,
 }
 
 impl RecruitmentController {
@@ -161,6 +165,7 @@ impl RecruitmentController {
             reference,
             shift_events: Vec::new(),
             shift_count: 0,
+            preview: Vec::new(),
         })
     }
 
@@ -331,6 +336,9 @@ impl RecruitmentController {
 
     /// One sample at the next sample instant: level, reference, controller, commands.
     pub fn sample(&mut self, m: &Measurements) -> Result<()> {
+        if self.controller.mpc().is_some() {
+            return self.mpc_sample(m);
+        }
         let t = self.update_level(m)?;
         self.reference = self.params.reference.sample(t, m.external_reference);
         let level = self.recruitment.level();
@@ -359,6 +367,57 @@ impl RecruitmentController {
             VALVE_COMMAND_LIMIT,
             &mut self.commands,
         )?;
+        self.next_sample += 1;
+        Ok(())
+    }
+
+    /// One sample of the MPC (`crate::control::mpc`) at the next sample instant: it
+    /// reads every unit's pressure and the reference over its horizon, chooses the
+    /// level (the state machine follows it, [`RecruitmentMachine::command_level`]) and
+    /// writes every valve command.
+    fn mpc_sample(&mut self, m: &Measurements) -> Result<()> {
+        self.check(m)?;
+        let t = self.next_sample_time();
+        self.reference = self.params.reference.sample(t, m.external_reference);
+        let levels = self.recruitment.level_range();
+        let Some(mpc) = self.controller.mpc_mut() else {
+            return Ok(());
+        };
+        let (steps, dt) = (mpc.params().steps, mpc.params().step());
+        self.preview.clear();
+        for k in 0..=steps {
+            self.preview.push(
+                self.params
+                    .reference
+                    .sample(t + k as f64 * dt, m.external_reference),
+            );
+        }
+        let out = mpc.sample(
+            &MpcInputs {
+                time: t,
+                angle: m.angle,
+                unit_pressures: m.unit_pressures,
+                supply_pressure: m.supply_pressure,
+                preview: &self.preview,
+                levels,
+            },
+            &mut self.commands,
+        )?;
+        let p_eff = self.recruitment.effective_pressure(m.unit_pressures);
+        if let Some(ev) = self
+            .recruitment
+            .command_level(t, out.level, p_eff, m.supply_pressure)?
+        {
+            self.shift_count += 1;
+            self.shift_events.push(ev);
+        }
+        self.controller.set_last_output(ControlOutput {
+            command: out.command,
+            feedforward: 0.0,
+            feedback: out.command,
+            pressure_reference: 0.0,
+            error: self.reference.angle - m.angle,
+        });
         self.next_sample += 1;
         Ok(())
     }

@@ -31,6 +31,7 @@ pub mod frequency_response;
 pub mod hardware_ultimate;
 pub mod identification;
 pub mod lift;
+pub mod mpc_recruitment;
 pub mod operating_efficiency;
 pub mod plant_gain;
 pub mod quasi_static;
