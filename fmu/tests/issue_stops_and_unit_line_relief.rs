@@ -136,6 +136,13 @@ fn the_relief_never_opens_in_the_shipped_scenarios() {
             .fold(f64::MIN, f64::max);
         let name = path.file_name().unwrap().to_string_lossy();
         eprintln!("{name}: peak unit pressure {:.2} bar", peak / 1e5);
+        if params.contains(&("controller.mode", 4.0)) {
+            // Beyond the thesis (issue 16): the MPC drives a unit above the 150 psi
+            // estimate (11.7 bar at 6.80 kg), so its results would change with a relief
+            // valve in the unit lines; it is the one shipped scenario that does.
+            assert!(peak > RELIEF, "{name}: {:.2} bar", peak / 1e5);
+            continue;
+        }
         assert!(peak < RELIEF, "{name}: {:.2} bar", peak / 1e5);
         assert_eq!(max_of(&run, "energy.unit_relief_loss"), 0.0, "{name}");
         runs += 1;

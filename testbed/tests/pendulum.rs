@@ -82,10 +82,12 @@ fn reduced_model_carries_the_arms_own_moment_like_the_urdf_says() {
     let m = ReducedArm::from_rig(&rig);
     // the counterweight balances the carriage only: the arm-fixed bodies' moment plus the
     // carriage's is the arm link's own, m_arm x_arm (urdf/arm.urdf)
-    let arm = rig.world.bodies[rig.bodies().arm]
-        .mass_properties()
-        .local_mprops;
-    let own = arm.mass() as f64 * arm.local_com.x as f64;
+    // (the link itself, read from the file: the folded rapier arm body also carries the
+    // counterweight and load links)
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../urdf/arm.urdf");
+    let robot = rapier3d_urdf::urdf_rs::read_file(&path).unwrap();
+    let arm = robot.links.iter().find(|l| l.name == "arm").unwrap();
+    let own = arm.inertial.mass.value * arm.inertial.origin.xyz.0[0];
     assert!(own > 0.4, "{own} kg m");
     assert!(
         (m.arm_mass * m.arm_com_x + m.carriage_mass * m.lever_arm - own).abs() < 1e-5,

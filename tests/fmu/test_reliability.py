@@ -129,7 +129,7 @@ def test_a_corrupted_serialized_state_is_refused_and_nothing_reaches_stderr(fmu,
     a["model"]["system"]["chords"][0] = math.nan
     corruptions.append(a)
     b = msgpack.unpackb(good, raw=False, strict_map_key=False)
-    b["model"]["system"]["recruitment"]["params"]["upshift"].pop()
+    b["model"]["system"]["control"]["recruitment"]["params"]["upshift"].pop()
     corruptions.append(b)
     c = msgpack.unpackb(good, raw=False, strict_map_key=False)
     c["model"]["params"]["sine_amplitude"] = math.inf
@@ -240,4 +240,6 @@ def test_the_readme_script_reproduces_the_report_row_of_the_testbed(tmp_path, mo
     )
     rig = json.loads((tmp_path / "ch2_lift_4.54kg_vr" / "summary.json").read_text())
     assert 100 * script["efficiency"] == pytest.approx(100 * rig["efficiency"], abs=1.0)
-    np.testing.assert_allclose(script["time_in_level"], rig["time_in_level_percent"][1:4], atol=1.0)
+    # the rig lists the levels it reached (RL0 .. RL2 here); the ones it never reached spent 0 %
+    rig_levels = (list(rig["time_in_level_percent"]) + [0.0] * 4)[1:4]
+    np.testing.assert_allclose(script["time_in_level"], rig_levels, atol=1.0)
