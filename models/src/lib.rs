@@ -33,6 +33,7 @@ pub mod recruitment_controller;
 pub mod reference;
 pub mod studies;
 pub mod system;
+pub mod system_params;
 pub mod units;
 
 pub use control::{ControllerKind, ControllerParams};
