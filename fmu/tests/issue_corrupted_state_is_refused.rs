@@ -17,10 +17,12 @@
 //! well-formed.
 
 mod common;
+mod state_edit;
 
 use common::*;
 use hydromuscle_fmu::types::*;
 use rmpv::Value;
+use state_edit::*;
 
 const H: f64 = 1e-3;
 
@@ -33,45 +35,6 @@ fn stepped() -> (Fmu3, Vec<u8>) {
     }
     let bytes = f.serialized_state();
     (f, bytes)
-}
-
-fn decode(bytes: &[u8]) -> Value {
-    rmpv::decode::read_value(&mut &bytes[..]).expect("MessagePack")
-}
-
-fn encode(v: &Value) -> Vec<u8> {
-    let mut out = Vec::new();
-    rmpv::encode::write_value(&mut out, v).unwrap();
-    out
-}
-
-/// The value at `path` (map keys, or indices of arrays).
-fn at<'a>(v: &'a mut Value, path: &str) -> &'a mut Value {
-    path.split('.').fold(v, |v, key| match v {
-        Value::Map(entries) => entries
-            .iter_mut()
-            .find(|(k, _)| k.as_str() == Some(key))
-            .map(|(_, x)| x)
-            .unwrap_or_else(|| panic!("no key {key} in {path}")),
-        Value::Array(xs) => &mut xs[key.parse::<usize>().expect("an index")],
-        other => panic!("{key} of {path}: not a map or array: {other}"),
-    })
-}
-
-/// The bytes with `edit` applied at `path`.
-fn corrupt(bytes: &[u8], path: &str, edit: impl FnOnce(&mut Value)) -> Vec<u8> {
-    let mut v = decode(bytes);
-    edit(at(&mut v, path));
-    encode(&v)
-}
-
-fn shorten(v: &mut Value) {
-    match v {
-        Value::Array(xs) => {
-            xs.pop().expect("a non-empty list");
-        }
-        other => panic!("not a list: {other}"),
-    }
 }
 
 #[test]
