@@ -672,6 +672,25 @@ impl FmuParams {
         })
     }
 
+    /// The recruitment, controller and reference modes by name ("recruitment variable,
+    /// controller PI-P+FF, reference sine"), for the configuration line each model logs
+    /// at initialisation.
+    pub fn describe_modes(&self) -> String {
+        let s = |m: i32, names: &[&'static str]| names.get(m as usize).copied().unwrap_or("?");
+        format!(
+            "recruitment {}, controller {}, reference {}",
+            s(self.recruitment_mode, &["SEM", "variable", "fixed"]),
+            s(
+                self.controller_mode,
+                &["PI", "PI+FF", "PI-P+FF", "external", "MPC"]
+            ),
+            s(
+                self.reference_mode,
+                &["external", "sine", "smooth step", "constant"]
+            ),
+        )
+    }
+
     /// Where the valve commands come from: the recruitment controller, or the inputs
     /// with `controller.mode` = [`EXTERNAL_CONTROLLER`].
     pub fn command_source(&self) -> CommandSource {

@@ -325,18 +325,10 @@ impl FmuModel for HydraulicMuscleBundle {
         let p = &self.params;
         let s = |m: i32, names: &[&str]| names.get(m as usize).copied().unwrap_or("?").to_string();
         format!(
-            "{} units x {} fibers, recruitment {}, controller {}, reference {}, plant {}, P_S = {} Pa, load {} kg",
+            "{} units x {} fibers, {}, plant {}, P_S = {} Pa, load {} kg",
             p.units,
             p.fibers_per_unit,
-            s(p.recruitment_mode, &["SEM", "variable", "fixed"]),
-            s(
-                p.controller_mode,
-                &["PI", "PI+FF", "PI-P+FF", "external", "MPC"]
-            ),
-            s(
-                p.reference_mode,
-                &["external", "sine", "smooth step", "constant"]
-            ),
+            p.describe_modes(),
             s(p.plant_mode, &["external", "built-in arm"]),
             p.supply_pressure,
             p.load_mass

@@ -305,17 +305,11 @@ impl FmuModel for RecruitmentController {
 
     fn describe_configuration(&self) -> String {
         let p = &self.params;
-        let s = |m: i32, names: &[&str]| names.get(m as usize).copied().unwrap_or("?").to_string();
         format!(
-            "{} units x {} fibers, recruitment {}, controller {}, reference {}, period {} s",
+            "{} units x {} fibers, {}, period {} s",
             p.units,
             p.fibers_per_unit,
-            s(p.recruitment_mode, &["SEM", "variable", "fixed"]),
-            s(p.controller_mode, &["PI", "PI+FF", "PI-P+FF"]),
-            s(
-                p.reference_mode,
-                &["external", "sine", "smooth step", "constant"]
-            ),
+            p.describe_modes(),
             p.control_period
         )
     }
