@@ -10,7 +10,9 @@ use hydromuscle_models::control::{
 use hydromuscle_models::recruitment::RecruitmentParams;
 use hydromuscle_models::reference::ReferenceParams;
 use hydromuscle_models::studies::lift::{LiftOptions, lift_params, measure_lift};
-use hydromuscle_models::studies::mpc_recruitment::{LiftController, lift_system, rig_mpc_model};
+use hydromuscle_models::studies::mpc_recruitment::{
+    LiftController, MpcKnowledge, lift_system, rig_mpc_model,
+};
 use hydromuscle_models::studies::rig_gains::{GainSet, chapter3_controller_with};
 use hydromuscle_models::studies::system_presets::STARTUP_RAMP;
 use hydromuscle_models::system::{System, SystemParams};
@@ -40,7 +42,12 @@ fn internal_model_reproduces_the_plants_static_tensions_within_2_percent() {
                 o.angular_rate.abs() < 1e-3,
                 "{load} kg RL{level}: not static"
             );
-            let m = rig_mpc_model(&s.params().bundle, &s.params().arm, 1.0).unwrap();
+            let m = rig_mpc_model(
+                &s.params().bundle,
+                &s.params().arm,
+                &MpcKnowledge::default(),
+            )
+            .unwrap();
             let x = m.stroke(o.angle);
             let n_f = level * m.fibers_per_unit;
             let p = o.unit_pressure[..level].iter().sum::<f64>() / level as f64;
@@ -65,7 +72,13 @@ fn internal_model_reproduces_the_plants_static_tensions_within_2_percent() {
 }
 
 fn law(load_factor: f64) -> (Mpc, usize) {
-    let p = lift_system(9.07, LiftController::Mpc, load_factor, |_| {}).unwrap();
+    let p = lift_system(
+        9.07,
+        LiftController::Mpc,
+        &MpcKnowledge::with_load_factor(load_factor),
+        |_| {},
+    )
+    .unwrap();
     let ControllerParams::Mpc(m) = p.controller else {
         unreachable!()
     };
@@ -167,7 +180,7 @@ fn rms_sem_lift(mpc: bool) -> f64 {
     };
     let mut p = lift_params(4.54, RecruitmentParams::Sem, &o).unwrap();
     p.controller = if mpc {
-        let m = rig_mpc_model(&p.bundle, &p.arm, 1.0).unwrap();
+        let m = rig_mpc_model(&p.bundle, &p.arm, &MpcKnowledge::default()).unwrap();
         ControllerParams::Mpc(Box::new(MpcParams::with_model(m)))
     } else {
         chapter3_controller_with(
@@ -184,16 +197,20 @@ fn rms_sem_lift(mpc: bool) -> f64 {
 }
 
 /// With a perfect model and no shifts (the SEM: one level) the MPC tracks the slow
-/// 1/4 Hz lift sine with a smaller RMS error than PI-P + FF (measured 2026-12-17: 0.070
-/// against 0.384 deg). On the chapter 3 rig's ideal 7.6 bar supply PI-P + FF is the
-/// better of the two at 1/8 Hz (0.002 against 0.015 deg): see the report section.
+/// 1/4 Hz lift sine with a smaller RMS error than PI-P + FF (measured 2026-12-17 on the
+/// plant of issue 11: 0.024 against 0.032 deg). A perfect model knows the arm's own
+/// weight (`MpcKnowledge::default`).
 ///
-/// Ignored since issue 11's physics landed (the seed's control options as the default,
-/// the arm's own weight): PI-P + FF now tracks this lift with 0.032 deg against the
-/// MPC's 0.070 deg (measured 2026-12-17 at the merge), so the claim fails; issue 16 stays
-/// open until the MPC earns it again. Run it with `--ignored`.
+/// Regression (ignored from issue 11's merge until this fix). Symptom: MPC 0.070 deg
+/// against PI-P + FF's 0.032; the arm stopped 0.1-0.3 deg short of each reversal of the
+/// sine with the valve closed. Cause: the fluid energy was a linear cost inside each
+/// plan's QP, so a volt of opening had to buy more tracking than it cost: errors up to
+/// `e / (2 w b)` (about 0.4 deg with the default weight) were a dead band, and near the
+/// bottom following the reference down meant paying to lift back. Fix
+/// (`control::mpc::qp`): the QP tracks (a 1e-8 rad^2 s/V opening cost only fixes the
+/// spool's split) and the energy is counted on its optimum where the plans are
+/// compared; the arm's weight known to the model is worth 0.039 -> 0.024 deg.
 #[test]
-#[ignore = "fails since issue 11: MPC 0.070 deg vs PI-P+FF 0.032 deg (issue 16 open)"]
 fn with_a_perfect_model_and_no_shifts_mpc_tracks_a_slow_sine_better_than_pi_p_ff() {
     let mpc = rms_sem_lift(true);
     let cascade = rms_sem_lift(false);
@@ -208,7 +225,7 @@ fn with_a_perfect_model_and_no_shifts_mpc_tracks_a_slow_sine_better_than_pi_p_ff
 /// Bad weights, horizon and rate are errors naming the parameter.
 #[test]
 fn bad_mpc_parameters_name_the_parameter() {
-    let p = lift_system(4.54, LiftController::Mpc, 1.0, |_| {}).unwrap();
+    let p = lift_system(4.54, LiftController::Mpc, &MpcKnowledge::default(), |_| {}).unwrap();
     let ControllerParams::Mpc(good) = p.controller else {
         unreachable!()
     };
@@ -232,7 +249,10 @@ fn bad_mpc_parameters_name_the_parameter() {
         assert!(e.contains(name), "{name}: {e}");
     }
     // the model's units must match the bundle's
-    let mut p = lift_system(4.54, LiftController::Mpc, 1.0, |m| m.model.units = 2).unwrap();
+    let mut p = lift_system(4.54, LiftController::Mpc, &MpcKnowledge::default(), |m| {
+        m.model.units = 2
+    })
+    .unwrap();
     p.recruitment = RecruitmentParams::seed_variable(3);
     let e = System::new(p).unwrap_err().to_string();
     assert!(e.contains("controller.mpc.model.units"), "{e}");

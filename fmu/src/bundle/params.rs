@@ -19,7 +19,7 @@ use hydromuscle_models::physics::force::{ForceCorrection, ForceLaw, StrainCorrec
 use hydromuscle_models::physics::supply::SupplyModel;
 use hydromuscle_models::recruitment::{RecruitmentParams, RecruitmentThresholds};
 use hydromuscle_models::reference::{ReferenceParams, SineReference, SmoothStepReference};
-use hydromuscle_models::studies::mpc_recruitment;
+use hydromuscle_models::studies::mpc_recruitment::{self, MpcKnowledge};
 use hydromuscle_models::studies::rig_gains::{self, GainSet};
 use hydromuscle_models::system::{CommandSource, PlantMode, SystemParams};
 use serde::{Deserialize, Serialize};
@@ -143,6 +143,9 @@ pub struct FmuParams {
     pub mpc_inner_gain: f64,
     /// MPC: the controller's load estimate over `arm.load_mass` (1: exact).
     pub mpc_load_factor: f64,
+    /// MPC: whether the controller's model knows the arm's own weight (the arm
+    /// parameters' `m_a g l_a`; off: 0 N m, the disturbance estimate absorbs it).
+    pub mpc_arm_weight_known: bool,
     /// Where the gains come from: 0 the `controller.level[i].*` parameters, 1 the rig
     /// preset's chapter 2 lift tuning for this load and recruitment, 2 the rig preset's
     /// chapter 3 tuning for this controller mode ([`GainSource`]).
@@ -236,7 +239,7 @@ impl Default for FmuParams {
         let (ckf, ca, cb) = law_constants(&b.force.contraction);
         let (ekf, ea, eb) = law_constants(&b.force.extension);
         let mpc_default = MpcParams::with_model(
-            mpc_recruitment::rig_mpc_model(&b, &arm, 1.0)
+            mpc_recruitment::rig_mpc_model(&b, &arm, &MpcKnowledge::default())
                 .expect("compiled-in bundle and arm presets give a valid MPC model (tested)"),
         );
         let sine = SineReference::chapter2_lift();
@@ -337,6 +340,7 @@ impl Default for FmuParams {
             mpc_period: mpc_default.period,
             mpc_inner_gain: mpc_default.inner_gain,
             mpc_load_factor: 1.0,
+            mpc_arm_weight_known: true,
             pi_kp: std::array::from_fn(|i| level(i).kp),
             pi_ki: std::array::from_fn(|i| level(i).ki),
             outer_kp: [outer.kp; MAX_UNITS],
@@ -523,7 +527,8 @@ impl FmuParams {
 
     /// The MPC (mode 4) on the controller's model of this bundle and arm
     /// (`studies::mpc_recruitment::rig_mpc_model`, the load times
-    /// `controller.mpc.load_factor`); errors name the `controller.mpc.*` parameter.
+    /// `controller.mpc.load_factor`, the arm's weight where
+    /// `controller.mpc.arm_weight_known`); errors name the `controller.mpc.*` parameter.
     fn mpc_controller(&self) -> Result<ControllerParams> {
         let named = |e: hydromuscle_models::ModelError| match e {
             hydromuscle_models::ModelError::OutOfRange {
@@ -543,9 +548,15 @@ impl FmuParams {
             }
             e => e,
         };
-        let model =
-            mpc_recruitment::rig_mpc_model(&self.bundle()?, &self.arm()?, self.mpc_load_factor)
-                .map_err(named)?;
+        let model = mpc_recruitment::rig_mpc_model(
+            &self.bundle()?,
+            &self.arm()?,
+            &MpcKnowledge {
+                load_factor: self.mpc_load_factor,
+                arm_weight_known: self.mpc_arm_weight_known,
+            },
+        )
+        .map_err(named)?;
         let mut m = MpcParams::with_model(model);
         m.energy_weight = self.mpc_energy_weight;
         m.shift_weight = self.mpc_shift_weight;

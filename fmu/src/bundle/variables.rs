@@ -227,7 +227,7 @@ pub fn rows() -> Vec<Variable<Access>> {
             .fixed()
             .unit("rad2.s")
             .min(0.0)
-            .description("MPC: cost of one recruitment shift"),
+            .description("MPC: cost of one recruitment shift (3e-4: a 1 deg error held 1 s)"),
         param("controller.mpc.horizon", rp!(mpc_horizon))
             .fixed()
             .unit("s")
@@ -253,6 +253,13 @@ pub fn rows() -> Vec<Variable<Access>> {
             .unit("1")
             .range(0.1, 10.0)
             .description("MPC: the controller's load estimate over arm.load_mass (1 exact; 1.1 a 10 % overestimate)"),
+        param(
+            "controller.mpc.arm_weight_known",
+            Access::Bool(|p| p.mpc_arm_weight_known, |p, x| p.mpc_arm_weight_known = x),
+        )
+        .fixed()
+        .boolean()
+        .description("MPC: the controller's model knows the arm's own unbalanced moment (arm.arm_mass g arm.arm_com_distance); off: it takes 0 N m and its disturbance estimate absorbs the weight"),
         param("controller.gain_source", ip!(gain_source))
             .fixed()
             .integer()

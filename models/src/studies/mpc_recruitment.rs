@@ -11,9 +11,9 @@
 //!
 //! The MPC's model is built from what the controller knows ([`rig_mpc_model`]): the
 //! datasheet valve, the fiber geometry and force law, the rig's lever, and a load
-//! *estimate*: `load_factor` scales the load mass it assumes (1.1: a 10 % error), and
-//! the arm's own weight is unknown to it (0 N m). The plant remains the full
-//! [`crate::system::System`].
+//! *estimate* ([`MpcKnowledge`]): `load_factor` scales the load mass it assumes (1.1: a
+//! 10 % error), and the arm's own weight (the preset's `m_a g l_a`) is known to it or
+//! not (0 N m). The plant remains the full [`crate::system::System`].
 
 use serde::{Deserialize, Serialize};
 
@@ -28,10 +28,55 @@ use crate::system::SystemParams;
 use super::lift::{LiftMetrics, LiftOptions, lift_params, measure_lift};
 use super::rig_gains::{GainSet, chapter3_controller_with};
 
+/// What the MPC's model knows of the load and the arm beyond the datasheets.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct MpcKnowledge {
+    /// The controller's load estimate over the true load mass (1: exact; 1.1: a 10 %
+    /// overestimate).
+    pub load_factor: f64,
+    /// Whether the model knows the arm's own unbalanced moment `m_a g l_a` (the arm
+    /// preset's, from a drawing); without it the model takes 0 N m and the
+    /// disturbance estimate has to absorb it.
+    pub arm_weight_known: bool,
+}
+
+impl Default for MpcKnowledge {
+    /// The perfect estimate: the true load, the arm's weight known.
+    fn default() -> Self {
+        Self {
+            load_factor: 1.0,
+            arm_weight_known: true,
+        }
+    }
+}
+
+impl MpcKnowledge {
+    /// The true load times `load_factor`, the arm's weight known.
+    pub fn with_load_factor(load_factor: f64) -> Self {
+        Self {
+            load_factor,
+            ..Self::default()
+        }
+    }
+
+    /// The same, with the arm's weight unknown to the model.
+    pub fn arm_weight_unknown(self) -> Self {
+        Self {
+            arm_weight_known: false,
+            ..self
+        }
+    }
+}
+
 /// The MPC's model of the rig: every value from the bundle's and arm's parameters
-/// (what a datasheet and a drawing give), the load mass times `load_factor` (the
-/// controller's estimate), the arm's own weight unknown (0).
-pub fn rig_mpc_model(bundle: &BundleParams, arm: &ArmParams, load_factor: f64) -> Result<MpcModel> {
+/// (what a datasheet and a drawing give), the load mass times `knows.load_factor` (the
+/// controller's estimate), the arm's own moment `m_a g l_a` where `knows` says so.
+pub fn rig_mpc_model(
+    bundle: &BundleParams,
+    arm: &ArmParams,
+    knows: &MpcKnowledge,
+) -> Result<MpcModel> {
+    let load_factor = knows.load_factor;
     error::positive("mpc.load_factor", load_factor)?;
     let m = MpcModel {
         geometry: bundle.geometry,
@@ -46,7 +91,11 @@ pub fn rig_mpc_model(bundle: &BundleParams, arm: &ArmParams, load_factor: f64) -
         load_mass: arm.load_mass * load_factor,
         load_distance: arm.load_distance,
         inertia: arm.arm_inertia + arm.load_mass * load_factor * arm.load_distance.powi(2),
-        arm_weight_torque: 0.0,
+        arm_weight_torque: if knows.arm_weight_known {
+            arm.arm_moment()
+        } else {
+            0.0
+        },
         gravity: arm.gravity,
     };
     m.validate()?;
@@ -99,13 +148,13 @@ impl LiftController {
 /// Pre-fill threshold of the [`LiftController::PiPrefill`] runs, fraction of `P_S`.
 pub const PREFILL_THRESHOLD: f64 = 0.7;
 
-/// The lift's system parameters at `load_mass` kg under `controller`; `load_factor`
-/// is the MPC's load estimate over the true load (ignored by the others); `tune`
-/// adjusts the MPC's parameters.
+/// The lift's system parameters at `load_mass` kg under `controller`; `knows` is what
+/// the MPC's model knows of load and arm (ignored by the others); `tune` adjusts the
+/// MPC's parameters.
 pub fn lift_system(
     load_mass: f64,
     controller: LiftController,
-    load_factor: f64,
+    knows: &MpcKnowledge,
     tune: impl FnOnce(&mut MpcParams),
 ) -> Result<SystemParams> {
     let o = LiftOptions::default();
@@ -137,7 +186,7 @@ pub fn lift_system(
         p.controller = chapter3_controller_with(kind, &p.bundle, &p.arm, set)?;
     }
     if controller == LiftController::Mpc {
-        let mut m = MpcParams::with_model(rig_mpc_model(&p.bundle, &p.arm, load_factor)?);
+        let mut m = MpcParams::with_model(rig_mpc_model(&p.bundle, &p.arm, knows)?);
         tune(&mut m);
         p.controller = ControllerParams::Mpc(Box::new(m));
     }
@@ -152,8 +201,8 @@ pub struct ComparisonRow {
     pub load_mass: f64,
     /// Controller.
     pub controller: LiftController,
-    /// The MPC's load estimate over the true load (1 for the others).
-    pub load_factor: f64,
+    /// What the MPC's model knew (the default for the others).
+    pub knows: MpcKnowledge,
     /// Measured cycles.
     pub cycles: usize,
     /// What the lift measured.
@@ -165,15 +214,71 @@ pub struct ComparisonRow {
 pub fn compare_one(
     load_mass: f64,
     controller: LiftController,
-    load_factor: f64,
+    knows: &MpcKnowledge,
     options: &LiftOptions,
 ) -> Result<ComparisonRow> {
-    let p = lift_system(load_mass, controller, load_factor, |_| {})?;
+    let p = lift_system(load_mass, controller, knows, |_| {})?;
     Ok(ComparisonRow {
         load_mass,
         controller,
-        load_factor,
+        knows: *knows,
         cycles: options.cycles,
         metrics: measure_lift(p, options)?,
     })
+}
+
+/// A case of the comparison: a controller and, for the MPC, what its model knows.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ComparisonCase {
+    /// Controller.
+    pub controller: LiftController,
+    /// What the MPC's model knows (the default for the others).
+    pub knows: MpcKnowledge,
+}
+
+impl ComparisonCase {
+    /// Every case of the issue 16 comparison, in the report's order: the thesis's
+    /// controllers, the MPC with a perfect estimate, with the load 10 % over and under,
+    /// and with the arm's weight unknown.
+    pub fn all() -> Vec<Self> {
+        let mut v: Vec<Self> = LiftController::ALL
+            .iter()
+            .map(|&controller| Self {
+                controller,
+                knows: MpcKnowledge::default(),
+            })
+            .collect();
+        for knows in [
+            MpcKnowledge::with_load_factor(1.1),
+            MpcKnowledge::with_load_factor(0.9),
+            MpcKnowledge::default().arm_weight_unknown(),
+        ] {
+            v.push(Self {
+                controller: LiftController::Mpc,
+                knows,
+            });
+        }
+        v
+    }
+
+    /// Label: the controller's name, for the MPC with what its model gets wrong
+    /// (`mpc_load+10%`, `mpc_load-10%`, `mpc_no_arm_weight`).
+    pub fn label(&self) -> String {
+        let mut s = self.controller.name().to_string();
+        if self.controller == LiftController::Mpc {
+            let f = self.knows.load_factor;
+            if (f - 1.0).abs() > 1e-9 {
+                s += &format!("_load{:+.0}%", 100.0 * (f - 1.0));
+            }
+            if !self.knows.arm_weight_known {
+                s += "_no_arm_weight";
+            }
+        }
+        s
+    }
+
+    /// Runs this case at `load_mass` over `options`.
+    pub fn run(&self, load_mass: f64, options: &LiftOptions) -> Result<ComparisonRow> {
+        compare_one(load_mass, self.controller, &self.knows, options)
+    }
 }

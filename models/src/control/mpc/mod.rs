@@ -26,8 +26,13 @@
 //! `k` (Eq 2.20, J; a unit's fill deficit at `P_S` when it is recruited), `lambda` =
 //! [`MpcParams::energy_weight`] in rad^2 s per J. With the default `1e-5`, one joule
 //! weighs as much as a 1 deg error held for 33 ms: enough that a level with half the
-//! fibers (half the oil per stroke) wins wherever it can still lift. `w_s` =
-//! [`MpcParams::shift_weight`] keeps the plan from shifting for a marginal gain.
+//! fibers (half the oil per stroke) wins wherever it can still lift. The energy is
+//! counted on each plan's tracking optimum, not traded inside its QP (module [`qp`]:
+//! inside, a linear energy term is a dead band of about 0.4 deg). `w_s` =
+//! [`MpcParams::shift_weight`] keeps the plan from shifting for a marginal gain: the
+//! default `3e-4` weighs one shift as a 1 deg error held for 1 s (with `2e-5`, once the
+//! energy left the QP, the plans chattered between levels: 5-8 shifts per cycle on the
+//! 6.80 and 9.07 kg lifts against none with `3e-4`, measured 2026-12-17).
 //!
 //! Feedback. Every period the plan starts from the measured angle, unit pressures and
 //! the spools the law estimates from its own commands (first-order lag); a stroke-rate
@@ -91,7 +96,7 @@ impl MpcParams {
             steps: 8,
             period: 0.01,
             energy_weight: 1e-5,
-            shift_weight: 2e-5,
+            shift_weight: 3e-4,
             smooth_weight: 1e-9,
             shift_candidates: 4,
             disturbance_gain: 0.2,
@@ -313,14 +318,13 @@ impl Mpc {
         if self.solvers.0.len() == n_plans {
             return Ok(());
         }
-        let dt = self.params.step();
-        let alpha = 1.0 - (-dt / self.params.model.valve_time_constant).exp();
+        let dt_over_tau = self.params.step() / self.params.model.valve_time_constant;
         self.solvers.0.clear();
         for _ in 0..n_plans {
             self.solvers.0.push(PlanQp::new(
                 n,
                 VALVE_COMMAND_LIMIT,
-                alpha,
+                dt_over_tau,
                 self.params.smooth_weight,
             )?);
         }
@@ -546,8 +550,7 @@ impl Mpc {
                 best = Some((total, plan, slot));
                 best_spool1 = self.spool_plan[0];
                 best_x1 =
-                    self.data.offset[0] + self.r_x[0] + self.data.b_in[0] * best_spool1.max(0.0)
-                        - self.data.b_out[0] * (-best_spool1).max(0.0);
+                    self.r_x[0] + self.solvers.0[slot].first_step_error(&self.data, best_spool1);
             }
         }
         let Some((cost, plan, _)) = best else {
