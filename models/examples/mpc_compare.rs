@@ -5,9 +5,51 @@
 //! 9.07 kg), and the per-sample cost of PI-P + FF beside the MPC's solve time.
 //!
 //! `cargo run --release -p hydromuscle-models --example mpc_compare -- [--cycles N] [--only LABEL] [LOAD ...]`
+//!
+//! The PI-P + FF's cost per 1 ms controller sample is timed first (median of 7
+//! batches of 100 000 samples, wall clock), for the MPC's solve time per period.
 
+use std::hint::black_box;
+
+use hydromuscle_models::control::{ControlInputs, Controller, ReferenceSample};
 use hydromuscle_models::studies::lift::LiftOptions;
-use hydromuscle_models::studies::mpc_recruitment::ComparisonCase;
+use hydromuscle_models::studies::mpc_recruitment::{
+    ComparisonCase, LiftController, MpcKnowledge, lift_system,
+};
+
+/// Wall-clock cost of one PI-P + FF sample (the hardware gain set at 6.80 kg), s.
+fn pi_p_ff_sample_cost() -> Result<f64, Box<dyn std::error::Error>> {
+    let p = lift_system(
+        6.80,
+        LiftController::PiPFeedforwardHardware,
+        &MpcKnowledge::default(),
+        |_| {},
+    )?;
+    let mut c = Controller::new(p.controller, p.control_period)?;
+    let n = 100_000;
+    let mut batches = Vec::new();
+    for _ in 0..7 {
+        let t = std::time::Instant::now();
+        for i in 0..n {
+            let x = i as f64 * 1e-3;
+            let out = c.sample(black_box(&ControlInputs {
+                reference: ReferenceSample {
+                    angle: -0.2 + 0.2 * x.sin(),
+                    rate: 0.2 * x.cos(),
+                },
+                angle: -0.2 + 0.2 * (x - 0.01).sin(),
+                pressure: 5.0e5,
+                gain_index: 1,
+                active_fibers: 4,
+                pressure_saturated: false,
+            }));
+            black_box(out);
+        }
+        batches.push(t.elapsed().as_secs_f64() / n as f64);
+    }
+    batches.sort_by(f64::total_cmp);
+    Ok(batches[3])
+}
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut args = std::env::args().skip(1);
@@ -27,6 +69,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     if loads.is_empty() {
         loads = vec![4.54, 6.80, 9.07];
     }
+    println!(
+        "PI-P+FF controller sample: {:.3} us (median of 7 batches of 100000)",
+        pi_p_ff_sample_cost()? * 1e6
+    );
     println!(
         "load_kg case rms_deg post_upshift_rms_deg phase_lag_deg shifts_per_cycle efficiency solve_median_ms solve_max_ms wall_s"
     );

@@ -198,7 +198,7 @@ fn rms_sem_lift(mpc: bool) -> f64 {
 
 /// With a perfect model and no shifts (the SEM: one level) the MPC tracks the slow
 /// 1/4 Hz lift sine with a smaller RMS error than PI-P + FF (measured 2026-12-17 on the
-/// plant of issue 11: 0.024 against 0.032 deg). A perfect model knows the arm's own
+/// plant of issue 11, 20 ms re-plan: 0.019 against 0.032 deg). A perfect model knows the arm's own
 /// weight (`MpcKnowledge::default`).
 ///
 /// Regression (ignored from issue 11's merge until this fix). Symptom: MPC 0.070 deg

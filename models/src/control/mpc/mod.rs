@@ -2,7 +2,7 @@
 //! conclusion: "more advanced model-predictive ... techniques are suggested to better
 //! the trajectory tracking during transitions between recruitment levels").
 //!
-//! Every MPC period ([`MpcParams::period`], 10 ms by default; the valve commands are
+//! Every MPC period ([`MpcParams::period`], 20 ms by default; the valve commands are
 //! refreshed at the controller's 1 kHz by the inner loop below) the law solves a
 //! finite-horizon problem on its own model ([`model::MpcModel`]):
 //!
@@ -71,7 +71,8 @@ pub struct MpcParams {
     pub horizon: f64,
     /// Steps over the horizon `N` (default 8).
     pub steps: usize,
-    /// Period of the re-plan, s (a multiple of the control period; default 10 ms).
+    /// Period of the re-plan, s (a multiple of the control period; default 20 ms: see
+    /// [`MpcParams::with_model`]).
     pub period: f64,
     /// Energy weight `lambda`, rad^2 s per J of fluid energy from the rail.
     pub energy_weight: f64,
@@ -88,17 +89,23 @@ pub struct MpcParams {
 }
 
 impl MpcParams {
-    /// Defaults of the module docs around `model`.
+    /// Defaults of the module docs around `model`. Real time: the re-plan runs every
+    /// 20 ms with two shift instants per direction (steps 0 and `N/2`: at most five
+    /// QPs), the valve commands at the controller's 1 kHz through the inner loop. On
+    /// the chapter 2 lift every 10 ms with four instants (nine QPs) took a median
+    /// 1.0-1.6 ms and a worst 9-10 ms per period against 0.6-1.1 / 5-5.5 ms now at the
+    /// same load, with the same levels chosen and the RMS error 0.06-0.42 deg against
+    /// 0.22-0.37 (2026-12-17, 2-core machine at load average 6).
     pub fn with_model(model: MpcModel) -> Self {
         Self {
             model,
             horizon: 0.4,
             steps: 8,
-            period: 0.01,
+            period: 0.02,
             energy_weight: 1e-5,
             shift_weight: 3e-4,
             smooth_weight: 1e-9,
-            shift_candidates: 4,
+            shift_candidates: 2,
             disturbance_gain: 0.2,
             inner_gain: 20.0,
         }
