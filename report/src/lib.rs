@@ -22,6 +22,7 @@ pub mod disturbance;
 pub mod error;
 pub mod identification;
 pub mod ledger;
+pub mod mpc;
 pub mod runs;
 pub mod section;
 pub mod tradeoff;
@@ -145,6 +146,14 @@ pub fn generate(o: &Options) -> Result<Report> {
     let mut sections = vec![s1, s2, s3];
     if !o.reduced {
         sections.push(beyond::beyond(&figures, &runs)?);
+    }
+    let t_mpc = Instant::now();
+    sections.push(mpc::mpc_section(&figures, o.reduced)?);
+    if o.verbose {
+        eprintln!(
+            "MPC section (beyond the thesis): {:.1} s",
+            t_mpc.elapsed().as_secs_f64()
+        );
     }
     if let Some(t) = tradeoff::tradeoff(&figures, &o.out, &o.sweep, o.verbose)? {
         sections.push(t);

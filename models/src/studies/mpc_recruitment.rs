@@ -17,15 +17,16 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::control::ReferenceSample;
 use crate::control::mpc::model::MpcModel;
 use crate::control::{ControllerKind, ControllerParams, MpcParams};
 use crate::error::{self, Result};
 use crate::physics::arm::ArmParams;
 use crate::physics::bundle::BundleParams;
 use crate::recruitment::{RecruitmentParams, RecruitmentThresholds};
-use crate::system::SystemParams;
+use crate::system::{System, SystemParams};
 
-use super::lift::{LiftMetrics, LiftOptions, lift_params, measure_lift};
+use super::lift::{LIFT_PERIOD, LiftMetrics, LiftOptions, lift_params, measure_lift};
 use super::rig_gains::{GainSet, chapter3_controller_with};
 
 /// What the MPC's model knows of the load and the arm beyond the datasheets.
@@ -281,4 +282,60 @@ impl ComparisonCase {
     pub fn run(&self, load_mass: f64, options: &LiftOptions) -> Result<ComparisonRow> {
         compare_one(load_mass, self.controller, &self.knows, options)
     }
+}
+
+/// One sample of a traced MPC lift ([`trace_cycle`]).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TracePoint {
+    /// Time from the start of the traced cycle, s.
+    pub time: f64,
+    /// Reference angle, rad.
+    pub reference: f64,
+    /// Arm angle, rad.
+    pub angle: f64,
+    /// Recruitment level held.
+    pub level: usize,
+    /// Level the MPC's chosen plan holds at the end of its horizon.
+    pub planned_level: usize,
+}
+
+/// One lift cycle at `load_mass` kg under the MPC with `knows`, after `options`'
+/// settle time, sampled every `every` s: reference, angle, level and planned level.
+pub fn trace_cycle(
+    load_mass: f64,
+    knows: &MpcKnowledge,
+    options: &LiftOptions,
+    every: f64,
+) -> Result<Vec<TracePoint>> {
+    error::positive("trace.every", every)?;
+    let p = lift_system(load_mass, LiftController::Mpc, knows, |_| {})?;
+    let mut s = System::new(p)?;
+    if options.settle > 0.0 {
+        s.advance(options.settle)?;
+    }
+    let t0 = s.time();
+    let n = (LIFT_PERIOD / every).round() as usize;
+    let mut v = Vec::with_capacity(n + 1);
+    for i in 0..=n {
+        if i > 0 {
+            s.advance(every)?;
+        }
+        let t = s.time();
+        let planned = s
+            .controller()
+            .mpc()
+            .map_or(s.recruitment().level(), |m| m.last_output().planned_level);
+        v.push(TracePoint {
+            time: t - t0,
+            reference: s
+                .params()
+                .reference
+                .sample(t, ReferenceSample::default())
+                .angle,
+            angle: s.arm().angle(),
+            level: s.recruitment().level(),
+            planned_level: planned,
+        });
+    }
+    Ok(v)
 }
