@@ -5,6 +5,7 @@
 //! 9.07 kg), and the per-sample cost of PI-P + FF beside the MPC's solve time.
 //!
 //! `cargo run --release -p hydromuscle-models --example mpc_compare -- [--cycles N] [--only LABEL] [LOAD ...]`
+//! `cargo run --release -p hydromuscle-models --example mpc_compare -- --sines` (the chapter 3 sines instead)
 //!
 //! The PI-P + FF's cost per 1 ms controller sample is timed first (median of 7
 //! batches of 100 000 samples, wall clock), for the MPC's solve time per period.
@@ -14,7 +15,7 @@ use std::hint::black_box;
 use hydromuscle_models::control::{ControlInputs, Controller, ReferenceSample};
 use hydromuscle_models::studies::lift::LiftOptions;
 use hydromuscle_models::studies::mpc_recruitment::{
-    ComparisonCase, LiftController, MpcKnowledge, lift_system,
+    CHAPTER3_SINES, ComparisonCase, LiftController, MpcKnowledge, chapter3_sine, lift_system,
 };
 
 /// Wall-clock cost of one PI-P + FF sample (the hardware gain set at 6.80 kg), s.
@@ -58,13 +59,34 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         cycles: 2,
         ..LiftOptions::default()
     };
-    let mut only = None;
+    let (mut only, mut sines) = (None, false);
     while let Some(a) = args.next() {
         match a.as_str() {
             "--cycles" => o.cycles = args.next().ok_or("--cycles N")?.parse()?,
             "--only" => only = Some(args.next().ok_or("--only LABEL")?),
+            "--sines" => sines = true,
             s => loads.push(s.parse::<f64>()?),
         }
+    }
+    if sines {
+        println!("frequency_hz controller rms_deg phase_lag_deg amplitude_ratio_db");
+        for f in CHAPTER3_SINES {
+            for c in [
+                LiftController::PiPFeedforward,
+                LiftController::PiPFeedforwardHardware,
+                LiftController::Mpc,
+            ] {
+                let t = chapter3_sine(c, f)?;
+                println!(
+                    "{f} {} {:.4} {:.2} {:.2}",
+                    c.name(),
+                    t.rms_error.to_degrees(),
+                    t.phase_lag,
+                    t.amplitude_ratio_db
+                );
+            }
+        }
+        return Ok(());
     }
     if loads.is_empty() {
         loads = vec![4.54, 6.80, 9.07];

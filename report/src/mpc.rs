@@ -12,7 +12,8 @@ use crate::error::{ReportError, Result};
 use crate::section::Section;
 use hydromuscle_models::studies::lift::LiftOptions;
 use hydromuscle_models::studies::mpc_recruitment::{
-    ComparisonCase, ComparisonRow, LiftController, MpcKnowledge, trace_cycle,
+    CHAPTER3_SINES, ComparisonCase, ComparisonRow, LiftController, MpcKnowledge, chapter3_sine,
+    trace_cycle,
 };
 use hydromuscle_testbed::plot::{Figure, Legend, Panel, Series};
 use std::path::Path;
@@ -185,6 +186,33 @@ fn goal(rows: &[ComparisonRow]) -> String {
     parts.join("; ")
 }
 
+/// The chapter 3 sines (full report): RMS error and phase lag of PI-P + FF (both gain
+/// sets) and the MPC at each frequency, as a Markdown table.
+fn sines_table() -> Result<String> {
+    let controllers = [
+        LiftController::PiPFeedforward,
+        LiftController::PiPFeedforwardHardware,
+        LiftController::Mpc,
+    ];
+    let mut s = String::from(
+        "| frequency (Hz) | controller | RMS error (deg) | phase lag (deg) | amplitude \
+         ratio (dB) | kind |\n|---|---|---|---|---|---|\n",
+    );
+    for f in CHAPTER3_SINES {
+        for c in controllers {
+            let t = chapter3_sine(c, f)?;
+            s.push_str(&format!(
+                "| {f} | `{}` | {:.4} | {:+.2} | {:+.2} | beyond |\n",
+                c.name(),
+                t.rms_error.to_degrees(),
+                t.phase_lag,
+                t.amplitude_ratio_db
+            ));
+        }
+    }
+    Ok(s)
+}
+
 /// Builds the section: the comparison (reduced: the baseline and the MPC at 6.80 kg)
 /// and the figure of one 6.80 kg MPC cycle.
 pub fn mpc_section(figures: &Path, reduced: bool) -> Result<Section> {
@@ -289,5 +317,23 @@ pub fn mpc_section(figures: &Path, reduced: bool) -> Result<Section> {
             held.join(" -> ")
         ),
     );
+    if !reduced {
+        s.intro.push_str(&format!(
+            "\n\nThe chapter 3 sines (sec 3.5.1: the SEM on the ideal 7.6 bar supply, \
+             4.54 kg, 10 deg peak to peak about 0 deg; two periods after 4 + 2/f s). One \
+             level, so nothing to plan: this is the MPC as a tracking controller against \
+             the cascade.\n\n{}",
+            sines_table()?
+        ));
+    }
+    if !reduced {
+        s.intro.push_str(&format!(
+            "\n\nThe chapter 3 sines (sec 3.5.1: the SEM on the ideal 7.6 bar supply, \
+             4.54 kg, 10 deg peak to peak about 0 deg; two periods after 4 + 2/f s). One \
+             level, so nothing to plan: this is the MPC as a tracking controller against \
+             the cascade.\n\n{}",
+            sines_table()?
+        ));
+    }
     Ok(s)
 }

@@ -24,8 +24,10 @@ use crate::error::{self, Result};
 use crate::physics::arm::ArmParams;
 use crate::physics::bundle::BundleParams;
 use crate::recruitment::{RecruitmentParams, RecruitmentThresholds};
+use crate::reference::{ReferenceParams, SineReference};
 use crate::system::{System, SystemParams};
 
+use super::frequency_response::{TrackingPoint, tracking_point};
 use super::lift::{LIFT_PERIOD, LiftMetrics, LiftOptions, lift_params, measure_lift};
 use super::rig_gains::{GainSet, chapter3_controller_with};
 
@@ -338,4 +340,40 @@ pub fn trace_cycle(
         });
     }
     Ok(v)
+}
+
+/// The chapter 3 sine frequencies (sec 3.5.1), Hz.
+pub const CHAPTER3_SINES: [f64; 4] = [0.125, 0.25, 0.5, 1.0];
+
+/// The chapter 3 tracking test (sec 3.5.1: the SEM on the ideal 7.6 bar supply,
+/// 4.54 kg, 10 deg peak to peak about 0 deg at `frequency` Hz) under `controller`
+/// (PI-P + FF with either gain set, or the MPC with a perfect estimate; the others
+/// are refused), measured over two periods after `4 + 2 / f` s (as the chapter 3
+/// acceptance tests).
+pub fn chapter3_sine(controller: LiftController, frequency: f64) -> Result<TrackingPoint> {
+    let set = match controller {
+        LiftController::PiPFeedforwardHardware => GainSet::HardwareUltimateGain,
+        _ => GainSet::SimulatedTuning,
+    };
+    let mut p = SystemParams::chapter3_with_gains(
+        ControllerKind::PiPFeedforward,
+        ReferenceParams::External,
+        set,
+    )?;
+    match controller {
+        LiftController::PiPFeedforward | LiftController::PiPFeedforwardHardware => {}
+        LiftController::Mpc => {
+            let m = rig_mpc_model(&p.bundle, &p.arm, &MpcKnowledge::default())?;
+            p.controller = ControllerParams::Mpc(Box::new(MpcParams::with_model(m)));
+        }
+        c => {
+            return Err(error::out_of_range(
+                "chapter3_sine.controller",
+                0.0,
+                &format!("{} is not compared on the chapter 3 sines", c.name()),
+            ));
+        }
+    }
+    let sine = SineReference::chapter3_tracking(0.0, frequency);
+    tracking_point(&p, sine, 4.0 + 2.0 / frequency.min(1.0), 2)
 }
