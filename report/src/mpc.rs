@@ -198,9 +198,12 @@ fn sines_table() -> Result<String> {
         "| frequency (Hz) | controller | RMS error (deg) | phase lag (deg) | amplitude \
          ratio (dB) | kind |\n|---|---|---|---|---|---|\n",
     );
+    let (mut better, mut n) = (Vec::new(), 0);
     for f in CHAPTER3_SINES {
-        for c in controllers {
+        let mut rms = [0.0; 3];
+        for (i, c) in controllers.into_iter().enumerate() {
             let t = chapter3_sine(c, f)?;
+            rms[i] = t.rms_error;
             s.push_str(&format!(
                 "| {f} | `{}` | {:.4} | {:+.2} | {:+.2} | beyond |\n",
                 c.name(),
@@ -209,7 +212,22 @@ fn sines_table() -> Result<String> {
                 t.amplitude_ratio_db
             ));
         }
+        n += 1;
+        if rms[2] < rms[0] {
+            better.push(format!("{f} Hz"));
+        }
     }
+    s.push_str(&format!(
+        "\nThe MPC tracks better than PI-P + FF with the chapter 3 tuning at {} of {n} \
+         frequencies{}; its 20 ms re-plan and the plan's stiff-oil model leave an error the \
+         cascade's 1 kHz pressure loop does not have.\n",
+        better.len(),
+        if better.is_empty() {
+            String::new()
+        } else {
+            format!(" ({})", better.join(", "))
+        }
+    ));
     Ok(s)
 }
 
@@ -317,15 +335,6 @@ pub fn mpc_section(figures: &Path, reduced: bool) -> Result<Section> {
             held.join(" -> ")
         ),
     );
-    if !reduced {
-        s.intro.push_str(&format!(
-            "\n\nThe chapter 3 sines (sec 3.5.1: the SEM on the ideal 7.6 bar supply, \
-             4.54 kg, 10 deg peak to peak about 0 deg; two periods after 4 + 2/f s). One \
-             level, so nothing to plan: this is the MPC as a tracking controller against \
-             the cascade.\n\n{}",
-            sines_table()?
-        ));
-    }
     if !reduced {
         s.intro.push_str(&format!(
             "\n\nThe chapter 3 sines (sec 3.5.1: the SEM on the ideal 7.6 bar supply, \
