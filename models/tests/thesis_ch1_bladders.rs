@@ -259,17 +259,28 @@ fn ldpe_model_efficiency_levels_off_near_80_percent() {
 }
 
 #[test]
-fn ldpe_hydraulic_cycle_is_about_90_percent_above_the_seeds_almost_80_percent() {
-    // sec 1.6: "The LDPE muscle has a maximum efficiency of almost 80%". The model's
-    // cycle charges the slack volume at the low pressure at which the bag takes it up
-    // (int P dV), and the LDPE's kappa_F (0.96) carries the +28 % blocked force, so the
-    // cycle reaches about 90 % at 5.2 bar; Eq 1.20, which charges V_P at full pressure,
-    // gives 76 % (previous test).
-    let c = muscle(Bladder::Ldpe).cycle(bar(5.2), P_ATM, None).unwrap();
+fn ldpe_hydraulic_cycle_charges_less_than_eq_1_20_and_wastes_energy() {
+    // sec 1.6: "The LDPE muscle has a maximum efficiency of almost 80%". The model's cycle
+    // is at 89.7 % at 5.2 bar (outside the thesis's +-10 % band): that shortfall is kept
+    // by the report (`ch1.ldpe.hydraulic_cycle_efficiency_5_2bar` in
+    // report/expected_rows.txt, predicted, outside), not pinned here, so the model may
+    // move toward 80 %. What must hold whatever the calibration: the cycle is lossy
+    // (below 1), and it charges the slack volume at the low pressure at which the bag
+    // takes it up (int P dV), never more than Eq 1.20, which charges the whole volume at
+    // full pressure, so its efficiency is at least Eq 1.20's at the same pressure.
+    let m = muscle(Bladder::Ldpe);
+    let c = m.cycle(bar(5.2), P_ATM, None).unwrap();
+    let eq_1_20 = m.model_efficiency(bar(5.2)).unwrap();
     assert!(
-        c.hydraulic_efficiency > 0.80 && c.hydraulic_efficiency < 0.95,
-        "{}",
+        c.hydraulic_efficiency < 1.0,
+        "cycle {}",
         c.hydraulic_efficiency
+    );
+    assert!(
+        c.hydraulic_efficiency >= eq_1_20 - 1e-9,
+        "cycle {} below Eq 1.20 {}",
+        c.hydraulic_efficiency,
+        eq_1_20
     );
 }
 
