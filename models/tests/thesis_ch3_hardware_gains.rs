@@ -268,3 +268,26 @@ fn bad_ultimate_gain_in_the_preset_is_an_error_naming_it() {
         );
     }
 }
+
+#[test]
+fn cascade_rejects_a_supply_drop_best_as_table_3_2_rates_it() {
+    // Table 3.2: disturbance rejection fair / fair / good; sec 3.3.3 (after Marlin [43]):
+    // a cascade rejects disturbances that enter its inner loop. The pump's pressure is
+    // one (sec 2.6.2: it drops about 10 % at peak flow): 10 % below the pressure the
+    // gains and the feedforward assume, tracking 1/4 Hz, the cascade's RMS error grows
+    // least. (A load step on the arm is outside the inner loop; there the cascade is
+    // softer: the report's `ch3.disturbance.load_step.*` rows.)
+    use hydromuscle_models::studies::disturbance_rejection::{SupplyDrop, supply_drop_response};
+    let inc = |k| {
+        supply_drop_response(&chapter3(k), &SupplyDrop::chapter3())
+            .unwrap()
+            .rms_increase()
+    };
+    let (pi, ff, pp) = (
+        inc(ControllerKind::Pi),
+        inc(ControllerKind::PiFeedforward),
+        inc(ControllerKind::PiPFeedforward),
+    );
+    assert!(pi > 0.0 && ff > 0.0 && pp > 0.0, "{pi} {ff} {pp}");
+    assert!(pp < pi && pp < ff, "PI {pi} PI+FF {ff} PI-P+FF {pp}");
+}

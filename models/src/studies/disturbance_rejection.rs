@@ -5,6 +5,14 @@
 //! angle and the load steps up, and the held angle's response is measured by
 //! `hydromuscle_signal::disturbance` (peak deviation, recovery time into a band).
 //!
+//! Two disturbances. A **load step** (outside the cascade's inner loop) and a **supply
+//! drop** (inside it). Sec 3.3.3 cites Marlin [43] for the cascade's "improved
+//! disturbance rejection": a cascade rejects the disturbances that enter its secondary
+//! loop before they reach the primary variable. The pump's pressure is one: it drops
+//! "by about 10 % at peak flow" (sec 2.6.2), which lowers the valve's flow gain (Eq 3.4)
+//! while the feedforward (Eq 3.7) keeps its nominal `P_S`. A load step, in contrast,
+//! acts on the arm, where a pressure loop makes the actuator a force source and softer.
+//!
 //! The load step replaces the built-in arm at the step instant by the same arm carrying
 //! `added_mass` kg more at the load distance (its angle and rate kept; its dissipation
 //! counters restart), as a weight hung on the arm mid-run. The controller is told
@@ -15,10 +23,11 @@ use hydromuscle_signal::{DisturbanceMetrics, Trace, disturbance_response};
 
 use crate::error::{self, Result};
 use crate::physics::arm::{Arm, ArmParams};
-use crate::reference::ReferenceParams;
+use crate::reference::{ReferenceParams, SineReference};
 use crate::system::{PlantMode, System, SystemParams};
 use crate::units;
 
+use super::frequency_response::tracking_point;
 use super::system_presets::STARTUP_RAMP;
 
 /// A load step during a hold.
@@ -132,6 +141,81 @@ pub fn load_step_response(base: &SystemParams, step: &LoadStep) -> Result<LoadSt
     })
 }
 
+/// A supply pressure below the one the gains and the feedforward were set for, during
+/// sine tracking (module docs): the same run at the nominal and at the dropped pressure.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SupplyDrop {
+    /// Fraction by which the pump's pressure is lowered, in `(0, 1)`.
+    pub fraction: f64,
+    /// The tracked sine.
+    pub sine: SineReference,
+    /// Time before the measured periods, s.
+    pub settle: f64,
+    /// Measured periods.
+    pub periods: usize,
+}
+
+impl SupplyDrop {
+    /// The report's experiment on the chapter 3 rig: the pump 10 % below its nominal
+    /// pressure (sec 2.6.2: "the pump supply pressure would drop by about 10 % at peak
+    /// flow"), the chapter 3 tracking sine (10 deg peak to peak about 0 deg) at 1/4 Hz,
+    /// the frequency of the report's PI phase-lag row and of chapter 2's lift, well
+    /// inside every loop's bandwidth, where a cascade's inner loop is "much faster than
+    /// the outer loop" (sec 3.3.3); 12 s to settle, 2 periods measured.
+    pub fn chapter3() -> Self {
+        Self {
+            fraction: 0.10,
+            sine: SineReference::chapter3_tracking(0.0, 0.25),
+            settle: 12.0,
+            periods: 2,
+        }
+    }
+}
+
+/// What a [`SupplyDrop`] did to the tracking.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SupplyDropResponse {
+    /// RMS tracking error at the nominal supply pressure, rad.
+    pub nominal_rms: f64,
+    /// RMS tracking error at the dropped supply pressure, rad.
+    pub dropped_rms: f64,
+}
+
+impl SupplyDropResponse {
+    /// Increase of the RMS tracking error the drop causes, rad (the disturbance's
+    /// effect; negative if the drop happened to help).
+    pub fn rms_increase(&self) -> f64 {
+        self.dropped_rms - self.nominal_rms
+    }
+}
+
+/// Runs `base` (its controller and gains unchanged) tracking `drop.sine` at its supply
+/// pressure and at `1 - drop.fraction` of it.
+pub fn supply_drop_response(base: &SystemParams, drop: &SupplyDrop) -> Result<SupplyDropResponse> {
+    error::in_closed_range(
+        "supply_drop.fraction",
+        drop.fraction,
+        1e-6,
+        1.0 - 1e-6,
+        "must lie in (0, 1)",
+    )?;
+    if drop.periods == 0 {
+        return Err(error::out_of_range(
+            "supply_drop.periods",
+            0.0,
+            "at least one measured period",
+        ));
+    }
+    let nominal = tracking_point(base, drop.sine.clone(), drop.settle, drop.periods)?;
+    let mut p = base.clone();
+    p.bundle.supply.pressure *= 1.0 - drop.fraction;
+    let dropped = tracking_point(&p, drop.sine.clone(), drop.settle, drop.periods)?;
+    Ok(SupplyDropResponse {
+        nominal_rms: nominal.rms_error,
+        dropped_rms: dropped.rms_error,
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -200,5 +284,46 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("load mass after the step"), "{e}");
+    }
+
+    /// A lower supply pressure lowers the valve's flow gain: tracking gets worse, more
+    /// for a larger drop; bad fractions are refused with their name.
+    #[test]
+    fn a_lower_supply_pressure_degrades_tracking_more_the_larger_the_drop() {
+        let base = SystemParams::chapter3_with_gains(
+            ControllerKind::PiFeedforward,
+            ReferenceParams::External,
+            GainSet::HardwareUltimateGain,
+        )
+        .unwrap();
+        let drop = |fraction| {
+            supply_drop_response(
+                &base,
+                &SupplyDrop {
+                    fraction,
+                    ..SupplyDrop::chapter3()
+                },
+            )
+            .unwrap()
+        };
+        let (small, large) = (drop(0.05), drop(0.2));
+        assert!(small.rms_increase() > 0.0, "{small:?}");
+        assert!(
+            large.rms_increase() > small.rms_increase(),
+            "{small:?} {large:?}"
+        );
+        assert_eq!(small.nominal_rms, large.nominal_rms);
+        for bad in [0.0, 1.0, f64::NAN] {
+            let e = supply_drop_response(
+                &base,
+                &SupplyDrop {
+                    fraction: bad,
+                    ..SupplyDrop::chapter3()
+                },
+            )
+            .unwrap_err()
+            .to_string();
+            assert!(e.contains("supply_drop.fraction"), "{e}");
+        }
     }
 }
