@@ -8,6 +8,7 @@ use crate::error::Result;
 use crate::ledger::Kind;
 use crate::runs::{Run, find};
 use crate::section::{Claim, Section, yes_no};
+use hydromuscle_models::studies::disturbance_rejection::SupplyDropResponse;
 use hydromuscle_signal::step::{Step, StepMetrics};
 use hydromuscle_signal::{DisturbanceMetrics, Trace, bandwidth_3db};
 use hydromuscle_testbed::palette;
@@ -70,6 +71,8 @@ pub struct Chapter3Claims {
     pub step: [Option<StepMetrics>; 3],
     /// Response to the load step during a hold per controller (angle in rad).
     pub disturbance: Vec<DisturbanceMetrics>,
+    /// Tracking at 1/4 Hz with the pump 10 % low, per controller.
+    pub supply_drop: Vec<SupplyDropResponse>,
 }
 
 impl Chapter3Claims {
@@ -118,6 +121,12 @@ impl Chapter3Claims {
         crate::disturbance::cascade_rejects_best(&self.disturbance)
     }
 
+    /// PI-P+FF's tracking suffers least when the pump's pressure drops (a disturbance
+    /// inside its inner loop).
+    pub fn pipff_rejects_supply_drop_best(&self) -> bool {
+        crate::disturbance::cascade_rejects_supply_drop_best(&self.supply_drop)
+    }
+
     /// The claims as report rows of the claims table.
     pub fn claims(&self) -> Vec<Claim> {
         vec![
@@ -145,6 +154,11 @@ impl Chapter3Claims {
                 "claim.ch3.pipff_rejects_load_step_best",
                 "PI-P+FF rejects a load step best (ch 3, Table 3.2: good vs fair)",
                 self.pipff_rejects_load_step_best(),
+            ),
+            Claim::new(
+                "claim.ch3.pipff_rejects_supply_drop_best",
+                "PI-P+FF rejects a supply pressure drop best (ch 3, Table 3.2: good vs fair)",
+                self.pipff_rejects_supply_drop_best(),
             ),
         ]
     }
@@ -321,11 +335,13 @@ pub fn chapter3(
     // Table 3.2's disturbance rejection: a load step during a hold (models' closed loop)
     let load_steps = crate::disturbance::load_step_runs()?;
     crate::disturbance::figure(figures, &load_steps)?;
+    let supply_drops = crate::disturbance::supply_drop_runs()?;
     let claims = Chapter3Claims {
         bode,
         bandwidth: bw,
         step,
         disturbance: load_steps.iter().map(|r| r.metrics).collect(),
+        supply_drop: supply_drops,
     };
     s.figure(
         "fig3_11_bode.png",
@@ -388,9 +404,12 @@ pub fn chapter3(
              PI+FF share their gains and the feedforward is zero during a hold, so they \
              respond alike, as sec 3.6 says. The held arm barely moves: with the valve \
              near null the trapped oil is a stiff spring, and the integral restores the \
-             angle.{} (The thesis does not say which disturbance it judged; a cascade \
-             classically rejects disturbances inside its inner loop, such as supply \
-             pressure, which this experiment does not apply.)",
+             angle.{} The thesis does not say which disturbance it judged; a cascade \
+             classically rejects disturbances inside its inner loop (sec 3.3.3 after \
+             Marlin), such as the pump's pressure, which drops about 10 % at peak flow \
+             (sec 2.6.2). With the pump 10 % below the pressure the gains and the \
+             feedforward assume, tracking 1/4 Hz: {}. PI-P+FF rejects the supply drop \
+             best — {}.",
             crate::disturbance::describe(&load_steps),
             yes_no(claims.pipff_rejects_load_step_best()),
             if cascade_softer {
@@ -399,7 +418,9 @@ pub fn chapter3(
                  oil first, and against a load step the pressure loop softens the arm."
             } else {
                 ""
-            }
+            },
+            crate::disturbance::describe_supply_drop(&claims.supply_drop),
+            yes_no(claims.pipff_rejects_supply_drop_best())
         ),
     );
 
@@ -571,6 +592,7 @@ fn rows(
         );
     }
     rows.extend(crate::disturbance::rows(&claims.disturbance));
+    rows.extend(crate::disturbance::supply_drop_rows(&claims.supply_drop));
     rows.push(crate::chapter2_rows::static_tension_row(
         "ch3.rig.static_tension_4.54kg",
         4.54,

@@ -5,14 +5,18 @@
 //! "has the same disturbance rejection as the PI-only controller" (sec 3.6); the rows
 //! compare each feedforward controller's peak deviation and integral absolute error
 //! (IAE) with PI's: equal for PI+FF (a ratio of 1, stated plainly), below for the
-//! cascade.
+//! cascade. The same ratios for a disturbance inside the cascade's inner loop: the pump
+//! 10 % below the pressure the gains and feedforward assume (sec 2.6.2's droop at peak
+//! flow) while tracking 1/4 Hz (`studies::disturbance_rejection::SupplyDrop`), compared
+//! by the growth of the RMS tracking error.
 
 use crate::band::{Row, Stated};
 use crate::error::{ReportError, Result};
 use hydromuscle_models::control::ControllerKind;
 use hydromuscle_models::reference::ReferenceParams;
 use hydromuscle_models::studies::disturbance_rejection::{
-    LoadStep, LoadStepResponse, load_step_response,
+    LoadStep, LoadStepResponse, SupplyDrop, SupplyDropResponse, load_step_response,
+    supply_drop_response,
 };
 use hydromuscle_models::studies::rig_gains::GainSet;
 use hydromuscle_models::system::SystemParams;
@@ -179,6 +183,98 @@ pub fn rows(m: &[DisturbanceMetrics]) -> Vec<Row> {
         }
     }
     rows
+}
+
+/// The supply drop of [`SupplyDrop::chapter3`] under each controller (PI, PI+FF,
+/// PI-P+FF), run in parallel.
+pub fn supply_drop_runs() -> Result<Vec<SupplyDropResponse>> {
+    let drop = SupplyDrop::chapter3();
+    std::thread::scope(|sc| {
+        let hs: Vec<_> = KINDS
+            .iter()
+            .map(|&(k, _)| {
+                let drop = drop.clone();
+                sc.spawn(move || -> Result<SupplyDropResponse> {
+                    let base = SystemParams::chapter3_with_gains(
+                        k,
+                        ReferenceParams::External,
+                        GainSet::HardwareUltimateGain,
+                    )?;
+                    Ok(supply_drop_response(&base, &drop)?)
+                })
+            })
+            .collect();
+        hs.into_iter()
+            .map(|h| {
+                h.join().unwrap_or_else(|_| {
+                    Err(ReportError::invalid(
+                        "supply drop thread",
+                        "studies::disturbance_rejection",
+                        "panicked",
+                    ))
+                })
+            })
+            .collect()
+    })
+}
+
+/// One line per controller: RMS tracking error at the nominal and the dropped supply
+/// pressure and its growth, deg.
+pub fn describe_supply_drop(runs: &[SupplyDropResponse]) -> String {
+    runs.iter()
+        .zip(KINDS)
+        .map(|(r, (_, name))| {
+            format!(
+                "{name}: RMS error {:.3} -> {:.3} deg (+{:.3})",
+                r.nominal_rms.to_degrees(),
+                r.dropped_rms.to_degrees(),
+                r.rms_increase().to_degrees()
+            )
+        })
+        .collect::<Vec<_>>()
+        .join("; ")
+}
+
+/// Whether PI-P+FF's tracking suffers least from the supply drop.
+pub fn cascade_rejects_supply_drop_best(runs: &[SupplyDropResponse]) -> bool {
+    let inc = |k: usize| runs[k].rms_increase();
+    runs.len() == 3 && inc(2) < inc(0) && inc(2) < inc(1)
+}
+
+/// The two ratio rows of the supply drop (PI+FF and PI-P+FF over PI; growth of the RMS
+/// tracking error).
+pub fn supply_drop_rows(runs: &[SupplyDropResponse]) -> Vec<Row> {
+    let inc = |k: usize| runs[k].rms_increase();
+    [
+        (
+            1,
+            "piff_over_pi",
+            Stated::Plain(1.0),
+            "sec 3.6 (\"the same disturbance rejection\"), Table 3.2",
+        ),
+        (
+            2,
+            "pipff_over_pi",
+            Stated::Below(1.0),
+            "sec 3.3.3 (Marlin: disturbances inside the inner loop), Table 3.2 (good vs fair)",
+        ),
+    ]
+    .into_iter()
+    .map(|(k, id, stated, source)| {
+        let ours = (runs.len() == 3 && inc(0) > 0.0).then(|| inc(k) / inc(0));
+        Row::new(
+            format!("ch3.disturbance.supply_drop.{id}.rms_increase"),
+            format!(
+                "{} / PI growth of the RMS error at 1/4 Hz with the pump 10 % low",
+                KINDS[k].1
+            ),
+            source,
+            stated,
+            "",
+        )
+        .maybe(ours, "the drop does not degrade PI's tracking")
+    })
+    .collect()
 }
 
 #[cfg(test)]
