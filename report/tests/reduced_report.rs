@@ -76,7 +76,7 @@ fn reduced_report_writes_its_tables_figures_and_ledger() {
     let md = std::fs::read_to_string(&r.markdown_path).unwrap();
     assert!(md.contains("## Band rule") && md.contains("| quantity | figure/table | thesis |"));
     assert!(md.contains("## Calibrated and fitted rows") && md.contains("predictions inside"));
-    assert_eq!(r.claims().len(), 8);
+    assert_eq!(r.claims().len(), 9);
     assert!(r.sections.iter().all(|s| !s.rows.is_empty()));
     let ids: std::collections::HashSet<_> = r.rows().map(|x| x.id.as_str()).collect();
     assert_eq!(ids.len(), r.rows().count(), "row ids are unique");
