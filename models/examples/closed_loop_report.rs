@@ -1,7 +1,9 @@
 //! Prints the closed-loop reproduction of sec 2.6 (Table 2.2, Fig 2.15-2.16) and sec 3.5
 //! (Fig 3.8-3.13, Table 3.2) with the built-in arm and the preset's tuned gains, beside
 //! the thesis's numbers, for both gain sets (`studies::rig_gains`): the simulated
-//! Tyreus-Luyben tuning and the hardware ultimate gain (`r K_u,sim`, `r` from Fig 3.11).
+//! Tyreus-Luyben tuning and the hardware ultimate gain (the chapter 3 PI's `K_u,hw`
+//! identified from Fig 3.11's -11 dB at 1 Hz, every other loop derived from it as
+//! `studies::rig_gains` describes).
 //! Lifts via `lift::run_lift`, the future-work options, then the chapter 3 sweep.
 //! `cargo run --release -p hydromuscle-models --example closed_loop_report`
 use hydromuscle_models::control::ControllerKind;
