@@ -33,21 +33,25 @@ const KINDS: [(ControllerKind, &str); 3] = [
     (ControllerKind::PiPFeedforward, "PI-P+FF"),
 ];
 
-/// The load step of [`LoadStep::chapter3`] under each controller (PI, PI+FF, PI-P+FF),
-/// run in parallel.
-pub fn load_step_runs() -> Result<Vec<LoadStepResponse>> {
-    let step = LoadStep::chapter3();
+/// `run` on the chapter 3 rig with the hardware gain set under each controller (PI,
+/// PI+FF, PI-P+FF), in parallel; `what` names the experiment if a thread panics.
+fn per_controller<T, F>(what: &str, run: F) -> Result<Vec<T>>
+where
+    T: Send,
+    F: Fn(&SystemParams) -> Result<T> + Sync,
+{
     std::thread::scope(|sc| {
         let hs: Vec<_> = KINDS
             .iter()
             .map(|&(k, _)| {
-                sc.spawn(move || -> Result<LoadStepResponse> {
+                let run = &run;
+                sc.spawn(move || -> Result<T> {
                     let base = SystemParams::chapter3_with_gains(
                         k,
                         ReferenceParams::External,
                         GainSet::HardwareUltimateGain,
                     )?;
-                    Ok(load_step_response(&base, &step)?)
+                    run(&base)
                 })
             })
             .collect();
@@ -55,7 +59,7 @@ pub fn load_step_runs() -> Result<Vec<LoadStepResponse>> {
             .map(|h| {
                 h.join().unwrap_or_else(|_| {
                     Err(ReportError::invalid(
-                        "load step thread",
+                        format!("{what} thread"),
                         "studies::disturbance_rejection",
                         "panicked",
                     ))
@@ -63,6 +67,13 @@ pub fn load_step_runs() -> Result<Vec<LoadStepResponse>> {
             })
             .collect()
     })
+}
+
+/// The load step of [`LoadStep::chapter3`] under each controller (PI, PI+FF, PI-P+FF),
+/// run in parallel.
+pub fn load_step_runs() -> Result<Vec<LoadStepResponse>> {
+    let step = LoadStep::chapter3();
+    per_controller("load step", |base| Ok(load_step_response(base, &step)?))
 }
 
 /// The deviation from the held angle after the step, per controller, as a figure.
@@ -189,33 +200,7 @@ pub fn rows(m: &[DisturbanceMetrics]) -> Vec<Row> {
 /// PI-P+FF), run in parallel.
 pub fn supply_drop_runs() -> Result<Vec<SupplyDropResponse>> {
     let drop = SupplyDrop::chapter3();
-    std::thread::scope(|sc| {
-        let hs: Vec<_> = KINDS
-            .iter()
-            .map(|&(k, _)| {
-                let drop = drop.clone();
-                sc.spawn(move || -> Result<SupplyDropResponse> {
-                    let base = SystemParams::chapter3_with_gains(
-                        k,
-                        ReferenceParams::External,
-                        GainSet::HardwareUltimateGain,
-                    )?;
-                    Ok(supply_drop_response(&base, &drop)?)
-                })
-            })
-            .collect();
-        hs.into_iter()
-            .map(|h| {
-                h.join().unwrap_or_else(|_| {
-                    Err(ReportError::invalid(
-                        "supply drop thread",
-                        "studies::disturbance_rejection",
-                        "panicked",
-                    ))
-                })
-            })
-            .collect()
-    })
+    per_controller("supply drop", |base| Ok(supply_drop_response(base, &drop)?))
 }
 
 /// One line per controller: RMS tracking error at the nominal and the dropped supply
