@@ -33,6 +33,24 @@ const KINDS: [(ControllerKind, &str); 3] = [
     (ControllerKind::PiPFeedforward, "PI-P+FF"),
 ];
 
+/// The comparisons of every disturbance experiment: (controller index in [`KINDS`], row
+/// id, the thesis's statement, source). PI+FF rejects like PI (sec 3.6: "the same
+/// disturbance rejection"); the cascade better (Table 3.2: good vs fair; sec 3.3.3).
+const RATIOS: [(usize, &str, Stated, &str); 2] = [
+    (
+        1,
+        "piff_over_pi",
+        Stated::Plain(1.0),
+        "sec 3.6 (\"the same disturbance rejection\"), Table 3.2",
+    ),
+    (
+        2,
+        "pipff_over_pi",
+        Stated::Below(1.0),
+        "sec 3.3.3, Table 3.2 (good vs fair)",
+    ),
+];
+
 /// `run` on the chapter 3 rig with the hardware gain set under each controller (PI,
 /// PI+FF, PI-P+FF), in parallel; `what` names the experiment if a thread panics.
 fn per_controller<T, F>(what: &str, run: F) -> Result<Vec<T>>
@@ -162,20 +180,7 @@ pub fn rows(m: &[DisturbanceMetrics]) -> Vec<Row> {
         } else {
             "integral absolute error"
         };
-        for (k, id, stated, source) in [
-            (
-                1,
-                "piff_over_pi",
-                Stated::Plain(1.0),
-                "sec 3.6 (\"the same disturbance rejection\"), Table 3.2",
-            ),
-            (
-                2,
-                "pipff_over_pi",
-                Stated::Below(1.0),
-                "sec 3.3.3, Table 3.2 (good vs fair)",
-            ),
-        ] {
+        for (k, id, stated, source) in RATIOS {
             let ours =
                 (m.len() == 3 && metric(0, what) > 0.0).then(|| metric(k, what) / metric(0, what));
             rows.push(
@@ -230,36 +235,23 @@ pub fn cascade_rejects_supply_drop_best(runs: &[SupplyDropResponse]) -> bool {
 /// tracking error).
 pub fn supply_drop_rows(runs: &[SupplyDropResponse]) -> Vec<Row> {
     let inc = |k: usize| runs[k].rms_increase();
-    [
-        (
-            1,
-            "piff_over_pi",
-            Stated::Plain(1.0),
-            "sec 3.6 (\"the same disturbance rejection\"), Table 3.2",
-        ),
-        (
-            2,
-            "pipff_over_pi",
-            Stated::Below(1.0),
-            "sec 3.3.3 (Marlin: disturbances inside the inner loop), Table 3.2 (good vs fair)",
-        ),
-    ]
-    .into_iter()
-    .map(|(k, id, stated, source)| {
-        let ours = (runs.len() == 3 && inc(0) > 0.0).then(|| inc(k) / inc(0));
-        Row::new(
-            format!("ch3.disturbance.supply_drop.{id}.rms_increase"),
-            format!(
-                "{} / PI growth of the RMS error at 1/4 Hz with the pump 10 % low",
-                KINDS[k].1
-            ),
-            source,
-            stated,
-            "",
-        )
-        .maybe(ours, "the drop does not degrade PI's tracking")
-    })
-    .collect()
+    RATIOS
+        .into_iter()
+        .map(|(k, id, stated, source)| {
+            let ours = (runs.len() == 3 && inc(0) > 0.0).then(|| inc(k) / inc(0));
+            Row::new(
+                format!("ch3.disturbance.supply_drop.{id}.rms_increase"),
+                format!(
+                    "{} / PI growth of the RMS error at 1/4 Hz with the pump 10 % low",
+                    KINDS[k].1
+                ),
+                source,
+                stated,
+                "",
+            )
+            .maybe(ours, "the drop does not degrade PI's tracking")
+        })
+        .collect()
 }
 
 #[cfg(test)]
