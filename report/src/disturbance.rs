@@ -5,14 +5,18 @@
 //! "has the same disturbance rejection as the PI-only controller" (sec 3.6); the rows
 //! compare each feedforward controller's peak deviation and integral absolute error
 //! (IAE) with PI's: equal for PI+FF (a ratio of 1, stated plainly), below for the
-//! cascade.
+//! cascade. The same ratios for a disturbance inside the cascade's inner loop: the pump
+//! 10 % below the pressure the gains and feedforward assume (sec 2.6.2's droop at peak
+//! flow) while tracking 1/4 Hz (`studies::disturbance_rejection::SupplyDrop`), compared
+//! by the growth of the RMS tracking error.
 
 use crate::band::{Row, Stated};
 use crate::error::{ReportError, Result};
 use hydromuscle_models::control::ControllerKind;
 use hydromuscle_models::reference::ReferenceParams;
 use hydromuscle_models::studies::disturbance_rejection::{
-    LoadStep, LoadStepResponse, load_step_response,
+    LoadStep, LoadStepResponse, SupplyDrop, SupplyDropResponse, load_step_response,
+    supply_drop_response,
 };
 use hydromuscle_models::studies::rig_gains::GainSet;
 use hydromuscle_models::system::SystemParams;
@@ -29,21 +33,43 @@ const KINDS: [(ControllerKind, &str); 3] = [
     (ControllerKind::PiPFeedforward, "PI-P+FF"),
 ];
 
-/// The load step of [`LoadStep::chapter3`] under each controller (PI, PI+FF, PI-P+FF),
-/// run in parallel.
-pub fn load_step_runs() -> Result<Vec<LoadStepResponse>> {
-    let step = LoadStep::chapter3();
+/// The comparisons of every disturbance experiment: (controller index in [`KINDS`], row
+/// id, the thesis's statement, source). PI+FF rejects like PI (sec 3.6: "the same
+/// disturbance rejection"); the cascade better (Table 3.2: good vs fair; sec 3.3.3).
+const RATIOS: [(usize, &str, Stated, &str); 2] = [
+    (
+        1,
+        "piff_over_pi",
+        Stated::Plain(1.0),
+        "sec 3.6 (\"the same disturbance rejection\"), Table 3.2",
+    ),
+    (
+        2,
+        "pipff_over_pi",
+        Stated::Below(1.0),
+        "sec 3.3.3, Table 3.2 (good vs fair)",
+    ),
+];
+
+/// `run` on the chapter 3 rig with the hardware gain set under each controller (PI,
+/// PI+FF, PI-P+FF), in parallel; `what` names the experiment if a thread panics.
+fn per_controller<T, F>(what: &str, run: F) -> Result<Vec<T>>
+where
+    T: Send,
+    F: Fn(&SystemParams) -> Result<T> + Sync,
+{
     std::thread::scope(|sc| {
         let hs: Vec<_> = KINDS
             .iter()
             .map(|&(k, _)| {
-                sc.spawn(move || -> Result<LoadStepResponse> {
+                let run = &run;
+                sc.spawn(move || -> Result<T> {
                     let base = SystemParams::chapter3_with_gains(
                         k,
                         ReferenceParams::External,
                         GainSet::HardwareUltimateGain,
                     )?;
-                    Ok(load_step_response(&base, &step)?)
+                    run(&base)
                 })
             })
             .collect();
@@ -51,7 +77,7 @@ pub fn load_step_runs() -> Result<Vec<LoadStepResponse>> {
             .map(|h| {
                 h.join().unwrap_or_else(|_| {
                     Err(ReportError::invalid(
-                        "load step thread",
+                        format!("{what} thread"),
                         "studies::disturbance_rejection",
                         "panicked",
                     ))
@@ -59,6 +85,13 @@ pub fn load_step_runs() -> Result<Vec<LoadStepResponse>> {
             })
             .collect()
     })
+}
+
+/// The load step of [`LoadStep::chapter3`] under each controller (PI, PI+FF, PI-P+FF),
+/// run in parallel.
+pub fn load_step_runs() -> Result<Vec<LoadStepResponse>> {
+    let step = LoadStep::chapter3();
+    per_controller("load step", |base| Ok(load_step_response(base, &step)?))
 }
 
 /// The deviation from the held angle after the step, per controller, as a figure.
@@ -147,20 +180,7 @@ pub fn rows(m: &[DisturbanceMetrics]) -> Vec<Row> {
         } else {
             "integral absolute error"
         };
-        for (k, id, stated, source) in [
-            (
-                1,
-                "piff_over_pi",
-                Stated::Plain(1.0),
-                "sec 3.6 (\"the same disturbance rejection\"), Table 3.2",
-            ),
-            (
-                2,
-                "pipff_over_pi",
-                Stated::Below(1.0),
-                "sec 3.3.3, Table 3.2 (good vs fair)",
-            ),
-        ] {
+        for (k, id, stated, source) in RATIOS {
             let ours =
                 (m.len() == 3 && metric(0, what) > 0.0).then(|| metric(k, what) / metric(0, what));
             rows.push(
@@ -179,6 +199,59 @@ pub fn rows(m: &[DisturbanceMetrics]) -> Vec<Row> {
         }
     }
     rows
+}
+
+/// The supply drop of [`SupplyDrop::chapter3`] under each controller (PI, PI+FF,
+/// PI-P+FF), run in parallel.
+pub fn supply_drop_runs() -> Result<Vec<SupplyDropResponse>> {
+    let drop = SupplyDrop::chapter3();
+    per_controller("supply drop", |base| Ok(supply_drop_response(base, &drop)?))
+}
+
+/// One line per controller: RMS tracking error at the nominal and the dropped supply
+/// pressure and its growth, deg.
+pub fn describe_supply_drop(runs: &[SupplyDropResponse]) -> String {
+    runs.iter()
+        .zip(KINDS)
+        .map(|(r, (_, name))| {
+            format!(
+                "{name}: RMS error {:.3} -> {:.3} deg (+{:.3})",
+                r.nominal_rms.to_degrees(),
+                r.dropped_rms.to_degrees(),
+                r.rms_increase().to_degrees()
+            )
+        })
+        .collect::<Vec<_>>()
+        .join("; ")
+}
+
+/// Whether PI-P+FF's tracking suffers least from the supply drop.
+pub fn cascade_rejects_supply_drop_best(runs: &[SupplyDropResponse]) -> bool {
+    let inc = |k: usize| runs[k].rms_increase();
+    runs.len() == 3 && inc(2) < inc(0) && inc(2) < inc(1)
+}
+
+/// The two ratio rows of the supply drop (PI+FF and PI-P+FF over PI; growth of the RMS
+/// tracking error).
+pub fn supply_drop_rows(runs: &[SupplyDropResponse]) -> Vec<Row> {
+    let inc = |k: usize| runs[k].rms_increase();
+    RATIOS
+        .into_iter()
+        .map(|(k, id, stated, source)| {
+            let ours = (runs.len() == 3 && inc(0) > 0.0).then(|| inc(k) / inc(0));
+            Row::new(
+                format!("ch3.disturbance.supply_drop.{id}.rms_increase"),
+                format!(
+                    "{} / PI growth of the RMS error at 1/4 Hz with the pump 10 % low",
+                    KINDS[k].1
+                ),
+                source,
+                stated,
+                "",
+            )
+            .maybe(ours, "the drop does not degrade PI's tracking")
+        })
+        .collect()
 }
 
 #[cfg(test)]
