@@ -18,6 +18,9 @@ use hydromuscle_models::studies::mpc_recruitment::{
 use hydromuscle_testbed::plot::{Figure, Legend, Panel, Series};
 use std::path::Path;
 
+/// The section's heading.
+pub const TITLE: &str = "Beyond the thesis: model-predictive recruitment";
+
 /// The figure's file under `figures/`.
 pub const FIGURE: &str = "beyond_mpc_6.80kg.png";
 
@@ -289,7 +292,7 @@ pub fn mpc_section(figures: &Path, reduced: bool) -> Result<Section> {
         v.iter().map(|l| format!("RL{l}")).collect()
     };
     let mut s = Section::new(
-        "Beyond the thesis: model-predictive recruitment",
+        TITLE,
         format!(
             "The thesis ends by suggesting model-predictive control for the transitions \
              between recruitment levels. `controller.mode` = 4 (models `control::mpc`) \

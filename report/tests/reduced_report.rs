@@ -77,7 +77,15 @@ fn reduced_report_writes_its_tables_figures_and_ledger() {
     assert!(md.contains("## Band rule") && md.contains("| quantity | figure/table | thesis |"));
     assert!(md.contains("## Calibrated and fitted rows") && md.contains("predictions inside"));
     assert_eq!(r.claims().len(), 9);
-    assert!(r.sections.iter().all(|s| !s.rows.is_empty()));
+    // every thesis section has rows; the MPC's (beyond the thesis) has none by design:
+    // its numbers have no thesis value and stay out of the tally and the ledger
+    let (beyond, thesis): (Vec<_>, Vec<_>) = r
+        .sections
+        .iter()
+        .partition(|s| s.title == hydromuscle_report::mpc::TITLE);
+    assert!(thesis.iter().all(|s| !s.rows.is_empty()));
+    assert_eq!(beyond.len(), 1, "the MPC section is in the reduced report");
+    assert!(beyond[0].rows.is_empty() && beyond[0].intro.contains("| beyond |"));
     let ids: std::collections::HashSet<_> = r.rows().map(|x| x.id.as_str()).collect();
     assert_eq!(ids.len(), r.rows().count(), "row ids are unique");
     for name in [
@@ -89,6 +97,7 @@ fn reduced_report_writes_its_tables_figures_and_ledger() {
         "fig3_11_bode.png",
         "fig3_12_step.png",
         "table3_2_disturbance.png",
+        hydromuscle_report::mpc::FIGURE,
     ] {
         let p = out.path().join("figures").join(name);
         let len = std::fs::metadata(&p).map(|m| m.len()).unwrap_or(0);
