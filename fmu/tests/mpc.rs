@@ -28,6 +28,18 @@ fn mode_4_is_the_mpc_with_the_fmu_parameters_and_it_lifts_the_arm() {
     };
     assert_eq!((m.energy_weight, m.horizon, m.steps), (2e-5, 0.5, 10));
     assert!((m.model.load_mass - 1.1 * p.load_mass).abs() < 1e-12);
+    // the arm's own moment is known to the model by default, 0 with
+    // controller.mpc.arm_weight_known off
+    assert!((m.model.arm_weight_torque - sp.arm.arm_moment()).abs() < 1e-12);
+    assert!(m.model.arm_weight_torque > 0.0);
+    let unknown = FmuParams {
+        mpc_arm_weight_known: false,
+        ..mpc()
+    };
+    let ControllerParams::Mpc(u) = unknown.system_params().unwrap().controller else {
+        panic!("mode 4 is not the MPC");
+    };
+    assert_eq!(u.model.arm_weight_torque, 0.0);
     let mut s = System::new(sp).unwrap();
     let start = s.outputs().angle;
     s.advance(6.0).unwrap();
