@@ -41,11 +41,15 @@ struct FrameArgs {
     /// Frame height, pixels (default 720).
     #[arg(long)]
     height: Option<u32>,
-    /// Anti-aliasing samples, 1 or 4 (default 4).
+    /// Anti-aliasing: fxaa (default: a GPU pass, several times cheaper than MSAA 4 on a
+    /// CPU renderer), msaa4 (smoother, cheap on a real GPU) or none.
+    #[arg(long, conflicts_with_all = ["msaa", "fxaa"])]
+    aa: Option<String>,
+    /// MSAA samples, 1 or 4 (the older flag: alone, `--msaa 4` is `--aa msaa4` and
+    /// `--msaa 1` is `--aa none`; with --fxaa, MSAA and FXAA both).
     #[arg(long)]
     msaa: Option<u32>,
-    /// FXAA pass after the scene (use with --msaa 1: several times cheaper than MSAA 4
-    /// on a CPU renderer).
+    /// FXAA pass (the older flag: alone, `--aa fxaa`).
     #[arg(long)]
     fxaa: bool,
     /// Camera: side (default: the whole rig with a bundle close-up inset), bundle or
@@ -74,6 +78,7 @@ impl FrameArgs {
             (self.fps.is_some(), "--fps"),
             (self.width.is_some(), "--width"),
             (self.height.is_some(), "--height"),
+            (self.aa.is_some(), "--aa"),
             (self.msaa.is_some(), "--msaa"),
             (self.fxaa, "--fxaa"),
             (self.camera.is_some(), "--camera"),
@@ -88,13 +93,26 @@ impl FrameArgs {
     /// The recorder's options, writing the MP4 to `video` if given.
     fn options(self, video: Option<std::path::PathBuf>) -> Result<VideoOptions> {
         let d = VideoOptions::default();
+        let (msaa, fxaa) = match (self.aa, self.msaa, self.fxaa) {
+            (Some(aa), _, _) => {
+                let a: hydromuscle_render::Antialiasing = aa.parse().map_err(|_| {
+                    TestbedError::invalid("--aa", &aa, "must be fxaa, msaa4 or none")
+                })?;
+                (a.msaa_samples(), a.fxaa())
+            }
+            (None, None, false) => (d.msaa, d.fxaa),
+            (None, msaa, fxaa) => (msaa.unwrap_or(if fxaa { 1 } else { 4 }), fxaa),
+        };
         Ok(VideoOptions {
             video,
             fps: self.fps.unwrap_or(d.fps),
             width: self.width.unwrap_or(d.width),
             height: self.height.unwrap_or(d.height),
-            msaa: self.msaa.unwrap_or(d.msaa),
-            fxaa: self.fxaa,
+            msaa,
+            fxaa,
+            // the command line overlaps rendering with the run (nothing reads the frames
+            // between pushes)
+            overlap: true,
             camera: match self.camera {
                 Some(c) => c.parse()?,
                 None => d.camera,
@@ -531,14 +549,13 @@ fn run_video(
         serde_json::to_string_pretty(&summary).unwrap_or_default()
     );
     println!(
-        "video: {} frames {}x{} MSAA {}{} on {}: {:.1} s wall, {:.1} frames/s for the whole \
+        "video: {} frames {}x{} {} on {}: {:.1} s wall, {:.1} frames/s for the whole \
          pipeline (physics + FMU + render + encode), render {:.1} ms/frame, encoder hand-off \
          and PNGs {:.1} ms/frame",
         v.frames,
         v.width,
         v.height,
-        v.msaa,
-        if v.fxaa { " + FXAA" } else { "" },
+        v.antialiasing(),
         v.adapter,
         v.wall_s,
         v.pipeline_fps,
@@ -598,13 +615,12 @@ fn render(run: &std::path::Path, mut options: VideoOptions, quiet: bool) -> Resu
 
 fn print_video(v: &hydromuscle_testbed::video::VideoSummary) {
     println!(
-        "video: {} frames {}x{} MSAA {}{} on {}: {:.1} s wall, {:.1} frames/s, render {:.1} \
+        "video: {} frames {}x{} {} on {}: {:.1} s wall, {:.1} frames/s, render {:.1} \
          ms/frame, encoder hand-off and PNGs {:.1} ms/frame",
         v.frames,
         v.width,
         v.height,
-        v.msaa,
-        if v.fxaa { " + FXAA" } else { "" },
+        v.antialiasing(),
         v.adapter,
         v.wall_s,
         v.pipeline_fps,

@@ -11,6 +11,12 @@
 //! column is narrow). A frame too small for the overlay's lines to fit that column even
 //! so (at 16:9, 320 x 180) gets the [`CameraPreset::Wide`] view instead: one whole-rig
 //! view, the overlay top left.
+//!
+//! With [`VideoOptions::overlap`] (the command line's default) a frame is submitted to the
+//! renderers and collected (read back, composed, encoded) at the next frame, so the
+//! rasteriser draws it while the physics runs on ([`hydromuscle_render::Renderer::submit`]);
+//! without it each frame is finished before the run goes on and [`VideoRecorder::last_frame`]
+//! is the frame just pushed.
 
 use crate::error::{Result, TestbedError};
 use crate::observer::{RunObserver, StepView};
@@ -18,9 +24,10 @@ use crate::rig::Rig;
 use crate::scene::{CameraPreset, FrameInfo, SIDE_FRACTION, SceneBuilder};
 use hydromuscle_render::overlay::OverlayPainter;
 use hydromuscle_render::{
-    Image, Overlay, RenderSettings, Renderer, VideoSettings, VideoStats, VideoWriter,
+    Antialiasing, Image, Overlay, RenderSettings, Renderer, VideoSettings, VideoStats, VideoWriter,
 };
 use serde::{Deserialize, Serialize};
+use std::collections::VecDeque;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
@@ -35,11 +42,15 @@ pub struct VideoOptions {
     pub width: u32,
     /// Image height, pixels (even).
     pub height: u32,
-    /// MSAA samples, 1 or 4.
+    /// MSAA samples, 1 or 4 (default 1: see [`Antialiasing`]).
     pub msaa: u32,
-    /// FXAA pass (with `msaa: 1`, edge anti-aliasing at a fraction of MSAA's cost on
-    /// CPU renderers).
+    /// FXAA pass on the GPU (default on: with `msaa: 1`, edge anti-aliasing at a fraction
+    /// of MSAA's cost on CPU renderers).
     pub fxaa: bool,
+    /// Overlap rendering with the run (see the module docs): a frame is read back,
+    /// composed and encoded while the next one is simulated. Off by default in the
+    /// library (the last frame is then the one just pushed); on in the command line.
+    pub overlap: bool,
     /// Camera.
     pub camera: CameraPreset,
     /// Folder for PNG snapshots `frame_<k>.png` (k: frame number).
@@ -56,8 +67,9 @@ impl Default for VideoOptions {
             fps: 30.0,
             width: 1280,
             height: 720,
-            msaa: 4,
-            fxaa: false,
+            msaa: Antialiasing::default().msaa_samples(),
+            fxaa: Antialiasing::default().fxaa(),
+            overlap: false,
             camera: CameraPreset::Side,
             frames_dir: None,
             png_every: None,
@@ -66,6 +78,13 @@ impl Default for VideoOptions {
 }
 
 impl VideoOptions {
+    /// Sets the anti-aliasing to `aa` (`msaa` and `fxaa`).
+    pub fn with_antialiasing(mut self, aa: Antialiasing) -> Self {
+        self.msaa = aa.msaa_samples();
+        self.fxaa = aa.fxaa();
+        self
+    }
+
     /// Checks the options' domains.
     pub fn validate(&self) -> Result<()> {
         if !(self.fps.is_finite() && self.fps > 0.0 && self.fps <= 240.0) {
@@ -132,9 +151,23 @@ pub struct VideoSummary {
     pub pipeline_fps: f64,
     /// Wall time spent building scenes and rendering, s.
     pub render_s: f64,
+    /// Of `render_s`: waiting for the rasteriser (draw, FXAA) to finish frames, s.
+    pub render_wait_s: f64,
     /// Wall time spent handing frames to the encoder (blocks while it is behind) and
     /// writing PNGs, s.
     pub output_s: f64,
+}
+
+impl VideoSummary {
+    /// The anti-aliasing in words: `FXAA`, `MSAA 4`, `MSAA 4 + FXAA` or `no AA`.
+    pub fn antialiasing(&self) -> String {
+        match (self.msaa > 1, self.fxaa) {
+            (false, true) => "FXAA".into(),
+            (true, false) => format!("MSAA {}", self.msaa),
+            (true, true) => format!("MSAA {} + FXAA", self.msaa),
+            (false, false) => "no AA".into(),
+        }
+    }
 }
 
 /// Renders frames of a run (see the module docs).
@@ -157,6 +190,18 @@ pub struct VideoRecorder {
     /// The camera drawn: the options' own, but [`CameraPreset::Wide`] for a `side` frame
     /// too small for its inset and overlay column.
     camera: CameraPreset,
+    /// Frames submitted to the renderers and not yet composed, oldest first.
+    pending: VecDeque<Pending>,
+}
+
+/// A frame submitted to the renderers and not yet composed and written.
+struct Pending {
+    /// The overlay painted under the inset (`side` layout; otherwise the renderer paints
+    /// the scene's own) and the top of its colour bar, Pa.
+    overlay: Overlay,
+    max_pa: f32,
+    /// Where its PNG goes, when one is due.
+    png: Option<PathBuf>,
 }
 
 /// The bundle close-up of the [`CameraPreset::Side`] layout and where the overlay goes.
@@ -228,15 +273,13 @@ impl Inset {
         }))
     }
 
-    /// Renders the close-up of `scene` (its overlay replaced by a label) and pastes it,
-    /// framed, into `frame`; then paints `overlay` into the region under it.
-    fn compose(
+    /// Submits the close-up of `scene` (its overlay replaced by a label) to the inset's
+    /// renderer.
+    fn submit(
         &mut self,
         builder: &SceneBuilder,
         mut scene: hydromuscle_render::Scene,
-        overlay: &Overlay,
         time: f64,
-        frame: &mut Image,
     ) -> Result<()> {
         scene.overlay = Overlay {
             lines: vec!["bundle close-up".into()],
@@ -244,8 +287,21 @@ impl Inset {
         };
         let (w, h) = (self.image.width, self.image.height);
         let camera = builder.camera(CameraPreset::Bundle, time, w as f32 / h as f32);
-        self.renderer
-            .render_into(&scene, &camera, &mut self.image)?;
+        self.renderer.submit(&scene, &camera)?;
+        Ok(())
+    }
+
+    /// Collects the oldest close-up in flight and pastes it, framed, into `frame`; then
+    /// paints `overlay` into the region under it.
+    fn compose(&mut self, overlay: &Overlay, max_pa: f32, frame: &mut Image) -> Result<()> {
+        if !self.renderer.collect(&mut self.image)? {
+            return Err(TestbedError::invalid(
+                "inset",
+                "none in flight",
+                "a close-up must be submitted with its frame",
+            ));
+        }
+        let (w, h) = (self.image.width, self.image.height);
         let (ax, ay) = self.at;
         let fw = frame.width as usize;
         for y in 0..h {
@@ -271,8 +327,7 @@ impl Inset {
             self.region.rgba[d..d + (rw * 4) as usize]
                 .copy_from_slice(&frame.rgba[s..s + (rw * 4) as usize]);
         }
-        self.painter
-            .paint(&mut self.region, overlay, scene.pressure_scale.max_pa);
+        self.painter.paint(&mut self.region, overlay, max_pa);
         for y in 0..rh {
             let s = ((ry + y) as usize * fw + rx as usize) * 4;
             let d = (y * rw * 4) as usize;
@@ -343,6 +398,7 @@ impl VideoRecorder {
             chords: Vec::new(),
             inset,
             camera,
+            pending: VecDeque::with_capacity(hydromuscle_render::FRAMES_IN_FLIGHT),
         })
     }
 
@@ -373,12 +429,14 @@ impl VideoRecorder {
         })
     }
 
-    /// The last rendered frame.
+    /// The last composed frame (with [`VideoOptions::overlap`], the frame before the one
+    /// last pushed until [`VideoRecorder::finish`] or [`VideoRecorder::render_frame`]).
     pub fn last_frame(&self) -> &Image {
         &self.image
     }
 
-    /// Renders the rig now (bypassing the frame clock), e.g. before a run.
+    /// Renders the rig now (bypassing the frame clock), e.g. before a run; frames still
+    /// in flight are written first.
     pub fn render_frame(
         &mut self,
         rig: &Rig,
@@ -386,6 +444,21 @@ impl VideoRecorder {
         outputs: &[crate::driver::FiberOutput],
         info: &FrameInfo,
     ) -> Result<&Image> {
+        self.drain()?;
+        self.submit_frame(rig, chords, outputs, info, None)?;
+        self.collect_frame()?;
+        Ok(&self.image)
+    }
+
+    /// Builds the scene of the rig and submits it to the renderer(s).
+    fn submit_frame(
+        &mut self,
+        rig: &Rig,
+        chords: &[crate::rig::Chord],
+        outputs: &[crate::driver::FiberOutput],
+        info: &FrameInfo,
+        png: Option<PathBuf>,
+    ) -> Result<()> {
         if self.builder.is_none() {
             self.builder = Some(SceneBuilder::new(rig, self.supply_pa)?);
         }
@@ -393,22 +466,76 @@ impl VideoRecorder {
         let mut scene = builder.scene(rig, chords, outputs, info)?;
         let aspect = self.options.width as f32 / self.options.height as f32;
         let camera = builder.camera(self.camera, info.time, aspect);
-        match &mut self.inset {
-            None => self
-                .renderer
-                .render_into(&scene, &camera, &mut self.image)?,
+        let max_pa = scene.pressure_scale.max_pa;
+        let overlay = match &mut self.inset {
+            None => {
+                self.renderer.submit(&scene, &camera)?;
+                Overlay::default()
+            }
             Some(inset) => {
                 let overlay = std::mem::take(&mut scene.overlay);
-                self.renderer
-                    .render_into(&scene, &camera, &mut self.image)?;
-                inset.compose(builder, scene, &overlay, info.time, &mut self.image)?;
+                self.renderer.submit(&scene, &camera)?;
+                inset.submit(builder, scene, info.time)?;
+                overlay
             }
+        };
+        self.pending.push_back(Pending {
+            overlay,
+            max_pa,
+            png,
+        });
+        Ok(())
+    }
+
+    /// Collects the oldest frame in flight into the last frame (composed with its inset
+    /// and overlay); `None` when none is in flight.
+    fn collect_frame(&mut self) -> Result<Option<Pending>> {
+        let Some(p) = self.pending.pop_front() else {
+            return Ok(None);
+        };
+        self.renderer.collect(&mut self.image)?;
+        if let Some(inset) = &mut self.inset {
+            inset.compose(&p.overlay, p.max_pa, &mut self.image)?;
         }
-        Ok(&self.image)
+        Ok(Some(p))
+    }
+
+    /// Hands the last frame to the MP4 and writes its PNG if one is due.
+    fn output_frame(&mut self, p: Pending) -> Result<()> {
+        if let Some(w) = &mut self.writer {
+            w.push(&self.image)?;
+        }
+        if let Some(path) = p.png {
+            self.image.write_png(&path)?;
+            self.pngs.push(path);
+        }
+        Ok(())
+    }
+
+    /// Collects and writes every frame in flight.
+    fn drain(&mut self) -> Result<()> {
+        loop {
+            let t0 = Instant::now();
+            let ready = self.collect_frame()?;
+            let t1 = Instant::now();
+            self.render += t1 - t0;
+            let Some(p) = ready else {
+                return Ok(());
+            };
+            self.output_frame(p)?;
+            self.output += t1.elapsed();
+        }
     }
 
     /// Finishes the MP4 and returns what was written.
     pub fn finish(mut self) -> Result<VideoSummary> {
+        self.drain()?;
+        let wait = self.renderer.stats().wait_time
+            + self
+                .inset
+                .as_ref()
+                .map(|i| i.renderer.stats().wait_time)
+                .unwrap_or_default();
         let stats: Option<VideoStats> = match self.writer.take() {
             Some(w) => Some(w.finish()?),
             None => None,
@@ -429,6 +556,7 @@ impl VideoRecorder {
             wall_s: wall,
             pipeline_fps: self.frames as f64 / wall.max(1e-9),
             render_s: self.render.as_secs_f64(),
+            render_wait_s: wait.as_secs_f64(),
             output_s: self.output.as_secs_f64(),
         })
     }
@@ -437,7 +565,8 @@ impl VideoRecorder {
 impl VideoRecorder {
     /// Renders one frame of the rig in its present pose and hands it to the MP4 and the
     /// PNG folder (a PNG when one is due at `info.time`): the frame clock's work, shared
-    /// by a live run and a render from a run folder ([`crate::replay`]).
+    /// by a live run and a render from a run folder ([`crate::replay`]). With
+    /// [`VideoOptions::overlap`] the frame is submitted and the one before it written.
     pub fn push_frame(
         &mut self,
         rig: &Rig,
@@ -447,27 +576,35 @@ impl VideoRecorder {
     ) -> Result<()> {
         let half_step = 0.5 * rig.dt();
         let t0 = Instant::now();
-        self.render_frame(rig, chords, outputs, info)?;
-        let t1 = Instant::now();
-        self.render += t1 - t0;
-        if let Some(w) = &mut self.writer {
-            w.push(&self.image)?;
-        }
-        if let Some(dir) = &self.options.frames_dir {
-            let due = match self.options.png_every {
-                None => true,
-                Some(_) => info.time + half_step >= self.next_png,
-            };
-            if due {
-                let path = dir.join(format!("frame_{:05}.png", self.frames));
-                self.image.write_png(&path)?;
-                self.pngs.push(path);
+        let png = match &self.options.frames_dir {
+            Some(dir)
+                if self.options.png_every.is_none()
+                    || info.time + half_step >= self.next_png =>
+            {
                 if let Some(e) = self.options.png_every {
                     while self.next_png <= info.time + half_step {
                         self.next_png += e;
                     }
                 }
+                Some(dir.join(format!("frame_{:05}.png", self.frames)))
             }
+            _ => None,
+        };
+        self.submit_frame(rig, chords, outputs, info, png)?;
+        let in_flight = if self.options.overlap {
+            hydromuscle_render::FRAMES_IN_FLIGHT
+        } else {
+            1
+        };
+        let ready = if self.pending.len() >= in_flight {
+            self.collect_frame()?
+        } else {
+            None
+        };
+        let t1 = Instant::now();
+        self.render += t1 - t0;
+        if let Some(p) = ready {
+            self.output_frame(p)?;
         }
         self.output += t1.elapsed();
         self.frames += 1;

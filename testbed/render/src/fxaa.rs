@@ -1,133 +1,155 @@
-//! FXAA, the cheap alternative to MSAA on CPU rasterisers (after T. Lottes' FXAA 3.11
-//! "console" variant), run on the read-back frame before the overlay is painted (so text
-//! stays crisp). Each pixel's perceptual luma is compared with its four diagonal
-//! neighbours; where the local contrast passes the threshold, the edge direction follows
-//! from the luma gradient and the pixel is blended from bilinear taps along the edge;
-//! flat areas are left untouched.
+//! FXAA as a GPU pass before the read-back (`fxaa.wgsl`, after T. Lottes' FXAA 3.11
+//! "console" variant; the CPU reference with the same constants is
+//! [`crate::fxaa_cpu::CpuFxaa`]). The scene is drawn into this pass's input texture as
+//! sRGB-encoded values in a plain UNORM format (`shader.wgsl` `fs_encoded`); one
+//! full-screen triangle reads it (five texel loads per pixel, four bilinear taps along an
+//! edge) and writes the anti-aliased frame into the read-back texture, also UNORM, so the
+//! bytes read back are sRGB-encoded as with the other modes.
 //!
-//! Why on the CPU: on llvmpipe 4x MSAA makes a 720p frame several times dearer than
-//! without anti-aliasing (per-sample depth and colour work), and a full-screen FXAA shader
-//! pays llvmpipe's slow texture sampling for every pixel; here the flat pixels cost a
-//! handful of comparisons and only the edge pixels pay for the taps.
+//! Why on the GPU: the CPU pass cost a second trip over every pixel after the read-back
+//! (8-14 ms per 720p frame on the 2-core machine); here the rasteriser (a real GPU, or
+//! llvmpipe's threads) does it as part of the frame, and the overlay is still painted
+//! after the read-back, so its text stays crisp.
 
-use crate::image::Image;
+/// Format of the FXAA input and output textures: sRGB-encoded values stored as they are.
+pub(crate) const ENCODED_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 
-/// Luma contrast below which a pixel is left alone: the larger of this and
-/// [`EDGE_THRESHOLD`] times the local maximum.
-const EDGE_THRESHOLD_MIN: f32 = 0.0312;
-/// Relative contrast threshold.
-const EDGE_THRESHOLD: f32 = 0.125;
-/// Direction reduction terms and the longest blend span, pixels.
-const REDUCE_MIN: f32 = 1.0 / 128.0;
-const REDUCE_MUL: f32 = 1.0 / 8.0;
-const SPAN_MAX: f32 = 8.0;
-
-/// FXAA with its scratch buffers (reused from frame to frame).
-#[derive(Debug, Default)]
-pub struct Fxaa {
-    luma: Vec<f32>,
-    out: Vec<u8>,
+/// The FXAA pass at one resolution: its input texture, sampler and pipeline.
+pub(crate) struct FxaaPass {
+    pipeline: wgpu::RenderPipeline,
+    bind_group: wgpu::BindGroup,
+    input_view: wgpu::TextureView,
 }
 
-fn luma_of(p: &[u8]) -> f32 {
-    (0.299 * p[0] as f32 + 0.587 * p[1] as f32 + 0.114 * p[2] as f32) / 255.0
-}
+impl FxaaPass {
+    /// Sets up the pass for `width` x `height` frames.
+    pub(crate) fn new(device: &wgpu::Device, width: u32, height: u32) -> FxaaPass {
+        let input = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("fxaa input"),
+            size: wgpu::Extent3d {
+                width,
+                height,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: ENCODED_FORMAT,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
+            view_formats: &[],
+        });
+        let input_view = input.create_view(&Default::default());
+        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("fxaa bilinear"),
+            address_mode_u: wgpu::AddressMode::ClampToEdge,
+            address_mode_v: wgpu::AddressMode::ClampToEdge,
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            ..Default::default()
+        });
+        let bgl = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("fxaa layout"),
+            entries: &[
+                wgpu::BindGroupLayoutEntry {
+                    binding: 0,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
+                    count: None,
+                },
+                wgpu::BindGroupLayoutEntry {
+                    binding: 1,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                    count: None,
+                },
+            ],
+        });
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("fxaa"),
+            layout: &bgl,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: wgpu::BindingResource::TextureView(&input_view),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: wgpu::BindingResource::Sampler(&sampler),
+                },
+            ],
+        });
+        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("fxaa layout"),
+            bind_group_layouts: &[Some(&bgl)],
+            immediate_size: 0,
+        });
+        let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("fxaa shader"),
+            source: wgpu::ShaderSource::Wgsl(include_str!("fxaa.wgsl").into()),
+        });
+        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("fxaa pipeline"),
+            layout: Some(&layout),
+            vertex: wgpu::VertexState {
+                module: &shader,
+                entry_point: Some("vs_full"),
+                compilation_options: Default::default(),
+                buffers: &[],
+            },
+            primitive: wgpu::PrimitiveState::default(),
+            depth_stencil: None,
+            multisample: wgpu::MultisampleState::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: &shader,
+                entry_point: Some("fs_fxaa"),
+                compilation_options: Default::default(),
+                targets: &[Some(wgpu::ColorTargetState {
+                    format: ENCODED_FORMAT,
+                    blend: None,
+                    write_mask: wgpu::ColorWrites::ALL,
+                })],
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        FxaaPass {
+            pipeline,
+            bind_group,
+            input_view,
+        }
+    }
 
-impl Fxaa {
-    /// Anti-aliases `img` in place (RGBA8, sRGB-encoded: luma and blends in the encoded
-    /// values, as FXAA is meant to run).
-    pub fn apply(&mut self, img: &mut Image) {
-        let (w, h) = (img.width as usize, img.height as usize);
-        if w < 3 || h < 3 {
-            return;
-        }
-        let src = &img.rgba;
-        self.luma.clear();
-        self.luma.extend(src.chunks_exact(4).map(luma_of));
-        self.out.clear();
-        self.out.extend_from_slice(src);
-        let luma = &self.luma;
-        // bilinear tap at continuous pixel coordinates (pixel centres at k + 0.5)
-        let tap = |fx: f32, fy: f32| -> [f32; 3] {
-            let u = (fx - 0.5).clamp(0.0, (w - 1) as f32);
-            let v = (fy - 0.5).clamp(0.0, (h - 1) as f32);
-            let (x0, y0) = (u.floor() as usize, v.floor() as usize);
-            let (x1, y1) = ((x0 + 1).min(w - 1), (y0 + 1).min(h - 1));
-            let (tx, ty) = (u - x0 as f32, v - y0 as f32);
-            let p = |x: usize, y: usize, k: usize| src[(y * w + x) * 4 + k] as f32;
-            let mut c = [0.0; 3];
-            for (k, ck) in c.iter_mut().enumerate() {
-                let top = p(x0, y0, k) * (1.0 - tx) + p(x1, y0, k) * tx;
-                let bottom = p(x0, y1, k) * (1.0 - tx) + p(x1, y1, k) * tx;
-                *ck = top * (1.0 - ty) + bottom * ty;
-            }
-            c
-        };
-        // rows split over the cores (each band writes only its own rows of `out`)
-        let threads = std::thread::available_parallelism()
-            .map(|n| n.get())
-            .unwrap_or(1)
-            .clamp(1, 8);
-        let rows_per = (h - 2).div_ceil(threads);
-        let row_bytes = w * 4;
-        let band = |y0: usize, out: &mut [u8]| {
-            for (r, row) in out.chunks_exact_mut(row_bytes).enumerate() {
-                let y = y0 + r;
-                if y == 0 || y + 1 >= h {
-                    continue;
-                }
-                for x in 1..w - 1 {
-                    let i = y * w + x;
-                    let l_m = luma[i];
-                    let (l_nw, l_ne) = (luma[i - w - 1], luma[i - w + 1]);
-                    let (l_sw, l_se) = (luma[i + w - 1], luma[i + w + 1]);
-                    let l_min = l_m.min(l_nw.min(l_ne)).min(l_sw.min(l_se));
-                    let l_max = l_m.max(l_nw.max(l_ne)).max(l_sw.max(l_se));
-                    if l_max - l_min < EDGE_THRESHOLD_MIN.max(l_max * EDGE_THRESHOLD) {
-                        continue;
-                    }
-                    let mut dx = -((l_nw + l_ne) - (l_sw + l_se));
-                    let mut dy = (l_nw + l_sw) - (l_ne + l_se);
-                    let reduce =
-                        ((l_nw + l_ne + l_sw + l_se) * (0.25 * REDUCE_MUL)).max(REDUCE_MIN);
-                    let rcp_min = 1.0 / (dx.abs().min(dy.abs()) + reduce);
-                    dx = (dx * rcp_min).clamp(-SPAN_MAX, SPAN_MAX);
-                    dy = (dy * rcp_min).clamp(-SPAN_MAX, SPAN_MAX);
-                    let (px, py) = (x as f32 + 0.5, y as f32 + 0.5);
-                    let at = |s: f32| tap(px + dx * s, py + dy * s);
-                    let (a1, a2) = (at(1.0 / 3.0 - 0.5), at(2.0 / 3.0 - 0.5));
-                    let (b1, b2) = (at(-0.5), at(0.5));
-                    let mut a = [0.0f32; 3];
-                    let mut b = [0.0f32; 3];
-                    for k in 0..3 {
-                        a[k] = 0.5 * (a1[k] + a2[k]);
-                        b[k] = 0.5 * a[k] + 0.25 * (b1[k] + b2[k]);
-                    }
-                    let l_b = (0.299 * b[0] + 0.587 * b[1] + 0.114 * b[2]) / 255.0;
-                    let c = if l_b < l_min || l_b > l_max { a } else { b };
-                    for k in 0..3 {
-                        row[x * 4 + k] = (c[k] + 0.5).clamp(0.0, 255.0) as u8;
-                    }
-                }
-            }
-        };
-        if threads == 1 {
-            band(0, &mut self.out);
-        } else {
-            std::thread::scope(|scope| {
-                let mut rest: &mut [u8] = &mut self.out;
-                let mut y0 = 0;
-                while !rest.is_empty() {
-                    let rows = if y0 == 0 { rows_per + 1 } else { rows_per };
-                    let take = (rows * row_bytes).min(rest.len());
-                    let (mine, tail) = rest.split_at_mut(take);
-                    rest = tail;
-                    let band = &band;
-                    scope.spawn(move || band(y0, mine));
-                    y0 += rows;
-                }
-            });
-        }
-        std::mem::swap(&mut img.rgba, &mut self.out);
+    /// The texture the scene is drawn (or resolved) into.
+    pub(crate) fn input_view(&self) -> &wgpu::TextureView {
+        &self.input_view
+    }
+
+    /// Records the pass: the input anti-aliased into `output` (every pixel written).
+    pub(crate) fn record(&self, encoder: &mut wgpu::CommandEncoder, output: &wgpu::TextureView) {
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("fxaa"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: output,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    // SAFETY: the full-screen triangle writes every pixel, without
+                    // blending, so the undefined previous contents are never read
+                    load: wgpu::LoadOp::DontCare(unsafe { wgpu::LoadOpDontCare::enabled() }),
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: None,
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_pipeline(&self.pipeline);
+        pass.set_bind_group(0, &self.bind_group, &[]);
+        pass.draw(0..3, 0..1);
     }
 }

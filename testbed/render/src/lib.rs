@@ -21,25 +21,29 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod antialiasing;
 pub mod camera;
 pub mod colormap;
 pub mod demo;
 pub mod error;
 pub mod fxaa;
+pub mod fxaa_cpu;
 pub mod gpu;
 pub mod image;
 pub mod mesh;
 pub mod overlay;
+mod readback;
 pub mod renderer;
 pub mod runtime_dir;
 pub mod scene;
 pub mod video;
 
+pub use antialiasing::Antialiasing;
 pub use camera::Camera;
 pub use error::{RenderError, Result};
 pub use gpu::GpuContext;
 pub use image::Image;
-pub use renderer::{RenderSettings, RenderStats, Renderer};
+pub use renderer::{FRAMES_IN_FLIGHT, RenderSettings, RenderStats, Renderer};
 pub use runtime_dir::prepare_runtime_dir;
 pub use scene::{
     Body, Fiber, FiberColour, FiberRadius, Floor, Overlay, Pose, PressureScale, Scene, Shape, Srgb,

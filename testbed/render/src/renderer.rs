@@ -1,22 +1,32 @@
-//! The off-screen renderer: draws a [`Scene`] into a multisampled texture, resolves
-//! it, copies it into a mapped buffer (rows padded to 256 bytes) and reads back RGBA8.
+//! The off-screen renderer: draws a [`Scene`] (into a multisampled texture resolved on
+//! the GPU with 4x MSAA; into the input of the GPU FXAA pass, [`crate::fxaa`], with FXAA;
+//! or straight into the read-back texture), copies the frame into one of two mappable
+//! buffers (rows padded to 256 bytes) and reads back RGBA8, then paints the overlay.
+//!
+//! [`Renderer::render_into`] does one frame at a time. [`Renderer::submit`] and
+//! [`Renderer::collect`] pipeline them: up to [`FRAMES_IN_FLIGHT`] frames are in flight,
+//! so frame N+1 is drawn while frame N's buffer maps and is copied out ([`crate::readback`]).
+//!
 //! All GPU buffers and textures are created once per resolution and reused; vertex and
 //! index buffers grow (doubling) only when a scene needs more room, so a long render
 //! does not allocate per frame (see [`RenderStats`]).
 
-use std::sync::Arc;
-use std::sync::atomic::{AtomicU8, Ordering};
+use std::time::{Duration, Instant};
 
 use glam::Vec3;
 use wgpu::util::DeviceExt;
 
 use crate::camera::Camera;
 use crate::colormap::pressure_colour;
-use crate::error::{RenderError, Result, invalid};
+use crate::antialiasing::Antialiasing;
+use crate::error::{Result, invalid};
+use crate::fxaa::{ENCODED_FORMAT, FxaaPass};
 use crate::gpu::GpuContext;
 use crate::image::Image;
 use crate::mesh::{MeshBuilder, Vertex};
 use crate::overlay::OverlayPainter;
+pub use crate::readback::FRAMES_IN_FLIGHT;
+use crate::readback::Readback;
 use crate::scene::{FiberColour, Scene};
 
 /// Colour format of the render target: 8-bit sRGB, so lighting is done in linear
@@ -33,8 +43,8 @@ pub struct RenderSettings {
     pub height: u32,
     /// MSAA sample count (1 or 4; 4 falls back to 1 where the adapter lacks it).
     pub msaa_samples: u32,
-    /// FXAA pass after the scene (with or without MSAA): edge anti-aliasing at a fraction
-    /// of 4x MSAA's cost on CPU rasterisers, run on the read-back frame (see
+    /// FXAA pass on the GPU after the scene (with or without MSAA), before the read-back:
+    /// edge anti-aliasing at a fraction of 4x MSAA's cost on CPU rasterisers (see
     /// [`crate::fxaa`]).
     pub fxaa: bool,
 }
@@ -47,6 +57,16 @@ impl RenderSettings {
         msaa_samples: 4,
         fxaa: false,
     };
+
+    /// `width` x `height` with the anti-aliasing `aa`.
+    pub fn new(width: u32, height: u32, aa: Antialiasing) -> RenderSettings {
+        RenderSettings {
+            width,
+            height,
+            msaa_samples: aa.msaa_samples(),
+            fxaa: aa.fxaa(),
+        }
+    }
 }
 
 /// Counters that show whether rendering reuses its resources.
@@ -59,6 +79,14 @@ pub struct RenderStats {
     pub buffer_allocations: u64,
     /// Triangles drawn in the last frame.
     pub last_triangles: u64,
+    /// Time spent in [`Renderer::submit`]: meshes built, uploaded, passes recorded and
+    /// submitted (CPU, this thread).
+    pub submit_time: Duration,
+    /// Time [`Renderer::collect`] waited for frames: the rasteriser drawing (and the FXAA
+    /// pass) until the read-back buffer mapped. Zero where the frame was done already.
+    pub wait_time: Duration,
+    /// Time copying mapped frames out (unpadding rows) and painting their overlays.
+    pub copy_time: Duration,
 }
 
 #[repr(C)]
@@ -130,12 +158,11 @@ pub struct Renderer {
     globals: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
     msaa_view: Option<wgpu::TextureView>,
-    fxaa: Option<crate::fxaa::Fxaa>,
+    fxaa: Option<FxaaPass>,
     resolve: wgpu::Texture,
     resolve_view: wgpu::TextureView,
     depth_view: wgpu::TextureView,
-    readback: wgpu::Buffer,
-    padded_row: u32,
+    readback: Readback,
     vertices: Growable,
     indices: Growable,
     mesh: MeshBuilder,
@@ -181,6 +208,13 @@ impl Renderer {
         }
         let device = &gpu.device;
         let mut stats = RenderStats::default();
+        // with FXAA the scene is drawn as encoded values into the pass's UNORM input and
+        // the pass writes the UNORM read-back texture; otherwise the hardware encodes
+        let target_format = if settings.fxaa {
+            ENCODED_FORMAT
+        } else {
+            COLOUR_FORMAT
+        };
 
         let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("scene shader"),
@@ -252,10 +286,14 @@ impl Renderer {
             },
             fragment: Some(wgpu::FragmentState {
                 module: &shader,
-                entry_point: Some("fs_main"),
+                entry_point: Some(if settings.fxaa {
+                    "fs_encoded"
+                } else {
+                    "fs_main"
+                }),
                 compilation_options: Default::default(),
                 targets: &[Some(wgpu::ColorTargetState {
-                    format: COLOUR_FORMAT,
+                    format: target_format,
                     blend: None,
                     write_mask: wgpu::ColorWrites::ALL,
                 })],
@@ -285,7 +323,7 @@ impl Renderer {
             texture(
                 "msaa colour",
                 settings.msaa_samples,
-                COLOUR_FORMAT,
+                target_format,
                 wgpu::TextureUsages::RENDER_ATTACHMENT,
             )
             .create_view(&Default::default())
@@ -293,7 +331,7 @@ impl Renderer {
         let resolve = texture(
             "resolved colour",
             1,
-            COLOUR_FORMAT,
+            target_format,
             wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
         );
         let resolve_view = resolve.create_view(&Default::default());
@@ -304,14 +342,8 @@ impl Renderer {
             wgpu::TextureUsages::RENDER_ATTACHMENT,
         )
         .create_view(&Default::default());
-        let padded_row = (settings.width * 4).next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
-        stats.buffer_allocations += 1;
-        let readback = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("readback"),
-            size: padded_row as u64 * settings.height as u64,
-            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
+        stats.buffer_allocations += Readback::BUFFERS;
+        let readback = Readback::new(device, settings.width, settings.height);
         let vertices = Growable::new(
             device,
             "vertices",
@@ -327,7 +359,9 @@ impl Renderer {
             &mut stats,
         );
         let overlay = OverlayPainter::new(settings.height);
-        let fxaa = settings.fxaa.then(crate::fxaa::Fxaa::default);
+        let fxaa = settings
+            .fxaa
+            .then(|| FxaaPass::new(device, settings.width, settings.height));
         Ok(Renderer {
             gpu,
             settings,
@@ -340,7 +374,6 @@ impl Renderer {
             resolve_view,
             depth_view,
             readback,
-            padded_row,
             vertices,
             indices,
             mesh: MeshBuilder::default(),
@@ -383,10 +416,43 @@ impl Renderer {
         Ok(img)
     }
 
-    /// Renders into `out`, reusing its allocation (resized to the renderer's size).
+    /// Renders into `out`, reusing its allocation (resized to the renderer's size): one
+    /// frame, start to finish. With frames in flight ([`Renderer::submit`]) it refuses,
+    /// as their images would be lost: [`Renderer::collect`] them first.
     pub fn render_into(&mut self, scene: &Scene, camera: &Camera, out: &mut Image) -> Result<()> {
+        if self.readback.in_flight() > 0 {
+            return Err(invalid(
+                "render_into",
+                format!(
+                    "{} submitted frame(s) not collected: collect them first",
+                    self.readback.in_flight()
+                ),
+            ));
+        }
+        self.submit(scene, camera)?;
+        self.collect(out)?;
+        Ok(())
+    }
+
+    /// Frames submitted and not yet collected (at most [`FRAMES_IN_FLIGHT`]).
+    pub fn in_flight(&self) -> usize {
+        self.readback.in_flight()
+    }
+
+    /// Draws a frame and starts its read-back without waiting for it: the next
+    /// [`Renderer::collect`] returns the oldest frame in flight. Refuses a frame beyond
+    /// [`FRAMES_IN_FLIGHT`] (collect one first). The scene's overlay is kept (its
+    /// allocations reused) and painted when the frame is collected.
+    pub fn submit(&mut self, scene: &Scene, camera: &Camera) -> Result<()> {
+        if !self.readback.has_room() {
+            return Err(invalid(
+                "submit",
+                format!("{FRAMES_IN_FLIGHT} frames already in flight: collect one first"),
+            ));
+        }
         scene.validate()?;
         camera.validate()?;
+        let started = Instant::now();
         self.build_mesh(scene);
         let (w, h) = (self.settings.width, self.settings.height);
         let device = &self.gpu.device;
@@ -415,15 +481,29 @@ impl Renderer {
             &mut self.stats,
         );
 
-        let lin = |c: f32| crate::mesh::srgb_to_linear(c) as f64;
+        // the clear colour: linear light into an sRGB target, the encoded values into
+        // the FXAA pass's UNORM input
         let bg = scene.background;
+        let channel = |c: f32| {
+            if self.fxaa.is_some() {
+                c as f64
+            } else {
+                crate::mesh::srgb_to_linear(c) as f64
+            }
+        };
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("frame"),
         });
         {
+            // where the scene lands: the MSAA texture (resolved into the next stage), the
+            // FXAA input, or the read-back texture itself
+            let after_scene = match &self.fxaa {
+                Some(f) => f.input_view(),
+                None => &self.resolve_view,
+            };
             let (view, resolve_target) = match &self.msaa_view {
-                Some(m) => (m, Some(&self.resolve_view)),
-                None => (&self.resolve_view, None),
+                Some(m) => (m, Some(after_scene)),
+                None => (after_scene, None),
             };
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("scene"),
@@ -433,13 +513,13 @@ impl Renderer {
                     resolve_target,
                     ops: wgpu::Operations {
                         load: wgpu::LoadOp::Clear(wgpu::Color {
-                            r: lin(bg[0]),
-                            g: lin(bg[1]),
-                            b: lin(bg[2]),
+                            r: channel(bg[0]),
+                            g: channel(bg[1]),
+                            b: channel(bg[2]),
                             a: 1.0,
                         }),
                         // with MSAA the samples are resolved and need not be kept;
-                        // without it the pass draws straight into the read-back texture
+                        // without it the pass draws straight into the next stage
                         store: if self.msaa_view.is_some() {
                             wgpu::StoreOp::Discard
                         } else {
@@ -467,67 +547,32 @@ impl Renderer {
                 pass.draw_indexed(0..self.mesh.indices.len() as u32, 0, 0..1);
             }
         }
-        encoder.copy_texture_to_buffer(
-            wgpu::TexelCopyTextureInfo {
-                texture: &self.resolve,
-                mip_level: 0,
-                origin: wgpu::Origin3d::ZERO,
-                aspect: wgpu::TextureAspect::All,
-            },
-            wgpu::TexelCopyBufferInfo {
-                buffer: &self.readback,
-                layout: wgpu::TexelCopyBufferLayout {
-                    offset: 0,
-                    bytes_per_row: Some(self.padded_row),
-                    rows_per_image: Some(h),
-                },
-            },
-            wgpu::Extent3d {
-                width: w,
-                height: h,
-                depth_or_array_layers: 1,
-            },
-        );
+        if let Some(f) = &self.fxaa {
+            f.record(&mut encoder, &self.resolve_view);
+        }
+        self.readback.record_copy(&mut encoder, &self.resolve);
         let index = queue.submit(Some(encoder.finish()));
-
-        // 0 pending, 1 mapped, 2 failed
-        let state = Arc::new(AtomicU8::new(0));
-        let s2 = state.clone();
-        let slice = self.readback.slice(..);
-        slice.map_async(wgpu::MapMode::Read, move |r| {
-            s2.store(if r.is_ok() { 1 } else { 2 }, Ordering::SeqCst)
-        });
-        device
-            .poll(wgpu::PollType::Wait {
-                submission_index: Some(index),
-                timeout: None,
-            })
-            .map_err(|e| RenderError::Gpu(format!("poll: {e}")))?;
-        if state.load(Ordering::SeqCst) != 1 {
-            return Err(RenderError::Gpu(
-                "readback buffer could not be mapped".into(),
-            ));
-        }
-        out.resize(w, h);
-        {
-            let data = slice
-                .get_mapped_range()
-                .map_err(|e| RenderError::Gpu(format!("readback mapping: {e:?}")))?;
-            let row = (w * 4) as usize;
-            for (y, dst) in out.rgba.chunks_exact_mut(row).enumerate() {
-                let start = y * self.padded_row as usize;
-                dst.copy_from_slice(&data[start..start + row]);
-            }
-        }
-        self.readback.unmap();
-        if let Some(f) = &mut self.fxaa {
-            f.apply(out);
-        }
-        self.overlay
-            .paint(out, &scene.overlay, scene.pressure_scale.max_pa);
-        self.stats.frames += 1;
+        self.readback
+            .submitted(index, &scene.overlay, scene.pressure_scale.max_pa);
         self.stats.last_triangles = (self.mesh.indices.len() / 3) as u64;
+        self.stats.submit_time += started.elapsed();
         Ok(())
+    }
+
+    /// Waits for the oldest frame in flight, copies it into `out` (resized to the
+    /// renderer's size, its allocation reused) and paints its overlay; `false` when no
+    /// frame is in flight (`out` untouched).
+    pub fn collect(&mut self, out: &mut Image) -> Result<bool> {
+        let started = Instant::now();
+        let Some((overlay, max_pa, waited)) = self.readback.collect(&self.gpu.device, out)?
+        else {
+            return Ok(false);
+        };
+        self.overlay.paint(out, overlay, max_pa);
+        self.stats.frames += 1;
+        self.stats.wait_time += waited;
+        self.stats.copy_time += started.elapsed().saturating_sub(waited);
+        Ok(true)
     }
 
     fn build_mesh(&mut self, scene: &Scene) {

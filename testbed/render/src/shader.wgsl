@@ -1,6 +1,7 @@
 // Lit, vertex-coloured triangles: one directional light (a key light from the upper
 // front left), hemispherical ambient and a weak specular; the floor (flag 2) gets a
-// 5 cm checker so depth and motion read easily.
+// 5 cm checker so depth and motion read easily. `fs_main` writes linear light into an
+// sRGB target; `fs_encoded` writes the encoded values into the FXAA pass's input.
 
 struct Globals {
     view_proj: mat4x4<f32>,
@@ -33,8 +34,7 @@ fn vs_main(v: VsIn) -> VsOut {
     return o;
 }
 
-@fragment
-fn fs_main(i: VsOut) -> @location(0) vec4<f32> {
+fn shade(i: VsOut) -> vec3<f32> {
     var n = normalize(i.normal);
     let v = normalize(g.eye.xyz - i.world);
     // Back faces are culled, so every fragment is on a face turned to the camera; near a
@@ -58,6 +58,25 @@ fn fs_main(i: VsOut) -> @location(0) vec4<f32> {
     let ambient = mix(0.16, 0.32, hemi);
     let h = normalize(l + v);
     let spec = pow(max(dot(n, h), 0.0), 40.0) * 0.18;
-    let rgb = base * (ambient + 0.78 * diffuse) + vec3<f32>(spec);
-    return vec4<f32>(rgb, 1.0);
+    return base * (ambient + 0.78 * diffuse) + vec3<f32>(spec);
+}
+
+// Into an sRGB target (the hardware encodes): linear light out.
+@fragment
+fn fs_main(i: VsOut) -> @location(0) vec4<f32> {
+    return vec4<f32>(shade(i), 1.0);
+}
+
+// sRGB encoding of a linear channel value (IEC 61966-2-1).
+fn encode(c: vec3<f32>) -> vec3<f32> {
+    let x = clamp(c, vec3<f32>(0.0), vec3<f32>(1.0));
+    let hi = 1.055 * pow(x, vec3<f32>(1.0 / 2.4)) - vec3<f32>(0.055);
+    return select(hi, 12.92 * x, x <= vec3<f32>(0.0031308));
+}
+
+// Into a plain UNORM target that FXAA reads next (fxaa.wgsl): the encoded values, as
+// FXAA works on perceptual values.
+@fragment
+fn fs_encoded(i: VsOut) -> @location(0) vec4<f32> {
+    return vec4<f32>(encode(shade(i)), 1.0);
 }

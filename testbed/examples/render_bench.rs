@@ -1,0 +1,286 @@
+//! The video pipeline's speed at 1280 x 720, each figure beside the render without
+//! anti-aliasing in the same run, with the machine's load (`/proc/loadavg`) before and
+//! after:
+//!
+//! 1. per stage, on the demo arm lift (`hydromuscle_render::demo`), for each anti-aliasing
+//!    mode (`fxaa`, `msaa4`, `none`) on each available backend: scene build, submit (mesh
+//!    build, upload, passes recorded and submitted), wait (the rasteriser drawing the scene
+//!    and the AA pass until the read-back buffer maps: the AA's cost is this column's
+//!    excess over `none`), copy (rows out of the mapped buffer, overlay painted); render
+//!    alone one frame at a time and with two frames in flight; render + encode;
+//!    encode alone (RGBA -> YUV -> H.264 -> MP4 on the encoder thread);
+//! 2. the whole pipeline, physics + FMU + render + encode, as `scripts/run.sh`'s video:
+//!    the chapter 2 lift (4.54 kg, VR) through the FMI 3 archive, the `side` layout (rig
+//!    and bundle inset), rendered while it runs, for each mode, beside the same run with
+//!    no video.
+//!
+//! `cargo run --release -p hydromuscle-testbed --example render_bench -- [frames] [seconds]`
+//! (defaults 150 demo frames, 6 s of the lift; the lift needs `scripts/build-fmu.sh`,
+//! or `HYDROMUSCLE_FMU_DIR`).
+
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use hydromuscle_render::{
+    Antialiasing, Camera, GpuContext, Image, RenderSettings, Renderer, VideoSettings,
+    VideoWriter, demo, wgpu,
+};
+use hydromuscle_testbed::scenario::{DriverSpec, Scenario};
+use hydromuscle_testbed::video::{VideoOptions, VideoRecorder};
+
+type Res<T> = Result<T, Box<dyn std::error::Error>>;
+
+/// CPU seconds (user + system, all threads incl. llvmpipe's and the encoder's) used by
+/// this process so far, from /proc/self/stat (Linux; 0 elsewhere).
+fn cpu_seconds() -> f64 {
+    let Ok(stat) = std::fs::read_to_string("/proc/self/stat") else {
+        return 0.0;
+    };
+    // fields after the ")" that ends the command name: state is field 3, utime 14, stime 15
+    let rest = stat.rsplit_once(')').map(|(_, r)| r).unwrap_or("");
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let ticks: f64 = f.get(11).and_then(|s| s.parse().ok()).unwrap_or(0.0)
+        + f.get(12).and_then(|s| s.parse().ok()).unwrap_or(0.0);
+    ticks / 100.0
+}
+
+/// The load averages (1, 5, 15 min), as `uptime` prints them.
+fn load() -> String {
+    std::fs::read_to_string("/proc/loadavg")
+        .map(|s| s.split_whitespace().take(3).collect::<Vec<_>>().join(" "))
+        .unwrap_or_else(|_| "unknown".into())
+}
+
+/// Wall and CPU time of `f` over `n` frames: (fps, wall ms/frame, CPU ms/frame).
+fn measure(n: usize, f: impl FnOnce() -> Res<()>) -> Res<(f64, f64, f64)> {
+    let (t, c) = (Instant::now(), cpu_seconds());
+    f()?;
+    let (wall, cpu) = (t.elapsed().as_secs_f64(), cpu_seconds() - c);
+    Ok((n as f64 / wall, 1e3 * wall / n as f64, 1e3 * cpu / n as f64))
+}
+
+fn row(label: &str, (fps, wall, cpu): (f64, f64, f64), beside: Option<f64>) {
+    let ratio = beside
+        .map(|b| format!(", {:.2}x the no-AA render's fps", fps / b))
+        .unwrap_or_default();
+    println!("  {label:<30} {fps:6.1} fps ({wall:6.2} ms/frame wall, CPU {cpu:6.2} ms){ratio}");
+}
+
+fn ms(d: Duration, n: usize) -> f64 {
+    1e3 * d.as_secs_f64() / n as f64
+}
+
+fn main() -> Res<()> {
+    // SAFETY: first thing in main, before any thread exists
+    unsafe { hydromuscle_render::prepare_runtime_dir() };
+    let mut args = std::env::args().skip(1);
+    let n: usize = args.next().map(|s| s.parse()).transpose()?.unwrap_or(150);
+    let seconds: f64 = args.next().map(|s| s.parse()).transpose()?.unwrap_or(6.0);
+    let fps = 30.0;
+    let dir = std::env::temp_dir().join("hydromuscle-render-bench");
+    std::fs::create_dir_all(&dir)?;
+    println!(
+        "1280x720, {n} frames of the demo arm lift, {} CPU cores, load average {}",
+        std::thread::available_parallelism()?.get(),
+        load()
+    );
+    let cam = Camera::side_view();
+    let scene_at =
+        |k: usize| demo::demo_scene(&demo::demo_animation(k as f32 / fps, n as f32 / fps));
+    let modes = [Antialiasing::None, Antialiasing::Fxaa, Antialiasing::Msaa4];
+
+    let mut first = true;
+    for (name, backends) in [
+        ("gl", wgpu::Backends::GL),
+        ("vulkan", wgpu::Backends::VULKAN),
+    ] {
+        if let Err(e) = GpuContext::with_backends(backends) {
+            println!("{name}: not available ({e})");
+            continue;
+        }
+        let mut no_aa_fps = None;
+        for aa in modes {
+            let gpu = GpuContext::with_backends(backends)?;
+            let adapter = gpu.describe();
+            let mut r = Renderer::with_context(gpu, RenderSettings::new(1280, 720, aa))?;
+            println!(
+                "{name} --aa {aa} ({adapter}; MSAA {}x, FXAA {}):",
+                r.settings().msaa_samples,
+                r.settings().fxaa
+            );
+            let mut frame = Image::default();
+            // warm-up (shader compilation, first allocations)
+            for k in 0..5 {
+                r.render_into(&scene_at(k), &cam, &mut frame)?;
+            }
+            if aa == Antialiasing::None {
+                let t = measure(n, || {
+                    for k in 0..n {
+                        std::hint::black_box(scene_at(k));
+                    }
+                    Ok(())
+                })?;
+                println!("  {:<30} {:8.3} ms/frame", "scene build (demo):", t.1);
+            }
+            let before = r.stats();
+            let alone = measure(n, || {
+                for k in 0..n {
+                    r.render_into(&scene_at(k), &cam, &mut frame)?;
+                }
+                Ok(())
+            })?;
+            let after = r.stats();
+            if aa == Antialiasing::None {
+                no_aa_fps = Some(alone.0);
+            }
+            row("render alone, 1 in flight:", alone, no_aa_fps);
+            println!(
+                "    per frame: submit {:.2} ms, wait (draw + AA) {:.2} ms, copy + overlay \
+                 {:.2} ms; {} triangles",
+                ms(after.submit_time - before.submit_time, n),
+                ms(after.wait_time - before.wait_time, n),
+                ms(after.copy_time - before.copy_time, n),
+                after.last_triangles
+            );
+            let before = r.stats();
+            let piped = measure(n, || {
+                for k in 0..n {
+                    r.submit(&scene_at(k), &cam)?;
+                    if r.in_flight() == hydromuscle_render::FRAMES_IN_FLIGHT {
+                        r.collect(&mut frame)?;
+                    }
+                }
+                while r.collect(&mut frame)? {}
+                Ok(())
+            })?;
+            let after = r.stats();
+            row("render alone, 2 in flight:", piped, no_aa_fps);
+            println!(
+                "    per frame: submit {:.2} ms, wait {:.2} ms, copy + overlay {:.2} ms",
+                ms(after.submit_time - before.submit_time, n),
+                ms(after.wait_time - before.wait_time, n),
+                ms(after.copy_time - before.copy_time, n),
+            );
+            if first {
+                first = false;
+                // encode alone: 30 distinct pre-rendered frames, cycled
+                let frames: Vec<Image> = (0..30)
+                    .map(|k| r.render(&scene_at(k * n / 30), &cam))
+                    .collect::<Result<_, _>>()?;
+                let t = measure(n, || {
+                    let mut v =
+                        VideoWriter::create(dir.join("encode_only.mp4"), VideoSettings::hd(fps))?;
+                    for k in 0..n {
+                        v.push(&frames[k % frames.len()])?;
+                    }
+                    v.finish()?;
+                    Ok(())
+                })?;
+                row("encode alone:", t, None);
+            }
+            let t = measure(n, || {
+                let mut v = VideoWriter::create(
+                    dir.join(format!("render_encode_{name}_{aa}.mp4")),
+                    VideoSettings::hd(fps),
+                )?;
+                for k in 0..n {
+                    r.submit(&scene_at(k), &cam)?;
+                    if r.in_flight() == hydromuscle_render::FRAMES_IN_FLIGHT {
+                        r.collect(&mut frame)?;
+                        v.push(&frame)?;
+                    }
+                }
+                while r.collect(&mut frame)? {
+                    v.push(&frame)?;
+                }
+                v.finish()?;
+                Ok(())
+            })?;
+            row("render + encode, 2 in flight:", t, no_aa_fps);
+        }
+    }
+    println!("load average {}", load());
+    whole_pipeline(seconds, &dir)
+}
+
+/// The FMI 3 archive of the bundle: `HYDROMUSCLE_FMU_DIR` or the workspace's build/fmu.
+fn fmu_archive() -> PathBuf {
+    std::env::var_os("HYDROMUSCLE_FMU_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../build/fmu"))
+        .join("HydraulicMuscleBundle-fmi3.fmu")
+}
+
+/// `scripts/run.sh`'s video for `seconds` of simulated time, per anti-aliasing mode,
+/// beside the run without video.
+fn whole_pipeline(seconds: f64, dir: &Path) -> Res<()> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let mut s = Scenario::from_file(&root.join("scenarios/ch2_lift_4.54kg_vr.toml"))?;
+    s.duration = seconds;
+    s.no_plots = true;
+    let archive = fmu_archive();
+    if !archive.is_file() {
+        println!(
+            "whole pipeline: skipped, no {} (run scripts/build-fmu.sh or set HYDROMUSCLE_FMU_DIR)",
+            archive.display()
+        );
+        return Ok(());
+    }
+    if let DriverSpec::Fmu { archive: a, .. } = &mut s.driver {
+        *a = archive;
+    }
+    let frames = (seconds * 30.0).floor() as usize + 1;
+    println!(
+        "whole pipeline (physics + FMU + render + encode), {} {seconds} s, 1280x720 30 fps, \
+         side layout, {frames} frames, load average {}:",
+        s.name,
+        load()
+    );
+    let out = tempfile::tempdir_in(dir)?;
+    let t = Instant::now();
+    s.run(&out.path().join("no_video"))?;
+    let physics = t.elapsed().as_secs_f64();
+    println!(
+        "  {:<30} {:6.1} frames/s ({:.2} s for the run: the physics + FMU alone)",
+        "no video:",
+        frames as f64 / physics,
+        physics
+    );
+    let mut no_aa_fps = None;
+    for aa in [Antialiasing::None, Antialiasing::Fxaa, Antialiasing::Msaa4] {
+        for overlap in [false, true] {
+            let run_dir = out.path().join(format!("{aa}_{overlap}"));
+            let options = VideoOptions {
+                video: Some(run_dir.join("video.mp4")),
+                overlap,
+                ..VideoOptions::default()
+            }
+            .with_antialiasing(aa);
+            let mut rec = VideoRecorder::new(options, s.supply_pressure())?;
+            s.run_observed(&run_dir, Some(&mut rec))?;
+            let v = rec.finish()?;
+            let fps = v.pipeline_fps;
+            if aa == Antialiasing::None && !overlap {
+                no_aa_fps = Some(fps);
+            }
+            let per = |x: f64| 1e3 * x / v.frames.max(1) as f64;
+            println!(
+                "  --aa {:<6} {:<14} {:6.1} frames/s{} ({} frames, {:.2} s wall; render \
+                 {:.1} ms/frame of which waiting {:.1}, encoder hand-off {:.1} ms)",
+                aa.name(),
+                if overlap { "2 in flight:" } else { "1 in flight:" },
+                fps,
+                no_aa_fps
+                    .map(|b| format!(", {:.2}x no AA", fps / b))
+                    .unwrap_or_default(),
+                v.frames,
+                v.wall_s,
+                per(v.render_s),
+                per(v.render_wait_s),
+                per(v.output_s),
+            );
+        }
+    }
+    println!("load average {}", load());
+    Ok(())
+}

@@ -1,0 +1,64 @@
+//! The anti-aliasing modes a user picks (`--aa fxaa|msaa4|none`), and what each costs.
+
+use std::fmt;
+use std::str::FromStr;
+
+use crate::error::{RenderError, invalid};
+
+/// How edges are anti-aliased.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Antialiasing {
+    /// FXAA as a GPU pass before the read-back ([`crate::fxaa`]): the default, as on a
+    /// CPU rasteriser (llvmpipe) it costs a fraction of 4x MSAA.
+    #[default]
+    Fxaa,
+    /// 4x multisampling, resolved on the GPU: the smoother edges, cheap on a real GPU and
+    /// several times dearer than FXAA on llvmpipe (per-sample depth and colour work).
+    Msaa4,
+    /// None (hard, stair-stepped edges).
+    None,
+}
+
+impl Antialiasing {
+    /// Every mode, in the order of the command-line help.
+    pub const ALL: [Antialiasing; 3] = [Antialiasing::Fxaa, Antialiasing::Msaa4, Antialiasing::None];
+
+    /// MSAA samples (1 or 4).
+    pub fn msaa_samples(self) -> u32 {
+        match self {
+            Antialiasing::Msaa4 => 4,
+            Antialiasing::Fxaa | Antialiasing::None => 1,
+        }
+    }
+
+    /// Whether the FXAA pass runs.
+    pub fn fxaa(self) -> bool {
+        self == Antialiasing::Fxaa
+    }
+
+    /// The name on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Antialiasing::Fxaa => "fxaa",
+            Antialiasing::Msaa4 => "msaa4",
+            Antialiasing::None => "none",
+        }
+    }
+}
+
+impl fmt::Display for Antialiasing {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for Antialiasing {
+    type Err = RenderError;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Antialiasing::ALL
+            .into_iter()
+            .find(|a| a.name() == s)
+            .ok_or_else(|| invalid("anti-aliasing", format!("must be fxaa, msaa4 or none, got {s:?}")))
+    }
+}
