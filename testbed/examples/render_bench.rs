@@ -22,7 +22,7 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use hydromuscle_render::{
-    Antialiasing, Camera, GpuContext, Image, RenderSettings, Renderer, VideoSettings,
+    Antialiasing, Camera, FxaaStage, GpuContext, Image, RenderSettings, Renderer, VideoSettings,
     VideoWriter, demo, wgpu,
 };
 use hydromuscle_testbed::scenario::{DriverSpec, Scenario};
@@ -87,7 +87,13 @@ fn main() -> Res<()> {
     let cam = Camera::side_view();
     let scene_at =
         |k: usize| demo::demo_scene(&demo::demo_animation(k as f32 / fps, n as f32 / fps));
-    let modes = [Antialiasing::None, Antialiasing::Fxaa, Antialiasing::Msaa4];
+    // FXAA where `Auto` puts it (the CPU on a CPU rasteriser) and forced onto the GPU
+    let modes = [
+        (Antialiasing::None, FxaaStage::Auto),
+        (Antialiasing::Fxaa, FxaaStage::Auto),
+        (Antialiasing::Fxaa, FxaaStage::Gpu),
+        (Antialiasing::Msaa4, FxaaStage::Auto),
+    ];
 
     let mut first = true;
     for (name, backends) in [
@@ -99,14 +105,23 @@ fn main() -> Res<()> {
             continue;
         }
         let mut no_aa_fps = None;
-        for aa in modes {
+        for (aa, stage) in modes {
             let gpu = GpuContext::with_backends(backends)?;
             let adapter = gpu.describe();
-            let mut r = Renderer::with_context(gpu, RenderSettings::new(1280, 720, aa))?;
+            let settings = RenderSettings {
+                fxaa_stage: stage,
+                ..RenderSettings::new(1280, 720, aa)
+            };
+            let mut r = Renderer::with_context(gpu, settings)?;
+            let used = r.settings();
             println!(
-                "{name} --aa {aa} ({adapter}; MSAA {}x, FXAA {}):",
-                r.settings().msaa_samples,
-                r.settings().fxaa
+                "{name} --aa {aa} ({adapter}; MSAA {}x{}):",
+                used.msaa_samples,
+                if used.fxaa {
+                    format!(", FXAA on the {:?}", used.fxaa_stage)
+                } else {
+                    String::new()
+                }
             );
             let mut frame = Image::default();
             // warm-up (shader compilation, first allocations)
@@ -133,6 +148,7 @@ fn main() -> Res<()> {
             if aa == Antialiasing::None {
                 no_aa_fps = Some(alone.0);
             }
+            let tag = format!("{name}_{aa}_{:?}", used.fxaa_stage);
             row("render alone, 1 in flight:", alone, no_aa_fps);
             println!(
                 "    per frame: submit {:.2} ms, wait (draw + AA) {:.2} ms, copy + overlay \
@@ -180,7 +196,7 @@ fn main() -> Res<()> {
             }
             let t = measure(n, || {
                 let mut v = VideoWriter::create(
-                    dir.join(format!("render_encode_{name}_{aa}.mp4")),
+                    dir.join(format!("render_encode_{tag}.mp4")),
                     VideoSettings::hd(fps),
                 )?;
                 for k in 0..n {
@@ -268,7 +284,11 @@ fn whole_pipeline(seconds: f64, dir: &Path) -> Res<()> {
                 "  --aa {:<6} {:<14} {:6.1} frames/s{} ({} frames, {:.2} s wall; render \
                  {:.1} ms/frame of which waiting {:.1}, encoder hand-off {:.1} ms)",
                 aa.name(),
-                if overlap { "2 in flight:" } else { "1 in flight:" },
+                if overlap {
+                    "2 in flight:"
+                } else {
+                    "1 in flight:"
+                },
                 fps,
                 no_aa_fps
                     .map(|b| format!(", {:.2}x no AA", fps / b))

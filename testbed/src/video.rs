@@ -260,6 +260,7 @@ impl Inset {
             height: inset_h,
             msaa_samples: msaa,
             fxaa,
+            fxaa_stage: hydromuscle_render::FxaaStage::Auto,
         })?;
         let region_y = m + inset_h;
         let region = [x0, region_y, col_w, height - region_y];
@@ -349,6 +350,7 @@ impl VideoRecorder {
             height: options.height,
             msaa_samples: options.msaa,
             fxaa: options.fxaa,
+            fxaa_stage: hydromuscle_render::FxaaStage::Auto,
         })?;
         if let Some(dir) = &options.frames_dir {
             std::fs::create_dir_all(dir).map_err(TestbedError::write(dir))?;
@@ -578,8 +580,7 @@ impl VideoRecorder {
         let t0 = Instant::now();
         let png = match &self.options.frames_dir {
             Some(dir)
-                if self.options.png_every.is_none()
-                    || info.time + half_step >= self.next_png =>
+                if self.options.png_every.is_none() || info.time + half_step >= self.next_png =>
             {
                 if let Some(e) = self.options.png_every {
                     while self.next_png <= info.time + half_step {

@@ -21,7 +21,8 @@ pub enum Antialiasing {
 
 impl Antialiasing {
     /// Every mode, in the order of the command-line help.
-    pub const ALL: [Antialiasing; 3] = [Antialiasing::Fxaa, Antialiasing::Msaa4, Antialiasing::None];
+    pub const ALL: [Antialiasing; 3] =
+        [Antialiasing::Fxaa, Antialiasing::Msaa4, Antialiasing::None];
 
     /// MSAA samples (1 or 4).
     pub fn msaa_samples(self) -> u32 {
@@ -46,6 +47,32 @@ impl Antialiasing {
     }
 }
 
+/// Where the FXAA pass runs.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum FxaaStage {
+    /// On the GPU for a real GPU, on the CPU for a CPU rasteriser (llvmpipe, lavapipe),
+    /// where the CPU pass is the cheaper (measured with `render_bench`: a full-screen
+    /// shader pays the rasteriser's texel fetches for every pixel, the CPU pass only
+    /// touches the edge pixels past a luma test).
+    #[default]
+    Auto,
+    /// A full-screen shader pass before the read-back ([`crate::fxaa`]).
+    Gpu,
+    /// On the read-back frame, rows split over the cores ([`crate::fxaa_cpu`]).
+    Cpu,
+}
+
+impl FxaaStage {
+    /// `Auto` resolved for an adapter of type `device`.
+    pub fn resolve(self, device: wgpu::DeviceType) -> FxaaStage {
+        match (self, device) {
+            (FxaaStage::Auto, wgpu::DeviceType::Cpu) => FxaaStage::Cpu,
+            (FxaaStage::Auto, _) => FxaaStage::Gpu,
+            (stage, _) => stage,
+        }
+    }
+}
+
 impl fmt::Display for Antialiasing {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(self.name())
@@ -59,6 +86,11 @@ impl FromStr for Antialiasing {
         Antialiasing::ALL
             .into_iter()
             .find(|a| a.name() == s)
-            .ok_or_else(|| invalid("anti-aliasing", format!("must be fxaa, msaa4 or none, got {s:?}")))
+            .ok_or_else(|| {
+                invalid(
+                    "anti-aliasing",
+                    format!("must be fxaa, msaa4 or none, got {s:?}"),
+                )
+            })
     }
 }

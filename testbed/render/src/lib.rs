@@ -38,7 +38,7 @@ pub mod runtime_dir;
 pub mod scene;
 pub mod video;
 
-pub use antialiasing::Antialiasing;
+pub use antialiasing::{Antialiasing, FxaaStage};
 pub use camera::Camera;
 pub use error::{RenderError, Result};
 pub use gpu::GpuContext;

@@ -16,11 +16,12 @@ use std::time::{Duration, Instant};
 use glam::Vec3;
 use wgpu::util::DeviceExt;
 
+use crate::antialiasing::{Antialiasing, FxaaStage};
 use crate::camera::Camera;
 use crate::colormap::pressure_colour;
-use crate::antialiasing::Antialiasing;
 use crate::error::{Result, invalid};
 use crate::fxaa::{ENCODED_FORMAT, FxaaPass};
+use crate::fxaa_cpu::CpuFxaa;
 use crate::gpu::GpuContext;
 use crate::image::Image;
 use crate::mesh::{MeshBuilder, Vertex};
@@ -43,10 +44,13 @@ pub struct RenderSettings {
     pub height: u32,
     /// MSAA sample count (1 or 4; 4 falls back to 1 where the adapter lacks it).
     pub msaa_samples: u32,
-    /// FXAA pass on the GPU after the scene (with or without MSAA), before the read-back:
-    /// edge anti-aliasing at a fraction of 4x MSAA's cost on CPU rasterisers (see
+    /// FXAA pass after the scene (with or without MSAA): edge anti-aliasing at a
+    /// fraction of 4x MSAA's cost on CPU rasterisers, before the overlay is painted (see
     /// [`crate::fxaa`]).
     pub fxaa: bool,
+    /// Where FXAA runs ([`FxaaStage::Auto`]: on the GPU, but on the CPU for a CPU
+    /// rasteriser); [`Renderer::settings`] gives it resolved.
+    pub fxaa_stage: FxaaStage,
 }
 
 impl RenderSettings {
@@ -56,6 +60,7 @@ impl RenderSettings {
         height: 720,
         msaa_samples: 4,
         fxaa: false,
+        fxaa_stage: FxaaStage::Auto,
     };
 
     /// `width` x `height` with the anti-aliasing `aa`.
@@ -65,6 +70,7 @@ impl RenderSettings {
             height,
             msaa_samples: aa.msaa_samples(),
             fxaa: aa.fxaa(),
+            fxaa_stage: FxaaStage::Auto,
         }
     }
 }
@@ -85,7 +91,8 @@ pub struct RenderStats {
     /// Time [`Renderer::collect`] waited for frames: the rasteriser drawing (and the FXAA
     /// pass) until the read-back buffer mapped. Zero where the frame was done already.
     pub wait_time: Duration,
-    /// Time copying mapped frames out (unpadding rows) and painting their overlays.
+    /// Time copying mapped frames out (unpadding rows), the CPU FXAA pass (where FXAA
+    /// runs on the CPU) and painting the overlays.
     pub copy_time: Duration,
 }
 
@@ -159,6 +166,7 @@ pub struct Renderer {
     bind_group: wgpu::BindGroup,
     msaa_view: Option<wgpu::TextureView>,
     fxaa: Option<FxaaPass>,
+    cpu_fxaa: Option<CpuFxaa>,
     resolve: wgpu::Texture,
     resolve_view: wgpu::TextureView,
     depth_view: wgpu::TextureView,
@@ -206,11 +214,13 @@ impl Renderer {
         {
             settings.msaa_samples = 1;
         }
+        settings.fxaa_stage = settings.fxaa_stage.resolve(gpu.info.device_type);
+        let gpu_fxaa = settings.fxaa && settings.fxaa_stage == FxaaStage::Gpu;
         let device = &gpu.device;
         let mut stats = RenderStats::default();
         // with FXAA the scene is drawn as encoded values into the pass's UNORM input and
         // the pass writes the UNORM read-back texture; otherwise the hardware encodes
-        let target_format = if settings.fxaa {
+        let target_format = if gpu_fxaa {
             ENCODED_FORMAT
         } else {
             COLOUR_FORMAT
@@ -286,11 +296,7 @@ impl Renderer {
             },
             fragment: Some(wgpu::FragmentState {
                 module: &shader,
-                entry_point: Some(if settings.fxaa {
-                    "fs_encoded"
-                } else {
-                    "fs_main"
-                }),
+                entry_point: Some(if gpu_fxaa { "fs_encoded" } else { "fs_main" }),
                 compilation_options: Default::default(),
                 targets: &[Some(wgpu::ColorTargetState {
                     format: target_format,
@@ -359,9 +365,8 @@ impl Renderer {
             &mut stats,
         );
         let overlay = OverlayPainter::new(settings.height);
-        let fxaa = settings
-            .fxaa
-            .then(|| FxaaPass::new(device, settings.width, settings.height));
+        let fxaa = gpu_fxaa.then(|| FxaaPass::new(device, settings.width, settings.height));
+        let cpu_fxaa = (settings.fxaa && !gpu_fxaa).then(CpuFxaa::default);
         Ok(Renderer {
             gpu,
             settings,
@@ -370,6 +375,7 @@ impl Renderer {
             bind_group,
             msaa_view,
             fxaa,
+            cpu_fxaa,
             resolve,
             resolve_view,
             depth_view,
@@ -382,7 +388,7 @@ impl Renderer {
         })
     }
 
-    /// The settings in use (MSAA may have fallen back to 1).
+    /// The settings in use (MSAA may have fallen back to 1; the FXAA stage resolved).
     pub fn settings(&self) -> RenderSettings {
         self.settings
     }
@@ -560,14 +566,17 @@ impl Renderer {
     }
 
     /// Waits for the oldest frame in flight, copies it into `out` (resized to the
-    /// renderer's size, its allocation reused) and paints its overlay; `false` when no
-    /// frame is in flight (`out` untouched).
+    /// renderer's size, its allocation reused), runs the CPU FXAA pass where FXAA runs on
+    /// the CPU and paints the overlay; `false` when no frame is in flight (`out`
+    /// untouched).
     pub fn collect(&mut self, out: &mut Image) -> Result<bool> {
         let started = Instant::now();
-        let Some((overlay, max_pa, waited)) = self.readback.collect(&self.gpu.device, out)?
-        else {
+        let Some((overlay, max_pa, waited)) = self.readback.collect(&self.gpu.device, out)? else {
             return Ok(false);
         };
+        if let Some(f) = &mut self.cpu_fxaa {
+            f.apply(out);
+        }
         self.overlay.paint(out, overlay, max_pa);
         self.stats.frames += 1;
         self.stats.wait_time += waited;

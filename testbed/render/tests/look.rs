@@ -10,7 +10,8 @@ use std::sync::{Mutex, MutexGuard, OnceLock};
 use glam::Vec3;
 use hydromuscle_render::demo::{self, DemoState, RIG, colours};
 use hydromuscle_render::{
-    Camera, Image, Overlay, RenderError, RenderSettings, Renderer, VideoSettings, VideoWriter,
+    Camera, FxaaStage, Image, Overlay, RenderError, RenderSettings, Renderer, VideoSettings,
+    VideoWriter,
 };
 
 const W: u32 = 1280;
@@ -298,6 +299,13 @@ fn msaa_smooths_the_edges() {
 
 #[test]
 fn fxaa_smooths_the_edges_and_leaves_the_rest() {
+    for stage in [FxaaStage::Cpu, FxaaStage::Gpu] {
+        fxaa_smooths_the_edges_and_leaves_the_rest_on(stage);
+    }
+}
+
+fn fxaa_smooths_the_edges_and_leaves_the_rest_on(stage: FxaaStage) {
+    eprintln!("FXAA on the {stage:?}");
     let _one_at_a_time = renderer();
     let scene = hydromuscle_render::Scene {
         overlay: Overlay::default(),
@@ -318,9 +326,10 @@ fn fxaa_smooths_the_edges_and_leaves_the_rest() {
     let fxaa = render(
         RenderSettings {
             fxaa: true,
+            fxaa_stage: stage,
             ..plain
         },
-        "aa_fxaa.png",
+        &format!("aa_fxaa_{stage:?}.png"),
     );
     let msaa = render(RenderSettings::HD, "aa_msaa4_fxaa_ref.png");
     let (h_none, h_fxaa) = (hard_steps(&none), hard_steps(&fxaa));
@@ -358,6 +367,62 @@ fn fxaa_smooths_the_edges_and_leaves_the_rest() {
         "FXAA ({se_fxaa:.3e}) must come closer to MSAA 4x than no AA ({se_none:.3e})"
     );
 }
+/// Peak signal-to-noise ratio of the RGB channels of two images, dB.
+fn psnr(a: &Image, b: &Image) -> f64 {
+    let mut sq = 0.0f64;
+    for (p, q) in a.rgba.chunks_exact(4).zip(b.rgba.chunks_exact(4)) {
+        for k in 0..3 {
+            sq += (p[k] as f64 - q[k] as f64).powi(2);
+        }
+    }
+    let mse = sq / (a.width as f64 * a.height as f64 * 3.0);
+    10.0 * (255.0f64.powi(2) / mse.max(1e-12)).log10()
+}
+
+/// The GPU FXAA pass (`fxaa.wgsl`) is the algorithm of the CPU reference
+/// (`fxaa_cpu`, the renderer's FXAA before the GPU pass): the two anti-aliased frames of
+/// one scene agree far more closely than either does with the plain frame. They are
+/// not bit-identical: the GPU pass reads the scene encoded by the shader (the CPU pass
+/// the hardware-encoded sRGB target) and filters its taps in the sampler's precision.
+#[test]
+fn gpu_fxaa_matches_the_cpu_reference() {
+    let _one_at_a_time = renderer();
+    let scene = hydromuscle_render::Scene {
+        overlay: Overlay::default(),
+        ..demo::demo_scene(&DemoState::default())
+    };
+    let cam = Camera::side_view();
+    let render = |settings: RenderSettings| {
+        Renderer::new(settings)
+            .unwrap()
+            .render(&scene, &cam)
+            .unwrap()
+    };
+    let plain = RenderSettings {
+        msaa_samples: 1,
+        ..RenderSettings::HD
+    };
+    let none = render(plain);
+    let with = |stage| {
+        render(RenderSettings {
+            fxaa: true,
+            fxaa_stage: stage,
+            ..plain
+        })
+    };
+    let (cpu, gpu) = (with(FxaaStage::Cpu), with(FxaaStage::Gpu));
+    let mut reference = none.clone();
+    hydromuscle_render::fxaa_cpu::CpuFxaa::default().apply(&mut reference);
+    assert_eq!(cpu, reference, "the CPU stage is the reference pass");
+    let (db, db_none) = (psnr(&gpu, &cpu), psnr(&none, &cpu));
+    eprintln!("PSNR against CPU FXAA: GPU FXAA {db:.1} dB, no AA {db_none:.1} dB");
+    assert!(db > 50.0, "GPU FXAA {db:.1} dB from the CPU reference");
+    assert!(
+        db > db_none + 15.0,
+        "GPU FXAA ({db:.1} dB) must be much closer to the CPU reference than no AA ({db_none:.1} dB)"
+    );
+}
+
 fn rss_bytes() -> u64 {
     let s = std::fs::read_to_string("/proc/self/statm").unwrap();
     s.split_whitespace().nth(1).unwrap().parse::<u64>().unwrap() * 4096
@@ -605,6 +670,7 @@ fn child_backend_probe() {
         height: 64,
         msaa_samples: 4,
         fxaa: false,
+        ..RenderSettings::HD
     }) {
         Ok(r) => println!("PROBE backend={:?}", r.backend()),
         Err(e) => println!("PROBE error={e}"),
@@ -660,6 +726,7 @@ fn fiber_tubes_have_no_dark_seams() {
         height: 360,
         msaa_samples: 1,
         fxaa: false,
+        ..RenderSettings::HD
     })
     .expect("headless adapter");
     let _guard = renderer(); // one GPU user at a time
