@@ -11,8 +11,9 @@
 //!    encode alone (RGBA -> YUV -> H.264 -> MP4 on the encoder thread);
 //! 2. the whole pipeline, physics + FMU + render + encode, as `scripts/run.sh`'s video:
 //!    the chapter 2 lift (4.54 kg, VR) through the FMI 3 archive, the `side` layout (rig
-//!    and bundle inset), rendered while it runs, for each mode, beside the same run with
-//!    no video.
+//!    and bundle inset), rendered while it runs, for each mode, drawn on the run's thread
+//!    and on a render thread (`VideoOptions::overlap`, the command line's way), beside
+//!    the same run with no video.
 //!
 //! `cargo run --release -p hydromuscle-testbed --example render_bench -- [frames] [seconds]`
 //! (defaults 150 demo frames, 6 s of the lift; the lift needs `scripts/build-fmu.sh`,
@@ -281,7 +282,7 @@ fn whole_pipeline(seconds: f64, dir: &Path) -> Res<()> {
             }
             let per = |x: f64| 1e3 * x / v.frames.max(1) as f64;
             println!(
-                "  --aa {:<6} {:<14} {:6.1} frames/s{} ({} frames, {:.2} s wall; render \
+                "  --aa {:<6} {:<15} {:6.1} frames/s{} ({} frames, {:.2} s wall; render \
                  {:.1} ms/frame of which waiting {:.1}, encoder hand-off {:.1} ms)",
                 aa.name(),
                 if overlap {

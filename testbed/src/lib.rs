@@ -14,6 +14,7 @@ pub mod error;
 pub mod fmu_archive;
 pub mod fmu_driver;
 pub mod fmu_log;
+mod frame_sink;
 pub mod frames;
 pub mod interrupt;
 pub mod measure;

@@ -12,22 +12,21 @@
 //! so (at 16:9, 320 x 180) gets the [`CameraPreset::Wide`] view instead: one whole-rig
 //! view, the overlay top left.
 //!
-//! With [`VideoOptions::overlap`] (the command line's default) a frame is submitted to the
-//! renderers and collected (read back, composed, encoded) at the next frame, so the
-//! rasteriser draws it while the physics runs on ([`hydromuscle_render::Renderer::submit`]);
-//! without it each frame is finished before the run goes on and [`VideoRecorder::last_frame`]
-//! is the frame just pushed.
+//! With [`VideoOptions::overlap`] (the command line's default) the renderers, the MP4
+//! writer and the PNGs move onto a render thread behind a one-frame queue
+//! ([`crate::frame_sink`]): the next frame's physics runs while this one renders. Without
+//! it each frame is drawn on the run's thread and [`VideoRecorder::last_frame`] is the
+//! frame just pushed.
 
 use crate::error::{Result, TestbedError};
+use crate::frame_sink::{FrameSink, Inset, Job, SinkThread};
 use crate::observer::{RunObserver, StepView};
 use crate::rig::Rig;
-use crate::scene::{CameraPreset, FrameInfo, SIDE_FRACTION, SceneBuilder};
-use hydromuscle_render::overlay::OverlayPainter;
+use crate::scene::{CameraPreset, FrameInfo, SceneBuilder};
 use hydromuscle_render::{
-    Antialiasing, Image, Overlay, RenderSettings, Renderer, VideoSettings, VideoStats, VideoWriter,
+    Antialiasing, Image, RenderSettings, Renderer, VideoSettings, VideoStats, VideoWriter,
 };
 use serde::{Deserialize, Serialize};
-use std::collections::VecDeque;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
@@ -47,9 +46,9 @@ pub struct VideoOptions {
     /// FXAA pass on the GPU (default on: with `msaa: 1`, edge anti-aliasing at a fraction
     /// of MSAA's cost on CPU renderers).
     pub fxaa: bool,
-    /// Overlap rendering with the run (see the module docs): a frame is read back,
-    /// composed and encoded while the next one is simulated. Off by default in the
-    /// library (the last frame is then the one just pushed); on in the command line.
+    /// Overlap rendering with the run (see the module docs): frames are drawn on a render
+    /// thread while the next one is simulated. Off by default in the library (the last
+    /// frame is then the one just pushed); on in the command line.
     pub overlap: bool,
     /// Camera.
     pub camera: CameraPreset,
@@ -173,170 +172,27 @@ impl VideoSummary {
 /// Renders frames of a run (see the module docs).
 pub struct VideoRecorder {
     options: VideoOptions,
-    renderer: Renderer,
     builder: Option<SceneBuilder>,
     supply_pa: f64,
-    writer: Option<VideoWriter>,
-    image: Image,
     next_frame: f64,
     next_png: f64,
     frames: u64,
-    pngs: Vec<PathBuf>,
     started: Instant,
-    render: Duration,
-    output: Duration,
     chords: Vec<crate::rig::Chord>,
-    inset: Option<Inset>,
     /// The camera drawn: the options' own, but [`CameraPreset::Wide`] for a `side` frame
     /// too small for its inset and overlay column.
     camera: CameraPreset,
-    /// Frames submitted to the renderers and not yet composed, oldest first.
-    pending: VecDeque<Pending>,
+    /// The inset and the overlay region under it (side layout), kept here as the
+    /// renderers may be on their own thread.
+    inset_layout: Option<([u32; 4], [u32; 4])>,
+    adapter: String,
+    sink: Sink,
 }
 
-/// A frame submitted to the renderers and not yet composed and written.
-struct Pending {
-    /// The overlay painted under the inset (`side` layout; otherwise the renderer paints
-    /// the scene's own) and the top of its colour bar, Pa.
-    overlay: Overlay,
-    max_pa: f32,
-    /// Where its PNG goes, when one is due.
-    png: Option<PathBuf>,
-}
-
-/// The bundle close-up of the [`CameraPreset::Side`] layout and where the overlay goes.
-struct Inset {
-    renderer: Renderer,
-    image: Image,
-    /// Top-left corner of the inset in the frame, pixels.
-    at: (u32, u32),
-    /// The region under the inset that holds the overlay: x, y, width, height.
-    overlay_region: [u32; 4],
-    painter: OverlayPainter,
-    region: Image,
-}
-
-impl Inset {
-    /// The layout for a `width` x `height` frame (`None`: too small for an inset).
-    fn new(width: u32, height: u32, msaa: u32, fxaa: bool) -> Result<Option<Self>> {
-        let m = ((height as f32 / 720.0 * 16.0).round() as u32).max(6);
-        let x0 = (width as f32 * SIDE_FRACTION).round() as u32 + m / 2;
-        let col_w = width.saturating_sub(x0 + m);
-        // the overlay's size: its usual lines (title, time, seven rows, colour bar) at the
-        // widths the scene's overlay reaches ("efficiency so far" and "none (constant
-        // tensions)" or "8.27 / 8.27 / 8.27 bar", a scenario name of 24 characters), in
-        // the frame's overlay font or down to 80 % of it where the column is narrow
-        let sample = Overlay {
-            lines: vec!["x".repeat(24), "t =   0.000 s".into()],
-            rows: (0..7)
-                .map(|_| {
-                    (
-                        "efficiency so far".into(),
-                        "none (constant tensions)".into(),
-                    )
-                })
-                .collect(),
-            legend: Some("unit pressure (0 .. 8.27 bar)".into()),
-        };
-        let fitting = [1.0f32, 0.95, 0.9, 0.85, 0.8]
-            .into_iter()
-            .find_map(|scale| {
-                let painter = OverlayPainter::new((height as f32 * scale).round() as u32);
-                let [_, _, w, h] = painter.layout(&sample, u32::MAX / 2, height)?;
-                (w + painter.font_px() as u32 <= col_w).then_some((painter, h))
-            });
-        // none: its lines would be cut, no room for the side layout
-        let Some((painter, needed_h)) = fitting else {
-            return Ok(None);
-        };
-        let overlay_h = needed_h + 2 * (painter.font_px() as u32);
-        let inset_h = height.saturating_sub(overlay_h + 2 * m) & !1;
-        let inset_w = col_w & !1;
-        if inset_w < 64 || inset_h < 64 {
-            return Ok(None);
-        }
-        let renderer = Renderer::new(RenderSettings {
-            width: inset_w,
-            height: inset_h,
-            msaa_samples: msaa,
-            fxaa,
-            fxaa_stage: hydromuscle_render::FxaaStage::Auto,
-        })?;
-        let region_y = m + inset_h;
-        let region = [x0, region_y, col_w, height - region_y];
-        Ok(Some(Self {
-            renderer,
-            image: Image::new(inset_w, inset_h),
-            at: (x0, m),
-            overlay_region: region,
-            painter,
-            region: Image::new(region[2], region[3]),
-        }))
-    }
-
-    /// Submits the close-up of `scene` (its overlay replaced by a label) to the inset's
-    /// renderer.
-    fn submit(
-        &mut self,
-        builder: &SceneBuilder,
-        mut scene: hydromuscle_render::Scene,
-        time: f64,
-    ) -> Result<()> {
-        scene.overlay = Overlay {
-            lines: vec!["bundle close-up".into()],
-            ..Overlay::default()
-        };
-        let (w, h) = (self.image.width, self.image.height);
-        let camera = builder.camera(CameraPreset::Bundle, time, w as f32 / h as f32);
-        self.renderer.submit(&scene, &camera)?;
-        Ok(())
-    }
-
-    /// Collects the oldest close-up in flight and pastes it, framed, into `frame`; then
-    /// paints `overlay` into the region under it.
-    fn compose(&mut self, overlay: &Overlay, max_pa: f32, frame: &mut Image) -> Result<()> {
-        if !self.renderer.collect(&mut self.image)? {
-            return Err(TestbedError::invalid(
-                "inset",
-                "none in flight",
-                "a close-up must be submitted with its frame",
-            ));
-        }
-        let (w, h) = (self.image.width, self.image.height);
-        let (ax, ay) = self.at;
-        let fw = frame.width as usize;
-        for y in 0..h {
-            let src = &self.image.rgba[(y * w * 4) as usize..((y + 1) * w * 4) as usize];
-            let start = ((ay + y) as usize * fw + ax as usize) * 4;
-            frame.rgba[start..start + src.len()].copy_from_slice(src);
-        }
-        // a 2 px frame round the inset
-        let border = [90u8, 96, 110, 255];
-        for y in ay.saturating_sub(2)..(ay + h + 2).min(frame.height) {
-            for x in ax.saturating_sub(2)..(ax + w + 2).min(frame.width) {
-                if y < ay || y >= ay + h || x < ax || x >= ax + w {
-                    let i = (y as usize * fw + x as usize) * 4;
-                    frame.rgba[i..i + 4].copy_from_slice(&border);
-                }
-            }
-        }
-        // the overlay: painted on a copy of the region under the inset, copied back
-        let [rx, ry, rw, rh] = self.overlay_region;
-        for y in 0..rh {
-            let s = ((ry + y) as usize * fw + rx as usize) * 4;
-            let d = (y * rw * 4) as usize;
-            self.region.rgba[d..d + (rw * 4) as usize]
-                .copy_from_slice(&frame.rgba[s..s + (rw * 4) as usize]);
-        }
-        self.painter.paint(&mut self.region, overlay, max_pa);
-        for y in 0..rh {
-            let s = ((ry + y) as usize * fw + rx as usize) * 4;
-            let d = (y * rw * 4) as usize;
-            frame.rgba[s..s + (rw * 4) as usize]
-                .copy_from_slice(&self.region.rgba[d..d + (rw * 4) as usize]);
-        }
-        Ok(())
-    }
+/// Where the frames are drawn: on this thread, or on a render thread (overlap).
+enum Sink {
+    Here(Box<FrameSink>),
+    Thread(SinkThread),
 }
 
 impl VideoRecorder {
@@ -383,35 +239,55 @@ impl VideoRecorder {
             (CameraPreset::Side, None) => CameraPreset::Wide,
             (c, _) => c,
         };
-        Ok(Self {
+        let inset_layout = inset.as_ref().map(|i| {
+            (
+                [i.at.0, i.at.1, i.image.width, i.image.height],
+                i.overlay_region,
+            )
+        });
+        let adapter = renderer.adapter();
+        let here = FrameSink {
             image: Image::new(options.width, options.height),
-            options,
             renderer,
+            inset,
+            writer,
+            pngs: Vec::new(),
+            render: Duration::ZERO,
+            output: Duration::ZERO,
+        };
+        let sink = if options.overlap {
+            Sink::Thread(SinkThread::start(here)?)
+        } else {
+            Sink::Here(Box::new(here))
+        };
+        Ok(Self {
+            options,
             builder: None,
             supply_pa,
-            writer,
             next_frame: 0.0,
             next_png: 0.0,
             frames: 0,
-            pngs: Vec::new(),
             started: Instant::now(),
-            render: Duration::ZERO,
-            output: Duration::ZERO,
             chords: Vec::new(),
-            inset,
             camera,
-            pending: VecDeque::with_capacity(hydromuscle_render::FRAMES_IN_FLIGHT),
+            inset_layout,
+            adapter,
+            sink,
         })
     }
 
     /// The adapter the renderer uses (name and backend).
     pub fn adapter(&self) -> String {
-        self.renderer.adapter()
+        self.adapter.clone()
     }
 
-    /// The renderer (for its settings, statistics and overlay placement).
-    pub fn renderer(&self) -> &Renderer {
-        &self.renderer
+    /// The renderer (for its settings, statistics and overlay placement); `None` while
+    /// the frames render on their own thread ([`VideoOptions::overlap`]).
+    pub fn renderer(&self) -> Option<&Renderer> {
+        match &self.sink {
+            Sink::Here(s) => Some(&s.renderer),
+            Sink::Thread(_) => None,
+        }
     }
 
     /// The camera the frames are drawn with: the options' camera, except a
@@ -423,22 +299,60 @@ impl VideoRecorder {
     /// Where the [`CameraPreset::Side`] layout puts the bundle inset (x, y, width,
     /// height in pixels) and the overlay region under it; `None` for other cameras.
     pub fn inset_layout(&self) -> Option<([u32; 4], [u32; 4])> {
-        self.inset.as_ref().map(|i| {
-            (
-                [i.at.0, i.at.1, i.image.width, i.image.height],
-                i.overlay_region,
-            )
+        self.inset_layout
+    }
+
+    /// The last rendered frame; `None` while the frames render on their own thread
+    /// ([`VideoOptions::overlap`]).
+    pub fn last_frame(&self) -> Option<&Image> {
+        match &self.sink {
+            Sink::Here(s) => Some(&s.image),
+            Sink::Thread(_) => None,
+        }
+    }
+
+    /// The sink on this thread (a render thread is joined first, its queued frames
+    /// written).
+    fn here(&mut self) -> Result<&mut FrameSink> {
+        if let Sink::Thread(t) = &mut self.sink {
+            self.sink = Sink::Here(Box::new(t.finish()?));
+        }
+        match &mut self.sink {
+            Sink::Here(s) => Ok(s),
+            Sink::Thread(_) => unreachable!("joined above"),
+        }
+    }
+
+    /// The frame of the rig in its present pose: scene and cameras.
+    fn job(
+        &mut self,
+        rig: &Rig,
+        chords: &[crate::rig::Chord],
+        outputs: &[crate::driver::FiberOutput],
+        info: &FrameInfo,
+    ) -> Result<Job> {
+        if self.builder.is_none() {
+            self.builder = Some(SceneBuilder::new(rig, self.supply_pa)?);
+        }
+        let builder = self.builder.as_ref().expect("set above");
+        let scene = builder.scene(rig, chords, outputs, info)?;
+        let aspect = self.options.width as f32 / self.options.height as f32;
+        let camera = builder.camera(self.camera, info.time, aspect);
+        let inset_camera = self.inset_layout.map(|([_, _, w, h], _)| {
+            builder.camera(CameraPreset::Bundle, info.time, w as f32 / h as f32)
+        });
+        Ok(Job {
+            scene,
+            camera,
+            inset_camera,
+            encode: false,
+            png: None,
         })
     }
 
-    /// The last composed frame (with [`VideoOptions::overlap`], the frame before the one
-    /// last pushed until [`VideoRecorder::finish`] or [`VideoRecorder::render_frame`]).
-    pub fn last_frame(&self) -> &Image {
-        &self.image
-    }
-
-    /// Renders the rig now (bypassing the frame clock), e.g. before a run; frames still
-    /// in flight are written first.
+    /// Renders the rig now (bypassing the frame clock, not into the MP4), e.g. before a
+    /// run; with [`VideoOptions::overlap`] the render thread is joined first and the
+    /// frames go on on this thread.
     pub fn render_frame(
         &mut self,
         rig: &Rig,
@@ -446,106 +360,26 @@ impl VideoRecorder {
         outputs: &[crate::driver::FiberOutput],
         info: &FrameInfo,
     ) -> Result<&Image> {
-        self.drain()?;
-        self.submit_frame(rig, chords, outputs, info, None)?;
-        self.collect_frame()?;
-        Ok(&self.image)
-    }
-
-    /// Builds the scene of the rig and submits it to the renderer(s).
-    fn submit_frame(
-        &mut self,
-        rig: &Rig,
-        chords: &[crate::rig::Chord],
-        outputs: &[crate::driver::FiberOutput],
-        info: &FrameInfo,
-        png: Option<PathBuf>,
-    ) -> Result<()> {
-        if self.builder.is_none() {
-            self.builder = Some(SceneBuilder::new(rig, self.supply_pa)?);
-        }
-        let builder = self.builder.as_ref().expect("set above");
-        let mut scene = builder.scene(rig, chords, outputs, info)?;
-        let aspect = self.options.width as f32 / self.options.height as f32;
-        let camera = builder.camera(self.camera, info.time, aspect);
-        let max_pa = scene.pressure_scale.max_pa;
-        let overlay = match &mut self.inset {
-            None => {
-                self.renderer.submit(&scene, &camera)?;
-                Overlay::default()
-            }
-            Some(inset) => {
-                let overlay = std::mem::take(&mut scene.overlay);
-                self.renderer.submit(&scene, &camera)?;
-                inset.submit(builder, scene, info.time)?;
-                overlay
-            }
-        };
-        self.pending.push_back(Pending {
-            overlay,
-            max_pa,
-            png,
-        });
-        Ok(())
-    }
-
-    /// Collects the oldest frame in flight into the last frame (composed with its inset
-    /// and overlay); `None` when none is in flight.
-    fn collect_frame(&mut self) -> Result<Option<Pending>> {
-        let Some(p) = self.pending.pop_front() else {
-            return Ok(None);
-        };
-        self.renderer.collect(&mut self.image)?;
-        if let Some(inset) = &mut self.inset {
-            inset.compose(&p.overlay, p.max_pa, &mut self.image)?;
-        }
-        Ok(Some(p))
-    }
-
-    /// Hands the last frame to the MP4 and writes its PNG if one is due.
-    fn output_frame(&mut self, p: Pending) -> Result<()> {
-        if let Some(w) = &mut self.writer {
-            w.push(&self.image)?;
-        }
-        if let Some(path) = p.png {
-            self.image.write_png(&path)?;
-            self.pngs.push(path);
-        }
-        Ok(())
-    }
-
-    /// Collects and writes every frame in flight.
-    fn drain(&mut self) -> Result<()> {
-        loop {
-            let t0 = Instant::now();
-            let ready = self.collect_frame()?;
-            let t1 = Instant::now();
-            self.render += t1 - t0;
-            let Some(p) = ready else {
-                return Ok(());
-            };
-            self.output_frame(p)?;
-            self.output += t1.elapsed();
-        }
+        let job = self.job(rig, chords, outputs, info)?;
+        let sink = self.here()?;
+        sink.draw(job)?;
+        Ok(&sink.image)
     }
 
     /// Finishes the MP4 and returns what was written.
     pub fn finish(mut self) -> Result<VideoSummary> {
-        self.drain()?;
-        let wait = self.renderer.stats().wait_time
-            + self
-                .inset
-                .as_ref()
-                .map(|i| i.renderer.stats().wait_time)
-                .unwrap_or_default();
-        let stats: Option<VideoStats> = match self.writer.take() {
+        let adapter = self.adapter.clone();
+        let sink = self.here()?;
+        let stats: Option<VideoStats> = match sink.writer.take() {
             Some(w) => Some(w.finish()?),
             None => None,
         };
+        let (render, output, wait) = (sink.render, sink.output, sink.wait_time());
+        let pngs = std::mem::take(&mut sink.pngs);
         let wall = self.started.elapsed().as_secs_f64();
         Ok(VideoSummary {
             frames: self.frames,
-            pngs: self.pngs,
+            pngs,
             video: self.options.video.clone(),
             video_frames: stats.map(|s| s.frames).unwrap_or(0),
             video_duration_s: stats.map(|s| s.duration_s).unwrap_or(0.0),
@@ -554,12 +388,12 @@ impl VideoRecorder {
             height: self.options.height,
             msaa: self.options.msaa,
             fxaa: self.options.fxaa,
-            adapter: self.renderer.adapter(),
+            adapter,
             wall_s: wall,
             pipeline_fps: self.frames as f64 / wall.max(1e-9),
-            render_s: self.render.as_secs_f64(),
+            render_s: render.as_secs_f64(),
             render_wait_s: wait.as_secs_f64(),
-            output_s: self.output.as_secs_f64(),
+            output_s: output.as_secs_f64(),
         })
     }
 }
@@ -568,7 +402,7 @@ impl VideoRecorder {
     /// Renders one frame of the rig in its present pose and hands it to the MP4 and the
     /// PNG folder (a PNG when one is due at `info.time`): the frame clock's work, shared
     /// by a live run and a render from a run folder ([`crate::replay`]). With
-    /// [`VideoOptions::overlap`] the frame is submitted and the one before it written.
+    /// [`VideoOptions::overlap`] the frame is queued to the render thread.
     pub fn push_frame(
         &mut self,
         rig: &Rig,
@@ -577,7 +411,6 @@ impl VideoRecorder {
         info: &FrameInfo,
     ) -> Result<()> {
         let half_step = 0.5 * rig.dt();
-        let t0 = Instant::now();
         let png = match &self.options.frames_dir {
             Some(dir)
                 if self.options.png_every.is_none() || info.time + half_step >= self.next_png =>
@@ -591,29 +424,21 @@ impl VideoRecorder {
             }
             _ => None,
         };
-        self.submit_frame(rig, chords, outputs, info, png)?;
-        let in_flight = if self.options.overlap {
-            hydromuscle_render::FRAMES_IN_FLIGHT
-        } else {
-            1
+        let job = Job {
+            encode: true,
+            png,
+            ..self.job(rig, chords, outputs, info)?
         };
-        let ready = if self.pending.len() >= in_flight {
-            self.collect_frame()?
-        } else {
-            None
-        };
-        let t1 = Instant::now();
-        self.render += t1 - t0;
-        if let Some(p) = ready {
-            self.output_frame(p)?;
+        match &mut self.sink {
+            Sink::Here(s) => s.draw(job)?,
+            Sink::Thread(t) => t.send(job)?,
         }
-        self.output += t1.elapsed();
         self.frames += 1;
         self.next_frame = self.frames as f64 / self.options.fps;
         Ok(())
     }
 
-    /// Frames rendered so far.
+    /// Frames rendered (or queued) so far.
     pub fn frames(&self) -> u64 {
         self.frames
     }

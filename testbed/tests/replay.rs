@@ -34,7 +34,10 @@ impl RunObserver for Keep {
         let before = self.rec.frames();
         self.rec.after_step(view)?;
         if self.rec.frames() > before {
-            self.frames.push((view.time, self.rec.last_frame().clone()));
+            self.frames.push((
+                view.time,
+                self.rec.last_frame().expect("drawn on this thread").clone(),
+            ));
         }
         Ok(())
     }
@@ -124,7 +127,7 @@ fn frames_rendered_from_the_run_folder_match_the_live_frames() {
         assert_eq!(record.info.time, *t, "frame {i} is the live frame's step");
         rec.push_frame(rig, chords, &record.outputs, &record.info)
             .unwrap();
-        let (db, differ) = psnr(live_frame, rec.last_frame());
+        let (db, differ) = psnr(live_frame, rec.last_frame().expect("drawn on this thread"));
         eprintln!("t = {t:.3} s: PSNR {db:.1} dB, {differ} pixels differ");
         worst = worst.min(db);
     }
@@ -234,7 +237,7 @@ fn a_lift_through_the_fmu_replays_with_its_pressures_and_overlay() {
         assert_eq!(record.info.time, *t);
         rec.push_frame(rig, chords, &record.outputs, &record.info)
             .unwrap();
-        let (db, differ) = psnr(live_frame, rec.last_frame());
+        let (db, differ) = psnr(live_frame, rec.last_frame().expect("drawn on this thread"));
         assert!(
             db > 40.0,
             "t = {t:.3} s: PSNR {db:.1} dB ({differ} pixels differ)"

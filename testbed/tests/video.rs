@@ -140,7 +140,7 @@ fn buckling_demo_frames_show_the_arm_where_the_physics_put_it() {
     };
     let mut rec = VideoRecorder::new(options, s.supply_pressure()).unwrap();
     s.run_observed(&dir, Some(&mut rec)).unwrap();
-    let frame = rec.last_frame().clone();
+    let frame = rec.last_frame().expect("drawn on this thread").clone();
     let camera = rec.camera();
     let v = rec.finish().unwrap();
     // frames at t = 0, 0.1, 0.2, 0.3 s; PNGs at the same times
@@ -193,7 +193,7 @@ fn lift_through_the_fmu_renders_an_mp4_and_frames() {
     };
     let mut rec = VideoRecorder::new(options, s.supply_pressure()).unwrap();
     s.run_observed(&dir, Some(&mut rec)).unwrap();
-    let frame = rec.last_frame().clone();
+    let frame = rec.last_frame().expect("drawn on this thread").clone();
     let camera = rec.camera();
     let v = rec.finish().unwrap();
     eprintln!("{v:?}");
@@ -248,7 +248,11 @@ fn a_unit_s_fibers_change_colour_with_its_pressure_and_only_there() {
         .scene(tb.rig(), tb.chords(), tb.outputs(), &info)
         .unwrap()
         .overlay;
-    let [ox, oy, ow, oh] = rec.renderer().overlay_rect(&overlay).unwrap();
+    let [ox, oy, ow, oh] = rec
+        .renderer()
+        .expect("drawn on this thread")
+        .overlay_rect(&overlay)
+        .unwrap();
     let in_overlay = |x: u32, y: u32| x >= ox && x < ox + ow && y >= oy && y < oy + oh;
     let (mut x0, mut x1, mut y0, mut y1) = (f32::MAX, f32::MIN, f32::MAX, f32::MIN);
     for c in &tb.chords()[0..2] {
