@@ -426,3 +426,40 @@ fn a_frame_too_small_for_the_side_layout_gets_the_wide_view() {
         assert_eq!(rec.inset_layout().is_some(), want == CameraPreset::Side);
     }
 }
+
+/// The command line's overlapped video (`VideoOptions::overlap`: the renderers on a
+/// render thread behind a one-frame queue) writes the very frames the run's own thread
+/// draws: every PNG byte-identical, as many MP4 frames.
+#[test]
+fn frames_drawn_on_the_render_thread_are_the_frames_drawn_inline() {
+    let mut s = Scenario::from_file(
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios/buckling_demo_constant.toml"),
+    )
+    .unwrap();
+    s.duration = 0.3;
+    let mut pngs = Vec::new();
+    for overlap in [false, true] {
+        let dir = out_dir(&format!("overlap_{overlap}"));
+        let options = VideoOptions {
+            video: Some(dir.join("video.mp4")),
+            fps: 20.0,
+            width: 320,
+            height: 240,
+            frames_dir: Some(dir.join("frames")),
+            overlap,
+            ..VideoOptions::default()
+        };
+        let mut rec = VideoRecorder::new(options, s.supply_pressure()).unwrap();
+        assert_eq!(rec.last_frame().is_some(), !overlap);
+        s.run_observed(&dir, Some(&mut rec)).unwrap();
+        let v = rec.finish().unwrap();
+        assert_eq!(v.frames, 7);
+        assert_eq!(v.video_frames, 7);
+        let bytes: Vec<Vec<u8>> = v.pngs.iter().map(|p| std::fs::read(p).unwrap()).collect();
+        pngs.push(bytes);
+    }
+    assert_eq!(pngs[0].len(), 7);
+    for (k, (a, b)) in pngs[0].iter().zip(&pngs[1]).enumerate() {
+        assert!(a == b, "frame {k} differs on the render thread");
+    }
+}

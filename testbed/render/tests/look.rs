@@ -794,3 +794,46 @@ fn fiber_tubes_have_no_dark_seams() {
     );
     assert_eq!(dark_rims, 0, "{dark_rims} of {runs} lit rims are dark");
 }
+
+/// Double-buffered read-back: two frames in flight come back in order and equal to the
+/// same frames rendered one at a time; a third submit and a one-at-a-time render with
+/// frames in flight are refused with an error naming the call, and lose nothing.
+#[test]
+fn frames_in_flight_come_back_in_order_and_unchanged() {
+    let _one_at_a_time = renderer();
+    let mut r = Renderer::new(RenderSettings {
+        width: 320,
+        height: 180,
+        msaa_samples: 1,
+        fxaa: true,
+        ..RenderSettings::HD
+    })
+    .unwrap();
+    let cam = Camera::side_view();
+    let scene_at = |k: usize| demo::demo_scene(&demo::demo_animation(k as f32 / 10.0, 1.0));
+    let one_by_one: Vec<Image> = (0..5)
+        .map(|k| r.render(&scene_at(k), &cam).unwrap())
+        .collect();
+    assert_ne!(one_by_one[0], one_by_one[4], "the demo must move");
+    let mut piped = Vec::new();
+    let mut frame = Image::default();
+    for k in 0..5 {
+        r.submit(&scene_at(k), &cam).unwrap();
+        if r.in_flight() == hydromuscle_render::FRAMES_IN_FLIGHT {
+            let e = r.submit(&scene_at(k), &cam).unwrap_err();
+            assert!(e.to_string().contains("submit"), "{e}");
+            let e = r.render_into(&scene_at(k), &cam, &mut frame).unwrap_err();
+            assert!(e.to_string().contains("render_into"), "{e}");
+            assert!(r.collect(&mut frame).unwrap());
+            piped.push(frame.clone());
+        }
+    }
+    while r.collect(&mut frame).unwrap() {
+        piped.push(frame.clone());
+    }
+    assert!(!r.collect(&mut frame).unwrap(), "nothing left in flight");
+    assert_eq!(piped.len(), 5);
+    for (k, (a, b)) in one_by_one.iter().zip(&piped).enumerate() {
+        assert!(a == b, "frame {k} differs when two are in flight");
+    }
+}
