@@ -11,11 +11,11 @@ mkdir -p run
 cargo run --release --locked -p hydromuscle-models --example chapter1
 # The default scenario in the rapier rig through the FMI 3 archive (chapter 2 lift, 4.54 kg,
 # variable recruitment), rendered while it runs: run/ch2_lift_4.54kg_vr/ holds the
-# timeseries, the summary, plots, frames.csv, video.mp4 (1280x720, 30 fps, FXAA: on
-# llvmpipe it renders faster than real time; --msaa 4 looks a little smoother at ~20 fps)
-# and a PNG every 3 s.
+# timeseries, the summary, plots, frames.csv, video.mp4 (1280x720, 30 fps, FXAA, on a
+# render thread beside the physics; --aa msaa4 looks a little smoother and is several
+# times dearer on llvmpipe: README, Speed) and a PNG every 3 s.
 cargo run --release --locked -p hydromuscle-testbed -- run scenarios/ch2_lift_4.54kg_vr.toml \
-  --out run --video run/ch2_lift_4.54kg_vr/video.mp4 --png-every 3 --msaa 1 --fxaa
+  --out run --video run/ch2_lift_4.54kg_vr/video.mp4 --png-every 3 --aa fxaa
 # The efficiency-tracking trade-off on Dask (issue 13), reduced: 85 FMU cases of
 # studies/recruitment_tradeoff_reduced.toml on a LocalCluster (one worker per core, about
 # a minute on two cores): run/tradeoff/results.parquet, figures/tradeoff.png and the
