@@ -728,3 +728,42 @@ fn summary_json_says_what_its_rise_and_settling_keys_mean() {
         assert!(text.contains(says), "{key}: {text}");
     }
 }
+
+/// `--aa` names the anti-aliasing (`fxaa`, `msaa4`, `none`) and the run says which it drew
+/// with; a misspelt name is refused naming the flag, the value and the choices, and `--aa`
+/// beside the older `--msaa` is refused as a conflict.
+#[test]
+fn aa_is_picked_by_name_and_a_wrong_name_is_refused() {
+    let dir = scratch("aa");
+    let s = demo(&dir, "aa.toml", "aa", 0.2);
+    let run = |flags: &[&str]| {
+        exe()
+            .arg("run")
+            .arg(&s)
+            .args(["--width", "160", "--height", "90", "--fps", "10", "-q"])
+            .args(flags)
+            .arg("--video")
+            .arg(dir.join("runs/aa/video.mp4"))
+            .arg("--out")
+            .arg(dir.join("runs"))
+            .output()
+            .unwrap()
+    };
+    let out = run(&["--aa", "fxa"]);
+    let (_, stderr) = text(&out);
+    assert!(!out.status.success());
+    assert!(
+        stderr.contains("--aa") && stderr.contains("fxa") && stderr.contains("msaa4"),
+        "{stderr}"
+    );
+    let out = run(&["--aa", "none", "--msaa", "4"]);
+    let (_, stderr) = text(&out);
+    assert!(!out.status.success());
+    assert!(stderr.contains("--msaa"), "{stderr}");
+    for (aa, said) in [("none", "no AA"), ("fxaa", "FXAA"), ("msaa4", "MSAA 4")] {
+        let out = run(&["--aa", aa]);
+        let (stdout, stderr) = text(&out);
+        assert!(out.status.success(), "{stderr}");
+        assert!(stdout.contains(&format!("160x90 {said} on")), "{stdout}");
+    }
+}
