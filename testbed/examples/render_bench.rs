@@ -286,9 +286,9 @@ fn whole_pipeline(seconds: f64, dir: &Path) -> Res<()> {
                  {:.1} ms/frame of which waiting {:.1}, encoder hand-off {:.1} ms)",
                 aa.name(),
                 if overlap {
-                    "2 in flight:"
+                    "render thread:"
                 } else {
-                    "1 in flight:"
+                    "one thread:"
                 },
                 fps,
                 no_aa_fps
