@@ -214,3 +214,49 @@ fn joint_damping_dissipates_energy() {
     );
     assert!(max_err < 2e-3, "damped angle error {max_err}");
 }
+
+/// The solver substeps (`RigOptions::solver_iterations`) against the analytic pendulum:
+/// rapier integrates each substep of dt / n on its own, so the angle error is first order
+/// in the substep: twice the default's substeps halve it. The default takes 2 (rapier's
+/// is 4: the substeps are most of the step's cost, issue 15); its error stays within the
+/// pendulum tests' 1e-3 rad and it keeps pivot and yoke closed.
+#[test]
+fn angle_error_is_first_order_in_the_solver_substep() {
+    let run = |n: usize| {
+        compare(
+            4.54,
+            5.0,
+            0.9,
+            1e-3,
+            0.6,
+            RigOptions {
+                solver_iterations: n,
+                ..RigOptions::frictionless()
+            },
+        )
+    };
+    let default = RigOptions::default().solver_iterations;
+    let ours = run(default);
+    let twice = run(2 * default);
+    let ratio = ours.max_angle_error / twice.max_angle_error;
+    eprintln!(
+        "{default} substeps: {:.3e} rad, {}: {:.3e} rad (ratio {ratio:.2})",
+        ours.max_angle_error,
+        2 * default,
+        twice.max_angle_error
+    );
+    assert!(
+        (1.6..2.5).contains(&ratio),
+        "{default} substeps: angle error {} rad, {}: {} rad",
+        ours.max_angle_error,
+        2 * default,
+        twice.max_angle_error
+    );
+    assert!(ours.max_angle_error < 1e-3, "{}", ours.max_angle_error);
+    assert!(
+        ours.max_pivot_error < 1e-6,
+        "pivot {}",
+        ours.max_pivot_error
+    );
+    assert!(ours.max_yoke_error < 1e-5, "yoke {}", ours.max_yoke_error);
+}

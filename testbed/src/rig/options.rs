@@ -18,7 +18,11 @@ pub struct RigOptions {
     pub elbow_damping_friction: Option<(f64, f64)>,
     /// Replaces the carriage's URDF damping and friction.
     pub carriage_damping_friction: Option<(f64, f64)>,
-    /// Solver iterations per step (rapier's default is 4).
+    /// Solver iterations per step: rapier's substeps, each integrating dt / n (default 2,
+    /// rapier's own is 4). The substeps are most of the step's cost; the angle error
+    /// against the analytic pendulum is first order in dt / n (tests/pendulum.rs: 3.2e-4
+    /// rad at 2, 1.6e-4 at 4 over 0.6 s of a falling arm), and a single one lets the
+    /// elbow stop give past its limit by more than 1e-3 rad.
     pub solver_iterations: usize,
     /// Keep the rig's colliders in the contact pipeline (default false: they are geometry
     /// only; the links never touch).
@@ -34,7 +38,7 @@ impl Default for RigOptions {
             initial_angle: None,
             elbow_damping_friction: None,
             carriage_damping_friction: None,
-            solver_iterations: 4,
+            solver_iterations: 2,
             collide: false,
         }
     }
