@@ -28,6 +28,12 @@ type DoStep = unsafe extern "C" fn(fmi2Component, f64, f64, fmi2Boolean) -> fmi2
 type StateFn = unsafe extern "C" fn(fmi2Component, *mut fmi2FMUstate) -> fmi2Status;
 type SetState = unsafe extern "C" fn(fmi2Component, fmi2FMUstate) -> fmi2Status;
 type Free = unsafe extern "C" fn(fmi2Component);
+type GetReal = unsafe extern "C" fn(
+    fmi2Component,
+    *const fmi2ValueReference,
+    usize,
+    *mut fmi2Real,
+) -> fmi2Status;
 type SetInteger = unsafe extern "C" fn(
     fmi2Component,
     *const fmi2ValueReference,
@@ -55,6 +61,7 @@ fn main() {
         let free_state: libloading::Symbol<StateFn> = lib.get(b"fmi2FreeFMUstate").unwrap();
         let free: libloading::Symbol<Free> = lib.get(b"fmi2FreeInstance").unwrap();
         let set_integer: libloading::Symbol<SetInteger> = lib.get(b"fmi2SetInteger").unwrap();
+        let get_real: libloading::Symbol<GetReal> = lib.get(b"fmi2GetReal").unwrap();
         let cb = fmi2CallbackFunctions {
             logger: None,
             allocateMemory: None,
@@ -115,6 +122,58 @@ fn main() {
             warm as f64 * h,
             h / median
         );
+
+        // What an importer pays per communication step to read outputs: fmi2GetReal of
+        // the first 10 outputs in one call (the first time after a step computes the
+        // outputs of the step, later calls read the table), then of every output.
+        let outputs: Vec<u32> = HydraulicMuscleBundle::table()
+            .variables()
+            .iter()
+            .filter(|v| v.causality == hydromuscle_fmu::variables::Causality::Output)
+            .filter(|v| matches!(v.ty, hydromuscle_fmu::variables::VarType::Real { .. }))
+            .map(|v| v.vr)
+            .collect();
+        let mut values = vec![0.0; outputs.len()];
+        for (label, vrs) in [
+            ("10 outputs", &outputs[..10]),
+            ("every real output", &outputs[..]),
+        ] {
+            let calls = 200_000;
+            let t0 = Instant::now();
+            for _ in 0..calls {
+                let s = get_real(c, vrs.as_ptr(), vrs.len(), values.as_mut_ptr());
+                debug_assert_eq!(s, FMI2_OK);
+                failures += (s != FMI2_OK) as usize;
+            }
+            let per = t0.elapsed().as_secs_f64() / calls as f64;
+            println!(
+                "fmi2GetReal of {label} ({} values) in one call: {:.1} ns per call, {:.2} ns per value",
+                vrs.len(),
+                per * 1e9,
+                per * 1e9 / vrs.len() as f64
+            );
+        }
+        // and per step, as a master loop reads them: fmi2DoStep then fmi2GetReal of the 10
+        // outputs (the outputs of the new step computed on that call), from the saved state
+        let mut with_get = Vec::new();
+        for _ in 0..12 {
+            assert_eq!(set_state(c, saved), FMI2_OK);
+            let t0 = Instant::now();
+            for k in 0..batch {
+                let s = do_step(c, (warm + k) as f64 * h, h, 1);
+                let g = get_real(c, outputs.as_ptr(), 10, values.as_mut_ptr());
+                failures += (s != FMI2_OK) as usize + (g != FMI2_OK) as usize;
+            }
+            with_get.push(t0.elapsed().as_secs_f64() / batch as f64);
+        }
+        with_get.sort_by(|a, b| a.partial_cmp(b).unwrap());
+        println!(
+            "fmi2DoStep + fmi2GetReal of 10 outputs per step: median {:.3} us/step (min {:.3}): the read adds {:.3} us (min to min)",
+            with_get[with_get.len() / 2] * 1e6,
+            with_get[0] * 1e6,
+            (with_get[0] - per_step[0]) * 1e6
+        );
+        assert_eq!(failures, 0, "every fmi2GetReal returned fmi2OK");
         assert_eq!(free_state(c, &mut saved), FMI2_OK);
         free(c);
 
