@@ -217,10 +217,16 @@ impl<M: FmuModel> Instance<M> {
     /// [`Instance::get_reals`]).
     pub fn get_value(&mut self, call: &str, vr: u32) -> FmiResult<Value> {
         let v = self.variable(call, vr)?;
+        Ok(self.read(v))
+    }
+
+    /// The value of variable `v` (`time` from the instance clock, the rest from the model).
+    fn read(&self, v: &Variable<M::Access>) -> Value {
         if v.causality == Causality::Independent {
-            return Ok(Value::Real(self.time));
+            Value::Real(self.time)
+        } else {
+            self.model.get(v.access)
         }
-        Ok(self.model.get(v.access))
     }
 
     /// Reads values of one type into `out`. Every value reference and its type
@@ -240,9 +246,15 @@ impl<M: FmuModel> Instance<M> {
         extract: impl Fn(Value) -> Option<T>,
     ) -> FmiResult {
         self.check_state(call, mask::GET)?;
+        // One pass checks every reference and type (nothing is read before all are
+        // valid); the read pass below indexes the same table without checking again.
+        // Per value: one bounds-checked index and a match, no allocation (issue 15).
+        let table = self.table().variables();
         let mut outputs = false;
         for &vr in vrs {
-            let v = self.variable(call, vr)?;
+            let Some(v) = table.get(vr as usize) else {
+                return self.variable(call, vr).map(|_| ());
+            };
             if !is_type(v.ty) {
                 return self.type_error(call, v, type_name);
             }
@@ -257,8 +269,8 @@ impl<M: FmuModel> Instance<M> {
                 "{call}: outputs not computed, they keep their last values (0 before the model was built): {e}; ExitInitializationMode will refuse these parameters"
             ));
         }
-        for (vr, o) in vrs.iter().zip(out.iter_mut()) {
-            if let Some(x) = extract(self.get_value(call, *vr)?) {
+        for (&vr, o) in vrs.iter().zip(out.iter_mut()) {
+            if let Some(x) = extract(self.read(&table[vr as usize])) {
                 *o = x;
             }
         }
