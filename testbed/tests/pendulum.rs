@@ -260,3 +260,77 @@ fn angle_error_is_first_order_in_the_solver_substep() {
     );
     assert!(ours.max_yoke_error < 1e-5, "yoke {}", ours.max_yoke_error);
 }
+
+/// The analytic yoke (`YokeModel::Analytic`: the carriage kinematic at q = R sin theta,
+/// its weight, fiber forces and inertia mapped to the elbow) against the same analytic
+/// pendulum, within the tolerances the jointed rig meets above.
+fn analytic() -> RigOptions {
+    RigOptions {
+        yoke: YokeModel::Analytic,
+        ..RigOptions::frictionless()
+    }
+}
+
+#[test]
+fn analytic_yoke_falling_arm_follows_the_analytic_pendulum() {
+    let run = compare(4.54, 5.0, 0.9, 1e-3, 0.6, analytic());
+    assert!(run.final_angle < 0.0, "{}", run.final_angle);
+    assert!(run.max_angle_error < 1e-3, "{}", run.max_angle_error);
+    assert!(run.max_energy_drift < 2e-3, "{}", run.max_energy_drift);
+    assert!(run.max_pivot_error < 1e-6, "{}", run.max_pivot_error);
+    assert!(run.max_yoke_error < 1e-5, "{}", run.max_yoke_error);
+}
+
+#[test]
+fn analytic_yoke_free_fall_and_lift_follow_the_analytic_pendulum() {
+    let fall = compare(2.27, 5.0, 0.0, 1e-3, 0.25, analytic());
+    assert!(fall.final_angle < (-10f64).to_radians());
+    assert!(fall.max_angle_error < 1.5e-3, "{}", fall.max_angle_error);
+    assert!(fall.max_energy_drift < 5e-3, "{}", fall.max_energy_drift);
+    let lift = compare(9.07, -35.0, 1.1, 1e-3, 0.5, analytic());
+    assert!(lift.final_angle > (-35f64).to_radians());
+    assert!(lift.max_angle_error < 1e-3, "{}", lift.max_angle_error);
+    assert!(lift.max_yoke_error < 1e-5, "{}", lift.max_yoke_error);
+}
+
+/// With the URDF's damping and dry friction on both joints (the carriage's 0.5 N s/m and
+/// 0.5 N mapped to the elbow through R cos theta) the analytic rig follows the jointed
+/// one: a lift under 110 % of the holding tension and a fall under 90 %, over 0.5 s.
+#[test]
+fn analytic_yoke_matches_the_jointed_rig_with_urdf_damping_and_friction() {
+    for (theta0, frac) in [(-30.0, 1.1), (5.0, 0.9)] {
+        let run = |yoke: YokeModel| {
+            let rig = Rig::thesis(RigOptions {
+                load_mass: Some(4.54),
+                initial_angle: Some(f64::to_radians(theta0)),
+                yoke,
+                ..RigOptions::default()
+            })
+            .unwrap();
+            assert_eq!(rig.yoke_model(), yoke);
+            let f = frac * ReducedArm::from_rig(&rig).holding_tension();
+            let mut tb =
+                Testbed::new(rig, ConstantTension::recruited(f, 6, 2, 3, 0.1778).unwrap()).unwrap();
+            let mut trace = Vec::new();
+            for _ in 0..500 {
+                tb.step().unwrap();
+                let r = tb.rig();
+                trace.push((r.arm_angle(), r.carriage_position(), r.yoke_error()));
+            }
+            trace
+        };
+        let (joint, analytic) = (run(YokeModel::Joint), run(YokeModel::Analytic));
+        let mut max_diff: f64 = 0.0;
+        for (j, a) in joint.iter().zip(&analytic) {
+            max_diff = max_diff.max((j.0 - a.0).abs());
+            assert!(a.2.abs() < 1e-6, "analytic yoke error {}", a.2);
+        }
+        let moved = (joint[499].0 - f64::to_radians(theta0)).abs();
+        eprintln!(
+            "theta0 {theta0} frac {frac}: moved {:.2} deg, joint vs analytic max {max_diff:.2e} rad",
+            moved.to_degrees()
+        );
+        assert!(moved > 0.05, "the arm must move: {moved} rad");
+        assert!(max_diff < 1e-3, "joint vs analytic: {max_diff} rad");
+    }
+}

@@ -55,6 +55,9 @@ impl Rig {
             body.reset_forces(false);
             body.reset_torques(false);
         }
+        if let Some(y) = self.analytic.as_mut() {
+            y.fiber_force = Vector::ZERO;
+        }
     }
 
     /// Applies tension `tensions[i]` (N) of fiber `i` at both of its attachment points
@@ -87,7 +90,11 @@ impl Rig {
                 Vector::new(c.lower.x as Real, c.lower.y as Real, c.lower.z as Real),
                 Vector::new(c.upper.x as Real, c.upper.y as Real, c.upper.z as Real),
             );
-            self.world.bodies[self.bodies.lower_cap].add_force_at_point(fv, pl, false);
+            match self.analytic.as_mut() {
+                // the analytic carriage is kinematic: its force goes to the elbow
+                Some(y) => y.fiber_force += fv,
+                None => self.world.bodies[self.bodies.lower_cap].add_force_at_point(fv, pl, false),
+            }
             self.world.bodies[self.bodies.upper_cap].add_force_at_point(-fv, pu, false);
         }
         Ok(())

@@ -100,6 +100,8 @@ pub struct Rig {
     pub(super) load: LoadMount,
     pub(super) clamp: Option<f64>,
     pub(super) dt: f64,
+    /// The analytic yoke, when the rig models it so (`rig/yoke.rs`).
+    pub(super) analytic: Option<super::yoke::AnalyticYoke>,
 }
 
 /// Where the load sits: its pose in the body that carries it (the arm, when the loader
@@ -228,7 +230,8 @@ impl Rig {
         Ok(())
     }
 
-    /// The yoke joint handle (the loop closure).
+    /// The yoke joint handle (the loop closure; removed from the world with the analytic
+    /// yoke).
     pub fn yoke_joint(&self) -> ImpulseJointHandle {
         self.yoke
     }

@@ -46,11 +46,17 @@ impl Rig {
 
     /// Carriage coordinate q (lower cap height above its height with the arm horizontal), m.
     pub fn carriage_position(&self) -> f64 {
+        if let Some((q, _)) = self.analytic_carriage() {
+            return q;
+        }
         self.coordinate(self.carriage, 0)
     }
 
     /// Carriage rate, m/s.
     pub fn carriage_rate(&self) -> f64 {
+        if let Some((_, v)) = self.analytic_carriage() {
+            return v;
+        }
         self.rate(self.carriage)
     }
 
@@ -98,9 +104,12 @@ impl Rig {
         }
         let r = self.sidecar.arm.lever_arm;
         let (_, elbow_dof) = self.dof(self.elbow);
-        let (_, carriage_dof) = self.dof(self.carriage);
+        let analytic = self.analytic.is_some();
+        // the analytic carriage is no degree of freedom: placed below
+        let carriage_dof = (!analytic).then(|| self.dof(self.carriage).1);
         let d_theta = theta - self.arm_angle();
-        let d_q = carriage.unwrap_or(r * theta.sin()) - self.carriage_position();
+        let q = carriage.unwrap_or(r * theta.sin());
+        let d_q = q - self.carriage_position();
         let (mb, _) = self
             .world
             .multibody_joints
@@ -108,16 +117,22 @@ impl Rig {
             .expect("rig joint handle is valid");
         let mut disp = vec![0.0; mb.ndofs()];
         disp[elbow_dof] = d_theta as Real;
-        disp[carriage_dof] = d_q as Real;
+        if let Some(dof) = carriage_dof {
+            disp[dof] = d_q as Real;
+        }
         mb.apply_displacements(&disp);
         {
             let mut v = mb.generalized_velocity_mut();
             v.fill(0.0);
             v[elbow_dof] = rate as Real;
-            v[carriage_dof] = (r * theta.cos() * rate) as Real;
+            if let Some(dof) = carriage_dof {
+                v[dof] = (r * theta.cos() * rate) as Real;
+            }
         }
         mb.forward_kinematics(&self.world.bodies, false);
         mb.update_rigid_bodies(&mut self.world.bodies, false);
+        self.place_carriage(q, r * theta.cos() * rate);
+        self.reset_analytic_rate(rate);
         self.sync_colliders();
         Ok(())
     }
@@ -191,7 +206,9 @@ impl Rig {
 
     /// Advances the world by one step.
     pub fn step(&mut self) {
+        self.analytic_before_step();
         self.world.step();
+        self.analytic_after_step();
     }
 
     /// Kinetic energy of every body, J.
@@ -201,7 +218,8 @@ impl Rig {
             .iter()
             .filter(|(_, b)| b.is_dynamic())
             .map(|(_, b)| b.kinetic_energy() as f64)
-            .sum()
+            .sum::<f64>()
+            + self.analytic_carriage_energy().0
     }
 
     /// Gravitational potential energy of every dynamic body (zero at z = 0), J.
@@ -212,6 +230,7 @@ impl Rig {
             .iter()
             .filter(|(_, b)| b.is_dynamic())
             .map(|(_, b)| b.mass() as f64 * g * b.center_of_mass().z as f64)
-            .sum()
+            .sum::<f64>()
+            + self.analytic_carriage_energy().1
     }
 }

@@ -1,6 +1,7 @@
 //! How to build the rig: step, gravity, load, initial pose, joint damping and friction
-//! overrides, solver iterations, contacts.
+//! overrides, solver iterations, contacts, the yoke model.
 
+use super::yoke::YokeModel;
 use crate::error::{Result, TestbedError, finite, non_negative, positive};
 
 /// How to build the rig.
@@ -27,6 +28,8 @@ pub struct RigOptions {
     /// Keep the rig's colliders in the contact pipeline (default false: they are geometry
     /// only; the links never touch).
     pub collide: bool,
+    /// How the Scotch yoke is closed (default [`YokeModel::Joint`]; `rig/yoke.rs`).
+    pub yoke: YokeModel,
 }
 
 impl Default for RigOptions {
@@ -40,6 +43,7 @@ impl Default for RigOptions {
             carriage_damping_friction: None,
             solver_iterations: 2,
             collide: false,
+            yoke: YokeModel::Joint,
         }
     }
 }

@@ -331,6 +331,7 @@ impl Rig {
             load,
             clamp: None,
             dt: options.dt,
+            analytic: None,
         };
         if let Some((d, f)) = options.elbow_damping_friction {
             rig.elbow_dynamics.damping = d;
@@ -371,6 +372,10 @@ impl Rig {
             .initial_angle
             .unwrap_or(rig.sidecar.arm.initial_angle_deg.to_radians());
         rig.set_arm_state(theta, 0.0)?;
+        if options.yoke == super::yoke::YokeModel::Analytic {
+            rig.make_yoke_analytic()?;
+            rig.set_arm_state(theta, 0.0)?;
+        }
         Ok(rig)
     }
 

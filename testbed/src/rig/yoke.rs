@@ -1,0 +1,248 @@
+//! The Scotch yoke as the rig models it ([`YokeModel`]): a loop-closing joint of the
+//! multibody (the default), or analytically, the carriage a kinematic body at
+//! q = R sin theta driven by the elbow.
+//!
+//! The analytic yoke is the same rigid-body model with one degree of freedom fewer. The
+//! yoke holds q = R sin theta, so dq/dtheta = R cos theta and the carriage's generalized
+//! force, inertia, damping and friction map onto the elbow (Lagrange with the constraint
+//! eliminated, the reduced arm of `reduced_arm.rs`):
+//!
+//! - force: the carriage's fibers and weight along the guide, F_q, give the elbow
+//!   R cos theta F_q, N m;
+//! - inertia: the carriage adds m_c R^2 cos^2 theta, kg m^2, and the velocity term
+//!   m_c R^2 sin theta cos theta thetadot^2, N m. The inertia enters as the torque
+//!   -m_c R^2 cos^2 theta thetaddot with the elbow acceleration of the previous step
+//!   (explicit): m_c R^2 is 5e-4 kg m^2 against the arm's 1 kg m^2 at the thesis's load,
+//!   far inside the ratio 1 that would make it unstable;
+//! - damping d_c (N s/m) and dry friction f_c (N) of the carriage become the elbow's
+//!   d_c R^2 cos^2 theta (N m s/rad) and f_c R |cos theta| (N m), added to its own per
+//!   step;
+//! - the carriage stops [q_lo, q_hi] become elbow stops asin(q / R), intersected with the
+//!   elbow's own.
+//!
+//! The guide direction, the carriage's pose at q = 0 and the elbow axis are read from the
+//! jointed rig before the carriage leaves the multibody, so both models share one URDF.
+
+use super::bodies::{Rig, d3};
+use crate::error::{Result, TestbedError};
+use rapier3d::prelude::*;
+use std::str::FromStr;
+
+/// How the rig closes the Scotch yoke (arm pin in the carriage's slot).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum YokeModel {
+    /// The carriage is a prismatic degree of freedom of the multibody and the yoke a
+    /// one-axis impulse joint closing the loop (the default).
+    #[default]
+    Joint,
+    /// The carriage is a kinematic body at q = R sin theta; its forces, inertia, damping,
+    /// friction and stops are mapped to the elbow (module docs).
+    Analytic,
+}
+
+impl FromStr for YokeModel {
+    type Err = TestbedError;
+    fn from_str(s: &str) -> Result<Self> {
+        match s {
+            "joint" => Ok(Self::Joint),
+            "analytic" => Ok(Self::Analytic),
+            _ => Err(TestbedError::invalid(
+                "yoke",
+                s,
+                "must be `joint` or `analytic`",
+            )),
+        }
+    }
+}
+
+/// The analytic yoke's state: the carriage body, its guide and its mass.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct AnalyticYoke {
+    /// The carriage's body (carrying the lower cap and the tendon).
+    body: RigidBodyHandle,
+    /// The carriage body's world pose at q = 0.
+    pose0: Pose,
+    /// Unit guide direction (increasing q), world.
+    guide: Vector,
+    /// Unit elbow axis (increasing theta), world.
+    elbow_axis: Vector,
+    /// Carriage mass (with the folded lower cap and tendon), kg.
+    mass: f64,
+    /// Carriage centre of mass in its body frame, m.
+    local_com: Vector,
+    /// The elbow's own damping (N m s/rad) and friction (N m).
+    elbow: (f64, f64),
+    /// The carriage's damping (N s/m) and friction (N).
+    carriage: (f64, f64),
+    /// Elbow rate before the last step, rad/s, and the acceleration it gave, rad/s^2.
+    rate: f64,
+    accel: f64,
+    /// Torque applied to the arm for the step in progress, N m.
+    torque: f64,
+    /// The fibers' force on the carriage since the last [`Rig::reset_forces`], N (rapier
+    /// keeps no user forces on a kinematic body).
+    pub(super) fiber_force: Vector,
+}
+
+impl Rig {
+    /// How this rig closes the yoke.
+    pub fn yoke_model(&self) -> YokeModel {
+        if self.analytic.is_some() {
+            YokeModel::Analytic
+        } else {
+            YokeModel::Joint
+        }
+    }
+
+    /// Turns the jointed rig into the analytic-yoke rig (module docs).
+    pub(super) fn make_yoke_analytic(&mut self) -> Result<()> {
+        let r = self.sidecar.arm.lever_arm;
+        let e = self.elbow_dynamics;
+        let dth = 0.01;
+        let th0 = 0f64.clamp(e.lower, e.upper - dth);
+        let body = {
+            let (mb, link) = self
+                .world
+                .multibody_joints
+                .get(self.carriage)
+                .expect("rig joint handle is valid");
+            mb.link(link).expect("rig link exists").rigid_body_handle()
+        };
+        let arm = self.bodies.arm;
+        self.set_arm_state(th0, 0.0)?;
+        let (a0, c0) = (
+            *self.world.bodies[arm].position(),
+            *self.world.bodies[body].position(),
+        );
+        self.set_arm_state(th0 + dth, 0.0)?;
+        let (a1, c1) = (
+            *self.world.bodies[arm].position(),
+            *self.world.bodies[body].position(),
+        );
+        let turn = (a1.rotation * a0.rotation.inverse()).to_scaled_axis();
+        let shift = c1.translation - c0.translation;
+        if turn.length() <= 0.0 || shift.length() <= 0.0 {
+            return Err(TestbedError::invalid(
+                "yoke",
+                "analytic",
+                "the elbow or the carriage does not move with theta",
+            ));
+        }
+        let guide = shift / shift.length();
+        let elbow_axis = turn / turn.length();
+        let mut pose0 = c0;
+        pose0.translation -= guide * (r * th0.sin()) as Real;
+        let b = &self.world.bodies[body];
+        let (mass, local_com) = (b.mass() as f64, b.mass_properties().local_mprops.local_com);
+
+        // the carriage leaves the multibody, the loop closure goes
+        self.world.multibody_joints.remove(self.carriage, false);
+        self.world.impulse_joints.remove(self.yoke, false);
+        self.world.bodies[body].set_body_type(RigidBodyType::KinematicVelocityBased, false);
+
+        // the carriage stops as elbow stops
+        let c = self.carriage_dynamics;
+        let stop = |q: f64| (q / r).clamp(-1.0, 1.0).asin();
+        let (lo, hi) = (e.lower.max(stop(c.lower)), e.upper.min(stop(c.upper)));
+        let (mb, link) = self
+            .world
+            .multibody_joints
+            .get_mut(self.elbow)
+            .expect("rig joint handle is valid");
+        mb.link_mut(link)
+            .expect("rig link exists")
+            .joint
+            .data
+            .set_limits(JointAxis::AngX, [lo as Real, hi as Real]);
+        self.analytic = Some(AnalyticYoke {
+            body,
+            pose0,
+            guide,
+            elbow_axis,
+            mass,
+            local_com,
+            elbow: (e.damping, e.friction),
+            carriage: (c.damping, c.friction),
+            rate: 0.0,
+            accel: 0.0,
+            torque: 0.0,
+            fiber_force: Vector::ZERO,
+        });
+        Ok(())
+    }
+
+    /// Places the analytic carriage at `q` m moving at `rate` m/s.
+    pub(super) fn place_carriage(&mut self, q: f64, rate: f64) {
+        if let Some(y) = self.analytic {
+            let mut pose = y.pose0;
+            pose.translation += y.guide * q as Real;
+            let b = &mut self.world.bodies[y.body];
+            b.set_position(pose, false);
+            b.set_linvel(y.guide * rate as Real, false);
+            b.set_angvel(Vector::ZERO, false);
+        }
+    }
+
+    /// The analytic carriage's coordinate q (m) and rate (m/s), read from its body.
+    pub(super) fn analytic_carriage(&self) -> Option<(f64, f64)> {
+        let y = self.analytic?;
+        let b = &self.world.bodies[y.body];
+        let q = d3(b.position().translation - y.pose0.translation).dot(d3(y.guide));
+        Some((q, d3(b.linvel()).dot(d3(y.guide))))
+    }
+
+    /// Resets the elbow rate the analytic yoke's inertia term differentiates (a new state).
+    pub(super) fn reset_analytic_rate(&mut self, rate: f64) {
+        if let Some(y) = self.analytic.as_mut() {
+            y.rate = rate;
+            y.accel = 0.0;
+        }
+    }
+
+    /// The analytic carriage's kinetic and potential energy, J (zero for the jointed rig,
+    /// whose carriage is a dynamic body).
+    pub(super) fn analytic_carriage_energy(&self) -> (f64, f64) {
+        let (Some(y), Some((_, v))) = (self.analytic, self.analytic_carriage()) else {
+            return (0.0, 0.0);
+        };
+        let com = self.world.bodies[y.body]
+            .position()
+            .transform_point(y.local_com);
+        (0.5 * y.mass * v * v, y.mass * self.gravity() * com.z as f64)
+    }
+
+    /// Before a step: the carriage's force, inertia, damping and friction on the elbow.
+    pub(super) fn analytic_before_step(&mut self) {
+        let Some(mut y) = self.analytic else { return };
+        let (theta, rate) = (self.arm_angle(), self.arm_rate());
+        let r = self.sidecar.arm.lever_arm;
+        let (s, c) = theta.sin_cos();
+        let weight = d3(self.world.gravity) * y.mass;
+        let f_q = (d3(y.fiber_force) + weight).dot(d3(y.guide));
+        let mr2 = y.mass * r * r;
+        y.torque = r * c * f_q + mr2 * s * c * rate * rate - mr2 * c * c * y.accel;
+        y.rate = rate;
+        self.world.bodies[self.bodies.arm].add_torque(y.elbow_axis * y.torque as Real, false);
+        let (mb, link) = self
+            .world
+            .multibody_joints
+            .get_mut(self.elbow)
+            .expect("rig joint handle is valid");
+        let dof = mb.link(link).expect("rig link exists").assembly_id();
+        mb.damping_mut()[dof] = (y.elbow.0 + y.carriage.0 * r * r * c * c) as Real;
+        mb.frictions_mut()[dof] = (y.elbow.1 + y.carriage.1 * r * c.abs()) as Real;
+        self.analytic = Some(y);
+    }
+
+    /// After a step: the torque comes off the arm, the carriage follows the elbow.
+    pub(super) fn analytic_after_step(&mut self) {
+        let Some(mut y) = self.analytic else { return };
+        self.world.bodies[self.bodies.arm].add_torque(-y.elbow_axis * y.torque as Real, false);
+        let (theta, rate) = (self.arm_angle(), self.arm_rate());
+        y.accel = (rate - y.rate) / self.dt;
+        y.torque = 0.0;
+        self.analytic = Some(y);
+        let r = self.sidecar.arm.lever_arm;
+        self.place_carriage(r * theta.sin(), r * theta.cos() * rate);
+    }
+}
