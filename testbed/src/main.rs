@@ -145,6 +145,11 @@ enum Command {
         /// timeseries.csv and frames.csv; no plots) into a temporary folder.
         #[arg(long)]
         scenario: Option<std::path::PathBuf>,
+        /// How the rig closes the Scotch yoke: `joint` (the loop-closing joint, the
+        /// default) or `analytic` (the carriage kinematic at q = R sin theta, mapped to
+        /// the elbow).
+        #[arg(long, default_value = "joint")]
+        yoke: YokeModel,
     },
     /// Run scenarios; results go to `<out>/<name>/` (timeseries.csv, summary.json, ...).
     /// Ctrl-C stops them, keeping the run so far (summary.json says "interrupted").
@@ -195,7 +200,17 @@ enum Command {
     Hold,
 }
 
-fn bench(steps: usize, dt: f64, fmu: Option<std::path::PathBuf>, fmi: u8) -> Result<()> {
+fn bench(
+    steps: usize,
+    dt: f64,
+    fmu: Option<std::path::PathBuf>,
+    fmi: u8,
+    yoke: YokeModel,
+) -> Result<()> {
+    let what = match yoke {
+        YokeModel::Joint => "",
+        YokeModel::Analytic => ", analytic yoke",
+    };
     match fmu {
         None => {
             // 2.27 kg held by unit 0 alone at +5 deg: units 1 and 2 slack and buckled
@@ -204,12 +219,17 @@ fn bench(steps: usize, dt: f64, fmu: Option<std::path::PathBuf>, fmi: u8) -> Res
                 dt,
                 load_mass: Some(load),
                 initial_angle: Some(5f64.to_radians()),
+                yoke,
                 ..RigOptions::default()
             })?;
             let f = hydromuscle_testbed::reduced_arm::ReducedArm::from_rig(&rig).holding_tension();
             let driver =
                 ConstantTension::recruited(f, 6, 2, 1, rig.sidecar().bundle.active_length)?;
-            bench_with(Testbed::new(rig, driver)?, steps, "constant tensions")
+            bench_with(
+                Testbed::new(rig, driver)?,
+                steps,
+                &format!("constant tensions{what}"),
+            )
         }
         Some(path) => {
             let version = match fmi {
@@ -221,6 +241,7 @@ fn bench(steps: usize, dt: f64, fmu: Option<std::path::PathBuf>, fmi: u8) -> Res
             let rig = Rig::thesis(RigOptions {
                 dt,
                 load_mass: Some(load),
+                yoke,
                 ..RigOptions::default()
             })?;
             let options = FmuDriverOptions {
@@ -232,7 +253,10 @@ fn bench(steps: usize, dt: f64, fmu: Option<std::path::PathBuf>, fmi: u8) -> Res
             bench_with(
                 Testbed::new(rig, driver)?,
                 steps,
-                &format!("{} (FMI {fmi}, its default experiment)", path.display()),
+                &format!(
+                    "{} (FMI {fmi}, its default experiment){what}",
+                    path.display()
+                ),
             )
         }
     }
@@ -671,9 +695,10 @@ fn main() -> ExitCode {
             fmu,
             fmi,
             scenario,
+            yoke,
         } => match scenario {
             Some(path) => bench_run_loop(&path),
-            None => bench(steps, dt, fmu, fmi),
+            None => bench(steps, dt, fmu, fmi, yoke),
         }
         .map(|()| Ended::Done),
         Command::Hold => hold().map(|()| Ended::Done),
