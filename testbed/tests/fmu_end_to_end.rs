@@ -122,11 +122,23 @@ fn wrong_version_and_unknown_parameter_are_named() {
 #[test]
 #[ignore = "needs the packaged archives (scripts/build-fmu.sh)"]
 fn rig_agrees_with_the_fmu_built_in_arm() {
+    rig_against_the_built_in_arm(YokeModel::Joint);
+}
+
+/// The same with the analytic yoke (`YokeModel::Analytic`), within the same tolerance.
+#[test]
+#[ignore = "needs the packaged archives (scripts/build-fmu.sh)"]
+fn analytic_yoke_rig_agrees_with_the_fmu_built_in_arm() {
+    rig_against_the_built_in_arm(YokeModel::Analytic);
+}
+
+fn rig_against_the_built_in_arm(yoke: YokeModel) {
     use hydromuscle_testbed::reduced_arm::ReducedArm;
     let load = 4.54;
     let seconds = 8.0;
     let rig = Rig::thesis(RigOptions {
         load_mass: Some(load),
+        yoke,
         ..RigOptions::default()
     })
     .unwrap();
@@ -174,7 +186,7 @@ fn rig_agrees_with_the_fmu_built_in_arm() {
     }
     let rms = (sum2 / steps as f64).sqrt();
     eprintln!(
-        "rig vs built-in arm over {seconds} s: angle RMS difference {:.3} deg, max {:.3} deg",
+        "rig ({yoke:?} yoke) vs built-in arm over {seconds} s: angle RMS difference {:.3} deg, max {:.3} deg",
         rms.to_degrees(),
         max_diff.to_degrees()
     );
