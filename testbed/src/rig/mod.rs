@@ -9,7 +9,8 @@
 //! tendon, arm with load and counterweight) for its two degrees of freedom. The
 //! Scotch yoke that closes the loop arm -> pin -> slot -> tendon is a one-axis impulse
 //! joint between two links of that multibody (rapier 0.36 builds one relative Jacobian for
-//! such loop closures). What the loader drops is added here: joint damping and dry
+//! such loop closures); `RigOptions::yoke` = [`YokeModel::Analytic`] instead takes the
+//! carriage out of the multibody and maps it to the elbow (`yoke.rs`). What the loader drops is added here: joint damping and dry
 //! friction (`<dynamics>`, as the multibody's per-DoF damping and friction), the effort
 //! limit (the largest torque of the arm clamp), the velocity limit (reported), and a
 //! non-zero initial pose.
