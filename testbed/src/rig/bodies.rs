@@ -101,7 +101,7 @@ pub struct Rig {
     pub(super) clamp: Option<f64>,
     pub(super) dt: f64,
     /// The analytic yoke, when the rig models it so (`rig/yoke.rs`).
-    pub(super) analytic: Option<super::yoke::AnalyticYoke>,
+    pub(super) analytic: Option<super::yoke_model::AnalyticYoke>,
 }
 
 /// Where the load sits: its pose in the body that carries it (the arm, when the loader

@@ -27,8 +27,9 @@
 //!   [`Rig::from_strs`], [`THESIS_URDF`], [`THESIS_SIDECAR`]);
 //! - `motion.rs`: the coordinates theta and q and their rates, states and recorded poses,
 //!   the arm clamp, the physics step, the energies;
-//! - `yoke.rs`: [`YokeModel`], the yoke as a loop closure (default) or analytic (the
+//! - `yoke.rs`: the yoke as a loop closure (default) or analytic (the
 //!   carriage kinematic at q = R sin theta, its forces and inertia mapped to the elbow);
+//! - `yoke_model.rs`: [`YokeModel`] and the analytic yoke's state;
 //! - `attachments.rs`: [`Chord`]s of the fibers and the tensions applied at their ends.
 
 mod attachments;
@@ -38,10 +39,11 @@ mod motion;
 mod options;
 mod urdf;
 mod yoke;
+mod yoke_model;
 
 pub use attachments::Chord;
 pub use bodies::{JointDynamics, Rig, RigBodies, load_mass_properties};
 pub use fold::RigPart;
 pub use options::RigOptions;
 pub use urdf::{THESIS_SIDECAR, THESIS_URDF};
-pub use yoke::YokeModel;
+pub use yoke_model::YokeModel;

@@ -372,7 +372,7 @@ impl Rig {
             .initial_angle
             .unwrap_or(rig.sidecar.arm.initial_angle_deg.to_radians());
         rig.set_arm_state(theta, 0.0)?;
-        if options.yoke == super::yoke::YokeModel::Analytic {
+        if options.yoke == super::yoke_model::YokeModel::Analytic {
             rig.make_yoke_analytic()?;
             rig.set_arm_state(theta, 0.0)?;
         }

@@ -24,65 +24,9 @@
 //! jointed rig before the carriage leaves the multibody, so both models share one URDF.
 
 use super::bodies::{Rig, d3};
+use super::yoke_model::{AnalyticYoke, YokeModel};
 use crate::error::{Result, TestbedError};
 use rapier3d::prelude::*;
-use std::str::FromStr;
-
-/// How the rig closes the Scotch yoke (arm pin in the carriage's slot).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum YokeModel {
-    /// The carriage is a prismatic degree of freedom of the multibody and the yoke a
-    /// one-axis impulse joint closing the loop (the default).
-    #[default]
-    Joint,
-    /// The carriage is a kinematic body at q = R sin theta; its forces, inertia, damping,
-    /// friction and stops are mapped to the elbow (module docs).
-    Analytic,
-}
-
-impl FromStr for YokeModel {
-    type Err = TestbedError;
-    fn from_str(s: &str) -> Result<Self> {
-        match s {
-            "joint" => Ok(Self::Joint),
-            "analytic" => Ok(Self::Analytic),
-            _ => Err(TestbedError::invalid(
-                "yoke",
-                s,
-                "must be `joint` or `analytic`",
-            )),
-        }
-    }
-}
-
-/// The analytic yoke's state: the carriage body, its guide and its mass.
-#[derive(Clone, Copy, Debug)]
-pub(super) struct AnalyticYoke {
-    /// The carriage's body (carrying the lower cap and the tendon).
-    body: RigidBodyHandle,
-    /// The carriage body's world pose at q = 0.
-    pose0: Pose,
-    /// Unit guide direction (increasing q), world.
-    guide: Vector,
-    /// Unit elbow axis (increasing theta), world.
-    elbow_axis: Vector,
-    /// Carriage mass (with the folded lower cap and tendon), kg.
-    mass: f64,
-    /// Carriage centre of mass in its body frame, m.
-    local_com: Vector,
-    /// The elbow's own damping (N m s/rad) and friction (N m).
-    elbow: (f64, f64),
-    /// The carriage's damping (N s/m) and friction (N).
-    carriage: (f64, f64),
-    /// Elbow rate before the last step, rad/s, and the acceleration it gave, rad/s^2.
-    rate: f64,
-    accel: f64,
-    /// Torque applied to the arm for the step in progress, N m.
-    torque: f64,
-    /// The fibers' force on the carriage since the last [`Rig::reset_forces`], N (rapier
-    /// keeps no user forces on a kinematic body).
-    pub(super) fiber_force: Vector,
-}
 
 impl Rig {
     /// How this rig closes the yoke.
