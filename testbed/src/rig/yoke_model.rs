@@ -56,7 +56,7 @@ pub(super) struct AnalyticYoke {
     pub(super) accel: f64,
     /// Torque applied to the arm for the step in progress, N m.
     pub(super) torque: f64,
-    /// The fibers' force on the carriage since the last [`Rig::reset_forces`], N (rapier
+    /// The fibers' force on the carriage since the last `Rig::reset_forces`, N (rapier
     /// keeps no user forces on a kinematic body).
     pub(super) fiber_force: Vector,
 }
