@@ -29,10 +29,11 @@ fn archive(version: FmiVersion) -> PathBuf {
     path
 }
 
-fn lift(version: FmiVersion, seconds: f64) -> (Vec<(f64, f64, f64)>, f64) {
+fn lift(version: FmiVersion, seconds: f64, yoke: YokeModel) -> (Vec<(f64, f64, f64)>, f64) {
     let load = 4.54;
     let rig = Rig::thesis(RigOptions {
         load_mass: Some(load),
+        yoke,
         ..RigOptions::default()
     })
     .unwrap();
@@ -54,8 +55,8 @@ fn lift(version: FmiVersion, seconds: f64) -> (Vec<(f64, f64, f64)>, f64) {
     (trace, static_tension)
 }
 
-fn check(version: FmiVersion) {
-    let (trace, static_tension) = lift(version, 4.0);
+fn check(version: FmiVersion, yoke: YokeModel) {
+    let (trace, static_tension) = lift(version, 4.0, yoke);
     let lo = (-40f64).to_radians() - 1e-3;
     let hi = 20f64.to_radians() + 1e-3;
     assert!(
@@ -71,7 +72,7 @@ fn check(version: FmiVersion) {
     let last_second: Vec<_> = trace.iter().filter(|(t, _, _)| *t > 3.0).collect();
     let mean_f = last_second.iter().map(|(_, _, f)| f).sum::<f64>() / last_second.len() as f64;
     eprintln!(
-        "{version:?}: angle {:.1} .. {:.1} deg, mean tension over the last second {mean_f:.0} N (m g L / R = {static_tension:.0} N)",
+        "{version:?}, {yoke:?} yoke: angle {:.1} .. {:.1} deg, mean tension over the last second {mean_f:.0} N (m g L / R = {static_tension:.0} N)",
         min.to_degrees(),
         max.to_degrees()
     );
@@ -90,13 +91,21 @@ fn check(version: FmiVersion) {
 #[test]
 #[ignore = "needs the packaged archives (scripts/build-fmu.sh)"]
 fn fmi3_archive_lifts_the_arm_in_the_rapier_rig() {
-    check(FmiVersion::Fmi3);
+    check(FmiVersion::Fmi3, YokeModel::Joint);
+}
+
+/// The same lift with the analytic yoke: the elbow starts on its stop (-40 deg) and the
+/// carriage's stops map onto it, so the arm stays within the elbow limits as well.
+#[test]
+#[ignore = "needs the packaged archives (scripts/build-fmu.sh)"]
+fn fmi3_archive_lifts_the_arm_in_the_analytic_yoke_rig() {
+    check(FmiVersion::Fmi3, YokeModel::Analytic);
 }
 
 #[test]
 #[ignore = "needs the packaged archives (scripts/build-fmu.sh)"]
 fn fmi2_archive_lifts_the_arm_in_the_rapier_rig() {
-    check(FmiVersion::Fmi2);
+    check(FmiVersion::Fmi2, YokeModel::Joint);
 }
 
 #[test]
