@@ -334,3 +334,64 @@ fn analytic_yoke_matches_the_jointed_rig_with_urdf_damping_and_friction() {
         assert!(max_diff < 1e-3, "joint vs analytic: {max_diff} rad");
     }
 }
+
+/// The carriage's stops become elbow stops asin(q / R) with the analytic yoke: with the
+/// carriage's upper stop lowered to 10 mm (below R sin 20 deg = 12.2 mm, the elbow's own
+/// stop) a lift under twice the holding tension ends with the carriage on its stop in both
+/// yoke models, and the analytic rig's elbow on asin(10 / 35.6 mm) = 16.3 deg. (The
+/// jointed rig's loop closure opens by ~1 mm there, its elbow at ~18 deg: the impulse
+/// joint gives against the multibody's limit; printed, not bounded.)
+#[test]
+fn analytic_yoke_maps_the_carriage_stop_to_the_elbow() {
+    let urdf = hydromuscle_testbed::rig::THESIS_URDF.replace(
+        r#"<limit lower="-0.030" upper="0.020""#,
+        r#"<limit lower="-0.030" upper="0.010""#,
+    );
+    assert_ne!(
+        urdf,
+        hydromuscle_testbed::rig::THESIS_URDF,
+        "the carriage limit moved in urdf/arm.urdf"
+    );
+    let end = |yoke: YokeModel| {
+        let rig = Rig::from_strs(
+            &urdf,
+            std::path::Path::new("arm.urdf"),
+            hydromuscle_testbed::rig::THESIS_SIDECAR,
+            std::path::Path::new("muscles.toml"),
+            RigOptions {
+                load_mass: Some(2.27),
+                initial_angle: Some(0.0),
+                yoke,
+                ..RigOptions::frictionless()
+            },
+        )
+        .unwrap();
+        let f = 2.0 * ReducedArm::from_rig(&rig).holding_tension();
+        let mut tb =
+            Testbed::new(rig, ConstantTension::recruited(f, 6, 2, 3, 0.1778).unwrap()).unwrap();
+        tb.run(1500).unwrap();
+        let r = tb.rig();
+        eprintln!(
+            "{yoke:?}: carriage {:.4} m, yoke error {:.2e} m",
+            r.carriage_position(),
+            r.yoke_error()
+        );
+        (r.arm_angle(), r.carriage_position())
+    };
+    let stop = (0.010 / 0.0356f64).asin();
+    let (joint, analytic) = (end(YokeModel::Joint), end(YokeModel::Analytic));
+    eprintln!(
+        "stop {:.3} deg: joint {:.3} deg, analytic {:.3} deg",
+        stop.to_degrees(),
+        joint.0.to_degrees(),
+        analytic.0.to_degrees()
+    );
+    for (name, (_, q)) in [("joint", joint), ("analytic", analytic)] {
+        assert!((q - 0.010).abs() < 2e-4, "{name} rig's carriage at {q} m");
+    }
+    assert!(
+        (analytic.0 - stop).abs() < 5e-3,
+        "analytic rig at {} rad",
+        analytic.0
+    );
+}
