@@ -9,7 +9,8 @@
 //! tendon, arm with load and counterweight) for its two degrees of freedom. The
 //! Scotch yoke that closes the loop arm -> pin -> slot -> tendon is a one-axis impulse
 //! joint between two links of that multibody (rapier 0.36 builds one relative Jacobian for
-//! such loop closures). What the loader drops is added here: joint damping and dry
+//! such loop closures); `RigOptions::yoke` = [`YokeModel::Analytic`] instead takes the
+//! carriage out of the multibody and maps it to the elbow (`yoke.rs`). What the loader drops is added here: joint damping and dry
 //! friction (`<dynamics>`, as the multibody's per-DoF damping and friction), the effort
 //! limit (the largest torque of the arm clamp), the velocity limit (reported), and a
 //! non-zero initial pose.
@@ -26,6 +27,9 @@
 //!   [`Rig::from_strs`], [`THESIS_URDF`], [`THESIS_SIDECAR`]);
 //! - `motion.rs`: the coordinates theta and q and their rates, states and recorded poses,
 //!   the arm clamp, the physics step, the energies;
+//! - `yoke.rs`: the yoke as a loop closure (default) or analytic (the
+//!   carriage kinematic at q = R sin theta, its forces and inertia mapped to the elbow);
+//! - `yoke_model.rs`: [`YokeModel`] and the analytic yoke's state;
 //! - `attachments.rs`: [`Chord`]s of the fibers and the tensions applied at their ends.
 
 mod attachments;
@@ -34,9 +38,12 @@ mod fold;
 mod motion;
 mod options;
 mod urdf;
+mod yoke;
+mod yoke_model;
 
 pub use attachments::Chord;
 pub use bodies::{JointDynamics, Rig, RigBodies, load_mass_properties};
 pub use fold::RigPart;
 pub use options::RigOptions;
 pub use urdf::{THESIS_SIDECAR, THESIS_URDF};
+pub use yoke_model::YokeModel;
