@@ -682,6 +682,14 @@ fn check_render_flags(frames: &FrameArgs, video: &Option<std::path::PathBuf>) ->
 fn main() -> ExitCode {
     // SAFETY: first thing in main, before any thread exists
     unsafe { hydromuscle_render::prepare_runtime_dir() };
+    // A closed stdout pipe (`hydromuscle-testbed bench | head`) ends the process quietly,
+    // as it ends `cat` or `grep`, instead of a "failed printing to stdout" panic from
+    // `println!`. The binary writes to no other pipe (files only; no child processes).
+    // SAFETY: first thing in main, before any thread exists; SIG_DFL is a valid handler.
+    #[cfg(unix)]
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     let cli = Cli::parse();
     if matches!(cli.command, Command::Run { .. } | Command::Render { .. })
         && let Err(e) = hydromuscle_testbed::interrupt::install()

@@ -212,6 +212,29 @@ fn bench_prints_the_rows_bench_sh_reads() {
     assert!(err.contains("missing.toml"), "{err}");
 }
 
+/// Symptom: `hydromuscle-testbed bench | head` ended in a panic ("failed printing to
+/// stdout: Broken pipe", exit code 101). Cause: `println!` panics when the reader has
+/// gone and Rust ignores SIGPIPE. Fix: the binary restores SIGPIPE's default at start, so
+/// a closed pipe ends it quietly, as it ends `cat`.
+#[cfg(unix)]
+#[test]
+fn issue_bench_into_a_closed_pipe_panicked() {
+    use std::os::unix::process::ExitStatusExt;
+    use std::process::Stdio;
+    let mut child = exe()
+        .args(["bench", "--steps", "200"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take()); // the reader goes before the first row is printed
+    let o = child.wait_with_output().unwrap();
+    let (_, err) = text(&o);
+    assert!(!err.contains("panicked"), "{err}");
+    // ended by SIGPIPE (13 on Linux and macOS), not by a panic's exit code 101
+    assert_eq!(o.status.signal(), Some(13), "{:?}\n{err}", o.status);
+}
+
 // ---- issue 12: run folders, signals, bounds, messages (each test names its symptom) ----
 
 /// The buckling demo (constant tensions: no archive needed) with `duration` and `name`.
