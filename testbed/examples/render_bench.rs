@@ -26,23 +26,16 @@ use hydromuscle_render::{
     Antialiasing, Camera, FxaaStage, GpuContext, Image, RenderSettings, Renderer, VideoSettings,
     VideoWriter, demo, wgpu,
 };
+use hydromuscle_testbed::bench;
 use hydromuscle_testbed::scenario::{DriverSpec, Scenario};
 use hydromuscle_testbed::video::{VideoOptions, VideoRecorder};
 
 type Res<T> = Result<T, Box<dyn std::error::Error>>;
 
-/// CPU seconds (user + system, all threads incl. llvmpipe's and the encoder's) used by
-/// this process so far, from /proc/self/stat (Linux; 0 elsewhere).
+/// CPU seconds used by this process so far, all threads incl. llvmpipe's and the
+/// encoder's ([`bench::process_cpu_seconds`]).
 fn cpu_seconds() -> f64 {
-    let Ok(stat) = std::fs::read_to_string("/proc/self/stat") else {
-        return 0.0;
-    };
-    // fields after the ")" that ends the command name: state is field 3, utime 14, stime 15
-    let rest = stat.rsplit_once(')').map(|(_, r)| r).unwrap_or("");
-    let f: Vec<&str> = rest.split_whitespace().collect();
-    let ticks: f64 = f.get(11).and_then(|s| s.parse().ok()).unwrap_or(0.0)
-        + f.get(12).and_then(|s| s.parse().ok()).unwrap_or(0.0);
-    ticks / 100.0
+    bench::process_cpu_seconds()
 }
 
 /// The load averages (1, 5, 15 min), as `uptime` prints them.

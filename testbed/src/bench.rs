@@ -28,6 +28,12 @@ pub fn thread_cpu_seconds() -> f64 {
     {
         return ns * 1e-9;
     }
+    process_cpu_seconds()
+}
+
+/// CPU seconds (user + system, all threads) this process has used so far, from
+/// `/proc/self/stat` (10 ms ticks; Linux), else 0.
+pub fn process_cpu_seconds() -> f64 {
     let Ok(stat) = std::fs::read_to_string("/proc/self/stat") else {
         return 0.0;
     };
