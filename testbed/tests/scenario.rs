@@ -1,6 +1,7 @@
 //! Scenario files: every shipped file parses and validates; a constant-tension scenario
 //! runs and writes its CSV and JSON; malformed files name the path and the line.
 
+use hydromuscle_testbed::rig::YokeModel;
 use hydromuscle_testbed::scenario::{DriverSpec, Scenario, list};
 use std::path::{Path, PathBuf};
 
@@ -99,6 +100,76 @@ fn malformed_scenario_names_path_and_line() {
     std::fs::write(&path, "name = \"x\"\nduration = -1.0\nload_mass = 1.0\ninitial_angle_deg = 0.0\n[driver]\nkind = \"constant\"\ntension_fraction = 1.0\nactive_units = 3\n").unwrap();
     let msg = Scenario::from_file(&path).unwrap_err().to_string();
     assert!(msg.contains("duration"), "{msg}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `[rig] yoke` picks how the run's rig closes the Scotch yoke: both models sink the arm
+/// alike under 80 % of the holding tension, the summary says which ran, and a wrong value
+/// or key names itself, the file and the line.
+#[test]
+fn rig_yoke_key_selects_the_yoke_model_of_the_run() {
+    let dir = std::env::temp_dir().join(format!("hydromuscle-yoke-key-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let head = "name = \"sinking\"\nduration = 0.3\nload_mass = 2.27\ninitial_angle_deg = 5.0\n\
+                [driver]\nkind = \"constant\"\ntension_fraction = 0.8\nactive_units = 1\n";
+    let mut runs = Vec::new();
+    for (yoke, model) in [
+        ("joint", YokeModel::Joint),
+        ("analytic", YokeModel::Analytic),
+    ] {
+        let path = dir.join(format!("{yoke}.toml"));
+        std::fs::write(&path, format!("{head}[rig]\nyoke = \"{yoke}\"\n")).unwrap();
+        let s = Scenario::from_file(&path).unwrap();
+        assert_eq!(s.rig.yoke, model);
+        let summary = s.run(&dir.join(yoke)).unwrap();
+        assert_eq!(summary.yoke, model);
+        let json = std::fs::read_to_string(dir.join(yoke).join("sinking/summary.json")).unwrap();
+        assert!(json.contains(&format!("\"yoke\": \"{yoke}\"")), "{json}");
+        let csv = std::fs::read_to_string(dir.join(yoke).join("sinking/timeseries.csv")).unwrap();
+        runs.push((summary, csv));
+    }
+    let (joint, analytic) = (&runs[0].0, &runs[1].0);
+    println!(
+        "0.3 s at 80 % of m g L / R: joint {:?} deg (yoke residual {:.2e} m), analytic {:?} deg \
+         ({:.2e} m)",
+        joint.angle_range_deg,
+        joint.max_yoke_error,
+        analytic.angle_range_deg,
+        analytic.max_yoke_error
+    );
+    // the arm sinks (by ~10 deg), the same way in both rigs
+    assert!(
+        joint.angle_range_deg[0] < 0.0,
+        "{:?}",
+        joint.angle_range_deg
+    );
+    for i in 0..2 {
+        let d = (joint.angle_range_deg[i] - analytic.angle_range_deg[i]).abs();
+        assert!(d < 0.05, "{i}: {d} deg");
+    }
+    // and the key changed the rig: the two logs differ
+    assert_ne!(runs[0].1, runs[1].1);
+    // not given: the default
+    let path = dir.join("default.toml");
+    std::fs::write(&path, head).unwrap();
+    assert_eq!(
+        Scenario::from_file(&path).unwrap().rig.yoke,
+        YokeModel::default()
+    );
+    // a wrong value, a wrong key
+    for (bad, what) in [
+        ("yoke = \"rigid\"", "rigid"),
+        ("yokes = \"joint\"", "yokes"),
+    ] {
+        let path = dir.join("bad.toml");
+        std::fs::write(&path, format!("{head}\n[rig]\n{bad}\n")).unwrap();
+        let msg = Scenario::from_file(&path).unwrap_err().to_string();
+        println!("{msg}");
+        assert!(
+            msg.contains("bad.toml") && msg.contains("line 11") && msg.contains(what),
+            "{msg}"
+        );
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }
 

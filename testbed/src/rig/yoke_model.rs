@@ -3,10 +3,13 @@
 
 use crate::error::{Result, TestbedError};
 use rapier3d::prelude::*;
+use serde::{Deserialize, Serialize};
 use std::str::FromStr;
 
-/// How the rig closes the Scotch yoke (arm pin in the carriage's slot).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+/// How the rig closes the Scotch yoke (arm pin in the carriage's slot); `joint` or
+/// `analytic` in a scenario's `[rig] yoke` and on the bench's `--yoke`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum YokeModel {
     /// The carriage is a prismatic degree of freedom of the multibody and the yoke a
     /// one-axis impulse joint closing the loop (the default).

@@ -34,6 +34,13 @@
 //! output_mb = 1024.0         # MB
 //! ```
 //!
+//! The rapier rig's build (`[rig]`, every key optional):
+//!
+//! ```toml
+//! [rig]
+//! yoke = "analytic"          # or "joint": how the Scotch yoke is closed (rig/yoke.rs)
+//! ```
+//!
 //! Two files, one way round:
 //!
 //! - `schema.rs`, the scenario: what a scenario file is ([`Scenario`], [`DriverSpec`]),
@@ -52,6 +59,6 @@ mod schema;
 
 pub use run::{RunOutcome, RunSummary};
 pub use schema::{
-    DT_RANGE, DriverSpec, Limits, MAX_DURATION_S, MAX_OUTPUT_MB, RIG_PARAMETERS, SHIPPED_SCENARIOS,
-    SUPPLY_PRESSURE_CH2, Scenario, list, resolve, scenario_dirs,
+    DT_RANGE, DriverSpec, Limits, MAX_DURATION_S, MAX_OUTPUT_MB, RIG_PARAMETERS, RigSpec,
+    SHIPPED_SCENARIOS, SUPPLY_PRESSURE_CH2, Scenario, list, resolve, scenario_dirs,
 };

@@ -19,7 +19,7 @@ use crate::fmu_driver::{FmuDriver, FmuDriverOptions, ParamValue};
 use crate::measure::{SineResponse, StepResponse, sine_response, step_response};
 use crate::observer::{RunObserver, StepView};
 use crate::reduced_arm::ReducedArm;
-use crate::rig::{Rig, RigOptions};
+use crate::rig::{Rig, RigOptions, YokeModel};
 use crate::run_folder::{RunFolder, RunStatus};
 use crate::testbed::Testbed;
 use serde::{Deserialize, Serialize};
@@ -55,6 +55,9 @@ pub struct RunSummary {
     /// Static tension that holds arm and load (the load's m g L / R plus the arm's own
     /// moment over R; `ReducedArm::holding_tension`), N.
     pub static_tension: f64,
+    /// How the rig closed the Scotch yoke (the scenario's `[rig] yoke`).
+    #[serde(default)]
+    pub yoke: YokeModel,
     /// Largest yoke residual |q - R sin theta|, m.
     pub max_yoke_error: f64,
     /// Largest pivot drift, m.
@@ -131,6 +134,7 @@ impl Scenario {
             dt: self.dt,
             load_mass: Some(self.load_mass),
             initial_angle: Some(self.initial_angle_deg.to_radians()),
+            yoke: self.rig.yoke,
             ..RigOptions::default()
         })
         .map_err(|e| {
@@ -386,6 +390,7 @@ impl Scenario {
             angle_range_deg: [lo, hi],
             mean_tension: sum_f / steps.max(1) as f64,
             static_tension,
+            yoke: self.rig.yoke,
             max_yoke_error: yoke,
             max_pivot_error: pivot,
             measure_from: self.measure_from,

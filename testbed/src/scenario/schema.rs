@@ -4,6 +4,7 @@
 
 use crate::error::{Result, TestbedError, non_negative, positive};
 use crate::fmu_driver::ParamValue;
+use crate::rig::YokeModel;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -89,6 +90,17 @@ impl Default for Limits {
     }
 }
 
+/// How the scenario builds the rapier rig (`[rig]` in a scenario file; every key optional).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RigSpec {
+    /// How the Scotch yoke is closed: `"joint"` (the loop-closing impulse joint) or
+    /// `"analytic"` (the carriage a kinematic body at q = R sin theta, its forces mapped
+    /// to the elbow; `rig/yoke.rs`). Default [`YokeModel::default`].
+    #[serde(default)]
+    pub yoke: YokeModel,
+}
+
 /// FMU parameters the rig dictates, one source of truth: the scenario's `load_mass` and
 /// `initial_angle_deg` set them; a scenario that also gives them in `driver.parameters`
 /// must agree.
@@ -150,6 +162,9 @@ pub struct Scenario {
     /// Bounds on the run's length (defaults: [`MAX_DURATION_S`], [`MAX_OUTPUT_MB`]).
     #[serde(default)]
     pub limits: Limits,
+    /// How the rapier rig is built (`[rig]`: the yoke model).
+    #[serde(default)]
+    pub rig: RigSpec,
     /// The driver.
     pub driver: DriverSpec,
     /// Folder of the scenario file (archive paths are relative to it).
