@@ -145,10 +145,10 @@ enum Command {
         /// timeseries.csv and frames.csv; no plots) into a temporary folder.
         #[arg(long)]
         scenario: Option<std::path::PathBuf>,
-        /// How the rig closes the Scotch yoke: `joint` (the loop-closing joint, the
-        /// default) or `analytic` (the carriage kinematic at q = R sin theta, mapped to
-        /// the elbow).
-        #[arg(long, default_value = "joint")]
+        /// How the rig closes the Scotch yoke: `joint` (the loop-closing joint) or
+        /// `analytic` (the carriage kinematic at q = R sin theta, mapped to the elbow; the
+        /// default, as in a scenario without `[rig] yoke`).
+        #[arg(long, default_value_t = YokeModel::default())]
         yoke: YokeModel,
     },
     /// Run scenarios; results go to `<out>/<name>/` (timeseries.csv, summary.json, ...).
@@ -207,10 +207,7 @@ fn bench(
     fmi: u8,
     yoke: YokeModel,
 ) -> Result<()> {
-    let what = match yoke {
-        YokeModel::Joint => "",
-        YokeModel::Analytic => ", analytic yoke",
-    };
+    let what = format!(", {yoke} yoke");
     match fmu {
         None => {
             // 2.27 kg held by unit 0 alone at +5 deg: units 1 and 2 slack and buckled

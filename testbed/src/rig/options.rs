@@ -28,7 +28,8 @@ pub struct RigOptions {
     /// Keep the rig's colliders in the contact pipeline (default false: they are geometry
     /// only; the links never touch).
     pub collide: bool,
-    /// How the Scotch yoke is closed (default [`YokeModel::Joint`]; `rig/yoke.rs`).
+    /// How the Scotch yoke is closed (default [`YokeModel::default`], the analytic yoke;
+    /// `rig/yoke.rs`).
     pub yoke: YokeModel,
 }
 
@@ -43,7 +44,7 @@ impl Default for RigOptions {
             carriage_damping_friction: None,
             solver_iterations: 2,
             collide: false,
-            yoke: YokeModel::Joint,
+            yoke: YokeModel::default(),
         }
     }
 }

@@ -12,11 +12,11 @@ use std::str::FromStr;
 #[serde(rename_all = "lowercase")]
 pub enum YokeModel {
     /// The carriage is a prismatic degree of freedom of the multibody and the yoke a
-    /// one-axis impulse joint closing the loop (the default).
-    #[default]
+    /// one-axis impulse joint closing the loop.
     Joint,
     /// The carriage is a kinematic body at q = R sin theta; its forces, inertia, damping,
-    /// friction and stops are mapped to the elbow (module docs).
+    /// friction and stops are mapped to the elbow (module docs). The default.
+    #[default]
     Analytic,
 }
 
@@ -32,6 +32,15 @@ impl FromStr for YokeModel {
                 "must be `joint` or `analytic`",
             )),
         }
+    }
+}
+
+impl std::fmt::Display for YokeModel {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Self::Joint => "joint",
+            Self::Analytic => "analytic",
+        })
     }
 }
 
