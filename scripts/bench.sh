@@ -2,7 +2,7 @@
 # The testbed's speed beside MuJoCo's for a comparable arm (issue 4), on this machine:
 #  - `hydromuscle-testbed bench`: the rapier rig, six fibers, buckled shapes, one core,
 #    with constant tensions and with the HydraulicMuscleBundle FMU driving it (FMI 3),
-#    each with the default yoke joint and with `--yoke analytic`;
+#    each with the default analytic yoke and with `--yoke joint` (the loop-closing joint);
 #  - `hydromuscle-testbed bench --scenario`: a whole `run` (rig, FMU, measurements,
 #    timeseries.csv, frames.csv; no plots) per step;
 #  - `bench/mujoco_arm.py`: the arm in MJCF with six spatial tendons, timed mj_step.
@@ -38,11 +38,11 @@ echo "== rapier testbed, the FMU driving it (bench --fmu $fmu --steps $steps)"
 fmu_out="$("$tb" bench --fmu "$fmu" --steps "$steps")"
 echo "$fmu_out"
 echo
-echo "== the same two with the analytic yoke (bench --yoke analytic)"
-an_out="$("$tb" bench --steps "$steps" --yoke analytic)"
-echo "$an_out"
-an_fmu_out="$("$tb" bench --fmu "$fmu" --steps "$steps" --yoke analytic)"
-echo "$an_fmu_out"
+echo "== the same two with the yoke as a loop-closing joint (bench --yoke joint)"
+joint_out="$("$tb" bench --steps "$steps" --yoke joint)"
+echo "$joint_out"
+joint_fmu_out="$("$tb" bench --fmu "$fmu" --steps "$steps" --yoke joint)"
+echo "$joint_fmu_out"
 echo
 echo "== the whole run loop (bench --scenario $scenario)"
 run_out="$("$tb" bench --scenario "$scenario")"
@@ -67,8 +67,8 @@ row "testbed, + shapes per 30 fps frame:" '+ shapes per 30 fps' "$rust_out"
 row "testbed, + shapes every step:" '+ shapes every step' "$rust_out"
 row "testbed, FMU driving the rig:" 'driver + physics' "$fmu_out"
 row "testbed, FMU + shapes per 30 fps frame:" '+ shapes per 30 fps' "$fmu_out"
-row "testbed, analytic yoke, constant tensions:" 'driver + physics' "$an_out"
-row "testbed, analytic yoke, FMU driving it:" 'driver + physics' "$an_fmu_out"
+row "testbed, yoke joint, constant tensions:" 'driver + physics' "$joint_out"
+row "testbed, yoke joint, FMU driving it:" 'driver + physics' "$joint_fmu_out"
 row "whole run loop (FMU, measurements, CSV):" 'run per step' "$run_out"
 printf '%-44s %s\n' "MuJoCo, mj_step (C loop):" "$(grep '^mj_step (nstep' <<<"$mj_out" | sed 's/^[^:]*: *//')"
 printf '%-44s %s\n' "MuJoCo, mj_step + Python control:" "$(grep '^mj_step + Python' <<<"$mj_out" | sed 's/^[^:]*: *//')"

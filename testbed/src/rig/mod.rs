@@ -7,10 +7,12 @@
 //! fixed joints are folded into their parents before the bodies are built (`fold.rs`), so
 //! the multibody has three bodies (frame with the upper cap, carriage with lower cap and
 //! tendon, arm with load and counterweight) for its two degrees of freedom. The
-//! Scotch yoke that closes the loop arm -> pin -> slot -> tendon is a one-axis impulse
-//! joint between two links of that multibody (rapier 0.36 builds one relative Jacobian for
-//! such loop closures); `RigOptions::yoke` = [`YokeModel::Analytic`] instead takes the
-//! carriage out of the multibody and maps it to the elbow (`yoke.rs`). What the loader drops is added here: joint damping and dry
+//! Scotch yoke that closes the loop arm -> pin -> slot -> tendon is, by default
+//! ([`YokeModel::Analytic`]), analytic: the carriage leaves the multibody as a kinematic
+//! body at q = R sin theta and is mapped to the elbow (`yoke.rs`); with
+//! `RigOptions::yoke` = [`YokeModel::Joint`] it is a one-axis impulse joint between two
+//! links of that multibody (rapier 0.36 builds one relative Jacobian for such loop
+//! closures). What the loader drops is added here: joint damping and dry
 //! friction (`<dynamics>`, as the multibody's per-DoF damping and friction), the effort
 //! limit (the largest torque of the arm clamp), the velocity limit (reported), and a
 //! non-zero initial pose.
@@ -27,8 +29,8 @@
 //!   [`Rig::from_strs`], [`THESIS_URDF`], [`THESIS_SIDECAR`]);
 //! - `motion.rs`: the coordinates theta and q and their rates, states and recorded poses,
 //!   the arm clamp, the physics step, the energies;
-//! - `yoke.rs`: the yoke as a loop closure (default) or analytic (the
-//!   carriage kinematic at q = R sin theta, its forces and inertia mapped to the elbow);
+//! - `yoke.rs`: the yoke analytic (the default: the carriage kinematic at
+//!   q = R sin theta, its forces and inertia mapped to the elbow) or a loop closure;
 //! - `yoke_model.rs`: [`YokeModel`] and the analytic yoke's state;
 //! - `attachments.rs`: [`Chord`]s of the fibers and the tensions applied at their ends.
 

@@ -1,6 +1,6 @@
-//! The Scotch yoke as the rig models it ([`YokeModel`]): a loop-closing joint of the
-//! multibody (the default), or analytically, the carriage a kinematic body at
-//! q = R sin theta driven by the elbow.
+//! The Scotch yoke as the rig models it ([`YokeModel`]): analytically (the default), the
+//! carriage a kinematic body at q = R sin theta driven by the elbow, or as a loop-closing
+//! joint of the multibody.
 //!
 //! The analytic yoke is the same rigid-body model with one degree of freedom fewer. The
 //! yoke holds q = R sin theta, so dq/dtheta = R cos theta and the carriage's generalized
