@@ -1,6 +1,6 @@
 //! The command line's bad-input paths and its output on a pipe: a missing FMU archive, a
 //! malformed scenario file (path and line, labelled as a scenario), a malformed URDF (path
-//! and line), no progress bars on a stderr that is not a terminal, and `bench`'s rows.
+//! and line), no progress bars on a stderr that is not a terminal, `bench`'s rows, and `run` building the rig `[rig] yoke` asks for.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -74,6 +74,51 @@ fn a_run_on_a_pipe_draws_no_progress_bars() {
         .output()
         .unwrap();
     assert!(out.status.success() && out.stderr.is_empty());
+}
+
+/// `run` builds the rig a scenario's `[rig] yoke` asks for (summary.json's `yoke`; the
+/// analytic yoke without the key) and refuses a wrong value naming it, the file and the line.
+#[test]
+fn run_honours_the_scenarios_rig_yoke() {
+    let dir = scratch("rig_yoke");
+    for (tail, yoke) in [
+        ("", "analytic"),
+        ("\n[rig]\nyoke = \"joint\"\n", "joint"),
+        ("\n[rig]\nyoke = \"analytic\"\n", "analytic"),
+    ] {
+        let scenario = dir.join(format!("{yoke}{}.toml", tail.len()));
+        let body = std::fs::read_to_string(demo(&dir, "base.toml", "yoke_run", 0.2)).unwrap();
+        std::fs::write(&scenario, format!("{body}{tail}")).unwrap();
+        let out_dir = dir.join(format!("runs{}", tail.len()));
+        let out = exe()
+            .arg("run")
+            .arg(&scenario)
+            .arg("--no-plots")
+            .arg("--out")
+            .arg(&out_dir)
+            .output()
+            .unwrap();
+        let (_, stderr) = text(&out);
+        assert!(out.status.success(), "{stderr}");
+        let summary = std::fs::read_to_string(out_dir.join("yoke_run/summary.json")).unwrap();
+        assert!(
+            summary.contains(&format!("\"yoke\": \"{yoke}\"")),
+            "{yoke}: {summary}"
+        );
+    }
+    let bad = dir.join("bad_yoke.toml");
+    let body = std::fs::read_to_string(demo(&dir, "base.toml", "yoke_run", 0.2)).unwrap();
+    let file = format!("{body}\n[rig]\nyoke = \"Analytic\"\n");
+    let line = 1 + file.lines().position(|l| l.starts_with("yoke")).unwrap();
+    std::fs::write(&bad, file).unwrap();
+    let stderr = refused(exe().arg("run").arg(&bad));
+    assert!(
+        stderr.contains("bad_yoke.toml")
+            && stderr.contains(&format!("line {line}"))
+            && stderr.contains("yoke = \"Analytic\"")
+            && stderr.contains("expected `joint` or `analytic`"),
+        "{stderr}"
+    );
 }
 
 #[test]
