@@ -1,6 +1,7 @@
 //! The command line's bad-input paths and its output on a pipe: a missing FMU archive, a
 //! malformed scenario file (path and line, labelled as a scenario), a malformed URDF (path
-//! and line), no progress bars on a stderr that is not a terminal, `bench`'s rows, and `run` building the rig `[rig] yoke` asks for.
+//! and line), no progress bars on a stderr that is not a terminal, `bench`'s rows, and
+//! `run` building the rig `[rig] yoke` asks for.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
