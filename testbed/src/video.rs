@@ -14,7 +14,7 @@
 //!
 //! With [`VideoOptions::overlap`] (the command line's default) the renderers, the MP4
 //! writer and the PNGs move onto a render thread behind a one-frame queue
-//! ([`crate::frame_sink`]): the next frame's physics runs while this one renders. Without
+//! (the private `frame_sink` module): the next frame's physics runs while this one renders. Without
 //! it each frame is drawn on the run's thread and [`VideoRecorder::last_frame`] is the
 //! frame just pushed.
 
