@@ -1,5 +1,5 @@
 //! FMI 2.0 co-simulation entry points: the 25 common and 9 co-simulation functions of
-//! `fmi2Functions.h`, each written once with [`export!`](crate::export): generic over
+//! `fmi2Functions.h`, each written once with the `export!` macro: generic over
 //! the model as `Fmi2::<M>::fmi2Xxx`, and exported as the C symbol `fmi2Xxx` for
 //! the model of the call (`crate::dispatch`). Each checks its pointers, runs inside
 //! [`with_instance`] (instance handle, panics contained by `ffi::contain`) and delegates

@@ -1,5 +1,5 @@
 //! FMI 3.0 co-simulation entry points, each written once with
-//! [`export!`](crate::export): generic over the model as `Fmi3::<M>::fmi3Xxx`, and
+//! the `export!` macro: generic over the model as `Fmi3::<M>::fmi3Xxx`, and
 //! exported as the C symbol `fmi3Xxx` for the model of the call (`crate::dispatch`). The other 51
 //! functions of `fmi3Functions.h` (model exchange, scheduled execution, clocks, event
 //! mode, derivatives, other variable types) are the table in `fmi3_unsupported.rs`.

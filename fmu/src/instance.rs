@@ -283,7 +283,7 @@ impl<M: FmuModel> Instance<M> {
         }
     }
 
-    /// Reads reals (FMI 2 GetReal, FMI 3 GetFloat64); see [`Instance::get_typed`]'s rules:
+    /// Reads reals (FMI 2 GetReal, FMI 3 GetFloat64); see `Instance::get_typed`'s rules:
     /// `Err(Status::Warning)` means the values were read, outputs not current.
     pub fn get_reals(&mut self, call: &str, vrs: &[u32], out: &mut [f64]) -> FmiResult {
         let is = |t| matches!(t, VarType::Real { .. });
@@ -384,7 +384,7 @@ impl<M: FmuModel> Instance<M> {
     }
 
     /// Sets several values, all or none: every value is checked first
-    /// ([`Instance::check_set`]: the first bad one is named and nothing is applied), then
+    /// (`Instance::check_set`: the first bad one is named and nothing is applied), then
     /// they are applied in order; should the model refuse one ([`FmuModel::set`]), the
     /// values already applied are put back in reverse order and the call fails naming it.
     pub fn set_values(

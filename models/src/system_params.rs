@@ -35,11 +35,11 @@ pub enum CommandSource {
     #[default]
     Internal,
     /// A controller outside (a user's MPC, another FMU): each unit's valve command is an
-    /// input ([`System::set_valve_commands`], V, in the valve's +-10 V; -5 V vents,
+    /// input ([`System::set_valve_commands`](crate::system::System::set_valve_commands), V, in the valve's +-10 V; -5 V vents,
     /// Table 2.1), held from the call on. The recruitment state machine still runs on
     /// the measured pressures as an observer and reports its level, unless
     /// `external_level`: then the level is an input too
-    /// ([`System::set_recruitment_level`]).
+    /// ([`System::set_recruitment_level`](crate::system::System::set_recruitment_level)).
     External {
         /// The recruitment level is given from outside, not observed.
         external_level: bool,

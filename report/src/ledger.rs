@@ -19,7 +19,7 @@
 //! reduced report's test compares the report against it ([`compare`]): a row or claim
 //! that leaves its band (or stops holding), changes kind, appears or disappears fails the
 //! test; one that enters its band is printed, and recording it is an edit of the file (or
-//! a copy of the `ledger.txt` every report writes, [`format`]).
+//! a copy of the `ledger.txt` every report writes, [`format()`]).
 
 use crate::error::{ReportError, Result};
 use std::fmt::Write as _;

@@ -6,7 +6,7 @@
 //! `hydromuscle_signal::disturbance` (peak deviation, recovery time into a band).
 //!
 //! Two disturbances. A **load step** (outside the cascade's inner loop) and a **supply
-//! drop** (inside it). Sec 3.3.3 cites Marlin [43] for the cascade's "improved
+//! drop** (inside it). Sec 3.3.3 cites Marlin \[43\] for the cascade's "improved
 //! disturbance rejection": a cascade rejects the disturbances that enter its secondary
 //! loop before they reach the primary variable. The pump's pressure is one: it drops
 //! "by about 10 % at peak flow" (sec 2.6.2), which lowers the valve's flow gain (Eq 3.4)

@@ -5,7 +5,7 @@
 //!
 //! [`Renderer::render_into`] does one frame at a time. [`Renderer::submit`] and
 //! [`Renderer::collect`] pipeline them: up to [`FRAMES_IN_FLIGHT`] frames are in flight,
-//! so frame N+1 is drawn while frame N's buffer maps and is copied out ([`crate::readback`]).
+//! so frame N+1 is drawn while frame N's buffer maps and is copied out (the private `readback` module).
 //!
 //! All GPU buffers and textures are created once per resolution and reused; vertex and
 //! index buffers grow (doubling) only when a scene needs more room, so a long render

@@ -13,7 +13,7 @@
 //!
 //! is quadratic: `w_k` turns stroke error into angle error (`dt / (R cos theta_k)^2`,
 //! rad^2 s per m^2), `mu` smooths the commands and `rho` (tiny) makes `p_k n_k = 0` at
-//! the optimum, with a tiny linear cost on `p_k + n_k` ([`OPENING_WEIGHT`]). The plan's cost is `J = J_q + sum_k e_k p_k` at that optimum: `e_k` is
+//! the optimum, with a tiny linear cost on `p_k + n_k` (`OPENING_WEIGHT`). The plan's cost is `J = J_q + sum_k e_k p_k` at that optimum: `e_k` is
 //! the energy weight times the fluid energy a volt of opening takes from the rail in
 //! step `k` (`lambda P_S c_v sqrt(P_S - P_k) dt`, Eq 2.20).
 //!
