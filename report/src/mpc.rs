@@ -6,7 +6,8 @@
 //!
 //! These numbers have no thesis value to sit beside: they are not band rows (no
 //! [`crate::band::Row`]), so they enter neither the tally of predictions nor the
-//! ledger; the section's table labels each of them `beyond` instead of a kind.
+//! ledger; the section's table gives each of them the kind `predicted (no thesis
+//! value)`: a prediction, with nothing in the thesis to compare it with.
 
 use crate::error::{ReportError, Result};
 use crate::section::Section;
@@ -20,6 +21,10 @@ use std::path::Path;
 
 /// The section's heading.
 pub const TITLE: &str = "Beyond the thesis: model-predictive recruitment";
+
+/// The kind column of this section's rows: predictions (no preset was fitted to them)
+/// that have no thesis value to sit beside, so they are not band rows.
+pub const KIND: &str = "predicted (no thesis value)";
 
 /// The figure's file under `figures/`.
 pub const FIGURE: &str = "beyond_mpc_6.80kg.png";
@@ -121,7 +126,7 @@ fn table(rows: &[ComparisonRow]) -> String {
             "-".to_string()
         };
         s.push_str(&format!(
-            "| {:.2} | `{}` | {:.3} | {} | {:+.2} | {:.1} | {:.3} | {} | beyond |\n",
+            "| {:.2} | `{}` | {:.3} | {} | {:+.2} | {:.1} | {:.3} | {} | {KIND} |\n",
             r.load_mass,
             label(r),
             x.rms_error.to_degrees(),
@@ -208,7 +213,7 @@ fn sines_table() -> Result<String> {
             let t = chapter3_sine(c, f)?;
             rms[i] = t.rms_error;
             s.push_str(&format!(
-                "| {f} | `{}` | {:.4} | {:+.2} | {:+.2} | beyond |\n",
+                "| {f} | `{}` | {:.4} | {:+.2} | {:+.2} | {KIND} |\n",
                 c.name(),
                 t.rms_error.to_degrees(),
                 t.phase_lag,
@@ -310,8 +315,8 @@ pub fn mpc_section(figures: &Path, reduced: bool) -> Result<Section> {
              recruitment (`pi_prefill`: pre-fill from 70 %), `pi_p_ff` the chapter 3 \
              simulated tuning, `pi_p_ff_hw` the hardware ultimate-gain set of the shipped \
              scenarios, the issue's baseline.\n\n\
-             These rows have no thesis value: their kind is `beyond`, they are not band \
-             rows and do not change the counts of predictions above or the ledger. Solve \
+             These rows are predictions with no thesis value (kind `{KIND}`): they are \
+             not band rows and do not change the counts of predictions above or the ledger. Solve \
              times are wall clock on the machine that made this report and vary with its \
              load.\n\n{}\n\
              Goal of issue 16 (against `{}`): {}.",

@@ -85,7 +85,12 @@ fn reduced_report_writes_its_tables_figures_and_ledger() {
         .partition(|s| s.title == hydromuscle_report::mpc::TITLE);
     assert!(thesis.iter().all(|s| !s.rows.is_empty()));
     assert_eq!(beyond.len(), 1, "the MPC section is in the reduced report");
-    assert!(beyond[0].rows.is_empty() && beyond[0].intro.contains("| beyond |"));
+    assert!(
+        beyond[0].rows.is_empty()
+            && beyond[0]
+                .intro
+                .contains(&format!("| {} |", hydromuscle_report::mpc::KIND))
+    );
     let ids: std::collections::HashSet<_> = r.rows().map(|x| x.id.as_str()).collect();
     assert_eq!(ids.len(), r.rows().count(), "row ids are unique");
     for name in [
