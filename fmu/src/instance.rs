@@ -249,10 +249,10 @@ impl<M: FmuModel> Instance<M> {
         // One pass checks every reference and type (nothing is read before all are
         // valid); the read pass below indexes the same table without checking again.
         // Per value: one bounds-checked index and a match, no allocation (issue 15).
-        let table = self.table().variables();
+        let table = self.table();
         let mut outputs = false;
         for &vr in vrs {
-            let Some(v) = table.get(vr as usize) else {
+            let Some(v) = table.get(vr) else {
                 return self.variable(call, vr).map(|_| ());
             };
             if !is_type(v.ty) {
@@ -270,7 +270,7 @@ impl<M: FmuModel> Instance<M> {
             ));
         }
         for (&vr, o) in vrs.iter().zip(out.iter_mut()) {
-            if let Some(x) = extract(self.read(&table[vr as usize])) {
+            if let Some(x) = extract(self.read(&table.variables()[vr as usize])) {
                 *o = x;
             }
         }
