@@ -82,13 +82,13 @@ fn a_run_on_a_pipe_draws_no_progress_bars() {
 #[test]
 fn run_honours_the_scenarios_rig_yoke() {
     let dir = scratch("rig_yoke");
+    let body = std::fs::read_to_string(demo(&dir, "base.toml", "yoke_run", 0.2)).unwrap();
     for (tail, yoke) in [
         ("", "analytic"),
         ("\n[rig]\nyoke = \"joint\"\n", "joint"),
         ("\n[rig]\nyoke = \"analytic\"\n", "analytic"),
     ] {
         let scenario = dir.join(format!("{yoke}{}.toml", tail.len()));
-        let body = std::fs::read_to_string(demo(&dir, "base.toml", "yoke_run", 0.2)).unwrap();
         std::fs::write(&scenario, format!("{body}{tail}")).unwrap();
         let out_dir = dir.join(format!("runs{}", tail.len()));
         let out = exe()
@@ -108,7 +108,6 @@ fn run_honours_the_scenarios_rig_yoke() {
         );
     }
     let bad = dir.join("bad_yoke.toml");
-    let body = std::fs::read_to_string(demo(&dir, "base.toml", "yoke_run", 0.2)).unwrap();
     let file = format!("{body}\n[rig]\nyoke = \"Analytic\"\n");
     let line = 1 + file.lines().position(|l| l.starts_with("yoke")).unwrap();
     std::fs::write(&bad, file).unwrap();
