@@ -127,13 +127,16 @@ impl Readback {
         self.in_flight += 1;
     }
 
-    /// Waits for the oldest frame in flight, copies it into `out` (resized) and returns
-    /// its overlay, colour-bar top (Pa) and the time spent waiting for the buffer to map;
+    /// Waits for the oldest frame in flight, hands its mapped bytes (rows `stride` bytes
+    /// apart) and `out` (resized to the frame) to `copy_out`, which fills `out` (the rows
+    /// copied, or the CPU FXAA pass reading them: [`copy_rows`]), and returns the frame's
+    /// overlay, colour-bar top (Pa) and the time spent waiting for the buffer to map;
     /// `None` when no frame is in flight.
     pub(crate) fn collect(
         &mut self,
         device: &wgpu::Device,
         out: &mut Image,
+        copy_out: impl FnOnce(&[u8], usize, &mut Image),
     ) -> Result<Option<(&Overlay, f32, Duration)>> {
         if self.in_flight == 0 {
             return Ok(None);
@@ -162,11 +165,7 @@ impl Readback {
         out.resize(self.width, self.height);
         let copied = match slot.buffer.slice(..).get_mapped_range() {
             Ok(data) => {
-                let row = (self.width * 4) as usize;
-                for (y, dst) in out.rgba.chunks_exact_mut(row).enumerate() {
-                    let start = y * self.padded_row as usize;
-                    dst.copy_from_slice(&data[start..start + row]);
-                }
+                copy_out(&data, self.padded_row as usize, out);
                 Ok(())
             }
             Err(e) => Err(RenderError::Gpu(format!("readback mapping: {e:?}"))),
@@ -174,5 +173,13 @@ impl Readback {
         slot.buffer.unmap();
         copied?;
         Ok(Some((&slot.overlay, slot.max_pa, wait)))
+    }
+}
+
+/// Copies the rows of a mapped frame (`stride` bytes apart) into `out` (already sized).
+pub(crate) fn copy_rows(data: &[u8], stride: usize, out: &mut Image) {
+    let row = out.width as usize * 4;
+    for (y, dst) in out.rgba.chunks_exact_mut(row).enumerate() {
+        dst.copy_from_slice(&data[y * stride..y * stride + row]);
     }
 }

@@ -27,7 +27,7 @@ use crate::image::Image;
 use crate::mesh::{MeshBuilder, Vertex};
 use crate::overlay::OverlayPainter;
 pub use crate::readback::FRAMES_IN_FLIGHT;
-use crate::readback::Readback;
+use crate::readback::{Readback, copy_rows};
 use crate::scene::{FiberColour, Scene};
 
 /// Colour format of the render target: 8-bit sRGB, so lighting is done in linear
@@ -571,12 +571,18 @@ impl Renderer {
     /// untouched).
     pub fn collect(&mut self, out: &mut Image) -> Result<bool> {
         let started = Instant::now();
-        let Some((overlay, max_pa, waited)) = self.readback.collect(&self.gpu.device, out)? else {
+        // the CPU FXAA pass reads the mapped buffer and writes `out`: the copy and the
+        // pass in one
+        let cpu_fxaa = &mut self.cpu_fxaa;
+        let copy_out = |data: &[u8], stride: usize, img: &mut Image| match cpu_fxaa {
+            Some(f) => f.apply_from(data, stride, img),
+            None => copy_rows(data, stride, img),
+        };
+        let Some((overlay, max_pa, waited)) =
+            self.readback.collect(&self.gpu.device, out, copy_out)?
+        else {
             return Ok(false);
         };
-        if let Some(f) = &mut self.cpu_fxaa {
-            f.apply(out);
-        }
         self.overlay.paint(out, overlay, max_pa);
         self.stats.frames += 1;
         self.stats.wait_time += waited;
