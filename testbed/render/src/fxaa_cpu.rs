@@ -211,7 +211,7 @@ fn filter_row(luma: &[f32], src: Source<'_>, y: usize, row: &mut [u8]) {
     let down = &luma[(y + 1) * w..(y + 2) * w];
     let mut x = 1;
     while x < w - 1 {
-        if x + BLOCK <= w - 1 {
+        if x + BLOCK < w {
             // branch-free over a whole block (fixed lengths: the loop vectorises): which
             // pixels pass the contrast test?
             let m: &[f32; BLOCK] = mid[x..x + BLOCK].try_into().expect("block");
