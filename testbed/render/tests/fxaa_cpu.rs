@@ -64,8 +64,8 @@ fn reference_fxaa(img: &mut Image) {
             }
             let l_b = (0.299 * b[0] + 0.587 * b[1] + 0.114 * b[2]) / 255.0;
             let c = if l_b < l_min || l_b > l_max { a } else { b };
-            for k in 0..3 {
-                img.rgba[i * 4 + k] = (c[k] + 0.5).clamp(0.0, 255.0) as u8;
+            for (k, ck) in c.iter().enumerate() {
+                img.rgba[i * 4 + k] = (ck + 0.5).clamp(0.0, 255.0) as u8;
             }
         }
     }
