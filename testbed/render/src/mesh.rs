@@ -19,10 +19,43 @@ pub struct Vertex {
     pub colour: [f32; 4],
 }
 
-/// Segments around a circle for cylinders, capsules and spheres.
+/// Segments around a circle for cylinders, capsules and spheres (the most: see
+/// [`LevelOfDetail`]).
 pub const ROUND_SEGMENTS: usize = 32;
-/// Segments around a fiber tube.
+/// Segments around a fiber tube (the most: see [`LevelOfDetail`]).
 pub const TUBE_SEGMENTS: usize = 20;
+/// The fewest segments the level of detail leaves round a circle.
+pub const MIN_SEGMENTS: usize = 8;
+/// The silhouette error the level of detail allows, pixels: the sagitta
+/// r (1 - cos(pi / n)) by which an n-gon's sides fall inside a circle of r pixels.
+pub const MAX_SAGITTA_PX: f32 = 0.25;
+
+/// Level of detail: the view a mesh is built for, so that round shapes get as many
+/// segments as their size on screen needs (a fiber 3 px in radius needs 8, not 20)
+/// and no more triangles than pixels can show. Without one every circle gets its full
+/// count ([`ROUND_SEGMENTS`], [`TUBE_SEGMENTS`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LevelOfDetail {
+    /// Camera position (m, world).
+    pub eye: [f32; 3],
+    /// Pixels per metre at 1 m from the eye: image height / (2 tan(fov_y / 2)).
+    pub px_per_m: f32,
+}
+
+impl LevelOfDetail {
+    /// Segments for a circle of `radius` (m) whose nearest point is `distance` (m) from
+    /// the eye: the fewest n whose sagitta r_px (1 - cos(pi / n)) is at most
+    /// [`MAX_SAGITTA_PX`], within [`MIN_SEGMENTS`]..=`most`.
+    pub fn segments(&self, radius: f32, distance: f32, most: usize) -> usize {
+        let r_px = radius * self.px_per_m / distance.max(1e-3);
+        if !(r_px.is_finite() && r_px > MAX_SAGITTA_PX) {
+            return MIN_SEGMENTS.min(most);
+        }
+        let half_angle = (1.0 - MAX_SAGITTA_PX / r_px).acos();
+        let n = (std::f32::consts::PI / half_angle).ceil();
+        (n as usize).clamp(MIN_SEGMENTS.min(most), most)
+    }
+}
 
 /// Converts an sRGB channel to linear light.
 pub fn srgb_to_linear(c: f32) -> f32 {
@@ -40,6 +73,8 @@ pub struct MeshBuilder {
     pub vertices: Vec<Vertex>,
     /// Triangle list indices into `vertices`.
     pub indices: Vec<u32>,
+    /// The view the next shapes are built for (`None`: full detail).
+    pub lod: Option<LevelOfDetail>,
 }
 
 /// A ring of a surface of revolution: radius and height along the axis, and the
@@ -181,8 +216,27 @@ impl MeshBuilder {
     }
 
     /// Surface of revolution about local z; `connect[i]` joins ring i to ring i+1.
+    /// Segments for a circle of `radius` (m) whose nearest point is `distance` (m) from
+    /// the eye, at most `most`.
+    fn segments(&self, radius: f32, distance: f32, most: usize) -> usize {
+        self.lod
+            .map_or(most, |lod| lod.segments(radius, distance, most))
+    }
+
+    /// Distance from the eye to `p` (m; 1 without a view).
+    fn distance(&self, p: Vec3) -> f32 {
+        self.lod
+            .map_or(1.0, |lod| (p - Vec3::from(lod.eye)).length())
+    }
+
     fn add_lathe(&mut self, rings: &[Ring], connect: &[bool], q: Quat, t: Vec3, c: [f32; 4]) {
-        let n = ROUND_SEGMENTS;
+        // the largest ring and the shape's bound from its centre decide the detail
+        let radius = rings.iter().map(|r| r.r).fold(0.0, f32::max);
+        let bound = rings
+            .iter()
+            .map(|r| (r.r * r.r + r.z * r.z).sqrt())
+            .fold(0.0, f32::max);
+        let n = self.segments(radius, self.distance(t) - bound, ROUND_SEGMENTS);
         let base = self.vertices.len() as u32;
         for ring in rings {
             for k in 0..=n {
@@ -236,7 +290,12 @@ impl MeshBuilder {
         };
         let t0 = tangent(0);
         let mut normal = t0.any_orthonormal_vector();
-        let n = TUBE_SEGMENTS;
+        // the detail of the tube's thickest ring at its point nearest the eye
+        let (r_max, nearest) = (0..m).fold((0.0f32, f32::INFINITY), |(r, d), i| {
+            let ri = radius(i);
+            (r.max(ri), d.min(self.distance(p[i]) - ri))
+        });
+        let n = self.segments(r_max, nearest, TUBE_SEGMENTS);
         let stride = (n + 1) as u32;
         let base = self.vertices.len() as u32;
         let mut t_prev = t0;
@@ -410,5 +469,46 @@ mod tests {
             v > 0.0 && (v / exact - 1.0).abs() < 0.02,
             "tube {v} vs {exact}"
         );
+    }
+
+    #[test]
+    fn level_of_detail_keeps_the_silhouette_within_its_sagitta() {
+        // 720p at a 36 deg field of view: 1108 px per metre at 1 m
+        let lod = LevelOfDetail {
+            eye: [0.0; 3],
+            px_per_m: 720.0 / (2.0 * 18f32.to_radians().tan()),
+        };
+        for (radius, distance) in [(0.004, 1.5), (0.01, 1.5), (0.03, 1.0), (0.05, 0.5)] {
+            let n = lod.segments(radius, distance, 64);
+            let r_px = radius * lod.px_per_m / distance;
+            let sagitta = |n: usize| r_px * (1.0 - (std::f32::consts::PI / n as f32).cos());
+            assert!(
+                n == MIN_SEGMENTS || sagitta(n) <= MAX_SAGITTA_PX * 1.0001,
+                "{r_px} px radius: {n} segments leave {} px",
+                sagitta(n)
+            );
+            assert!(
+                n == MIN_SEGMENTS || sagitta(n - 1) > MAX_SAGITTA_PX,
+                "{r_px} px radius: {n} segments, one fewer would do"
+            );
+        }
+        // a fiber 4 mm in radius 1.5 m away (3 px): 8 segments, not 20; 1 cm: 13
+        assert_eq!(lod.segments(0.004, 1.5, TUBE_SEGMENTS), 8);
+        assert_eq!(lod.segments(0.01, 1.5, TUBE_SEGMENTS), 13);
+        // never more than the shape's full count, never fewer than the minimum
+        assert_eq!(lod.segments(1.0, 0.1, TUBE_SEGMENTS), TUBE_SEGMENTS);
+        assert_eq!(lod.segments(1e-6, 10.0, TUBE_SEGMENTS), MIN_SEGMENTS);
+        assert_eq!(lod.segments(0.01, -1.0, TUBE_SEGMENTS), TUBE_SEGMENTS);
+        // a tube built for the view has that many sides; without a view, the full count
+        let mut m = MeshBuilder::default();
+        let line = [[0.0, 1.5, 0.0], [0.0, 1.5, 0.1]];
+        m.add_tube(&line, |_| 0.004, [1.0, 1.0, 1.0]);
+        let full = m.indices.len();
+        m.clear();
+        m.lod = Some(lod);
+        m.add_tube(&line, |_| 0.004, [1.0, 1.0, 1.0]);
+        // per segment: two side triangles and one triangle in each end cap
+        assert_eq!(full / 3, 4 * TUBE_SEGMENTS);
+        assert_eq!(m.indices.len() / 3, 4 * 8);
     }
 }

@@ -105,9 +105,21 @@ impl OverlayPainter {
         let rect = self.layout(overlay, img.width, img.height)?;
         let [bx, by, bw, bh] = rect;
         let (bg, alpha) = BOX_COLOUR;
+        // the box's blend of each channel value, tabulated (the same arithmetic as
+        // `blend`, once per value instead of once per pixel)
+        let table: [[u8; 256]; 3] =
+            std::array::from_fn(|k| std::array::from_fn(|d| blend_value(d as u8, bg[k], alpha)));
+        let (x0, x1) = (
+            bx.min(img.width) as usize,
+            (bx + bw).min(img.width) as usize,
+        );
+        let w = img.width as usize;
         for y in by..(by + bh).min(img.height) {
-            for x in bx..(bx + bw).min(img.width) {
-                blend(img, x as i32, y as i32, bg, alpha);
+            let row = &mut img.rgba[(y as usize * w + x0) * 4..(y as usize * w + x1) * 4];
+            for p in row.chunks_exact_mut(4) {
+                for k in 0..3 {
+                    p[k] = table[k][p[k] as usize];
+                }
             }
         }
         let pad = (self.px * 0.6) as i32;
@@ -174,9 +186,15 @@ fn blend(img: &mut Image, x: i32, y: i32, c: [u8; 3], a: f32) {
     }
     let i = (y as usize * img.width as usize + x as usize) * 4;
     for (k, &ck) in c.iter().enumerate() {
-        let d = img.rgba[i + k] as f32;
-        img.rgba[i + k] = (d + (ck as f32 - d) * a).round() as u8;
+        img.rgba[i + k] = blend_value(img.rgba[i + k], ck, a);
     }
+}
+
+/// `d` blended towards `c` by the opacity `a` (sRGB bytes).
+#[inline]
+fn blend_value(d: u8, c: u8, a: f32) -> u8 {
+    let d = d as f32;
+    (d + (c as f32 - d) * a).round() as u8
 }
 
 #[cfg(test)]

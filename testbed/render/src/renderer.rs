@@ -24,7 +24,7 @@ use crate::fxaa::{ENCODED_FORMAT, FxaaPass};
 use crate::fxaa_cpu::CpuFxaa;
 use crate::gpu::GpuContext;
 use crate::image::Image;
-use crate::mesh::{MeshBuilder, Vertex};
+use crate::mesh::{LevelOfDetail, MeshBuilder, Vertex};
 use crate::overlay::OverlayPainter;
 pub use crate::readback::FRAMES_IN_FLIGHT;
 use crate::readback::{Readback, copy_rows};
@@ -100,7 +100,8 @@ pub struct RenderStats {
 #[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
 struct Globals {
     view_proj: [[f32; 4]; 4],
-    light_dir: [f32; 4],
+    /// Unit vector towards the light (world space).
+    to_light: [f32; 4],
     eye: [f32; 4],
 }
 
@@ -459,7 +460,7 @@ impl Renderer {
         scene.validate()?;
         camera.validate()?;
         let started = Instant::now();
-        self.build_mesh(scene);
+        self.build_mesh(scene, camera);
         let (w, h) = (self.settings.width, self.settings.height);
         let device = &self.gpu.device;
         let queue = &self.gpu.queue;
@@ -467,8 +468,8 @@ impl Renderer {
         let eye = Vec3::from(camera.eye);
         let globals = Globals {
             view_proj: camera.view_proj(w as f32 / h as f32).to_cols_array_2d(),
-            light_dir: Vec3::new(0.45, 0.75, -0.6)
-                .normalize()
+            // the key light travels along (0.45, 0.75, -0.6), from the upper front left
+            to_light: (-Vec3::new(0.45, 0.75, -0.6).normalize())
                 .extend(0.0)
                 .to_array(),
             eye: eye.extend(1.0).to_array(),
@@ -590,12 +591,14 @@ impl Renderer {
         Ok(true)
     }
 
-    fn build_mesh(&mut self, scene: &Scene) {
+    fn build_mesh(&mut self, scene: &Scene, camera: &Camera) {
         let m = &mut self.mesh;
         m.clear();
-        if let Some(f) = &scene.floor {
-            m.add_floor(f.height, f.half_size, f.colour);
-        }
+        // round shapes with the segments their size in this image needs
+        m.lod = Some(LevelOfDetail {
+            eye: camera.eye,
+            px_per_m: self.settings.height as f32 / (2.0 * (0.5 * camera.fov_y).tan()),
+        });
         for b in &scene.bodies {
             m.add_shape(&b.shape, &b.pose, b.colour);
         }
@@ -605,6 +608,11 @@ impl Renderer {
                 FiberColour::Fixed(c) => c,
             };
             m.add_tube(&f.polyline, |i| f.radius_at(i), colour);
+        }
+        // the floor last: where the rig stands in front of it, its pixels fail the depth
+        // test before they are shaded (early depth) instead of being shaded and overdrawn
+        if let Some(f) = &scene.floor {
+            m.add_floor(f.height, f.half_size, f.colour);
         }
     }
 }

@@ -2,10 +2,15 @@
 // front left), hemispherical ambient and a weak specular; the floor (flag 2) gets a
 // 5 cm checker so depth and motion read easily. `fs_main` writes linear light into an
 // sRGB target; `fs_encoded` writes the encoded values into the FXAA pass's input.
+//
+// Kept cheap per pixel for CPU rasterisers (llvmpipe runs every pixel through the whole
+// shader, masking rather than skipping branches): the light direction comes normalised
+// in the uniforms, the specular power is five squarings, and the colour (one per object)
+// is a flat varying, not interpolated.
 
 struct Globals {
     view_proj: mat4x4<f32>,
-    light_dir: vec4<f32>,   // direction the light travels, world space
+    to_light: vec4<f32>,    // unit vector towards the light, world space
     eye: vec4<f32>,         // camera position
 };
 
@@ -21,7 +26,7 @@ struct VsOut {
     @builtin(position) clip: vec4<f32>,
     @location(0) world: vec3<f32>,
     @location(1) normal: vec3<f32>,
-    @location(2) colour: vec4<f32>,
+    @location(2) @interpolate(flat) colour: vec4<f32>,
 };
 
 @vertex
@@ -32,6 +37,16 @@ fn vs_main(v: VsIn) -> VsOut {
     o.normal = v.normal;
     o.colour = v.colour;
     return o;
+}
+
+// x^40 by squaring (x^32 x^8): a handful of multiplies instead of pow's log2 and exp2.
+fn pow40(x: f32) -> f32 {
+    let x2 = x * x;
+    let x4 = x2 * x2;
+    let x8 = x4 * x4;
+    let x16 = x8 * x8;
+    let x32 = x16 * x16;
+    return x32 * x8;
 }
 
 fn shade(i: VsOut) -> vec3<f32> {
@@ -52,12 +67,12 @@ fn shade(i: VsOut) -> vec3<f32> {
         let odd = c - 2.0 * floor(c / 2.0);
         base = base * mix(1.0, 0.78, odd);
     }
-    let l = normalize(-g.light_dir.xyz);
+    let l = g.to_light.xyz;
     let diffuse = max(dot(n, l), 0.0);
     let hemi = 0.5 + 0.5 * n.z;
     let ambient = mix(0.16, 0.32, hemi);
     let h = normalize(l + v);
-    let spec = pow(max(dot(n, h), 0.0), 40.0) * 0.18;
+    let spec = pow40(max(dot(n, h), 0.0)) * 0.18;
     return base * (ambient + 0.78 * diffuse) + vec3<f32>(spec);
 }
 
