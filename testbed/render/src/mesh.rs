@@ -7,7 +7,8 @@ use glam::{Quat, Vec3};
 use crate::scene::{Pose, Shape, Srgb};
 
 /// One vertex as the GPU reads it: position, normal, linear RGB colour and a material
-/// flag in `colour[3]` (0 plain, 2 checkered floor).
+/// flag in `colour[3]` (0 plain, 2 the floor: the renderer draws it last, with its own
+/// checkered shader).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct Vertex {

@@ -163,6 +163,7 @@ pub struct Renderer {
     gpu: GpuContext,
     settings: RenderSettings,
     pipeline: wgpu::RenderPipeline,
+    floor_pipeline: wgpu::RenderPipeline,
     globals: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
     msaa_view: Option<wgpu::TextureView>,
@@ -175,6 +176,8 @@ pub struct Renderer {
     vertices: Growable,
     indices: Growable,
     mesh: MeshBuilder,
+    /// Where the floor's triangles start in the mesh's indices (it is drawn last).
+    floor_start: usize,
     overlay: OverlayPainter,
     stats: RenderStats,
 }
@@ -264,50 +267,67 @@ impl Renderer {
             immediate_size: 0,
         });
         let attributes = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x4];
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("scene pipeline"),
-            layout: Some(&layout),
-            vertex: wgpu::VertexState {
-                module: &shader,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
-                buffers: &[Some(wgpu::VertexBufferLayout {
-                    array_stride: std::mem::size_of::<Vertex>() as u64,
-                    step_mode: wgpu::VertexStepMode::Vertex,
-                    attributes: &attributes,
-                })],
+        // the rig's shapes and the floor (its own, cheaper entry points: `shader.wgsl`)
+        let pipeline_of = |label, vs, fs: &str| {
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some(label),
+                layout: Some(&layout),
+                vertex: wgpu::VertexState {
+                    module: &shader,
+                    entry_point: Some(vs),
+                    compilation_options: Default::default(),
+                    buffers: &[Some(wgpu::VertexBufferLayout {
+                        array_stride: std::mem::size_of::<Vertex>() as u64,
+                        step_mode: wgpu::VertexStepMode::Vertex,
+                        attributes: &attributes,
+                    })],
+                },
+                primitive: wgpu::PrimitiveState {
+                    topology: wgpu::PrimitiveTopology::TriangleList,
+                    front_face: wgpu::FrontFace::Ccw,
+                    cull_mode: Some(wgpu::Face::Back),
+                    ..Default::default()
+                },
+                depth_stencil: Some(wgpu::DepthStencilState {
+                    format: DEPTH_FORMAT,
+                    depth_write_enabled: Some(true),
+                    depth_compare: Some(wgpu::CompareFunction::Less),
+                    stencil: Default::default(),
+                    bias: Default::default(),
+                }),
+                multisample: wgpu::MultisampleState {
+                    count: settings.msaa_samples,
+                    mask: !0,
+                    alpha_to_coverage_enabled: false,
+                },
+                fragment: Some(wgpu::FragmentState {
+                    module: &shader,
+                    entry_point: Some(fs),
+                    compilation_options: Default::default(),
+                    targets: &[Some(wgpu::ColorTargetState {
+                        format: target_format,
+                        blend: None,
+                        write_mask: wgpu::ColorWrites::ALL,
+                    })],
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+        };
+        let pipeline = pipeline_of(
+            "scene pipeline",
+            "vs_main",
+            if gpu_fxaa { "fs_encoded" } else { "fs_main" },
+        );
+        let floor_pipeline = pipeline_of(
+            "floor pipeline",
+            "vs_floor",
+            if gpu_fxaa {
+                "fs_floor_encoded"
+            } else {
+                "fs_floor"
             },
-            primitive: wgpu::PrimitiveState {
-                topology: wgpu::PrimitiveTopology::TriangleList,
-                front_face: wgpu::FrontFace::Ccw,
-                cull_mode: Some(wgpu::Face::Back),
-                ..Default::default()
-            },
-            depth_stencil: Some(wgpu::DepthStencilState {
-                format: DEPTH_FORMAT,
-                depth_write_enabled: Some(true),
-                depth_compare: Some(wgpu::CompareFunction::Less),
-                stencil: Default::default(),
-                bias: Default::default(),
-            }),
-            multisample: wgpu::MultisampleState {
-                count: settings.msaa_samples,
-                mask: !0,
-                alpha_to_coverage_enabled: false,
-            },
-            fragment: Some(wgpu::FragmentState {
-                module: &shader,
-                entry_point: Some(if gpu_fxaa { "fs_encoded" } else { "fs_main" }),
-                compilation_options: Default::default(),
-                targets: &[Some(wgpu::ColorTargetState {
-                    format: target_format,
-                    blend: None,
-                    write_mask: wgpu::ColorWrites::ALL,
-                })],
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
+        );
 
         let size = wgpu::Extent3d {
             width: settings.width,
@@ -372,6 +392,7 @@ impl Renderer {
             gpu,
             settings,
             pipeline,
+            floor_pipeline,
             globals,
             bind_group,
             msaa_view,
@@ -384,6 +405,7 @@ impl Renderer {
             vertices,
             indices,
             mesh: MeshBuilder::default(),
+            floor_start: 0,
             overlay,
             stats,
         })
@@ -547,11 +569,18 @@ impl Renderer {
                 multiview_mask: None,
             });
             if !self.mesh.indices.is_empty() {
-                pass.set_pipeline(&self.pipeline);
                 pass.set_bind_group(0, &self.bind_group, &[]);
                 pass.set_vertex_buffer(0, self.vertices.buffer.slice(..));
                 pass.set_index_buffer(self.indices.buffer.slice(..), wgpu::IndexFormat::Uint32);
-                pass.draw_indexed(0..self.mesh.indices.len() as u32, 0, 0..1);
+                let (floor, end) = (self.floor_start as u32, self.mesh.indices.len() as u32);
+                if floor > 0 {
+                    pass.set_pipeline(&self.pipeline);
+                    pass.draw_indexed(0..floor, 0, 0..1);
+                }
+                if end > floor {
+                    pass.set_pipeline(&self.floor_pipeline);
+                    pass.draw_indexed(floor..end, 0, 0..1);
+                }
             }
         }
         if let Some(f) = &self.fxaa {
@@ -611,6 +640,7 @@ impl Renderer {
         }
         // the floor last: where the rig stands in front of it, its pixels fail the depth
         // test before they are shaded (early depth) instead of being shaded and overdrawn
+        self.floor_start = m.indices.len();
         if let Some(f) = &scene.floor {
             m.add_floor(f.height, f.half_size, f.colour);
         }
