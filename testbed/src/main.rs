@@ -41,8 +41,9 @@ struct FrameArgs {
     /// Frame height, pixels (default 720).
     #[arg(long)]
     height: Option<u32>,
-    /// Anti-aliasing: fxaa (default: a GPU pass, several times cheaper than MSAA 4 on a
-    /// CPU renderer), msaa4 (smoother, cheap on a real GPU) or none.
+    /// Anti-aliasing: fxaa (default: a GPU pass on a real GPU, a CPU pass on the read-back
+    /// frame on a CPU renderer, several times cheaper than MSAA 4 there), msaa4
+    /// (smoother, cheap on a real GPU) or none.
     #[arg(long, conflicts_with_all = ["msaa", "fxaa"])]
     aa: Option<String>,
     /// MSAA samples, 1 or 4 (the older flag: alone, `--msaa 4` is `--aa msaa4` and
