@@ -6,14 +6,17 @@
 //!    mode (`fxaa`, `msaa4`, `none`) on each available backend: scene build, submit (mesh
 //!    build, upload, passes recorded and submitted), wait (the rasteriser drawing the scene
 //!    and the AA pass until the read-back buffer maps: the AA's cost is this column's
-//!    excess over `none`), copy (rows out of the mapped buffer, overlay painted); render
+//!    excess over `none`), copy (rows out of the mapped buffer, through the CPU FXAA pass
+//!    where FXAA runs on the CPU, overlay painted); render
 //!    alone one frame at a time and with two frames in flight; render + encode;
 //!    encode alone (RGBA -> YUV -> H.264 -> MP4 on the encoder thread);
 //! 2. the whole pipeline, physics + FMU + render + encode, as `scripts/run.sh`'s video:
 //!    the chapter 2 lift (4.54 kg, VR) through the FMI 3 archive, the `side` layout (rig
 //!    and bundle inset), rendered while it runs, for each mode, drawn on the run's thread
 //!    and on a render thread (`VideoOptions::overlap`, the command line's way), beside
-//!    the same run with no video.
+//!    the same run with no video; with the CPU time per frame of all threads (the
+//!    physics, the renderer and llvmpipe's threads, the encoder), which on shared cores
+//!    says more than the wall time.
 //!
 //! `cargo run --release -p hydromuscle-testbed --example render_bench -- [frames] [seconds]`
 //! (defaults 150 demo frames, 6 s of the lift; the lift needs `scripts/build-fmu.sh`,
@@ -247,14 +250,16 @@ fn whole_pipeline(seconds: f64, dir: &Path) -> Res<()> {
         load()
     );
     let out = tempfile::tempdir_in(dir)?;
-    let t = Instant::now();
+    let (t, c) = (Instant::now(), cpu_seconds());
     s.run(&out.path().join("no_video"))?;
-    let physics = t.elapsed().as_secs_f64();
+    let (physics, physics_cpu) = (t.elapsed().as_secs_f64(), cpu_seconds() - c);
     println!(
-        "  {:<30} {:6.1} frames/s ({:.2} s for the run: the physics + FMU alone)",
+        "  {:<30} {:6.1} frames/s ({:.2} s for the run: the physics + FMU alone; CPU {:.2} \
+         ms/frame)",
         "no video:",
         frames as f64 / physics,
-        physics
+        physics,
+        1e3 * physics_cpu / frames as f64
     );
     let mut no_aa_fps = None;
     for aa in [Antialiasing::None, Antialiasing::Fxaa, Antialiasing::Msaa4] {
@@ -266,9 +271,11 @@ fn whole_pipeline(seconds: f64, dir: &Path) -> Res<()> {
                 ..VideoOptions::default()
             }
             .with_antialiasing(aa);
+            let c = cpu_seconds();
             let mut rec = VideoRecorder::new(options, s.supply_pressure())?;
             s.run_observed(&run_dir, Some(&mut rec))?;
             let v = rec.finish()?;
+            let cpu = cpu_seconds() - c;
             let fps = v.pipeline_fps;
             if aa == Antialiasing::None && !overlap {
                 no_aa_fps = Some(fps);
@@ -276,7 +283,8 @@ fn whole_pipeline(seconds: f64, dir: &Path) -> Res<()> {
             let per = |x: f64| 1e3 * x / v.frames.max(1) as f64;
             println!(
                 "  --aa {:<6} {:<15} {:6.1} frames/s{} ({} frames, {:.2} s wall; render \
-                 {:.1} ms/frame of which waiting {:.1}, encoder hand-off {:.1} ms)",
+                 {:.1} ms/frame of which waiting {:.1}, encoder hand-off {:.1} ms; CPU \
+                 {:.1} ms/frame, all threads)",
                 aa.name(),
                 if overlap {
                     "render thread:"
@@ -292,6 +300,7 @@ fn whole_pipeline(seconds: f64, dir: &Path) -> Res<()> {
                 per(v.render_s),
                 per(v.render_wait_s),
                 per(v.output_s),
+                per(cpu),
             );
         }
     }
