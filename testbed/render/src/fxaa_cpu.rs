@@ -7,12 +7,13 @@
 //! The renderer runs it on a CPU rasteriser ([`crate::FxaaStage::Auto`]) straight out of
 //! the mapped read-back buffer ([`CpuFxaa::apply_from`]): one pass that copies each row
 //! out (the copy the frame needs anyway) and blends the few edge pixels (2.4 % of the demo
-//! frame) over it, after a luma pass whose loops the compiler vectorises; the edge test
-//! runs on 16 pixels at a time, branch-free, and only a block with an edge pixel goes
-//! through the per-pixel blend. Rows are split over the cores. The scratch buffers live
-//! in [`CpuFxaa`] and are reused from frame to frame. The results are bit-identical to
-//! the straightforward per-pixel loop it replaced (same f32 expressions in the same order;
-//! `tests/look.rs` checks the pass against the GPU one).
+//! frame) over it. The luma of a row is computed just before the row below needs it and
+//! kept for three rows only (it stays in the cache); the edge test runs on 16 pixels at
+//! a time, branch-free (the compiler vectorises it), and only a block with an edge pixel
+//! goes through the per-pixel blend. Rows are split over the cores. The scratch buffer
+//! lives in [`CpuFxaa`] and is reused from frame to frame. The results are bit-identical
+//! to the straightforward per-pixel loop it replaced (same f32 expressions in the same
+//! order: `tests/fxaa_cpu.rs`; `tests/look.rs` checks the pass against the GPU one).
 
 use crate::image::Image;
 
@@ -31,7 +32,9 @@ const BLOCK: usize = 16;
 /// CPU FXAA with its scratch buffers (reused from frame to frame).
 #[derive(Debug, Default)]
 pub struct CpuFxaa {
+    /// Three rows of luma per band of rows.
     luma: Vec<f32>,
+    /// The source frame of [`CpuFxaa::apply`] (the frame's pixels move here).
     scratch: Vec<u8>,
 }
 
@@ -151,64 +154,60 @@ fn bands(h: usize) -> (usize, usize) {
     (rows, h.div_ceil(rows))
 }
 
-/// Runs `f(first_row, rows_of_out)` on the bands of `out` (`row_len` elements a row), the
-/// last on this thread.
-fn split_rows<T: Send>(
-    out: &mut [T],
-    row_len: usize,
-    h: usize,
-    f: impl Fn(usize, &mut [T]) + Sync,
-) {
-    let (rows, n) = bands(h);
-    if n <= 1 {
-        f(0, out);
-        return;
-    }
-    std::thread::scope(|scope| {
-        let mut chunks = out.chunks_mut(rows * row_len).enumerate();
-        let last = chunks.next_back();
-        for (k, chunk) in chunks {
-            let f = &f;
-            scope.spawn(move || f(k * rows, chunk));
-        }
-        if let Some((k, chunk)) = last {
-            f(k * rows, chunk);
-        }
-    });
-}
-
-/// The pass: `luma` (scratch) filled from `src`, then `out` (`w * h * 4` bytes, no
-/// padding) written row by row.
+/// The pass: `out` (`w * h * 4` bytes, no padding) written row by row from `src`, in
+/// bands of rows on the cores (the last on this thread). Each band keeps the luma of
+/// three rows (the one above, its own, the one below) in its part of `luma` (scratch),
+/// computing a row's luma just before it is needed, so the luma stays in the cache.
 fn filter(luma: &mut Vec<f32>, src: Source<'_>, out: &mut [u8]) {
-    let (w, h, stride) = (src.w, src.h, src.stride);
-    luma.resize(w * h, 0.0);
-    split_rows(luma, w, h, |y0, band| {
-        for (r, lrow) in band.chunks_exact_mut(w).enumerate() {
-            let s = &src.rgba[(y0 + r) * stride..][..w * 4];
-            for (l, p) in lrow.iter_mut().zip(s.chunks_exact(4)) {
-                *l = luma_of(p);
+    let (w, h) = (src.w, src.h);
+    let (rows, n) = bands(h);
+    luma.resize(n * 3 * w, 0.0);
+    let band = |y0: usize, out: &mut [u8], ring: &mut [f32]| {
+        let y1 = y0 + out.len() / (w * 4);
+        // rows of luma computed so far: y0 - 1 (or 0) up to `next`, exclusive
+        let mut next = y0.saturating_sub(1);
+        for (y, row) in (y0..y1).zip(out.chunks_exact_mut(w * 4)) {
+            row.copy_from_slice(&src.rgba[y * src.stride..][..w * 4]);
+            while next <= (y + 1).min(h - 1) {
+                let at = (next % 3) * w;
+                let s = &src.rgba[next * src.stride..][..w * 4];
+                for (l, p) in ring[at..at + w].iter_mut().zip(s.chunks_exact(4)) {
+                    *l = luma_of(p);
+                }
+                next += 1;
             }
-        }
-    });
-    let luma = &luma[..];
-    split_rows(out, w * 4, h, |y0, band| {
-        for (r, row) in band.chunks_exact_mut(w * 4).enumerate() {
-            let y = y0 + r;
-            row.copy_from_slice(&src.rgba[y * stride..][..w * 4]);
             if y == 0 || y + 1 >= h {
                 continue;
             }
-            filter_row(luma, src, y, row);
+            let line = |r: usize| &ring[(r % 3) * w..(r % 3) * w + w];
+            filter_row([line(y - 1), line(y), line(y + 1)], src, y, row);
+        }
+    };
+    if n <= 1 {
+        band(0, out, luma);
+        return;
+    }
+    std::thread::scope(|scope| {
+        let mut parts = out
+            .chunks_mut(rows * w * 4)
+            .zip(luma.chunks_mut(3 * w))
+            .enumerate();
+        let last = parts.next_back();
+        for (k, (chunk, ring)) in parts {
+            let band = &band;
+            scope.spawn(move || band(k * rows, chunk, ring));
+        }
+        if let Some((k, (chunk, ring))) = last {
+            band(k * rows, chunk, ring);
         }
     });
 }
 
-/// The edge pixels of row `y` (not the first or last) blended into `row`.
-fn filter_row(luma: &[f32], src: Source<'_>, y: usize, row: &mut [u8]) {
+/// The edge pixels of row `y` (not the first or last) blended into `row`, from the luma
+/// of the rows above, at and below it.
+fn filter_row(luma: [&[f32]; 3], src: Source<'_>, y: usize, row: &mut [u8]) {
     let w = src.w;
-    let up = &luma[(y - 1) * w..y * w];
-    let mid = &luma[y * w..(y + 1) * w];
-    let down = &luma[(y + 1) * w..(y + 2) * w];
+    let [up, mid, down] = luma;
     let mut x = 1;
     while x < w - 1 {
         if x + BLOCK < w {
