@@ -138,7 +138,20 @@ pub fn in_closed_range(name: &str, value: f64, lo: f64, hi: f64, reason: &str) -
 }
 
 /// Checks that a slice has the expected length and only finite entries.
+///
+/// Inlined (every step checks its inputs with it); the error is built out of line.
+#[inline]
 pub fn finite_slice(name: &str, values: &[f64], expected: usize) -> Result<()> {
+    if values.len() == expected && values.iter().all(|v| v.is_finite()) {
+        return Ok(());
+    }
+    finite_slice_error(name, values, expected)
+}
+
+/// The error of [`finite_slice`]: the wrong length, or the first entry that is not finite.
+#[cold]
+#[inline(never)]
+fn finite_slice_error(name: &str, values: &[f64], expected: usize) -> Result<()> {
     if values.len() != expected {
         return Err(ModelError::WrongLength {
             name: name.to_string(),

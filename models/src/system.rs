@@ -468,7 +468,8 @@ impl System {
 
     fn chords_from_angle(&mut self, angle: f64, rate: f64) {
         let x = self.params.arm.stroke(angle);
-        self.chords_at_stroke(x, angle, rate);
+        let xd = self.params.arm.stroke_rate(angle, rate);
+        self.chords_at_stroke(x, xd);
     }
 
     /// Chords `l0 - x` and chord rates at the stroke `x = stroke(angle)` (m). With the
@@ -477,9 +478,8 @@ impl System {
     /// the fibers past their full stretch (the braid takes the load there; regression
     /// test `built_in_arm_on_its_stop_does_not_overstretch_a_tight_braid` in
     /// fmu/tests/issue_error_names_what_the_user_set.rs).
-    fn chords_at_stroke(&mut self, x: f64, angle: f64, rate: f64) {
+    fn chords_at_stroke(&mut self, x: f64, xd: f64) {
         let l0 = Self::rest_length(&self.params.bundle);
-        let xd = self.params.arm.stroke_rate(angle, rate);
         let mut chord = l0 - x;
         if self.params.plant == PlantMode::BuiltInArm {
             let (lo, hi) = self.bundle.chord_range();
@@ -558,13 +558,17 @@ impl System {
         match self.params.plant {
             PlantMode::BuiltInArm => {
                 let f = self.bundle.total_tension();
-                let x0 = self.arm.stroke();
-                self.arm.step(dt, f)?;
+                // the arm's stroke (Eq 3.2) at its old and new angle and its rate, from
+                // the sines and cosine the integrator took (the same values and
+                // operations as `ArmParams::stroke` and `stroke_rate`), evaluated once for
+                // the chords and the work
+                let ends = self.arm.step_with_ends(dt, f)?;
                 let (angle, rate) = (self.arm.angle(), self.arm.rate());
-                // the arm's stroke at its new angle (Eq 3.2), evaluated once for the
-                // chords and the work
-                let x = self.arm.stroke();
-                self.chords_at_stroke(x, angle, rate);
+                let ap = self.arm.params();
+                let (sin_theta0, r) = (ap.theta0.sin(), ap.lever_arm);
+                let x0 = r * (ends.sin_start - sin_theta0);
+                let x = r * (ends.sin_end - sin_theta0);
+                self.chords_at_stroke(x, r * ends.cos_end * rate);
                 self.measured_angle = angle;
                 self.measured_rate = rate;
                 let work = f * (x - x0);

@@ -402,6 +402,13 @@ impl Arm {
 
     /// Advances the arm by `dt` (s) with the tendon tension `tension` (N) held constant.
     pub fn step(&mut self, dt: f64, tension: f64) -> Result<()> {
+        self.step_with_ends(dt, tension).map(|_| ())
+    }
+
+    /// [`step`](Self::step), returning the sines and cosine of [`ArmStepEnds`], which the
+    /// integrator evaluates anyway (for the gravity torque and the tendon's work): the
+    /// stroke of Eq 3.2 at both ends and its rate without evaluating them again.
+    pub fn step_with_ends(&mut self, dt: f64, tension: f64) -> Result<ArmStepEnds> {
         error::positive("arm.dt", dt)?;
         error::finite("arm.tension", tension)?;
         let p = &self.params;
@@ -413,19 +420,20 @@ impl Arm {
         let moment = p.unbalanced_moment();
         let (mut th, mut w) = (self.angle, self.rate);
         let (mut diss, mut work) = (0.0, 0.0);
-        // sin of the substep's start angle (the previous substep's end angle)
-        let mut sin_th = th.sin();
-        // One symplectic Euler substep of `h`: the new angle and rate, the dissipative
-        // torque.
-        let substep = |th: f64, w: f64, h: f64| {
+        // sin and cos of the substep's start angle (the previous substep's end angle)
+        let (mut sin_th, mut cos_th) = th.sin_cos();
+        let sin_start = sin_th;
+        // One symplectic Euler substep of `h` from the angle `th` (cosine `cos_th`): the
+        // new angle and rate, the dissipative torque.
+        let substep = |th: f64, cos_th: f64, w: f64, h: f64| {
             let conservative =
-                (tension * p.lever_arm - moment) * th.cos() + p.stop_stiffness_torque(th);
+                (tension * p.lever_arm - moment) * cos_th + p.stop_stiffness_torque(th);
             let dissipative = -p.friction_torque(w) + p.stop_damping_torque(th, w);
             let w_new = w + h * inv_i * (conservative + dissipative);
             (th + h * w_new, w_new, dissipative)
         };
         for _ in 0..n {
-            let free = substep(th, w, h);
+            let free = substep(th, cos_th, w, h);
             let on_stop = |a: f64| a < p.lower_stop || a > p.upper_stop;
             let pieces = if on_stop(th) || on_stop(free.0) {
                 m_contact
@@ -437,17 +445,17 @@ impl Arm {
                 let (th_new, w_new, dissipative) = if pieces == 1 && k == 0 {
                     free
                 } else {
-                    substep(th, w, hk)
+                    substep(th, cos_th, w, hk)
                 };
                 // Work over the substep (the tendon's potential difference) and the
                 // dissipative torque's work on the discrete kinetic energy: the substep
                 // changes `I w^2 / 2` by exactly `h T (w + w_new) / 2` for the torque `T`
                 // it applied, so the dissipation is booked with the mean rate (booked with
                 // the end rate it was off by `c h / I` of itself, 20 % on a stop's damper).
-                let sin_new = th_new.sin();
+                let (sin_new, cos_new) = th_new.sin_cos();
                 work += tension * p.lever_arm * (sin_new - sin_th);
                 diss -= dissipative * hk * 0.5 * (w + w_new);
-                (th, w, sin_th) = (th_new, w_new, sin_new);
+                (th, w, sin_th, cos_th) = (th_new, w_new, sin_new, cos_new);
             }
         }
         if !(th.is_finite() && w.is_finite()) {
@@ -460,8 +468,23 @@ impl Arm {
         self.rate = w;
         self.dissipated += diss;
         self.tendon_work += work;
-        Ok(())
+        Ok(ArmStepEnds {
+            sin_start,
+            sin_end: sin_th,
+            cos_end: cos_th,
+        })
     }
+}
+
+/// Trigonometry of the angles at the ends of one [`Arm::step_with_ends`].
+#[derive(Clone, Copy, Debug)]
+pub struct ArmStepEnds {
+    /// `sin theta` of the angle at the start of the step.
+    pub sin_start: f64,
+    /// `sin theta` of the angle at the end.
+    pub sin_end: f64,
+    /// `cos theta` of the angle at the end.
+    pub cos_end: f64,
 }
 
 impl ArmParams {

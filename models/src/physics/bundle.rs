@@ -23,7 +23,7 @@ use serde::{Deserialize, Serialize};
 use crate::error::{self, ModelError, Result};
 use crate::physics::energy::EnergyLedger;
 use crate::physics::fiber::{
-    FiberModel, FiberParams, FiberState, GeometryConstants, UnitTerms, min_chord_strain,
+    FiberModel, FiberParams, FiberState, GeometryConstants, RateBlend, UnitTerms, min_chord_strain,
 };
 use crate::physics::fluid::{FluidParams, HoseParams};
 use crate::physics::force::MuscleForceModel;
@@ -525,6 +525,7 @@ impl Bundle {
         let mut step_work = 0.0;
         let mut q_supply = 0.0;
         let mut stored = 0.0;
+        let mut blend = RateBlend::default();
         for u in 0..p.units {
             let sol = self.scratch.solutions[u];
             let unit = &mut self.units[u];
@@ -552,13 +553,18 @@ impl Bundle {
             let mut v_fibers = 0.0;
             for i in u * k..(u + 1) * k {
                 let old = &self.fibers[i];
-                let new = fm.state_with(
-                    self.scratch.chords[i],
-                    inputs.chord_rates[i],
-                    pu,
-                    fs,
-                    &terms,
-                );
+                let (c, c_dot) = (self.scratch.chords[i], inputs.chord_rates[i]);
+                // A fiber's state is a function of its chord and chord rate and of what
+                // its unit shares: a fiber at the same chord and rate as the unit's
+                // previous one (fibers on one arm) takes that fiber's state, bit for bit.
+                let new = if i > u * k
+                    && self.fibers[i - 1].chord.to_bits() == c.to_bits()
+                    && self.fibers[i - 1].chord_rate.to_bits() == c_dot.to_bits()
+                {
+                    self.fibers[i - 1]
+                } else {
+                    fm.state_with_blend(c, c_dot, pu, fs, &terms, &mut blend)
+                };
                 let w = new.tension * (old.chord - new.chord);
                 step_work += w;
                 led.mechanical_work += w;
@@ -678,6 +684,11 @@ impl Bundle {
 }
 
 fn check_chords(n: usize, (lo, hi): (f64, f64), chords: &[f64], name: &str) -> Result<()> {
+    // the common case in one pass (NaN fails both comparisons; `lo > 0`); the errors
+    // below name the first bad chord
+    if chords.len() == n && chords.iter().all(|&c| c >= lo && c <= hi) {
+        return Ok(());
+    }
     error::finite_slice(name, chords, n)?;
     for (i, &c) in chords.iter().enumerate() {
         if c <= 0.0 {

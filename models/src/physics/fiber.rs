@@ -392,6 +392,21 @@ impl<'a> FiberModel<'a> {
         free_strain: f64,
         terms: &UnitTerms,
     ) -> FiberState {
+        let mut blend = RateBlend::default();
+        self.state_with_blend(chord, chord_rate, p, free_strain, terms, &mut blend)
+    }
+
+    /// [`state_with`](Self::state_with) taking the rate blend weight from `blend` (the
+    /// same value; computed there only when the chord rate differs from its last one).
+    pub fn state_with_blend(
+        &self,
+        chord: f64,
+        chord_rate: f64,
+        p: f64,
+        free_strain: f64,
+        terms: &UnitTerms,
+        blend: &mut RateBlend,
+    ) -> FiberState {
         let g = self.geometry;
         let ec = (g.l0 - chord) / g.l0;
         if ec <= free_strain {
@@ -402,7 +417,8 @@ impl<'a> FiberModel<'a> {
                 ec
             };
             let tension = if e_law.is_finite() {
-                self.tension_at_rate(p, e_law, -chord_rate / g.l0, terms)
+                let w = blend.weight(chord_rate, || self.rate_weight(-chord_rate / g.l0));
+                self.tension_with_weight(p, e_law, w, terms)
             } else {
                 0.0
             };
@@ -431,12 +447,18 @@ impl<'a> FiberModel<'a> {
         }
     }
 
-    /// [`MuscleForceModel::tension_at_rate`] at pressure `p` (Pa), law strain `eps` and
-    /// strain rate `eps_dot` (1/s), N: the same arithmetic, with the geometry's
-    /// trigonometry taken from [`GeometryConstants`] and the pressure's part of each
-    /// branch (`kappa_eps(P)`, `kappa_F(P) A0 P`) from the unit's `terms`.
-    fn tension_at_rate(&self, p: f64, eps: f64, eps_dot: f64, terms: &UnitTerms) -> f64 {
-        let w = 0.5 * (1.0 - (eps_dot / self.params.rate_scale).tanh());
+    /// The blend weight `w = (1 - tanh(eps_dot / rate_scale)) / 2` of the extension
+    /// branch in [`MuscleForceModel::tension_at_rate`] at strain rate `eps_dot` (1/s).
+    fn rate_weight(&self, eps_dot: f64) -> f64 {
+        0.5 * (1.0 - (eps_dot / self.params.rate_scale).tanh())
+    }
+
+    /// [`MuscleForceModel::tension_at_rate`] at pressure `p` (Pa) and law strain `eps`
+    /// with the blend weight `w` ([`rate_weight`](Self::rate_weight)), N: the same
+    /// arithmetic, with the geometry's trigonometry taken from [`GeometryConstants`] and
+    /// the pressure's part of each branch (`kappa_eps(P)`, `kappa_F(P) A0 P`) from the
+    /// unit's `terms`.
+    fn tension_with_weight(&self, p: f64, eps: f64, w: f64, terms: &UnitTerms) -> f64 {
         let fc = terms.contraction.tension(&self.consts, p, eps);
         let fe = terms.extension.tension(&self.consts, p, eps);
         fc + w * (fe - fc)
@@ -455,6 +477,38 @@ impl<'a> FiberModel<'a> {
                 k.dvolume_dstrain(free_strain.0) * free_strain.1,
             )
         }
+    }
+}
+
+/// The rate blend weight of [`MuscleForceModel::tension_at_rate`] for the last chord rate
+/// it was asked for: the fibers of a bundle on one arm share their chord rate, so one
+/// `tanh` serves all of them (bit-identical: the weight is a function of the rate alone).
+#[derive(Clone, Copy, Debug)]
+pub struct RateBlend {
+    /// Chord rate the weight belongs to, m/s (NaN: none yet).
+    rate: f64,
+    /// The weight, dimensionless.
+    weight: f64,
+}
+
+impl Default for RateBlend {
+    fn default() -> Self {
+        Self {
+            rate: f64::NAN,
+            weight: f64::NAN,
+        }
+    }
+}
+
+impl RateBlend {
+    /// The weight at chord rate `rate` (m/s): the remembered one if `rate` is the last
+    /// rate (bit for bit), else `compute()`, remembered.
+    fn weight(&mut self, rate: f64, compute: impl FnOnce() -> f64) -> f64 {
+        if rate.to_bits() != self.rate.to_bits() {
+            self.rate = rate;
+            self.weight = compute();
+        }
+        self.weight
     }
 }
 
