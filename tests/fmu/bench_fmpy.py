@@ -3,8 +3,13 @@ default configuration) at 1 ms output (= communication) interval, beside the sam
 loop over a trivial FMU (one first-order lag, tests/fmu/bench/trivial_fmu.c, compiled here
 with gcc against fmpy's FMI 2 headers). Both record one output; a third row records
 fmpy's default (every output variable of the model). Three interleaved rounds, medians of
-wall and process CPU time (the machine's other load inflates wall time far more). Prints
-figures; asserts nothing. Usage: python tests/fmu/bench_fmpy.py [build/fmu/HydraulicMuscleBundle-fmi2.fmu]"""
+wall and process CPU time (the machine's other load inflates wall time far more). Each
+simulate_fmu call also pays a fixed cost (unzipping the archive, reading and validating its
+modelDescription.xml, loading the library, instantiating and initialising): a one-step run
+of each FMU measures it, so that the loop's own ratio (the 60 s run less the fixed cost)
+is printed beside the whole run's. fmpy takes the same path for both FMUs (same calls per
+step: one doStep, one getReal; no inputs are set, no events): the loop's difference is the
+FMU's own time in those two calls. Prints figures; asserts nothing. Usage: python tests/fmu/bench_fmpy.py [build/fmu/HydraulicMuscleBundle-fmi2.fmu]"""
 import subprocess
 import sys
 import tempfile
@@ -52,6 +57,17 @@ def timed(fmu, output):
     return time.perf_counter() - t0, time.process_time() - c0, len(r), len(r.dtype.names) - 1
 
 
+def fixed_cost(fmu, output):
+    """Median process CPU time of a one-step simulate_fmu call, s (after a warm-up)."""
+    simulate_fmu(fmu, stop_time=INTERVAL, output_interval=INTERVAL, output=output)
+    ts = []
+    for _ in range(7):
+        c0 = time.process_time()
+        simulate_fmu(fmu, stop_time=INTERVAL, output_interval=INTERVAL, output=output)
+        ts.append(time.process_time() - c0)
+    return median(ts)
+
+
 def median(xs):
     return sorted(xs)[len(xs) // 2]
 
@@ -65,6 +81,7 @@ def main():
             runs["trivial"].append(timed(trivial, ["y"]))
             runs["hmb"].append(timed(hmb, ["arm.angle"]))
             runs["hmb_all"].append(timed(hmb, None))
+        fixed = {"trivial": fixed_cost(trivial, ["y"]), "hmb": fixed_cost(hmb, ["arm.angle"])}
     fig = {k: (median([r[0] for r in v]), median([r[1] for r in v]), v[0][2], v[0][3]) for k, v in runs.items()}
     print(f"fmpy simulate_fmu, {STOP:.0f} s at {INTERVAL * 1e3:.0f} ms output/communication interval (medians of 3):")
     for key, label in [("trivial", "trivial FMU, 1 output:"), ("hmb", "HydraulicMuscleBundle, 1:"), ("hmb_all", "HydraulicMuscleBundle, all:")]:
@@ -73,6 +90,10 @@ def main():
     t, h, a = fig["trivial"], fig["hmb"], fig["hmb_all"]
     print(f"  ratio, one output: {h[0] / t[0]:.2f}x wall, {h[1] / t[1]:.2f}x CPU (target <= 1.2x)")
     print(f"  ratio, fmpy's default outputs: {a[0] / t[0]:.2f}x wall, {a[1] / t[1]:.2f}x CPU")
+    ft, fh = fixed["trivial"], fixed["hmb"]
+    print(f"  fixed cost per simulate_fmu call (one-step run, CPU): trivial {ft * 1e3:.1f} ms, HydraulicMuscleBundle {fh * 1e3:.1f} ms")
+    lt, lh = t[1] - ft, h[1] - fh
+    print(f"  the loop alone (60 s run less the fixed cost, CPU): trivial {lt / t[2] * 1e6:.2f} us, HydraulicMuscleBundle {lh / h[2] * 1e6:.2f} us per step: {lh / lt:.2f}x")
 
 
 if __name__ == "__main__":
