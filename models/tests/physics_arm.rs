@@ -154,3 +154,38 @@ fn invalid_arm_input_names_the_value() {
     assert!(e.contains("arm.tension"), "{e}");
     assert!(ArmParams::rig(-1.0).is_err());
 }
+
+/// `Arm::step_with_ends` hands out the trigonometry its integrator took (`sin_cos` per
+/// substep), which the system uses for the stroke of Eq 3.2 and its rate instead of
+/// evaluating them again: they must be `sin` and `cos` of the step's end angles bit for
+/// bit, or the chords would move by the last bit (also over a stop, in contact substeps).
+#[test]
+fn step_ends_are_the_sine_and_cosine_of_the_angles() {
+    let p = ArmParams::rig(4.54).unwrap();
+    let mut arm = Arm::new(p.clone()).unwrap();
+    let hold = p.holding_tension();
+    let mut on_stop = 0;
+    for k in 0..3000 {
+        // pull hard enough to drive the arm onto its upper stop, then let it fall
+        let tension = if k < 1500 { 3.0 * hold } else { 0.2 * hold };
+        let before = arm.angle();
+        let ends = arm.step_with_ends(1e-3, tension).unwrap();
+        assert_eq!(ends.sin_start.to_bits(), before.sin().to_bits(), "step {k}");
+        assert_eq!(
+            ends.sin_end.to_bits(),
+            arm.angle().sin().to_bits(),
+            "step {k}"
+        );
+        assert_eq!(
+            ends.cos_end.to_bits(),
+            arm.angle().cos().to_bits(),
+            "step {k}"
+        );
+        assert_eq!(
+            p.stroke_rate(arm.angle(), arm.rate()).to_bits(),
+            (p.lever_arm * ends.cos_end * arm.rate()).to_bits()
+        );
+        on_stop += usize::from(arm.angle() > p.upper_stop || arm.angle() < p.lower_stop);
+    }
+    assert!(on_stop > 10, "the arm reached a stop in {on_stop} steps");
+}

@@ -697,3 +697,58 @@ fn a_sucking_valve_cavitates_the_unit_instead_of_stretching_the_liquid() {
     }
     assert!(b.ledger().relative_closure_error() < 1e-9);
 }
+
+/// The step takes one fiber's state for the next fiber of its unit when both sit at the
+/// same chord and chord rate (fibers on one arm), and one rate-blend `tanh` per chord
+/// rate: every fiber's state must still be the one its own chord, rate and unit pressure
+/// give, also when the fibers of a unit (and of different units) differ by a hair.
+#[test]
+fn every_fiber_state_is_its_own_when_fibers_share_or_differ_in_chord_and_rate() {
+    let p = BundleParams::silicone_bundle();
+    let l0 = p.geometry.l0;
+    let mut b = Bundle::new(p.clone()).unwrap();
+    // unit 1: two fibers a hair apart in chord; unit 2: equal chords, rates a hair apart;
+    // unit 3: both equal (shared state), at unit 1's rate (shared blend)
+    let chords = [
+        0.95 * l0,
+        0.95 * l0 * (1.0 + 1e-12),
+        0.96 * l0,
+        0.96 * l0,
+        0.97 * l0,
+        0.97 * l0,
+    ];
+    // rates near zero, where the rate blend is steep
+    let rates = [-1e-4, -1e-4, 1e-4, 1e-4 * (1.0 + 1e-9), -1e-4, -1e-4];
+    let cmds = [2.0, 1.5, 3.0];
+    let fm = p.fiber_model();
+    for step in 0..400 {
+        b.step(
+            1e-3,
+            &BundleInputs {
+                valve_commands: &cmds,
+                chords: &chords,
+                chord_rates: &rates,
+            },
+        )
+        .unwrap();
+        if step % 50 != 49 {
+            continue;
+        }
+        for i in 0..6 {
+            let pu = b.unit_pressure(i / 2);
+            let f = b.fiber(i).unwrap();
+            let own = fm.state(f.chord, f.chord_rate, pu, fm.free_strain(pu).0);
+            assert_eq!(
+                (f.tension, f.volume, f.own_length, f.slack),
+                (own.tension, own.volume, own.own_length, own.slack),
+                "fiber {i} at step {step}"
+            );
+        }
+    }
+    // every unit pulls by the end (taut fibers: the rates matter), and only the fibers
+    // whose chord or rate differ have different tensions
+    assert!((0..6).all(|i| !b.fiber_is_slack(i) && b.fiber_tension(i) > 1.0));
+    assert_ne!(b.fiber_tension(0), b.fiber_tension(1), "chords differ");
+    assert_ne!(b.fiber_tension(2), b.fiber_tension(3), "rates differ");
+    assert_eq!(b.fiber_tension(4), b.fiber_tension(5));
+}
