@@ -563,7 +563,7 @@ impl Bundle {
                 {
                     self.fibers[i - 1]
                 } else {
-                    fm.state_with_blend(c, c_dot, pu, fs, &terms, &mut blend)
+                    fm.state_with(c, c_dot, pu, fs, &terms, &mut blend)
                 };
                 let w = new.tension * (old.chord - new.chord);
                 step_work += w;

@@ -368,9 +368,17 @@ impl<'a> FiberModel<'a> {
                 p,
                 free_strain,
                 &self.unit_terms(p, f64::NAN),
+                &mut RateBlend::default(),
             )
         } else {
-            self.state_with(chord, chord_rate, p, free_strain, &UnitTerms::default())
+            self.state_with(
+                chord,
+                chord_rate,
+                p,
+                free_strain,
+                &UnitTerms::default(),
+                &mut RateBlend::default(),
+            )
         }
     }
 
@@ -383,22 +391,9 @@ impl<'a> FiberModel<'a> {
 
     /// [`state`](Self::state) with the unit's shared terms `terms` =
     /// [`unit_terms`](Self::unit_terms)`(p, ..)` (the same arithmetic; a slack fiber
-    /// does not read them).
+    /// does not read them), taking the rate blend weight from `blend` (the same value;
+    /// computed there only when the chord rate differs from its last one).
     pub fn state_with(
-        &self,
-        chord: f64,
-        chord_rate: f64,
-        p: f64,
-        free_strain: f64,
-        terms: &UnitTerms,
-    ) -> FiberState {
-        let mut blend = RateBlend::default();
-        self.state_with_blend(chord, chord_rate, p, free_strain, terms, &mut blend)
-    }
-
-    /// [`state_with`](Self::state_with) taking the rate blend weight from `blend` (the
-    /// same value; computed there only when the chord rate differs from its last one).
-    pub fn state_with_blend(
         &self,
         chord: f64,
         chord_rate: f64,
