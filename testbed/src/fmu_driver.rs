@@ -496,16 +496,14 @@ impl MuscleDriver for FmuDriver {
         self.real_in[1] = inputs.joint_rate;
         self.real_in[2..2 + n].copy_from_slice(inputs.chords);
         self.real_in[2 + n..].copy_from_slice(inputs.chord_rates);
-        let archive = self.archive.clone();
+        // per step: no allocation, no lookup (the value references were resolved at
+        // `open`); the error path alone formats
+        let (archive, time) = (&self.archive, self.time);
         let mark = fmu_log::mark();
         let e = |what: &str, x: &dyn std::fmt::Debug| {
             err(
-                &archive,
-                format!(
-                    "{what} at t = {} s: {}",
-                    self.time,
-                    fmu_log::with_reason(x, mark)
-                ),
+                archive,
+                format!("{what} at t = {time} s: {}", fmu_log::with_reason(x, mark)),
             )
         };
         let (slack, slack_fmi2) = (&mut self.slack, &mut self.slack_fmi2);
