@@ -11,12 +11,14 @@
 //! far (Eq 2.16). Numbers are written in Rust's shortest round-trip form, so a row reads
 //! back to the very values that were recorded; an empty cell is a value the driver does not
 //! report. The leading `# key = value` lines carry the run's metadata (pandas:
-//! `read_csv(path, comment="#")`).
+//! `read_csv(path, comment="#")`), among them the motor-unit grouping and the yoke model
+//! (`# yoke = analytic` or `joint`), so that [`RecordedRun::rig`] rebuilds the rig the run
+//! used.
 
 use crate::driver::FiberOutput;
 use crate::error::{Result, TestbedError};
 use crate::observer::{RunObserver, StepView};
-use crate::rig::{Rig, RigOptions};
+use crate::rig::{Rig, RigOptions, YokeModel};
 use crate::scene::FrameInfo;
 use std::fmt::Write as _;
 use std::io::Write as _;
@@ -52,6 +54,10 @@ pub struct FrameLogMeta {
     /// Fibers per motor unit as the run plumbed them (the SEM: all on one valve); `None`
     /// in logs written before it was recorded (the sidecar's grouping is used).
     pub fibers_per_unit: Option<usize>,
+    /// How the run's rig closed the Scotch yoke (`# yoke = analytic` or `joint`), so that a
+    /// replay rebuilds that rig; `None` in logs written before it was recorded (the
+    /// default rig, [`YokeModel::default`], is rebuilt).
+    pub yoke: Option<YokeModel>,
 }
 
 /// One recorded frame.
@@ -124,7 +130,7 @@ impl FrameLog {
         let mut h = format!(
             "{FORMAT_LINE}\n# name = {name}\n# load_mass_kg = {}\n# dt_s = {}\n\
              # initial_angle_rad = {}\n# supply_pressure_Pa = {}\n# record_fps = {}\n\
-             # fibers = {}\n{}time_s,angle_rad,carriage_m",
+             # fibers = {}\n{}{}time_s,angle_rad,carriage_m",
             m.load_mass,
             m.dt,
             m.initial_angle,
@@ -133,6 +139,9 @@ impl FrameLog {
             m.fibers,
             m.fibers_per_unit
                 .map(|n| format!("# fibers_per_unit = {n}\n"))
+                .unwrap_or_default(),
+            m.yoke
+                .map(|y| format!("# yoke = {y}\n"))
                 .unwrap_or_default()
         );
         for k in 1..=m.fibers {
@@ -331,9 +340,17 @@ impl RecordedRun {
             })?),
             Err(_) => None,
         };
+        let yoke = match get("yoke") {
+            Ok((n, v)) => Some(
+                v.parse::<YokeModel>()
+                    .map_err(|e| bad(path, Some(n), format!("`yoke` = `{v}`: {e}")))?,
+            ),
+            Err(_) => None,
+        };
         let meta = FrameLogMeta {
             name,
             fibers_per_unit,
+            yoke,
             load_mass: number("load_mass_kg")?,
             dt: number("dt_s")?,
             initial_angle: number("initial_angle_rad")?,
@@ -484,9 +501,11 @@ impl RecordedRun {
         })
     }
 
-    /// The thesis rig the run used (its load and step), to be posed frame by frame.
+    /// The thesis rig the run used (its load, step and yoke model), to be posed frame by
+    /// frame.
     pub fn rig(&self) -> Result<Rig> {
         let mut rig = Rig::thesis(RigOptions {
+            yoke: self.meta.yoke.unwrap_or_default(),
             dt: self.meta.dt,
             load_mass: Some(self.meta.load_mass),
             initial_angle: Some(self.meta.initial_angle),
@@ -557,6 +576,7 @@ mod tests {
             fps: RECORD_FPS,
             fibers: 2,
             fibers_per_unit: Some(2),
+            yoke: Some(YokeModel::Joint),
         }
     }
 
@@ -662,6 +682,11 @@ mod tests {
                 "`dt_s` = `fast`",
             ),
             (
+                good.replace("# yoke = joint", "# yoke = hinge"),
+                10,
+                "`yoke` = `hinge`",
+            ),
+            (
                 good.replace("carriage_m", "q"),
                 header_line,
                 "no column `carriage_m`",
@@ -693,5 +718,33 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("no frames"), "{e}");
+    }
+
+    #[test]
+    fn a_replay_rebuilds_the_rig_with_the_yoke_model_the_run_used() {
+        let dir = tempfile::tempdir().unwrap();
+        for yoke in [YokeModel::Joint, YokeModel::Analytic] {
+            let meta = FrameLogMeta {
+                fibers: 6,
+                fibers_per_unit: Some(2),
+                yoke: Some(yoke),
+                ..meta()
+            };
+            let mut log = FrameLog::create(dir.path(), meta).unwrap();
+            let mut r = record(0.001, vec![1.0, 2.0, 3.0]);
+            r.outputs = vec![r.outputs[0].clone(); 6];
+            log.write(&r).unwrap();
+            let path = log.finish().unwrap();
+            let text = std::fs::read_to_string(&path).unwrap();
+            assert!(text.contains(&format!("# yoke = {yoke}\n")), "{text}");
+            let run = RecordedRun::read(dir.path()).unwrap();
+            assert_eq!(run.meta.yoke, Some(yoke));
+            assert_eq!(run.rig().unwrap().yoke_model(), yoke);
+            // a log written before the yoke was recorded rebuilds the default rig
+            let old = text.replace(&format!("# yoke = {yoke}\n"), "");
+            let run = RecordedRun::parse(&path, &old).unwrap();
+            assert_eq!(run.meta.yoke, None);
+            assert_eq!(run.rig().unwrap().yoke_model(), YokeModel::default());
+        }
     }
 }

@@ -272,6 +272,7 @@ impl Scenario {
                 fps: crate::frames::RECORD_FPS,
                 fibers: n,
                 fibers_per_unit: Some(tb.rig().sidecar().bundle.fibers_per_unit),
+                yoke: Some(tb.rig().yoke_model()),
             },
         )?;
         let start = std::time::Instant::now();
