@@ -732,7 +732,7 @@ mod tests {
             };
             let mut log = FrameLog::create(dir.path(), meta).unwrap();
             let mut r = record(0.001, vec![1.0, 2.0, 3.0]);
-            r.outputs = vec![r.outputs[0].clone(); 6];
+            r.outputs = vec![r.outputs[0]; 6];
             log.write(&r).unwrap();
             let path = log.finish().unwrap();
             let text = std::fs::read_to_string(&path).unwrap();

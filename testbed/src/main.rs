@@ -150,6 +150,11 @@ enum Command {
         /// default, as in a scenario without `[rig] yoke`).
         #[arg(long, default_value_t = YokeModel::default())]
         yoke: YokeModel,
+        /// How the rig models the elbow: `multibody` (a joint of rapier's multibody, the
+        /// default) or `impulse` (an impulse revolute joint on the free arm; with the
+        /// analytic yoke; rig/elbow.rs says what it keeps and what not).
+        #[arg(long, default_value_t = ElbowJoint::default())]
+        elbow: ElbowJoint,
     },
     /// Run scenarios; results go to `<out>/<name>/` (timeseries.csv, summary.json, ...).
     /// Ctrl-C stops them, keeping the run so far (summary.json says "interrupted").
@@ -206,8 +211,9 @@ fn bench(
     fmu: Option<std::path::PathBuf>,
     fmi: u8,
     yoke: YokeModel,
+    elbow: ElbowJoint,
 ) -> Result<()> {
-    let what = format!(", {yoke} yoke");
+    let what = format!(", {yoke} yoke, {elbow} elbow");
     match fmu {
         None => {
             // 2.27 kg held by unit 0 alone at +5 deg: units 1 and 2 slack and buckled
@@ -217,6 +223,7 @@ fn bench(
                 load_mass: Some(load),
                 initial_angle: Some(5f64.to_radians()),
                 yoke,
+                elbow,
                 ..RigOptions::default()
             })?;
             let f = hydromuscle_testbed::reduced_arm::ReducedArm::from_rig(&rig).holding_tension();
@@ -239,6 +246,7 @@ fn bench(
                 dt,
                 load_mass: Some(load),
                 yoke,
+                elbow,
                 ..RigOptions::default()
             })?;
             let options = FmuDriverOptions {
@@ -701,9 +709,10 @@ fn main() -> ExitCode {
             fmi,
             scenario,
             yoke,
+            elbow,
         } => match scenario {
             Some(path) => bench_run_loop(&path),
-            None => bench(steps, dt, fmu, fmi, yoke),
+            None => bench(steps, dt, fmu, fmi, yoke, elbow),
         }
         .map(|()| Ended::Done),
         Command::Hold => hold().map(|()| Ended::Done),

@@ -395,3 +395,78 @@ fn analytic_yoke_maps_the_carriage_stop_to_the_elbow() {
         analytic.0
     );
 }
+
+/// The elbow as an impulse revolute joint on the free arm (`ElbowJoint::Impulse`, issue
+/// 15) against the multibody's reduced coordinate, with the URDF's damping and friction
+/// and the analytic yoke: a lift under 110 % of the holding tension and a fall under 90 %
+/// over 0.5 s, and the frictionless falling arm against the analytic pendulum within the
+/// multibody's tolerances above. (Where it falls short, a held arm's creep and its stop,
+/// is in `rig/elbow.rs`.) With the jointed yoke it is refused.
+#[test]
+fn impulse_elbow_follows_the_multibody_elbow() {
+    for (theta0, frac) in [(-30.0, 1.1), (5.0, 0.9)] {
+        let run = |elbow: ElbowJoint| {
+            let rig = Rig::thesis(RigOptions {
+                load_mass: Some(4.54),
+                initial_angle: Some(f64::to_radians(theta0)),
+                elbow,
+                ..RigOptions::default()
+            })
+            .unwrap();
+            assert_eq!(rig.elbow_joint(), elbow);
+            let f = frac * ReducedArm::from_rig(&rig).holding_tension();
+            let mut tb =
+                Testbed::new(rig, ConstantTension::recruited(f, 6, 2, 3, 0.1778).unwrap()).unwrap();
+            let mut trace = Vec::new();
+            let mut pivot: f64 = 0.0;
+            for _ in 0..500 {
+                tb.step().unwrap();
+                let r = tb.rig();
+                pivot = pivot.max(r.pivot_error());
+                trace.push((r.arm_angle(), r.arm_rate()));
+            }
+            (trace, pivot)
+        };
+        let (mb, _) = run(ElbowJoint::Multibody);
+        let (imp, pivot) = run(ElbowJoint::Impulse);
+        let (mut d_angle, mut d_rate): (f64, f64) = (0.0, 0.0);
+        for (m, i) in mb.iter().zip(&imp) {
+            d_angle = d_angle.max((m.0 - i.0).abs());
+            d_rate = d_rate.max((m.1 - i.1).abs());
+        }
+        let moved = (mb[499].0 - f64::to_radians(theta0)).abs();
+        eprintln!(
+            "theta0 {theta0} frac {frac}: moved {:.2} deg, impulse vs multibody elbow max {d_angle:.2e} rad, rate {d_rate:.2e} rad/s, pivot {pivot:.1e} m",
+            moved.to_degrees()
+        );
+        assert!(moved > 0.05, "the arm must move: {moved} rad");
+        assert!(d_angle < 1e-4, "impulse vs multibody: {d_angle} rad");
+        assert!(pivot < 1e-6, "pivot {pivot} m");
+    }
+    for elbow in [ElbowJoint::Multibody, ElbowJoint::Impulse] {
+        let run = compare(
+            4.54,
+            5.0,
+            0.9,
+            1e-3,
+            0.6,
+            RigOptions {
+                elbow,
+                ..analytic()
+            },
+        );
+        eprintln!("{elbow} elbow: falling arm {:.3e} rad", run.max_angle_error);
+        assert!(run.max_angle_error < 1e-3, "{}", run.max_angle_error);
+        assert!(run.max_energy_drift < 2e-3, "{}", run.max_energy_drift);
+        assert!(run.max_pivot_error < 1e-6, "{}", run.max_pivot_error);
+    }
+    let e = Rig::thesis(RigOptions {
+        yoke: YokeModel::Joint,
+        elbow: ElbowJoint::Impulse,
+        ..RigOptions::default()
+    })
+    .err()
+    .expect("the jointed yoke with the impulse elbow is refused")
+    .to_string();
+    assert!(e.contains("elbow") && e.contains("analytic yoke"), "{e}");
+}

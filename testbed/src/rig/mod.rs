@@ -32,10 +32,13 @@
 //! - `yoke.rs`: the yoke analytic (the default: the carriage kinematic at
 //!   q = R sin theta, its forces and inertia mapped to the elbow) or a loop closure;
 //! - `yoke_model.rs`: [`YokeModel`] and the analytic yoke's state;
+//! - `elbow.rs`: [`ElbowJoint`], the elbow a joint of the multibody (the default) or an
+//!   impulse revolute joint on the free arm (with the analytic yoke);
 //! - `attachments.rs`: [`Chord`]s of the fibers and the tensions applied at their ends.
 
 mod attachments;
 mod bodies;
+mod elbow;
 mod fold;
 mod motion;
 mod options;
@@ -45,6 +48,7 @@ mod yoke_model;
 
 pub use attachments::Chord;
 pub use bodies::{JointDynamics, Rig, RigBodies, load_mass_properties};
+pub use elbow::ElbowJoint;
 pub use fold::RigPart;
 pub use options::RigOptions;
 pub use urdf::{THESIS_SIDECAR, THESIS_URDF};

@@ -36,11 +36,17 @@ impl Rig {
 
     /// Elbow angle theta, rad (0 = horizontal, positive lifts).
     pub fn arm_angle(&self) -> f64 {
+        if let Some((theta, _)) = self.impulse_elbow_state() {
+            return theta;
+        }
         self.coordinate(self.elbow, 3)
     }
 
     /// Elbow rate, rad/s.
     pub fn arm_rate(&self) -> f64 {
+        if let Some((_, rate)) = self.impulse_elbow_state() {
+            return rate;
+        }
         self.rate(self.elbow)
     }
 
@@ -103,34 +109,44 @@ impl Rig {
             ));
         }
         let r = self.sidecar.arm.lever_arm;
-        let (_, elbow_dof) = self.dof(self.elbow);
-        let analytic = self.analytic.is_some();
-        // the analytic carriage is no degree of freedom: placed below
-        let carriage_dof = (!analytic).then(|| self.dof(self.carriage).1);
-        let d_theta = theta - self.arm_angle();
         let q = carriage.unwrap_or(r * theta.sin());
+        // the impulse elbow's arm is a free body (placed below), the multibody's a DOF
+        let impulse = self.impulse_elbow.is_some();
+        let elbow_dof = (!impulse).then(|| self.dof(self.elbow).1);
+        // the analytic carriage is no degree of freedom: placed below
+        let carriage_dof = self.analytic.is_none().then(|| self.dof(self.carriage).1);
+        let d_theta = theta - self.arm_angle();
         let d_q = q - self.carriage_position();
-        let (mb, _) = self
-            .world
-            .multibody_joints
-            .get_mut(self.elbow)
-            .expect("rig joint handle is valid");
-        let mut disp = vec![0.0; mb.ndofs()];
-        disp[elbow_dof] = d_theta as Real;
-        if let Some(dof) = carriage_dof {
-            disp[dof] = d_q as Real;
-        }
-        mb.apply_displacements(&disp);
-        {
-            let mut v = mb.generalized_velocity_mut();
-            v.fill(0.0);
-            v[elbow_dof] = rate as Real;
-            if let Some(dof) = carriage_dof {
-                v[dof] = (r * theta.cos() * rate) as Real;
+        // the multibody holding the elbow or the carriage (both, unless one left it)
+        let handle = if impulse { self.carriage } else { self.elbow };
+        if elbow_dof.is_some() || carriage_dof.is_some() {
+            let (mb, _) = self
+                .world
+                .multibody_joints
+                .get_mut(handle)
+                .expect("rig joint handle is valid");
+            let mut disp = vec![0.0; mb.ndofs()];
+            if let Some(dof) = elbow_dof {
+                disp[dof] = d_theta as Real;
             }
+            if let Some(dof) = carriage_dof {
+                disp[dof] = d_q as Real;
+            }
+            mb.apply_displacements(&disp);
+            {
+                let mut v = mb.generalized_velocity_mut();
+                v.fill(0.0);
+                if let Some(dof) = elbow_dof {
+                    v[dof] = rate as Real;
+                }
+                if let Some(dof) = carriage_dof {
+                    v[dof] = (r * theta.cos() * rate) as Real;
+                }
+            }
+            mb.forward_kinematics(&self.world.bodies, false);
+            mb.update_rigid_bodies(&mut self.world.bodies, false);
         }
-        mb.forward_kinematics(&self.world.bodies, false);
-        mb.update_rigid_bodies(&mut self.world.bodies, false);
+        self.place_arm(theta, rate);
         self.place_carriage(q, r * theta.cos() * rate);
         self.reset_analytic_rate(rate);
         self.sync_colliders();
@@ -178,15 +194,23 @@ impl Rig {
     /// pose while pressures build.
     pub fn clamp_arm(&mut self, target: Option<f64>) -> Result<()> {
         let effort = self.elbow_dynamics.effort as Real;
-        let (mb, link) = self
-            .world
-            .multibody_joints
-            .get_mut(self.elbow)
-            .expect("rig joint handle is valid");
-        let joint = &mut mb.link_mut(link).expect("rig link exists").joint.data;
+        if let Some(t) = target {
+            finite("clamp target", t)?;
+        }
+        let impulse = self.impulse_elbow.is_some();
+        let joint = match self.impulse_elbow_joint() {
+            Some(j) => j,
+            None => {
+                let (mb, link) = self
+                    .world
+                    .multibody_joints
+                    .get_mut(self.elbow)
+                    .expect("rig joint handle is valid");
+                &mut mb.link_mut(link).expect("rig link exists").joint.data
+            }
+        };
         match target {
             Some(t) => {
-                finite("clamp target", t)?;
                 // stiff enough to hold the effort within 0.5 deg, critically damped on the arm
                 let k = effort / 0.5f32.to_radians();
                 joint
@@ -201,6 +225,9 @@ impl Rig {
             }
         }
         self.clamp = target;
+        if impulse && target.is_none() {
+            self.release_impulse_clamp();
+        }
         Ok(())
     }
 

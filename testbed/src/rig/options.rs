@@ -1,6 +1,7 @@
 //! How to build the rig: step, gravity, load, initial pose, joint damping and friction
-//! overrides, solver iterations, contacts, the yoke model.
+//! overrides, solver iterations, contacts, the yoke and elbow models.
 
+use super::elbow::ElbowJoint;
 use super::yoke_model::YokeModel;
 use crate::error::{Result, TestbedError, finite, non_negative, positive};
 
@@ -31,6 +32,9 @@ pub struct RigOptions {
     /// How the Scotch yoke is closed (default [`YokeModel::default`], the analytic yoke;
     /// `rig/yoke.rs`).
     pub yoke: YokeModel,
+    /// How the elbow is modelled (default [`ElbowJoint::default`], a multibody joint;
+    /// `rig/elbow.rs`).
+    pub elbow: ElbowJoint,
 }
 
 impl Default for RigOptions {
@@ -45,6 +49,7 @@ impl Default for RigOptions {
             solver_iterations: 2,
             collide: false,
             yoke: YokeModel::default(),
+            elbow: ElbowJoint::default(),
         }
     }
 }

@@ -332,6 +332,7 @@ impl Rig {
             clamp: None,
             dt: options.dt,
             analytic: None,
+            impulse_elbow: None,
         };
         if let Some((d, f)) = options.elbow_damping_friction {
             rig.elbow_dynamics.damping = d;
@@ -375,6 +376,9 @@ impl Rig {
         if options.yoke == super::yoke_model::YokeModel::Analytic {
             rig.make_yoke_analytic()?;
             rig.set_arm_state(theta, 0.0)?;
+        }
+        if options.elbow == super::elbow::ElbowJoint::Impulse {
+            rig.make_elbow_impulse()?;
         }
         Ok(rig)
     }

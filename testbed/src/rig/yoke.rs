@@ -166,6 +166,14 @@ impl Rig {
         let mr2 = y.mass * r * r;
         y.torque = r * c * f_q + mr2 * s * c * rate * rate - mr2 * c * c * y.accel;
         y.rate = rate;
+        let damping = y.elbow.0 + y.carriage.0 * r * r * c * c;
+        let friction = y.elbow.1 + y.carriage.1 * r * c.abs();
+        if self.impulse_elbow.is_some() {
+            y.torque += self.impulse_elbow_dynamics(damping, friction, rate);
+            self.world.bodies[self.bodies.arm].add_torque(y.elbow_axis * y.torque as Real, false);
+            self.analytic = Some(y);
+            return;
+        }
         self.world.bodies[self.bodies.arm].add_torque(y.elbow_axis * y.torque as Real, false);
         let (mb, link) = self
             .world
@@ -173,8 +181,8 @@ impl Rig {
             .get_mut(self.elbow)
             .expect("rig joint handle is valid");
         let dof = mb.link(link).expect("rig link exists").assembly_id();
-        mb.damping_mut()[dof] = (y.elbow.0 + y.carriage.0 * r * r * c * c) as Real;
-        mb.frictions_mut()[dof] = (y.elbow.1 + y.carriage.1 * r * c.abs()) as Real;
+        mb.damping_mut()[dof] = damping as Real;
+        mb.frictions_mut()[dof] = friction as Real;
         self.analytic = Some(y);
     }
 
