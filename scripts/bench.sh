@@ -2,7 +2,8 @@
 # The testbed's speed beside MuJoCo's for a comparable arm (issue 4), on this machine:
 #  - `hydromuscle-testbed bench`: the rapier rig, six fibers, buckled shapes, one core,
 #    with constant tensions and with the HydraulicMuscleBundle FMU driving it (FMI 3),
-#    each with the default analytic yoke and with `--yoke joint` (the loop-closing joint);
+#    each with the default analytic yoke and with `--yoke joint` (the loop-closing joint),
+#    and with `--elbow impulse` (the elbow an impulse joint; an option, rig/elbow.rs);
 #  - `hydromuscle-testbed bench --scenario`: a whole `run` (rig, FMU, measurements,
 #    timeseries.csv, frames.csv; no plots) per step;
 #  - `bench/mujoco_arm.py`: the arm in MJCF with six spatial tendons, timed mj_step.
@@ -44,6 +45,12 @@ echo "$joint_out"
 joint_fmu_out="$("$tb" bench --fmu "$fmu" --steps "$steps" --yoke joint)"
 echo "$joint_fmu_out"
 echo
+echo "== the elbow as an impulse joint (bench --elbow impulse; not the default: rig/elbow.rs)"
+impulse_out="$("$tb" bench --steps "$steps" --elbow impulse)"
+echo "$impulse_out"
+impulse_fmu_out="$("$tb" bench --fmu "$fmu" --steps "$steps" --elbow impulse)"
+echo "$impulse_fmu_out"
+echo
 echo "== the whole run loop (bench --scenario $scenario)"
 run_out="$("$tb" bench --scenario "$scenario")"
 echo "$run_out"
@@ -69,6 +76,8 @@ row "testbed, FMU driving the rig:" 'driver + physics' "$fmu_out"
 row "testbed, FMU + shapes per 30 fps frame:" '+ shapes per 30 fps' "$fmu_out"
 row "testbed, yoke joint, constant tensions:" 'driver + physics' "$joint_out"
 row "testbed, yoke joint, FMU driving it:" 'driver + physics' "$joint_fmu_out"
+row "testbed, impulse elbow, constant tensions:" 'driver + physics' "$impulse_out"
+row "testbed, impulse elbow, FMU driving it:" 'driver + physics' "$impulse_fmu_out"
 row "whole run loop (FMU, measurements, CSV):" 'run per step' "$run_out"
 printf '%-44s %s\n' "MuJoCo, mj_step (C loop):" "$(grep '^mj_step (nstep' <<<"$mj_out" | sed 's/^[^:]*: *//')"
 printf '%-44s %s\n' "MuJoCo, mj_step + Python control:" "$(grep '^mj_step + Python' <<<"$mj_out" | sed 's/^[^:]*: *//')"

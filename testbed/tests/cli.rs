@@ -246,6 +246,28 @@ fn bench_prints_the_rows_bench_sh_reads() {
             "no `{row}` in\n{out}"
         );
     }
+    // the options bench.sh times beside the default rig
+    let o = exe()
+        .args(["bench", "--steps", "200", "--elbow", "impulse"])
+        .output()
+        .unwrap();
+    let (out, err) = text(&o);
+    assert!(o.status.success(), "{out}\n{err}");
+    assert!(
+        out.lines()
+            .any(|l| l.starts_with("rig:") && l.contains("impulse elbow"))
+            && out.lines().any(|l| l.starts_with("driver + physics step:")),
+        "{out}"
+    );
+    let o = exe()
+        .args([
+            "bench", "--steps", "20", "--yoke", "joint", "--elbow", "impulse",
+        ])
+        .output()
+        .unwrap();
+    let (out, err) = text(&o);
+    assert!(!o.status.success(), "{out}");
+    assert!(err.contains("analytic yoke"), "{err}");
     let missing = scratch("bench").join("missing.toml");
     let o = exe()
         .args(["bench", "--scenario"])
