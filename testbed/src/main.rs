@@ -155,6 +155,10 @@ enum Command {
         /// analytic yoke; rig/elbow.rs says what it keeps and what not).
         #[arg(long, default_value_t = ElbowJoint::default())]
         elbow: ElbowJoint,
+        /// With constant tensions: the rig's muscle sidecar instead of the thesis's six
+        /// fibers (e.g. `bench/muscles_12.toml`, twelve fibers for the scale table).
+        #[arg(long)]
+        sidecar: Option<std::path::PathBuf>,
     },
     /// Run scenarios; results go to `<out>/<name>/` (timeseries.csv, summary.json, ...).
     /// Ctrl-C stops them, keeping the run so far (summary.json says "interrupted").
@@ -212,30 +216,59 @@ fn bench(
     fmi: u8,
     yoke: YokeModel,
     elbow: ElbowJoint,
+    sidecar: Option<std::path::PathBuf>,
 ) -> Result<()> {
     let what = format!(", {yoke} yoke, {elbow} elbow");
-    match fmu {
-        None => {
-            // 2.27 kg held by unit 0 alone at +5 deg: units 1 and 2 slack and buckled
+    match (fmu, sidecar) {
+        (Some(_), Some(s)) => Err(TestbedError::invalid(
+            "--sidecar",
+            s.display(),
+            "times constant tensions only (the FMU drives the thesis's six fibers)",
+        )),
+        (None, sidecar) => {
+            // 2.27 kg held by unit 0 alone at +5 deg: the other units slack and buckled
             let load = 2.27;
-            let rig = Rig::thesis(RigOptions {
+            let options = RigOptions {
                 dt,
                 load_mass: Some(load),
                 initial_angle: Some(5f64.to_radians()),
                 yoke,
                 elbow,
                 ..RigOptions::default()
-            })?;
+            };
+            let rig = match &sidecar {
+                None => Rig::thesis(options)?,
+                Some(path) => {
+                    let text =
+                        std::fs::read_to_string(path).map_err(|source| TestbedError::Io {
+                            path: path.clone(),
+                            source,
+                        })?;
+                    Rig::from_strs(
+                        hydromuscle_testbed::rig::THESIS_URDF,
+                        std::path::Path::new("urdf/arm.urdf"),
+                        &text,
+                        path,
+                        options,
+                    )?
+                }
+            };
             let f = hydromuscle_testbed::reduced_arm::ReducedArm::from_rig(&rig).holding_tension();
-            let driver =
-                ConstantTension::recruited(f, 6, 2, 1, rig.sidecar().bundle.active_length)?;
+            let b = &rig.sidecar().bundle;
+            let driver = ConstantTension::recruited(
+                f,
+                rig.fiber_count(),
+                b.fibers_per_unit,
+                1,
+                b.active_length,
+            )?;
             bench_with(
                 Testbed::new(rig, driver)?,
                 steps,
                 &format!("constant tensions{what}"),
             )
         }
-        Some(path) => {
+        (Some(path), None) => {
             let version = match fmi {
                 2 => FmiVersion::Fmi2,
                 3 => FmiVersion::Fmi3,
@@ -271,8 +304,9 @@ fn bench_with<D: MuscleDriver>(mut tb: Testbed<D>, steps: usize, what: &str) -> 
     let f = bench::rig_step(&mut tb, steps)?;
     let (dt, physics, shape) = (f.dt, f.step.wall, f.shapes.wall);
     let both = physics + shape;
+    let n = tb.rig().fiber_count();
     println!(
-        "rig: 6 fibers ({} slack at the end), dt = {:.3} ms, driver: {what}, one core",
+        "rig: {n} fibers ({} slack at the end), dt = {:.3} ms, driver: {what}, one core",
         f.slack,
         dt * 1e3
     );
@@ -284,7 +318,8 @@ fn bench_with<D: MuscleDriver>(mut tb: Testbed<D>, steps: usize, what: &str) -> 
         f.step.cpu * 1e6
     );
     println!(
-        "buckled shapes (all 6):   {:8.2} us per evaluation, {:.2} us CPU (max arc-length error {:.2e})",
+        "{:<26}{:8.2} us per evaluation, {:.2} us CPU (max arc-length error {:.2e})",
+        format!("buckled shapes (all {n}):"),
         shape * 1e6,
         f.shapes.cpu * 1e6,
         f.arc_error
@@ -710,9 +745,10 @@ fn main() -> ExitCode {
             scenario,
             yoke,
             elbow,
+            sidecar,
         } => match scenario {
             Some(path) => bench_run_loop(&path),
-            None => bench(steps, dt, fmu, fmi, yoke, elbow),
+            None => bench(steps, dt, fmu, fmi, yoke, elbow, sidecar),
         }
         .map(|()| Ended::Done),
         Command::Hold => hold().map(|()| Ended::Done),
