@@ -6,12 +6,14 @@
 //! - [`rig_step`]: one 1 ms step of the rig and its driver (constant tensions, or the
 //!   `HydraulicMuscleBundle` FMU through the `fmi` crate), then the buckled shapes of the
 //!   slack fibers;
+//! - [`held_rig`]: the constant-tension rig it times;
 //! - [`run_loop`]: a whole scenario run as `hydromuscle-testbed run` does it (rig, FMU,
 //!   the measurements, `timeseries.csv` and `frames.csv`; no plots), per step.
 
 use crate::buckling::{BucklingParams, BundleShaper, polyline_length};
-use crate::driver::MuscleDriver;
+use crate::driver::{ConstantTension, MuscleDriver};
 use crate::error::{Result, TestbedError};
+use crate::rig::{ElbowJoint, Rig, RigOptions, THESIS_URDF, YokeModel};
 use crate::scenario::Scenario;
 use crate::testbed::Testbed;
 use std::path::Path;
@@ -74,6 +76,46 @@ impl Timing {
             cpu: self.cpu / n,
         }
     }
+}
+
+/// The constant-tension rig `hydromuscle-testbed bench` times: 2.27 kg held at +5 deg by
+/// the first motor unit alone (the others slack and buckled), with the thesis's sidecar or
+/// the one at `sidecar` (read from disk; e.g. `bench/muscles_12.toml`), step `dt` s.
+pub fn held_rig(
+    dt: f64,
+    yoke: YokeModel,
+    elbow: ElbowJoint,
+    sidecar: Option<&Path>,
+) -> Result<Testbed<ConstantTension>> {
+    let options = RigOptions {
+        dt,
+        load_mass: Some(2.27),
+        initial_angle: Some(5f64.to_radians()),
+        yoke,
+        elbow,
+        ..RigOptions::default()
+    };
+    let rig = match sidecar {
+        None => Rig::thesis(options)?,
+        Some(path) => {
+            let text = std::fs::read_to_string(path).map_err(|source| TestbedError::Io {
+                path: path.to_path_buf(),
+                source,
+            })?;
+            Rig::from_strs(
+                THESIS_URDF,
+                Path::new("urdf/arm.urdf"),
+                &text,
+                path,
+                options,
+            )?
+        }
+    };
+    let f = crate::reduced_arm::ReducedArm::from_rig(&rig).holding_tension();
+    let b = &rig.sidecar().bundle;
+    let driver =
+        ConstantTension::recruited(f, rig.fiber_count(), b.fibers_per_unit, 1, b.active_length)?;
+    Testbed::new(rig, driver)
 }
 
 /// What [`rig_step`] measured.

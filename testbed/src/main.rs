@@ -225,49 +225,11 @@ fn bench(
             s.display(),
             "times constant tensions only (the FMU drives the thesis's six fibers)",
         )),
-        (None, sidecar) => {
-            // 2.27 kg held by unit 0 alone at +5 deg: the other units slack and buckled
-            let load = 2.27;
-            let options = RigOptions {
-                dt,
-                load_mass: Some(load),
-                initial_angle: Some(5f64.to_radians()),
-                yoke,
-                elbow,
-                ..RigOptions::default()
-            };
-            let rig = match &sidecar {
-                None => Rig::thesis(options)?,
-                Some(path) => {
-                    let text =
-                        std::fs::read_to_string(path).map_err(|source| TestbedError::Io {
-                            path: path.clone(),
-                            source,
-                        })?;
-                    Rig::from_strs(
-                        hydromuscle_testbed::rig::THESIS_URDF,
-                        std::path::Path::new("urdf/arm.urdf"),
-                        &text,
-                        path,
-                        options,
-                    )?
-                }
-            };
-            let f = hydromuscle_testbed::reduced_arm::ReducedArm::from_rig(&rig).holding_tension();
-            let b = &rig.sidecar().bundle;
-            let driver = ConstantTension::recruited(
-                f,
-                rig.fiber_count(),
-                b.fibers_per_unit,
-                1,
-                b.active_length,
-            )?;
-            bench_with(
-                Testbed::new(rig, driver)?,
-                steps,
-                &format!("constant tensions{what}"),
-            )
-        }
+        (None, sidecar) => bench_with(
+            bench::held_rig(dt, yoke, elbow, sidecar.as_deref())?,
+            steps,
+            &format!("constant tensions{what}"),
+        ),
         (Some(path), None) => {
             let version = match fmi {
                 2 => FmiVersion::Fmi2,

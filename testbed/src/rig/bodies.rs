@@ -103,7 +103,7 @@ pub struct Rig {
     /// The analytic yoke, when the rig models it so (`rig/yoke.rs`).
     pub(super) analytic: Option<super::yoke_model::AnalyticYoke>,
     /// The impulse elbow, when the rig models the elbow so (`rig/elbow.rs`).
-    pub(super) impulse_elbow: Option<super::elbow::ImpulseElbow>,
+    pub(super) impulse_elbow: Option<super::elbow_model::ImpulseElbow>,
 }
 
 /// Where the load sits: its pose in the body that carries it (the arm, when the loader

@@ -32,13 +32,15 @@
 //! - `yoke.rs`: the yoke analytic (the default: the carriage kinematic at
 //!   q = R sin theta, its forces and inertia mapped to the elbow) or a loop closure;
 //! - `yoke_model.rs`: [`YokeModel`] and the analytic yoke's state;
-//! - `elbow.rs`: [`ElbowJoint`], the elbow a joint of the multibody (the default) or an
-//!   impulse revolute joint on the free arm (with the analytic yoke);
+//! - `elbow.rs`: the elbow a joint of the multibody (the default) or an impulse revolute
+//!   joint on the free arm (with the analytic yoke);
+//! - `elbow_model.rs`: [`ElbowJoint`] and the impulse elbow's state;
 //! - `attachments.rs`: [`Chord`]s of the fibers and the tensions applied at their ends.
 
 mod attachments;
 mod bodies;
 mod elbow;
+mod elbow_model;
 mod fold;
 mod motion;
 mod options;
@@ -48,7 +50,7 @@ mod yoke_model;
 
 pub use attachments::Chord;
 pub use bodies::{JointDynamics, Rig, RigBodies, load_mass_properties};
-pub use elbow::ElbowJoint;
+pub use elbow_model::ElbowJoint;
 pub use fold::RigPart;
 pub use options::RigOptions;
 pub use urdf::{THESIS_SIDECAR, THESIS_URDF};

@@ -1,7 +1,7 @@
 //! How to build the rig: step, gravity, load, initial pose, joint damping and friction
 //! overrides, solver iterations, contacts, the yoke and elbow models.
 
-use super::elbow::ElbowJoint;
+use super::elbow_model::ElbowJoint;
 use super::yoke_model::YokeModel;
 use crate::error::{Result, TestbedError, finite, non_negative, positive};
 

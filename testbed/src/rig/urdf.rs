@@ -377,7 +377,7 @@ impl Rig {
             rig.make_yoke_analytic()?;
             rig.set_arm_state(theta, 0.0)?;
         }
-        if options.elbow == super::elbow::ElbowJoint::Impulse {
+        if options.elbow == super::elbow_model::ElbowJoint::Impulse {
             rig.make_elbow_impulse()?;
         }
         Ok(rig)
