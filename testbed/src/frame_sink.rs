@@ -158,6 +158,11 @@ pub(crate) struct FrameSink {
     pub(crate) image: Image,
     pub(crate) writer: Option<VideoWriter>,
     pub(crate) pngs: Vec<PathBuf>,
+    /// Keep the frame after it goes to the MP4 (for [`crate::video::VideoRecorder::last_frame`]):
+    /// the pixels are copied to the encoder; otherwise they move there and the next frame
+    /// is drawn into a recycled buffer ([`VideoWriter::push_owned`]), one copy of the frame
+    /// less per frame on the render thread.
+    pub(crate) keep_last: bool,
     /// Time rendering and composing, and handing frames to the encoder and PNGs.
     pub(crate) render: Duration,
     pub(crate) output: Duration,
@@ -180,14 +185,18 @@ impl FrameSink {
         }
         let t1 = Instant::now();
         self.render += t1 - t0;
-        if job.encode
-            && let Some(w) = &mut self.writer
-        {
-            w.push(&self.image)?;
-        }
         if let Some(path) = job.png {
             self.image.write_png(&path)?;
             self.pngs.push(path);
+        }
+        if job.encode
+            && let Some(w) = &mut self.writer
+        {
+            if self.keep_last {
+                w.push(&self.image)?;
+            } else {
+                w.push_owned(&mut self.image)?;
+            }
         }
         self.output += t1.elapsed();
         Ok(())

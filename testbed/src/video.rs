@@ -252,6 +252,7 @@ impl VideoRecorder {
             inset,
             writer,
             pngs: Vec::new(),
+            keep_last: !options.overlap,
             render: Duration::ZERO,
             output: Duration::ZERO,
         };
@@ -315,7 +316,10 @@ impl VideoRecorder {
     /// written).
     fn here(&mut self) -> Result<&mut FrameSink> {
         if let Sink::Thread(t) = &mut self.sink {
-            self.sink = Sink::Here(Box::new(t.finish()?));
+            let mut sink = t.finish()?;
+            // from now on `last_frame` can be asked for
+            sink.keep_last = true;
+            self.sink = Sink::Here(Box::new(sink));
         }
         match &mut self.sink {
             Sink::Here(s) => Ok(s),

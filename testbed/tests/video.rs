@@ -429,7 +429,9 @@ fn a_frame_too_small_for_the_side_layout_gets_the_wide_view() {
 
 /// The command line's overlapped video (`VideoOptions::overlap`: the renderers on a
 /// render thread behind a one-frame queue) writes the very frames the run's own thread
-/// draws: every PNG byte-identical, as many MP4 frames.
+/// draws: every PNG byte-identical, the MP4s byte-identical (on the render thread each
+/// frame's pixels move to the encoder and the next frame is drawn into a recycled buffer:
+/// a pixel left stale would show here).
 #[test]
 fn frames_drawn_on_the_render_thread_are_the_frames_drawn_inline() {
     let mut s = Scenario::from_file(
@@ -438,6 +440,7 @@ fn frames_drawn_on_the_render_thread_are_the_frames_drawn_inline() {
     .unwrap();
     s.duration = 0.3;
     let mut pngs = Vec::new();
+    let mut mp4s = Vec::new();
     for overlap in [false, true] {
         let dir = out_dir(&format!("overlap_{overlap}"));
         let options = VideoOptions {
@@ -457,7 +460,9 @@ fn frames_drawn_on_the_render_thread_are_the_frames_drawn_inline() {
         assert_eq!(v.video_frames, 7);
         let bytes: Vec<Vec<u8>> = v.pngs.iter().map(|p| std::fs::read(p).unwrap()).collect();
         pngs.push(bytes);
+        mp4s.push(std::fs::read(dir.join("video.mp4")).unwrap());
     }
+    assert!(mp4s[0] == mp4s[1], "the MP4 differs on the render thread");
     assert_eq!(pngs[0].len(), 7);
     for (k, (a, b)) in pngs[0].iter().zip(&pngs[1]).enumerate() {
         assert!(a == b, "frame {k} differs on the render thread");

@@ -124,8 +124,32 @@ impl VideoWriter {
         })
     }
 
-    /// Queues one frame (blocks while the encoder is `QUEUE` frames behind).
+    /// Queues one frame (blocks while the encoder is `QUEUE` frames behind); the frame is
+    /// copied (see [`VideoWriter::push_owned`] for the hand-off without a copy).
     pub fn push(&mut self, frame: &Image) -> Result<()> {
+        self.check_size(frame)?;
+        let mut buf = self.recycled.try_recv().unwrap_or_default();
+        buf.clear();
+        buf.extend_from_slice(&frame.rgba);
+        self.send(buf)
+    }
+
+    /// Queues one frame without copying it: `frame`'s pixel buffer goes to the encoder
+    /// and a buffer the encoder has finished with (or a new one) takes its place, the
+    /// same size, its pixels stale: draw the next frame over all of it before reading it.
+    /// For a renderer that overwrites every pixel of each frame (the frame sink of a
+    /// recorded run), this saves one copy of the frame per frame on the drawing thread
+    /// (3.7 MB at 720p).
+    pub fn push_owned(&mut self, frame: &mut Image) -> Result<()> {
+        self.check_size(frame)?;
+        let len = frame.rgba.len();
+        let mut spare = self.recycled.try_recv().unwrap_or_default();
+        spare.resize(len, 255);
+        let buf = std::mem::replace(&mut frame.rgba, spare);
+        self.send(buf)
+    }
+
+    fn check_size(&self, frame: &Image) -> Result<()> {
         if frame.width != self.settings.width || frame.height != self.settings.height {
             return Err(invalid(
                 "frame size",
@@ -135,9 +159,10 @@ impl VideoWriter {
                 ),
             ));
         }
-        let mut buf = self.recycled.try_recv().unwrap_or_default();
-        buf.clear();
-        buf.extend_from_slice(&frame.rgba);
+        Ok(())
+    }
+
+    fn send(&mut self, buf: Vec<u8>) -> Result<()> {
         let sent = self
             .frames
             .as_ref()
