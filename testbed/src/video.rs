@@ -235,6 +235,14 @@ impl VideoRecorder {
         } else {
             None
         };
+        // the whole view's pixels under the inset are drawn over: its CPU FXAA skips them
+        // (a fifth of a 720p frame's pass; the frames are the same)
+        let mut renderer = renderer;
+        renderer.set_covered(
+            inset
+                .as_ref()
+                .map(|i| [i.at.0, i.at.1, i.image.width, i.image.height]),
+        );
         let camera = match (options.camera, &inset) {
             (CameraPreset::Side, None) => CameraPreset::Wide,
             (c, _) => c,

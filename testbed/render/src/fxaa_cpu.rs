@@ -36,6 +36,9 @@ pub struct CpuFxaa {
     luma: Vec<f32>,
     /// The source frame of [`CpuFxaa::apply`] (the frame's pixels move here).
     scratch: Vec<u8>,
+    /// A rectangle (x, y, width, height, pixels) the caller draws over after the pass:
+    /// [`CpuFxaa::apply_from`] neither filters nor copies it ([`CpuFxaa::set_covered`]).
+    covered: Option<[usize; 4]>,
 }
 
 /// The perceptual luma of one RGBA8 pixel, 0..1 (Rec. 601 weights on the encoded values).
@@ -97,6 +100,15 @@ impl Source<'_> {
 }
 
 impl CpuFxaa {
+    /// Marks a rectangle of the frame (x, y, width, height, pixels) that the caller draws
+    /// over after each pass (the testbed's bundle inset): [`CpuFxaa::apply_from`] leaves
+    /// its pixels as they were in `out` (stale) instead of copying and filtering them.
+    /// Every other pixel is the same as without it (its FXAA reads the source, not
+    /// `out`). `None`: the whole frame.
+    pub fn set_covered(&mut self, rect: Option<[u32; 4]>) {
+        self.covered = rect.map(|r| r.map(|v| v as usize));
+    }
+
     /// Anti-aliases `img` in place (RGBA8, sRGB-encoded: luma and blends in the encoded
     /// values, as FXAA is meant to run).
     pub fn apply(&mut self, img: &mut Image) {
@@ -114,12 +126,13 @@ impl CpuFxaa {
             w,
             h,
         };
-        filter(&mut self.luma, src, &mut img.rgba);
+        filter(&mut self.luma, src, &mut img.rgba, None);
     }
 
     /// Anti-aliases the `out.width` x `out.height` RGBA8 frame whose rows lie `stride`
     /// bytes apart in `src` (a mapped read-back buffer, rows padded) into `out`: the copy
-    /// out of the buffer and the pass in one.
+    /// out of the buffer and the pass in one (all but the [`CpuFxaa::set_covered`]
+    /// rectangle).
     ///
     /// # Panics
     ///
@@ -140,7 +153,7 @@ impl CpuFxaa {
             w,
             h,
         };
-        filter(&mut self.luma, src, &mut out.rgba);
+        filter(&mut self.luma, src, &mut out.rgba, self.covered);
     }
 }
 
@@ -158,7 +171,7 @@ fn bands(h: usize) -> (usize, usize) {
 /// bands of rows on the cores (the last on this thread). Each band keeps the luma of
 /// three rows (the one above, its own, the one below) in its part of `luma` (scratch),
 /// computing a row's luma just before it is needed, so the luma stays in the cache.
-fn filter(luma: &mut Vec<f32>, src: Source<'_>, out: &mut [u8]) {
+fn filter(luma: &mut Vec<f32>, src: Source<'_>, out: &mut [u8], covered: Option<[usize; 4]>) {
     let (w, h) = (src.w, src.h);
     let (rows, n) = bands(h);
     luma.resize(n * 3 * w, 0.0);
@@ -167,7 +180,16 @@ fn filter(luma: &mut Vec<f32>, src: Source<'_>, out: &mut [u8]) {
         // rows of luma computed so far: y0 - 1 (or 0) up to `next`, exclusive
         let mut next = y0.saturating_sub(1);
         for (y, row) in (y0..y1).zip(out.chunks_exact_mut(w * 4)) {
-            row.copy_from_slice(&src.rgba[y * src.stride..][..w * 4]);
+            // the columns of this row outside the covered rectangle: [0, a) and [b, w)
+            let (a, b) = match covered {
+                Some([cx, cy, cw, ch]) if (cy..cy + ch).contains(&y) => {
+                    (cx.min(w), (cx + cw).min(w))
+                }
+                _ => (w, w),
+            };
+            let s = &src.rgba[y * src.stride..][..w * 4];
+            row[..a * 4].copy_from_slice(&s[..a * 4]);
+            row[b * 4..].copy_from_slice(&s[b * 4..]);
             while next <= (y + 1).min(h - 1) {
                 let at = (next % 3) * w;
                 let s = &src.rgba[next * src.stride..][..w * 4];
@@ -180,7 +202,11 @@ fn filter(luma: &mut Vec<f32>, src: Source<'_>, out: &mut [u8]) {
                 continue;
             }
             let line = |r: usize| &ring[(r % 3) * w..(r % 3) * w + w];
-            filter_row([line(y - 1), line(y), line(y + 1)], src, y, row);
+            let rows = [line(y - 1), line(y), line(y + 1)];
+            filter_row(rows, src, y, 1..a.min(w - 1), row);
+            if b < w {
+                filter_row(rows, src, y, b.max(1)..w - 1, row);
+            }
         }
     };
     if n <= 1 {
@@ -203,14 +229,19 @@ fn filter(luma: &mut Vec<f32>, src: Source<'_>, out: &mut [u8]) {
     });
 }
 
-/// The edge pixels of row `y` (not the first or last) blended into `row`, from the luma
-/// of the rows above, at and below it.
-fn filter_row(luma: [&[f32]; 3], src: Source<'_>, y: usize, row: &mut [u8]) {
-    let w = src.w;
+/// The edge pixels of row `y` (not the first or last) in columns `xs` (within 1..w - 1)
+/// blended into `row`, from the luma of the rows above, at and below it.
+fn filter_row(
+    luma: [&[f32]; 3],
+    src: Source<'_>,
+    y: usize,
+    xs: std::ops::Range<usize>,
+    row: &mut [u8],
+) {
     let [up, mid, down] = luma;
-    let mut x = 1;
-    while x < w - 1 {
-        if x + BLOCK < w {
+    let mut x = xs.start;
+    while x < xs.end {
+        if x + BLOCK <= xs.end {
             // branch-free over a whole block (fixed lengths: the loop vectorises): which
             // pixels pass the contrast test?
             let m: &[f32; BLOCK] = mid[x..x + BLOCK].try_into().expect("block");

@@ -438,6 +438,18 @@ impl Renderer {
         self.gpu.info.backend
     }
 
+    /// Marks a rectangle of the frame (x, y, width, height, pixels) that the caller draws
+    /// over after each frame (the testbed's bundle inset): where FXAA runs on the CPU
+    /// ([`crate::fxaa_cpu::CpuFxaa::set_covered`]) its pixels are neither copied out of
+    /// the read-back buffer nor filtered and keep what `out` held (stale); every other
+    /// pixel is the same as without it. Elsewhere it changes nothing. `None`: the whole
+    /// frame (the default).
+    pub fn set_covered(&mut self, rect: Option<[u32; 4]>) {
+        if let Some(f) = &mut self.cpu_fxaa {
+            f.set_covered(rect);
+        }
+    }
+
     /// Renders a new image.
     pub fn render(&mut self, scene: &Scene, camera: &Camera) -> Result<Image> {
         let mut img = Image::new(self.settings.width, self.settings.height);

@@ -127,3 +127,47 @@ fn cpu_fxaa_matches_the_per_pixel_reference_in_place_and_from_a_padded_buffer() 
         assert_eq!(out, expected, "{w}x{h} from a padded buffer");
     }
 }
+
+/// With a covered rectangle (`CpuFxaa::set_covered`: the testbed's bundle inset, drawn
+/// over the whole view after the pass) every pixel outside it is the reference's, and the
+/// pixels inside keep what the output held: neither copied nor filtered. Rectangles
+/// across the disc's edges, at the left, right, top and bottom borders, and the whole
+/// frame.
+#[test]
+fn cpu_fxaa_leaves_a_covered_rectangle_alone_and_the_rest_as_the_reference() {
+    let (w, h) = (333u32, 101u32);
+    let frame = test_frame(w, h);
+    let mut expected = frame.clone();
+    reference_fxaa(&mut expected);
+    let mut fxaa = CpuFxaa::default();
+    for rect in [
+        [100, 20, 90, 50],
+        [0, 0, 40, 101],
+        [300, 90, 33, 11],
+        [0, 0, 333, 5],
+        [17, 1, 300, 99],
+        [0, 0, 333, 101],
+    ] {
+        fxaa.set_covered(Some(rect));
+        let mut out = Image::new(w, h);
+        out.rgba.fill(0x55);
+        fxaa.apply_from(&frame.rgba, w as usize * 4, &mut out);
+        let [cx, cy, cw, ch] = rect;
+        for y in 0..h {
+            for x in 0..w {
+                let inside = (cx..cx + cw).contains(&x) && (cy..cy + ch).contains(&y);
+                let want = if inside {
+                    Some([0x55; 4])
+                } else {
+                    expected.pixel(x, y)
+                };
+                assert_eq!(out.pixel(x, y), want, "{rect:?}: pixel ({x}, {y})");
+            }
+        }
+    }
+    // `None` again: the whole frame
+    fxaa.set_covered(None);
+    let mut out = Image::new(w, h);
+    fxaa.apply_from(&frame.rgba, w as usize * 4, &mut out);
+    assert_eq!(out, expected);
+}
