@@ -72,5 +72,25 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         10.0 * (255.0f64 * 255.0 / mse).log10(),
         load().trim()
     );
+    // straight out of the read-back buffer (the renderer's way), the whole frame and with
+    // the testbed's side-layout inset at 720p covered (`CpuFxaa::set_covered`: x 776,
+    // y 16, 488 x 414 px, 22 % of the frame, drawn over after the pass), alternating
+    let mut out = plain.clone();
+    let mut cpu_ms = [0.0f64; 2];
+    for _ in 0..n {
+        for (k, rect) in [None, Some([776, 16, 488, 414])].into_iter().enumerate() {
+            fxaa.set_covered(rect);
+            let c = cpu_seconds();
+            fxaa.apply_from(&plain.rgba, 1280 * 4, &mut out);
+            cpu_ms[k] += (cpu_seconds() - c) * 1e3 / n as f64;
+        }
+    }
+    println!(
+        "  from the read-back buffer: CPU {:.2} ms per frame, {:.2} with the side layout's \
+         inset covered; load average {}",
+        cpu_ms[0],
+        cpu_ms[1],
+        load().trim()
+    );
     Ok(())
 }
