@@ -176,7 +176,55 @@ struct Scratch {
     decay_h: f64,
     /// `e^(-h/tau)` of the valves' spool lag at `decay_h`.
     spool_decay: f64,
+    /// Per unit: what the commit computes from the unit's pressure alone.
+    at_pressure: Vec<PressureTerms>,
+    /// `flow_energy` at the tank pressure and at the last supply pressure.
+    tank_energy: PressureTerms,
+    supply_energy: PressureTerms,
     counters: SolverCounters,
+}
+
+/// What the commit computes from one pressure alone (Pa), kept for the next internal
+/// step: a unit whose solved pressure is the last one bit for bit (vented or held at
+/// rest) and a supply at the same pressure take these values instead of computing them
+/// again (bit-identical: each is a function of the pressure and the parameters only, and
+/// the parameters of a bundle never change).
+#[derive(Clone, Copy, Debug)]
+struct PressureTerms {
+    /// The pressure they belong to, Pa (NaN: none yet).
+    pressure: f64,
+    /// [`FluidParams::flow_energy`], J/m^3.
+    flow_energy: f64,
+    /// [`FluidParams::compression_energy`], J/m^3 (NaN: not computed yet).
+    compression_energy: f64,
+    /// [`FiberModel::unit_terms`] (None: not computed yet).
+    unit_terms: Option<UnitTerms>,
+}
+
+impl Default for PressureTerms {
+    fn default() -> Self {
+        Self {
+            pressure: f64::NAN,
+            flow_energy: f64::NAN,
+            compression_energy: f64::NAN,
+            unit_terms: None,
+        }
+    }
+}
+
+impl PressureTerms {
+    /// The terms at `p`: these if they belong to `p` (bit for bit), else fresh ones
+    /// with the flow energy computed.
+    fn at(&mut self, p: f64, fluid: &FluidParams) -> &mut Self {
+        if self.pressure.to_bits() != p.to_bits() {
+            *self = Self {
+                pressure: p,
+                flow_energy: fluid.flow_energy(p),
+                ..Self::default()
+            };
+        }
+        self
+    }
 }
 
 /// A bundle's state: units, fibers, supply operating point and energy ledger.
@@ -275,6 +323,9 @@ impl Bundle {
                 h: 0.0,
                 decay_h: 0.0,
                 spool_decay: 0.0,
+                at_pressure: vec![PressureTerms::default(); params.units],
+                tank_energy: PressureTerms::default(),
+                supply_energy: PressureTerms::default(),
                 counters: SolverCounters::default(),
             },
             units,
@@ -304,6 +355,7 @@ impl Bundle {
         if self.scratch.spools.len() != n_u {
             self.scratch.spools = vec![0.0; n_u];
             self.scratch.solutions = vec![UnitSolution::default(); n_u];
+            self.scratch.at_pressure = vec![PressureTerms::default(); n_u];
         }
         let n_sub = (dt / self.params.max_internal_step - 1e-9).ceil().max(1.0);
         if n_sub > 1e9 {
@@ -519,8 +571,8 @@ impl Bundle {
         let fm = p.fiber_model_with(self.consts);
         let k = p.fibers_per_unit;
         let p_t = p.supply.tank_pressure;
-        let hs = fluid.flow_energy(p_s);
-        let ht = fluid.flow_energy(p_t);
+        let hs = self.scratch.supply_energy.at(p_s, fluid).flow_energy;
+        let ht = self.scratch.tank_energy.at(p_t, fluid).flow_energy;
         let led = &mut self.ledger;
         let mut step_work = 0.0;
         let mut q_supply = 0.0;
@@ -533,7 +585,8 @@ impl Bundle {
             let q = sol.flows;
             let dm = h * q.net();
             let m_new = unit.content + dm;
-            let hp = fluid.flow_energy(pu);
+            let memo = self.scratch.at_pressure[u].at(pu, fluid);
+            let hp = memo.flow_energy;
             led.tank_energy += ht * q.to_tank * h;
             led.throttling_loss += ((hs - hp) * q.from_supply + (hp - ht) * q.to_tank) * h;
             led.supplied_volume += q.from_supply * h;
@@ -546,7 +599,9 @@ impl Bundle {
             let fs = sol.free_strain;
             let chords = &self.scratch.chords[u * k..(u + 1) * k];
             let terms = if chords.iter().any(|&c| fm.is_taut(c, fs)) {
-                fm.unit_terms(pu, sol.shared_exp)
+                *memo
+                    .unit_terms
+                    .get_or_insert_with(|| fm.unit_terms(pu, sol.shared_exp))
             } else {
                 UnitTerms::default()
             };
@@ -573,7 +628,10 @@ impl Bundle {
                 self.fibers[i] = new;
             }
             let v_new = v_fibers + p.hose.volume(pu);
-            let e_new = m_new * fluid.compression_energy(pu);
+            if memo.compression_energy.is_nan() {
+                memo.compression_energy = fluid.compression_energy(pu);
+            }
+            let e_new = m_new * memo.compression_energy;
             let d_fluid = unit.fluid_energy - e_new + hp * dm - pu * (v_new - unit.volume);
             let dp = pu - unit.pressure;
             let d_hose = 0.5 * p.hose.dead_volume * p.hose.compliance * dp * dp;
