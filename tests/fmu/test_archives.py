@@ -68,13 +68,18 @@ def test_the_archive_has_its_icon_documentation_and_licence_texts(model, version
             t = ElementTree.fromstring(z.read("terminalsAndIcons/terminalsAndIcons.xml"))
             assert t.get("fmiVersion") == "3.0" and t.find("GraphicalRepresentation/Icon") is not None
             ElementTree.fromstring(z.read("terminalsAndIcons/icon.svg"))
-        index = z.read("documentation/licenses/license.txt").decode()
-        # every crate line names files that are in the archive; the big ones are listed
+        text = z.read("documentation/licenses/license.txt").decode()
+        # one licence file: the list of crates, then every text in full in the section
+        # each crate line names
+        assert [n for n in names if n.startswith("documentation/licenses/")] == ["documentation/licenses/license.txt"]
+        index = text.split("\n=== ", 1)[0]
         listed = re.findall(r"\[([^\]]+)\]", index)
         assert len(listed) > 30
         for files in listed:
             for f in files.split(", "):
-                assert f"documentation/licenses/{f}" in names, f
+                assert f"\n=== {f} ===\n" in text, f
+        assert "Permission is hereby granted, free of charge" in text  # MIT, in full
+        assert "TERMS AND CONDITIONS FOR USE, REPRODUCTION, AND DISTRIBUTION" in text  # Apache-2.0
         for crate in ("nalgebra", "serde", "rmp-serde", "toml", "hydromuscle-models"):
             assert re.search(rf"^{crate} \d", index, re.M), crate
         assert "proc-macro" not in index and not re.search(r"^serde_derive ", index, re.M)

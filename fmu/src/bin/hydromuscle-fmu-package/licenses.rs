@@ -1,12 +1,12 @@
-//! `documentation/licenses/`: the licence texts of this project and of every crate the
-//! shared library links statically, generated from `cargo metadata` (the locked
+//! `documentation/licenses/license.txt`: the licence texts of this project and of every
+//! crate the shared library links statically, in one file, generated from `cargo metadata` (the locked
 //! dependency graph of `Cargo.lock`, resolved offline), not written by hand.
 //!
 //! The crates are the normal (not dev, not build) dependencies of `hydromuscle-fmu`
 //! for this platform, transitively; procedural macros run at compile time and are not
 //! linked, so they and what only they use are left out. Each crate's licence files
 //! (`LICENSE*`, `LICENCE*`, `COPYING*`, `NOTICE*`, `UNLICENSE*`, and the manifest's
-//! `license-file`) are copied as shipped in its package; a crate without any is an
+//! `license-file`) are taken in full as shipped in its package; a crate without any is an
 //! error, so no archive is written without its texts. The workspace's own crates carry
 //! the project's files (`LICENSE-MIT`, `LICENSE-APACHE` at the workspace root).
 
@@ -165,9 +165,13 @@ pub fn linked_crates(metadata: &str, root: &str) -> Result<Vec<Crate>, String> {
     Ok(crates)
 }
 
-/// The files under `documentation/licenses/`: `license.txt` (the entry point FMI 3
-/// names: what the binary is built from, one line per crate with its licence and files)
-/// and `<crate>-<version>/<file>` for every text.
+/// `documentation/licenses/license.txt`, the one licence file (the entry point FMI 3
+/// names): what the binary is built from, one line per crate with its SPDX licence and
+/// the sections holding its texts, then every crate's licence files in full, each in a
+/// section headed `=== <crate>-<version>/<file> ===` (a text identical to an earlier
+/// section's, byte for byte, says which one instead of repeating it). One file rather than
+/// one per text: importers that unzip the archive on every load (fmpy's `simulate_fmu`)
+/// write one file instead of over a hundred.
 pub fn license_files(crates: &[Crate], binary: &str) -> Vec<(String, Vec<u8>)> {
     let mut index = format!(
         "Licences of {binary}\n\n\
@@ -176,7 +180,8 @@ pub fn license_files(crates: &[Crate], binary: &str) -> Vec<(String, Vec<u8>)> {
          at packaging time from `cargo metadata` (the dependency graph locked in Cargo.lock):\n\
          every normal dependency of hydromuscle-fmu for this platform, transitively;\n\
          procedural macros run at build time and are not linked. Each crate's licence files\n\
-         are copied, as shipped in its package, into <crate>-<version>/.\n\n",
+         follow the list in full, as shipped in its package, each in the section named in\n\
+         brackets.\n\n",
         env!("CARGO_PKG_LICENSE")
     );
     let w = crates
@@ -184,32 +189,35 @@ pub fn license_files(crates: &[Crate], binary: &str) -> Vec<(String, Vec<u8>)> {
         .map(|c| c.name.len() + c.version.len() + 1)
         .max()
         .unwrap_or(10);
-    let mut out = Vec::new();
+    let mut texts: Vec<u8> = Vec::new();
+    let mut seen: Vec<(&[u8], String)> = Vec::new();
     for c in crates {
         let dir = format!("{}-{}", c.name, c.version);
-        let names: Vec<&str> = c.files.iter().map(|(n, _)| n.as_str()).collect();
+        let sections: Vec<String> = c.files.iter().map(|(n, _)| format!("{dir}/{n}")).collect();
         index.push_str(&format!(
             "{:<w$}  {}  [{}]\n",
             format!("{} {}", c.name, c.version),
             c.license,
-            names
-                .iter()
-                .map(|n| format!("{dir}/{n}"))
-                .collect::<Vec<_>>()
-                .join(", ")
+            sections.join(", ")
         ));
-        for (n, t) in &c.files {
-            out.push((format!("documentation/licenses/{dir}/{n}"), t.clone()));
+        for ((_, t), section) in c.files.iter().zip(sections) {
+            texts.extend_from_slice(format!("\n=== {section} ===\n\n").as_bytes());
+            if let Some((_, first)) = seen.iter().find(|(s, _)| *s == t.as_slice()) {
+                texts.extend_from_slice(
+                    format!("(the same text as {first}, byte for byte)\n").as_bytes(),
+                );
+            } else {
+                texts.extend_from_slice(t);
+                if !t.ends_with(b"\n") {
+                    texts.push(b'\n');
+                }
+                seen.push((t.as_slice(), section));
+            }
         }
     }
-    out.insert(
-        0,
-        (
-            "documentation/licenses/license.txt".to_string(),
-            index.into_bytes(),
-        ),
-    );
-    out
+    let mut out = index.into_bytes();
+    out.extend_from_slice(&texts);
+    vec![("documentation/licenses/license.txt".to_string(), out)]
 }
 
 #[cfg(test)]

@@ -4,8 +4,9 @@
 //! complete to the FMI packaging rules: modelDescription.xml with author, version,
 //! copyright, licence, generation tool and time; the icon (FMI 2 `model.png`, FMI 3
 //! `terminalsAndIcons/`); `documentation/index.html`; the licence texts of the
-//! statically linked crates (`documentation/licenses/`, from `cargo metadata`); the
-//! reference results (`documentation/reference_results.csv`, and the FMI Cross-Check
+//! statically linked crates (`documentation/licenses/license.txt`, one file, from
+//! `cargo metadata`); the reference results
+//! (`documentation/reference_results.csv`, and the FMI Cross-Check
 //! layout with the FMI-LS-REF manifest under `extra/org.fmi-standard.fmi-ls-ref/`).
 //!
 //! Usage: `hydromuscle-fmu-package [--lib PATH] [--out DIR] [--metadata FILE]
