@@ -235,6 +235,14 @@ impl VideoRecorder {
         } else {
             None
         };
+        // the whole view's pixels under the inset are drawn over: its CPU FXAA skips them
+        // (a fifth of a 720p frame's pass; the frames are the same)
+        let mut renderer = renderer;
+        renderer.set_covered(
+            inset
+                .as_ref()
+                .map(|i| [i.at.0, i.at.1, i.image.width, i.image.height]),
+        );
         let camera = match (options.camera, &inset) {
             (CameraPreset::Side, None) => CameraPreset::Wide,
             (c, _) => c,
@@ -252,6 +260,7 @@ impl VideoRecorder {
             inset,
             writer,
             pngs: Vec::new(),
+            keep_last: !options.overlap,
             render: Duration::ZERO,
             output: Duration::ZERO,
         };
@@ -315,7 +324,10 @@ impl VideoRecorder {
     /// written).
     fn here(&mut self) -> Result<&mut FrameSink> {
         if let Sink::Thread(t) = &mut self.sink {
-            self.sink = Sink::Here(Box::new(t.finish()?));
+            let mut sink = t.finish()?;
+            // from now on `last_frame` can be asked for
+            sink.keep_last = true;
+            self.sink = Sink::Here(Box::new(sink));
         }
         match &mut self.sink {
             Sink::Here(s) => Ok(s),
