@@ -439,24 +439,18 @@ impl BundleShaper {
     }
 
     fn obstacles(rig: &Rig) -> Vec<Obstacle> {
-        rig.world
-            .colliders
+        rig.geometry()
             .iter()
-            .map(|(_, c)| {
-                let parent = c.parent();
-                let part = rig.collider_part(c);
-                let is_cap = part == RigPart::UpperCap || part == RigPart::LowerCap;
-                // the pose from the parent body: rapier moves colliders only while stepping
-                let pose = match (parent, c.position_wrt_parent()) {
-                    (Some(p), Some(rel)) => *rig.world.bodies[p].position() * *rel,
-                    _ => *c.position(),
-                };
+            .map(|g| {
+                let is_cap = g.part == RigPart::UpperCap || g.part == RigPart::LowerCap;
+                // the pose from the body: rapier moves colliders only while stepping
+                let pose = g.pose(rig);
                 Obstacle {
-                    shape: c.shared_shape().clone(),
+                    shape: g.shape.clone(),
                     pose,
                     // the local box moved with the pose: a little larger than the
                     // shape's tight world box for a turned shape, never smaller
-                    aabb: c.shape().compute_local_aabb().transform_by(&pose),
+                    aabb: g.shape.compute_local_aabb().transform_by(&pose),
                     is_cap,
                 }
             })

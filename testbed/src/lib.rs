@@ -37,6 +37,6 @@ pub mod video;
 pub use driver::{ConstantTension, DriverInputs, FiberOutput, MuscleDriver};
 pub use error::{Result, TestbedError};
 pub use observer::{RunObserver, StepView, Tee};
-pub use rig::{Chord, ElbowJoint, Rig, RigOptions, RigPart, YokeModel};
+pub use rig::{Chord, ElbowJoint, Rig, RigOptions, RigPart, RigShape, YokeModel};
 pub use sidecar::MuscleSidecar;
 pub use testbed::Testbed;

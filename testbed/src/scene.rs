@@ -173,12 +173,12 @@ impl SceneBuilder {
         let mut parts = Vec::new();
         let (mut lo, mut hi) = (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN));
         let mut floor = f32::MAX;
-        for (_, c) in rig.world.colliders.iter() {
-            let Some(parent) = c.parent() else { continue };
-            let Some((shape, turn)) = rapier_shape(c.shape().as_typed_shape()) else {
+        for g in rig.geometry() {
+            let parent = g.body;
+            let Some((shape, turn)) = rapier_shape(g.shape.as_typed_shape()) else {
                 continue;
             };
-            let part = rig.collider_part(c);
+            let part = g.part;
             let (name, colour) = match part {
                 RigPart::Frame => ("frame", colours::FRAME),
                 RigPart::UpperCap => ("upper end cap (manifold)", colours::CAP),
@@ -188,13 +188,10 @@ impl SceneBuilder {
                 RigPart::Load => ("load", colours::LOAD),
                 RigPart::Other => ("counterweight", colours::COUNTERWEIGHT),
             };
-            let rel = c
-                .position_wrt_parent()
-                .copied()
-                .unwrap_or(rapier3d::math::Pose::IDENTITY);
+            let rel = g.local;
             let local = rel * rapier3d::math::Pose::from_parts(Vec3::ZERO, turn);
             let world = *rig.world.bodies[parent].position() * rel;
-            let aabb = c.shape().compute_aabb(&world);
+            let aabb = g.shape.compute_aabb(&world);
             lo = lo.min(aabb.mins);
             hi = hi.max(aabb.maxs);
             if part == RigPart::Frame {

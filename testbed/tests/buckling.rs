@@ -98,15 +98,16 @@ fn assert_clear(rig: &Rig, shapes: &[FiberShape]) {
                 }
             }
         }
-        for (_, c) in rig.world.colliders.iter() {
-            let cap = matches!(rig.collider_part(c), RigPart::UpperCap | RigPart::LowerCap);
+        for g in rig.geometry() {
+            let cap = matches!(g.part, RigPart::UpperCap | RigPart::LowerCap);
+            let pose = g.pose(rig);
             let n = s.points.len();
             if cap {
                 for p in &s.points[1..n - 1] {
                     assert!(
-                        !c.shape().contains_point(c.position(), f32v(*p)),
+                        !g.shape.contains_point(&pose, f32v(*p)),
                         "fiber {i} passes through an end cap at {p:?} (cap at {:?}, ends {:?} {:?})",
-                        c.position().translation,
+                        pose.translation,
                         s.points[0],
                         s.points[n - 1]
                     );
@@ -115,14 +116,9 @@ fn assert_clear(rig: &Rig, shapes: &[FiberShape]) {
                 for p in s.points.windows(2) {
                     let tube = Capsule::new(f32v(p[0]), f32v(p[1]), s.radius as f32);
                     assert!(
-                        query::distance(
-                            &Pose::IDENTITY,
-                            &tube as &dyn Shape,
-                            c.position(),
-                            c.shape()
-                        )
-                        .unwrap()
-                        .distance
+                        query::distance(&Pose::IDENTITY, &tube as &dyn Shape, &pose, &*g.shape)
+                            .unwrap()
+                            .distance
                             > 0.0,
                         "fiber {i} hits a rig part"
                     );
@@ -195,9 +191,14 @@ fn bow_plane_turns_away_from_an_obstacle() {
     let free = shaper.shapes(&rig, &chords, &out).unwrap();
     // a post right where fiber 2 bows radially
     let mid = free[2].points[16];
-    rig.world
-        .colliders
-        .insert(ColliderBuilder::ball(0.012).translation(f32v(mid)).build());
+    let frame = rig.bodies().frame;
+    let local = rig.world.bodies[frame].position().inverse() * Pose::from_translation(f32v(mid));
+    rig.add_geometry(RigShape {
+        body: frame,
+        part: RigPart::Other,
+        local,
+        shape: SharedShape::ball(0.012),
+    });
     let blocked = shaper.shapes(&rig, &chords, &out).unwrap();
     assert!(
         blocked[2].min_clearance >= 0.0,
@@ -221,14 +222,9 @@ fn regression_obstacles_follow_a_pose_set_without_stepping() {
     rig.set_arm_state(10f64.to_radians(), 0.0).unwrap();
     let b = rig.bodies();
     let cap = rig.world.bodies[b.lower_cap].position().translation;
-    for (_, c) in rig
-        .world
-        .colliders
-        .iter()
-        .filter(|(_, c)| c.parent() == Some(b.lower_cap))
-    {
-        let rel = c.position_wrt_parent().unwrap().translation;
-        assert!((c.position().translation - (cap + rel)).length() < 1e-6);
+    for g in rig.geometry().iter().filter(|g| g.body == b.lower_cap) {
+        let rel = g.local.translation;
+        assert!((g.pose(&rig).translation - (cap + rel)).length() < 1e-6);
     }
     let mut chords = Vec::new();
     rig.chords(&mut chords);

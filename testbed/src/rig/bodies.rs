@@ -104,6 +104,8 @@ pub struct Rig {
     pub(super) analytic: Option<super::yoke_model::AnalyticYoke>,
     /// The impulse elbow, when the rig models the elbow so (`rig/elbow.rs`).
     pub(super) impulse_elbow: Option<super::elbow_model::ImpulseElbow>,
+    /// The rig's shapes, in the world or not (`rig/geometry.rs`).
+    pub(super) geometry: Vec<super::geometry::RigShape>,
 }
 
 /// Where the load sits: its pose in the body that carries it (the arm, when the loader

@@ -24,6 +24,8 @@
 //!   ([`load_mass_properties`]) and the motor-unit grouping;
 //! - `fold.rs`: fixed links folded into their parents at load time, [`RigPart`] (the
 //!   URDF link each collider came from);
+//! - `geometry.rs`: [`RigShape`], the colliders' shapes on their bodies, out of the rapier
+//!   world unless the rig collides (`RigOptions::collide`);
 //! - `options.rs`: [`RigOptions`];
 //! - `urdf.rs`: assembly from URDF and sidecar ([`Rig::thesis`], [`Rig::from_files`],
 //!   [`Rig::from_strs`], [`THESIS_URDF`], [`THESIS_SIDECAR`]);
@@ -42,6 +44,7 @@ mod bodies;
 mod elbow;
 mod elbow_model;
 mod fold;
+mod geometry;
 mod motion;
 mod options;
 mod urdf;
@@ -52,6 +55,7 @@ pub use attachments::Chord;
 pub use bodies::{JointDynamics, Rig, RigBodies, load_mass_properties};
 pub use elbow_model::ElbowJoint;
 pub use fold::RigPart;
+pub use geometry::RigShape;
 pub use options::RigOptions;
 pub use urdf::{THESIS_SIDECAR, THESIS_URDF};
 pub use yoke_model::YokeModel;

@@ -333,6 +333,7 @@ impl Rig {
             dt: options.dt,
             analytic: None,
             impulse_elbow: None,
+            geometry: Vec::new(),
         };
         if let Some((d, f)) = options.elbow_damping_friction {
             rig.elbow_dynamics.damping = d;
@@ -380,6 +381,8 @@ impl Rig {
         if options.elbow == super::elbow_model::ElbowJoint::Impulse {
             rig.make_elbow_impulse()?;
         }
+        // colliders that can never touch leave the world, their shapes stay (geometry.rs)
+        rig.take_geometry(options.collide);
         Ok(rig)
     }
 
