@@ -146,7 +146,7 @@ enum Command {
         #[arg(long)]
         scenario: Option<std::path::PathBuf>,
         /// How the rig closes the Scotch yoke: `joint` (the loop-closing joint) or
-        /// `analytic` (the carriage kinematic at q = R sin theta, mapped to the elbow; the
+        /// `analytic` (the carriage placed at q = R sin theta, mapped to the elbow; the
         /// default, as in a scenario without `[rig] yoke`).
         #[arg(long, default_value_t = YokeModel::default())]
         yoke: YokeModel,

@@ -261,7 +261,7 @@ fn angle_error_is_first_order_in_the_solver_substep() {
     assert!(ours.max_yoke_error < 1e-5, "yoke {}", ours.max_yoke_error);
 }
 
-/// The analytic yoke (`YokeModel::Analytic`: the carriage kinematic at q = R sin theta,
+/// The analytic yoke (`YokeModel::Analytic`: the carriage placed at q = R sin theta,
 /// its weight, fiber forces and inertia mapped to the elbow) against the same analytic
 /// pendulum, within the tolerances the jointed rig meets above.
 fn analytic() -> RigOptions {

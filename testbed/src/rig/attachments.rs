@@ -25,12 +25,14 @@ impl Rig {
         out.clear();
         let upper = &self.world.bodies[self.bodies.upper_cap];
         let lower = &self.world.bodies[self.bodies.lower_cap];
+        // the analytic carriage is placed, not moved by rapier: it translates at its rate
+        let carriage = self.analytic_carriage_velocity();
         for (pu, pl) in self.upper_points.iter().zip(&self.lower_points) {
             let a = upper.position().transform_point(*pu);
             let b = lower.position().transform_point(*pl);
             let (va, vb) = (
                 d3(upper.velocity_at_point(a)),
-                d3(lower.velocity_at_point(b)),
+                carriage.unwrap_or_else(|| d3(lower.velocity_at_point(b))),
             );
             let (a, b) = (d3(a), d3(b));
             let d = a - b;
@@ -91,7 +93,7 @@ impl Rig {
                 Vector::new(c.upper.x as Real, c.upper.y as Real, c.upper.z as Real),
             );
             match self.analytic.as_mut() {
-                // the analytic carriage is kinematic: its force goes to the elbow
+                // the analytic carriage is placed by the rig: its force goes to the elbow
                 Some(y) => y.fiber_force += fv,
                 None => self.world.bodies[self.bodies.lower_cap].add_force_at_point(fv, pl, false),
             }

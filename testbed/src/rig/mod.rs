@@ -8,8 +8,8 @@
 //! the multibody has three bodies (frame with the upper cap, carriage with lower cap and
 //! tendon, arm with load and counterweight) for its two degrees of freedom. The
 //! Scotch yoke that closes the loop arm -> pin -> slot -> tendon is, by default
-//! ([`YokeModel::Analytic`]), analytic: the carriage leaves the multibody as a kinematic
-//! body at q = R sin theta and is mapped to the elbow (`yoke.rs`); with
+//! ([`YokeModel::Analytic`]), analytic: the carriage leaves the multibody as a fixed
+//! body the rig places at q = R sin theta after each step, mapped to the elbow (`yoke.rs`); with
 //! `RigOptions::yoke` = [`YokeModel::Joint`] it is a one-axis impulse joint between two
 //! links of that multibody (rapier 0.36 builds one relative Jacobian for such loop
 //! closures). What the loader drops is added here: joint damping and dry
@@ -31,7 +31,7 @@
 //!   [`Rig::from_strs`], [`THESIS_URDF`], [`THESIS_SIDECAR`]);
 //! - `motion.rs`: the coordinates theta and q and their rates, states and recorded poses,
 //!   the arm clamp, the physics step, the energies;
-//! - `yoke.rs`: the yoke analytic (the default: the carriage kinematic at
+//! - `yoke.rs`: the yoke analytic (the default: the carriage placed at
 //!   q = R sin theta, its forces and inertia mapped to the elbow) or a loop closure;
 //! - `yoke_model.rs`: [`YokeModel`] and the analytic yoke's state;
 //! - `elbow.rs`: the elbow a joint of the multibody (the default) or an impulse revolute

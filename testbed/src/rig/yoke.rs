@@ -1,5 +1,6 @@
 //! The Scotch yoke as the rig models it ([`YokeModel`]): analytically (the default), the
-//! carriage a kinematic body at q = R sin theta driven by the elbow, or as a loop-closing
+//! carriage a fixed body the rig places at q = R sin theta from the elbow after each step
+//! (rapier neither integrates nor solves for it), or as a loop-closing
 //! joint of the multibody.
 //!
 //! The analytic yoke is the same rigid-body model with one degree of freedom fewer. The
@@ -26,6 +27,7 @@
 use super::bodies::{Rig, d3};
 use super::yoke_model::{AnalyticYoke, YokeModel};
 use crate::error::{Result, TestbedError};
+use rapier3d::glamx::DVec3;
 use rapier3d::prelude::*;
 
 impl Rig {
@@ -82,7 +84,9 @@ impl Rig {
         // the carriage leaves the multibody, the loop closure goes
         self.world.multibody_joints.remove(self.carriage, false);
         self.world.impulse_joints.remove(self.yoke, false);
-        self.world.bodies[body].set_body_type(RigidBodyType::KinematicVelocityBased, false);
+        // a fixed body placed by the rig after each step: rapier neither integrates it nor
+        // solves for it (its rate is the yoke's, kept in `AnalyticYoke`)
+        self.world.bodies[body].set_body_type(RigidBodyType::Fixed, false);
 
         // the carriage stops as elbow stops
         let c = self.carriage_dynamics;
@@ -111,28 +115,37 @@ impl Rig {
             accel: 0.0,
             torque: 0.0,
             fiber_force: Vector::ZERO,
+            q: 0.0,
+            q_rate: 0.0,
+            velocity: Vector::ZERO,
         });
         Ok(())
     }
 
     /// Places the analytic carriage at `q` m moving at `rate` m/s.
     pub(super) fn place_carriage(&mut self, q: f64, rate: f64) {
-        if let Some(y) = self.analytic {
+        if let Some(y) = self.analytic.as_mut() {
             let mut pose = y.pose0;
             pose.translation += y.guide * q as Real;
-            let b = &mut self.world.bodies[y.body];
-            b.set_position(pose, false);
-            b.set_linvel(y.guide * rate as Real, false);
-            b.set_angvel(Vector::ZERO, false);
+            self.world.bodies[y.body].set_position(pose, false);
+            // q and its rate as rapier's single precision holds a body's pose and velocity
+            y.velocity = y.guide * rate as Real;
+            y.q = d3(pose.translation - y.pose0.translation).dot(d3(y.guide));
+            y.q_rate = d3(y.velocity).dot(d3(y.guide));
         }
     }
 
-    /// The analytic carriage's coordinate q (m) and rate (m/s), read from its body.
+    /// The analytic carriage's coordinate q (m, as its body's pose holds it) and rate
+    /// (m/s).
     pub(super) fn analytic_carriage(&self) -> Option<(f64, f64)> {
         let y = self.analytic?;
-        let b = &self.world.bodies[y.body];
-        let q = d3(b.position().translation - y.pose0.translation).dot(d3(y.guide));
-        Some((q, d3(b.linvel()).dot(d3(y.guide))))
+        Some((y.q, y.q_rate))
+    }
+
+    /// The analytic carriage's velocity, m/s (world; it translates along the guide).
+    pub(super) fn analytic_carriage_velocity(&self) -> Option<DVec3> {
+        let y = self.analytic?;
+        Some(d3(y.velocity))
     }
 
     /// Resets the elbow rate the analytic yoke's inertia term differentiates (a new state).

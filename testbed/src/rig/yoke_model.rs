@@ -14,7 +14,7 @@ pub enum YokeModel {
     /// The carriage is a prismatic degree of freedom of the multibody and the yoke a
     /// one-axis impulse joint closing the loop.
     Joint,
-    /// The carriage is a kinematic body at q = R sin theta; its forces, inertia, damping,
+    /// The carriage is a body the rig places at q = R sin theta; its forces, inertia, damping,
     /// friction and stops are mapped to the elbow (module docs). The default.
     #[default]
     Analytic,
@@ -69,6 +69,12 @@ pub(super) struct AnalyticYoke {
     /// Torque applied to the arm for the step in progress, N m.
     pub(super) torque: f64,
     /// The fibers' force on the carriage since the last `Rig::reset_forces`, N (rapier
-    /// keeps no user forces on a kinematic body).
+    /// keeps no user forces on the fixed body that carries it).
     pub(super) fiber_force: Vector,
+    /// The carriage's coordinate q (m, from its body's pose) and rate (m/s): rapier keeps
+    /// no velocity on the fixed body that carries it.
+    pub(super) q: f64,
+    pub(super) q_rate: f64,
+    /// The carriage's velocity, m/s (world, along the guide).
+    pub(super) velocity: Vector,
 }
