@@ -19,7 +19,38 @@ pub struct Chord {
     pub rate: f64,
 }
 
+/// The attachment points as far as they stay put: the upper ones in the world while the
+/// upper cap's body (the fixed frame) keeps the pose they were taken at, the lower ones
+/// turned into the world while the lower cap's body keeps its rotation (the analytic
+/// carriage only translates). Each is used only while its pose still holds, and gives the
+/// same bits as transforming the points afresh (`Pose::transform_point` is
+/// rotation * p + translation).
+#[derive(Clone, Debug, Default)]
+pub(super) struct AttachmentCache {
+    upper_pose: Option<Pose>,
+    upper_world: Vec<Vector>,
+    lower_rotation: Option<Rotation>,
+    lower_turned: Vec<Vector>,
+}
+
 impl Rig {
+    /// Takes the attachment points' cache at the current pose (after building the rig).
+    pub(super) fn cache_attachments(&mut self) {
+        let upper = &self.world.bodies[self.bodies.upper_cap];
+        let lower = &self.world.bodies[self.bodies.lower_cap];
+        let (pu, pl) = (*upper.position(), *lower.position());
+        self.attachments = AttachmentCache {
+            upper_pose: upper.is_fixed().then_some(pu),
+            upper_world: self
+                .upper_points
+                .iter()
+                .map(|p| pu.transform_point(*p))
+                .collect(),
+            lower_rotation: Some(pl.rotation),
+            lower_turned: self.lower_points.iter().map(|p| pl.rotation * *p).collect(),
+        };
+    }
+
     /// Chord of each fiber (attachment points on the two end caps) with its rate.
     pub fn chords(&self, out: &mut Vec<Chord>) {
         out.clear();
@@ -27,13 +58,25 @@ impl Rig {
         let lower = &self.world.bodies[self.bodies.lower_cap];
         // the analytic carriage is placed, not moved by rapier: it translates at its rate
         let carriage = self.analytic_carriage_velocity();
-        for (pu, pl) in self.upper_points.iter().zip(&self.lower_points) {
-            let a = upper.position().transform_point(*pu);
-            let b = lower.position().transform_point(*pl);
-            let (va, vb) = (
-                d3(upper.velocity_at_point(a)),
-                carriage.unwrap_or_else(|| d3(lower.velocity_at_point(b))),
-            );
+        let cache = &self.attachments;
+        // a fixed body at the cached pose: the cached points, no velocity
+        let upper_still = cache.upper_pose == Some(*upper.position())
+            && cache.upper_world.len() == self.upper_points.len();
+        let lower_turned = cache.lower_rotation == Some(lower.position().rotation)
+            && cache.lower_turned.len() == self.lower_points.len();
+        for (i, (pu, pl)) in self.upper_points.iter().zip(&self.lower_points).enumerate() {
+            let (a, va) = if upper_still {
+                (cache.upper_world[i], DVec3::ZERO)
+            } else {
+                let a = upper.position().transform_point(*pu);
+                (a, d3(upper.velocity_at_point(a)))
+            };
+            let b = if lower_turned {
+                cache.lower_turned[i] + lower.position().translation
+            } else {
+                lower.position().transform_point(*pl)
+            };
+            let vb = carriage.unwrap_or_else(|| d3(lower.velocity_at_point(b)));
             let (a, b) = (d3(a), d3(b));
             let d = a - b;
             let length = d.length();

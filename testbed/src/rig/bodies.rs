@@ -106,6 +106,8 @@ pub struct Rig {
     pub(super) impulse_elbow: Option<super::elbow_model::ImpulseElbow>,
     /// The rig's shapes, in the world or not (`rig/geometry.rs`).
     pub(super) geometry: Vec<super::geometry::RigShape>,
+    /// The attachment points where their bodies keep still (`rig/attachments.rs`).
+    pub(super) attachments: super::attachments::AttachmentCache,
 }
 
 /// Where the load sits: its pose in the body that carries it (the arm, when the loader

@@ -334,6 +334,7 @@ impl Rig {
             analytic: None,
             impulse_elbow: None,
             geometry: Vec::new(),
+            attachments: Default::default(),
         };
         if let Some((d, f)) = options.elbow_damping_friction {
             rig.elbow_dynamics.damping = d;
@@ -383,6 +384,7 @@ impl Rig {
         }
         // colliders that can never touch leave the world, their shapes stay (geometry.rs)
         rig.take_geometry(options.collide);
+        rig.cache_attachments();
         Ok(rig)
     }
 
