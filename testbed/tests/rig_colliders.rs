@@ -1,0 +1,91 @@
+//! The rig's colliders leave the rapier world when they cannot touch (`rig/geometry.rs`):
+//! the shapes stay as the rig's geometry and every body keeps the mass properties it had
+//! with its colliders.
+
+use hydromuscle_testbed::*;
+
+fn rig(collide: bool) -> Rig {
+    Rig::thesis(RigOptions {
+        collide,
+        load_mass: Some(4.54),
+        ..RigOptions::default()
+    })
+    .unwrap()
+}
+
+/// The rig as it was before its colliders left the world: every collider in it, disabled
+/// (rapier then counts none of them in a body's mass properties).
+fn disabled() -> Rig {
+    let mut r = rig(true);
+    for (_, c) in r.world.colliders.iter_mut() {
+        c.set_enabled(false);
+    }
+    for (_, b) in r.world.bodies.iter_mut() {
+        b.recompute_mass_properties_from_colliders(&r.world.colliders);
+    }
+    r
+}
+
+#[test]
+fn colliders_leave_the_world_and_the_masses_stay() {
+    let (out, kept) = (rig(false), disabled());
+    assert_eq!(
+        out.world.colliders.len(),
+        0,
+        "no collider in the stepped world"
+    );
+    assert_eq!(kept.world.colliders.len(), kept.geometry().len());
+    assert!(out.geometry().len() >= 6, "{} shapes", out.geometry().len());
+    for (a, b) in out.geometry().iter().zip(kept.geometry()) {
+        assert_eq!((a.body, a.part, a.local), (b.body, b.part, b.local));
+        assert_eq!(a.shape.shape_type(), b.shape.shape_type());
+    }
+    let mut checked = 0;
+    for (h, b) in out.world.bodies.iter() {
+        let (ma, mb) = (
+            b.mass_properties().local_mprops,
+            kept.world.bodies[h].mass_properties().local_mprops,
+        );
+        assert_eq!(ma.mass(), mb.mass(), "body {h:?} mass");
+        assert_eq!(ma.local_com, mb.local_com, "body {h:?} centre of mass");
+        assert_eq!(
+            ma.principal_inertia(),
+            mb.principal_inertia(),
+            "body {h:?} inertia"
+        );
+        checked += usize::from(ma.mass() > 0.0);
+    }
+    assert!(checked >= 3, "{checked} bodies with mass");
+}
+
+#[test]
+fn a_new_load_on_a_collider_free_rig_weighs_what_it_does_with_colliders() {
+    let (mut out, mut kept) = (rig(false), disabled());
+    out.set_load_mass(2.27).unwrap();
+    kept.set_load_mass(2.27).unwrap();
+    let arm = out.bodies().load;
+    let (a, b) = (
+        out.world.bodies[arm].mass_properties().local_mprops,
+        kept.world.bodies[arm].mass_properties().local_mprops,
+    );
+    assert_eq!(a.mass(), b.mass());
+    assert_eq!(a.principal_inertia(), b.principal_inertia());
+}
+
+#[test]
+fn the_collider_free_rig_swings_as_the_one_with_disabled_colliders_would() {
+    // the same 300 steps with the colliders out of the world and in it, disabled: the
+    // same bits
+    let (mut out, mut kept) = (rig(false), disabled());
+    for r in [&mut out, &mut kept] {
+        for _ in 0..300 {
+            r.step();
+        }
+    }
+    assert_eq!(out.arm_angle().to_bits(), kept.arm_angle().to_bits());
+    assert_eq!(out.arm_rate().to_bits(), kept.arm_rate().to_bits());
+    assert!(
+        (out.arm_angle() - rig(false).arm_angle()).abs() > 1e-3,
+        "the arm falls"
+    );
+}
