@@ -24,10 +24,10 @@ use crate::fxaa::{ENCODED_FORMAT, FxaaPass};
 use crate::fxaa_cpu::CpuFxaa;
 use crate::gpu::GpuContext;
 use crate::image::Image;
-use crate::mesh::{MeshBuilder, Vertex};
+use crate::mesh::{LevelOfDetail, MeshBuilder, Vertex};
 use crate::overlay::OverlayPainter;
 pub use crate::readback::FRAMES_IN_FLIGHT;
-use crate::readback::Readback;
+use crate::readback::{Readback, copy_rows};
 use crate::scene::{FiberColour, Scene};
 
 /// Colour format of the render target: 8-bit sRGB, so lighting is done in linear
@@ -100,7 +100,8 @@ pub struct RenderStats {
 #[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
 struct Globals {
     view_proj: [[f32; 4]; 4],
-    light_dir: [f32; 4],
+    /// Unit vector towards the light (world space).
+    to_light: [f32; 4],
     eye: [f32; 4],
 }
 
@@ -162,6 +163,7 @@ pub struct Renderer {
     gpu: GpuContext,
     settings: RenderSettings,
     pipeline: wgpu::RenderPipeline,
+    floor_pipeline: wgpu::RenderPipeline,
     globals: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
     msaa_view: Option<wgpu::TextureView>,
@@ -174,6 +176,8 @@ pub struct Renderer {
     vertices: Growable,
     indices: Growable,
     mesh: MeshBuilder,
+    /// Where the floor's triangles start in the mesh's indices (it is drawn last).
+    floor_start: usize,
     overlay: OverlayPainter,
     stats: RenderStats,
 }
@@ -263,50 +267,67 @@ impl Renderer {
             immediate_size: 0,
         });
         let attributes = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x4];
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("scene pipeline"),
-            layout: Some(&layout),
-            vertex: wgpu::VertexState {
-                module: &shader,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
-                buffers: &[Some(wgpu::VertexBufferLayout {
-                    array_stride: std::mem::size_of::<Vertex>() as u64,
-                    step_mode: wgpu::VertexStepMode::Vertex,
-                    attributes: &attributes,
-                })],
+        // the rig's shapes and the floor (its own, cheaper entry points: `shader.wgsl`)
+        let pipeline_of = |label, vs, fs: &str| {
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some(label),
+                layout: Some(&layout),
+                vertex: wgpu::VertexState {
+                    module: &shader,
+                    entry_point: Some(vs),
+                    compilation_options: Default::default(),
+                    buffers: &[Some(wgpu::VertexBufferLayout {
+                        array_stride: std::mem::size_of::<Vertex>() as u64,
+                        step_mode: wgpu::VertexStepMode::Vertex,
+                        attributes: &attributes,
+                    })],
+                },
+                primitive: wgpu::PrimitiveState {
+                    topology: wgpu::PrimitiveTopology::TriangleList,
+                    front_face: wgpu::FrontFace::Ccw,
+                    cull_mode: Some(wgpu::Face::Back),
+                    ..Default::default()
+                },
+                depth_stencil: Some(wgpu::DepthStencilState {
+                    format: DEPTH_FORMAT,
+                    depth_write_enabled: Some(true),
+                    depth_compare: Some(wgpu::CompareFunction::Less),
+                    stencil: Default::default(),
+                    bias: Default::default(),
+                }),
+                multisample: wgpu::MultisampleState {
+                    count: settings.msaa_samples,
+                    mask: !0,
+                    alpha_to_coverage_enabled: false,
+                },
+                fragment: Some(wgpu::FragmentState {
+                    module: &shader,
+                    entry_point: Some(fs),
+                    compilation_options: Default::default(),
+                    targets: &[Some(wgpu::ColorTargetState {
+                        format: target_format,
+                        blend: None,
+                        write_mask: wgpu::ColorWrites::ALL,
+                    })],
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+        };
+        let pipeline = pipeline_of(
+            "scene pipeline",
+            "vs_main",
+            if gpu_fxaa { "fs_encoded" } else { "fs_main" },
+        );
+        let floor_pipeline = pipeline_of(
+            "floor pipeline",
+            "vs_floor",
+            if gpu_fxaa {
+                "fs_floor_encoded"
+            } else {
+                "fs_floor"
             },
-            primitive: wgpu::PrimitiveState {
-                topology: wgpu::PrimitiveTopology::TriangleList,
-                front_face: wgpu::FrontFace::Ccw,
-                cull_mode: Some(wgpu::Face::Back),
-                ..Default::default()
-            },
-            depth_stencil: Some(wgpu::DepthStencilState {
-                format: DEPTH_FORMAT,
-                depth_write_enabled: Some(true),
-                depth_compare: Some(wgpu::CompareFunction::Less),
-                stencil: Default::default(),
-                bias: Default::default(),
-            }),
-            multisample: wgpu::MultisampleState {
-                count: settings.msaa_samples,
-                mask: !0,
-                alpha_to_coverage_enabled: false,
-            },
-            fragment: Some(wgpu::FragmentState {
-                module: &shader,
-                entry_point: Some(if gpu_fxaa { "fs_encoded" } else { "fs_main" }),
-                compilation_options: Default::default(),
-                targets: &[Some(wgpu::ColorTargetState {
-                    format: target_format,
-                    blend: None,
-                    write_mask: wgpu::ColorWrites::ALL,
-                })],
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
+        );
 
         let size = wgpu::Extent3d {
             width: settings.width,
@@ -371,6 +392,7 @@ impl Renderer {
             gpu,
             settings,
             pipeline,
+            floor_pipeline,
             globals,
             bind_group,
             msaa_view,
@@ -383,6 +405,7 @@ impl Renderer {
             vertices,
             indices,
             mesh: MeshBuilder::default(),
+            floor_start: 0,
             overlay,
             stats,
         })
@@ -459,7 +482,7 @@ impl Renderer {
         scene.validate()?;
         camera.validate()?;
         let started = Instant::now();
-        self.build_mesh(scene);
+        self.build_mesh(scene, camera);
         let (w, h) = (self.settings.width, self.settings.height);
         let device = &self.gpu.device;
         let queue = &self.gpu.queue;
@@ -467,8 +490,8 @@ impl Renderer {
         let eye = Vec3::from(camera.eye);
         let globals = Globals {
             view_proj: camera.view_proj(w as f32 / h as f32).to_cols_array_2d(),
-            light_dir: Vec3::new(0.45, 0.75, -0.6)
-                .normalize()
+            // the key light travels along (0.45, 0.75, -0.6), from the upper front left
+            to_light: (-Vec3::new(0.45, 0.75, -0.6).normalize())
                 .extend(0.0)
                 .to_array(),
             eye: eye.extend(1.0).to_array(),
@@ -546,11 +569,18 @@ impl Renderer {
                 multiview_mask: None,
             });
             if !self.mesh.indices.is_empty() {
-                pass.set_pipeline(&self.pipeline);
                 pass.set_bind_group(0, &self.bind_group, &[]);
                 pass.set_vertex_buffer(0, self.vertices.buffer.slice(..));
                 pass.set_index_buffer(self.indices.buffer.slice(..), wgpu::IndexFormat::Uint32);
-                pass.draw_indexed(0..self.mesh.indices.len() as u32, 0, 0..1);
+                let (floor, end) = (self.floor_start as u32, self.mesh.indices.len() as u32);
+                if floor > 0 {
+                    pass.set_pipeline(&self.pipeline);
+                    pass.draw_indexed(0..floor, 0, 0..1);
+                }
+                if end > floor {
+                    pass.set_pipeline(&self.floor_pipeline);
+                    pass.draw_indexed(floor..end, 0, 0..1);
+                }
             }
         }
         if let Some(f) = &self.fxaa {
@@ -571,12 +601,18 @@ impl Renderer {
     /// untouched).
     pub fn collect(&mut self, out: &mut Image) -> Result<bool> {
         let started = Instant::now();
-        let Some((overlay, max_pa, waited)) = self.readback.collect(&self.gpu.device, out)? else {
+        // the CPU FXAA pass reads the mapped buffer and writes `out`: the copy and the
+        // pass in one
+        let cpu_fxaa = &mut self.cpu_fxaa;
+        let copy_out = |data: &[u8], stride: usize, img: &mut Image| match cpu_fxaa {
+            Some(f) => f.apply_from(data, stride, img),
+            None => copy_rows(data, stride, img),
+        };
+        let Some((overlay, max_pa, waited)) =
+            self.readback.collect(&self.gpu.device, out, copy_out)?
+        else {
             return Ok(false);
         };
-        if let Some(f) = &mut self.cpu_fxaa {
-            f.apply(out);
-        }
         self.overlay.paint(out, overlay, max_pa);
         self.stats.frames += 1;
         self.stats.wait_time += waited;
@@ -584,12 +620,14 @@ impl Renderer {
         Ok(true)
     }
 
-    fn build_mesh(&mut self, scene: &Scene) {
+    fn build_mesh(&mut self, scene: &Scene, camera: &Camera) {
         let m = &mut self.mesh;
         m.clear();
-        if let Some(f) = &scene.floor {
-            m.add_floor(f.height, f.half_size, f.colour);
-        }
+        // round shapes with the segments their size in this image needs
+        m.lod = Some(LevelOfDetail {
+            eye: camera.eye,
+            px_per_m: self.settings.height as f32 / (2.0 * (0.5 * camera.fov_y).tan()),
+        });
         for b in &scene.bodies {
             m.add_shape(&b.shape, &b.pose, b.colour);
         }
@@ -599,6 +637,12 @@ impl Renderer {
                 FiberColour::Fixed(c) => c,
             };
             m.add_tube(&f.polyline, |i| f.radius_at(i), colour);
+        }
+        // the floor last: where the rig stands in front of it, its pixels fail the depth
+        // test before they are shaded (early depth) instead of being shaded and overdrawn
+        self.floor_start = m.indices.len();
+        if let Some(f) = &scene.floor {
+            m.add_floor(f.height, f.half_size, f.colour);
         }
     }
 }
