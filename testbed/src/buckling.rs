@@ -444,7 +444,7 @@ impl BundleShaper {
             .map(|g| {
                 let is_cap = g.part == RigPart::UpperCap || g.part == RigPart::LowerCap;
                 // the pose from the body: rapier moves colliders only while stepping
-                let pose = g.pose(rig);
+                let pose = g.pose(&rig.world.bodies);
                 Obstacle {
                     shape: g.shape.clone(),
                     pose,

@@ -100,7 +100,7 @@ fn assert_clear(rig: &Rig, shapes: &[FiberShape]) {
         }
         for g in rig.geometry() {
             let cap = matches!(g.part, RigPart::UpperCap | RigPart::LowerCap);
-            let pose = g.pose(rig);
+            let pose = g.pose(&rig.world.bodies);
             let n = s.points.len();
             if cap {
                 for p in &s.points[1..n - 1] {
@@ -224,7 +224,7 @@ fn regression_obstacles_follow_a_pose_set_without_stepping() {
     let cap = rig.world.bodies[b.lower_cap].position().translation;
     for g in rig.geometry().iter().filter(|g| g.body == b.lower_cap) {
         let rel = g.local.translation;
-        assert!((g.pose(&rig).translation - (cap + rel)).length() < 1e-6);
+        assert!((g.pose(&rig.world.bodies).translation - (cap + rel)).length() < 1e-6);
     }
     let mut chords = Vec::new();
     rig.chords(&mut chords);

@@ -1,6 +1,7 @@
 //! The fibers' attachment points: each fiber's chord between the two end caps with its
 //! rate, and the fiber tensions applied there.
 
+use super::attachment_cache::AttachmentCache;
 use super::bodies::{Rig, d3};
 use crate::error::{Result, TestbedError};
 use rapier3d::glamx::DVec3;
@@ -17,20 +18,6 @@ pub struct Chord {
     pub length: f64,
     /// Rate of the chord length, m/s (negative while the bundle contracts).
     pub rate: f64,
-}
-
-/// The attachment points as far as they stay put: the upper ones in the world while the
-/// upper cap's body (the fixed frame) keeps the pose they were taken at, the lower ones
-/// turned into the world while the lower cap's body keeps its rotation (the analytic
-/// carriage only translates). Each is used only while its pose still holds, and gives the
-/// same bits as transforming the points afresh (`Pose::transform_point` is
-/// rotation * p + translation).
-#[derive(Clone, Debug, Default)]
-pub(super) struct AttachmentCache {
-    upper_pose: Option<Pose>,
-    upper_world: Vec<Vector>,
-    lower_rotation: Option<Rotation>,
-    lower_turned: Vec<Vector>,
 }
 
 impl Rig {

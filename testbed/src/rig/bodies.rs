@@ -105,9 +105,9 @@ pub struct Rig {
     /// The impulse elbow, when the rig models the elbow so (`rig/elbow.rs`).
     pub(super) impulse_elbow: Option<super::elbow_model::ImpulseElbow>,
     /// The rig's shapes, in the world or not (`rig/geometry.rs`).
-    pub(super) geometry: Vec<super::geometry::RigShape>,
+    pub(super) geometry: Vec<super::shape::RigShape>,
     /// The attachment points where their bodies keep still (`rig/attachments.rs`).
-    pub(super) attachments: super::attachments::AttachmentCache,
+    pub(super) attachments: super::attachment_cache::AttachmentCache,
 }
 
 /// Where the load sits: its pose in the body that carries it (the arm, when the loader

@@ -24,8 +24,8 @@
 //!   ([`load_mass_properties`]) and the motor-unit grouping;
 //! - `fold.rs`: fixed links folded into their parents at load time, [`RigPart`] (the
 //!   URDF link each collider came from);
-//! - `geometry.rs`: [`RigShape`], the colliders' shapes on their bodies, out of the rapier
-//!   world unless the rig collides (`RigOptions::collide`);
+//! - `geometry.rs`: the rig's geometry, the colliders' shapes on their bodies, out of the
+//!   rapier world unless the rig collides (`RigOptions::collide`); `shape.rs`: [`RigShape`];
 //! - `options.rs`: [`RigOptions`];
 //! - `urdf.rs`: assembly from URDF and sidecar ([`Rig::thesis`], [`Rig::from_files`],
 //!   [`Rig::from_strs`], [`THESIS_URDF`], [`THESIS_SIDECAR`]);
@@ -37,8 +37,10 @@
 //! - `elbow.rs`: the elbow a joint of the multibody (the default) or an impulse revolute
 //!   joint on the free arm (with the analytic yoke);
 //! - `elbow_model.rs`: [`ElbowJoint`] and the impulse elbow's state;
-//! - `attachments.rs`: [`Chord`]s of the fibers and the tensions applied at their ends.
+//! - `attachments.rs`: [`Chord`]s of the fibers and the tensions applied at their ends;
+//!   `attachment_cache.rs`: the attachment points where their bodies keep still.
 
+mod attachment_cache;
 mod attachments;
 mod bodies;
 mod elbow;
@@ -47,6 +49,7 @@ mod fold;
 mod geometry;
 mod motion;
 mod options;
+mod shape;
 mod urdf;
 mod yoke;
 mod yoke_model;
@@ -55,7 +58,7 @@ pub use attachments::Chord;
 pub use bodies::{JointDynamics, Rig, RigBodies, load_mass_properties};
 pub use elbow_model::ElbowJoint;
 pub use fold::RigPart;
-pub use geometry::RigShape;
 pub use options::RigOptions;
+pub use shape::RigShape;
 pub use urdf::{THESIS_SIDECAR, THESIS_URDF};
 pub use yoke_model::YokeModel;
