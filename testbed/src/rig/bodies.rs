@@ -172,13 +172,14 @@ impl Rig {
 
     /// Body handles. A link the loader folded into its parent (every link on a fixed
     /// joint: upper cap into the frame, tendon into the lower cap, load and counterweight
-    /// into the arm) shares its parent's body; [`Rig::collider_part`] tells the parts'
-    /// colliders apart.
+    /// into the arm) shares its parent's body; each shape of [`Rig::geometry`] names its
+    /// part.
     pub fn bodies(&self) -> RigBodies {
         self.bodies
     }
 
-    /// The part of the rig (URDF link) collider `c` belongs to.
+    /// The part of the rig (URDF link) collider `c` belongs to (the rig's own colliders
+    /// are in the world only with `RigOptions::collide`; [`Rig::geometry`] has them always).
     pub fn collider_part(&self, c: &Collider) -> RigPart {
         RigPart::from_code(c.user_data)
     }
