@@ -1,6 +1,7 @@
 //! The fibers' attachment points: each fiber's chord between the two end caps with its
 //! rate, and the fiber tensions applied there.
 
+use super::attachment_cache::AttachmentCache;
 use super::bodies::{Rig, d3};
 use crate::error::{Result, TestbedError};
 use rapier3d::glamx::DVec3;
@@ -20,18 +21,49 @@ pub struct Chord {
 }
 
 impl Rig {
+    /// Takes the attachment points' cache at the current pose (after building the rig).
+    pub(super) fn cache_attachments(&mut self) {
+        let upper = &self.world.bodies[self.bodies.upper_cap];
+        let lower = &self.world.bodies[self.bodies.lower_cap];
+        let (pu, pl) = (*upper.position(), *lower.position());
+        self.attachments = AttachmentCache {
+            upper_pose: upper.is_fixed().then_some(pu),
+            upper_world: self
+                .upper_points
+                .iter()
+                .map(|p| pu.transform_point(*p))
+                .collect(),
+            lower_rotation: Some(pl.rotation),
+            lower_turned: self.lower_points.iter().map(|p| pl.rotation * *p).collect(),
+        };
+    }
+
     /// Chord of each fiber (attachment points on the two end caps) with its rate.
     pub fn chords(&self, out: &mut Vec<Chord>) {
         out.clear();
         let upper = &self.world.bodies[self.bodies.upper_cap];
         let lower = &self.world.bodies[self.bodies.lower_cap];
-        for (pu, pl) in self.upper_points.iter().zip(&self.lower_points) {
-            let a = upper.position().transform_point(*pu);
-            let b = lower.position().transform_point(*pl);
-            let (va, vb) = (
-                d3(upper.velocity_at_point(a)),
-                d3(lower.velocity_at_point(b)),
-            );
+        // the analytic carriage is placed, not moved by rapier: it translates at its rate
+        let carriage = self.analytic_carriage_velocity();
+        let cache = &self.attachments;
+        // a fixed body at the cached pose: the cached points, no velocity
+        let upper_still = cache.upper_pose == Some(*upper.position())
+            && cache.upper_world.len() == self.upper_points.len();
+        let lower_turned = cache.lower_rotation == Some(lower.position().rotation)
+            && cache.lower_turned.len() == self.lower_points.len();
+        for (i, (pu, pl)) in self.upper_points.iter().zip(&self.lower_points).enumerate() {
+            let (a, va) = if upper_still {
+                (cache.upper_world[i], DVec3::ZERO)
+            } else {
+                let a = upper.position().transform_point(*pu);
+                (a, d3(upper.velocity_at_point(a)))
+            };
+            let b = if lower_turned {
+                cache.lower_turned[i] + lower.position().translation
+            } else {
+                lower.position().transform_point(*pl)
+            };
+            let vb = carriage.unwrap_or_else(|| d3(lower.velocity_at_point(b)));
             let (a, b) = (d3(a), d3(b));
             let d = a - b;
             let length = d.length();
@@ -91,7 +123,7 @@ impl Rig {
                 Vector::new(c.upper.x as Real, c.upper.y as Real, c.upper.z as Real),
             );
             match self.analytic.as_mut() {
-                // the analytic carriage is kinematic: its force goes to the elbow
+                // the analytic carriage is placed by the rig: its force goes to the elbow
                 Some(y) => y.fiber_force += fv,
                 None => self.world.bodies[self.bodies.lower_cap].add_force_at_point(fv, pl, false),
             }

@@ -104,6 +104,10 @@ pub struct Rig {
     pub(super) analytic: Option<super::yoke_model::AnalyticYoke>,
     /// The impulse elbow, when the rig models the elbow so (`rig/elbow.rs`).
     pub(super) impulse_elbow: Option<super::elbow_model::ImpulseElbow>,
+    /// The rig's shapes, in the world or not (`rig/geometry.rs`).
+    pub(super) geometry: Vec<super::shape::RigShape>,
+    /// The attachment points where their bodies keep still (`rig/attachments.rs`).
+    pub(super) attachments: super::attachment_cache::AttachmentCache,
 }
 
 /// Where the load sits: its pose in the body that carries it (the arm, when the loader
@@ -168,13 +172,14 @@ impl Rig {
 
     /// Body handles. A link the loader folded into its parent (every link on a fixed
     /// joint: upper cap into the frame, tendon into the lower cap, load and counterweight
-    /// into the arm) shares its parent's body; [`Rig::collider_part`] tells the parts'
-    /// colliders apart.
+    /// into the arm) shares its parent's body; each shape of [`Rig::geometry`] names its
+    /// part.
     pub fn bodies(&self) -> RigBodies {
         self.bodies
     }
 
-    /// The part of the rig (URDF link) collider `c` belongs to.
+    /// The part of the rig (URDF link) collider `c` belongs to (the rig's own colliders
+    /// are in the world only with `RigOptions::collide`; [`Rig::geometry`] has them always).
     pub fn collider_part(&self, c: &Collider) -> RigPart {
         RigPart::from_code(c.user_data)
     }

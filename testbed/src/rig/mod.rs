@@ -8,8 +8,8 @@
 //! the multibody has three bodies (frame with the upper cap, carriage with lower cap and
 //! tendon, arm with load and counterweight) for its two degrees of freedom. The
 //! Scotch yoke that closes the loop arm -> pin -> slot -> tendon is, by default
-//! ([`YokeModel::Analytic`]), analytic: the carriage leaves the multibody as a kinematic
-//! body at q = R sin theta and is mapped to the elbow (`yoke.rs`); with
+//! ([`YokeModel::Analytic`]), analytic: the carriage leaves the multibody as a fixed
+//! body the rig places at q = R sin theta after each step, mapped to the elbow (`yoke.rs`); with
 //! `RigOptions::yoke` = [`YokeModel::Joint`] it is a one-axis impulse joint between two
 //! links of that multibody (rapier 0.36 builds one relative Jacobian for such loop
 //! closures). What the loader drops is added here: joint damping and dry
@@ -24,26 +24,32 @@
 //!   ([`load_mass_properties`]) and the motor-unit grouping;
 //! - `fold.rs`: fixed links folded into their parents at load time, [`RigPart`] (the
 //!   URDF link each collider came from);
+//! - `geometry.rs`: the rig's geometry, the colliders' shapes on their bodies, out of the
+//!   rapier world unless the rig collides (`RigOptions::collide`); `shape.rs`: [`RigShape`];
 //! - `options.rs`: [`RigOptions`];
 //! - `urdf.rs`: assembly from URDF and sidecar ([`Rig::thesis`], [`Rig::from_files`],
 //!   [`Rig::from_strs`], [`THESIS_URDF`], [`THESIS_SIDECAR`]);
 //! - `motion.rs`: the coordinates theta and q and their rates, states and recorded poses,
 //!   the arm clamp, the physics step, the energies;
-//! - `yoke.rs`: the yoke analytic (the default: the carriage kinematic at
+//! - `yoke.rs`: the yoke analytic (the default: the carriage placed at
 //!   q = R sin theta, its forces and inertia mapped to the elbow) or a loop closure;
 //! - `yoke_model.rs`: [`YokeModel`] and the analytic yoke's state;
 //! - `elbow.rs`: the elbow a joint of the multibody (the default) or an impulse revolute
 //!   joint on the free arm (with the analytic yoke);
 //! - `elbow_model.rs`: [`ElbowJoint`] and the impulse elbow's state;
-//! - `attachments.rs`: [`Chord`]s of the fibers and the tensions applied at their ends.
+//! - `attachments.rs`: [`Chord`]s of the fibers and the tensions applied at their ends;
+//!   `attachment_cache.rs`: the attachment points where their bodies keep still.
 
+mod attachment_cache;
 mod attachments;
 mod bodies;
 mod elbow;
 mod elbow_model;
 mod fold;
+mod geometry;
 mod motion;
 mod options;
+mod shape;
 mod urdf;
 mod yoke;
 mod yoke_model;
@@ -53,5 +59,6 @@ pub use bodies::{JointDynamics, Rig, RigBodies, load_mass_properties};
 pub use elbow_model::ElbowJoint;
 pub use fold::RigPart;
 pub use options::RigOptions;
+pub use shape::RigShape;
 pub use urdf::{THESIS_SIDECAR, THESIS_URDF};
 pub use yoke_model::YokeModel;
