@@ -37,6 +37,8 @@ pub mod video;
 pub use driver::{ConstantTension, DriverInputs, FiberOutput, MuscleDriver};
 pub use error::{Result, TestbedError};
 pub use observer::{RunObserver, StepView, Tee};
-pub use rig::{Chord, ElbowJoint, Rig, RigOptions, RigPart, RigShape, YokeModel};
+pub use rig::{
+    Chord, ElbowJoint, RIG_COLLISION_GROUPS, Rig, RigOptions, RigPart, RigShape, YokeModel,
+};
 pub use sidecar::MuscleSidecar;
 pub use testbed::Testbed;

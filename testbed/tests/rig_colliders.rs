@@ -3,6 +3,7 @@
 //! with its colliders.
 
 use hydromuscle_testbed::*;
+use rapier3d::prelude::*;
 
 fn rig(collide: bool) -> Rig {
     Rig::thesis(RigOptions {
@@ -87,5 +88,58 @@ fn the_collider_free_rig_swings_as_the_one_with_disabled_colliders_would() {
     assert!(
         (out.arm_angle() - rig(false).arm_angle()).abs() > 1e-3,
         "the arm falls"
+    );
+}
+
+/// Symptom: with `RigOptions::collide` the arm left at about 1e7 rad within 300 steps.
+/// Cause: the rig's colliders went into the contact pipeline as they were, and the links
+/// overlap where they are jointed (the carriage in its guide, the arm on its elbow), so
+/// rapier pushed them apart. Fix: kept in the pipeline, the rig's colliders share one
+/// collision group that excludes itself (`RIG_COLLISION_GROUPS`): they touch what a user
+/// adds to the world, never each other.
+#[test]
+fn issue_collide_option_blew_up() {
+    let (mut kept, mut out) = (rig(true), rig(false));
+    assert!(
+        !kept.world.colliders.is_empty(),
+        "the colliders stay with collide"
+    );
+    for r in [&mut kept, &mut out] {
+        for _ in 0..300 {
+            r.step();
+        }
+    }
+    let (a, b) = (kept.arm_angle(), out.arm_angle());
+    assert!(
+        a.is_finite() && (a - b).abs() < 1e-9,
+        "collide {a} rad, without {b} rad"
+    );
+    assert!((kept.arm_rate() - out.arm_rate()).abs() < 1e-9);
+}
+
+#[test]
+fn with_collide_the_arm_touches_what_a_user_adds() {
+    // a fixed block (rapier's default groups) at the load's place: the falling arm rests
+    // on it instead of swinging down as it does with nothing there
+    let (mut blocked, mut free) = (rig(true), rig(true));
+    let at = blocked.load_pose().translation;
+    let world = &mut blocked.world;
+    let block = world
+        .bodies
+        .insert(RigidBodyBuilder::fixed().translation(at - Vector::new(0.0, 0.0, 0.08)));
+    world.colliders.insert_with_parent(
+        ColliderBuilder::cuboid(0.3, 0.3, 0.02).build(),
+        block,
+        &mut world.bodies,
+    );
+    for r in [&mut blocked, &mut free] {
+        for _ in 0..300 {
+            r.step();
+        }
+    }
+    let (a, b) = (blocked.arm_angle(), free.arm_angle());
+    assert!(
+        a.abs() < 1.0 && (a - b).abs() > 1e-2,
+        "blocked {a} rad, free {b} rad"
     );
 }

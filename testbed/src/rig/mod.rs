@@ -60,5 +60,5 @@ pub use elbow_model::ElbowJoint;
 pub use fold::RigPart;
 pub use options::RigOptions;
 pub use shape::RigShape;
-pub use urdf::{THESIS_SIDECAR, THESIS_URDF};
+pub use urdf::{RIG_COLLISION_GROUPS, THESIS_SIDECAR, THESIS_URDF};
 pub use yoke_model::YokeModel;

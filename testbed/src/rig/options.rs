@@ -27,7 +27,9 @@ pub struct RigOptions {
     /// elbow stop give past its limit by more than 1e-3 rad.
     pub solver_iterations: usize,
     /// Keep the rig's colliders in the contact pipeline (default false: they are geometry
-    /// only; the links never touch).
+    /// only, [`Rig::geometry`](super::Rig::geometry), and leave the rapier world). Kept,
+    /// they are in [`RIG_COLLISION_GROUPS`](super::RIG_COLLISION_GROUPS): they touch what
+    /// a user adds to the world, never each other.
     pub collide: bool,
     /// How the Scotch yoke is closed (default [`YokeModel::default`], the analytic yoke;
     /// `rig/yoke.rs`).

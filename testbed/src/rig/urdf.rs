@@ -14,6 +14,16 @@ use rapier3d::prelude::*;
 use rapier3d_urdf::{UrdfLoaderOptions, UrdfMultibodyOptions, UrdfRobot, urdf_rs};
 use std::path::{Path, PathBuf};
 
+/// The collision and solver groups of the rig's colliders when they stay in the contact
+/// pipeline (`RigOptions::collide`): members of group 1, interacting with every group but
+/// their own, so the rig's links never touch each other (they overlap at their joints)
+/// and touch whatever a user adds in another group (rapier's default is all groups).
+pub const RIG_COLLISION_GROUPS: InteractionGroups = InteractionGroups::new(
+    Group::GROUP_1,
+    Group::GROUP_1.complement(),
+    InteractionTestMode::And,
+);
+
 /// The rig's URDF, compiled in.
 pub const THESIS_URDF: &str = include_str!("../../../urdf/arm.urdf");
 /// The rig's muscle sidecar, compiled in.
@@ -286,8 +296,14 @@ impl Rig {
         // The rig's colliders are geometry (buckling obstacles, rendering), not contact
         // bodies: the links never touch in the thesis rig. Disabled, they stay out of the
         // broad and narrow phases.
-        if !options.collide {
-            for (_, c) in world.colliders.iter_mut() {
+        // Kept in the pipeline (`RigOptions::collide`), they share one group that excludes
+        // itself: the links overlap where they are jointed, so they touch what a user adds
+        // to the world, never each other.
+        for (_, c) in world.colliders.iter_mut() {
+            if options.collide {
+                c.set_collision_groups(RIG_COLLISION_GROUPS);
+                c.set_solver_groups(RIG_COLLISION_GROUPS);
+            } else {
                 c.set_enabled(false);
             }
         }
