@@ -112,6 +112,8 @@ fn mode_offset(u: f64) -> f64 {
 /// converges in one or two steps instead of five or six.
 #[derive(Clone, Debug, PartialEq)]
 struct ModeTable {
+    /// u_k = k / N.
+    u: Vec<f64>,
     offsets: Vec<f64>,
     dg: Vec<f64>,
     /// dg_k^2.
@@ -132,6 +134,7 @@ impl ModeTable {
         let dg: Vec<f64> = offsets.windows(2).map(|w| w[1] - w[0]).collect();
         let dg2 = dg.iter().map(|g| g * g).collect();
         let mut table = Self {
+            u: (0..=segments).map(|k| k as f64 / ns).collect(),
             offsets,
             dg,
             dg2,
@@ -240,11 +243,10 @@ impl ModeTable {
     /// Points a + u_k (b - a) + n A g(u_k), k = 0..=N.
     fn points(&self, a: DVec3, b: DVec3, n: DVec3, amp: f64) -> Vec<DVec3> {
         let chord = b - a;
-        let ns = self.segments() as f64;
-        self.offsets
+        self.u
             .iter()
-            .enumerate()
-            .map(|(k, g)| a + chord * (k as f64 / ns) + n * (amp * g))
+            .zip(&self.offsets)
+            .map(|(&u, g)| a + chord * u + n * (amp * g))
             .collect()
     }
 }
@@ -350,17 +352,16 @@ struct FiberBoxes {
 }
 
 impl FiberBoxes {
+    /// The boxes of `points`; the whole box is the union of the chunks' (min and max are
+    /// exact, so it is the box of all points).
     fn of(points: &[DVec3]) -> Self {
+        let chunks = chunk_boxes(points);
         let (mut lo, mut hi) = (points[0], points[0]);
-        for q in points {
-            lo = lo.min(*q);
-            hi = hi.max(*q);
+        for c in &chunks {
+            lo = lo.min(c.lo);
+            hi = hi.max(c.hi);
         }
-        Self {
-            lo,
-            hi,
-            chunks: chunk_boxes(points),
-        }
+        Self { lo, hi, chunks }
     }
 }
 
@@ -370,8 +371,9 @@ fn chunk_boxes(points: &[DVec3]) -> Vec<ChunkBox> {
     let mut first = 0;
     while first + 1 < points.len() {
         let last = (first + 4).min(points.len() - 1);
-        let (mut lo, mut hi) = (points[first], points[first]);
-        for q in &points[first..=last] {
+        let run = &points[first..=last];
+        let (mut lo, mut hi) = (run[0], run[0]);
+        for q in &run[1..] {
             lo = lo.min(*q);
             hi = hi.max(*q);
         }
@@ -391,9 +393,9 @@ fn box_gap(a_lo: DVec3, a_hi: DVec3, b_lo: DVec3, b_hi: DVec3) -> f64 {
     (b_lo - a_hi).max(a_lo - b_hi).max(DVec3::ZERO).length()
 }
 
-/// A rig part a fiber must clear.
-struct Obstacle {
-    shape: SharedShape,
+/// A rig part a fiber must clear (its shape borrowed from the rig's geometry).
+struct Obstacle<'a> {
+    shape: &'a dyn Shape,
     pose: Pose,
     aabb: Aabb,
     /// An end cap: only the fiber's centre line must stay outside (its ends sit on it).
@@ -438,7 +440,7 @@ impl BundleShaper {
         })
     }
 
-    fn obstacles(rig: &Rig) -> Vec<Obstacle> {
+    fn obstacles(rig: &Rig) -> Vec<Obstacle<'_>> {
         rig.geometry()
             .iter()
             .map(|g| {
@@ -446,7 +448,7 @@ impl BundleShaper {
                 // the pose from the body: rapier moves colliders only while stepping
                 let pose = g.pose(&rig.world.bodies);
                 Obstacle {
-                    shape: g.shape.clone(),
+                    shape: g.shape.as_ref(),
                     pose,
                     // the local box moved with the pose: a little larger than the
                     // shape's tight world box for a turned shape, never smaller
@@ -479,7 +481,7 @@ impl BundleShaper {
         &self,
         chords: &[Chord],
         outputs: &[FiberOutput],
-        obstacles: &[Obstacle],
+        obstacles: &[Obstacle<'_>],
     ) -> Result<Vec<FiberShape>> {
         let n = chords.len();
         let mid = |f: fn(&Chord) -> DVec3| {
@@ -513,7 +515,11 @@ impl BundleShaper {
             if shapes[i].is_some() {
                 continue;
             }
-            crate::error::finite(&format!("fiber[{i}] own length"), o.own_length)?;
+            // the error's label formatted only for an error (it was a tenth of the cost)
+            let own_ok = o.own_length.is_finite() && o.own_length > 0.0;
+            if !own_ok {
+                crate::error::finite(&format!("fiber[{i}] own length"), o.own_length)?;
+            }
             let e = (c.lower - c.upper).normalize();
             let m = (c.upper + c.lower) * 0.5;
             let rel = m - axis_top;
@@ -530,19 +536,29 @@ impl BundleShaper {
                 self.rest_radius,
                 self.alpha0,
             );
-            positive(&format!("fiber[{i}] own length"), o.own_length)?;
+            if !own_ok {
+                positive(&format!("fiber[{i}] own length"), o.own_length)?;
+            }
             // the amplitude depends on chord and own length only, not on the bow plane
             let amplitude = self
                 .table
                 .amplitude(checked_chord(c.upper, c.lower)?, o.own_length);
             let steps = (p.max_plane_deg / p.plane_step_deg).floor() as i64;
-            let mut best: Option<FiberShape> = None;
+            let mut best: Option<(FiberShape, FiberBoxes)> = None;
             for k in 0..=(2 * steps) {
                 let sign = if k % 2 == 1 { 1.0 } else { -1.0 };
                 let turn = sign * ((k + 1) / 2) as f64 * p.plane_step_deg.to_radians();
-                let dir = rotate_about(n0, e, turn);
+                // the radial plane first: no turn, no trigonometry
+                let dir = if k == 0 {
+                    n0
+                } else {
+                    rotate_about(n0, e, turn)
+                };
                 let points = self.table.points(c.upper, c.lower, dir, amplitude);
-                let margin = self.clearance(&points, radius, &shapes, &boxes, obstacles);
+                // the candidate's boxes once: for its clearance and, if kept, for the
+                // fibers shaped after it
+                let mine = FiberBoxes::of(&points);
+                let margin = self.clearance(&points, &mine, radius, &shapes, &boxes, obstacles);
                 let candidate = FiberShape {
                     points,
                     own_length: o.own_length,
@@ -553,15 +569,16 @@ impl BundleShaper {
                     min_clearance: margin,
                 };
                 let done = margin >= 0.0;
-                if best.as_ref().is_none_or(|b| margin > b.min_clearance) {
-                    best = Some(candidate);
+                if best.as_ref().is_none_or(|b| margin > b.0.min_clearance) {
+                    best = Some((candidate, mine));
                 }
                 if done {
                     break;
                 }
             }
-            boxes[i] = best.as_ref().map(|b| FiberBoxes::of(&b.points));
-            shapes[i] = best;
+            let (shape, mine) = best.expect("at least the radial plane is tried");
+            boxes[i] = Some(mine);
+            shapes[i] = Some(shape);
         }
         Ok(shapes
             .into_iter()
@@ -574,19 +591,15 @@ impl BundleShaper {
     fn clearance(
         &self,
         points: &[DVec3],
+        mine: &FiberBoxes,
         radius: f64,
         others: &[Option<FiberShape>],
         other_boxes: &[Option<FiberBoxes>],
-        obstacles: &[Obstacle],
+        obstacles: &[Obstacle<'_>],
     ) -> f64 {
         let p = &self.params;
         let mut margin = f64::INFINITY;
-        let (mut lo, mut hi) = (points[0], points[0]);
-        for q in points {
-            lo = lo.min(*q);
-            hi = hi.max(*q);
-        }
-        let mine = chunk_boxes(points);
+        let (lo, hi) = (mine.lo, mine.hi);
         for (other, theirs) in others.iter().zip(other_boxes) {
             let (Some(other), Some(theirs)) = (other, theirs) else {
                 continue;
@@ -598,7 +611,7 @@ impl BundleShaper {
                 margin = margin.min(gap - need);
                 continue;
             }
-            for a in &mine {
+            for a in &mine.chunks {
                 for b in &theirs.chunks {
                     // cheap reject: chunk bounding boxes apart by at least `need`
                     let gap = box_gap(a.lo, a.hi, b.lo, b.hi);
@@ -627,26 +640,36 @@ impl BundleShaper {
             } else {
                 radius + p.clearance
             };
-            for (k, s) in points.windows(2).enumerate() {
-                // the first and last segments meet the end caps they are threaded into
-                if obstacle.is_cap && (k == 0 || k + 1 == last) {
+            for chunk in &mine.chunks {
+                // a chunk's box holds its segments' boxes (rounding to f32 and loosening
+                // are monotone): a chunk clear of the obstacle's box skips its segments
+                // (a cap's box meets the fiber's at both ends, where few segments are)
+                let chunk_box = Aabb::new(f32v(chunk.lo), f32v(chunk.hi)).loosened(need as Real);
+                if !obstacle.aabb.intersects(&chunk_box) {
                     continue;
                 }
-                let seg_box =
-                    Aabb::new(f32v(s[0].min(s[1])), f32v(s[0].max(s[1]))).loosened(need as Real);
-                if !obstacle.aabb.intersects(&seg_box) {
-                    continue;
+                for k in chunk.first..chunk.last {
+                    // the first and last segments meet the end caps they are threaded into
+                    if obstacle.is_cap && (k == 0 || k + 1 == last) {
+                        continue;
+                    }
+                    let s = [points[k], points[k + 1]];
+                    let seg_box = Aabb::new(f32v(s[0].min(s[1])), f32v(s[0].max(s[1])))
+                        .loosened(need as Real);
+                    if !obstacle.aabb.intersects(&seg_box) {
+                        continue;
+                    }
+                    let seg = Segment::new(f32v(s[0]), f32v(s[1]));
+                    let d = query::distance(
+                        &Pose::IDENTITY,
+                        &seg as &dyn Shape,
+                        &obstacle.pose,
+                        obstacle.shape,
+                    )
+                    .map(|d| d.distance as f64)
+                    .unwrap_or(0.0);
+                    margin = margin.min(d - need);
                 }
-                let seg = Segment::new(f32v(s[0]), f32v(s[1]));
-                let d = query::distance(
-                    &Pose::IDENTITY,
-                    &seg as &dyn Shape,
-                    &obstacle.pose,
-                    obstacle.shape.as_ref(),
-                )
-                .map(|d| d.distance as f64)
-                .unwrap_or(0.0);
-                margin = margin.min(d - need);
             }
         }
         margin
