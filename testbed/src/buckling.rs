@@ -355,7 +355,15 @@ impl FiberBoxes {
     /// The boxes of `points`; the whole box is the union of the chunks' (min and max are
     /// exact, so it is the box of all points).
     fn of(points: &[DVec3]) -> Self {
-        let chunks = chunk_boxes(points);
+        Self::from_chunks(points, chunk_boxes(points))
+    }
+
+    /// The boxes of a straight chord's points (see [`straight_chunk_boxes`]).
+    fn of_straight(points: &[DVec3]) -> Self {
+        Self::from_chunks(points, straight_chunk_boxes(points))
+    }
+
+    fn from_chunks(points: &[DVec3], chunks: Vec<ChunkBox>) -> Self {
         let (mut lo, mut hi) = (points[0], points[0]);
         for c in &chunks {
             lo = lo.min(c.lo);
@@ -367,16 +375,33 @@ impl FiberBoxes {
 
 /// Boxes of chunks of 4 segments along a polyline.
 fn chunk_boxes(points: &[DVec3]) -> Vec<ChunkBox> {
-    let mut out = Vec::with_capacity(points.len() / 4 + 1);
-    let mut first = 0;
-    while first + 1 < points.len() {
-        let last = (first + 4).min(points.len() - 1);
-        let run = &points[first..=last];
+    chunk_boxes_by(points, |run| {
         let (mut lo, mut hi) = (run[0], run[0]);
         for q in &run[1..] {
             lo = lo.min(*q);
             hi = hi.max(*q);
         }
+        (lo, hi)
+    })
+}
+
+/// Boxes of chunks of 4 segments along a polyline whose coordinates are monotone in k
+/// (the straight chord a + u_k (b - a) + 0: rounding keeps each coordinate monotone in
+/// u_k, and the added +0 leaves no -0): each chunk's box is that of its two ends,
+/// bit-identical to [`chunk_boxes`].
+fn straight_chunk_boxes(points: &[DVec3]) -> Vec<ChunkBox> {
+    chunk_boxes_by(points, |run| {
+        let (p, q) = (run[0], run[run.len() - 1]);
+        (p.min(q), p.max(q))
+    })
+}
+
+fn chunk_boxes_by(points: &[DVec3], bounds: impl Fn(&[DVec3]) -> (DVec3, DVec3)) -> Vec<ChunkBox> {
+    let mut out = Vec::with_capacity(points.len() / 4 + 1);
+    let mut first = 0;
+    while first + 1 < points.len() {
+        let last = (first + 4).min(points.len() - 1);
+        let (lo, hi) = bounds(&points[first..=last]);
         out.push(ChunkBox {
             lo,
             hi,
@@ -499,7 +524,7 @@ impl BundleShaper {
                     braid_radius(c.length, self.rest_length, self.rest_radius, self.alpha0);
                 checked_chord(c.upper, c.lower)?;
                 let points = self.table.points(c.upper, c.lower, DVec3::ZERO, 0.0);
-                boxes[i] = Some(FiberBoxes::of(&points));
+                boxes[i] = Some(FiberBoxes::of_straight(&points));
                 shapes[i] = Some(FiberShape {
                     points,
                     own_length: c.length,
@@ -724,6 +749,30 @@ mod tests {
             let guess = c * t.amplitude_ratio_guess(l / c);
             if l / c < 5.0 {
                 assert!((guess / amp - 1.0).abs() < 1e-6, "guess {guess} vs {amp}");
+            }
+        }
+    }
+
+    /// The straight chord's chunk boxes from its chunks' ends are the boxes of all their
+    /// points, to the bit (signs of zero included), for chords in every direction.
+    #[test]
+    fn straight_chunk_boxes_match_the_boxes_of_all_points() {
+        let t = ModeTable::new(32);
+        let bits = |v: DVec3| [v.x.to_bits(), v.y.to_bits(), v.z.to_bits()];
+        for k in 0..500 {
+            let x = k as f64 * 0.7;
+            let a = DVec3::new((x * 1.3).sin(), (x * 0.9).cos(), -0.0) * 0.2;
+            let mut b = a + DVec3::new((x * 2.1).cos(), (x * 1.7).sin(), (x * 0.3).sin()) * 0.15;
+            if k % 3 == 0 {
+                b.x = a.x; // a coordinate constant along the chord
+            }
+            let points = t.points(a, b, DVec3::ZERO, 0.0);
+            let (all, ends) = (chunk_boxes(&points), straight_chunk_boxes(&points));
+            assert_eq!(all.len(), ends.len());
+            for (p, q) in all.iter().zip(&ends) {
+                assert_eq!((p.first, p.last), (q.first, q.last));
+                assert_eq!(bits(p.lo), bits(q.lo), "chord {k}");
+                assert_eq!(bits(p.hi), bits(q.hi), "chord {k}");
             }
         }
     }
