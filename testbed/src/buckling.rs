@@ -112,6 +112,8 @@ fn mode_offset(u: f64) -> f64 {
 /// converges in one or two steps instead of five or six.
 #[derive(Clone, Debug, PartialEq)]
 struct ModeTable {
+    /// u_k = k / N.
+    u: Vec<f64>,
     offsets: Vec<f64>,
     dg: Vec<f64>,
     /// dg_k^2.
@@ -132,6 +134,7 @@ impl ModeTable {
         let dg: Vec<f64> = offsets.windows(2).map(|w| w[1] - w[0]).collect();
         let dg2 = dg.iter().map(|g| g * g).collect();
         let mut table = Self {
+            u: (0..=segments).map(|k| k as f64 / ns).collect(),
             offsets,
             dg,
             dg2,
@@ -240,11 +243,10 @@ impl ModeTable {
     /// Points a + u_k (b - a) + n A g(u_k), k = 0..=N.
     fn points(&self, a: DVec3, b: DVec3, n: DVec3, amp: f64) -> Vec<DVec3> {
         let chord = b - a;
-        let ns = self.segments() as f64;
-        self.offsets
+        self.u
             .iter()
-            .enumerate()
-            .map(|(k, g)| a + chord * (k as f64 / ns) + n * (amp * g))
+            .zip(&self.offsets)
+            .map(|(&u, g)| a + chord * u + n * (amp * g))
             .collect()
     }
 }
@@ -350,31 +352,56 @@ struct FiberBoxes {
 }
 
 impl FiberBoxes {
+    /// The boxes of `points`; the whole box is the union of the chunks' (min and max are
+    /// exact, so it is the box of all points).
     fn of(points: &[DVec3]) -> Self {
+        Self::from_chunks(points, chunk_boxes(points))
+    }
+
+    /// The boxes of a straight chord's points (see [`straight_chunk_boxes`]).
+    fn of_straight(points: &[DVec3]) -> Self {
+        Self::from_chunks(points, straight_chunk_boxes(points))
+    }
+
+    fn from_chunks(points: &[DVec3], chunks: Vec<ChunkBox>) -> Self {
         let (mut lo, mut hi) = (points[0], points[0]);
-        for q in points {
-            lo = lo.min(*q);
-            hi = hi.max(*q);
+        for c in &chunks {
+            lo = lo.min(c.lo);
+            hi = hi.max(c.hi);
         }
-        Self {
-            lo,
-            hi,
-            chunks: chunk_boxes(points),
-        }
+        Self { lo, hi, chunks }
     }
 }
 
 /// Boxes of chunks of 4 segments along a polyline.
 fn chunk_boxes(points: &[DVec3]) -> Vec<ChunkBox> {
+    chunk_boxes_by(points, |run| {
+        let (mut lo, mut hi) = (run[0], run[0]);
+        for q in &run[1..] {
+            lo = lo.min(*q);
+            hi = hi.max(*q);
+        }
+        (lo, hi)
+    })
+}
+
+/// Boxes of chunks of 4 segments along a polyline whose coordinates are monotone in k
+/// (the straight chord a + u_k (b - a) + 0: rounding keeps each coordinate monotone in
+/// u_k, and the added +0 leaves no -0): each chunk's box is that of its two ends,
+/// bit-identical to [`chunk_boxes`].
+fn straight_chunk_boxes(points: &[DVec3]) -> Vec<ChunkBox> {
+    chunk_boxes_by(points, |run| {
+        let (p, q) = (run[0], run[run.len() - 1]);
+        (p.min(q), p.max(q))
+    })
+}
+
+fn chunk_boxes_by(points: &[DVec3], bounds: impl Fn(&[DVec3]) -> (DVec3, DVec3)) -> Vec<ChunkBox> {
     let mut out = Vec::with_capacity(points.len() / 4 + 1);
     let mut first = 0;
     while first + 1 < points.len() {
         let last = (first + 4).min(points.len() - 1);
-        let (mut lo, mut hi) = (points[first], points[first]);
-        for q in &points[first..=last] {
-            lo = lo.min(*q);
-            hi = hi.max(*q);
-        }
+        let (lo, hi) = bounds(&points[first..=last]);
         out.push(ChunkBox {
             lo,
             hi,
@@ -391,9 +418,9 @@ fn box_gap(a_lo: DVec3, a_hi: DVec3, b_lo: DVec3, b_hi: DVec3) -> f64 {
     (b_lo - a_hi).max(a_lo - b_hi).max(DVec3::ZERO).length()
 }
 
-/// A rig part a fiber must clear.
-struct Obstacle {
-    shape: SharedShape,
+/// A rig part a fiber must clear (its shape borrowed from the rig's geometry).
+struct Obstacle<'a> {
+    shape: &'a dyn Shape,
     pose: Pose,
     aabb: Aabb,
     /// An end cap: only the fiber's centre line must stay outside (its ends sit on it).
@@ -438,7 +465,7 @@ impl BundleShaper {
         })
     }
 
-    fn obstacles(rig: &Rig) -> Vec<Obstacle> {
+    fn obstacles(rig: &Rig) -> Vec<Obstacle<'_>> {
         rig.geometry()
             .iter()
             .map(|g| {
@@ -446,7 +473,7 @@ impl BundleShaper {
                 // the pose from the body: rapier moves colliders only while stepping
                 let pose = g.pose(&rig.world.bodies);
                 Obstacle {
-                    shape: g.shape.clone(),
+                    shape: g.shape.as_ref(),
                     pose,
                     // the local box moved with the pose: a little larger than the
                     // shape's tight world box for a turned shape, never smaller
@@ -479,7 +506,7 @@ impl BundleShaper {
         &self,
         chords: &[Chord],
         outputs: &[FiberOutput],
-        obstacles: &[Obstacle],
+        obstacles: &[Obstacle<'_>],
     ) -> Result<Vec<FiberShape>> {
         let n = chords.len();
         let mid = |f: fn(&Chord) -> DVec3| {
@@ -497,7 +524,7 @@ impl BundleShaper {
                     braid_radius(c.length, self.rest_length, self.rest_radius, self.alpha0);
                 checked_chord(c.upper, c.lower)?;
                 let points = self.table.points(c.upper, c.lower, DVec3::ZERO, 0.0);
-                boxes[i] = Some(FiberBoxes::of(&points));
+                boxes[i] = Some(FiberBoxes::of_straight(&points));
                 shapes[i] = Some(FiberShape {
                     points,
                     own_length: c.length,
@@ -513,7 +540,11 @@ impl BundleShaper {
             if shapes[i].is_some() {
                 continue;
             }
-            crate::error::finite(&format!("fiber[{i}] own length"), o.own_length)?;
+            // the error's label formatted only for an error (it was a tenth of the cost)
+            let own_ok = o.own_length.is_finite() && o.own_length > 0.0;
+            if !own_ok {
+                crate::error::finite(&format!("fiber[{i}] own length"), o.own_length)?;
+            }
             let e = (c.lower - c.upper).normalize();
             let m = (c.upper + c.lower) * 0.5;
             let rel = m - axis_top;
@@ -530,19 +561,29 @@ impl BundleShaper {
                 self.rest_radius,
                 self.alpha0,
             );
-            positive(&format!("fiber[{i}] own length"), o.own_length)?;
+            if !own_ok {
+                positive(&format!("fiber[{i}] own length"), o.own_length)?;
+            }
             // the amplitude depends on chord and own length only, not on the bow plane
             let amplitude = self
                 .table
                 .amplitude(checked_chord(c.upper, c.lower)?, o.own_length);
             let steps = (p.max_plane_deg / p.plane_step_deg).floor() as i64;
-            let mut best: Option<FiberShape> = None;
+            let mut best: Option<(FiberShape, FiberBoxes)> = None;
             for k in 0..=(2 * steps) {
                 let sign = if k % 2 == 1 { 1.0 } else { -1.0 };
                 let turn = sign * ((k + 1) / 2) as f64 * p.plane_step_deg.to_radians();
-                let dir = rotate_about(n0, e, turn);
+                // the radial plane first: no turn, no trigonometry
+                let dir = if k == 0 {
+                    n0
+                } else {
+                    rotate_about(n0, e, turn)
+                };
                 let points = self.table.points(c.upper, c.lower, dir, amplitude);
-                let margin = self.clearance(&points, radius, &shapes, &boxes, obstacles);
+                // the candidate's boxes once: for its clearance and, if kept, for the
+                // fibers shaped after it
+                let mine = FiberBoxes::of(&points);
+                let margin = self.clearance(&points, &mine, radius, &shapes, &boxes, obstacles);
                 let candidate = FiberShape {
                     points,
                     own_length: o.own_length,
@@ -553,15 +594,16 @@ impl BundleShaper {
                     min_clearance: margin,
                 };
                 let done = margin >= 0.0;
-                if best.as_ref().is_none_or(|b| margin > b.min_clearance) {
-                    best = Some(candidate);
+                if best.as_ref().is_none_or(|b| margin > b.0.min_clearance) {
+                    best = Some((candidate, mine));
                 }
                 if done {
                     break;
                 }
             }
-            boxes[i] = best.as_ref().map(|b| FiberBoxes::of(&b.points));
-            shapes[i] = best;
+            let (shape, mine) = best.expect("at least the radial plane is tried");
+            boxes[i] = Some(mine);
+            shapes[i] = Some(shape);
         }
         Ok(shapes
             .into_iter()
@@ -574,19 +616,15 @@ impl BundleShaper {
     fn clearance(
         &self,
         points: &[DVec3],
+        mine: &FiberBoxes,
         radius: f64,
         others: &[Option<FiberShape>],
         other_boxes: &[Option<FiberBoxes>],
-        obstacles: &[Obstacle],
+        obstacles: &[Obstacle<'_>],
     ) -> f64 {
         let p = &self.params;
         let mut margin = f64::INFINITY;
-        let (mut lo, mut hi) = (points[0], points[0]);
-        for q in points {
-            lo = lo.min(*q);
-            hi = hi.max(*q);
-        }
-        let mine = chunk_boxes(points);
+        let (lo, hi) = (mine.lo, mine.hi);
         for (other, theirs) in others.iter().zip(other_boxes) {
             let (Some(other), Some(theirs)) = (other, theirs) else {
                 continue;
@@ -598,7 +636,7 @@ impl BundleShaper {
                 margin = margin.min(gap - need);
                 continue;
             }
-            for a in &mine {
+            for a in &mine.chunks {
                 for b in &theirs.chunks {
                     // cheap reject: chunk bounding boxes apart by at least `need`
                     let gap = box_gap(a.lo, a.hi, b.lo, b.hi);
@@ -627,26 +665,36 @@ impl BundleShaper {
             } else {
                 radius + p.clearance
             };
-            for (k, s) in points.windows(2).enumerate() {
-                // the first and last segments meet the end caps they are threaded into
-                if obstacle.is_cap && (k == 0 || k + 1 == last) {
+            for chunk in &mine.chunks {
+                // a chunk's box holds its segments' boxes (rounding to f32 and loosening
+                // are monotone): a chunk clear of the obstacle's box skips its segments
+                // (a cap's box meets the fiber's at both ends, where few segments are)
+                let chunk_box = Aabb::new(f32v(chunk.lo), f32v(chunk.hi)).loosened(need as Real);
+                if !obstacle.aabb.intersects(&chunk_box) {
                     continue;
                 }
-                let seg_box =
-                    Aabb::new(f32v(s[0].min(s[1])), f32v(s[0].max(s[1]))).loosened(need as Real);
-                if !obstacle.aabb.intersects(&seg_box) {
-                    continue;
+                for k in chunk.first..chunk.last {
+                    // the first and last segments meet the end caps they are threaded into
+                    if obstacle.is_cap && (k == 0 || k + 1 == last) {
+                        continue;
+                    }
+                    let s = [points[k], points[k + 1]];
+                    let seg_box = Aabb::new(f32v(s[0].min(s[1])), f32v(s[0].max(s[1])))
+                        .loosened(need as Real);
+                    if !obstacle.aabb.intersects(&seg_box) {
+                        continue;
+                    }
+                    let seg = Segment::new(f32v(s[0]), f32v(s[1]));
+                    let d = query::distance(
+                        &Pose::IDENTITY,
+                        &seg as &dyn Shape,
+                        &obstacle.pose,
+                        obstacle.shape,
+                    )
+                    .map(|d| d.distance as f64)
+                    .unwrap_or(0.0);
+                    margin = margin.min(d - need);
                 }
-                let seg = Segment::new(f32v(s[0]), f32v(s[1]));
-                let d = query::distance(
-                    &Pose::IDENTITY,
-                    &seg as &dyn Shape,
-                    &obstacle.pose,
-                    obstacle.shape.as_ref(),
-                )
-                .map(|d| d.distance as f64)
-                .unwrap_or(0.0);
-                margin = margin.min(d - need);
             }
         }
         margin
@@ -701,6 +749,30 @@ mod tests {
             let guess = c * t.amplitude_ratio_guess(l / c);
             if l / c < 5.0 {
                 assert!((guess / amp - 1.0).abs() < 1e-6, "guess {guess} vs {amp}");
+            }
+        }
+    }
+
+    /// The straight chord's chunk boxes from its chunks' ends are the boxes of all their
+    /// points, to the bit (signs of zero included), for chords in every direction.
+    #[test]
+    fn straight_chunk_boxes_match_the_boxes_of_all_points() {
+        let t = ModeTable::new(32);
+        let bits = |v: DVec3| [v.x.to_bits(), v.y.to_bits(), v.z.to_bits()];
+        for k in 0..500 {
+            let x = k as f64 * 0.7;
+            let a = DVec3::new((x * 1.3).sin(), (x * 0.9).cos(), -0.0) * 0.2;
+            let mut b = a + DVec3::new((x * 2.1).cos(), (x * 1.7).sin(), (x * 0.3).sin()) * 0.15;
+            if k % 3 == 0 {
+                b.x = a.x; // a coordinate constant along the chord
+            }
+            let points = t.points(a, b, DVec3::ZERO, 0.0);
+            let (all, ends) = (chunk_boxes(&points), straight_chunk_boxes(&points));
+            assert_eq!(all.len(), ends.len());
+            for (p, q) in all.iter().zip(&ends) {
+                assert_eq!((p.first, p.last), (q.first, q.last));
+                assert_eq!(bits(p.lo), bits(q.lo), "chord {k}");
+                assert_eq!(bits(p.hi), bits(q.hi), "chord {k}");
             }
         }
     }
