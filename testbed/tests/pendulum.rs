@@ -261,6 +261,23 @@ fn angle_error_is_first_order_in_the_solver_substep() {
     assert!(ours.max_yoke_error < 1e-5, "yoke {}", ours.max_yoke_error);
 }
 
+/// The rig of `options` with 4.54 kg at L, starting at `theta0_deg`, under `frac` of its
+/// holding tension (six fibers in three motor units, all recruited).
+fn under_holding_tension(
+    theta0_deg: f64,
+    frac: f64,
+    options: RigOptions,
+) -> Testbed<ConstantTension> {
+    let rig = Rig::thesis(RigOptions {
+        load_mass: Some(4.54),
+        initial_angle: Some(theta0_deg.to_radians()),
+        ..options
+    })
+    .unwrap();
+    let f = frac * ReducedArm::from_rig(&rig).holding_tension();
+    Testbed::new(rig, ConstantTension::recruited(f, 6, 2, 3, 0.1778).unwrap()).unwrap()
+}
+
 /// The analytic yoke (`YokeModel::Analytic`: the carriage placed at q = R sin theta,
 /// its weight, fiber forces and inertia mapped to the elbow) against the same analytic
 /// pendulum, within the tolerances the jointed rig meets above.
@@ -300,17 +317,15 @@ fn analytic_yoke_free_fall_and_lift_follow_the_analytic_pendulum() {
 fn analytic_yoke_matches_the_jointed_rig_with_urdf_damping_and_friction() {
     for (theta0, frac) in [(-30.0, 1.1), (5.0, 0.9)] {
         let run = |yoke: YokeModel| {
-            let rig = Rig::thesis(RigOptions {
-                load_mass: Some(4.54),
-                initial_angle: Some(f64::to_radians(theta0)),
-                yoke,
-                ..RigOptions::default()
-            })
-            .unwrap();
-            assert_eq!(rig.yoke_model(), yoke);
-            let f = frac * ReducedArm::from_rig(&rig).holding_tension();
-            let mut tb =
-                Testbed::new(rig, ConstantTension::recruited(f, 6, 2, 3, 0.1778).unwrap()).unwrap();
+            let mut tb = under_holding_tension(
+                theta0,
+                frac,
+                RigOptions {
+                    yoke,
+                    ..RigOptions::default()
+                },
+            );
+            assert_eq!(tb.rig().yoke_model(), yoke);
             let mut trace = Vec::new();
             for _ in 0..500 {
                 tb.step().unwrap();
@@ -406,17 +421,15 @@ fn analytic_yoke_maps_the_carriage_stop_to_the_elbow() {
 fn impulse_elbow_follows_the_multibody_elbow() {
     for (theta0, frac) in [(-30.0, 1.1), (5.0, 0.9)] {
         let run = |elbow: ElbowJoint| {
-            let rig = Rig::thesis(RigOptions {
-                load_mass: Some(4.54),
-                initial_angle: Some(f64::to_radians(theta0)),
-                elbow,
-                ..RigOptions::default()
-            })
-            .unwrap();
-            assert_eq!(rig.elbow_joint(), elbow);
-            let f = frac * ReducedArm::from_rig(&rig).holding_tension();
-            let mut tb =
-                Testbed::new(rig, ConstantTension::recruited(f, 6, 2, 3, 0.1778).unwrap()).unwrap();
+            let mut tb = under_holding_tension(
+                theta0,
+                frac,
+                RigOptions {
+                    elbow,
+                    ..RigOptions::default()
+                },
+            );
+            assert_eq!(tb.rig().elbow_joint(), elbow);
             let mut trace = Vec::new();
             let mut pivot: f64 = 0.0;
             for _ in 0..500 {
