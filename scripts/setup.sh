@@ -9,6 +9,9 @@
 #    fmu-manipulation-toolbox, libcosimpy, pytest), then the design-study engine
 #    sweep/ (`hydromuscle-sweep`: dask, distributed, pyarrow, matplotlib, tqdm pinned in
 #    sweep/requirements.txt), installed editable so the repository's code is what runs.
+#  - Rust: every crate Cargo.lock names (`cargo fetch --locked`, all workspace members
+#    and targets), so no later step depends on what an earlier build happened to
+#    download.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -39,4 +42,6 @@ if ! cmp -s sweep/requirements.txt .venv/sweep-requirements.installed || [ ! -x 
     .venv/bin/pip install -q --no-deps -e sweep
     cp sweep/requirements.txt .venv/sweep-requirements.installed
 fi
+echo "setup: fetching the crates Cargo.lock names"
+cargo fetch --locked
 echo "setup: ok"

@@ -95,7 +95,6 @@ fn cargo_metadata(path: Option<&Path>) -> Result<String, String> {
             "--format-version",
             "1",
             "--locked",
-            "--offline",
             "--filter-platform",
             "x86_64-unknown-linux-gnu",
         ])
