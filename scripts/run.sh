@@ -13,17 +13,16 @@ cargo run --release --locked -p hydromuscle-models --example chapter1
 # variable recruitment), rendered while it runs: run/ch2_lift_4.54kg_vr/ holds the
 # timeseries, the summary, plots, frames.csv, video.mp4 (1280x720, 30 fps, FXAA, on a
 # render thread beside the physics; --aa msaa4 looks a little smoother and is several
-# times dearer on llvmpipe: README, Speed) and a PNG every 3 s.
+# times dearer on llvmpipe: docs/benchmarks.md) and a PNG every 3 s.
 cargo run --release --locked -p hydromuscle-testbed -- run scenarios/ch2_lift_4.54kg_vr.toml \
   --out run --video run/ch2_lift_4.54kg_vr/video.mp4 --png-every 3 --aa fxaa
-# The efficiency-tracking trade-off on Dask (issue 13), reduced: 85 FMU cases of
-# studies/recruitment_tradeoff_reduced.toml on a LocalCluster (one worker per core, about
-# a minute on two cores): run/tradeoff/results.parquet, figures/tradeoff.png and the
-# report fragment. --resume: a rerun only completes the table.
+# The efficiency-tracking trade-off on Dask, reduced: 85 FMU cases of
+# studies/recruitment_tradeoff_reduced.toml on a LocalCluster (one worker per core):
+# run/tradeoff/results.parquet, figures/tradeoff.png and the report fragment. --resume:
+# a rerun only completes the table.
 .venv/bin/hydromuscle-sweep run studies/recruitment_tradeoff_reduced.toml --out run/tradeoff --resume --plot
-# The reproduction report (issue 6): every experiment of the thesis rerun, its numbers
-# beside ours: run/report/REPORT.md with figures/ and the run folders (its 47 scenario
-# runs: 129 s on 2 cores at load ~16, 2026-12-17), with the trade-off section from the
-# reduced study above (without --sweep-from the full report runs the full 1710-case
+# The reproduction report: every experiment of the thesis rerun, its numbers beside
+# ours: run/report/REPORT.md with figures/ and the run folders (its 47 scenario runs),
+# with the trade-off section from the reduced study above (without --sweep-from the full report runs the full 1710-case
 # study, studies/recruitment_tradeoff.toml).
 cargo run --release --locked -p hydromuscle-report -- --out run/report --sweep-from run/tradeoff

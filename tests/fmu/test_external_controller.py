@@ -1,4 +1,4 @@
-"""The README's example: a user-written controller drives HydraulicMuscleBundle through
+"""The example of docs/systems.md: a user-written controller drives HydraulicMuscleBundle through
 the external-controller mode (controller.mode 3) and lifts the load on the built-in arm;
 commands outside the valve's +-10 V are refused and leave the held command unchanged."""
 import math
@@ -14,19 +14,19 @@ from conftest import BUILD, ROOT
 
 
 def readme_example():
-    text = (ROOT / "README.md").read_text()
+    text = (ROOT / "docs" / "systems.md").read_text()
     m = re.search(r"<!-- external-controller-example -->\s*```python\n(.*?)```", text, re.S)
-    assert m, "README.md has no external-controller example"
+    assert m, "docs/systems.md has no external-controller example"
     return m.group(1)
 
 
-def test_the_readme_example_tracks_the_lift_with_the_users_controller(capsys):
+def test_the_systems_doc_example_tracks_the_lift_with_the_users_controller(capsys):
     code = readme_example()
     ns = {}
     cwd = os.getcwd()
     os.chdir(ROOT)
     try:
-        exec(compile(code, "README.md", "exec"), ns)
+        exec(compile(code, "docs/systems.md", "exec"), ns)
     finally:
         os.chdir(cwd)
     out = capsys.readouterr().out
