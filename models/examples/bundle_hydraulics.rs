@@ -13,7 +13,7 @@ fn main() -> hydromuscle_models::Result<()> {
     let oil = FluidParams::hydraulic_oil();
     let aerated = FluidParams::hydraulic_oil_with_air(0.01);
     println!(
-        "sec 2.2.2: 1 % air lowers the oil's bulk modulus at 7.6 bar by {:.1} % (seed: 75 %)",
+        "sec 2.2.2: 1 % air lowers the oil's bulk modulus at 7.6 bar by {:.1} % (thesis: 75 %)",
         100.0
             * (1.0
                 - aerated.effective_bulk_modulus(RIG_PRESSURE)

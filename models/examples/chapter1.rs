@@ -1,6 +1,6 @@
 //! Chapter 1 study: blocked force, free strain, work, fluid energy and hydraulic and
 //! pneumatic efficiency of the latex, Viton and LDPE bladder muscles over 1-6.9 bar,
-//! with the seed's stated numbers beside the model's.
+//! with the thesis's stated numbers beside the model's.
 //!
 //! Run: `cargo run -p hydromuscle-models --example chapter1`
 
@@ -178,8 +178,8 @@ fn main() -> Result<()> {
             format!("{:.1} %", 100.0 * cd.hydraulic_efficiency),
         ),
     ];
-    println!("Seed numbers beside the model's");
-    println!("  {:<50} {:>14} {:>14}", "quantity", "seed", "model");
+    println!("Thesis numbers beside the model's");
+    println!("  {:<50} {:>14} {:>14}", "quantity", "thesis", "model");
     for (q, s, m) in rows {
         println!("  {q:<50} {s:>14} {m:>14}");
     }

@@ -62,7 +62,7 @@ fn main() -> Result<()> {
         );
     }
     println!(
-        "  seed (Table 2.2): 0 and 2.27 kg stay in RL1, 4.54 kg needs RL2, 6.80 and 9.07 kg need RL3"
+        "  thesis (Table 2.2): 0 and 2.27 kg stay in RL1, 4.54 kg needs RL2, 6.80 and 9.07 kg need RL3"
     );
     println!();
 
@@ -128,7 +128,7 @@ fn main() -> Result<()> {
         }
     }
     println!(
-        "  average over the five loads: VR {:.1} %, SEM {:.1} % (seed, measured: 57 % and 39 %)",
+        "  average over the five loads: VR {:.1} %, SEM {:.1} % (thesis, measured: 57 % and 39 %)",
         20.0 * sum_v,
         20.0 * sum_s
     );
@@ -142,7 +142,7 @@ fn main() -> Result<()> {
         );
     }
     println!(
-        "  first n over 95 %: {} (seed: 44)",
+        "  first n over 95 %: {} (thesis: 44)",
         levels_for_average_efficiency(0.95)?
     );
     Ok(())

@@ -31,13 +31,13 @@ fn chapter3(kind: ControllerKind, set: GainSet) -> SystemParams {
     )
     .unwrap()
 }
-/// One summary row: what, the seed's value, this set's value.
+/// One summary row: what, the thesis's value, this set's value.
 type Row = (String, &'static str, String);
 
 /// Prints the full report for `set` and returns its summary rows.
 fn report(set: GainSet) -> Vec<Row> {
     let mut rows: Vec<Row> = Vec::new();
-    let seed_split = [
+    let thesis_split = [
         ("2.27", "100/0/0"),
         ("4.54", "27/73/0"),
         ("6.80", "0/57/43"),
@@ -62,13 +62,13 @@ fn report(set: GainSet) -> Vec<Row> {
         a_sem += sem.efficiency / 4.0;
         a_vr += vr.efficiency / 4.0;
         let t = &vr.time_in_level;
-        let seed = seed_split
+        let thesis = thesis_split
             .iter()
             .find(|(l, _)| *l == format!("{load:.2}"))
             .map_or("?", |(_, s)| *s);
         rows.push((
             format!("Table 2.2 RL1/RL2/RL3 % at {load:.2} kg"),
-            seed,
+            thesis,
             format!(
                 "{:.0}/{:.0}/{:.0}",
                 100.0 * t[0],
@@ -95,7 +95,7 @@ fn report(set: GainSet) -> Vec<Row> {
         );
     }
     println!(
-        "average over 2.27..9.07 kg: SEM {a_sem:.3}, VR {a_vr:.3} (seed over 0..9.07 kg: 0.39, 0.57); Table 2.2 (seed): 4.54 kg about 2 shifts per cycle"
+        "average over 2.27..9.07 kg: SEM {a_sem:.3}, VR {a_vr:.3} (thesis over 0..9.07 kg: 0.39, 0.57); Table 2.2 (thesis): 4.54 kg about 2 shifts per cycle"
     );
 
     rows.push((
@@ -111,7 +111,7 @@ fn report(set: GainSet) -> Vec<Row> {
         format!("{:.1}", p.phase_lag),
     ));
     println!(
-        "SEM 4.54 kg lift, PI: phase lag {:.1} deg (seed, Fig 2.15 a: about 59 deg), amplitude ratio {:.2} dB, RMS error {:.2} deg",
+        "SEM 4.54 kg lift, PI: phase lag {:.1} deg (thesis, Fig 2.15 a: about 59 deg), amplitude ratio {:.2} dB, RMS error {:.2} deg",
         p.phase_lag,
         p.amplitude_ratio_db,
         p.rms_error.to_degrees()
@@ -127,7 +127,7 @@ fn report(set: GainSet) -> Vec<Row> {
         c3.pi.pu.value
     );
     println!(
-        "Fig 3.11 (seed): PI -3 dB at 3/8 Hz, overshoot at 1/8 Hz, -11 dB at 1 Hz, lag 67 deg at 1/4 Hz, RMS error > 4 deg; FF and PI-P+FF near 0 dB, RMS < 1 deg"
+        "Fig 3.11 (thesis): PI -3 dB at 3/8 Hz, overshoot at 1/8 Hz, -11 dB at 1 Hz, lag 67 deg at 1/4 Hz, RMS error > 4 deg; FF and PI-P+FF near 0 dB, RMS < 1 deg"
     );
     println!(
         "controller     | f Hz | amplitude dB | lag deg | RMS err deg | max |u| V | P/P_S range"
@@ -143,17 +143,17 @@ fn report(set: GainSet) -> Vec<Row> {
                 bw = Some(f);
             }
             if kind == ControllerKind::Pi {
-                let seed = match k {
+                let thesis = match k {
                     1 => "overshoot",
                     2 => "lag 67 deg",
                     3 => "-3 dB",
                     8 => "-11 dB (fitted)",
                     _ => "",
                 };
-                if !seed.is_empty() {
+                if !thesis.is_empty() {
                     rows.push((
                         format!("PI at {f:.3} Hz: dB / lag deg"),
-                        seed,
+                        thesis,
                         format!("{:.1} / {:.1}", t.amplitude_ratio_db, t.phase_lag),
                     ));
                 }
@@ -175,17 +175,17 @@ fn report(set: GainSet) -> Vec<Row> {
         );
     }
     println!(
-        "Fig 3.13 (seed): |u| < 1.5 V at 1 Hz for all controllers; P/P_S spans a range wider than Merritt's"
+        "Fig 3.13 (thesis): |u| < 1.5 V at 1 Hz for all controllers; P/P_S spans a range wider than Merritt's"
     );
 
     println!("\nTable 3.2, smooth step of Eq 3.9 (times after the step's midpoint, 5.4 s)");
-    println!("controller     | rise 0->100 % s | delay s | settling 5 % s | overshoot % | seed");
-    let seed = [
+    println!("controller     | rise 0->100 % s | delay s | settling 5 % s | overshoot % | thesis");
+    let thesis = [
         "0.88 / 0.26 / 7.52 / 22.8",
         "0.61 / 0.13 / 7.38 / 13.8",
         "0.27 / 0.16 / 1.81 / 20.3",
     ];
-    for (kind, seed) in KINDS.into_iter().zip(seed) {
+    for (kind, thesis) in KINDS.into_iter().zip(thesis) {
         let m =
             smooth_step_response(&chapter3(kind, set), SmoothStepReference::eq_3_9(), 9.0).unwrap();
         rows.push((
@@ -203,7 +203,7 @@ fn report(set: GainSet) -> Vec<Row> {
             ),
         ));
         println!(
-            "{:14} | {:15.3} | {:7.3} | {:14.3} | {:11.1} | {seed}",
+            "{:14} | {:15.3} | {:7.3} | {:14.3} | {:11.1} | {thesis}",
             format!("{kind:?}"),
             m.rise_time.unwrap_or(f64::NAN),
             m.delay_time.unwrap_or(f64::NAN),
@@ -293,10 +293,10 @@ fn main() {
     );
     println!(
         "{:42} | {:20} | {:20} | {:20}",
-        "", "seed", "simulated tuning", "hardware Ku"
+        "", "thesis", "simulated tuning", "hardware Ku"
     );
-    for ((what, seed, a), (_, _, b)) in sim.iter().zip(&hw) {
-        println!("{what:50} | {seed:20} | {a:20} | {b:20}");
+    for ((what, thesis, a), (_, _, b)) in sim.iter().zip(&hw) {
+        println!("{what:50} | {thesis:20} | {a:20} | {b:20}");
     }
     println!("\n=== future work (simulated tuning unless named) ===");
     future_work();

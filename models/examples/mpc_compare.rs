@@ -1,4 +1,4 @@
-//! Prints the issue 16 comparison on the chapter 2 lift: every case of
+//! Prints the MPC comparison on the chapter 2 lift: every case of
 //! `studies::mpc_recruitment::ComparisonCase::all` (the thesis's controllers with
 //! variable recruitment, pre-fill, the MPC with a perfect estimate, with the load
 //! +-10 % and with the arm's weight unknown) at the given loads (default 4.54 6.80

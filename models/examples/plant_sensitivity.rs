@@ -1,9 +1,9 @@
 //! How the unstated plant parameters move the chapter 3 PI loop: for each candidate the
-//! seed supports (entrained air, hose wall compliance and volume, spool bandwidth, pump
+//! thesis supports (entrained air, hose wall compliance and volume, spool bandwidth, pump
 //! flow limit, arm inertia, joint friction), changed one at a time from the presets,
 //! reruns the simulated Tyreus-Luyben test (`rig_gains::pi_tuning_setup`) and prints
 //! `K_u`, `P_u`, the PI loop's lag and amplitude at 1/4 and 1 Hz and its Eq 3.9 step.
-//! The seed's PI: 67 deg lag at 1/4 Hz, -11 dB at 1 Hz, rise 0.88 s, settling 7.52 s.
+//! The thesis's PI: 67 deg lag at 1/4 Hz, -11 dB at 1 Hz, rise 0.88 s, settling 7.52 s.
 //! The last row imposes the ultimate gain the thesis's PI implies (~10 V/rad) with the
 //! simulated period: the plant then gives the thesis's PI response (see
 //! `tests/thesis_ch3_closed_loop.rs`).
@@ -107,7 +107,7 @@ fn main() {
         report(name, &p);
     }
     report_with(
-        "presets, Ku 10 V/rad imposed (seed-implied)",
+        "presets, Ku 10 V/rad imposed (thesis-implied)",
         &base,
         UltimateGain {
             gain: 10.0,

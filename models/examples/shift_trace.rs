@@ -198,7 +198,7 @@ mod tests {
         s.split_whitespace().map(String::from).collect()
     }
 
-    /// Issue 12, item 16. Symptom: `shift_trace` took positional arguments, had no
+    /// Regression. Symptom: `shift_trace` took positional arguments, had no
     /// `--help`, and silently replaced a bad value by its default. Fix: named options,
     /// `--help`, and every bad value refused with its flag.
     #[test]

@@ -1,4 +1,4 @@
-//! Table 3.2 and Fig 3.11 with the hardware gain set both ways: the seed's control
+//! Table 3.2 and Fig 3.11 with the hardware gain set both ways: the thesis's control
 //! options (the default: no anti-windup, unlimited cascade pressure reference, the
 //! feedforward at the valve; delay and settling times from the step's start) and, with
 //! `limited`, this model's earlier choices (`ControlOptions::limited`). Per controller:

@@ -1,8 +1,7 @@
 //! # hydromuscle-models
 //!
 //! Physics and control of hydraulic McKibben artificial muscles and of a
-//! variable-recruitment bundle of motor units, after the thesis in
-//! `shared/seeds/000_c214223d3f50726d.txt` (chapter 1: energetics and bladder
+//! variable-recruitment bundle of motor units, after the thesis (chapter 1: energetics and bladder
 //! materials; chapter 2: variable recruitment; chapter 3: feedforward and cascade control).
 //!
 //! SI units everywhere inside (m, m^3, Pa, N, s, rad, m^3/s, V); [`units`] converts at

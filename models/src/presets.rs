@@ -2,7 +2,7 @@
 //! that the FMU and the testbed carry them.
 //!
 //! Every physical value in a preset is a [`Quantity`]: the number, the unit it is
-//! written in, and where it comes from (a seed section, or `calibrated to <figure or
+//! written in, and where it comes from (a thesis section, or `calibrated to <figure or
 //! number>`). Converting to SI checks the unit against the dimension the model expects,
 //! so `r0 = { value = 6.35, unit = "mm", source = "..." }` works and
 //! `r0 = { value = 6.35, unit = "bar", ... }` is an error naming `r0`.

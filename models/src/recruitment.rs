@@ -4,31 +4,31 @@
 //! vent to the reservoir (Table 2.1: commanded -5 V). The machine starts in RL1. The
 //! *effective level pressure* is the mean of the active units' measured pressures. It
 //! shifts up from RL`i` when that pressure reaches the upshift threshold (90 % of the
-//! supply pressure `P_S` in the seed), and down from RL`i` when it falls to the
+//! supply pressure `P_S` in the thesis), and down from RL`i` when it falls to the
 //! downshift threshold, chosen so that the ideal pressure after the shift is 80 % of
 //! `P_S`: with tension proportional to the number of active fibers times pressure, the
 //! pressure in RL`i-1` after the shift is `P i/(i-1)`, so the threshold is
-//! `0.8 (i-1)/i P_S` (40 % for RL2 -> RL1 and 53.3 % for RL3 -> RL2, as in the seed).
+//! `0.8 (i-1)/i P_S` (40 % for RL2 -> RL1 and 53.3 % for RL3 -> RL2, as in the thesis).
 //! The gap between the post-upshift pressure (`0.9 i/(i+1) P_S`) and the downshift
 //! threshold of the new level is the hysteresis that prevents chatter.
 //!
 //! The single equivalent muscle (SEM, sec 2.5.2) has one level with every unit active.
 //!
 //! Fidelity and what the thresholds see (traced with `examples/shift_trace.rs`). The
-//! machine is the seed's, checked against sec 2.2.4, 2.5.3-2.5.4 and Table 2.1: the
+//! machine is the thesis's, checked against sec 2.2.4, 2.5.3-2.5.4 and Table 2.1: the
 //! effective pressure is the mean of the active units' measured pressures, a unit just
 //! recruited counting at its (near zero) pressure (sec 2.2.4: "the effective average
 //! recruitment level pressure changes from 100 % to 50 %"); the thresholds are fractions
 //! of the measured supply pressure; a derecruited unit's valve is commanded -5 V (vent
 //! to tank); the level's PI gains apply in the same sample; one level per sample. On the
 //! lift the simulated plant crosses these thresholds with millisecond transients the
-//! seed's rig did not show, which is why the seed's machine shifts tens of times per
+//! thesis's rig did not show, which is why the thesis's machine shifts tens of times per
 //! cycle here instead of twice (Table 2.2, Fig 2.15b):
 //! 1. *Post-upshift dip*: after RL1 -> RL2 the new unit is empty and its spool still
 //!    travels from -5 V (10 Hz valve: ~50 ms to open), the RL2 gains are half the RL1
 //!    gains, so unit 1, alone pulling the rising arm (21 deg/s), falls from 0.90 to
 //!    0.80 `P_S` in 24 ms and the mean `(P_1 + 0)/2` meets the 40 % downshift threshold:
-//!    after an upshift the seed's band is only 45 % - 40 %.
+//!    after an upshift the thesis's band is only 45 % - 40 %.
 //! 2. *Catch-up surge*: when the filled unit's fibers go taut, the valves wide open (the
 //!    arm stalled at RL1's capacity during the fill), its pressure reaches the rail in
 //!    ~3 ms (hose and oil compliance ~0.02 mL/bar per unit), the RL2 mean passes 90 %
@@ -66,10 +66,10 @@ use crate::error::{self, ModelError, Result};
 /// Valve command that vents an inactive motor unit to the reservoir, V (Table 2.1).
 pub const VENT_COMMAND: f64 = -5.0;
 
-/// Upshift threshold of the seed, fraction of `P_S` (sec 2.5.4).
+/// Upshift threshold of the thesis, fraction of `P_S` (sec 2.5.4).
 pub const SEED_UPSHIFT_FRACTION: f64 = 0.9;
 
-/// Ideal post-downshift pressure of the seed, fraction of `P_S` (sec 2.5.4).
+/// Ideal post-downshift pressure of the thesis, fraction of `P_S` (sec 2.5.4).
 pub const SEED_POST_DOWNSHIFT_FRACTION: f64 = 0.8;
 
 /// Proportional gain of the pre-fill pressure loop on the next unit's valve, V per unit
@@ -91,19 +91,19 @@ pub struct RecruitmentThresholds {
     /// `downshift[k]`: shift RL`k+2` -> RL`k+1` when the effective pressure is `<=` this
     /// (length `n - 1`).
     pub downshift: Vec<f64>,
-    /// Minimum time between two shifts, s. The seed uses none (0); a positive value is
+    /// Minimum time between two shifts, s. The thesis uses none (0); a positive value is
     /// an optional extra guard against chatter.
     #[serde(default)]
     pub min_dwell: f64,
     /// Time constant of a first-order low-pass filter on the measured unit pressures the
-    /// machine compares with the thresholds, s (0: unfiltered, as the seed describes).
+    /// machine compares with the thresholds, s (0: unfiltered, as the thesis describes).
     /// Filtering keeps millisecond pressure spikes, e.g. a unit catching the falling arm,
     /// from triggering a shift.
     #[serde(default)]
     pub pressure_filter: f64,
     /// Pre-fill threshold, fraction of `P_S` (module docs; future direction 4): while
     /// the effective pressure is at or above it, the next unit is filled to
-    /// [`Self::prefill_pressure`]. 0 (default): off, as in the seed's experiments.
+    /// [`Self::prefill_pressure`]. 0 (default): off, as in the thesis's experiments.
     #[serde(default)]
     pub prefill_threshold: f64,
     /// Pressure the pre-filled next unit is held at, fraction of `P_S` (used when
@@ -121,7 +121,7 @@ fn default_prefill_pressure() -> f64 {
 }
 
 impl RecruitmentThresholds {
-    /// Thresholds by the seed's rule for `n_levels` levels: upshift at
+    /// Thresholds by the thesis's rule for `n_levels` levels: upshift at
     /// `upshift_fraction` of `P_S`, downshift from RL`i` at
     /// `post_downshift_fraction (i-1)/i` of `P_S`.
     pub fn orderly(n_levels: usize, upshift_fraction: f64, post_downshift_fraction: f64) -> Self {
@@ -145,7 +145,7 @@ impl RecruitmentThresholds {
         self
     }
 
-    /// The seed's thresholds (90 % up, 80 % post-downshift) for `n_levels` levels.
+    /// The thesis's thresholds (90 % up, 80 % post-downshift) for `n_levels` levels.
     pub fn seed(n_levels: usize) -> Self {
         Self::orderly(
             n_levels,
@@ -229,7 +229,7 @@ pub enum RecruitmentParams {
 }
 
 impl RecruitmentParams {
-    /// The seed's variable recruitment for `n_levels` levels.
+    /// The thesis's variable recruitment for `n_levels` levels.
     pub fn seed_variable(n_levels: usize) -> Self {
         Self::Variable(RecruitmentThresholds::seed(n_levels))
     }

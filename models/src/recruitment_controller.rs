@@ -14,7 +14,7 @@
 //! exactly this code, so the two-archive system and the single archive compute the same
 //! commands from the same measurements.
 //!
-//! Anti-windup (options, [`ControlOptions`]; the seed's reading has none): with
+//! Anti-windup (options, [`ControlOptions`]; the thesis's reading has none): with
 //! [`ControlOptions::limited`] the PI integral also holds (in the direction that asks for
 //! more force) while an active unit's measured pressure is at least
 //! [`PRESSURE_SATURATION_FRACTION`] of the measured supply pressure.
@@ -35,7 +35,7 @@ use crate::reference::ReferenceParams;
 /// to drive more flow (the orifice flow `~ sqrt(P_S - P)` is 20 % of the flow at
 /// `P_S / 2` here). With [`crate::control::ControlOptions::hold_at_pressure_saturation`]
 /// the angle controller's integral then stops winding up
-/// ([`crate::control::ControlInputs::pressure_saturated`]); without it (the seed's) the
+/// ([`crate::control::ControlInputs::pressure_saturated`]); without it (the thesis's) the
 /// integral grows while a newly recruited, buckled unit fills (the upshift lag of sec
 /// 2.6.1) and throws the arm up when that unit pulls.
 pub const PRESSURE_SATURATION_FRACTION: f64 = 0.98;
@@ -68,7 +68,7 @@ pub struct RecruitmentControllerParams {
     pub control_period: f64,
     /// How the angle controller handles its limits (anti-windup, pressure-saturation
     /// hold, the cascade's pressure-reference limit and feedforward entry); the default
-    /// is the seed's reading ([`ControlOptions::seed`]).
+    /// is the thesis's reading ([`ControlOptions::seed`]).
     #[serde(default)]
     pub control_options: ControlOptions,
     /// What the recruitment thresholds are fractions of.

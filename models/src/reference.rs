@@ -63,7 +63,7 @@ impl SineReference {
 /// `tau = rise_time / (2 atanh 0.8)`, so that `rise_time` is the 10-90 % rise time
 /// (sec 3.5.3). Eq 3.9 is `theta_d = 1/2 [10 tanh((t - 5)/0.04 - 10)]` deg: `center = 0`,
 /// `step = 10 deg`, `time = 5.4 s`, `tau = 0.04 s`, i.e. a 10-90 % rise time of 0.0879 s
-/// (the seed's "0.088 s").
+/// (the thesis's "0.088 s").
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SmoothStepReference {
     /// Angle halfway through the step, rad.
@@ -80,11 +80,11 @@ impl SmoothStepReference {
     /// Eq 3.9 exactly: a 10 deg step from -5 deg to +5 deg with its midpoint at 5.4 s and
     /// `tau = 0.04 s`.
     pub fn eq_3_9() -> Self {
-        Self::from_seed_form(deg(0.0), deg(10.0), 5.0, 0.04, 10.0)
+        Self::from_thesis_form(deg(0.0), deg(10.0), 5.0, 0.04, 10.0)
     }
 
-    /// Builds the step from the seed's form `center + step/2 tanh((t - t0)/tau - shift)`.
-    pub fn from_seed_form(center: f64, step: f64, t0: f64, tau: f64, shift: f64) -> Self {
+    /// Builds the step from the thesis's form `center + step/2 tanh((t - t0)/tau - shift)`.
+    pub fn from_thesis_form(center: f64, step: f64, t0: f64, tau: f64, shift: f64) -> Self {
         Self {
             center,
             step,
@@ -226,13 +226,13 @@ mod tests {
     use super::*;
 
     #[test]
-    fn eq_3_9_matches_the_seed_form_exactly() {
+    fn eq_3_9_matches_the_thesis_form_exactly() {
         let r = ReferenceParams::SmoothStep(SmoothStepReference::eq_3_9());
         for i in 0..2000 {
             let t = 4.0 + i as f64 * 1e-3;
-            let seed = 0.5 * (10.0 * ((t - 5.0) / 0.04 - 10.0).tanh());
+            let thesis = 0.5 * (10.0 * ((t - 5.0) / 0.04 - 10.0).tanh());
             let got = r.sample(t, ReferenceSample::default()).angle.to_degrees();
-            assert!((got - seed).abs() < 1e-9, "t {t}: {got} vs {seed}");
+            assert!((got - thesis).abs() < 1e-9, "t {t}: {got} vs {thesis}");
         }
     }
 

@@ -133,7 +133,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn seed_conversions() {
+    fn thesis_conversions() {
         // sec 2.6.1: 827 kPa (120 psi); sec 3.2: 17.24 bar (250 psi); 578 N (130 lbf)
         assert!((psi(120.0) - 827_371.0).abs() < 1.0);
         assert!((to_bar(psi(250.0)) - 17.237).abs() < 1e-3);

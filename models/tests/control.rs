@@ -97,7 +97,7 @@ fn inputs(angle_ref: f64, angle: f64, pressure: f64) -> ControlInputs {
 }
 
 /// With the conditional-integration option ([`ControlOptions::limited`]) the integral
-/// holds while the valve is saturated; the seed's default winds up (next test).
+/// holds while the valve is saturated; the thesis's default winds up (next test).
 #[test]
 fn pi_integrates_the_error_and_saturates_at_10_v_without_windup() {
     let gains = PiGains { kp: 20.0, ki: 10.0 };
@@ -128,11 +128,11 @@ fn pi_integrates_the_error_and_saturates_at_10_v_without_windup() {
     assert!(c.integral() < before);
 }
 
-/// The seed's PI (the default options, sec 3.5.3: "the integrator not winding up as
+/// The thesis's PI (the default options, sec 3.5.3: "the integrator not winding up as
 /// much" with feedforward) has no anti-windup: the integral keeps integrating the error
 /// while the command sits at +-10 V.
 #[test]
-fn seed_pi_winds_up_while_the_valve_is_saturated() {
+fn thesis_pi_winds_up_while_the_valve_is_saturated() {
     assert_eq!(ControlOptions::default(), ControlOptions::seed());
     let mut c = Controller::new(
         ControllerParams::Pi {
@@ -192,7 +192,7 @@ fn cascade_outer_pi_sets_a_pressure_reference_tracked_by_the_inner_p() {
         assert_eq!(o.pressure_reference, bar(7.6));
     }
     assert!(c.integral() < 2e-3 * deg(1.0));
-    // The seed's cascade (default options): the outer PI's output is the pressure
+    // The thesis's cascade (default options): the outer PI's output is the pressure
     // reference, unlimited, and the feedforward enters at the valve.
     let mut c = Controller::new(params, 1e-3).unwrap();
     let mut last = 0.0;
@@ -384,12 +384,12 @@ proptest::proptest! {
 /// Regression: with the pressure-saturation option, while an active unit sits at the
 /// supply pressure its valve cannot raise the force further, so the integral stops
 /// growing (anti-windup); it integrates again once the unit leaves saturation. (The
-/// seed's default integrates throughout.)
+/// thesis's default integrates throughout.)
 #[test]
 fn integral_holds_while_the_pressure_is_saturated() {
     use hydromuscle_models::control::{GainTable, PiGains};
     let gains = GainTable::uniform(PiGains { kp: 10.0, ki: 20.0 });
-    let mut seed = Controller::new(
+    let mut plain = Controller::new(
         ControllerParams::Pi {
             gains: gains.clone(),
         },
@@ -398,8 +398,8 @@ fn integral_holds_while_the_pressure_is_saturated() {
     .unwrap();
     let mut sat = inputs(deg(3.0), 0.0, bar(8.0));
     sat.pressure_saturated = true;
-    seed.sample(&sat);
-    assert!(seed.integral() > 0.0);
+    plain.sample(&sat);
+    assert!(plain.integral() > 0.0);
     let mut c = Controller::with_options(
         ControllerParams::Pi { gains },
         1e-3,

@@ -1,4 +1,4 @@
-//! The model-predictive recruitment controller (issue 16, `control::mpc`): its own
+//! The model-predictive recruitment controller (`control::mpc`): its own
 //! model against the plant's statics, its plans against their constraints, its
 //! tracking with a perfect model and no shifts against PI-P + FF, and its parameter
 //! errors. About 20 s in release on a loaded 2-core machine.
@@ -198,10 +198,10 @@ fn rms_sem_lift(mpc: bool) -> f64 {
 
 /// With a perfect model and no shifts (the SEM: one level) the MPC tracks the slow
 /// 1/4 Hz lift sine with a smaller RMS error than PI-P + FF (measured 2026-12-17 on the
-/// plant of issue 11, 20 ms re-plan: 0.019 against 0.032 deg). A perfect model knows the arm's own
+/// calibrated rig plant, 20 ms re-plan: 0.019 against 0.032 deg). A perfect model knows the arm's own
 /// weight (`MpcKnowledge::default`).
 ///
-/// Regression (ignored from issue 11's merge until this fix). Symptom: MPC 0.070 deg
+/// Regression (the test was ignored until this fix). Symptom: MPC 0.070 deg
 /// against PI-P + FF's 0.032; the arm stopped 0.1-0.3 deg short of each reversal of the
 /// sine with the valve closed. Cause: the fluid energy was a linear cost inside each
 /// plan's QP, so a volt of opening had to buy more tracking than it cost: errors up to

@@ -1,20 +1,20 @@
-//! The reduced arm (Eq 3.2, sec 2.6.1, 3.2): statics against the seed's tensions,
+//! The reduced arm (Eq 3.2, sec 2.6.1, 3.2): statics against the thesis's tensions,
 //! dynamics against the analytic solution and an energy balance.
 
 use hydromuscle_models::physics::arm::{Arm, ArmParams};
 use hydromuscle_models::units::{N_PER_LBF, deg};
 
 #[test]
-fn holding_tension_matches_the_seeds_578_n_and_1157_n_within_1_percent() {
+fn holding_tension_matches_the_thesis_578_n_and_1157_n_within_1_percent() {
     // sec 3.2: 4.54 kg -> "approximately 578 N (130 lbf)"; sec 2.6.1: 9.07 kg -> 1157 N
     // (260 lbf).
-    for (m, f_seed) in [(4.54, 130.0 * N_PER_LBF), (9.07, 260.0 * N_PER_LBF)] {
+    for (m, f_thesis) in [(4.54, 130.0 * N_PER_LBF), (9.07, 260.0 * N_PER_LBF)] {
         let p = ArmParams::rig(m).unwrap();
-        // the load's part is the seed's number; the arm's own moment adds M_a / R
+        // the load's part is the thesis's number; the arm's own moment adds M_a / R
         let f_load = p.load_holding_tension();
         assert!(
-            (f_load / f_seed - 1.0).abs() < 0.01,
-            "{m} kg: {f_load} N vs {f_seed} N"
+            (f_load / f_thesis - 1.0).abs() < 0.01,
+            "{m} kg: {f_load} N vs {f_thesis} N"
         );
         let f = p.holding_tension();
         assert!((f - f_load - p.arm_moment() / p.lever_arm).abs() < 1e-9);
@@ -28,7 +28,7 @@ fn holding_tension_matches_the_seeds_578_n_and_1157_n_within_1_percent() {
 }
 
 #[test]
-fn stroke_spans_the_seeds_4_4_to_14_6_percent_strain() {
+fn stroke_spans_the_thesis_4_4_to_14_6_percent_strain() {
     // sec 2.6.1: -25 deg .. +5 deg is 4.4 % .. 14.6 % strain of l0 = 17.78 cm.
     let p = ArmParams::rig(4.54).unwrap();
     let l0 = 0.1778;

@@ -1,5 +1,5 @@
 //! Servovalve flow law (Eq 3.4): continuity and smoothness in the pressure drop,
-//! monotonicity, and the seed's numbers.
+//! monotonicity, and the thesis's numbers.
 
 use hydromuscle_models::physics::valve::ValveParams;
 use hydromuscle_models::units::bar;

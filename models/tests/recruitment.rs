@@ -8,7 +8,7 @@ use proptest::prelude::*;
 const PS: f64 = 827e3; // sec 2.6.1
 
 #[test]
-fn three_level_thresholds_are_the_seeds_90_40_53_percent() {
+fn three_level_thresholds_are_the_thesis_90_40_53_percent() {
     let t = RecruitmentThresholds::seed(3);
     assert_eq!(t.upshift, vec![0.9, 0.9]);
     assert!((t.downshift[0] - 0.40).abs() < 1e-12, "RL2 -> RL1");
@@ -201,7 +201,7 @@ proptest! {
     }
 }
 
-/// The optional pressure filter (not in the seed, default off) keeps a 2 ms pressure
+/// The optional pressure filter (not in the thesis, default off) keeps a 2 ms pressure
 /// spike from shifting, while a sustained pressure still shifts.
 #[test]
 fn pressure_filter_ignores_millisecond_spikes() {
@@ -287,7 +287,7 @@ fn prefill_fills_the_next_unit_near_the_threshold_and_vents_it_otherwise() {
     assert!(!m.prefilling());
     cmds(&m, &p, &mut u);
     assert_eq!(u, [1.0, 1.0, VENT_COMMAND]);
-    // the seed's machine has no pre-fill
+    // the thesis's machine has no pre-fill
     let mut s = RecruitmentMachine::new(RecruitmentParams::seed_variable(3), 3).unwrap();
     s.update(0.0, &[0.85 * PS, 0.0, 0.0], PS).unwrap();
     assert!(!s.prefilling());

@@ -37,7 +37,7 @@ fn presets_hold_the_fitted_calibration_and_it_measures_what_the_sources_say() {
     );
     // Fig 2.10 (b)'s 102 kg vertical lift is a check the calibration must pass
     assert!(r.vertical_lift_ratio >= 1.0, "{}", r.vertical_lift_ratio);
-    // Table 2.2's zero cells where the seed's pattern is structural: RL1 only at 0 kg,
+    // Table 2.2's zero cells where the thesis's pattern is structural: RL1 only at 0 kg,
     // no RL3 up to 4.54 kg, no RL1 at 6.80 and 9.07 kg
     for ((load, got), want) in LOADS.iter().zip(&r.time_in_level).zip(&TABLE_2_2) {
         for (level, (g, w)) in got.iter().zip(want).enumerate() {

@@ -1,6 +1,6 @@
-//! Chapter 1: one test per number the seed states for the latex, Viton and LDPE bladder
+//! Chapter 1: one test per number the thesis states for the latex, Viton and LDPE bladder
 //! muscles (sec 1.3-1.6), with the calibrated presets and the quasi-static cycle.
-//! Tolerances are the ones the model honestly reaches; where it cannot reach a seed
+//! Tolerances are the ones the model honestly reaches; where it cannot reach a thesis
 //! number the test name says so.
 
 use hydromuscle_models::physics::calibration::Bladder;
@@ -28,7 +28,7 @@ fn pressure_for_free_strain(m: &QuasiStaticMuscle, target: f64) -> f64 {
 }
 
 /// Pressures of the blocked-force comparison: 0.34-6.9 bar in 5 psi steps (the range
-/// of the seed's fits, Fig 1.8, 1.13; the exact test pressures are not stated).
+/// of the thesis's fits, Fig 1.8, 1.13; the exact test pressures are not stated).
 fn tested_pressures() -> Vec<f64> {
     (1..=20).map(|k| psi(5.0 * f64::from(k))).collect()
 }
@@ -86,8 +86,8 @@ fn ldpe_reaches_20_percent_free_contraction_at_0_2_bar() {
 }
 
 #[test]
-fn ldpe_needs_about_93_percent_less_pressure_for_20_percent_seed_rounds_to_92_9() {
-    // 0.2 / 2.9 bar is 93.1 % less; the seed's 92.9 % implies 0.206 bar (rounding).
+fn ldpe_needs_about_93_percent_less_pressure_for_20_percent_thesis_rounds_to_92_9() {
+    // 0.2 / 2.9 bar is 93.1 % less; the thesis's 92.9 % implies 0.206 bar (rounding).
     let l = pressure_for_free_strain(&muscle(Bladder::Latex), 0.20);
     let d = pressure_for_free_strain(&muscle(Bladder::Ldpe), 0.20);
     let less = 100.0 * (1.0 - d / l);
@@ -95,8 +95,8 @@ fn ldpe_needs_about_93_percent_less_pressure_for_20_percent_seed_rounds_to_92_9(
 }
 
 #[test]
-fn viton_needs_about_83_percent_more_pressure_for_20_percent_seed_says_81_2() {
-    // 5.3 / 2.9 bar is 82.8 % more; the seed's 81.2 % implies 5.25 bar: the two stated
+fn viton_needs_about_83_percent_more_pressure_for_20_percent_thesis_says_81_2() {
+    // 5.3 / 2.9 bar is 82.8 % more; the thesis's 81.2 % implies 5.25 bar: the two stated
     // numbers differ by their rounding, so 2 points of tolerance.
     let l = pressure_for_free_strain(&muscle(Bladder::Latex), 0.20);
     let v = pressure_for_free_strain(&muscle(Bladder::Viton), 0.20);
@@ -117,9 +117,9 @@ fn viton_blocked_force_is_13_percent_below_latex_on_average() {
 }
 
 #[test]
-fn seeds_ideal_model_blocked_force_ratios_need_braid_angles_within_2_deg() {
+fn thesis_ideal_model_blocked_force_ratios_need_braid_angles_within_2_deg() {
     // sec 1.4.2: braid-angle differences of at most 2 deg make the ideal model (Eq 1.14)
-    // predict LDPE +11 % and Viton -7.4 % blocked force vs latex. Check the seed is
+    // predict LDPE +11 % and Viton -7.4 % blocked force vs latex. Check the thesis is
     // consistent: the angles that give these ratios lie within 2 deg of each other.
     let ideal_block = |alpha: f64| {
         let g = MuscleGeometry::new(6.35e-3, 0.17, alpha).unwrap();

@@ -28,7 +28,7 @@ fn eps_at(b: &RecruitmentLevelStatics, lever: &RigLever, theta_deg: f64) -> f64 
 }
 
 #[test]
-fn preset_geometry_is_the_seeds() {
+fn preset_geometry_is_the_thesis() {
     let (g, _) = silicone_bundle_force().unwrap();
     assert!((g.r0 - 6.35e-3).abs() < 1e-12);
     assert!((g.l0 - 0.1778).abs() < 1e-12);
@@ -44,7 +44,7 @@ fn rig_strains_are_4_4_and_14_6_percent() {
 
 #[test]
 fn rig_tension_is_578_n_at_4_54_kg_and_1157_n_at_9_07_kg() {
-    // The seed's 578 N and 1157 N are 130 and 260 lbf rounded; m g L / R gives
+    // The thesis's 578 N and 1157 N are 130 and 260 lbf rounded; m g L / R gives
     // 575 N and 1149 N (0.5 % and 0.7 % lower).
     // They are the load's part: the arm's own moment (preset arm_rig) adds M_a / R.
     let lever = RigLever::thesis_arm().unwrap();

@@ -42,9 +42,9 @@ fn prefill(threshold: f64) -> RecruitmentParams {
     RecruitmentParams::Variable(RecruitmentThresholds::seed(3).with_prefill(threshold))
 }
 
-/// Fig 2.16: in RL1 the seed expects variable recruitment to be about three times as
+/// Fig 2.16: in RL1 the thesis expects variable recruitment to be about three times as
 /// efficient as the SEM (one third of the oil for the same work); 2.27 kg stays in RL1
-/// with no shift (Table 2.2: 100 % RL1). Shortfall, stated: the seed's 1.5x in RL2
+/// with no shift (Table 2.2: 100 % RL1). Shortfall, stated: the thesis's 1.5x in RL2
 /// (4.54 kg) is not reached on today's plant (about 1.04x: the chattering shifts of
 /// recruitment.rs waste oil); RL3's "the same" holds (9.07 kg: about 0.96x).
 #[test]
@@ -86,22 +86,22 @@ fn lift_efficiency_stays_below_one_at_every_load() {
 #[test]
 fn prefill_shortens_the_upshift_lag() {
     let o = rig();
-    let seed = lift(4.54, RecruitmentParams::seed_variable(3), &o);
+    let plain = lift(4.54, RecruitmentParams::seed_variable(3), &o);
     let pre = lift(4.54, prefill(0.7), &o);
     eprintln!(
         "upshift lag {:.3} s -> {:.3} s; efficiency {:.3} -> {:.3}",
-        seed.upshift_lag, pre.upshift_lag, seed.efficiency, pre.efficiency
+        plain.upshift_lag, pre.upshift_lag, plain.efficiency, pre.efficiency
     );
-    assert!(seed.upshift_lag > 0.05, "{seed:?}");
-    assert!(pre.upshift_lag < 0.3 * seed.upshift_lag, "{pre:?}");
-    assert!(pre.rms_error < seed.rms_error, "tracking improves: {pre:?}");
+    assert!(plain.upshift_lag > 0.05, "{plain:?}");
+    assert!(pre.upshift_lag < 0.3 * plain.upshift_lag, "{pre:?}");
+    assert!(pre.rms_error < plain.rms_error, "tracking improves: {pre:?}");
 }
 
 /// Table 2.2 at 4.54 kg (27 % RL1, 73 % RL2, no RL3): reached in time share with
 /// pre-filling (29/71/0 on today's plant), which removes the fill lag that otherwise
 /// throws the arm past RL2 into RL3 when the filled unit goes taut. Shortfall, stated:
-/// with the seed's machine alone (no pre-fill) this plant still visits RL3 (~19 %) and
-/// shifts ~60 times per cycle (seed: two), and even with pre-fill the bottom of the
+/// with the thesis's machine alone (no pre-fill) this plant still visits RL3 (~19 %) and
+/// shifts ~60 times per cycle (thesis: two), and even with pre-fill the bottom of the
 /// stroke chatters between RL1 and RL2 (~16 shifts per cycle); see recruitment.rs.
 #[test]
 fn table_2_2_at_4_54_kg_needs_no_rl3_with_prefill_but_chatters_at_the_bottom() {
@@ -235,14 +235,14 @@ fn bad_lift_options_name_the_option() {
 /// there; at 6.80 and 9.07 kg RL2 and RL3 carry most of the cycle; variable recruitment
 /// is more efficient than the SEM at every load below the top one, and every efficiency
 /// is below 1 (the rail is not credited with more than it gave).
-/// Shortfall, stated rather than hidden (the model, not the seed): the simulated
-/// shifting chatters (about 50-60 shifts per cycle at 4.54-9.07 kg, seed: about two) and
-/// still visits RL3 at 4.54 kg (~20 %, seed 0 %) and RL1 at 6.80-9.07 kg (~17-30 %, seed
+/// Shortfall, stated rather than hidden (the model, not the thesis): the simulated
+/// shifting chatters (about 50-60 shifts per cycle at 4.54-9.07 kg, thesis: about two) and
+/// still visits RL3 at 4.54 kg (~20 %, thesis 0 %) and RL1 at 6.80-9.07 kg (~17-30 %, thesis
 /// 0 %). Mechanisms (examples/shift_trace, models/src/recruitment.rs module docs): the
 /// post-upshift dip of the level's mean pressure to the 40 % threshold while the new unit
 /// is empty, the catch-up surge when the filled unit goes taut (RL3 at 4.54 kg), and the
 /// poorly damped bounce of the arm on the oil spring near a level's capacity (units
-/// caught at 1.3-3.6 x P_S); the state machine itself is the seed's. Pre-filling
+/// caught at 1.3-3.6 x P_S); the state machine itself is the thesis's. Pre-filling
 /// (above) removes the first two at 4.54 kg.
 #[test]
 fn lift_recruitment_pattern_by_load_qualitatively_as_table_2_2_but_chatters() {
@@ -311,7 +311,7 @@ fn lift_efficiency(load: f64, rec: RecruitmentParams) -> (f64, [f64; 3]) {
 }
 
 /// Sec 2.6.2, Fig 2.16: at 2.27 kg variable recruitment stays in RL1 and is far more
-/// efficient than the SEM (the seed expects up to 3x in RL1).
+/// efficient than the SEM (the thesis expects up to 3x in RL1).
 #[test]
 fn variable_recruitment_beats_sem_efficiency_at_2_27_kg() {
     let (eta_sem, _) = lift_efficiency(2.27, RecruitmentParams::Sem);

@@ -1,6 +1,6 @@
 //! The quasi-static variable-recruitment studies of chapter 2 with the calibrated
 //! silicone bundle: Fig 2.10 (Eq 2.16-2.18) and the simple model of sec 2.6.2
-//! (Eq 2.21, Fig 2.16). The seed gives these as curves, so the tests check their shape
+//! (Eq 2.21, Fig 2.16). The thesis gives these as curves, so the tests check their shape
 //! and the exact ratios the thesis derives (VR = 3x SEM in RL1, 1.5x in RL2, equal in RL3).
 
 use hydromuscle_models::physics::calibration::silicone_bundle_force;

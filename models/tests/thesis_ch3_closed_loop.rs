@@ -129,7 +129,7 @@ fn small_signal_phase_crossover_lies_above_12_hz_and_the_3_deg_response_breaks_a
 }
 
 /// Fig 3.11: PI lags most at every frequency 1/8..1 Hz, and the feedforward removes most
-/// of that lag (seed: "the phase lag has been entirely removed" at 1/4 Hz, "almost
+/// of that lag (thesis: "the phase lag has been entirely removed" at 1/4 Hz, "almost
 /// completely eliminated" at 1 Hz); RMS error is lowest with feedforward.
 #[test]
 fn pi_lags_most_and_feedforward_removes_most_of_the_lag() {
@@ -171,7 +171,7 @@ fn valve_commands_stay_below_1_5_v_at_1_hz() {
 
 /// Table 3.2: PI-P+FF settles fastest, and the feedforward reduces the delay time.
 /// Holds with the model's limit options ([`ControlOptions::limited`]: anti-windup, the
-/// pressure reference limited to `[0, P_S]`); with the seed's (the default, no
+/// pressure reference limited to `[0, P_S]`); with the thesis's (the default, no
 /// anti-windup) the simulated tuning's PI does not settle within 9 s: the report shows
 /// both.
 #[test]
@@ -194,8 +194,8 @@ fn cascade_settles_fastest_and_feedforward_shortens_the_delay() {
 
 /// Shortfall (the model's, stated rather than hidden): with the gains of the simulated
 /// Tyreus-Luyben test (`K_u` ~ 105 V/rad, `P_u` ~ 0.25 s) the PI loop lags a few degrees
-/// at 1/4 Hz (seed: ~67 deg) and stays within 1 dB up to 1 Hz (seed: -3 dB at 3/8 Hz,
-/// -11 dB at 1 Hz); the chapter 2 SEM lift at 4.54 kg lags a few degrees (seed: ~59 deg).
+/// at 1/4 Hz (thesis: ~67 deg) and stays within 1 dB up to 1 Hz (thesis: -3 dB at 3/8 Hz,
+/// -11 dB at 1 Hz); the chapter 2 SEM lift at 4.54 kg lags a few degrees (thesis: ~59 deg).
 /// Pinned so that a plant change that moves them shows up here.
 #[test]
 fn pi_lag_is_a_few_degrees_short_of_the_thesis_67_deg_at_quarter_hz() {
@@ -230,7 +230,7 @@ fn pi_step_is_faster_than_the_thesis_0_88_s_rise() {
 /// its 28 % amplitude at 1 Hz needs `K kp` ~ 1.7 rad/s, i.e. `Kc` ~ 3.1 V/rad) and the
 /// simulated `P_u` = 0.25 s, the simulated loop shows the thesis's PI (Fig 3.11, Table
 /// 3.2): overshoot at 1/8 Hz, about -11 dB at 1 Hz, RMS error near 4 deg, a 0.8 s rise
-/// and ~29 % overshoot. Its 1/4 Hz lag (~38 deg) is still below the seed's 67 deg and its
+/// and ~29 % overshoot. Its 1/4 Hz lag (~38 deg) is still below the thesis's 67 deg and its
 /// settling (~2.5 s) shorter than 7.52 s. So the simulated plant's dynamics are
 /// consistent with the rig's closed loop; what the simulation does not reproduce is the
 /// rig's ultimate-gain test (10x lower `K_u` in hardware; see `studies::frequency_response`).
@@ -299,7 +299,7 @@ fn lag_and_gain(s: &mut System, f: f64, t0: f64, t1: f64) -> (f64, f64) {
 /// Sec 3.5.1-3.5.2, Fig 3.8-3.11: the PI loop lags the reference and the feedforward
 /// removes (most of) the lag. Shortfall, quantitative: with Tyreus-Luyben gains from the
 /// simulated ultimate-gain test the simulated PI loop is much faster than the rig's (the
-/// seed: 67 deg lag at 1/4 Hz, -3 dB at 3/8 Hz; here about 2 deg at 1/4 Hz and 20 deg at
+/// thesis: 67 deg lag at 1/4 Hz, -3 dB at 3/8 Hz; here about 2 deg at 1/4 Hz and 20 deg at
 /// 1 Hz), so only the ordering is checked.
 #[test]
 fn feedforward_reduces_the_phase_lag_of_pi_qualitatively() {

@@ -4,7 +4,7 @@
 //! loop derived from it (chapter 2 loops by their plant's integrator gain, the cascade's
 //! outer loop by `r = K_u,hw / K_u,sim`).
 //!
-//! Rules (issue 11 part 5): the identification is checked; a prediction is asserted
+//! Rules: the identification is checked; a prediction is asserted
 //! against the thesis's own band only where the model meets it; what is still short
 //! (the PI's lag at 1/4 Hz, the -3 dB bandwidth, Table 3.2's settling times, the VR
 //! average) is NOT pinned here as an upper bound: the report's expectation file records
@@ -30,7 +30,7 @@ use hydromuscle_signal::StepMetrics;
 
 const HW: GainSet = GainSet::HardwareUltimateGain;
 
-/// The five loads of sec 2.6.1, kg (the seed's averages are over these).
+/// The five loads of sec 2.6.1, kg (the thesis's averages are over these).
 const LOADS: [f64; 5] = [0.0, 2.27, 4.54, 6.80, 9.07];
 
 fn chapter3(kind: ControllerKind) -> SystemParams {
@@ -181,7 +181,7 @@ fn pi_overshoots_at_1_8_hz_and_feedforward_removes_attenuation_and_lag() {
 }
 
 /// Predictions met, Table 3.2 (plain numbers, +-10 %): the PI's rise time 0.88 s and
-/// the PI+FF's delay time 0.13 s; and the seed's order: the PI rises slowest and has the
+/// the PI+FF's delay time 0.13 s; and the thesis's order: the PI rises slowest and has the
 /// longest delay (sec 3.5.3). The other rows are the report's.
 #[test]
 fn table_3_2_pi_rise_and_pi_ff_delay_inside_their_bands() {
@@ -202,7 +202,7 @@ fn table_3_2_pi_rise_and_pi_ff_delay_inside_their_bands() {
 
 /// Prediction met, Table 2.2's pattern over the five loads of sec 2.6.1: RL1 only at
 /// 0 kg, no RL3 up to 4.54 kg, RL1 unused at 6.80 and 9.07 kg; and at most 4 shifts per
-/// cycle at every load (the seed: one up, one down; Fig 2.15 b). The cell values are
+/// cycle at every load (the thesis: one up, one down; Fig 2.15 b). The cell values are
 /// calibration targets (`studies::rig_calibration`), not asserted here.
 #[test]
 fn table_2_2_pattern_holds_at_all_five_loads_with_at_most_4_shifts_per_cycle() {

@@ -350,7 +350,7 @@ mod tests {
         assert!(!Stated::Plain(1.0).accepts(f64::NEG_INFINITY));
     }
 
-    /// Regression (issue 11): a missing recruitment summary was turned into 0 %, so
+    /// Regression: a missing recruitment summary was turned into 0 %, so
     /// Table 2.2's zero rows passed without a run. A missing value is now outside, with
     /// its reason printed.
     #[test]

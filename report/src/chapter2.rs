@@ -55,7 +55,7 @@ impl Chapter2Claims {
 }
 
 /// The lift's efficiency (Eq 2.16 over the measured cycles); `None` when the run
-/// reports none (never zero: a missing value counts as outside, issue 11).
+/// reports none (never zero: a missing value counts as outside).
 fn efficiency(r: &Run) -> Option<f64> {
     r.summary.efficiency
 }
@@ -407,7 +407,7 @@ fn fig2_15_paragraph(name: &str, summary: &hydromuscle_testbed::scenario::RunSum
 mod tests {
     use super::*;
 
-    /// Issue 12, item 16. Symptom: the Fig 2.15 captions of the VR and 6.80 kg runs
+    /// Regression. Symptom: the Fig 2.15 captions of the VR and 6.80 kg runs
     /// compared them with the thesis's SEM lag (a caption copied between runs). Fix: each
     /// paragraph is about its own run; the thesis's 59 deg stands beside the 4.54 kg SEM
     /// run only, a VR run's paragraph gives its time in each level.

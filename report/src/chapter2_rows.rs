@@ -417,7 +417,7 @@ mod tests {
         assert!((b / a - 9.07 / 4.54).abs() < 1e-12);
     }
 
-    /// Regression (issue 11): a lift without an efficiency or a recruitment summary
+    /// Regression: a lift without an efficiency or a recruitment summary
     /// became 0 (Table 2.2's zero rows passed); now the rows are missing with a reason.
     #[test]
     fn missing_lift_numbers_are_outside_with_their_reason() {

@@ -1,4 +1,4 @@
-//! Beyond the thesis: model-predictive recruitment (issue 16; the thesis's Conclusions
+//! Beyond the thesis: model-predictive recruitment (the thesis's Conclusions
 //! suggest "more advanced model-predictive ... techniques" for the transitions between
 //! recruitment levels). The MPC of models `control::mpc` against the thesis's
 //! controllers on the chapter 2 lift (models `studies::mpc_recruitment`), and one

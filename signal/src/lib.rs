@@ -1,8 +1,7 @@
 //! # hydromuscle-signal
 //!
 //! One definition of each measurement the workspace takes on a sampled response, in
-//! the words of the thesis in `shared/seeds/000_c214223d3f50726d.txt` (sec 3.5.2-3.5.3,
-//! Fig 3.11, Table 3.2). Physics-free: plain numbers in, plain numbers out, std only.
+//! the words of the thesis (sec 3.5.2-3.5.3, Fig 3.11, Table 3.2). Physics-free: plain numbers in, plain numbers out, std only.
 //! The models and the report measure through this crate, so that a number in a test
 //! and in the report means the same thing; it reproduces the testbed's sine fit and
 //! Bode point bit for bit and its classical step metrics by name, for `summary.json`.

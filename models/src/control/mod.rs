@@ -47,7 +47,7 @@ pub enum ControllerKind {
 #[serde(rename_all = "snake_case")]
 pub enum FeedforwardEntry {
     /// Added to the valve command after the inner loop, `u = K_P (P_ref - P) + u_ff`:
-    /// the seed's reading (Fig 3.5 is Fig 3.4 with the outer PI's output turned into the
+    /// the thesis's reading (Fig 3.5 is Fig 3.4 with the outer PI's output turned into the
     /// pressure reference of an inner P loop, sec 3.3.3; the feedforward keeps its place
     /// at the valve).
     #[default]
@@ -60,7 +60,7 @@ pub enum FeedforwardEntry {
 
 impl FeedforwardEntry {
     /// The entry with integer code `code` (FMU parameter
-    /// `controller.feedforward_entry`): 0 at the valve (the seed's), 1 into the pressure
+    /// `controller.feedforward_entry`): 0 at the valve (the thesis's), 1 into the pressure
     /// reference.
     pub fn from_code(name: &str, code: i64) -> Result<Self> {
         match code {
@@ -83,30 +83,30 @@ impl FeedforwardEntry {
     }
 }
 
-/// How a controller handles its limits. Every entry is a choice the seed does not
-/// state; the defaults are the seed's reading, [`ControlOptions::limited`] the model's
+/// How a controller handles its limits. Every entry is a choice the thesis does not
+/// state; the defaults are the thesis's reading, [`ControlOptions::limited`] the model's
 /// earlier choices (reported beside them in `examples/closed_loop_report`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct ControlOptions {
     /// Anti-windup at the valve command's +-10 V (and the cascade's pressure-reference
-    /// limit); the seed's: none.
+    /// limit); the thesis's: none.
     #[serde(default)]
     pub anti_windup: AntiWindup,
     /// Hold the (outer) integral while an active unit sits at the measured supply
-    /// pressure and the error asks for more force; the seed's: no.
+    /// pressure and the error asks for more force; the thesis's: no.
     #[serde(default)]
     pub hold_at_pressure_saturation: bool,
-    /// Limit the cascade's pressure reference to `[0, P_S]`; the seed's: no (the outer
+    /// Limit the cascade's pressure reference to `[0, P_S]`; the thesis's: no (the outer
     /// PI's output is the pressure reference, sec 3.3.3).
     #[serde(default)]
     pub limit_pressure_reference: bool,
-    /// Where the feedforward enters the cascade; the seed's: at the valve.
+    /// Where the feedforward enters the cascade; the thesis's: at the valve.
     #[serde(default)]
     pub feedforward_entry: FeedforwardEntry,
 }
 
 impl ControlOptions {
-    /// The seed's reading (the default): no anti-windup, no pressure-saturation hold, an
+    /// The thesis's reading (the default): no anti-windup, no pressure-saturation hold, an
     /// unlimited pressure reference, the feedforward at the valve.
     pub fn seed() -> Self {
         Self::default()
@@ -153,8 +153,8 @@ pub enum ControllerParams {
     },
     /// Cascaded PI-P plus feedforward (sec 3.3.3).
     PiPFeedforward(CascadeParams),
-    /// Model-predictive control that also plans the recruitment shifts ([`mpc`],
-    /// issue 16; beyond the thesis). The closed loop runs it through [`Controller::mpc_mut`].
+    /// Model-predictive control that also plans the recruitment shifts ([`mpc`];
+    /// beyond the thesis). The closed loop runs it through [`Controller::mpc_mut`].
     Mpc(Box<MpcParams>),
 }
 
@@ -242,7 +242,7 @@ pub struct Controller {
 }
 
 impl Controller {
-    /// A controller sampled every `period` s, with zero integral and the seed's
+    /// A controller sampled every `period` s, with zero integral and the thesis's
     /// [`ControlOptions`].
     pub fn new(params: ControllerParams, period: f64) -> Result<Self> {
         Self::with_options(params, period, ControlOptions::seed())

@@ -6,11 +6,11 @@
 //! integral of the error is multiplied with the integral gain lookup table output", so
 //! a level shift changes the integral action with the gain, as on the rig).
 //!
-//! Anti-windup ([`AntiWindup`], an option of this model; the seed describes none):
+//! Anti-windup ([`AntiWindup`], an option of this model; the thesis describes none):
 //! with [`AntiWindup::ConditionalIntegration`] (clamping) the integral is not updated
 //! at a sample where the final actuator command is saturated *and* the error would
 //! drive it further into saturation, so it never grows while the valve is at its +-10 V
-//! limit. The default, [`AntiWindup::None`], is the seed's: its PI+FF overshoots less
+//! limit. The default, [`AntiWindup::None`], is the thesis's: its PI+FF overshoots less
 //! "due to the integrator not winding up as much because the feedforward term reduces
 //! the initial error" (sec 3.5.3), i.e. its integrator winds up.
 
@@ -49,7 +49,7 @@ impl PiGains {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum AntiWindup {
-    /// The integral always integrates the error (the seed's PI, sec 3.5.3).
+    /// The integral always integrates the error (the thesis's PI, sec 3.5.3).
     #[default]
     None,
     /// Conditional integration: the integral holds while the actuator is saturated in the
@@ -59,7 +59,7 @@ pub enum AntiWindup {
 
 impl AntiWindup {
     /// The mode with integer code `code` (FMU parameter `controller.anti_windup`):
-    /// 0 none (the seed's), 1 conditional integration; `name` names the parameter.
+    /// 0 none (the thesis's), 1 conditional integration; `name` names the parameter.
     pub fn from_code(name: &str, code: i64) -> Result<Self> {
         match code {
             0 => Ok(Self::None),

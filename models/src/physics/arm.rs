@@ -7,14 +7,14 @@
 //! muscles are at full length. By virtual work the tendon's moment about the joint is
 //! `dx/dtheta = R cos theta`, the load `m` at distance `L` has the moment arm
 //! `L cos theta`, and so has the arm's own weight: mass `m_a` with its centre of mass at
-//! `l_a` along the arm (the bundle lifts "the robot arm and load", sec 2.6.2; the seed
+//! `l_a` along the arm (the bundle lifts "the robot arm and load", sec 2.6.2; the thesis
 //! states neither number, preset `arm_rig` gives the fitted moment `m_a g l_a`). With the
 //! unbalanced moment `M = (m L + m_a l_a) g` the equation of motion is
 //!
 //! `I theta'' = F R cos theta - M cos theta - c theta' - T_c tanh(theta'/w) + T_stop`
 //!
 //! with `I = I_arm + m L^2`. The holding tension is therefore `F = M / R` at every
-//! angle; its load part `m g L / R` is the seed's 578 N at 4.54 kg (sec 3.2) and
+//! angle; its load part `m g L / R` is the thesis's 578 N at 4.54 kg (sec 3.2) and
 //! 1157 N at 9.07 kg (sec 2.6.1) ([`ArmParams::load_holding_tension`]). The mechanical
 //! power is `F R cos theta theta'` (the integrand of Eq 2.19; Eq 2.21 integrated).
 //!
@@ -22,7 +22,7 @@
 //! acting only while the arm presses into a stop and never pulling: a steel stop yields
 //! a fraction of a milliradian under the largest load the bundle can pull (at 1e6 N m/rad,
 //! 0.3 deg under 5 kN m; the earlier 2e4 N m/rad let a bundle at a 50 MPa supply drive
-//! the arm 15 deg through its upper stop, issue 12 item 7).
+//! the arm 15 deg through its upper stop).
 //!
 //! Integration: semi-implicit (symplectic) Euler in substeps of at most
 //! [`ArmParams::max_substep`], with the tendon tension held constant over a step (the
@@ -254,7 +254,7 @@ impl ArmParams {
         self.unbalanced_moment() / self.lever_arm
     }
 
-    /// The load's part of the holding tension, `m g L / R`, N: the seed's 578 N at
+    /// The load's part of the holding tension, `m g L / R`, N: the thesis's 578 N at
     /// 4.54 kg (sec 3.2) and 1157 N at 9.07 kg (sec 2.6.1).
     pub fn load_holding_tension(&self) -> f64 {
         self.load_mass * self.gravity * self.load_distance / self.lever_arm

@@ -27,7 +27,7 @@
 //! `pump_energy + E_R = E_S + relief_loss + relief_tank_energy` with `pump_energy` =
 //! `h(P_S) Q_pump dt` and `relief_loss` = `(h(P_S) - h(P_T)) Q_relief dt`.
 //!
-//! Check valve. A pump cannot take oil back: the seed's efficiency counts "the fluid
+//! Check valve. A pump cannot take oil back: the thesis's efficiency counts "the fluid
 //! energy ... taken from the high pressure rail supplied by the pump" (sec 2.6.1), so
 //! `E_S` integrates only the positive part of the rail's net flow, and energy pushed
 //! back (`E_R`) is not credited. Crediting it let a load falling onto a pressurised unit

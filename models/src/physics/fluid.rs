@@ -25,10 +25,10 @@
 //!   compressed fluid (a state function);
 //! - flow energy (specific enthalpy) `h(P) = P v(P) + u(P) = int_0^P v(p) dp`, what a
 //!   reference volume of fluid carries through a port at pressure `P`. For an
-//!   incompressible liquid `h = P`, so `h(P_S) Q_S` is the seed's `P_S Q_S` (Eq 2.20).
+//!   incompressible liquid `h = P`, so `h(P_S) Q_S` is the thesis's `P_S Q_S` (Eq 2.20).
 //!
 //! ## Calibration of hydraulic oil to sec 2.2.2
-//! The seed (after its reference 47) states that 1 % entrained air lowers the effective bulk modulus
+//! The thesis (after its reference 47) states that 1 % entrained air lowers the effective bulk modulus
 //! by 75 %. The loss depends on pressure; at the chapter 3 rig pressure of 7.6 bar
 //! gauge with 1 % free air compressed adiabatically (`n = 1.4`, the bubbles see
 //! millisecond pressure transients), the mixture law gives exactly -75 % for

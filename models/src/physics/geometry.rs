@@ -2,7 +2,7 @@
 //!
 //! The braided mesh follows the pantograph opening principle with inextensible fibres
 //! (Eq 1.9): `l/l0 = cos(alpha)/cos(alpha0)`, `r/r0 = sin(alpha)/sin(alpha0)`, and the
-//! muscle stays a cylinder (Eq 1.8), which the seed validates for slenderness
+//! muscle stays a cylinder (Eq 1.8), which the thesis validates for slenderness
 //! `l0/r0 >= 23` (sec 1.5.1). Strain is contraction: `eps = (l0 - l)/l0` (Eq 1.1).
 
 use serde::{Deserialize, Serialize};

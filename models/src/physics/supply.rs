@@ -2,13 +2,13 @@
 //! future direction 5).
 //!
 //! Four models:
-//! - [`SupplyModel::Ideal`]: constant pressure `P_S` whatever the flow (the seed's
+//! - [`SupplyModel::Ideal`]: constant pressure `P_S` whatever the flow (the thesis's
 //!   efficiency model, Eq 2.18);
 //! - [`SupplyModel::Droop`]: the rig's pump, whose pressure "would drop by about 10 % at
 //!   peak flow conditions" (sec 2.6.2): `P_S = P_nom (1 - k min(1, (Q_S / Q_rated)^2))`
 //!   for `Q_S > 0`, `P_nom` otherwise, with `k = 0.1` and `Q_rated` the peak flow of the
 //!   lift ([`SupplyParams::rig_pump`]). The sag is bounded: 10 % is the largest drop the
-//!   seed measured, and a rail fed by a pump with an accumulator (or a
+//!   thesis measured, and a rail fed by a pump with an accumulator (or a
 //!   pressure-compensated pump working below its displacement flow) sags by a bounded
 //!   amount, it does not fall without limit as flow rises. Above `Q_rated` the rail holds
 //!   `(1 - k) P_nom`. (An unbounded quadratic let a filling, buckled motor unit pull the

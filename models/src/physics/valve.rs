@@ -2,7 +2,7 @@
 //! Eq 3.4-3.6), driving one motor unit.
 //!
 //! Flow into the unit through the A port, spool position `x_v` in volts equivalent
-//! (Eq 3.4, with the seed's sign so that `x_v < 0` empties the unit):
+//! (Eq 3.4, with the thesis's sign so that `x_v < 0` empties the unit):
 //! - `x_v > 0`: `Q = c_v x_v sqrt(P_S - P_m)` (supply -> unit),
 //! - `x_v < 0`: `Q = c_v x_v sqrt(P_m - P_T)` (unit -> tank),
 //!
@@ -14,11 +14,10 @@
 //! characteristic `Q_r = k_r max(0, P_m - P_cr)` (a direct-acting relief: flow grows in
 //! proportion to the pressure above cracking). It bounds the pressure a load can drive
 //! into a unit whose valve is closed: without it the falling arm caught on a closed
-//! valve compressed the oil of a unit to 31 bar on the 8.27 bar rail (issue 12, item
-//! 7). The relief flow is part of [`ValveFlows::to_tank`] (the energy ledger books it
+//! valve compressed the oil of a unit to 31 bar on the 8.27 bar rail. The relief flow is part of [`ValveFlows::to_tank`] (the energy ledger books it
 //! as a throttling loss, from `P_m` to `P_T`) and is also kept as
 //! [`ValveFlows::relief`]. `P_cr = 0` means no relief valve: the default of the
-//! `silicone_bundle` preset, as the seed names none (150 psi is the estimate the preset
+//! `silicone_bundle` preset, as the thesis names none (150 psi is the estimate the preset
 //! notes for modelling one).
 //!
 //! **Regularisation.** `sqrt(dP)` has an infinite slope at `dP = 0`, which an implicit
@@ -33,7 +32,7 @@
 //!
 //! **Spool.** Torque motor and flapper are fast (sec 3.3.2); the main spool follows the
 //! saturated command `u` (+-10 V) as a first-order lag with the 10 Hz bandwidth
-//! measured at the seed's 17.24 bar pilot pressure: `tau dx/dt = u - x`,
+//! measured at the thesis's 17.24 bar pilot pressure: `tau dx/dt = u - x`,
 //! `tau = 1/(2 pi f_b)`, integrated exactly over a step with a held command:
 //! `x(t+dt) = u + (x(t) - u) e^(-dt/tau)` (stable and exact for any `dt`).
 //! Inactive motor units are vented with `u = -5 V` ([`VENT_COMMAND`], Table 2.1).
@@ -89,7 +88,7 @@ impl ValveFlows {
 }
 
 impl ValveParams {
-    /// The seed's Moog G761 at the rig's pressures: `c_v` = 1.34 Lpm/V/sqrt(bar)
+    /// The thesis's Moog G761 at the rig's pressures: `c_v` = 1.34 Lpm/V/sqrt(bar)
     /// (sec 3.4.2), 10 Hz spool bandwidth (sec 3.3.2), +-10 V, `dP_t` = 50 Pa, no leakage.
     pub fn moog_g761() -> Self {
         Self {

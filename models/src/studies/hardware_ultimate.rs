@@ -43,7 +43,7 @@ pub struct HardwareTargets {
 }
 
 impl HardwareTargets {
-    /// The seed's: -11 dB at 1 Hz (Fig 3.11), 67 deg at 1/4 Hz (Fig 3.8 a, sec 3.5.1).
+    /// The thesis's: -11 dB at 1 Hz (Fig 3.11), 67 deg at 1/4 Hz (Fig 3.8 a, sec 3.5.1).
     pub fn seed() -> Self {
         Self {
             magnitude_db: -11.0,

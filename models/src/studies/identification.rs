@@ -202,7 +202,7 @@ pub fn braid_angle_from_strain(
 
 /// Least-squares effective initial braid angle from delivered volume versus arm angle
 /// `angles` (rad) on the rig `lever` (Eq 3.8 with `x = R (sin theta - sin theta_0)`,
-/// Eq 3.2; the seed fits 29.7 deg for 6 fibers, sec 3.4.1).
+/// Eq 3.2; the thesis fits 29.7 deg for 6 fibers, sec 3.4.1).
 pub fn braid_angle_from_arm_angle(
     r0: f64,
     l0: f64,

@@ -1,7 +1,7 @@
 //! The chapter 2 arm lift as one call (sec 2.6.1-2.6.2, Table 2.2, Fig 2.16): the
 //! built-in arm tracks the 1/4 Hz sine from -25 deg to +5 deg at the rig's supply
 //! pressure; after the start-up ramp and one settling cycle, five steady cycles are
-//! measured, as in the seed ("once steady cyclic tracking ... was attained (usually after
+//! measured, as in the thesis ("once steady cyclic tracking ... was attained (usually after
 //! about one to two full cycles), five full cycles were then saved").
 //!
 //! Measured: the total efficiency (Eq 2.16 with Eq 2.19 and 2.20: positive mechanical
@@ -110,7 +110,7 @@ pub struct LiftMetrics {
 }
 
 /// Window after an upshift over which [`LiftMetrics::post_upshift_rms`] is taken, s
-/// (issue 16: "the 0.5 s after each upshift").
+/// (the MPC comparison's "the 0.5 s after each upshift").
 pub const POST_UPSHIFT_WINDOW: f64 = 0.5;
 
 impl LiftMetrics {

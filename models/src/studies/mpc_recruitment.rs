@@ -1,6 +1,6 @@
-//! Beyond the thesis: model-predictive recruitment (issue 16) on the chapter 2 lift.
+//! Beyond the thesis: model-predictive recruitment on the chapter 2 lift.
 //!
-//! The MPC of [`crate::control::mpc`] against the thesis's controllers with the seed's
+//! The MPC of [`crate::control::mpc`] against the thesis's controllers with its
 //! variable recruitment: PI (the chapter 2 rig's tuned gains), PI + FF and PI-P + FF
 //! (the chapter 3 gains, one table for every level; the feedforward counts the active
 //! fibers; PI-P + FF also with the hardware ultimate-gain set the shipped scenarios
@@ -109,16 +109,16 @@ pub fn rig_mpc_model(
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum LiftController {
-    /// PI with the seed's variable recruitment (the chapter 2 rig).
+    /// PI with the thesis's variable recruitment (the chapter 2 rig).
     Pi,
-    /// PI + FF with the seed's variable recruitment.
+    /// PI + FF with the thesis's variable recruitment.
     PiFeedforward,
-    /// PI-P + FF with the seed's variable recruitment.
+    /// PI-P + FF with the thesis's variable recruitment.
     PiPFeedforward,
     /// PI-P + FF with the hardware ultimate-gain set (the shipped scenarios' gains,
-    /// [`GainSet::HardwareUltimateGain`]) and the seed's variable recruitment.
+    /// [`GainSet::HardwareUltimateGain`]) and the thesis's variable recruitment.
     PiPFeedforwardHardware,
-    /// PI with the seed's recruitment and pre-fill from 70 % (future direction 4).
+    /// PI with the thesis's recruitment and pre-fill from 70 % (future direction 4).
     PiPrefill,
     /// The MPC, planning the shifts.
     Mpc,
@@ -161,7 +161,7 @@ pub fn lift_system(
     tune: impl FnOnce(&mut MpcParams),
 ) -> Result<SystemParams> {
     let o = LiftOptions::default();
-    let seed = RecruitmentParams::seed_variable(3);
+    let variable = RecruitmentParams::seed_variable(3);
     let mut p = match controller {
         LiftController::PiPrefill => lift_params(
             load_mass,
@@ -170,7 +170,7 @@ pub fn lift_system(
             ),
             &o,
         )?,
-        _ => lift_params(load_mass, seed, &o)?,
+        _ => lift_params(load_mass, variable, &o)?,
     };
     let kind = match controller {
         LiftController::PiFeedforward => {
@@ -240,7 +240,7 @@ pub struct ComparisonCase {
 }
 
 impl ComparisonCase {
-    /// Every case of the issue 16 comparison, in the report's order: the thesis's
+    /// Every case of the MPC comparison, in the report's order: the thesis's
     /// controllers, the MPC with a perfect estimate, with the load 10 % over and under,
     /// and with the arm's weight unknown.
     pub fn all() -> Vec<Self> {

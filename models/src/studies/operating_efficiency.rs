@@ -5,7 +5,7 @@
 //! supply pressure (Eq 2.3). Level `i` of `n` equal motor units works between
 //! `P_RL,min,i = (i-1)/i P_S` (just after recruiting unit `i`, which starts at zero
 //! pressure while `i-1` units are at `P_S`) and `P_RL,max,i = P_S` (Eq 2.1, 2.2).
-//! Efficiencies are returned as fractions; the seed's percentages are 100 times these.
+//! Efficiencies are returned as fractions; the thesis's percentages are 100 times these.
 
 use crate::error::{self, Result};
 

@@ -103,7 +103,7 @@ pub fn pneumatic_gas_volume(p: f64, p_max: f64, p_atm: f64, v_c: f64) -> f64 {
 }
 
 /// Volume displaced by the supply to bring the air to gauge `p` while the muscle has
-/// taken `v_muscle`, m^3 (Eq 1.7, where the seed writes the end state `v_muscle = V_C`):
+/// taken `v_muscle`, m^3 (Eq 1.7, where the thesis writes the end state `v_muscle = V_C`):
 /// `V_pneu,i - V_pneu(P) + V_muscle`.
 pub fn pneumatic_delivered_volume(p: f64, p_max: f64, p_atm: f64, v_c: f64, v_muscle: f64) -> f64 {
     pneumatic_initial_volume(p_max, p_atm, v_c) - pneumatic_gas_volume(p, p_max, p_atm, v_c)

@@ -1,7 +1,7 @@
 //! One calibration of the rig's unstated parameters, fitted by a stated rule
-//! (sec 2.4.2, 2.6.1-2.7; issue 11 part 2).
+//! (sec 2.4.2, 2.6.1-2.7).
 //!
-//! **What is fitted.** The seed states neither the arm's own unbalanced moment (the
+//! **What is fitted.** The thesis states neither the arm's own unbalanced moment (the
 //! bundle lifts "the robot arm and load", sec 2.6.2) nor the bundle fiber's force
 //! constants of Eq 2.13-2.14 (Fig 2.9 shows the fit, not the numbers). Four numbers:
 //! the arm's moment `M_a = m_a g l_a` (N m; `l_a` is the rig's estimated centre of mass,

@@ -13,7 +13,7 @@
 //! midpoint: on the rig the arm sits still at -5 deg when the step comes. The rig
 //! set-ups here start from rest on the lower stop with a 4 s start-up ramp, so the step
 //! that keeps Eq 3.9's rest is [`rested_eq_3_9`] (midpoint at 9.4 s: the ramp, then the
-//! seed's 5.4 s at -5 deg). Measured at 5.4 s instead, the arm is still settling from
+//! thesis's 5.4 s at -5 deg). Measured at 5.4 s instead, the arm is still settling from
 //! the ramp (falling at 2 deg/s for PI at the step's start), which shortens the
 //! settling and lengthens the delay.
 
@@ -25,7 +25,7 @@ use crate::system::{System, SystemParams};
 
 use super::system_presets::STARTUP_RAMP;
 
-/// Eq 3.9 after the rig's start-up ramp: the seed's step with its 5.4 s of rest at the
+/// Eq 3.9 after the rig's start-up ramp: the thesis's step with its 5.4 s of rest at the
 /// initial angle kept (midpoint at [`STARTUP_RAMP`] + 5.4 s; module docs).
 pub fn rested_eq_3_9() -> SmoothStepReference {
     let mut s = SmoothStepReference::eq_3_9();

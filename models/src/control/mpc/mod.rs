@@ -1,4 +1,4 @@
-//! Model-predictive control that plans the recruitment shifts (issue 16; the thesis's
+//! Model-predictive control that plans the recruitment shifts (beyond the thesis; its
 //! conclusion: "more advanced model-predictive ... techniques are suggested to better
 //! the trajectory tracking during transitions between recruitment levels").
 //!

@@ -1,4 +1,4 @@
-//! The model the MPC owns (issue 16): the reduced arm of Eq 3.2 with the bundle's force
+//! The model the MPC owns: the reduced arm of Eq 3.2 with the bundle's force
 //! law (Eq 2.13-2.15), the fibers' fill volumes (Eq 1.11, 2.7), the valve's orifice flow
 //! (Eq 3.4-3.6) and the fill lag of a buckled unit (sec 2.6.1).
 //!

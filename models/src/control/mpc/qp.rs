@@ -1,4 +1,4 @@
-//! The convex subproblem of one recruitment plan (issue 16): given the level sequence
+//! The convex subproblem of one recruitment plan: given the level sequence
 //! over the horizon, the valve spool trajectory of the pooled taut units that minimises
 //! tracking error, as a quadratic programme solved by Clarabel (interior point, pure
 //! Rust); the plan's cost adds the fluid energy of that trajectory.

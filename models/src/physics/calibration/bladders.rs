@@ -5,7 +5,7 @@
 //! determined geometry (`r0` = 6.35 mm, `alpha0` = 28.7 deg), with a free-strain trend
 //! (logarithmic) and a blocked-force trend (polynomial) per Fig 1.13, a slack volume
 //! `V_P` (Eq 1.12) and an extension branch for hysteresis (sec 1.5.2). The constants are
-//! fitted so that the seed's numbers hold; each preset's `source` strings say which.
+//! fitted so that the thesis's numbers hold; each preset's `source` strings say which.
 
 use serde::{Deserialize, Serialize};
 
@@ -26,7 +26,7 @@ pub enum Bladder {
 }
 
 impl Bladder {
-    /// All three, in the seed's order of discussion.
+    /// All three, in the thesis's order of discussion.
     pub const ALL: [Bladder; 3] = [Bladder::Latex, Bladder::Viton, Bladder::Ldpe];
 
     /// Preset name (file stem).

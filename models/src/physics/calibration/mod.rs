@@ -1,4 +1,4 @@
-//! Calibrated muscle presets: constants chosen or fitted so that the seed's stated
+//! Calibrated muscle presets: constants chosen or fitted so that the thesis's stated
 //! numbers hold (sec 1.4-1.5, Fig 1.8, 1.13 for the chapter 1 bladders; Table 2.2 and
 //! sec 2.6.1 for the chapter 2 bundle fiber).
 

@@ -2,7 +2,7 @@
 //! to the SI model types [`MuscleGeometry`] and [`MuscleForceModel`].
 //!
 //! Every number is a [`Quantity`] (value, unit, source), so each constant says where it
-//! comes from: a seed section, or "calibrated to" a seed number. A pressure trend
+//! comes from: a thesis section, or "calibrated to" a thesis number. A pressure trend
 //! (Fig 1.13) is a [`TrendPreset`]: a kind, its coefficients in one unit, and a
 //! reference pressure.
 

@@ -1,7 +1,7 @@
 //! Force constants of one silicone-bladder fiber of the chapter 2 bundle (Eq 2.13-2.14),
 //! preset `silicone_bundle_force`.
 //!
-//! The seed gives the effective initial braid angle (29.7 deg, sec 3.4.1) but no numeric
+//! The thesis gives the effective initial braid angle (29.7 deg, sec 3.4.1) but no numeric
 //! `kappa_F`, `a_kappa_eps`, `b_kappa_eps`; the preset's constants are chosen so that the
 //! arm rig's statics reproduce Table 2.2 and sec 2.6.1 (which recruitment level holds
 //! which load at which angle below the 90 % upshift threshold). The header of
