@@ -21,7 +21,17 @@ fn main() -> Result<()> {
     let (g, f) = silicone_bundle_force()?;
     let st = RecruitmentLevelStatics::new(g, f, 2)?;
     let lever = RigLever::thesis_arm().unwrap();
-    let (p_s, p_up) = (psi(120.0), 0.9 * psi(120.0));
+    let p_s = psi(120.0);
+    print_level_pressures(&st, &lever, p_s)?;
+    print_vertical_lift(&st, p_s)?;
+    print_arm_lifts(&st, &lever, p_s)?;
+    print_eq_2_6()
+}
+
+/// Table 2.2's levels: the pressure each level needs to hold each load at -25 and +5 deg.
+fn print_level_pressures(st: &RecruitmentLevelStatics, lever: &RigLever, p_s: f64) -> Result<()> {
+    let g = st.geometry;
+    let p_up = 0.9 * psi(120.0);
     let (e_lo, e_hi) = (lever.strain(g.l0, deg(-25.0)), lever.strain(g.l0, deg(5.0)));
     println!(
         "Silicone bundle fiber: r0 {:.2} mm, l0 {:.2} cm, alpha0 {:.1} deg; rig strain {:.1} % (-25 deg) .. {:.1} % (+5 deg)",
@@ -65,7 +75,11 @@ fn main() -> Result<()> {
         "  thesis (Table 2.2): 0 and 2.27 kg stay in RL1, 4.54 kg needs RL2, 6.80 and 9.07 kg need RL3"
     );
     println!();
+    Ok(())
+}
 
+/// Fig 2.10 (a): the quasi-static vertical lift 0 -> 5 % strain.
+fn print_vertical_lift(st: &RecruitmentLevelStatics, p_s: f64) -> Result<()> {
     let study = RecruitmentStudy::new(st.clone(), 3, p_s, 1.0)?;
     println!("Fig 2.10 (a): efficiency lifting a load 0 -> 5 % strain at 827 kPa");
     println!(
@@ -86,8 +100,12 @@ fn main() -> Result<()> {
         }
     }
     println!();
+    Ok(())
+}
 
-    let arm = RecruitmentStudy::new(st, 3, p_s, 0.9)?;
+/// Sec 2.6.2's simple model of the arm lifts -25 -> +5 deg.
+fn print_arm_lifts(st: &RecruitmentLevelStatics, lever: &RigLever, p_s: f64) -> Result<()> {
+    let arm = RecruitmentStudy::new(st.clone(), 3, p_s, 0.9)?;
     println!("Sec 2.6.2 simple model: arm lifts -25 -> +5 deg, 90 % upshift threshold");
     println!(
         "  {:>7} {:>6} {:>8} {:>8} {:>8}",
@@ -96,14 +114,14 @@ fn main() -> Result<()> {
     let (mut sum_v, mut sum_s) = (0.0, 0.0);
     for m in [0.0, 2.27, 4.54, 6.80, 9.07] {
         let v = arm.arm_lift(
-            &lever,
+            lever,
             m,
             deg(-25.0),
             deg(5.0),
             Actuation::VariableRecruitment,
         )?;
         let s = arm.arm_lift(
-            &lever,
+            lever,
             m,
             deg(-25.0),
             deg(5.0),
@@ -133,6 +151,11 @@ fn main() -> Result<()> {
         20.0 * sum_s
     );
     println!();
+    Ok(())
+}
+
+/// Eq 2.6 vs the number of levels, and the levels for 95 %.
+fn print_eq_2_6() -> Result<()> {
     println!("Eq 2.6 average operating efficiency vs number of recruitment levels");
     for n in [1, 2, 3, 5, 10, 44] {
         println!(

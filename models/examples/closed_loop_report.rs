@@ -37,6 +37,14 @@ type Row = (String, &'static str, String);
 /// Prints the full report for `set` and returns its summary rows.
 fn report(set: GainSet) -> Vec<Row> {
     let mut rows: Vec<Row> = Vec::new();
+    lift_report(set, &mut rows);
+    tracking_report(set, &mut rows);
+    step_report(set, &mut rows);
+    rows
+}
+
+/// Sec 2.6: the lifts per load, their averages and the SEM's lag at 4.54 kg.
+fn lift_report(set: GainSet, rows: &mut Vec<Row>) {
     let thesis_split = [
         ("2.27", "100/0/0"),
         ("4.54", "27/73/0"),
@@ -116,7 +124,10 @@ fn report(set: GainSet) -> Vec<Row> {
         p.amplitude_ratio_db,
         p.rms_error.to_degrees()
     );
+}
 
+/// Sec 3.5: the chapter 3 sweep 1/8..1 Hz per controller (Fig 3.11, 3.13).
+fn tracking_report(set: GainSet, rows: &mut Vec<Row>) {
     let c3 = rig_gains::rig_gains().unwrap().chapter3;
     let r = set.ratio().unwrap();
     println!(
@@ -177,7 +188,10 @@ fn report(set: GainSet) -> Vec<Row> {
     println!(
         "Fig 3.13 (thesis): |u| < 1.5 V at 1 Hz for all controllers; P/P_S spans a range wider than Merritt's"
     );
+}
 
+/// Table 3.2: the smooth step of Eq 3.9 per controller.
+fn step_report(set: GainSet, rows: &mut Vec<Row>) {
     println!("\nTable 3.2, smooth step of Eq 3.9 (times after the step's midpoint, 5.4 s)");
     println!("controller     | rise 0->100 % s | delay s | settling 5 % s | overshoot % | thesis");
     let thesis = [
@@ -211,7 +225,6 @@ fn report(set: GainSet) -> Vec<Row> {
             m.overshoot_percent
         );
     }
-    rows
 }
 
 fn future_work() {

@@ -5,44 +5,23 @@
 
 use hydromuscle_models::physics::calibration::Bladder;
 use hydromuscle_models::physics::geometry::MuscleGeometry;
+use hydromuscle_models::studies::bladder_numbers;
 use hydromuscle_models::studies::quasi_static::QuasiStaticMuscle;
-use hydromuscle_models::units::{P_ATM, bar, deg, psi, to_bar};
+use hydromuscle_models::units::{P_ATM, bar, deg, to_bar};
 
 fn muscle(b: Bladder) -> QuasiStaticMuscle {
     QuasiStaticMuscle::from_calibrated(&b.muscle().unwrap()).unwrap()
 }
 
-/// Lowest pressure at which the free strain reaches `target`, Pa.
+/// Lowest pressure at which the free strain reaches `target`, Pa (the study's
+/// bisection, checked to reach it below 20 bar).
 fn pressure_for_free_strain(m: &QuasiStaticMuscle, target: f64) -> f64 {
-    let (mut lo, mut hi) = (1.0, bar(20.0));
-    assert!(m.free_strain(hi) >= target);
-    for _ in 0..100 {
-        let mid = 0.5 * (lo + hi);
-        if m.free_strain(mid) >= target {
-            hi = mid;
-        } else {
-            lo = mid;
-        }
-    }
-    hi
-}
-
-/// Pressures of the blocked-force comparison: 0.34-6.9 bar in 5 psi steps (the range
-/// of the thesis's fits, Fig 1.8, 1.13; the exact test pressures are not stated).
-fn tested_pressures() -> Vec<f64> {
-    (1..=20).map(|k| psi(5.0 * f64::from(k))).collect()
+    assert!(m.free_strain(bar(20.0)) >= target);
+    bladder_numbers::pressure_for_free_strain(m, target)
 }
 
 fn average_blocked_force_ratio(b: Bladder) -> f64 {
-    let (m, latex) = (muscle(b), muscle(Bladder::Latex));
-    let ps = tested_pressures();
-    ps.iter()
-        .map(|&p| {
-            m.force.contraction.blocked_force(&m.geometry, p)
-                / latex.force.contraction.blocked_force(&latex.geometry, p)
-        })
-        .sum::<f64>()
-        / ps.len() as f64
+    bladder_numbers::mean_blocked_force_ratio(&muscle(b), &muscle(Bladder::Latex))
 }
 
 #[test]

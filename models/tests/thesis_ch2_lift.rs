@@ -94,7 +94,10 @@ fn prefill_shortens_the_upshift_lag() {
     );
     assert!(plain.upshift_lag > 0.05, "{plain:?}");
     assert!(pre.upshift_lag < 0.3 * plain.upshift_lag, "{pre:?}");
-    assert!(pre.rms_error < plain.rms_error, "tracking improves: {pre:?}");
+    assert!(
+        pre.rms_error < plain.rms_error,
+        "tracking improves: {pre:?}"
+    );
 }
 
 /// Table 2.2 at 4.54 kg (27 % RL1, 73 % RL2, no RL3): reached in time share with

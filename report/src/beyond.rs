@@ -82,6 +82,57 @@ pub fn beyond(figures: &Path, runs: &[Run]) -> Result<Section> {
     let eq: Vec<(f64, f64)> = (1..=10)
         .map(|n| Ok((n as f64, 100.0 * average_operating_efficiency(n)?)))
         .collect::<Result<_>>()?;
+    let split = split_units_quasi_static()?;
+    fig_motor_units(&mut s, figures, &eq, &split)?;
+
+    // closed-loop model studies (models::lift, the built-in arm): more motor units and
+    // pre-filling, run in parallel
+    let unit_rows = in_parallel(&[1usize, 2, 3, 4, 6, 10], more_units_lift)?;
+    let prefill_rows = in_parallel(&[4.54, 6.80, 9.07], prefill_lift)?;
+    fig_units_closed_loop(&mut s, figures, &unit_rows, &eq)?;
+    figure_prefill(figures, &prefill_rows)?;
+    s.figure(
+        "beyond_prefill.png",
+        "Pre-filling the next motor unit before an upshift (future direction 4)",
+        prose_prefill(&prefill_rows),
+    );
+
+    // load-sensing supply, through the testbed
+    fig_load_sensing(&mut s, figures, LoadSensing::from_runs(runs)?)?;
+    s.intro.push_str(
+        " More motor units and pre-filling run closed loop in the models crate \
+         (`models::lift`, the FMU's built-in arm: the testbed rig has six fibers; the FMU \
+         offers pre-filling too, `recruitment.prefill_threshold` and \
+         `recruitment.prefill_pressure`) with the simulated Tyreus-Luyben gains \
+         (`GainSet::SimulatedTuning`, the models crate's default; the thesis-matching runs \
+         use the hardware set); the load-sensing supply runs through the testbed with the \
+         shipped lift scenarios' hardware gains (`controller.gain_set` = 1).",
+    );
+    Ok(s)
+}
+
+/// `f` of every argument, each on its own thread, in the arguments' order.
+fn in_parallel<A: Copy + Send, T: Send>(args: &[A], f: fn(A) -> Result<T>) -> Result<Vec<T>> {
+    let rows: Vec<Result<T>> = std::thread::scope(|sc| {
+        let hs: Vec<_> = args.iter().map(|&a| sc.spawn(move || f(a))).collect();
+        hs.into_iter()
+            .map(|h| {
+                h.join().unwrap_or_else(|_| {
+                    Err(ReportError::invalid(
+                        "lift thread",
+                        "models::lift::run_lift",
+                        "panicked",
+                    ))
+                })
+            })
+            .collect()
+    });
+    rows.into_iter().collect()
+}
+
+/// Quasi-static arm lifts with the six fibers split into 1, 2, 3 or 6 motor units:
+/// (units, efficiency % averaged over the loads a level lifts).
+fn split_units_quasi_static() -> Result<Vec<(f64, f64)>> {
     let (g, f) = silicone_bundle_force()?;
     let lever = RigLever::thesis_arm()?;
     let mut split = Vec::new();
@@ -105,6 +156,16 @@ pub fn beyond(figures: &Path, runs: &[Run]) -> Result<Section> {
             split.push((n as f64, 100.0 * sum / k as f64));
         }
     }
+    Ok(split)
+}
+
+/// The figure of Eq 2.6 to n = 10 and the quasi-static split lifts, and its paragraph.
+fn fig_motor_units(
+    s: &mut Section,
+    figures: &Path,
+    eq: &[(f64, f64)],
+    split: &[(f64, f64)],
+) -> Result<()> {
     Figure::new(
         "More motor units: Eq 2.6 and quasi-static arm lifts",
         "motor units n",
@@ -113,11 +174,11 @@ pub fn beyond(figures: &Path, runs: &[Run]) -> Result<Section> {
         Panel::new("efficiency (%)")
             .series(Series::line(
                 "Eq 2.6 average operating efficiency",
-                eq.clone(),
+                eq.to_vec(),
             ))
             .series(Series::points(
                 "arm lifts, 6 fibers in n units (model)",
-                split.clone(),
+                split.to_vec(),
             ))
             .legend(Legend::LowerRight),
     )
@@ -140,46 +201,17 @@ pub fn beyond(figures: &Path, runs: &[Run]) -> Result<Section> {
             eq.last().map_or(f64::NAN, |x| x.1)
         ),
     );
+    Ok(())
+}
 
-    // closed-loop model studies (models::lift, the built-in arm): more motor units and
-    // pre-filling, run in parallel
-    let units = [1usize, 2, 3, 4, 6, 10];
-    let unit_rows: Vec<Result<(usize, f64, f64)>> = std::thread::scope(|sc| {
-        let hs: Vec<_> = units
-            .iter()
-            .map(|&n| sc.spawn(move || more_units_lift(n)))
-            .collect();
-        hs.into_iter()
-            .map(|h| {
-                h.join().unwrap_or_else(|_| {
-                    Err(ReportError::invalid(
-                        "lift thread",
-                        "models::lift::run_lift",
-                        "panicked",
-                    ))
-                })
-            })
-            .collect()
-    });
-    let unit_rows: Vec<(usize, f64, f64)> = unit_rows.into_iter().collect::<Result<_>>()?;
-    let prefill_rows: Vec<Result<PrefillRow>> = std::thread::scope(|sc| {
-        let hs: Vec<_> = [4.54, 6.80, 9.07]
-            .into_iter()
-            .map(|m| sc.spawn(move || prefill_lift(m)))
-            .collect();
-        hs.into_iter()
-            .map(|h| {
-                h.join().unwrap_or_else(|_| {
-                    Err(ReportError::invalid(
-                        "lift thread",
-                        "models::lift::run_lift",
-                        "panicked",
-                    ))
-                })
-            })
-            .collect()
-    });
-    let prefill_rows: Vec<PrefillRow> = prefill_rows.into_iter().collect::<Result<_>>()?;
+/// The closed-loop lifts with more motor units (units, VR, SEM efficiency), and their
+/// paragraph.
+fn fig_units_closed_loop(
+    s: &mut Section,
+    figures: &Path,
+    unit_rows: &[(usize, f64, f64)],
+    eq: &[(f64, f64)],
+) -> Result<()> {
     Figure::new(
         "More motor units, closed loop (models::lift): n units of 2 fibers, loads x n/3",
         "motor units n",
@@ -221,23 +253,11 @@ pub fn beyond(figures: &Path, runs: &[Run]) -> Result<Section> {
              shifts, buckled units to fill and transduction losses Eq 2.6 leaves out."
         ),
     );
-    let pt = prefill_rows
-        .iter()
-        .map(|r| {
-            format!(
-                "{:.2} kg: efficiency {:.0} % -> {:.0} %, RMS error {:.2} -> {:.2} deg, upshift lag {:.2} -> {:.2} s",
-                r.load,
-                100.0 * r.plain.efficiency,
-                100.0 * r.prefilled.efficiency,
-                r.plain.rms_error.to_degrees(),
-                r.prefilled.rms_error.to_degrees(),
-                r.plain.upshift_lag,
-                r.prefilled.upshift_lag
-            )
-        })
-        .collect::<Vec<_>>()
-        .join("; ");
-    let count = |f: &dyn Fn(&PrefillRow) -> bool| prefill_rows.iter().filter(|r| f(r)).count();
+    Ok(())
+}
+
+/// The pre-filling figure: upshift lag and RMS error per load, with and without.
+fn figure_prefill(figures: &Path, prefill_rows: &[PrefillRow]) -> Result<()> {
     Figure::new(
         "Pre-filling the next motor unit (models::lift, 4.54-9.07 kg)",
         "load (kg)",
@@ -283,66 +303,115 @@ pub fn beyond(figures: &Path, runs: &[Run]) -> Result<Section> {
             ),
     )
     .save_png(&figures.join("beyond_prefill.png"))?;
-    s.figure(
-        "beyond_prefill.png",
-        "Pre-filling the next motor unit before an upshift (future direction 4)",
-        format!(
-            "Variable recruitment with and without pre-filling the next unit once the active \
-             units pass 70 % of P_S (`RecruitmentThresholds::with_prefill(0.7)`), built-in \
-             arm, five measured cycles: {pt}. The upshift lag is the time from an upshift \
-             until every fiber of the recruited unit is taut; a pre-filled unit is already \
-             straight when it is recruited, so the lag the thesis blames on filling a \
-             buckled unit (sec 2.6.1) shrinks at {} of {} loads. The price: efficiency \
-             falls at {} of them (the pre-filled unit is filled from the rail before it \
-             does work, and a pre-fill that is not followed by an upshift is spent), and \
-             the RMS error rises at {}.",
-            count(&|r| r.prefilled.upshift_lag < r.plain.upshift_lag),
-            prefill_rows.len(),
-            count(&|r| r.prefilled.efficiency < r.plain.efficiency),
-            count(&|r| r.prefilled.rms_error > r.plain.rms_error)
-        ),
-    );
+    Ok(())
+}
 
-    // load-sensing supply, through the testbed
-    let mut pts = [Vec::new(), Vec::new(), Vec::new(), Vec::new()];
-    let mut lines = Vec::new();
-    let mut gain = [0.0f64; 2];
-    let mut rms = [0.0f64; 2];
-    let mut counted = [0usize; 2];
-    for (l, m) in LOADS {
-        let mut row = format!("{l} kg:");
-        for (k, kind) in ["sem", "vr"].iter().enumerate() {
-            let fixed = find(runs, &format!("ch2_lift_{l}kg_{kind}"))?;
-            let Ok(ls) = find(runs, &format!("ch2_lift_{l}kg_{kind}_ls")) else {
-                continue;
-            };
-            // a missing efficiency is never zero: the load is left out, and said so
-            let (Some(a), Some(b)) = (fixed.summary.efficiency, ls.summary.efficiency) else {
-                row.push_str(&format!(" {} no efficiency reported", kind.to_uppercase()));
-                continue;
-            };
-            counted[k] += 1;
-            gain[k] += 100.0 * (b - a);
-            rms[k] += ls.summary.rms_tracking_error_deg.unwrap_or(f64::NAN)
-                - fixed.summary.rms_tracking_error_deg.unwrap_or(f64::NAN);
-            pts[2 * k].push((m, 100.0 * a));
-            pts[2 * k + 1].push((m, 100.0 * b));
-            row.push_str(&format!(
-                " {} {:.0} % -> {:.0} % (RMS error {:.2} -> {:.2} deg)",
-                kind.to_uppercase(),
-                100.0 * a,
-                100.0 * b,
-                fixed.summary.rms_tracking_error_deg.unwrap_or(f64::NAN),
-                ls.summary.rms_tracking_error_deg.unwrap_or(f64::NAN)
-            ));
+/// The pre-filling paragraph: per load, and where pre-filling helps and costs.
+fn prose_prefill(prefill_rows: &[PrefillRow]) -> String {
+    let pt = prefill_rows
+        .iter()
+        .map(|r| {
+            format!(
+                "{:.2} kg: efficiency {:.0} % -> {:.0} %, RMS error {:.2} -> {:.2} deg, upshift lag {:.2} -> {:.2} s",
+                r.load,
+                100.0 * r.plain.efficiency,
+                100.0 * r.prefilled.efficiency,
+                r.plain.rms_error.to_degrees(),
+                r.prefilled.rms_error.to_degrees(),
+                r.plain.upshift_lag,
+                r.prefilled.upshift_lag
+            )
+        })
+        .collect::<Vec<_>>()
+        .join("; ");
+    let count = |f: &dyn Fn(&PrefillRow) -> bool| prefill_rows.iter().filter(|r| f(r)).count();
+    format!(
+        "Variable recruitment with and without pre-filling the next unit once the active \
+         units pass 70 % of P_S (`RecruitmentThresholds::with_prefill(0.7)`), built-in \
+         arm, five measured cycles: {pt}. The upshift lag is the time from an upshift \
+         until every fiber of the recruited unit is taut; a pre-filled unit is already \
+         straight when it is recruited, so the lag the thesis blames on filling a \
+         buckled unit (sec 2.6.1) shrinks at {} of {} loads. The price: efficiency \
+         falls at {} of them (the pre-filled unit is filled from the rail before it \
+         does work, and a pre-fill that is not followed by an upshift is spent), and \
+         the RMS error rises at {}.",
+        count(&|r| r.prefilled.upshift_lag < r.plain.upshift_lag),
+        prefill_rows.len(),
+        count(&|r| r.prefilled.efficiency < r.plain.efficiency),
+        count(&|r| r.prefilled.rms_error > r.plain.rms_error)
+    )
+}
+
+/// The testbed's lifts with the load-sensing supply against the fixed rail.
+struct LoadSensing {
+    /// Efficiency % vs load: SEM fixed, SEM load-sensing, VR fixed, VR load-sensing.
+    pts: [Vec<(f64, f64)>; 4],
+    /// One line of text per load.
+    lines: Vec<String>,
+    /// Mean efficiency gain, points: SEM, VR.
+    gain: [f64; 2],
+    /// Mean change of the RMS tracking error, deg: SEM, VR.
+    rms: [f64; 2],
+}
+
+impl LoadSensing {
+    fn from_runs(runs: &[Run]) -> Result<Self> {
+        let mut pts = [Vec::new(), Vec::new(), Vec::new(), Vec::new()];
+        let mut lines = Vec::new();
+        let mut gain = [0.0f64; 2];
+        let mut rms = [0.0f64; 2];
+        let mut counted = [0usize; 2];
+        for (l, m) in LOADS {
+            let mut row = format!("{l} kg:");
+            for (k, kind) in ["sem", "vr"].iter().enumerate() {
+                let fixed = find(runs, &format!("ch2_lift_{l}kg_{kind}"))?;
+                let Ok(ls) = find(runs, &format!("ch2_lift_{l}kg_{kind}_ls")) else {
+                    continue;
+                };
+                // a missing efficiency is never zero: the load is left out, and said so
+                let (Some(a), Some(b)) = (fixed.summary.efficiency, ls.summary.efficiency) else {
+                    row.push_str(&format!(" {} no efficiency reported", kind.to_uppercase()));
+                    continue;
+                };
+                counted[k] += 1;
+                gain[k] += 100.0 * (b - a);
+                rms[k] += ls.summary.rms_tracking_error_deg.unwrap_or(f64::NAN)
+                    - fixed.summary.rms_tracking_error_deg.unwrap_or(f64::NAN);
+                pts[2 * k].push((m, 100.0 * a));
+                pts[2 * k + 1].push((m, 100.0 * b));
+                row.push_str(&format!(
+                    " {} {:.0} % -> {:.0} % (RMS error {:.2} -> {:.2} deg)",
+                    kind.to_uppercase(),
+                    100.0 * a,
+                    100.0 * b,
+                    fixed.summary.rms_tracking_error_deg.unwrap_or(f64::NAN),
+                    ls.summary.rms_tracking_error_deg.unwrap_or(f64::NAN)
+                ));
+            }
+            lines.push(row);
         }
-        lines.push(row);
+        for k in 0..2 {
+            // averages over the loads that report both efficiencies (NaN: none does)
+            gain[k] /= counted[k] as f64;
+            rms[k] /= counted[k] as f64;
+        }
+        Ok(Self {
+            pts,
+            lines,
+            gain,
+            rms,
+        })
     }
-    for k in 0..2 {
-        // averages over the loads that report both efficiencies (NaN: none does)
-        gain[k] /= counted[k] as f64;
-        rms[k] /= counted[k] as f64;
-    }
+}
+
+/// The load-sensing figure and its paragraph (when a load-sensing run reports).
+fn fig_load_sensing(s: &mut Section, figures: &Path, ls: LoadSensing) -> Result<()> {
+    let LoadSensing {
+        pts,
+        lines,
+        gain,
+        rms,
+    } = ls;
     if !pts[1].is_empty() {
         let [a, b, c, d] = pts;
         Figure::new("Load-sensing supply: lift efficiency vs load", "load (kg)")
@@ -373,14 +442,5 @@ pub fn beyond(figures: &Path, runs: &[Run]) -> Result<Section> {
             ),
         );
     }
-    s.intro.push_str(
-        " More motor units and pre-filling run closed loop in the models crate \
-         (`models::lift`, the FMU's built-in arm: the testbed rig has six fibers; the FMU \
-         offers pre-filling too, `recruitment.prefill_threshold` and \
-         `recruitment.prefill_pressure`) with the simulated Tyreus-Luyben gains \
-         (`GainSet::SimulatedTuning`, the models crate's default; the thesis-matching runs \
-         use the hardware set); the load-sensing supply runs through the testbed with the \
-         shipped lift scenarios' hardware gains (`controller.gain_set` = 1).",
-    );
-    Ok(s)
+    Ok(())
 }

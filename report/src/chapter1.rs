@@ -7,8 +7,9 @@ use crate::error::Result;
 use crate::ledger::{Fixes, Kind, PresetKey};
 use crate::section::{Claim, Section, yes_no};
 use hydromuscle_models::physics::calibration::Bladder;
+use hydromuscle_models::studies::bladder_numbers::{BladderNumbers, bladder_muscles, muscle_of};
 use hydromuscle_models::studies::quasi_static::{CycleResult, QuasiStaticMuscle};
-use hydromuscle_models::units::{P_ATM, bar, psi, to_bar};
+use hydromuscle_models::units::{P_ATM, bar, to_bar};
 use hydromuscle_testbed::plot::{Figure, Panel, Series};
 use std::path::Path;
 
@@ -40,30 +41,63 @@ impl Chapter1Claims {
     }
 }
 
-fn pressure_for_free_strain(m: &QuasiStaticMuscle, target: f64) -> f64 {
-    let (mut lo, mut hi) = (1.0, bar(20.0));
-    for _ in 0..100 {
-        let mid = 0.5 * (lo + hi);
-        if m.free_strain(mid) >= target {
-            hi = mid;
-        } else {
-            lo = mid;
+/// The muscles and their cycles over 1-6.9 bar (60 pressures), the data of every
+/// chapter 1 figure.
+struct Chapter1Data {
+    muscles: Vec<(Bladder, QuasiStaticMuscle)>,
+    cycles: Vec<Vec<CycleResult>>,
+}
+
+impl Chapter1Data {
+    fn compute() -> Result<Self> {
+        let muscles = bladder_muscles()?;
+        let fine: Vec<f64> = (0..=59).map(|k| bar(1.0 + 5.9 * k as f64 / 59.0)).collect();
+        let cycles: Vec<Vec<CycleResult>> = muscles
+            .iter()
+            .map(|(_, m)| m.cycle_vs_pressure(&fine, P_ATM))
+            .collect::<std::result::Result<_, _>>()?;
+        Ok(Self { muscles, cycles })
+    }
+
+    /// The qualitative claims on the 1-6.9 bar cycles.
+    fn claims(&self) -> Chapter1Claims {
+        let mut rises = Vec::new();
+        let mut beats = Vec::new();
+        for ((b, _), c) in self.muscles.iter().zip(&self.cycles) {
+            let r = c
+                .windows(2)
+                .all(|w| w[1].hydraulic_efficiency >= w[0].hydraulic_efficiency - 1e-9);
+            // where the muscle does work: below its swelling pressure an elastomer muscle
+            // (Viton at 1 bar) does none, and both efficiencies are zero
+            let h = c
+                .iter()
+                .filter(|x| x.work > 0.0)
+                .all(|x| x.hydraulic_efficiency > x.pneumatic_efficiency);
+            rises.push((b.label().to_string(), r));
+            beats.push((b.label().to_string(), h));
+        }
+        Chapter1Claims {
+            efficiency_rises_with_pressure: rises,
+            hydraulic_beats_pneumatic: beats,
         }
     }
-    hi
+
+    /// The stated numbers ([`BladderNumbers`], the study the `chapter1` example and the
+    /// thesis tests share).
+    fn numbers(&self) -> Result<BladderNumbers> {
+        let get = |b: Bladder| muscle_of(&self.muscles, b);
+        Ok(BladderNumbers::compute(
+            get(Bladder::Latex).expect("Bladder::ALL holds latex"),
+            get(Bladder::Viton).expect("Bladder::ALL holds Viton"),
+            get(Bladder::Ldpe).expect("Bladder::ALL holds LDPE"),
+        )?)
+    }
 }
 
 /// Runs chapter 1 and writes its figures into `figures`.
 pub fn chapter1(figures: &Path) -> Result<(Section, Chapter1Claims)> {
-    let muscles: Vec<(Bladder, QuasiStaticMuscle)> = Bladder::ALL
-        .iter()
-        .map(|&b| Ok((b, QuasiStaticMuscle::from_calibrated(&b.muscle()?)?)))
-        .collect::<Result<_>>()?;
-    let fine: Vec<f64> = (0..=59).map(|k| bar(1.0 + 5.9 * k as f64 / 59.0)).collect();
-    let cycles: Vec<Vec<CycleResult>> = muscles
-        .iter()
-        .map(|(_, m)| m.cycle_vs_pressure(&fine, P_ATM))
-        .collect::<std::result::Result<_, _>>()?;
+    let data = Chapter1Data::compute()?;
+    let claims = data.claims();
     let mut s = Section::new(
         "Chapter 1: bladder materials, energetics and efficiency",
         "Quasi-static A -> B -> C cycles of the calibrated latex, Viton and LDPE muscles \
@@ -71,12 +105,69 @@ pub fn chapter1(figures: &Path) -> Result<(Section, Chapter1Claims)> {
          (incompressible water) and pneumatic (isothermal air sized for V_C, Eq 1.5-1.7), \
          1 to 6.9 bar. No testbed runs: the thesis's tests are on a materials test machine.",
     );
+    figure_vs_pressure(&data, figures)?;
+    s.figure(
+        "fig1_efficiency_vs_pressure.png",
+        "Fig 1.3 (a)-(c), 1.5 (a)-(c), 1.9 (a)-(e), 1.15: work, fluid energy and efficiency vs pressure",
+        prose_vs_pressure(&claims),
+    );
+    figure_blocked_free(&data, figures)?;
+    s.figure(
+        "fig1_blocked_free.png",
+        "Fig 1.8, 1.13: blocked force and free contraction vs pressure",
+        "The LDPE muscle contracts almost at once (20 % free strain near 0.2 bar) while the \
+         elastomer bladders need their swelling pressure first (latex before Viton), as in \
+         Fig 1.8 (a); blocked force is ordered LDPE > latex > Viton as in Fig 1.8 (b). The \
+         rows below give the pressures and force ratios the text states.",
+    );
+    figure_vs_contraction(&data, figures)?;
+    s.figure(
+        "fig1_vs_contraction.png",
+        "Fig 1.3 (f)-(h), 1.5 (d)-(f), 1.9 (f), 1.11: efficiency and delivered volume vs contraction at 4.1 bar",
+        "Efficiency grows along the stroke because work accumulates while the fluid energy \
+         of the first filling (A -> B) is already spent; pneumatic stays below hydraulic at \
+         every strain. The delivered volume follows the cylindrical volume of Eq 1.11 minus \
+         the initial volume plus the swelling volume, as Fig 1.11 shows for the measured \
+         muscles.",
+    );
+    figure_hysteresis(&data, figures)?;
+    s.figure(
+        "fig1_hysteresis.png",
+        "Fig 1.10: hysteresis loops at 5.2 bar",
+        "Contraction runs along the lower branch and extension along the upper one \
+         (counter-clockwise, as in the thesis); latex has the narrowest loop, LDPE the widest \
+         (rows below, in % of full-scale output).",
+    );
+    s.rows = rows(&data.numbers()?);
+    Ok((s, claims))
+}
 
-    // Fig 1.3 / 1.5 / 1.9 / 1.15: work, energy, efficiency vs pressure
+/// The paragraph of the efficiency-vs-pressure figure, with the claims' verdicts.
+fn prose_vs_pressure(claims: &Chapter1Claims) -> String {
+    let list = |v: &[(String, bool)]| {
+        v.iter()
+            .map(|(n, ok)| format!("{n}: {}", yes_no(*ok)))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    format!(
+        "Efficiency rises with pressure (thesis: it climbs and plateaus) — {}. \
+         Hydraulic beats pneumatic at every pressure where the muscle does work (thesis: \
+         by more than 2x for latex) — {}. \
+         The fluid energy grows almost linearly with pressure as in Fig 1.3 (b). The LDPE \
+         curve is highest because its bladder is inextensible: nearly no energy goes into \
+         swelling (V_P) or strain energy of the bladder.",
+        list(&claims.efficiency_rises_with_pressure),
+        list(&claims.hydraulic_beats_pneumatic)
+    )
+}
+
+/// Fig 1.3 / 1.5 / 1.9 / 1.15: work, energy, efficiency vs pressure.
+fn figure_vs_pressure(data: &Chapter1Data, figures: &Path) -> Result<()> {
     let mut work = Panel::new("work W (J)");
     let mut energy = Panel::new("fluid energy (J)");
     let mut eff = Panel::new("efficiency (%)");
-    for (k, ((b, _), c)) in muscles.iter().zip(&cycles).enumerate() {
+    for (k, ((b, _), c)) in data.muscles.iter().zip(&data.cycles).enumerate() {
         let p = |f: &dyn Fn(&CycleResult) -> f64| -> Vec<(f64, f64)> {
             c.iter().map(|r| (to_bar(r.p_max), f(r))).collect()
         };
@@ -120,47 +211,14 @@ pub fn chapter1(figures: &Path) -> Result<(Section, Chapter1Claims)> {
     .panel(energy)
     .panel(eff)
     .save_png(&figures.join("fig1_efficiency_vs_pressure.png"))?;
+    Ok(())
+}
 
-    let mut rises = Vec::new();
-    let mut beats = Vec::new();
-    for ((b, _), c) in muscles.iter().zip(&cycles) {
-        let r = c
-            .windows(2)
-            .all(|w| w[1].hydraulic_efficiency >= w[0].hydraulic_efficiency - 1e-9);
-        // where the muscle does work: below its swelling pressure an elastomer muscle
-        // (Viton at 1 bar) does none, and both efficiencies are zero
-        let h = c
-            .iter()
-            .filter(|x| x.work > 0.0)
-            .all(|x| x.hydraulic_efficiency > x.pneumatic_efficiency);
-        rises.push((b.label().to_string(), r));
-        beats.push((b.label().to_string(), h));
-    }
-    let list = |v: &[(String, bool)]| {
-        v.iter()
-            .map(|(n, ok)| format!("{n}: {}", yes_no(*ok)))
-            .collect::<Vec<_>>()
-            .join(", ")
-    };
-    s.figure(
-        "fig1_efficiency_vs_pressure.png",
-        "Fig 1.3 (a)-(c), 1.5 (a)-(c), 1.9 (a)-(e), 1.15: work, fluid energy and efficiency vs pressure",
-        format!(
-            "Efficiency rises with pressure (thesis: it climbs and plateaus) — {}. \
-             Hydraulic beats pneumatic at every pressure where the muscle does work (thesis: \
-             by more than 2x for latex) — {}. \
-             The fluid energy grows almost linearly with pressure as in Fig 1.3 (b). The LDPE \
-             curve is highest because its bladder is inextensible: nearly no energy goes into \
-             swelling (V_P) or strain energy of the bladder.",
-            list(&rises),
-            list(&beats)
-        ),
-    );
-
-    // Fig 1.8 / 1.13: blocked force and free contraction
+/// Fig 1.8 / 1.13: blocked force and free contraction vs pressure.
+fn figure_blocked_free(data: &Chapter1Data, figures: &Path) -> Result<()> {
     let mut bf = Panel::new("blocked force (N)");
     let mut fc = Panel::new("free contraction (%)");
-    for (k, ((b, _), c)) in muscles.iter().zip(&cycles).enumerate() {
+    for (k, ((b, _), c)) in data.muscles.iter().zip(&data.cycles).enumerate() {
         bf = bf.series(
             Series::line(
                 b.label(),
@@ -183,20 +241,15 @@ pub fn chapter1(figures: &Path) -> Result<(Section, Chapter1Claims)> {
     .panel(bf)
     .panel(fc)
     .save_png(&figures.join("fig1_blocked_free.png"))?;
-    s.figure(
-        "fig1_blocked_free.png",
-        "Fig 1.8, 1.13: blocked force and free contraction vs pressure",
-        "The LDPE muscle contracts almost at once (20 % free strain near 0.2 bar) while the \
-         elastomer bladders need their swelling pressure first (latex before Viton), as in \
-         Fig 1.8 (a); blocked force is ordered LDPE > latex > Viton as in Fig 1.8 (b). The \
-         rows below give the pressures and force ratios the text states.",
-    );
+    Ok(())
+}
 
-    // Fig 1.3 (f)-(h) etc: efficiency vs contraction at 4.1 bar
+/// Fig 1.3 (f)-(h), 1.5 (d)-(f), 1.9 (f), 1.11: efficiency and volume vs contraction at 4.1 bar.
+fn figure_vs_contraction(data: &Chapter1Data, figures: &Path) -> Result<()> {
     let p41 = bar(4.1);
     let mut ec = Panel::new("efficiency (%)");
     let mut vol = Panel::new("delivered volume (mL)");
-    for (k, (b, m)) in muscles.iter().enumerate() {
+    for (k, (b, m)) in data.muscles.iter().enumerate() {
         let top = m.free_strain(p41);
         let strains: Vec<f64> = (1..=40).map(|i| top * i as f64 / 40.0).collect();
         let c = m.cycle_vs_contraction(p41, P_ATM, &strains)?;
@@ -233,20 +286,14 @@ pub fn chapter1(figures: &Path) -> Result<(Section, Chapter1Claims)> {
     .panel(ec)
     .panel(vol)
     .save_png(&figures.join("fig1_vs_contraction.png"))?;
-    s.figure(
-        "fig1_vs_contraction.png",
-        "Fig 1.3 (f)-(h), 1.5 (d)-(f), 1.9 (f), 1.11: efficiency and delivered volume vs contraction at 4.1 bar",
-        "Efficiency grows along the stroke because work accumulates while the fluid energy \
-         of the first filling (A -> B) is already spent; pneumatic stays below hydraulic at \
-         every strain. The delivered volume follows the cylindrical volume of Eq 1.11 minus \
-         the initial volume plus the swelling volume, as Fig 1.11 shows for the measured \
-         muscles.",
-    );
+    Ok(())
+}
 
-    // Fig 1.10: hysteresis loops at 5.2 bar
+/// Fig 1.10: hysteresis loops at 5.2 bar.
+fn figure_hysteresis(data: &Chapter1Data, figures: &Path) -> Result<()> {
     let p52 = bar(5.2);
     let mut hy = Panel::new("tension (N)");
-    for (k, (b, m)) in muscles.iter().enumerate() {
+    for (k, (b, m)) in data.muscles.iter().enumerate() {
         let l = m.hysteresis_loop(p52, 60)?;
         hy = hy
             .series(
@@ -276,90 +323,21 @@ pub fn chapter1(figures: &Path) -> Result<(Section, Chapter1Claims)> {
     )
     .panel(hy)
     .save_png(&figures.join("fig1_hysteresis.png"))?;
-    s.figure(
-        "fig1_hysteresis.png",
-        "Fig 1.10: hysteresis loops at 5.2 bar",
-        "Contraction runs along the lower branch and extension along the upper one \
-         (counter-clockwise, as in the thesis); latex has the narrowest loop, LDPE the widest \
-         (rows below, in % of full-scale output).",
-    );
-
-    // rows: every number chapter 1 states
-    let get = |b: Bladder| muscles.iter().find(|(x, _)| *x == b).map(|x| &x.1);
-    let (latex, viton, ldpe) = (
-        get(Bladder::Latex).expect("Bladder::ALL holds latex"),
-        get(Bladder::Viton).expect("Bladder::ALL holds Viton"),
-        get(Bladder::Ldpe).expect("Bladder::ALL holds LDPE"),
-    );
-    let tested: Vec<f64> = (1..=20).map(|k| psi(5.0 * f64::from(k))).collect();
-    let avg_ratio = |m: &QuasiStaticMuscle| {
-        tested
-            .iter()
-            .map(|&p| {
-                m.force.contraction.blocked_force(&m.geometry, p)
-                    / latex.force.contraction.blocked_force(&latex.geometry, p)
-            })
-            .sum::<f64>()
-            / tested.len() as f64
-    };
-    let cl = latex.cycle(p52, P_ATM, None)?;
-    let cd = ldpe.cycle(p52, P_ATM, None)?;
-    let p20 = |m: &QuasiStaticMuscle| to_bar(pressure_for_free_strain(m, 0.20));
-    // the best efficiency over a stroke from full length (sec 1.6: "if the stroke range
-    // was limited"), at 5.2 bar, the pressure of the full-cycle row
-    let top52 = latex.free_strain(p52);
-    let strokes: Vec<f64> = (1..=400).map(|i| top52 * i as f64 / 400.0).collect();
-    let limited = latex
-        .cycle_vs_contraction(p52, P_ATM, &strokes)?
-        .iter()
-        .map(|x| x.hydraulic_efficiency)
-        .fold(f64::NAN, f64::max);
-    s.rows = rows(Chapter1Numbers {
-        max_strain: latex.geometry.max_strain(),
-        p20: [p20(latex), p20(viton), p20(ldpe)],
-        blocked_vs_latex: [avg_ratio(ldpe) - 1.0, avg_ratio(viton) - 1.0],
-        hysteresis: [
-            latex.max_hysteresis(p52)?.fraction_fso,
-            viton.max_hysteresis(p52)?.fraction_fso,
-            ldpe.max_hysteresis(p52)?.fraction_fso,
-        ],
-        latex_cycle: (cl.hydraulic_efficiency, cl.pneumatic_efficiency),
-        latex_limited_stroke: limited,
-        ldpe_model_6_9: ldpe.model_efficiency(bar(6.9))?,
-        ldpe_cycle: cd.hydraulic_efficiency,
-    });
-    Ok((
-        s,
-        Chapter1Claims {
-            efficiency_rises_with_pressure: rises,
-            hydraulic_beats_pneumatic: beats,
-        },
-    ))
-}
-
-/// The numbers chapter 1's rows compare (fractions, bar).
-struct Chapter1Numbers {
-    max_strain: f64,
-    /// Pressure for 20 % free strain: latex, Viton, LDPE, bar.
-    p20: [f64; 3],
-    /// Mean blocked force over latex's minus 1: LDPE, Viton.
-    blocked_vs_latex: [f64; 2],
-    /// Maximum hysteresis at 5.2 bar, fraction of full-scale output: latex, Viton, LDPE.
-    hysteresis: [f64; 3],
-    /// Latex at 5.2 bar: hydraulic, pneumatic cycle efficiency.
-    latex_cycle: (f64, f64),
-    /// Latex at 5.2 bar: best hydraulic efficiency over a stroke from full length.
-    latex_limited_stroke: f64,
-    /// LDPE, Eq 1.20 at 6.9 bar.
-    ldpe_model_6_9: f64,
-    /// LDPE hydraulic cycle efficiency at 5.2 bar.
-    ldpe_cycle: f64,
+    Ok(())
 }
 
 /// Every number chapter 1 states, with its kind: most of them are what the bladder
 /// presets were calibrated to (their sources say so), so they are `calibrated` rows
 /// naming the preset values they fix; the rest are predictions.
-fn rows(n: Chapter1Numbers) -> Vec<Row> {
+fn rows(n: &BladderNumbers) -> Vec<Row> {
+    let mut rows = statics_rows(n);
+    rows.extend(efficiency_rows(n));
+    rows
+}
+
+/// Chapter 1's statics rows (sec 1.4.2, 1.5.1): the ideal maximum strain, the pressures
+/// for 20 % free strain, the blocked-force ratios and the maximum hysteresis.
+fn statics_rows(n: &BladderNumbers) -> Vec<Row> {
     let alpha0 = Kind::calibrated(
         "identity of the input braid angle: Eq 1.14's free strain 1 - 1/(sqrt 3 cos alpha0)",
         &[
@@ -395,19 +373,6 @@ fn rows(n: Chapter1Numbers) -> Vec<Row> {
                 PresetKey::new(b, "contraction.kappa_f.trend"),
             ],
         ))
-    };
-    let latex_level = |what: &str| {
-        Kind::calibrated(
-            format!(
-                "latex's blocked-force level and free-strain slope were chosen so that the \
-                 hydraulic cycle at 5.2 bar is over 60 % and the pneumatic about 27 % \
-                 efficient{what}"
-            ),
-            &[
-                ("latex", "contraction.kappa_f.trend"),
-                ("latex", "contraction.kappa_eps.trend"),
-            ],
-        )
     };
     let mut rows = vec![
         Row::new(
@@ -477,7 +442,26 @@ fn rows(n: Chapter1Numbers) -> Vec<Row> {
             .kind(hyst(id)),
         );
     }
-    rows.extend(vec![
+    rows
+}
+
+/// Chapter 1's efficiency rows (sec 1.3.2, 1.5.2, 1.6): latex's cycle at 5.2 bar,
+/// its best stroke, LDPE's Eq 1.20 plateau and cycle.
+fn efficiency_rows(n: &BladderNumbers) -> Vec<Row> {
+    let latex_level = |what: &str| {
+        Kind::calibrated(
+            format!(
+                "latex's blocked-force level and free-strain slope were chosen so that the \
+                 hydraulic cycle at 5.2 bar is over 60 % and the pneumatic about 27 % \
+                 efficient{what}"
+            ),
+            &[
+                ("latex", "contraction.kappa_f.trend"),
+                ("latex", "contraction.kappa_eps.trend"),
+            ],
+        )
+    };
+    vec![
         Row::new(
             "ch1.latex.hydraulic_cycle_efficiency_5_2bar",
             "latex hydraulic cycle efficiency, 5.2 bar",
@@ -538,6 +522,5 @@ fn rows(n: Chapter1Numbers) -> Vec<Row> {
         )
         .value(100.0 * n.ldpe_cycle)
         .digits(1),
-    ]);
-    rows
+    ]
 }

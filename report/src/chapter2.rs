@@ -72,6 +72,9 @@ fn pct_text(v: Option<f64>) -> String {
     v.map_or("-".into(), |v| format!("{:.0} %", 100.0 * v))
 }
 
+/// A load, kg, and two efficiencies at it (which two, in which order, each use says).
+type LoadEfficiencies = (f64, Option<f64>, Option<f64>);
+
 /// Runs chapter 2's models and reads the lift runs; writes figures into `figures`.
 pub fn chapter2(figures: &Path, runs: &[Run]) -> Result<(Section, Chapter2Claims)> {
     let mut s = Section::new(
@@ -85,7 +88,42 @@ pub fn chapter2(figures: &Path, runs: &[Run]) -> Result<(Section, Chapter2Claims
          model are the calibration, tested in `models/tests/thesis_ch2_bundle_statics.rs`).",
     );
 
-    // Fig 2.4: Eq 2.6 vs n
+    fig2_4(&mut s, figures)?;
+    let (g, f) = silicone_bundle_force()?;
+    let st = RecruitmentLevelStatics::new(g, f, 2)?;
+    fig2_5(&mut s, figures, &st)?;
+    fig2_7(&mut s, figures, &st)?;
+    // Fig 2.10 and the model curve of Fig 2.16
+    let (p_s, lever) = (psi(120.0), RigLever::thesis_arm()?);
+    fig2_10(&mut s, figures, &st, p_s)?;
+    let model = model_lifts(st, p_s, &lever)?;
+    let LiftRuns { lifts, levels } = lift_runs(runs)?;
+    figure_2_16(figures, &lifts, &model)?;
+    let claims = Chapter2Claims { lifts };
+    s.figure(
+        "fig2_16_efficiency.png",
+        "Fig 2.16: efficiency vs load, SEM and variable recruitment",
+        prose_2_16(&claims, &model),
+    );
+    fig2_15(&mut s, runs)?;
+
+    let sem454 = find(runs, "ch2_lift_4.54kg_sem")?;
+    let sem_lag = sem454
+        .summary
+        .sine_response
+        .as_ref()
+        .map(|x| x.phase_lag_deg);
+    s.rows = crate::chapter2_rows::rows(&crate::chapter2_rows::Chapter2Numbers {
+        lifts: &claims.lifts,
+        model: &model,
+        levels: &levels,
+        sem_lag_4_54: sem_lag,
+    })?;
+    Ok((s, claims))
+}
+
+/// Fig 2.4: Eq 2.6 vs n, and its paragraph.
+fn fig2_4(s: &mut Section, figures: &Path) -> Result<()> {
     let eq26: Vec<(f64, f64)> = (1..=44)
         .map(|n| Ok((n as f64, 100.0 * average_operating_efficiency(n)?)))
         .collect::<Result<_>>()?;
@@ -110,10 +148,11 @@ pub fn chapter2(figures: &Path, runs: &[Run]) -> Result<(Section, Chapter2Claims
         "Eq 2.6 is closed-form; the model reproduces the thesis's 50 % for one level, 69.4 % \
          for three and the 44 levels needed for 95 % exactly (rows below).",
     );
+    Ok(())
+}
 
-    // Fig 2.5: force-strain of each level at 965 kPa
-    let (g, f) = silicone_bundle_force()?;
-    let st = RecruitmentLevelStatics::new(g, f, 2)?;
+/// Fig 2.5: force-strain of each level at 965 kPa, and its paragraph.
+fn fig2_5(s: &mut Section, figures: &Path, st: &RecruitmentLevelStatics) -> Result<()> {
     let p965 = psi(140.0); // 965 kPa
     let top = st.free_strain(p965);
     let mut fs = Panel::new("bundle tension (N)");
@@ -145,8 +184,12 @@ pub fn chapter2(figures: &Path, runs: &[Run]) -> Result<(Section, Chapter2Claims
             100.0 * top
         ),
     );
+    Ok(())
+}
 
-    // Fig 2.7: each level at the pressure the ideal model says gives RL1's force
+/// Fig 2.7: each level at the pressure the ideal model says gives RL1's force, and its
+/// paragraph.
+fn fig2_7(s: &mut Section, figures: &Path, st: &RecruitmentLevelStatics) -> Result<()> {
     let mut eqp = Vec::new();
     let mut fig27 = Figure::new(
         "Fig 2.7: force-strain of each level at the ideal 'equivalent' pressures P/i",
@@ -202,9 +245,11 @@ pub fn chapter2(figures: &Path, runs: &[Run]) -> Result<(Section, Chapter2Claims
              reproduces the thesis's explanation rather than its measured scatter."
         ),
     );
+    Ok(())
+}
 
-    // Fig 2.10 and the model curve of Fig 2.16
-    let (p_s, lever) = (psi(120.0), RigLever::thesis_arm()?);
+/// Fig 2.10 (a): the quasi-static vertical lift vs load at `p_s`, and its paragraph.
+fn fig2_10(s: &mut Section, figures: &Path, st: &RecruitmentLevelStatics, p_s: f64) -> Result<()> {
     let study = RecruitmentStudy::new(st.clone(), 3, p_s, 1.0)?;
     let (mut v_pts, mut s_pts) = (Vec::new(), Vec::new());
     for m in (0..=48).map(|k| 4.25 * k as f64) {
@@ -233,19 +278,28 @@ pub fn chapter2(figures: &Path, runs: &[Run]) -> Result<(Section, Chapter2Claims
          capacity runs out and the next one is recruited; SEM rises monotonically and meets \
          variable recruitment only where all three units are needed.",
     );
+    Ok(())
+}
 
+/// The thesis's model of Fig 2.16 (Eq 2.21 + 2.18) per load of [`LOADS`]: (load kg,
+/// VR, SEM efficiency), `None` where no level lifts the load.
+fn model_lifts(
+    st: RecruitmentLevelStatics,
+    p_s: f64,
+    lever: &RigLever,
+) -> Result<Vec<LoadEfficiencies>> {
     let arm = RecruitmentStudy::new(st, 3, p_s, 0.9)?;
     let mut model = Vec::new();
     for (_, m) in LOADS {
         let v = arm.arm_lift(
-            &lever,
+            lever,
             m,
             deg(-25.0),
             deg(5.0),
             Actuation::VariableRecruitment,
         )?;
         let x = arm.arm_lift(
-            &lever,
+            lever,
             m,
             deg(-25.0),
             deg(5.0),
@@ -253,8 +307,20 @@ pub fn chapter2(figures: &Path, runs: &[Run]) -> Result<(Section, Chapter2Claims
         )?;
         model.push((m, v.map(|v| v.efficiency), x.map(|x| x.efficiency)));
     }
+    Ok(model)
+}
 
-    // the lifts
+/// The testbed lifts per load of [`LOADS`].
+struct LiftRuns {
+    /// (load kg, SEM, VR efficiency).
+    lifts: Vec<LoadEfficiencies>,
+    /// The VR run's share of the cycle per level (index = level).
+    levels: Vec<Option<Vec<f64>>>,
+}
+
+/// The lift runs per load: (load kg, SEM, VR efficiency) and the VR run's share of the
+/// cycle per level.
+fn lift_runs(runs: &[Run]) -> Result<LiftRuns> {
     let mut lifts = Vec::new();
     let mut levels = Vec::new();
     for (l, m) in LOADS {
@@ -263,6 +329,15 @@ pub fn chapter2(figures: &Path, runs: &[Run]) -> Result<(Section, Chapter2Claims
         lifts.push((m, efficiency(sem), efficiency(vr)));
         levels.push(vr.summary.time_in_level_percent.clone());
     }
+    Ok(LiftRuns { lifts, levels })
+}
+
+/// Fig 2.16: lift efficiency vs load, testbed runs and the quasi-static model.
+fn figure_2_16(
+    figures: &Path,
+    lifts: &[LoadEfficiencies],
+    model: &[LoadEfficiencies],
+) -> Result<()> {
     let pct = |k: usize| -> Vec<(f64, f64)> {
         lifts
             .iter()
@@ -288,7 +363,11 @@ pub fn chapter2(figures: &Path, runs: &[Run]) -> Result<(Section, Chapter2Claims
             .legend(Legend::LowerRight),
     )
     .save_png(&figures.join("fig2_16_efficiency.png"))?;
-    let claims = Chapter2Claims { lifts };
+    Ok(())
+}
+
+/// Fig 2.16's paragraph: the lifts per load, the averages against the thesis and the model.
+fn prose_2_16(claims: &Chapter2Claims, model: &[LoadEfficiencies]) -> String {
     let avg = |k: usize| mean(claims.lifts.iter().map(|x| [x.1, x.2][k]));
     let per_load = claims
         .lifts
@@ -306,31 +385,29 @@ pub fn chapter2(figures: &Path, runs: &[Run]) -> Result<(Section, Chapter2Claims
         (Some(v), Some(s)) => format!("{:+.0} points", 100.0 * (v - s)),
         _ => "not available (a lift reports no efficiency)".into(),
     };
-    s.figure(
-        "fig2_16_efficiency.png",
-        "Fig 2.16: efficiency vs load, SEM and variable recruitment",
-        format!(
-            "Testbed lifts (Eq 2.16 with Eq 2.19/2.20 integrated over the measured cycles): \
-             {per_load}. VR beats SEM at every load below the top one (thesis: yes) — {}. \
-             Averages over the five loads: SEM {}, VR {} (thesis, measured: 39 %, \
-             57 %; the quasi-static model of Eq 2.21/2.18: SEM {}, VR {}, so the \
-             runs lie {} the model for SEM and {} it for VR). The thesis's measured VR gain \
-             (+18 points) is close to its Eq 2.6 prediction (+19.4); ours is {gain}. \
-             Where VR falls short, the recruitment level chatters between levels inside a \
-             cycle (Table 2.2 rows: time spent in levels the thesis never enters), and each \
-             upshift fills a buckled unit from the supply at full throttling loss.",
-            yes_no(claims.vr_beats_sem_below_top()),
-            pct_text(avg(0)),
-            pct_text(avg(1)),
-            pct_text(model_avg(0)),
-            pct_text(model_avg(1)),
-            compare(avg(0), model_avg(0)),
-            compare(avg(1), model_avg(1)),
-        ),
-    );
+    format!(
+        "Testbed lifts (Eq 2.16 with Eq 2.19/2.20 integrated over the measured cycles): \
+         {per_load}. VR beats SEM at every load below the top one (thesis: yes) — {}. \
+         Averages over the five loads: SEM {}, VR {} (thesis, measured: 39 %, \
+         57 %; the quasi-static model of Eq 2.21/2.18: SEM {}, VR {}, so the \
+         runs lie {} the model for SEM and {} it for VR). The thesis's measured VR gain \
+         (+18 points) is close to its Eq 2.6 prediction (+19.4); ours is {gain}. \
+         Where VR falls short, the recruitment level chatters between levels inside a \
+         cycle (Table 2.2 rows: time spent in levels the thesis never enters), and each \
+         upshift fills a buckled unit from the supply at full throttling loss.",
+        yes_no(claims.vr_beats_sem_below_top()),
+        pct_text(avg(0)),
+        pct_text(avg(1)),
+        pct_text(model_avg(0)),
+        pct_text(model_avg(1)),
+        compare(avg(0), model_avg(0)),
+        compare(avg(1), model_avg(1)),
+    )
+}
 
-    // Fig 2.15: the 4.54 kg runs' tracking plots (run folders), each caption about its
-    // own run: the thesis states the SEM's lag at 4.54 kg only (about 59 deg)
+/// Fig 2.15: the 4.54 kg runs' tracking plots (run folders), each caption about its
+/// own run: the thesis states the SEM's lag at 4.54 kg only (about 59 deg).
+fn fig2_15(s: &mut Section, runs: &[Run]) -> Result<()> {
     for name in [
         "ch2_lift_4.54kg_sem",
         "ch2_lift_4.54kg_vr",
@@ -346,20 +423,7 @@ pub fn chapter2(figures: &Path, runs: &[Run]) -> Result<(Section, Chapter2Claims
             );
         }
     }
-
-    let sem454 = find(runs, "ch2_lift_4.54kg_sem")?;
-    let sem_lag = sem454
-        .summary
-        .sine_response
-        .as_ref()
-        .map(|x| x.phase_lag_deg);
-    s.rows = crate::chapter2_rows::rows(&crate::chapter2_rows::Chapter2Numbers {
-        lifts: &claims.lifts,
-        model: &model,
-        levels: &levels,
-        sem_lag_4_54: sem_lag,
-    })?;
-    Ok((s, claims))
+    Ok(())
 }
 
 /// The paragraph under one run's Fig 2.15 tracking plot, about that run only: its RMS

@@ -107,7 +107,17 @@ fn which_levels() -> Kind {
 
 /// Every number chapter 2 states, beside ours.
 pub fn rows(n: &Chapter2Numbers) -> Result<Vec<Row>> {
-    let mut rows = vec![
+    let mut rows = eq26_rows()?;
+    rows.extend(rig_rows()?);
+    rows.extend(average_rows(n));
+    rows.extend(per_load_rows(n));
+    rows.extend(table_2_2_rows(n));
+    Ok(rows)
+}
+
+/// Eq 2.6's numbers (sec 2.2.4): identities of the closed form.
+fn eq26_rows() -> Result<Vec<Row>> {
+    Ok(vec![
         Row::new(
             "ch2.eq2_6.n1",
             "Eq 2.6, n = 1",
@@ -158,8 +168,13 @@ pub fn rows(n: &Chapter2Numbers) -> Result<Vec<Row>> {
         .value(100.0 * (average_operating_efficiency(3)? - average_operating_efficiency(1)?))
         .digits(1)
         .kind(eq26()),
-    ];
+    ])
+}
 
+/// The rig's strains and the load's tension (inputs the geometry was derived from) and
+/// the oil's bulk modulus with entrained air.
+fn rig_rows() -> Result<Vec<Row>> {
+    let mut rows = Vec::new();
     // the rig: strains of the lift and the load's tension (inputs the geometry was
     // derived from)
     let arm = ArmParams::rig(9.07)?;
@@ -236,7 +251,12 @@ pub fn rows(n: &Chapter2Numbers) -> Result<Vec<Row>> {
             ],
         )),
     );
+    Ok(rows)
+}
 
+/// The lift efficiencies averaged over the five loads (sec 2.7, Fig 2.16).
+fn average_rows(n: &Chapter2Numbers) -> Vec<Row> {
+    let mut rows = Vec::new();
     // lift efficiencies: averages over the five loads
     let none_at = |k: usize| {
         n.lifts
@@ -309,7 +329,13 @@ pub fn rows(n: &Chapter2Numbers) -> Result<Vec<Row>> {
             both(),
         ),
     );
+    rows
+}
 
+/// Per load: Fig 2.16 against the thesis's model curve, sec 2.6.2's VR / SEM ratios,
+/// and the SEM's lag at 4.54 kg.
+fn per_load_rows(n: &Chapter2Numbers) -> Vec<Row> {
+    let mut rows = Vec::new();
     // Fig 2.16 per load: the testbed against the thesis's model curve
     for ((l, _), ((m, sem, vr), (_, model_vr, model_sem))) in
         LOADS.iter().zip(n.lifts.iter().zip(n.model))
@@ -366,7 +392,12 @@ pub fn rows(n: &Chapter2Numbers) -> Result<Vec<Row>> {
         .maybe(n.sem_lag_4_54, "the run reports no sine fit")
         .digits(1),
     );
+    rows
+}
 
+/// Table 2.2: the VR lift's time in each level per load.
+fn table_2_2_rows(n: &Chapter2Numbers) -> Vec<Row> {
+    let mut rows = Vec::new();
     // Table 2.2
     for (i, ((l, _), t)) in LOADS.iter().zip(TABLE_2_2).enumerate() {
         for (k, thesis) in t.iter().enumerate() {
@@ -392,7 +423,7 @@ pub fn rows(n: &Chapter2Numbers) -> Result<Vec<Row>> {
             rows.push(row.kind(which_levels()));
         }
     }
-    Ok(rows)
+    rows
 }
 
 #[cfg(test)]

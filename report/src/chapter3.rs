@@ -8,7 +8,7 @@ use crate::error::Result;
 use crate::ledger::Kind;
 use crate::runs::{Run, find};
 use crate::section::{Claim, Section, yes_no};
-use hydromuscle_models::studies::disturbance_rejection::SupplyDropResponse;
+use hydromuscle_models::studies::disturbance_rejection::{LoadStepResponse, SupplyDropResponse};
 use hydromuscle_signal::step::{Step, StepMetrics};
 use hydromuscle_signal::{DisturbanceMetrics, Trace, bandwidth_3db};
 use hydromuscle_testbed::palette;
@@ -188,6 +188,59 @@ pub fn chapter3(
          number; `identification::flow_coefficient` is tested on noisy data in \
          `models/tests/studies_identification.rs`.",
     );
+    let bode = bode_of(runs, sine_eighths)?;
+    let bw = [
+        bandwidth(&bode[0]),
+        bandwidth(&bode[1]),
+        bandwidth(&bode[2]),
+    ];
+    figure_bode(figures, &bode)?;
+    let step = figure_step(figures, runs)?;
+    let max_command = figure_ratio(figures, runs, sine_eighths)?;
+
+    // Table 3.2's disturbance rejection: a load step during a hold (models' closed loop)
+    let load_steps = crate::disturbance::load_step_runs()?;
+    crate::disturbance::figure(figures, &load_steps)?;
+    let supply_drops = crate::disturbance::supply_drop_runs()?;
+    let claims = Chapter3Claims {
+        bode,
+        bandwidth: bw,
+        step,
+        disturbance: load_steps.iter().map(|r| r.metrics).collect(),
+        supply_drop: supply_drops,
+    };
+    s.figure(
+        "fig3_11_bode.png",
+        "Fig 3.8-3.11: Bode magnitude, phase and RMS error of the three controllers",
+        prose_bode(&claims),
+    );
+    s.figure(
+        "fig3_12_step.png",
+        "Fig 3.12: smooth step (Eq 3.9), angle and valve command",
+        prose_step(&claims),
+    );
+    if figures.join("fig3_13_ratio.png").is_file() {
+        s.figure(
+            "fig3_13_ratio.png",
+            "Fig 3.13: ratio of muscle to supply pressure and valve commands at 1 Hz",
+            "The feedforward controllers drive the pressure ratio over a wider range with a \
+             larger, earlier valve command than PI, whose command grows only with the \
+             accumulated error.",
+        );
+    }
+
+    s.figure(
+        "table3_2_disturbance.png",
+        "Table 3.2 disturbance rejection: a +2.27 kg load step while holding 0 deg (models' closed loop, hardware gain set)",
+        prose_disturbance(&claims, &load_steps),
+    );
+
+    s.rows = rows(&claims, &max_command, sine_eighths)?;
+    Ok((s, claims))
+}
+
+/// Bode points per controller from the sine runs' fits (frequency, magnitude, lag, RMS).
+fn bode_of(runs: &[Run], sine_eighths: &[usize]) -> Result<[Bode; 3]> {
     let mut bode: [Bode; 3] = Default::default();
     for (c, (suffix, _)) in CONTROLLERS.iter().enumerate() {
         for &k in sine_eighths {
@@ -199,11 +252,11 @@ pub fn chapter3(
             }
         }
     }
-    let bw = [
-        bandwidth(&bode[0]),
-        bandwidth(&bode[1]),
-        bandwidth(&bode[2]),
-    ];
+    Ok(bode)
+}
+
+/// Fig 3.11: Bode magnitude, phase and RMS error.
+fn figure_bode(figures: &Path, bode: &[Bode; 3]) -> Result<()> {
     let panel = |label: &str, f: &dyn Fn(&BodePoint) -> f64| {
         let mut p = Panel::new(label);
         for (c, (_, name)) in CONTROLLERS.iter().enumerate() {
@@ -221,15 +274,12 @@ pub fn chapter3(
     .panel(panel("phase (deg)", &|x| -x.2))
     .panel(panel("RMS error (deg)", &|x| x.3))
     .save_png(&figures.join("fig3_11_bode.png"))?;
-    let bw_text = |b: f64| {
-        if b.is_finite() {
-            format!("{b:.2} Hz")
-        } else {
-            "above 1 Hz".into()
-        }
-    };
+    Ok(())
+}
 
-    // step
+/// Fig 3.12: the step runs' angle and valve command; returns Table 3.2's metrics per
+/// controller.
+fn figure_step(figures: &Path, runs: &[Run]) -> Result<[Option<StepMetrics>; 3]> {
     let mut step: [Option<StepMetrics>; 3] = [None; 3];
     let mut ang = Panel::new("arm angle (deg)");
     let mut valve = Panel::new("valve command (V)");
@@ -270,8 +320,16 @@ pub fn chapter3(
         fig = fig.panel(valve);
     }
     fig.save_png(&figures.join("fig3_12_step.png"))?;
+    Ok(step)
+}
 
-    // Fig 3.13: pressure ratio and valve commands at 1 Hz
+/// Fig 3.13: pressure ratio and valve commands of the 1 Hz runs (when run); returns the
+/// largest valve command per controller, or why there is none.
+fn figure_ratio(
+    figures: &Path,
+    runs: &[Run],
+    sine_eighths: &[usize],
+) -> Result<[std::result::Result<f64, String>; 3]> {
     let mut max_command: [std::result::Result<f64, String>; 3] = [
         Err("no 1 Hz run".into()),
         Err("no 1 Hz run".into()),
@@ -331,35 +389,36 @@ pub fn chapter3(
             .save_png(&figures.join("fig3_13_ratio.png"))?;
         }
     }
+    Ok(max_command)
+}
 
-    // Table 3.2's disturbance rejection: a load step during a hold (models' closed loop)
-    let load_steps = crate::disturbance::load_step_runs()?;
-    crate::disturbance::figure(figures, &load_steps)?;
-    let supply_drops = crate::disturbance::supply_drop_runs()?;
-    let claims = Chapter3Claims {
-        bode,
-        bandwidth: bw,
-        step,
-        disturbance: load_steps.iter().map(|r| r.metrics).collect(),
-        supply_drop: supply_drops,
+/// The Bode figure's paragraph: bandwidths and the lag claims.
+fn prose_bode(claims: &Chapter3Claims) -> String {
+    let bw = claims.bandwidth;
+    let bw_text = |b: f64| {
+        if b.is_finite() {
+            format!("{b:.2} Hz")
+        } else {
+            "above 1 Hz".into()
+        }
     };
-    s.figure(
-        "fig3_11_bode.png",
-        "Fig 3.8-3.11: Bode magnitude, phase and RMS error of the three controllers",
-        format!(
-            "-3 dB bandwidth: PI {}, PI+FF {}, PI-P+FF {} (thesis: about 3/8 Hz, > 1 Hz, > 1 Hz). \
-             PI lags most at every frequency — {}; feedforward removes most of the lag (both \
-             feedforward controllers below half of PI's lag everywhere) — {}. The feedforward \
-             term supplies the flow the muscles' volume change needs (Eq 3.6-3.8), so the PI \
-             loop only corrects the residual; without it the integrator must build the valve \
-             command from the error, which is the lag.",
-            bw_text(bw[0]),
-            bw_text(bw[1]),
-            bw_text(bw[2]),
-            yes_no(claims.pi_has_largest_lag()),
-            yes_no(claims.feedforward_removes_most_lag())
-        ),
-    );
+    format!(
+        "-3 dB bandwidth: PI {}, PI+FF {}, PI-P+FF {} (thesis: about 3/8 Hz, > 1 Hz, > 1 Hz). \
+         PI lags most at every frequency — {}; feedforward removes most of the lag (both \
+         feedforward controllers below half of PI's lag everywhere) — {}. The feedforward \
+         term supplies the flow the muscles' volume change needs (Eq 3.6-3.8), so the PI \
+         loop only corrects the residual; without it the integrator must build the valve \
+         command from the error, which is the lag.",
+        bw_text(bw[0]),
+        bw_text(bw[1]),
+        bw_text(bw[2]),
+        yes_no(claims.pi_has_largest_lag()),
+        yes_no(claims.feedforward_removes_most_lag())
+    )
+}
+
+/// The step figure's paragraph: Table 3.2's metrics per controller.
+fn prose_step(claims: &Chapter3Claims) -> String {
     let st_text = |c: usize| {
         claims.step[c].map_or("no step".into(), |m| {
             format!(
@@ -371,61 +430,44 @@ pub fn chapter3(
             )
         })
     };
-    s.figure(
-        "fig3_12_step.png",
-        "Fig 3.12: smooth step (Eq 3.9), angle and valve command",
-        format!(
-            "PI: {}; PI+FF: {}; PI-P+FF: {}. PI-P+FF settles fastest (thesis: yes) — {}. \
-             The inner pressure loop turns the valve into a pressure source, so the outer loop \
-             no longer waits for the muscle to fill.",
-            st_text(0),
-            st_text(1),
-            st_text(2),
-            yes_no(claims.pipff_settles_fastest())
-        ),
-    );
-    if figures.join("fig3_13_ratio.png").is_file() {
-        s.figure(
-            "fig3_13_ratio.png",
-            "Fig 3.13: ratio of muscle to supply pressure and valve commands at 1 Hz",
-            "The feedforward controllers drive the pressure ratio over a wider range with a \
-             larger, earlier valve command than PI, whose command grows only with the \
-             accumulated error.",
-        );
-    }
+    format!(
+        "PI: {}; PI+FF: {}; PI-P+FF: {}. PI-P+FF settles fastest (thesis: yes) — {}. \
+         The inner pressure loop turns the valve into a pressure source, so the outer loop \
+         no longer waits for the muscle to fill.",
+        st_text(0),
+        st_text(1),
+        st_text(2),
+        yes_no(claims.pipff_settles_fastest())
+    )
+}
 
+/// The disturbance figure's paragraph: the load step during a hold and the supply drop.
+fn prose_disturbance(claims: &Chapter3Claims, load_steps: &[LoadStepResponse]) -> String {
     let cascade_softer = claims.disturbance.len() == 3
         && claims.disturbance[2].peak_deviation.abs() > claims.disturbance[0].peak_deviation.abs();
-    s.figure(
-        "table3_2_disturbance.png",
-        "Table 3.2 disturbance rejection: a +2.27 kg load step while holding 0 deg (models' closed loop, hardware gain set)",
-        format!(
-            "{}. PI-P+FF rejects the step best (thesis: good vs fair, fair) — {}. PI and \
-             PI+FF share their gains and the feedforward is zero during a hold, so they \
-             respond alike, as sec 3.6 says. The held arm barely moves: with the valve \
-             near null the trapped oil is a stiff spring, and the integral restores the \
-             angle.{} The thesis does not say which disturbance it judged; a cascade \
-             classically rejects disturbances inside its inner loop (sec 3.3.3 after \
-             Marlin), such as the pump's pressure, which drops about 10 % at peak flow \
-             (sec 2.6.2). With the pump 10 % below the pressure the gains and the \
-             feedforward assume, tracking 1/4 Hz: {}. PI-P+FF rejects the supply drop \
-             best — {}.",
-            crate::disturbance::describe(&load_steps),
-            yes_no(claims.pipff_rejects_load_step_best()),
-            if cascade_softer {
-                " The cascade deviates more: its inner loop holds the pressure at the outer \
-                 loop's reference, so when the load raises the muscle pressure it bleeds \
-                 oil first, and against a load step the pressure loop softens the arm."
-            } else {
-                ""
-            },
-            crate::disturbance::describe_supply_drop(&claims.supply_drop),
-            yes_no(claims.pipff_rejects_supply_drop_best())
-        ),
-    );
-
-    s.rows = rows(&claims, &max_command, sine_eighths)?;
-    Ok((s, claims))
+    format!(
+        "{}. PI-P+FF rejects the step best (thesis: good vs fair, fair) — {}. PI and \
+         PI+FF share their gains and the feedforward is zero during a hold, so they \
+         respond alike, as sec 3.6 says. The held arm barely moves: with the valve \
+         near null the trapped oil is a stiff spring, and the integral restores the \
+         angle.{} The thesis does not say which disturbance it judged; a cascade \
+         classically rejects disturbances inside its inner loop (sec 3.3.3 after \
+         Marlin), such as the pump's pressure, which drops about 10 % at peak flow \
+         (sec 2.6.2). With the pump 10 % below the pressure the gains and the \
+         feedforward assume, tracking 1/4 Hz: {}. PI-P+FF rejects the supply drop \
+         best — {}.",
+        crate::disturbance::describe(load_steps),
+        yes_no(claims.pipff_rejects_load_step_best()),
+        if cascade_softer {
+            " The cascade deviates more: its inner loop holds the pressure at the outer \
+             loop's reference, so when the load raises the muscle pressure it bleeds \
+             oil first, and against a load step the pressure loop softens the arm."
+        } else {
+            ""
+        },
+        crate::disturbance::describe_supply_drop(&claims.supply_drop),
+        yes_no(claims.pipff_rejects_supply_drop_best())
+    )
 }
 
 /// The kind of the PI's 1 Hz magnitude: the one point the hardware gain set was
@@ -446,6 +488,23 @@ fn rows(
     max_command: &[std::result::Result<f64, String>; 3],
     sine_eighths: &[usize],
 ) -> Result<Vec<Row>> {
+    let mut rows = tracking_rows(claims, sine_eighths);
+    rows.extend(table_3_2_rows(claims));
+    rows.extend(command_rows(max_command));
+    rows.extend(crate::disturbance::rows(&claims.disturbance));
+    rows.extend(crate::disturbance::supply_drop_rows(&claims.supply_drop));
+    rows.push(crate::chapter2_rows::static_tension_row(
+        "ch3.rig.static_tension_4.54kg",
+        4.54,
+        578.0,
+        "sec 3.2",
+    )?);
+    rows.push(crate::identification::braid_angle_row()?);
+    Ok(rows)
+}
+
+/// Sec 3.5's tracking rows: the PI's lag and magnitude, the bandwidths and RMS errors.
+fn tracking_rows(claims: &Chapter3Claims, sine_eighths: &[usize]) -> Vec<Row> {
     let at = |c: usize, f: f64| claims.bode[c].iter().find(|x| (x.0 - f).abs() < 1e-9);
     let lag_at = |c: usize, f: f64| at(c, f).map(|x| x.2);
     let mag_at = |c: usize, f: f64| at(c, f).map(|x| x.1);
@@ -465,7 +524,7 @@ fn rows(
             .join(", ")
     );
     let bw = claims.bandwidth;
-    let mut rows = vec![
+    vec![
         Row::new(
             "ch3.pi.phase_lag_0.25hz",
             "PI phase lag at 1/4 Hz",
@@ -533,7 +592,12 @@ fn rows(
             "deg",
         )
         .maybe(median(2), "no PI-P+FF sine run"),
-    ];
+    ]
+}
+
+/// Table 3.2's step metrics per controller.
+fn table_3_2_rows(claims: &Chapter3Claims) -> Vec<Row> {
+    let mut rows = Vec::new();
     let names = [
         (
             "rise",
@@ -576,6 +640,12 @@ fn rows(
             );
         }
     }
+    rows
+}
+
+/// Fig 3.13's bound on the valve command at 1 Hz per controller.
+fn command_rows(max_command: &[std::result::Result<f64, String>; 3]) -> Vec<Row> {
+    let mut rows = Vec::new();
     for (c, (suffix, name)) in CONTROLLERS.iter().enumerate() {
         rows.push(
             Row::new(
@@ -591,16 +661,7 @@ fn rows(
             ),
         );
     }
-    rows.extend(crate::disturbance::rows(&claims.disturbance));
-    rows.extend(crate::disturbance::supply_drop_rows(&claims.supply_drop));
-    rows.push(crate::chapter2_rows::static_tension_row(
-        "ch3.rig.static_tension_4.54kg",
-        4.54,
-        578.0,
-        "sec 3.2",
-    )?);
-    rows.push(crate::identification::braid_angle_row()?);
-    Ok(rows)
+    rows
 }
 
 #[cfg(test)]

@@ -239,17 +239,11 @@ fn sines_table() -> Result<String> {
     Ok(s)
 }
 
-/// Builds the section: the comparison (reduced: the baseline and the MPC at 6.80 kg)
-/// and the figure of one 6.80 kg MPC cycle.
-pub fn mpc_section(figures: &Path, reduced: bool) -> Result<Section> {
-    let (cases, o) = plan(reduced);
-    let rows = run(&cases, &o)?;
-    let trace = trace_cycle(
-        6.80,
-        &MpcKnowledge::default(),
-        &LiftOptions::default(),
-        0.01,
-    )?;
+/// The figure of one traced MPC cycle: angle and reference, held and planned level.
+fn figure_trace(
+    figures: &Path,
+    trace: &[hydromuscle_models::studies::mpc_recruitment::TracePoint],
+) -> Result<()> {
     let angle = |f: fn(&hydromuscle_models::studies::mpc_recruitment::TracePoint) -> f64| {
         trace
             .iter()
@@ -283,6 +277,21 @@ pub fn mpc_section(figures: &Path, reduced: bool) -> Result<Section> {
             .legend(Legend::LowerRight),
     )
     .save_png(&figures.join(FIGURE))?;
+    Ok(())
+}
+
+/// Builds the section: the comparison (reduced: the baseline and the MPC at 6.80 kg)
+/// and the figure of one 6.80 kg MPC cycle.
+pub fn mpc_section(figures: &Path, reduced: bool) -> Result<Section> {
+    let (cases, o) = plan(reduced);
+    let rows = run(&cases, &o)?;
+    let trace = trace_cycle(
+        6.80,
+        &MpcKnowledge::default(),
+        &LiftOptions::default(),
+        0.01,
+    )?;
+    figure_trace(figures, &trace)?;
     let shifts_in_trace = trace
         .windows(2)
         .filter(|w| w[0].level != w[1].level)

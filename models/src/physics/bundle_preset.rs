@@ -141,7 +141,39 @@ impl BundlePreset {
         let p = self.name.as_str();
         let muscle = load_muscle(&self.force_model)?;
         let s = &self.supply;
-        let model = match s.kind.as_str() {
+        let model = self.supply_model()?;
+        let params = BundleParams {
+            geometry: muscle.geometry,
+            force: muscle.force,
+            fiber: self.fiber_params()?,
+            units: self.motor_units,
+            fibers_per_unit: self.fibers_per_unit,
+            fluid: self.fluid_params()?,
+            hose: HoseParams {
+                dead_volume: self.hose.dead_volume.si(p, "hose.dead_volume", "m3")?,
+                compliance: self.hose.compliance.si(p, "hose.compliance", "1/Pa")?,
+            },
+            valve: self.valve_params()?,
+            supply: SupplyParams {
+                pressure: s.pressure.si(p, "supply.pressure", "Pa")?,
+                tank_pressure: s.tank_pressure.si(p, "supply.tank_pressure", "Pa")?,
+                model,
+            },
+            max_internal_step: self.numerics.max_internal_step.si(
+                p,
+                "numerics.max_internal_step",
+                "s",
+            )?,
+        };
+        params.validate()?;
+        Ok(params)
+    }
+
+    /// The supply model of `supply.kind` with the quantities that kind needs.
+    fn supply_model(&self) -> Result<SupplyModel> {
+        let p = self.name.as_str();
+        let s = &self.supply;
+        Ok(match s.kind.as_str() {
             "ideal" => SupplyModel::Ideal,
             "droop" => SupplyModel::Droop {
                 droop: required(p, &s.droop, "supply.droop", "droop")?.si(
@@ -186,81 +218,74 @@ impl BundlePreset {
                     ),
                 });
             }
-        };
-        let params = BundleParams {
-            geometry: muscle.geometry,
-            force: muscle.force,
-            fiber: FiberParams {
-                activation_pressure: self.fiber.activation_pressure.si(
-                    p,
-                    "fiber.activation_pressure",
-                    "Pa",
-                )?,
-                post_buckling_force: self.fiber.post_buckling_force.si(
-                    p,
-                    "fiber.post_buckling_force",
-                    "N",
-                )?,
-                post_buckling_length: self.fiber.post_buckling_length.si(
-                    p,
-                    "fiber.post_buckling_length",
-                    "m",
-                )?,
-                rate_scale: self.fiber.rate_scale.si(p, "fiber.rate_scale", "Hz")?,
-            },
-            units: self.motor_units,
-            fibers_per_unit: self.fibers_per_unit,
-            fluid: FluidParams {
-                kind: self.fluid.kind,
-                liquid_bulk_modulus: self.fluid.liquid_bulk_modulus.si(
-                    p,
-                    "fluid.liquid_bulk_modulus",
-                    "Pa",
-                )?,
-                air_fraction: self.fluid.air_fraction.si(p, "fluid.air_fraction", "1")?,
-                polytropic_exponent: self.fluid.polytropic_exponent.si(
-                    p,
-                    "fluid.polytropic_exponent",
-                    "1",
-                )?,
-                atmospheric_pressure: P_ATM,
-            },
-            hose: HoseParams {
-                dead_volume: self.hose.dead_volume.si(p, "hose.dead_volume", "m3")?,
-                compliance: self.hose.compliance.si(p, "hose.compliance", "1/Pa")?,
-            },
-            valve: ValveParams {
-                cv: self.valve.cv.si(p, "valve.cv", "m3/s/V/sqrt(Pa)")?,
-                bandwidth: self.valve.bandwidth.si(p, "valve.bandwidth", "Hz")?,
-                command_limit: self.valve.command_limit.si(p, "valve.command_limit", "V")?,
-                transition_pressure: self.valve.transition_pressure.si(
-                    p,
-                    "valve.transition_pressure",
-                    "Pa",
-                )?,
-                leakage: self.valve.leakage.si(p, "valve.leakage", "m3/s/Pa")?,
-                relief_pressure: self
-                    .valve
-                    .relief_pressure
-                    .si(p, "valve.relief_pressure", "Pa")?,
-                relief_gain: self
-                    .valve
-                    .relief_gain
-                    .si(p, "valve.relief_gain", "m3/s/Pa")?,
-            },
-            supply: SupplyParams {
-                pressure: s.pressure.si(p, "supply.pressure", "Pa")?,
-                tank_pressure: s.tank_pressure.si(p, "supply.tank_pressure", "Pa")?,
-                model,
-            },
-            max_internal_step: self.numerics.max_internal_step.si(
+        })
+    }
+
+    /// The fibers' buckling and rate constants, SI.
+    fn fiber_params(&self) -> Result<FiberParams> {
+        let p = self.name.as_str();
+        Ok(FiberParams {
+            activation_pressure: self.fiber.activation_pressure.si(
                 p,
-                "numerics.max_internal_step",
-                "s",
+                "fiber.activation_pressure",
+                "Pa",
             )?,
-        };
-        params.validate()?;
-        Ok(params)
+            post_buckling_force: self.fiber.post_buckling_force.si(
+                p,
+                "fiber.post_buckling_force",
+                "N",
+            )?,
+            post_buckling_length: self.fiber.post_buckling_length.si(
+                p,
+                "fiber.post_buckling_length",
+                "m",
+            )?,
+            rate_scale: self.fiber.rate_scale.si(p, "fiber.rate_scale", "Hz")?,
+        })
+    }
+
+    /// The working fluid, SI.
+    fn fluid_params(&self) -> Result<FluidParams> {
+        let p = self.name.as_str();
+        Ok(FluidParams {
+            kind: self.fluid.kind,
+            liquid_bulk_modulus: self.fluid.liquid_bulk_modulus.si(
+                p,
+                "fluid.liquid_bulk_modulus",
+                "Pa",
+            )?,
+            air_fraction: self.fluid.air_fraction.si(p, "fluid.air_fraction", "1")?,
+            polytropic_exponent: self.fluid.polytropic_exponent.si(
+                p,
+                "fluid.polytropic_exponent",
+                "1",
+            )?,
+            atmospheric_pressure: P_ATM,
+        })
+    }
+
+    /// The servo valve, SI.
+    fn valve_params(&self) -> Result<ValveParams> {
+        let p = self.name.as_str();
+        Ok(ValveParams {
+            cv: self.valve.cv.si(p, "valve.cv", "m3/s/V/sqrt(Pa)")?,
+            bandwidth: self.valve.bandwidth.si(p, "valve.bandwidth", "Hz")?,
+            command_limit: self.valve.command_limit.si(p, "valve.command_limit", "V")?,
+            transition_pressure: self.valve.transition_pressure.si(
+                p,
+                "valve.transition_pressure",
+                "Pa",
+            )?,
+            leakage: self.valve.leakage.si(p, "valve.leakage", "m3/s/Pa")?,
+            relief_pressure: self
+                .valve
+                .relief_pressure
+                .si(p, "valve.relief_pressure", "Pa")?,
+            relief_gain: self
+                .valve
+                .relief_gain
+                .si(p, "valve.relief_gain", "m3/s/Pa")?,
+        })
     }
 }
 

@@ -331,6 +331,43 @@ pub fn force_constants(
     n_fibers: usize,
     samples: ForceSamples<'_>,
 ) -> Result<ForceConstantsEstimate> {
+    let p_max = check_force_samples(geometry, n_fibers, &samples)?;
+    let len = samples.forces.len();
+    let prob = ForceProblem {
+        g: *geometry,
+        n: n_fibers as f64,
+        s: samples,
+        p_scale: p_max,
+    };
+    let (sse, th, iterations) = prob.levenberg_marquardt(prob.grid_start());
+    // Identifiability at the solution: J^T J must be well conditioned.
+    if !prob.identifiable(&th) {
+        return Err(fail(
+            "a_kappa_eps, b_kappa_eps",
+            "the samples do not determine all three constants (singular Jacobian)",
+        ));
+    }
+    if !th[0].is_finite() || th[0] <= 0.0 {
+        return Err(fail(
+            "kappa_F",
+            format!("fitted kappa_F = {} is not positive", th[0]),
+        ));
+    }
+    Ok(ForceConstantsEstimate {
+        kappa_f: th[0],
+        a_kappa_eps: th[1],
+        b_kappa_eps: th[2] / p_max,
+        rms_residual: (sse / len as f64).sqrt(),
+        iterations,
+    })
+}
+
+/// Checks [`force_constants`]' inputs; returns the highest sample pressure, Pa.
+fn check_force_samples(
+    geometry: &MuscleGeometry,
+    n_fibers: usize,
+    samples: &ForceSamples<'_>,
+) -> Result<f64> {
     geometry.validate()?;
     if n_fibers == 0 {
         return Err(error::out_of_range("n_fibers", 0.0, "must be >= 1"));
@@ -370,96 +407,90 @@ pub fn force_constants(
             "all samples at full length (blocked force): the strain correction is unobservable",
         ));
     }
-    let prob = ForceProblem {
-        g: *geometry,
-        n: n_fibers as f64,
-        s: samples,
-        p_scale: p_max,
-    };
-    // Coarse grid: beta = b * p_max in [0.05, 20] (log), a in [0, 4].
-    let mut best = (f64::INFINITY, Vector3::new(1.0, 0.0, 1.0));
-    for ib in 0..25 {
-        let beta = 0.05 * (400.0_f64).powf(ib as f64 / 24.0);
-        for ia in 0..=40 {
-            let a = 0.1 * ia as f64;
-            let kf = prob.best_kappa_f(a, beta);
-            let th = Vector3::new(kf, a, beta);
-            let sse = prob.sse(&th);
-            if sse < best.0 {
-                best = (sse, th);
+    Ok(p_max)
+}
+
+impl ForceProblem<'_> {
+    /// Coarse grid start: beta = b * p_max in [0.05, 20] (log), a in [0, 4], each with
+    /// its best kappa_F; returns (SSE, parameters).
+    fn grid_start(&self) -> (f64, Vector3<f64>) {
+        let mut best = (f64::INFINITY, Vector3::new(1.0, 0.0, 1.0));
+        for ib in 0..25 {
+            let beta = 0.05 * (400.0_f64).powf(ib as f64 / 24.0);
+            for ia in 0..=40 {
+                let a = 0.1 * ia as f64;
+                let kf = self.best_kappa_f(a, beta);
+                let th = Vector3::new(kf, a, beta);
+                let sse = self.sse(&th);
+                if sse < best.0 {
+                    best = (sse, th);
+                }
             }
         }
+        best
     }
-    let (mut sse, mut th) = best;
-    let mut lambda = 1e-3;
-    let mut iterations = 0;
-    for it in 0..500 {
-        iterations = it + 1;
-        let mut jtj = Matrix3::zeros();
-        let mut jtr = Vector3::zeros();
-        for k in 0..len {
-            let (f, grad) = prob.eval(k, &th);
-            let r = samples.forces[k] - f;
-            jtj += grad * grad.transpose();
-            jtr += grad * r;
-        }
-        let mut improved = false;
-        for _ in 0..30 {
-            let mut m = jtj;
-            for d in 0..3 {
-                m[(d, d)] += lambda * jtj[(d, d)].max(1e-12);
+
+    /// Levenberg-Marquardt from `best` (at most 500 iterations); returns (SSE,
+    /// parameters, iterations).
+    fn levenberg_marquardt(&self, best: (f64, Vector3<f64>)) -> (f64, Vector3<f64>, usize) {
+        let (mut sse, mut th) = best;
+        let mut lambda = 1e-3;
+        let mut iterations = 0;
+        for it in 0..500 {
+            iterations = it + 1;
+            let mut jtj = Matrix3::zeros();
+            let mut jtr = Vector3::zeros();
+            for k in 0..self.s.forces.len() {
+                let (f, grad) = self.eval(k, &th);
+                let r = self.s.forces[k] - f;
+                jtj += grad * grad.transpose();
+                jtr += grad * r;
             }
-            let Some(step) = m.cholesky().map(|c| c.solve(&jtr)) else {
+            let mut improved = false;
+            for _ in 0..30 {
+                let mut m = jtj;
+                for d in 0..3 {
+                    m[(d, d)] += lambda * jtj[(d, d)].max(1e-12);
+                }
+                let Some(step) = m.cholesky().map(|c| c.solve(&jtr)) else {
+                    lambda *= 10.0;
+                    continue;
+                };
+                let mut cand = th + step;
+                cand[2] = cand[2].max(1e-6);
+                let cand_sse = self.sse(&cand);
+                if cand_sse < sse {
+                    let rel = (sse - cand_sse) / sse.max(f64::MIN_POSITIVE);
+                    th = cand;
+                    sse = cand_sse;
+                    lambda = (lambda * 0.3).max(1e-12);
+                    improved = rel > 1e-14;
+                    break;
+                }
                 lambda *= 10.0;
-                continue;
-            };
-            let mut cand = th + step;
-            cand[2] = cand[2].max(1e-6);
-            let cand_sse = prob.sse(&cand);
-            if cand_sse < sse {
-                let rel = (sse - cand_sse) / sse.max(f64::MIN_POSITIVE);
-                th = cand;
-                sse = cand_sse;
-                lambda = (lambda * 0.3).max(1e-12);
-                improved = rel > 1e-14;
+            }
+            if !improved {
                 break;
             }
-            lambda *= 10.0;
         }
-        if !improved {
-            break;
+        (sse, th, iterations)
+    }
+
+    /// Whether the scaled `J^T J` at `th` is well conditioned (all three constants
+    /// determined).
+    fn identifiable(&self, th: &Vector3<f64>) -> bool {
+        let mut jtj = Matrix3::zeros();
+        for k in 0..self.s.forces.len() {
+            let (_, grad) = self.eval(k, th);
+            jtj += grad * grad.transpose();
         }
+        let d = Matrix3::from_diagonal(
+            &jtj.diagonal()
+                .map(|x| 1.0 / x.max(f64::MIN_POSITIVE).sqrt()),
+        );
+        let scaled = d * jtj * d;
+        let eig = scaled.symmetric_eigenvalues();
+        let (emin, emax) = (eig.min(), eig.max());
+        emin.is_finite() && emax.is_finite() && emin > 1e-12 * emax
     }
-    // Identifiability at the solution: J^T J must be well conditioned.
-    let mut jtj = Matrix3::zeros();
-    for k in 0..len {
-        let (_, grad) = prob.eval(k, &th);
-        jtj += grad * grad.transpose();
-    }
-    let d = Matrix3::from_diagonal(
-        &jtj.diagonal()
-            .map(|x| 1.0 / x.max(f64::MIN_POSITIVE).sqrt()),
-    );
-    let scaled = d * jtj * d;
-    let eig = scaled.symmetric_eigenvalues();
-    let (emin, emax) = (eig.min(), eig.max());
-    if !emin.is_finite() || !emax.is_finite() || emin <= 1e-12 * emax {
-        return Err(fail(
-            "a_kappa_eps, b_kappa_eps",
-            "the samples do not determine all three constants (singular Jacobian)",
-        ));
-    }
-    if !th[0].is_finite() || th[0] <= 0.0 {
-        return Err(fail(
-            "kappa_F",
-            format!("fitted kappa_F = {} is not positive", th[0]),
-        ));
-    }
-    Ok(ForceConstantsEstimate {
-        kappa_f: th[0],
-        a_kappa_eps: th[1],
-        b_kappa_eps: th[2] / p_max,
-        rms_residual: (sse / len as f64).sqrt(),
-        iterations,
-    })
 }

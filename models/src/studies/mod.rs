@@ -6,7 +6,8 @@
 //!   `SystemParams::chapter3`, the start-up ramp) and their tuned gains ([`rig_gains`]:
 //!   the simulated tuning and the hardware ultimate gain's, selected by
 //!   [`rig_gains::GainSet`]);
-//! - chapter 1: the Instron cycle of one muscle ([`quasi_static`]);
+//! - chapter 1: the Instron cycle of one muscle ([`quasi_static`]) and the numbers the
+//!   chapter states for the three bladders ([`bladder_numbers`]);
 //! - chapter 2: recruitment-level statics of the bundle on the rig
 //!   ([`recruitment_statics`]), the quasi-static efficiency studies
 //!   ([`recruitment_efficiency`]), the average operating efficiency of Eq 2.1-2.6
@@ -25,6 +26,7 @@
 //! Rule: a file here may import from every layer below and from other studies, never
 //! the other way round.
 
+pub mod bladder_numbers;
 pub mod closed_loop_tuning;
 pub mod disturbance_rejection;
 pub mod frequency_response;

@@ -431,37 +431,10 @@ impl Mpc {
     /// The plans of one MPC instant; commits the best one.
     fn plan(&mut self, inp: &MpcInputs, x0: f64, p_s: f64, lo: usize, hi: usize) -> Result<()> {
         let n = self.params.steps;
-        let dt = self.params.step();
-        let m = &self.params.model;
-        let u = m.units;
-        let k_f = m.fibers_per_unit;
-        // disturbance: what the last plan's first step predicted for now
-        if self.last.solved || self.plan_time > 0.0 {
-            let el = (inp.time - self.plan_time).max(1e-9);
-            let frac = (el / dt).min(1.0);
-            let theta_pred = self.plan_angle0 + frac * (self.plan_angle1 - self.plan_angle0);
-            let innov = m.stroke(inp.angle) - m.stroke(theta_pred);
-            self.disturbance += self.params.disturbance_gain * innov / el;
-            self.disturbance = self.disturbance.clamp(-0.05, 0.05);
-        }
-        // reference strokes, weights and holding pressures per pool size
-        for k in 0..n {
-            let r0 = inp.preview[k + 1];
-            let ra = (inp.preview[k + 1].rate - inp.preview[k].rate) / dt;
-            let xr = m.stroke(r0.angle);
-            let xr_dot = m.stroke_rate(r0.angle, r0.rate);
-            self.r_x[k] = xr;
-            let c = (m.lever_arm * r0.angle.cos()).max(1e-6);
-            self.data.weight[k] = dt / (c * c);
-            self.data.offset[k] = x0 + (k + 1) as f64 * dt * self.disturbance - xr;
-            let f = m.required_tension(r0.angle, ra);
-            for units in 1..=u {
-                self.p_req[(units - 1) * n + k] =
-                    m.required_pressure(units * k_f, f, xr, xr_dot, p_s);
-            }
-        }
+        self.update_disturbance(inp);
+        self.reference_strokes(inp, x0, p_s);
         // units now: taut active, filling active (with their deficits)
-        let full_now = m.fill_deficit(x0);
+        let full_now = self.params.model.fill_deficit(x0);
         let n_plans = self.solvers.0.len();
         let c = self.params.shift_candidates;
         let mut best: Option<(f64, Plan, usize)> = None;
@@ -483,69 +456,8 @@ impl Mpc {
             if level_after < lo as i32 || level_after > hi as i32 {
                 continue;
             }
-            // join step of each active or recruited unit (usize::MAX: never in the horizon)
-            let mut extra_energy = 0.0;
-            for k in 0..n {
-                self.pool[k] = 0;
-            }
-            for i in 0..u {
-                let active_from = if i < self.level {
-                    if plan.dir < 0 && i == self.level - 1 {
-                        // released at plan.at: counts until then if taut
-                        if taut(self.fill[i], inp.unit_pressures[i], p_s, full_now) {
-                            for k in 0..plan.at.min(n) {
-                                self.pool[k] += 1;
-                            }
-                        }
-                        continue;
-                    }
-                    0
-                } else if plan.dir > 0 && i == self.level {
-                    plan.at
-                } else {
-                    continue;
-                };
-                let join = if taut(self.fill[i], inp.unit_pressures[i], p_s, full_now) {
-                    active_from
-                } else {
-                    let x_join = self.r_x[(active_from + 1).min(n - 1)];
-                    let deficit = (m.fill_deficit(x_join) - self.fill[i]).max(0.0);
-                    extra_energy += p_s * deficit;
-                    let s0 = m.spool_after(self.spool[i], VENT, active_from as f64 * dt);
-                    let t = m.fill_time(
-                        deficit,
-                        s0,
-                        VALVE_COMMAND_LIMIT,
-                        p_s,
-                        2.0 * self.params.horizon,
-                    );
-                    if t.is_finite() {
-                        active_from + (t / dt).ceil() as usize
-                    } else {
-                        usize::MAX
-                    }
-                };
-                for k in join.min(n)..n {
-                    self.pool[k] += 1;
-                }
-            }
-            for k in 0..n {
-                let units = self.pool[k];
-                if units == 0 {
-                    self.data.b_in[k] = 0.0;
-                    self.data.b_out[k] = 0.0;
-                    self.data.energy[k] = 0.0;
-                    continue;
-                }
-                let p = self.p_req[(units - 1) * n + k];
-                let p_out = if p.is_finite() { p } else { p_s };
-                let q_in = units as f64 * m.gain_in(p, p_s);
-                let q_out = units as f64 * m.gain_out(p_out);
-                let area = (units * k_f) as f64 * m.volume_slope(self.r_x[k]);
-                self.data.b_in[k] = dt * q_in / area;
-                self.data.b_out[k] = dt * q_out / area;
-                self.data.energy[k] = self.params.energy_weight * p_s * q_in * dt;
-            }
+            let extra_energy = self.pool_units(inp, plan, p_s, full_now);
+            self.pool_gains(p_s);
             self.data.spool0 = self.spool[0];
             let Some(cost) = self.solvers.0[slot].solve(&self.data, &mut self.spool_plan) else {
                 continue;
@@ -566,6 +478,136 @@ impl Mpc {
                 reason: format!("no plan converged at t = {} s", inp.time),
             });
         };
+        self.commit(inp, cost, plan, best_spool1, best_x1);
+        Ok(())
+    }
+
+    /// The stroke disturbance estimate: what the last plan's first step predicted for
+    /// now against the measured angle.
+    fn update_disturbance(&mut self, inp: &MpcInputs) {
+        let dt = self.params.step();
+        let m = &self.params.model;
+        if self.last.solved || self.plan_time > 0.0 {
+            let el = (inp.time - self.plan_time).max(1e-9);
+            let frac = (el / dt).min(1.0);
+            let theta_pred = self.plan_angle0 + frac * (self.plan_angle1 - self.plan_angle0);
+            let innov = m.stroke(inp.angle) - m.stroke(theta_pred);
+            self.disturbance += self.params.disturbance_gain * innov / el;
+            self.disturbance = self.disturbance.clamp(-0.05, 0.05);
+        }
+    }
+
+    /// Reference strokes, tracking weights, offsets and holding pressures per pool size
+    /// over the horizon.
+    fn reference_strokes(&mut self, inp: &MpcInputs, x0: f64, p_s: f64) {
+        let n = self.params.steps;
+        let dt = self.params.step();
+        let m = &self.params.model;
+        let u = m.units;
+        let k_f = m.fibers_per_unit;
+        for k in 0..n {
+            let r0 = inp.preview[k + 1];
+            let ra = (inp.preview[k + 1].rate - inp.preview[k].rate) / dt;
+            let xr = m.stroke(r0.angle);
+            let xr_dot = m.stroke_rate(r0.angle, r0.rate);
+            self.r_x[k] = xr;
+            let c = (m.lever_arm * r0.angle.cos()).max(1e-6);
+            self.data.weight[k] = dt / (c * c);
+            self.data.offset[k] = x0 + (k + 1) as f64 * dt * self.disturbance - xr;
+            let f = m.required_tension(r0.angle, ra);
+            for units in 1..=u {
+                self.p_req[(units - 1) * n + k] =
+                    m.required_pressure(units * k_f, f, xr, xr_dot, p_s);
+            }
+        }
+    }
+
+    /// The number of taut units in the pool at each step of `plan` (`self.pool`);
+    /// returns the fluid energy the plan spends filling slack units, J.
+    fn pool_units(&mut self, inp: &MpcInputs, plan: Plan, p_s: f64, full_now: f64) -> f64 {
+        let n = self.params.steps;
+        let dt = self.params.step();
+        let m = &self.params.model;
+        let u = m.units;
+        // join step of each active or recruited unit (usize::MAX: never in the horizon)
+        let mut extra_energy = 0.0;
+        for k in 0..n {
+            self.pool[k] = 0;
+        }
+        for i in 0..u {
+            let active_from = if i < self.level {
+                if plan.dir < 0 && i == self.level - 1 {
+                    // released at plan.at: counts until then if taut
+                    if taut(self.fill[i], inp.unit_pressures[i], p_s, full_now) {
+                        for k in 0..plan.at.min(n) {
+                            self.pool[k] += 1;
+                        }
+                    }
+                    continue;
+                }
+                0
+            } else if plan.dir > 0 && i == self.level {
+                plan.at
+            } else {
+                continue;
+            };
+            let join = if taut(self.fill[i], inp.unit_pressures[i], p_s, full_now) {
+                active_from
+            } else {
+                let x_join = self.r_x[(active_from + 1).min(n - 1)];
+                let deficit = (m.fill_deficit(x_join) - self.fill[i]).max(0.0);
+                extra_energy += p_s * deficit;
+                let s0 = m.spool_after(self.spool[i], VENT, active_from as f64 * dt);
+                let t = m.fill_time(
+                    deficit,
+                    s0,
+                    VALVE_COMMAND_LIMIT,
+                    p_s,
+                    2.0 * self.params.horizon,
+                );
+                if t.is_finite() {
+                    active_from + (t / dt).ceil() as usize
+                } else {
+                    usize::MAX
+                }
+            };
+            for k in join.min(n)..n {
+                self.pool[k] += 1;
+            }
+        }
+        extra_energy
+    }
+
+    /// The pooled valve gains and energy weights per step for the pool of `self.pool`.
+    fn pool_gains(&mut self, p_s: f64) {
+        let n = self.params.steps;
+        let dt = self.params.step();
+        let m = &self.params.model;
+        let k_f = m.fibers_per_unit;
+        for k in 0..n {
+            let units = self.pool[k];
+            if units == 0 {
+                self.data.b_in[k] = 0.0;
+                self.data.b_out[k] = 0.0;
+                self.data.energy[k] = 0.0;
+                continue;
+            }
+            let p = self.p_req[(units - 1) * n + k];
+            let p_out = if p.is_finite() { p } else { p_s };
+            let q_in = units as f64 * m.gain_in(p, p_s);
+            let q_out = units as f64 * m.gain_out(p_out);
+            let area = (units * k_f) as f64 * m.volume_slope(self.r_x[k]);
+            self.data.b_in[k] = dt * q_in / area;
+            self.data.b_out[k] = dt * q_out / area;
+            self.data.energy[k] = self.params.energy_weight * p_s * q_in * dt;
+        }
+    }
+
+    /// Commits the best plan: a shift at its first step, the first command, the
+    /// predicted angle.
+    fn commit(&mut self, inp: &MpcInputs, cost: f64, plan: Plan, best_spool1: f64, best_x1: f64) {
+        let dt = self.params.step();
+        let m = &self.params.model;
         if plan.at == 0 && plan.dir != 0 {
             self.level = (self.level as i32 + plan.dir) as usize;
         }
@@ -580,7 +622,6 @@ impl Mpc {
             (self.level as i32 + if plan.at > 0 { plan.dir } else { 0 }) as usize;
         self.last.predicted_angle = self.plan_angle1;
         self.last.cost = cost;
-        Ok(())
     }
 }
 
