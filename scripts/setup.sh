@@ -4,7 +4,11 @@
 # everything is already in place.
 #  - Debian: libclang-dev (bindgen in fmi-sys, under the `fmi` importer crate the FMU
 #    and testbed tests use); nasm (openh264's assembly, 2-3x faster encoding); ffmpeg
-#    (ffprobe/ffmpeg check the MP4 files in the renderer's tests).
+#    (ffprobe/ffmpeg check the MP4 files in the renderer's tests); the cross linkers of the
+#    FMU library's other platforms (gcc-mingw-w64-x86-64: Windows x86-64;
+#    gcc-aarch64-linux-gnu with libc6-dev-arm64-cross: Linux ARM64) and what runs those
+#    binaries in the tests (wine64; qemu-user: qemu-aarch64), docs/platforms.md.
+#  - Rust: the targets x86_64-pc-windows-gnu and aarch64-unknown-linux-gnu (rustup).
 #  - Python: .venv with the FMI tools pinned in tests/requirements.txt (fmpy,
 #    fmu-manipulation-toolbox, libcosimpy, pytest), then the design-study engine
 #    sweep/ (`hydromuscle-sweep`: dask, distributed, pyarrow, matplotlib, tqdm pinned in
@@ -15,7 +19,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-debs=(libclang-dev nasm ffmpeg)
+debs=(libclang-dev nasm ffmpeg gcc-mingw-w64-x86-64 gcc-aarch64-linux-gnu libc6-dev-arm64-cross wine64 qemu-user)
 missing=()
 for p in "${debs[@]}"; do
     if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
@@ -41,6 +45,18 @@ if ! cmp -s sweep/requirements.txt .venv/sweep-requirements.installed || [ ! -x 
     .venv/bin/pip install -q -r sweep/requirements.txt
     .venv/bin/pip install -q --no-deps -e sweep
     cp sweep/requirements.txt .venv/sweep-requirements.installed
+fi
+rust_targets=(x86_64-pc-windows-gnu aarch64-unknown-linux-gnu)
+if command -v rustup > /dev/null; then
+    installed="$(rustup target list --installed)"
+    for t in "${rust_targets[@]}"; do
+        if ! grep -qx "$t" <<< "$installed"; then
+            echo "setup: adding the Rust target $t"
+            rustup target add "$t"
+        fi
+    done
+else
+    echo "setup: no rustup: install the Rust targets ${rust_targets[*]} with your Rust (scripts/build-fmu.sh needs them)" >&2
 fi
 echo "setup: fetching the crates Cargo.lock names"
 cargo fetch --locked

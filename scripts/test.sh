@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The project's test command (README): installs what the tests need, builds the FMUs,
 # then runs every Rust test, the testbed's end-to-end runs through the archives, and
-# the dynamic validation of every archive, and the importer tests under tests/
+# the dynamic validation of every archive, every archive's Windows and ARM64 binaries
+# run under Wine and QEMU against the Linux one, and the importer tests under tests/
 # (fmpy, fmutool, libcosim, the SSP system).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -15,4 +16,9 @@ HYDROMUSCLE_FMU_DIR="$PWD/build/fmu" cargo test --workspace --locked --release -
 HYDROMUSCLE_FMU_DIR="$PWD/build/fmu" cargo test --locked --release -p hydromuscle-report --test reduced_report -- --ignored
 # Dynamic validation of every archive (a report table; fails on any failed check).
 .venv/bin/python tests/fmu/validate_dynamic.py build/fmu/*.fmu
+# Every binary run on its own platform: the Windows DLL under Wine, the Linux ARM64
+# library under QEMU user mode, by the project's C host built for each, against the Linux
+# x86-64 binary (default experiment and state round trip of all six archives; a table;
+# fails on a disagreement or a platform it cannot run).
+.venv/bin/python tests/fmu/cross_platform.py build/fmu/*.fmu
 .venv/bin/python -m pytest tests -q

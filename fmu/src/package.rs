@@ -1,9 +1,14 @@
-//! Writes the `.fmu` archives: modelDescription.xml at the root, the shared library under
-//! `binaries/<platform>/`, `documentation/index.html`, and the reference results of the
-//! default experiment under `documentation/`.
+//! Writes the `.fmu` archives: modelDescription.xml at the root, the shared library of
+//! each platform under `binaries/<platform folder>/` ([`platform`]),
+//! `documentation/index.html`, and the reference results of the default experiment under
+//! `documentation/`.
+
+pub mod platform;
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
+
+pub use platform::Platform;
 
 use zip::write::SimpleFileOptions;
 
@@ -16,14 +21,6 @@ use crate::variables::{Causality, Value, VarType};
 /// The reference results record every output each this many communication steps of the
 /// default experiment.
 pub const REFERENCE_RECORD_EVERY: usize = 10;
-
-/// The platform folder under `binaries/` for this build's target.
-pub fn platform_dir(version: FmiVersion) -> &'static str {
-    match version {
-        FmiVersion::Fmi2 => "linux64",
-        FmiVersion::Fmi3 => "x86_64-linux",
-    }
-}
 
 /// File name of model `M`'s archive.
 pub fn archive_name<M: FmuModel>(version: FmiVersion) -> String {
@@ -41,8 +38,8 @@ pub fn model_description<M: FmuModel>(version: FmiVersion) -> String {
     }
 }
 
-/// Writes model `M`'s archive for `version` into `out_dir`, with the shared library
-/// `library`, the documentation page and the reference results (`reference_csv`).
+/// Writes model `M`'s archive for `version` into `out_dir`, with the Linux x86-64 shared
+/// library `library`, the documentation page and the reference results (`reference_csv`).
 /// Returns its path.
 pub fn write_archive<M: FmuModel>(
     version: FmiVersion,
@@ -61,37 +58,79 @@ pub fn write_archive<M: FmuModel>(
             reference_csv.as_bytes().to_vec(),
         ),
     ];
-    write_archive_with::<M>(version, library, out_dir, &files)
+    let binaries = [(Platform::X86_64Linux, library.to_path_buf())];
+    write_archive_with::<M>(version, &binaries, out_dir, &files)
 }
 
-/// Writes model `M`'s archive for `version` into `out_dir`: modelDescription.xml, the
-/// shared library `library` as `binaries/<platform>/<Model>.so`, and `files` (archive
-/// path, content) in the order given. Returns its path.
+/// Writes model `M`'s archive for `version` into `out_dir`: modelDescription.xml, each
+/// (platform, shared library) of `binaries` as `binaries/<folder>/<Model><extension>`,
+/// and `files` (archive path, content) in the order given. Returns its path.
 pub fn write_archive_with<M: FmuModel>(
     version: FmiVersion,
-    library: &Path,
+    binaries: &[(Platform, PathBuf)],
     out_dir: &Path,
     files: &[(String, Vec<u8>)],
 ) -> std::io::Result<PathBuf> {
     std::fs::create_dir_all(out_dir)?;
     let path = out_dir.join(archive_name::<M>(version));
-    let lib = std::fs::read(library)?;
     let file = std::fs::File::create(&path)?;
     let mut z = zip::ZipWriter::new(file);
     let opts = SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
     z.start_file("modelDescription.xml", opts)?;
     z.write_all(model_description::<M>(version).as_bytes())?;
-    z.start_file(
-        format!("binaries/{}/{}.so", platform_dir(version), M::MODEL_NAME),
-        opts,
-    )?;
-    z.write_all(&lib)?;
+    for (platform, library) in binaries {
+        let lib = std::fs::read(library)?;
+        z.start_file(binary_path::<M>(version, *platform), opts)?;
+        z.write_all(&lib)?;
+    }
     for (name, bytes) in files {
         z.start_file(name.as_str(), opts)?;
         z.write_all(bytes)?;
     }
     z.finish()?;
     Ok(path)
+}
+
+/// Where model `M`'s library for `platform` lies in an archive of `version`.
+pub fn binary_path<M: FmuModel>(version: FmiVersion, platform: Platform) -> String {
+    format!(
+        "binaries/{}/{}{}",
+        platform.folder(version),
+        M::MODEL_NAME,
+        platform.extension()
+    )
+}
+
+/// The paragraph of documentation/index.html that lists the platforms an archive carries
+/// (`carried`) and, where it lacks any of [`Platform::ALL`], says so: such an archive
+/// is incomplete (its build machine could not build those targets).
+pub fn platforms_html<M: FmuModel>(carried: &[Platform]) -> String {
+    let name = M::MODEL_NAME;
+    let item = |p: Platform| {
+        format!(
+            "<li>{} (<code>{}</code>): <code>binaries/{}/{name}{ext}</code> (FMI 2), <code>binaries/{}/{name}{ext}</code> (FMI 3)</li>",
+            p.description(),
+            p.rust_target(),
+            p.folder(FmiVersion::Fmi2),
+            p.folder(FmiVersion::Fmi3),
+            ext = p.extension()
+        )
+    };
+    let mut s = String::from("<h2>Platforms</h2>\n<p>Binaries in this archive:</p><ul>");
+    s.extend(carried.iter().map(|&p| item(p)));
+    s.push_str("</ul>\n");
+    let missing: Vec<Platform> = Platform::ALL
+        .into_iter()
+        .filter(|p| !carried.contains(p))
+        .collect();
+    if !missing.is_empty() {
+        let names: Vec<&str> = missing.iter().map(|p| p.description()).collect();
+        s.push_str(&format!(
+            "<p><strong>Incomplete archive: no binary for {}.</strong> The machine that built it could not build that target (see the repository's docs/platforms.md).</p>\n",
+            xml_escape(&names.join(", "))
+        ));
+    }
+    s
 }
 
 /// Folder of the FMI-LS-REF layered standard in an archive (its manifest and the
@@ -132,7 +171,6 @@ pub fn reference_files<M: FmuModel>(
     tested_with: &[String],
 ) -> Result<Vec<(String, Vec<u8>)>, String> {
     let name = M::MODEL_NAME;
-    let e = M::DEFAULT_EXPERIMENT;
     let outputs = reference_outputs::<M>();
     if outputs.len() > 10 {
         return Err(format!(
@@ -140,8 +178,39 @@ pub fn reference_files<M: FmuModel>(
             outputs.len()
         ));
     }
+    let csv = reference_csv::<M>(series, &outputs)?;
+    Ok(vec![
+        (
+            format!("{LS_REF_DIR}/fmi-ls-manifest.xml"),
+            ls_ref_manifest::<M>(outputs.len()).into_bytes(),
+        ),
+        (format!("{LS_REF_DIR}/{name}_ref.csv"), csv.into_bytes()),
+        (
+            format!("{LS_REF_DIR}/{name}_ref.opt"),
+            reference_opt::<M>().into_bytes(),
+        ),
+        (
+            format!("{LS_REF_DIR}/{name}_in.csv"),
+            reference_inputs_csv::<M>().into_bytes(),
+        ),
+        (
+            "documentation/fmi-ls-ref.html".to_string(),
+            ls_ref_html::<M>(&outputs, tested_with).into_bytes(),
+        ),
+    ])
+}
+
+/// The reference results' output interval: [`REFERENCE_RECORD_EVERY`] communication
+/// steps of the default experiment, in s.
+fn reference_interval<M: FmuModel>() -> f64 {
+    M::DEFAULT_EXPERIMENT.step * REFERENCE_RECORD_EVERY as f64
+}
+
+/// `{Model}_ref.csv`: time and `outputs` of `series`, names quoted, numbers unquoted.
+fn reference_csv<M: FmuModel>(series: &Series, outputs: &[String]) -> Result<String, String> {
+    let name = M::MODEL_NAME;
     let mut columns = vec![series.column("time").ok_or("the series has no time")?];
-    for o in &outputs {
+    for o in outputs {
         columns.push(
             series
                 .column(o)
@@ -159,11 +228,24 @@ pub fn reference_files<M: FmuModel>(
         csv.push_str(&row.join(","));
         csv.push('\n');
     }
-    let interval = e.step * REFERENCE_RECORD_EVERY as f64;
-    let opt = format!(
+    Ok(csv)
+}
+
+/// `{Model}_ref.opt`: the Cross-Check options that reproduce the reference results.
+fn reference_opt<M: FmuModel>() -> String {
+    let e = M::DEFAULT_EXPERIMENT;
+    format!(
         "StartTime, {:?}\nStopTime, {:?}\nStepSize, {:?}\nRelTol, 0.0001\nOutputIntervalLength, {:?}\n",
-        e.start, e.stop, e.step, interval
-    );
+        e.start,
+        e.stop,
+        e.step,
+        reference_interval::<M>()
+    )
+}
+
+/// `{Model}_in.csv`: every input at its start value, at the start and the stop time.
+fn reference_inputs_csv<M: FmuModel>() -> String {
+    let e = M::DEFAULT_EXPERIMENT;
     let inputs: Vec<_> = M::table()
         .variables()
         .iter()
@@ -187,6 +269,15 @@ pub fn reference_files<M: FmuModel>(
         input_csv.push_str(&row.join(","));
         input_csv.push('\n');
     }
+    input_csv
+}
+
+/// `fmi-ls-manifest.xml` (FMI-LS-REF 1.0.0-alpha.1): each reference file's MIME type
+/// and role; `n_outputs` is the number of outputs `{Model}_ref.csv` shows.
+fn ls_ref_manifest<M: FmuModel>(n_outputs: usize) -> String {
+    let name = M::MODEL_NAME;
+    let e = M::DEFAULT_EXPERIMENT;
+    let interval = reference_interval::<M>();
     let related = |ty: &str, source: &str, role: &str, description: &str| {
         format!(
             "  <Related type=\"{ty}\" source=\"{}\" role=\"{role}\" description=\"{}\"/>\n",
@@ -197,7 +288,7 @@ pub fn reference_files<M: FmuModel>(
     let mut manifest = String::from(
         "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<fmiReferences xmlns:fmi-ls=\"http://fmi-standard.org/fmi-ls-manifest\" fmi-ls:fmi-ls-name=\"org.fmi-standard.fmi-ls-ref\" fmi-ls:fmi-ls-version=\"1.0.0-alpha.1\" fmi-ls:fmi-ls-description=\"Layered Standard providing information on related files included in an FMU.\">\n",
     );
-    manifest.push_str(&related("text/csv", &format!("{name}_ref.csv"), "result", &format!("Reference results of the default experiment ({} .. {} s, step {} s): time and {} outputs every {interval} s (FMI Cross-Check rules)", e.start, e.stop, e.step, outputs.len())));
+    manifest.push_str(&related("text/csv", &format!("{name}_ref.csv"), "result", &format!("Reference results of the default experiment ({} .. {} s, step {} s): time and {n_outputs} outputs every {interval} s (FMI Cross-Check rules)", e.start, e.stop, e.step)));
     manifest.push_str(&related("text/csv", &format!("{name}_ref.opt"), "experiment/validation", "FMI Cross-Check options that reproduce the reference results: StartTime, StopTime, StepSize, RelTol, OutputIntervalLength"));
     manifest.push_str(&related(
         "text/csv",
@@ -224,39 +315,39 @@ pub fn reference_files<M: FmuModel>(
         "Licences of this code and of the statically linked crates",
     ));
     manifest.push_str("</fmiReferences>\n");
+    manifest
+}
+
+/// `documentation/fmi-ls-ref.html`: what the reference files are, and the importers the
+/// archives are tested with (`tested_with`).
+fn ls_ref_html<M: FmuModel>(outputs: &[String], tested_with: &[String]) -> String {
+    let name = M::MODEL_NAME;
+    let e = M::DEFAULT_EXPERIMENT;
+    let interval = reference_interval::<M>();
     let tested: String = tested_with
         .iter()
         .map(|t| format!("<li>{}</li>", xml_escape(t)))
         .collect();
-    let doc = format!(
+    format!(
         "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>{name}: reference results</title></head><body>\n<h1>{name}: reference results (FMI-LS-REF)</h1>\n<p>The folder <code>{LS_REF_DIR}/</code> holds the reference results of the default experiment in the layout of the FMI Cross-Check rules: <code>{name}_ref.csv</code> (time and {} outputs: {}), <code>{name}_ref.opt</code> (start {} s, stop {} s, communication step {} s, output interval {interval} s), <code>{name}_in.csv</code> (the inputs, at their start values), and <code>fmi-ls-manifest.xml</code>, which names each file's role. <code>documentation/reference_results.csv</code> has every output. The results come from this library's own master loop (FMI 2 calls in process, the communication points t<sub>k</sub> = t<sub>0</sub> + k h); an importer stepping the same grid gets them to the last bit, because the model counts integer nanoseconds.</p>\n<p>Tested with (scripts/test.sh loads the binary in each):</p><ul>{tested}</ul>\n</body></html>\n",
         outputs.len(),
         xml_escape(&outputs.join(", ")),
         e.start,
         e.stop,
         e.step
-    );
-    Ok(vec![
-        (
-            format!("{LS_REF_DIR}/fmi-ls-manifest.xml"),
-            manifest.into_bytes(),
-        ),
-        (format!("{LS_REF_DIR}/{name}_ref.csv"), csv.into_bytes()),
-        (format!("{LS_REF_DIR}/{name}_ref.opt"), opt.into_bytes()),
-        (
-            format!("{LS_REF_DIR}/{name}_in.csv"),
-            input_csv.into_bytes(),
-        ),
-        (
-            "documentation/fmi-ls-ref.html".to_string(),
-            doc.into_bytes(),
-        ),
-    ])
+    )
 }
 
-/// documentation/index.html: the model's own page (`FmuModel::DOCUMENTATION_HTML`)
-/// and every variable of its table.
+/// documentation/index.html of an archive with the Linux x86-64 library only
+/// ([`write_archive`]): [`documentation_html_with`] for that platform.
 pub fn documentation_html<M: FmuModel>() -> String {
+    documentation_html_with::<M>(&[Platform::X86_64Linux])
+}
+
+/// documentation/index.html: the model's own page (`FmuModel::DOCUMENTATION_HTML`),
+/// every variable of its table, and the platforms the archive carries (`carried`,
+/// [`platforms_html`]).
+pub fn documentation_html_with<M: FmuModel>(carried: &[Platform]) -> String {
     let esc = xml_escape;
     let t = M::table();
     let name = M::MODEL_NAME;
@@ -310,6 +401,8 @@ pub fn documentation_html<M: FmuModel>() -> String {
     }
     let step_ms = M::DEFAULT_EXPERIMENT.step * 1e3;
     let interval_ms = step_ms * REFERENCE_RECORD_EVERY as f64;
-    s.push_str(&format!("</table>\n<p>Reference results of the default experiment: <code>reference_results.csv</code> (every output, {interval_ms} ms interval, {step_ms} ms communication step); in the layout of the FMI Cross-Check rules with the FMI-LS-REF manifest: <a href=\"fmi-ls-ref.html\">fmi-ls-ref.html</a>. Licences: <a href=\"licenses/license.txt\">licenses/license.txt</a>.</p>\n</body></html>\n"));
+    s.push_str("</table>\n");
+    s.push_str(&platforms_html::<M>(carried));
+    s.push_str(&format!("<p>Reference results of the default experiment: <code>reference_results.csv</code> (every output, {interval_ms} ms interval, {step_ms} ms communication step); in the layout of the FMI Cross-Check rules with the FMI-LS-REF manifest: <a href=\"fmi-ls-ref.html\">fmi-ls-ref.html</a>. Licences: <a href=\"licenses/license.txt\">licenses/license.txt</a>.</p>\n</body></html>\n"));
     s
 }

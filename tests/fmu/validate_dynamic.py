@@ -6,6 +6,11 @@ validation cannot see, because it needs the binary loaded and called.
 
 Checks, each run in a child process (a crash is a failure, not the end of the run):
 
+  platforms    the platforms the archive carries: each binary under binaries/ sits in
+               the folder its FMI version names its platform by (FMI 2.0.4 sec 2.3:
+               win64 / linux64 for 64-bit x86, the FMI 3 platform tuple otherwise;
+               FMI 3: the tuple) and its file header names that platform (ELF x86-64
+               or AArch64, PE x86-64)
   functions    every function the standard's header declares for the interface
                (fmpy's bundled fmi2Functions.h / fmi3Functions.h: FMI 2 common +
                co-simulation, FMI 3 all) resolves in the shared library
@@ -153,6 +158,54 @@ def bounds(v):
 
 
 # --- checks -----------------------------------------------------------------------
+
+# The platform folders under binaries/ by FMI version: folder -> platform tuple. FMI 2.0.4
+# (sec 2.3) names 32/64-bit x86 win32, win64, linux32, linux64, darwin64, and "any other
+# platform" by its FMI 3 tuple; FMI 3 (sec 2.5.1.4.1) names every platform by its tuple.
+TUPLES = ["x86-windows", "x86_64-windows", "x86-linux", "x86_64-linux", "aarch64-linux", "x86_64-darwin", "aarch64-darwin"]
+PLATFORM_FOLDERS = {
+    2: {"win32": "x86-windows", "win64": "x86_64-windows", "linux32": "x86-linux", "linux64": "x86_64-linux",
+        "darwin64": "x86_64-darwin", "aarch64-linux": "aarch64-linux", "aarch64-darwin": "aarch64-darwin"},
+    3: {t: t for t in TUPLES},
+}
+
+
+def binary_platform(head):
+    """The platform tuple the header of a shared library (its first bytes, ELF or PE)
+    names, or None."""
+    if head[:4] == b"\x7fELF":
+        machine = int.from_bytes(head[18:20], "little")
+        return {0x3E: "x86_64-linux", 0xB7: "aarch64-linux", 0x03: "x86-linux"}.get(machine)
+    if head[:2] == b"MZ":
+        pe = int.from_bytes(head[0x3C:0x40], "little")
+        if head[pe:pe + 4] == b"PE\0\0":
+            machine = int.from_bytes(head[pe + 4:pe + 6], "little")
+            return {0x8664: "x86_64-windows", 0x14C: "x86-windows", 0xAA64: "aarch64-windows"}.get(machine)
+    return None
+
+
+def check_platforms(a):
+    folders = PLATFORM_FOLDERS[a.version]
+    found, problems = [], []
+    for d in sorted((Path(a.unzipdir) / "binaries").glob("*")):
+        libs = [f for f in d.glob(f"{a.identifier}.*") if f.suffix in (".so", ".dll", ".dylib")]
+        if not libs:
+            continue
+        want = folders.get(d.name)
+        if want is None:
+            problems.append(f"binaries/{d.name}: not a platform folder of FMI {a.version}")
+            continue
+        for lib in libs:
+            got = binary_platform(lib.read_bytes()[:4096]) if not want.endswith("darwin") else want
+            if got != want:
+                problems.append(f"binaries/{d.name}/{lib.name} is built for {got}, the folder is {want}'s")
+        found.append(want if d.name == want else f"{want} (binaries/{d.name})")
+    if problems:
+        raise Failed("; ".join(problems))
+    if not found:
+        raise Failed("no binary")
+    return ", ".join(found)
+
 
 
 def check_functions(a):
@@ -455,6 +508,7 @@ def check_logging(a):
 
 
 CHECKS = [
+    ("platforms", check_platforms, "fail"),
     ("functions", check_functions, "fail"),
     ("lifecycle", check_lifecycle, "fail"),
     ("order", check_order, "fail"),

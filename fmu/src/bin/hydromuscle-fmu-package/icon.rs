@@ -54,150 +54,163 @@ fn polyline(points: &[(f32, f32)], w: f32, color: Rgba, out: &mut Vec<Shape>) {
 
 /// The pictogram of model `name`.
 pub fn shapes(name: &str) -> Vec<Shape> {
-    let mut s = Vec::new();
     match name {
-        "HydraulicMuscleBundle" => {
-            s.push(Shape::Rect {
-                x: 18.0,
-                y: 8.0,
-                w: 64.0,
-                h: 10.0,
-                r: 2.0,
-                fill: STEEL,
-            });
-            s.push(Shape::Rect {
-                x: 26.0,
-                y: 80.0,
-                w: 48.0,
-                h: 10.0,
-                r: 2.0,
-                fill: STEEL,
-            });
-            for i in 0..6 {
-                let top = 24.0 + i as f32 * 10.4;
-                let bottom = 31.0 + i as f32 * 7.6;
-                let color = UNIT[i / 2];
-                if i / 2 == 2 {
-                    // slack: longer than its chord, bowed outward
-                    let bow = if i % 2 == 0 { 9.0 } else { 12.0 };
-                    let mid = (top + bottom) / 2.0 + bow;
-                    polyline(
-                        &[
-                            (top, 18.0),
-                            (mid - 2.0, 38.0),
-                            (mid, 50.0),
-                            (mid - 2.0, 62.0),
-                            (bottom, 80.0),
-                        ],
-                        3.0,
-                        color,
-                        &mut s,
-                    );
-                } else {
-                    polyline(
-                        &[
-                            (top, 18.0),
-                            ((top + bottom) / 2.0 - 1.5, 49.0),
-                            (bottom, 80.0),
-                        ],
-                        5.0,
-                        color,
-                        &mut s,
-                    );
-                }
-            }
-        }
-        "MuscleArm" => {
-            // bundle (vertical) pulling the tendon at R, the arm and its load
-            s.push(Shape::Rect {
-                x: 30.0,
-                y: 6.0,
-                w: 14.0,
-                h: 34.0,
-                r: 4.0,
-                fill: UNIT[0],
-            });
-            s.push(Shape::Line {
-                a: (37.0, 40.0),
-                b: (37.0, 60.0),
-                w: 2.5,
-                color: DARK,
-            });
-            s.push(Shape::Line {
-                a: (22.0, 66.0),
-                b: (90.0, 50.0),
-                w: 7.0,
-                color: STEEL,
-            });
-            s.push(Shape::Disc {
-                c: (22.0, 66.0),
-                r: 7.0,
-                fill: DARK,
-            });
-            s.push(Shape::Rect {
-                x: 10.0,
-                y: 72.0,
-                w: 24.0,
-                h: 8.0,
-                r: 1.0,
-                fill: DARK,
-            });
-            s.push(Shape::Line {
-                a: (84.0, 52.0),
-                b: (84.0, 66.0),
-                w: 2.0,
-                color: DARK,
-            });
-            s.push(Shape::Rect {
-                x: 74.0,
-                y: 66.0,
-                w: 20.0,
-                h: 20.0,
-                r: 2.0,
-                fill: LOAD,
-            });
-        }
-        _ => {
-            // recruitment levels RL1..RL3 as a staircase, and the valve-command arrow
-            s.push(Shape::Rect {
-                x: 6.0,
-                y: 14.0,
-                w: 62.0,
-                h: 72.0,
-                r: 8.0,
-                fill: [235, 238, 242, 255],
-            });
-            for (k, color) in UNIT.iter().enumerate() {
-                let h = 18.0 + 16.0 * k as f32;
-                s.push(Shape::Rect {
-                    x: 14.0 + 17.0 * k as f32,
-                    y: 78.0 - h,
-                    w: 13.0,
-                    h,
-                    r: 1.5,
-                    fill: *color,
-                });
-            }
-            s.push(Shape::Line {
-                a: (68.0, 50.0),
-                b: (92.0, 50.0),
-                w: 5.0,
-                color: DARK,
-            });
-            s.push(Shape::Line {
-                a: (92.0, 50.0),
-                b: (82.0, 41.0),
-                w: 5.0,
-                color: DARK,
-            });
-            s.push(Shape::Line {
-                a: (92.0, 50.0),
-                b: (82.0, 59.0),
-                w: 5.0,
-                color: DARK,
-            });
+        "HydraulicMuscleBundle" => bundle_shapes(),
+        "MuscleArm" => arm_shapes(),
+        _ => controller_shapes(),
+    }
+}
+
+/// HydraulicMuscleBundle: the manifold end caps and six fibers coloured by motor unit,
+/// the third unit's pair slack and bowed.
+fn bundle_shapes() -> Vec<Shape> {
+    let mut s = vec![
+        Shape::Rect {
+            x: 18.0,
+            y: 8.0,
+            w: 64.0,
+            h: 10.0,
+            r: 2.0,
+            fill: STEEL,
+        },
+        Shape::Rect {
+            x: 26.0,
+            y: 80.0,
+            w: 48.0,
+            h: 10.0,
+            r: 2.0,
+            fill: STEEL,
+        },
+    ];
+    for i in 0..6 {
+        let top = 24.0 + i as f32 * 10.4;
+        let bottom = 31.0 + i as f32 * 7.6;
+        let color = UNIT[i / 2];
+        if i / 2 == 2 {
+            // slack: longer than its chord, bowed outward
+            let bow = if i % 2 == 0 { 9.0 } else { 12.0 };
+            let mid = (top + bottom) / 2.0 + bow;
+            polyline(
+                &[
+                    (top, 18.0),
+                    (mid - 2.0, 38.0),
+                    (mid, 50.0),
+                    (mid - 2.0, 62.0),
+                    (bottom, 80.0),
+                ],
+                3.0,
+                color,
+                &mut s,
+            );
+        } else {
+            polyline(
+                &[
+                    (top, 18.0),
+                    ((top + bottom) / 2.0 - 1.5, 49.0),
+                    (bottom, 80.0),
+                ],
+                5.0,
+                color,
+                &mut s,
+            );
         }
     }
+    s
+}
+
+/// MuscleArm: the bundle (vertical) pulling the tendon at R, the arm and its load.
+fn arm_shapes() -> Vec<Shape> {
+    vec![
+        Shape::Rect {
+            x: 30.0,
+            y: 6.0,
+            w: 14.0,
+            h: 34.0,
+            r: 4.0,
+            fill: UNIT[0],
+        },
+        Shape::Line {
+            a: (37.0, 40.0),
+            b: (37.0, 60.0),
+            w: 2.5,
+            color: DARK,
+        },
+        Shape::Line {
+            a: (22.0, 66.0),
+            b: (90.0, 50.0),
+            w: 7.0,
+            color: STEEL,
+        },
+        Shape::Disc {
+            c: (22.0, 66.0),
+            r: 7.0,
+            fill: DARK,
+        },
+        Shape::Rect {
+            x: 10.0,
+            y: 72.0,
+            w: 24.0,
+            h: 8.0,
+            r: 1.0,
+            fill: DARK,
+        },
+        Shape::Line {
+            a: (84.0, 52.0),
+            b: (84.0, 66.0),
+            w: 2.0,
+            color: DARK,
+        },
+        Shape::Rect {
+            x: 74.0,
+            y: 66.0,
+            w: 20.0,
+            h: 20.0,
+            r: 2.0,
+            fill: LOAD,
+        },
+    ]
+}
+
+/// RecruitmentController: recruitment levels RL1..RL3 as a staircase, and the
+/// valve-command arrow.
+fn controller_shapes() -> Vec<Shape> {
+    let mut s = vec![Shape::Rect {
+        x: 6.0,
+        y: 14.0,
+        w: 62.0,
+        h: 72.0,
+        r: 8.0,
+        fill: [235, 238, 242, 255],
+    }];
+    for (k, color) in UNIT.iter().enumerate() {
+        let h = 18.0 + 16.0 * k as f32;
+        s.push(Shape::Rect {
+            x: 14.0 + 17.0 * k as f32,
+            y: 78.0 - h,
+            w: 13.0,
+            h,
+            r: 1.5,
+            fill: *color,
+        });
+    }
+    s.push(Shape::Line {
+        a: (68.0, 50.0),
+        b: (92.0, 50.0),
+        w: 5.0,
+        color: DARK,
+    });
+    s.push(Shape::Line {
+        a: (92.0, 50.0),
+        b: (82.0, 41.0),
+        w: 5.0,
+        color: DARK,
+    });
+    s.push(Shape::Line {
+        a: (92.0, 50.0),
+        b: (82.0, 59.0),
+        w: 5.0,
+        color: DARK,
+    });
     s
 }
 

@@ -9,9 +9,13 @@
 //! (`documentation/reference_results.csv`, and the FMI Cross-Check
 //! layout with the FMI-LS-REF manifest under `extra/org.fmi-standard.fmi-ls-ref/`).
 //!
-//! Usage: `hydromuscle-fmu-package [--lib PATH] [--out DIR] [--metadata FILE]
-//! [--tested-with FILE]`. The library defaults to `libhydromuscle_fmu.so` next to this
-//! executable (both land in cargo's target folder), the output folder to `build/fmu`;
+//! Usage: `hydromuscle-fmu-package [--lib [TUPLE=]PATH ...] [--out DIR] [--metadata FILE]
+//! [--tested-with FILE]`. Each `--lib` is the shared library of one platform, named by
+//! its FMI 3 platform tuple (`x86_64-linux`, `x86_64-windows`, `aarch64-linux`; a bare
+//! PATH is `x86_64-linux`'s); without any, `libhydromuscle_fmu.so` next to this
+//! executable (both land in cargo's target folder). An archive without every platform
+//! says so in its documentation/index.html, and the packager warns. The output folder
+//! defaults to `build/fmu`;
 //! `--metadata` is the output of `cargo metadata --format-version 1` (default: run it,
 //! offline and locked); `--tested-with` a pip requirements file whose pins name the
 //! importers the tests run (listed in `documentation/fmi-ls-ref.html`).
@@ -24,21 +28,22 @@ use std::path::{Path, PathBuf};
 use hydromuscle_fmu::dispatch::SERVED;
 use hydromuscle_fmu::model::FmuModel;
 use hydromuscle_fmu::package::{
-    REFERENCE_RECORD_EVERY, documentation_html, reference_files, write_archive_with,
+    Platform, REFERENCE_RECORD_EVERY, documentation_html_with, reference_files, write_archive_with,
 };
 use hydromuscle_fmu::simulate;
 use hydromuscle_fmu::types::FmiVersion;
 use hydromuscle_fmu::with_served;
 
 struct Options {
-    lib: PathBuf,
+    /// The shared library of each platform, in [`Platform::ALL`]'s order.
+    libs: Vec<(Platform, PathBuf)>,
     out: PathBuf,
     metadata: Option<PathBuf>,
     tested_with: Option<PathBuf>,
 }
 
 fn parse_args() -> Result<Options, String> {
-    let mut lib: Option<PathBuf> = None;
+    let mut libs: Vec<(Platform, PathBuf)> = Vec::new();
     let mut out = PathBuf::from("build/fmu");
     let (mut metadata, mut tested_with) = (None, None);
     let mut args = std::env::args().skip(1);
@@ -49,39 +54,64 @@ fn parse_args() -> Result<Options, String> {
                 .ok_or(format!("{what} needs a value"))
         };
         match a.as_str() {
-            "--lib" => lib = Some(value("--lib")?),
+            "--lib" => libs.push(platform_library(&value("--lib")?)?),
             "--out" => out = value("--out")?,
             "--metadata" => metadata = Some(value("--metadata")?),
             "--tested-with" => tested_with = Some(value("--tested-with")?),
             "-h" | "--help" => {
                 println!(
-                    "usage: hydromuscle-fmu-package [--lib PATH] [--out DIR] [--metadata FILE] [--tested-with FILE]"
+                    "usage: hydromuscle-fmu-package [--lib [TUPLE=]PATH ...] [--out DIR] [--metadata FILE] [--tested-with FILE]"
                 );
                 std::process::exit(0);
             }
             other => return Err(format!("unknown argument `{other}` (try --help)")),
         }
     }
-    let lib = match lib {
-        Some(l) => l,
-        None => std::env::current_exe()
+    if libs.is_empty() {
+        let lib = std::env::current_exe()
             .map_err(|e| format!("current executable: {e}"))?
             .parent()
             .ok_or("executable folder")?
-            .join("libhydromuscle_fmu.so"),
-    };
-    if !lib.is_file() {
-        return Err(format!(
-            "shared library {} not found: build it with `cargo build --release -p hydromuscle-fmu`",
-            lib.display()
-        ));
+            .join("libhydromuscle_fmu.so");
+        libs.push((Platform::X86_64Linux, lib));
+    }
+    for (p, lib) in &libs {
+        if !lib.is_file() {
+            return Err(format!(
+                "{} shared library {} not found: build it with scripts/build-fmu.sh",
+                p.description(),
+                lib.display()
+            ));
+        }
+    }
+    libs.sort_by_key(|(p, _)| Platform::ALL.iter().position(|q| q == p));
+    if let Some(w) = libs.windows(2).find(|w| w[0].0 == w[1].0) {
+        return Err(format!("--lib names {} twice", w[0].0.tuple()));
     }
     Ok(Options {
-        lib,
+        libs,
         out,
         metadata,
         tested_with,
     })
+}
+
+/// One `--lib` value: `TUPLE=PATH`, or a bare PATH for Linux x86-64.
+fn platform_library(value: &Path) -> Result<(Platform, PathBuf), String> {
+    let text = value.to_string_lossy();
+    match text.split_once('=') {
+        Some((tuple, path)) => {
+            let p = Platform::from_tuple(tuple).ok_or_else(|| {
+                let known: Vec<&str> = Platform::ALL.iter().map(|p| p.tuple()).collect();
+                format!(
+                    "--lib {text}: unknown platform `{tuple}` (known: {})",
+                    known.join(", ")
+                )
+            })?;
+            Ok((p, PathBuf::from(path)))
+        }
+        None => Ok((Platform::X86_64Linux, value.to_path_buf())),
+    }
 }
 
 fn cargo_metadata(path: Option<&Path>) -> Result<String, String> {
@@ -156,6 +186,7 @@ fn package<M: FmuModel>(
     tested: &[String],
 ) -> Result<Vec<PathBuf>, String> {
     let e = M::DEFAULT_EXPERIMENT;
+    let carried: Vec<Platform> = o.libs.iter().map(|(p, _)| *p).collect();
     let series = simulate::run::<M>(e.stop, e.step, REFERENCE_RECORD_EVERY, &[])
         .map_err(|e| format!("default experiment failed: {e}"))?;
     let pictogram = icon::shapes(M::MODEL_NAME);
@@ -163,7 +194,7 @@ fn package<M: FmuModel>(
     let mut common = vec![
         (
             "documentation/index.html".to_string(),
-            documentation_html::<M>().into_bytes(),
+            documentation_html_with::<M>(&carried).into_bytes(),
         ),
         (
             "documentation/reference_results.csv".to_string(),
@@ -190,7 +221,7 @@ fn package<M: FmuModel>(
             ],
         };
         files.extend(common.iter().cloned());
-        let p = write_archive_with::<M>(v, &o.lib, &o.out, &files)
+        let p = write_archive_with::<M>(v, &o.libs, &o.out, &files)
             .map_err(|e| format!("writing the {v:?} archive failed: {e}"))?;
         paths.push(p);
     }
@@ -202,9 +233,27 @@ fn run() -> Result<(), String> {
     let metadata = cargo_metadata(o.metadata.as_deref())?;
     let crates = licenses::linked_crates(&metadata, "hydromuscle-fmu")?;
     let tested = tested_with(o.tested_with.as_deref(), &metadata)?;
+    let missing: Vec<&str> = Platform::ALL
+        .iter()
+        .filter(|p| !o.libs.iter().any(|(q, _)| q == *p))
+        .map(|p| p.description())
+        .collect();
+    if !missing.is_empty() {
+        eprintln!(
+            "hydromuscle-fmu-package: warning: INCOMPLETE archives: no binary for {} (their documentation/index.html says so)",
+            missing.join(", ")
+        );
+    }
     for served in SERVED {
         let name = served.model_name();
-        let binary = format!("{name}.so");
+        let mut files: Vec<String> = Vec::new();
+        for (p, _) in &o.libs {
+            let file = format!("{name}{}", p.extension());
+            if !files.contains(&file) {
+                files.push(file);
+            }
+        }
+        let binary = files.join(", ");
         let lic = licenses::license_files(&crates, &binary);
         let paths = with_served!(served, M => package::<M>(&o, &lic, &tested))
             .map_err(|e| format!("{name}: {e}"))?;
