@@ -118,7 +118,7 @@ pub fn platforms_html<M: FmuModel>(carried: &[Platform]) -> String {
     };
     let mut s = String::from("<h2>Platforms</h2>\n<p>Binaries in this archive:</p><ul>");
     s.extend(carried.iter().map(|&p| item(p)));
-    s.push_str("</ul>\n");
+    s.push_str("</ul>\n<p>The same sources build each; the tests run every binary (Windows under Wine, Linux ARM64 under QEMU user mode) through each archive's default experiment and a state round trip against the Linux x86-64 one (the repository's docs/platforms.md).</p>\n");
     let missing: Vec<Platform> = Platform::ALL
         .into_iter()
         .filter(|p| !carried.contains(p))

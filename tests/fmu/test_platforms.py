@@ -4,6 +4,7 @@ fit to ship: the DLL exports the FMI functions and imports system DLLs only (lib
 winpthread linked in), the ARM64 library needs only the C runtime. Running them (Wine,
 QEMU) against the Linux x86-64 binary is cross_platform.py, which scripts/test.sh runs
 on every archive; here its comparison is shown to catch a difference."""
+import os
 import re
 import shutil
 import subprocess
@@ -114,10 +115,11 @@ def test_the_comparison_catches_each_kind_of_difference():
 
 
 def test_a_linux_only_build_is_marked_incomplete(tmp_path):
-    packager = ROOT / "target" / "release" / "hydromuscle-fmu-package"
-    lib = ROOT / "target" / "release" / "libhydromuscle_fmu-stripped.so"
-    assert packager.is_file() and lib.is_file(), "run scripts/build-fmu.sh first"
-    metadata = ROOT / "target" / "hydromuscle-fmu-metadata.json"
+    target = ROOT / os.environ.get("CARGO_TARGET_DIR", "target")  # as scripts/build-fmu.sh
+    packager = target / "release" / "hydromuscle-fmu-package"
+    lib = target / "release" / "libhydromuscle_fmu-stripped.so"
+    metadata = target / "hydromuscle-fmu-metadata.json"
+    assert packager.is_file() and lib.is_file() and metadata.is_file(), "run scripts/build-fmu.sh first"
     p = subprocess.run([str(packager), "--lib", f"x86_64-linux={lib}", "--out", str(tmp_path), "--metadata", str(metadata)],
                        capture_output=True, text=True, cwd=ROOT)
     assert p.returncode == 0, p.stderr
