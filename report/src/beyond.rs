@@ -13,8 +13,8 @@ use hydromuscle_models::studies::operating_efficiency::average_operating_efficie
 use hydromuscle_models::studies::recruitment_efficiency::{Actuation, RecruitmentStudy};
 use hydromuscle_models::studies::recruitment_statics::{RecruitmentLevelStatics, RigLever};
 use hydromuscle_models::units::{deg, psi};
-use hydromuscle_testbed::palette;
-use hydromuscle_testbed::plot::{Figure, Legend, Panel, Series};
+use hydromuscle_testbed::view::palette;
+use hydromuscle_testbed::view::plot::{Figure, Legend, Panel, Series};
 use hydromuscle_testbed::scenario::{DriverSpec, Scenario};
 use std::path::Path;
 

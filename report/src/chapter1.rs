@@ -9,7 +9,7 @@ use crate::section::{Claim, Section, yes_no};
 use hydromuscle_models::physics::calibration::Bladder;
 use hydromuscle_models::studies::quasi_static::{CycleResult, QuasiStaticMuscle};
 use hydromuscle_models::units::{P_ATM, bar, psi, to_bar};
-use hydromuscle_testbed::plot::{Figure, Panel, Series};
+use hydromuscle_testbed::view::plot::{Figure, Panel, Series};
 use std::path::Path;
 
 /// The qualitative claims of chapter 1 the tests assert.

@@ -11,8 +11,9 @@ use crate::section::{Claim, Section, yes_no};
 use hydromuscle_models::studies::disturbance_rejection::SupplyDropResponse;
 use hydromuscle_signal::step::{Step, StepMetrics};
 use hydromuscle_signal::{DisturbanceMetrics, Trace, bandwidth_3db};
-use hydromuscle_testbed::palette;
-use hydromuscle_testbed::plot::{Figure, Panel, Series};
+use hydromuscle_testbed::run::timeseries::columns;
+use hydromuscle_testbed::view::palette;
+use hydromuscle_testbed::view::plot::{Figure, Panel, Series};
 use std::path::Path;
 
 /// The controllers: scenario suffix and the thesis's name.
@@ -237,9 +238,9 @@ pub fn chapter3(
         let r = find(runs, &step_name(suffix))?;
         let ts = r.timeseries()?;
         let (t, y, rr) = (
-            ts.require("time_s")?,
-            ts.require("angle_deg")?,
-            ts.require("reference_rad")?,
+            ts.require(columns::TIME)?,
+            ts.require(columns::ANGLE)?,
+            ts.require(columns::REFERENCE)?,
         );
         let from = r.scenario.measure_from;
         let i0 = t.iter().position(|x| *x >= from).unwrap_or(0);
@@ -258,7 +259,7 @@ pub fn chapter3(
             Series::line(*name, t[i0..].iter().copied().zip(y[i0..].iter().copied()))
                 .rgb(palette::CONTROLLERS[c]),
         );
-        if let Some(v) = ts.column("unit1_valve_command_V") {
+        if let Some(v) = ts.column(&columns::unit_valve_command(1)) {
             valve = valve.series(
                 Series::line(*name, t[i0..].iter().copied().zip(v[i0..].iter().copied()))
                     .rgb(palette::CONTROLLERS[c]),
@@ -283,10 +284,10 @@ pub fn chapter3(
         for (c, (suffix, name)) in CONTROLLERS.iter().enumerate() {
             let r = find(runs, &sine_name(8, suffix))?;
             let ts = r.timeseries()?;
-            let t = ts.require("time_s")?;
+            let t = ts.require(columns::TIME)?;
             if let (Some(p), Some(ps)) = (
-                ts.column("unit1_pressure_Pa"),
-                ts.column("supply_pressure_Pa"),
+                ts.column(&columns::unit_pressure(1)),
+                ts.column(columns::SUPPLY_PRESSURE),
             ) {
                 ratio = ratio.series(
                     Series::line(
@@ -299,7 +300,7 @@ pub fn chapter3(
                     .rgb(palette::CONTROLLERS[c]),
                 );
             }
-            max_command[c] = match ts.column("unit1_valve_command_V") {
+            max_command[c] = match ts.column(&columns::unit_valve_command(1)) {
                 None => Err("the run records no valve command".into()),
                 Some(v) => Ok(t
                     .iter()
@@ -308,7 +309,7 @@ pub fn chapter3(
                     .map(|(_, v)| v.abs())
                     .fold(0.0, f64::max)),
             };
-            if let Some(v) = ts.column("unit1_valve_command_V") {
+            if let Some(v) = ts.column(&columns::unit_valve_command(1)) {
                 cmd = cmd.series(
                     Series::line(
                         *name,

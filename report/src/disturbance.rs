@@ -23,7 +23,7 @@ use hydromuscle_models::system::SystemParams;
 use hydromuscle_signal::DisturbanceMetrics;
 use hydromuscle_signal::Trace;
 use hydromuscle_signal::disturbance::disturbance_response;
-use hydromuscle_testbed::plot::{Figure, Panel, Series};
+use hydromuscle_testbed::view::plot::{Figure, Panel, Series};
 use std::path::Path;
 
 /// The controllers, in chapter 3's order, with the thesis's names.

@@ -16,7 +16,7 @@ use hydromuscle_models::studies::mpc_recruitment::{
     CHAPTER3_SINES, ComparisonCase, ComparisonRow, LiftController, MpcKnowledge, chapter3_sine,
     trace_cycle,
 };
-use hydromuscle_testbed::plot::{Figure, Legend, Panel, Series};
+use hydromuscle_testbed::view::plot::{Figure, Legend, Panel, Series};
 use std::path::Path;
 
 /// The section's heading.

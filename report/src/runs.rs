@@ -4,7 +4,7 @@
 
 use crate::error::{ReportError, Result};
 use hydromuscle_testbed::scenario::{DriverSpec, RunSummary, Scenario};
-use hydromuscle_testbed::timeseries::TimeSeries;
+use hydromuscle_testbed::run::timeseries::TimeSeries;
 use std::path::{Path, PathBuf};
 
 /// A finished run: its scenario, summary and folder.

@@ -78,11 +78,30 @@ def scenario_text(scenario, overrides, values, archive, name):
 
 
 def _read_series(path):
+    """The columns of a run's ``timeseries.csv`` by the names its header gives them (the
+    testbed's ``run/timeseries.rs`` defines them: ``time_s``, ``angle_deg``, the driver's
+    channels such as ``recruitment_level``, ``reference_rad``, ``unit<k>_pressure_Pa``,
+    and ``fiber<k>_slack`` per fiber)."""
     with open(path, newline="") as f:
         r = csv.reader(f)
         head = next(r)
         rows = np.array([[float(x) for x in row] for row in r])
     return {h: rows[:, i] for i, h in enumerate(head)}
+
+
+def _column(ts, name):
+    """Column `name` of a time series, or a case failure naming it and the header."""
+    if name not in ts:
+        raise CaseFailure(f"timeseries.csv has no column {name!r} (its header: {', '.join(ts)})")
+    return ts[name]
+
+
+def _numbered(ts, prefix, suffix):
+    """The columns ``<prefix><k><suffix>``, k = 1, 2, ... as long as the header has them."""
+    out = []
+    while f"{prefix}{len(out) + 1}{suffix}" in ts:
+        out.append(ts[f"{prefix}{len(out) + 1}{suffix}"])
+    return out
 
 
 def run_rig_case(ext, case, settings):
@@ -110,23 +129,23 @@ def run_rig_case(ext, case, settings):
             summary_text = f.read()
         summary = json.loads(summary_text)
         ts = _read_series(os.path.join(folder, "timeseries.csv"))
-    t = ts["time_s"]
-    level = ts["recruitment_level"].astype(np.int64)
-    n_units = sum(1 for k in ts if k.startswith("unit") and k.endswith("_pressure_Pa"))
+    t = _column(ts, "time_s")
+    level = _column(ts, "recruitment_level").astype(np.int64)
+    unit_pressures = _numbered(ts, "unit", "_pressure_Pa")
+    fiber_slack = _numbered(ts, "fiber", "_slack")
     vals = {**sc["driver"].get("parameters", {}), **case["values"]}
     fpu = int(vals.get("bundle.fibers_per_unit", 2))
     if int(vals.get("recruitment.mode", 1)) == 0:  # the SEM: every fiber on one valve
         fpu *= int(vals.get("bundle.units", 3))
-    n_fibers = sum(1 for k in ts if k.startswith("fiber") and k.endswith("_slack"))
-    pressures = np.column_stack([ts[f"unit{u + 1}_pressure_Pa"] for u in range(n_units)]) if n_units else np.zeros((len(t), 0))
-    slack = np.column_stack([ts[f"fiber{i + 1}_slack"] > 0.5 for i in range(n_fibers)]) if n_fibers else None
+    pressures = np.column_stack(unit_pressures) if unit_pressures else np.zeros((len(t), 0))
+    slack = np.column_stack([s > 0.5 for s in fiber_slack]) if fiber_slack else None
     ref = metrics.Reference(
         mode=int(vals.get("reference.mode", 1)),
         frequency=float(vals.get("reference.sine.frequency", 0.25)),
         amplitude=float(vals.get("reference.sine.amplitude", 0.0)),
         startup_ramp=float(vals.get("reference.startup_ramp", 4.0)),
     )
-    tr = metrics.Trace(t=t, reference=ts["reference_rad"], angle=np.radians(ts["angle_deg"]), level=level, pressures=pressures, slack=slack, fibers_per_unit=fpu)
+    tr = metrics.Trace(t=t, reference=_column(ts, "reference_rad"), angle=np.radians(_column(ts, "angle_deg")), level=level, pressures=pressures, slack=slack, fibers_per_unit=fpu)
     out = metrics.compute(tr, ref, overrides["measure_from"], overrides["duration"], summary["positive_work"], summary["fluid_energy"], set(settings["metrics"]))
     if "rms_error_deg" in out:
         out["rms_error_deg"] = float(summary["rms_tracking_error_deg"])

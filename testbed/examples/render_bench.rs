@@ -31,7 +31,7 @@ use hydromuscle_render::{
 };
 use hydromuscle_testbed::bench;
 use hydromuscle_testbed::scenario::{DriverSpec, Scenario};
-use hydromuscle_testbed::video::{VideoOptions, VideoRecorder};
+use hydromuscle_testbed::view::recorder::{VideoOptions, VideoRecorder};
 
 type Res<T> = Result<T, Box<dyn std::error::Error>>;
 
@@ -81,9 +81,6 @@ fn main() -> Res<()> {
         std::thread::available_parallelism()?.get(),
         load()
     );
-    let cam = Camera::side_view();
-    let scene_at =
-        |k: usize| demo::demo_scene(&demo::demo_animation(k as f32 / fps, n as f32 / fps));
     // FXAA where `Auto` puts it (the CPU on a CPU rasteriser) and forced onto the GPU
     let modes = [
         (Antialiasing::None, FxaaStage::Auto),
@@ -91,8 +88,14 @@ fn main() -> Res<()> {
         (Antialiasing::Fxaa, FxaaStage::Gpu),
         (Antialiasing::Msaa4, FxaaStage::Auto),
     ];
-
-    let mut first = true;
+    let mut demo = DemoBench {
+        n,
+        fps,
+        dir: &dir,
+        cam: Camera::side_view(),
+        encode_timed: false,
+        no_aa_fps: None,
+    };
     for (name, backends) in [
         ("gl", wgpu::Backends::GL),
         ("vulkan", wgpu::Backends::VULKAN),
@@ -101,119 +104,181 @@ fn main() -> Res<()> {
             println!("{name}: not available ({e})");
             continue;
         }
-        let mut no_aa_fps = None;
+        demo.no_aa_fps = None;
         for (aa, stage) in modes {
-            let gpu = GpuContext::with_backends(backends)?;
-            let adapter = gpu.describe();
-            let settings = RenderSettings {
-                fxaa_stage: stage,
-                ..RenderSettings::new(1280, 720, aa)
-            };
-            let mut r = Renderer::with_context(gpu, settings)?;
-            let used = r.settings();
-            println!(
-                "{name} --aa {aa} ({adapter}; MSAA {}x{}):",
-                used.msaa_samples,
-                if used.fxaa {
-                    format!(", FXAA on the {:?}", used.fxaa_stage)
-                } else {
-                    String::new()
-                }
-            );
-            let mut frame = Image::default();
-            // warm-up (shader compilation, first allocations)
-            for k in 0..5 {
-                r.render_into(&scene_at(k), &cam, &mut frame)?;
-            }
-            if aa == Antialiasing::None {
-                let t = measure(n, || {
-                    for k in 0..n {
-                        std::hint::black_box(scene_at(k));
-                    }
-                    Ok(())
-                })?;
-                println!("  {:<30} {:8.3} ms/frame", "scene build (demo):", t.1);
-            }
-            let before = r.stats();
-            let alone = measure(n, || {
-                for k in 0..n {
-                    r.render_into(&scene_at(k), &cam, &mut frame)?;
-                }
-                Ok(())
-            })?;
-            let after = r.stats();
-            if aa == Antialiasing::None {
-                no_aa_fps = Some(alone.0);
-            }
-            let tag = format!("{name}_{aa}_{:?}", used.fxaa_stage);
-            row("render alone, 1 in flight:", alone, no_aa_fps);
-            println!(
-                "    per frame: submit {:.2} ms, wait (draw + AA) {:.2} ms, copy + overlay \
-                 {:.2} ms; {} triangles",
-                ms(after.submit_time - before.submit_time, n),
-                ms(after.wait_time - before.wait_time, n),
-                ms(after.copy_time - before.copy_time, n),
-                after.last_triangles
-            );
-            let before = r.stats();
-            let piped = measure(n, || {
-                for k in 0..n {
-                    r.submit(&scene_at(k), &cam)?;
-                    if r.in_flight() == hydromuscle_render::FRAMES_IN_FLIGHT {
-                        r.collect(&mut frame)?;
-                    }
-                }
-                while r.collect(&mut frame)? {}
-                Ok(())
-            })?;
-            let after = r.stats();
-            row("render alone, 2 in flight:", piped, no_aa_fps);
-            println!(
-                "    per frame: submit {:.2} ms, wait {:.2} ms, copy + overlay {:.2} ms",
-                ms(after.submit_time - before.submit_time, n),
-                ms(after.wait_time - before.wait_time, n),
-                ms(after.copy_time - before.copy_time, n),
-            );
-            if first {
-                first = false;
-                // encode alone: 30 distinct pre-rendered frames, cycled
-                let frames: Vec<Image> = (0..30)
-                    .map(|k| r.render(&scene_at(k * n / 30), &cam))
-                    .collect::<Result<_, _>>()?;
-                let t = measure(n, || {
-                    let mut v =
-                        VideoWriter::create(dir.join("encode_only.mp4"), VideoSettings::hd(fps))?;
-                    for k in 0..n {
-                        v.push(&frames[k % frames.len()])?;
-                    }
-                    v.finish()?;
-                    Ok(())
-                })?;
-                row("encode alone:", t, None);
-            }
-            let t = measure(n, || {
-                let mut v = VideoWriter::create(
-                    dir.join(format!("render_encode_{tag}.mp4")),
-                    VideoSettings::hd(fps),
-                )?;
-                for k in 0..n {
-                    r.submit(&scene_at(k), &cam)?;
-                    if r.in_flight() == hydromuscle_render::FRAMES_IN_FLIGHT {
-                        r.collect(&mut frame)?;
-                        v.push(&frame)?;
-                    }
-                }
-                while r.collect(&mut frame)? {
-                    v.push(&frame)?;
-                }
-                v.finish()?;
-                Ok(())
-            })?;
-            row("render + encode, 2 in flight:", t, no_aa_fps);
+            demo.mode(name, backends, aa, stage)?;
         }
     }
     println!("load average {}", load());
     whole_pipeline(seconds, &dir)
+}
+
+/// Part 1: the demo lift rendered `n` frames at a time in each mode.
+struct DemoBench<'a> {
+    n: usize,
+    fps: f32,
+    dir: &'a Path,
+    cam: Camera,
+    /// Whether the encoder alone was timed (once, on the first mode).
+    encode_timed: bool,
+    /// The frame rate without anti-aliasing on this backend, the figures' reference.
+    no_aa_fps: Option<f64>,
+}
+
+impl DemoBench<'_> {
+    /// The demo scene of frame `k`.
+    fn scene_at(&self, k: usize) -> hydromuscle_render::Scene {
+        let (fps, n) = (self.fps, self.n as f32);
+        demo::demo_scene(&demo::demo_animation(k as f32 / fps, n / fps))
+    }
+
+    /// The figures of anti-aliasing `aa` (its FXAA on `stage`) on `backends`.
+    fn mode(
+        &mut self,
+        name: &str,
+        backends: wgpu::Backends,
+        aa: Antialiasing,
+        stage: FxaaStage,
+    ) -> Res<()> {
+        let gpu = GpuContext::with_backends(backends)?;
+        let adapter = gpu.describe();
+        let settings = RenderSettings {
+            fxaa_stage: stage,
+            ..RenderSettings::new(1280, 720, aa)
+        };
+        let mut r = Renderer::with_context(gpu, settings)?;
+        let used = r.settings();
+        println!(
+            "{name} --aa {aa} ({adapter}; MSAA {}x{}):",
+            used.msaa_samples,
+            if used.fxaa {
+                format!(", FXAA on the {:?}", used.fxaa_stage)
+            } else {
+                String::new()
+            }
+        );
+        let mut frame = Image::default();
+        // warm-up (shader compilation, first allocations)
+        for k in 0..5 {
+            r.render_into(&self.scene_at(k), &self.cam, &mut frame)?;
+        }
+        let n = self.n;
+        if aa == Antialiasing::None {
+            let t = measure(n, || {
+                for k in 0..n {
+                    std::hint::black_box(self.scene_at(k));
+                }
+                Ok(())
+            })?;
+            println!("  {:<30} {:8.3} ms/frame", "scene build (demo):", t.1);
+        }
+        self.render_alone(&mut r, &mut frame, aa == Antialiasing::None)?;
+        self.render_piped(&mut r, &mut frame)?;
+        if !self.encode_timed {
+            self.encode_timed = true;
+            self.encode_alone(&mut r)?;
+        }
+        let tag = format!("{name}_{aa}_{:?}", used.fxaa_stage);
+        self.render_encode(&mut r, &mut frame, &tag)
+    }
+
+    /// Renders one frame at a time; its frame rate is the reference of the backend's
+    /// figures when `reference` (no anti-aliasing).
+    fn render_alone(&mut self, r: &mut Renderer, frame: &mut Image, reference: bool) -> Res<()> {
+        let n = self.n;
+        let before = r.stats();
+        let alone = measure(n, || {
+            for k in 0..n {
+                r.render_into(&self.scene_at(k), &self.cam, frame)?;
+            }
+            Ok(())
+        })?;
+        let after = r.stats();
+        if reference {
+            self.no_aa_fps = Some(alone.0);
+        }
+        row("render alone, 1 in flight:", alone, self.no_aa_fps);
+        println!(
+            "    per frame: submit {:.2} ms, wait (draw + AA) {:.2} ms, copy + overlay \
+             {:.2} ms; {} triangles",
+            ms(after.submit_time - before.submit_time, n),
+            ms(after.wait_time - before.wait_time, n),
+            ms(after.copy_time - before.copy_time, n),
+            after.last_triangles
+        );
+        Ok(())
+    }
+
+    /// Renders with two frames in flight.
+    fn render_piped(&self, r: &mut Renderer, frame: &mut Image) -> Res<()> {
+        let n = self.n;
+        let before = r.stats();
+        let piped = measure(n, || {
+            for k in 0..n {
+                r.submit(&self.scene_at(k), &self.cam)?;
+                if r.in_flight() == hydromuscle_render::FRAMES_IN_FLIGHT {
+                    r.collect(frame)?;
+                }
+            }
+            while r.collect(frame)? {}
+            Ok(())
+        })?;
+        let after = r.stats();
+        row("render alone, 2 in flight:", piped, self.no_aa_fps);
+        println!(
+            "    per frame: submit {:.2} ms, wait {:.2} ms, copy + overlay {:.2} ms",
+            ms(after.submit_time - before.submit_time, n),
+            ms(after.wait_time - before.wait_time, n),
+            ms(after.copy_time - before.copy_time, n),
+        );
+        Ok(())
+    }
+
+    /// Encodes alone: 30 distinct pre-rendered frames, cycled.
+    fn encode_alone(&self, r: &mut Renderer) -> Res<()> {
+        let n = self.n;
+        let frames: Vec<Image> = (0..30)
+            .map(|k| r.render(&self.scene_at(k * n / 30), &self.cam))
+            .collect::<Result<_, _>>()?;
+        let t = measure(n, || {
+            let mut v = VideoWriter::create(
+                self.dir.join("encode_only.mp4"),
+                VideoSettings::hd(self.fps),
+            )?;
+            for k in 0..n {
+                v.push(&frames[k % frames.len()])?;
+            }
+            v.finish()?;
+            Ok(())
+        })?;
+        row("encode alone:", t, None);
+        Ok(())
+    }
+
+    /// Renders with two frames in flight and encodes each.
+    fn render_encode(&self, r: &mut Renderer, frame: &mut Image, tag: &str) -> Res<()> {
+        let n = self.n;
+        let t = measure(n, || {
+            let mut v = VideoWriter::create(
+                self.dir.join(format!("render_encode_{tag}.mp4")),
+                VideoSettings::hd(self.fps),
+            )?;
+            for k in 0..n {
+                r.submit(&self.scene_at(k), &self.cam)?;
+                if r.in_flight() == hydromuscle_render::FRAMES_IN_FLIGHT {
+                    r.collect(frame)?;
+                    v.push(frame)?;
+                }
+            }
+            while r.collect(frame)? {
+                v.push(frame)?;
+            }
+            v.finish()?;
+            Ok(())
+        })?;
+        row("render + encode, 2 in flight:", t, self.no_aa_fps);
+        Ok(())
+    }
 }
 
 /// The FMI 3 archive of the bundle: `HYDROMUSCLE_FMU_DIR` or the workspace's build/fmu.

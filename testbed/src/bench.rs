@@ -8,15 +8,20 @@
 //!   slack fibers;
 //! - [`held_rig`]: the constant-tension rig it times;
 //! - [`run_loop`]: a whole scenario run as `hydromuscle-testbed run` does it (rig, FMU,
-//!   the measurements, `timeseries.csv` and `frames.csv`; no plots), per step.
+//!   the measurements, `timeseries.csv` and `frames.csv`; no plots), per step;
+//! - [`print_rig_step`] and [`print_run_loop`]: what the command line prints of them.
+//!
+//! The rigs and drivers are opened as a scenario's are ([`DriverSpec::open`]), so the
+//! bundle layout is the rig's sidecar's (or the FMU's plumbing of it).
 
-use crate::buckling::{BucklingParams, BundleShaper, polyline_length};
-use crate::driver::{ConstantTension, MuscleDriver};
+use crate::driver::MuscleDriver;
 use crate::error::{Result, TestbedError};
+use crate::fmu::driver::ParamValue;
+use crate::rig::buckling::{BucklingParams, BundleShaper, polyline_length};
 use crate::rig::{ElbowJoint, Rig, RigOptions, THESIS_URDF, YokeModel};
-use crate::scenario::Scenario;
+use crate::scenario::{DriverContext, DriverSpec, RigDriver, Scenario};
 use crate::testbed::Testbed;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 /// CPU seconds this thread has run so far: `/proc/thread-self/schedstat` (ns on a core),
@@ -86,7 +91,7 @@ pub fn held_rig(
     yoke: YokeModel,
     elbow: ElbowJoint,
     sidecar: Option<&Path>,
-) -> Result<Testbed<ConstantTension>> {
+) -> Result<Testbed<RigDriver>> {
     let options = RigOptions {
         dt,
         load_mass: Some(2.27),
@@ -111,11 +116,56 @@ pub fn held_rig(
             )?
         }
     };
-    let f = crate::reduced_arm::ReducedArm::from_rig(&rig).holding_tension();
-    let b = &rig.sidecar().bundle;
-    let driver =
-        ConstantTension::recruited(f, rig.fiber_count(), b.fibers_per_unit, 1, b.active_length)?;
-    Testbed::new(rig, driver)
+    let context = DriverContext {
+        base_dir: PathBuf::new(),
+        static_tension: crate::rig::reduced_arm::ReducedArm::from_rig(&rig).holding_tension(),
+        instance_name: BENCH_INSTANCE.into(),
+        rig_parameters: Vec::new(),
+    };
+    let held = DriverSpec::Constant {
+        tension_fraction: 1.0,
+        active_units: 1,
+    };
+    held.open(rig, &context)
+}
+
+/// The FMU instance name of the benchmarks.
+const BENCH_INSTANCE: &str = "hydromuscle-testbed";
+
+/// The load the FMU benchmark lifts, kg (the chapter 2 lift's).
+const FMU_BENCH_LOAD: f64 = 4.54;
+
+/// The FMU rig `hydromuscle-testbed bench --fmu` times: `archive` (FMI `fmi`, its default
+/// experiment, external plant) driving the thesis rig with 4.54 kg, step `dt` s.
+pub fn fmu_rig(
+    archive: &Path,
+    fmi: u8,
+    dt: f64,
+    yoke: YokeModel,
+    elbow: ElbowJoint,
+) -> Result<Testbed<RigDriver>> {
+    if !matches!(fmi, 2 | 3) {
+        return Err(TestbedError::invalid("fmi", fmi, "must be 2 or 3"));
+    }
+    let rig = Rig::thesis(RigOptions {
+        dt,
+        load_mass: Some(FMU_BENCH_LOAD),
+        yoke,
+        elbow,
+        ..RigOptions::default()
+    })?;
+    let context = DriverContext {
+        base_dir: PathBuf::new(),
+        static_tension: crate::rig::reduced_arm::ReducedArm::from_rig(&rig).holding_tension(),
+        instance_name: BENCH_INSTANCE.into(),
+        rig_parameters: vec![("arm.load_mass".into(), ParamValue::Real(FMU_BENCH_LOAD))],
+    };
+    let spec = DriverSpec::Fmu {
+        archive: archive.to_path_buf(),
+        fmi_version: fmi,
+        parameters: Default::default(),
+    };
+    spec.open(rig, &context)
 }
 
 /// What [`rig_step`] measured.
@@ -210,4 +260,117 @@ pub fn run_loop(scenario: &Path, out: &Path) -> Result<RunLoopFigures> {
         per_step: t.per(summary.steps),
         loop_wall_per_step: summary.wall_time / summary.steps.max(1) as f64,
     })
+}
+
+/// What `hydromuscle-testbed bench` asked for.
+#[derive(Clone, Debug)]
+pub struct BenchArgs {
+    /// Timed steps (after as many warm-up steps).
+    pub steps: usize,
+    /// Physics step, s.
+    pub dt: f64,
+    /// The FMU archive to drive the rig with, instead of constant tensions.
+    pub fmu: Option<PathBuf>,
+    /// Its FMI version, 2 or 3.
+    pub fmi: u8,
+    /// How the rig closes the Scotch yoke.
+    pub yoke: YokeModel,
+    /// How the rig models the elbow.
+    pub elbow: ElbowJoint,
+    /// With constant tensions: the rig's muscle sidecar instead of the thesis's.
+    pub sidecar: Option<PathBuf>,
+}
+
+/// Times and prints a step of the rig `args` names ([`rig_step`]).
+pub fn print_rig_step(args: &BenchArgs) -> Result<()> {
+    let what = format!(", {} yoke, {} elbow", args.yoke, args.elbow);
+    let (mut tb, what) = match (&args.fmu, &args.sidecar) {
+        (Some(_), Some(s)) => {
+            return Err(TestbedError::invalid(
+                "--sidecar",
+                s.display(),
+                "times constant tensions only (the FMU drives the thesis's six fibers)",
+            ));
+        }
+        (None, sidecar) => (
+            held_rig(args.dt, args.yoke, args.elbow, sidecar.as_deref())?,
+            format!("constant tensions{what}"),
+        ),
+        (Some(path), None) => (
+            fmu_rig(path, args.fmi, args.dt, args.yoke, args.elbow)?,
+            format!(
+                "{} (FMI {}, its default experiment){what}",
+                path.display(),
+                args.fmi
+            ),
+        ),
+    };
+    let f = rig_step(&mut tb, args.steps)?;
+    print_rig_step_figures(&f, tb.rig().fiber_count(), &what);
+    Ok(())
+}
+
+/// Prints what [`rig_step`] measured of a rig of `n` fibers driven by `what`.
+fn print_rig_step_figures(f: &RigStepFigures, n: usize, what: &str) {
+    let (dt, physics, shape) = (f.dt, f.step.wall, f.shapes.wall);
+    let both = physics + shape;
+    println!(
+        "rig: {n} fibers ({} slack at the end), dt = {:.3} ms, driver: {what}, one core",
+        f.slack,
+        dt * 1e3
+    );
+    println!(
+        "driver + physics step:    {:8.2} us  ({:9.0} steps/s, {:6.1}x real time), {:.2} us CPU",
+        physics * 1e6,
+        1.0 / physics,
+        dt / physics,
+        f.step.cpu * 1e6
+    );
+    println!(
+        "{:<26}{:8.2} us per evaluation, {:.2} us CPU (max arc-length error {:.2e})",
+        format!("buckled shapes (all {n}):"),
+        shape * 1e6,
+        f.shapes.cpu * 1e6,
+        f.arc_error
+    );
+    println!(
+        "+ shapes every step:        {:6.2} us  ({:9.0} steps/s, {:6.1}x real time)",
+        both * 1e6,
+        1.0 / both,
+        dt / both
+    );
+    // shapes are data the renderer draws: a run evaluates them once per video frame
+    let video = physics + shape * dt * 30.0;
+    println!(
+        "+ shapes per 30 fps frame:  {:6.2} us  ({:9.0} steps/s, {:6.1}x real time)",
+        video * 1e6,
+        1.0 / video,
+        dt / video
+    );
+    println!(
+        "angle after {:.1} s: {:.4} deg",
+        f.time,
+        f.angle.to_degrees()
+    );
+}
+
+/// Times and prints a whole run of the scenario file `scenario` ([`run_loop`]).
+pub fn print_run_loop(scenario: &Path) -> Result<()> {
+    let out = std::env::temp_dir();
+    let f = run_loop(scenario, &out)?;
+    println!(
+        "whole run loop: scenario {} ({} steps of {:.3} ms: rig, FMU, measurements, timeseries.csv, frames.csv; no plots), one core",
+        f.name,
+        f.steps,
+        f.dt * 1e3
+    );
+    println!(
+        "run per step:             {:8.2} us  ({:9.0} steps/s, {:6.1}x real time), {:.2} us CPU (step loop alone {:.2} us wall)",
+        f.per_step.wall * 1e6,
+        1.0 / f.per_step.wall,
+        f.dt / f.per_step.wall,
+        f.per_step.cpu * 1e6,
+        f.loop_wall_per_step * 1e6
+    );
+    Ok(())
 }

@@ -4,41 +4,38 @@
 //! and its muscle sidecar `urdf/muscles.toml`, driven per step by a [`driver::MuscleDriver`]
 //! (the `HydraulicMuscleBundle` FMU, or constant tensions for physics checks), with the
 //! buckled shapes of slack fibers computed as polylines for the renderer.
+//!
+//! The folders follow a run from its file to its outputs:
+//!
+//! - `scenario/`: a scenario file ([`scenario::Scenario`]) and its run;
+//! - `rig/`: the rapier rig from URDF and sidecar, its reduced 1-DOF model and the buckled
+//!   shapes of slack fibers;
+//! - `driver.rs`: what drives the fibers ([`MuscleDriver`]); `fmu/`: the FMU as one;
+//!   `testbed.rs`: a rig and its driver stepped together ([`Testbed`]);
+//! - `run/`: what a run writes and who watches it ([`RunObserver`]: `timeseries.csv`,
+//!   `frames.csv`, the measurements, the progress bars), its folder and plots;
+//! - `view/`: the rig drawn (live while it runs, or afterwards from `frames.csv`) and the
+//!   charts;
+//! - `commands/` and `bench.rs`: what the command line's subcommands do and print.
 
 #![warn(missing_docs)]
 
 pub mod bench;
-pub mod buckling;
+pub mod commands;
 pub mod driver;
 pub mod error;
-pub mod fmu_archive;
-pub mod fmu_driver;
-pub mod fmu_log;
-mod frame_sink;
-pub mod frames;
-pub mod interrupt;
-pub mod measure;
-pub mod observer;
-pub mod palette;
-pub mod plot;
-pub mod progress;
-pub mod reduced_arm;
-pub mod replay;
+pub mod fmu;
 pub mod rig;
-pub mod run_folder;
-pub mod run_plots;
+pub mod run;
 pub mod scenario;
-pub mod scene;
-pub mod sidecar;
 pub mod testbed;
-pub mod timeseries;
-pub mod video;
+pub mod view;
 
 pub use driver::{ConstantTension, DriverInputs, FiberOutput, MuscleDriver};
 pub use error::{Result, TestbedError};
-pub use observer::{RunObserver, StepView, Tee};
+pub use rig::sidecar::MuscleSidecar;
 pub use rig::{
     Chord, ElbowJoint, RIG_COLLISION_GROUPS, Rig, RigOptions, RigPart, RigShape, YokeModel,
 };
-pub use sidecar::MuscleSidecar;
+pub use run::observer::{RunObserver, StepView, Tee};
 pub use testbed::Testbed;

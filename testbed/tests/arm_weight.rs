@@ -7,7 +7,7 @@
 //! unbalanced moment in the rapier rig as in the FMU.
 
 use hydromuscle_models::physics::arm::ArmParams;
-use hydromuscle_testbed::reduced_arm::ReducedArm;
+use hydromuscle_testbed::rig::reduced_arm::ReducedArm;
 use hydromuscle_testbed::*;
 
 fn rig(load: f64) -> Rig {
@@ -78,7 +78,7 @@ fn holding_tension_is_the_models_at_every_load() {
             (f_rig / f_model - 1.0).abs() < 1e-4,
             "{load} kg: rig {f_rig} N, models {f_model} N"
         );
-        // the load's part is the seed's m g L / R
+        // the load's part is the thesis's m g L / R
         let part = rig(load).sidecar().static_tension(load, 9.81);
         assert!((part - p.load_holding_tension() * 9.81 / p.gravity).abs() < 1e-6 * (1.0 + part));
     }

@@ -2,7 +2,7 @@
 //! another fiber, the end caps or the tendon (checked independently with parry3d), and the
 //! bow plane turns away from an obstacle in its way.
 
-use hydromuscle_testbed::buckling::{
+use hydromuscle_testbed::rig::buckling::{
     BucklingParams, BundleShaper, FiberShape, bowed_polyline, mode_arc_length, polyline_length,
 };
 use hydromuscle_testbed::*;

@@ -285,7 +285,7 @@ fn bench_prints_the_rows_bench_sh_reads() {
 /// a closed pipe ends it quietly, as it ends `cat`.
 #[cfg(unix)]
 #[test]
-fn issue_bench_into_a_closed_pipe_panicked() {
+fn bench_into_a_closed_pipe_ends_quietly() {
     use std::os::unix::process::ExitStatusExt;
     use std::process::Stdio;
     let mut child = exe()
@@ -302,7 +302,7 @@ fn issue_bench_into_a_closed_pipe_panicked() {
     assert_eq!(o.status.signal(), Some(13), "{:?}\n{err}", o.status);
 }
 
-// ---- issue 12: run folders, signals, bounds, messages (each test names its symptom) ----
+// ---- run folders, signals, bounds, messages (each test names its symptom) ----
 
 /// The buckling demo (constant tensions: no archive needed) with `duration` and `name`.
 fn demo(dir: &Path, file: &str, name: &str, duration: f64) -> PathBuf {
@@ -353,7 +353,7 @@ fn wait_for(path: &Path) {
     }
 }
 
-/// Issue 12, item 8. Symptom: two scenarios with one `name` (or one file given twice) ran
+/// Symptom: two scenarios with one `name` (or one file given twice) ran
 /// into one folder, both failed with a misleading "muscle sidecar ... 36 fields" and left
 /// the summary of one beside the time series of the other. Cause: runs wrote straight
 /// into `<out>/<name>/`. Fix: one invocation refuses duplicate names; a run claims its
@@ -415,13 +415,14 @@ fn two_runs_into_one_run_folder_are_refused_not_mixed() {
     let summary = std::fs::read_to_string(dir.join("runs/same/summary.json")).unwrap();
     assert!(summary.contains("\"status\": \"interrupted\""), "{summary}");
     // the time series reads back whole (its own error names it, not a sidecar)
-    let ts =
-        hydromuscle_testbed::timeseries::TimeSeries::read(&dir.join("runs/same/timeseries.csv"))
-            .unwrap();
+    let ts = hydromuscle_testbed::run::timeseries::TimeSeries::read(
+        &dir.join("runs/same/timeseries.csv"),
+    )
+    .unwrap();
     assert!(!ts.is_empty());
 }
 
-/// Issue 12, item 9. Symptom: Ctrl-C left a 0-byte MP4 (no moov atom), partial CSVs and no
+/// Symptom: Ctrl-C left a 0-byte MP4 (no moov atom), partial CSVs and no
 /// summary, with no message. Cause: the process died in the middle of the run. Fix: SIGINT
 /// and SIGTERM stop the run after its step; the MP4 is finished, `summary.json` says
 /// `"status": "interrupted"` with the simulated time reached, stderr says so, and `render`
@@ -507,7 +508,7 @@ fn ctrl_c_finishes_the_mp4_and_marks_the_run_interrupted() {
     }
 }
 
-/// Issue 12, item 9. Symptom: a failed run left an empty run folder (and an empty `--out`).
+/// Symptom: a failed run left an empty run folder (and an empty `--out`).
 /// Cause: the folder was made before the driver opened. Fix: a run that fails before its
 /// first step removes its staging folder, and the `--out` it made.
 #[test]
@@ -540,17 +541,17 @@ fn a_run_that_fails_to_start_leaves_no_folder() {
     // (the renderer's private XDG_RUNTIME_DIR folder may be there: not an archive)
     let unpacked: Vec<String> = entries(&dir.join("tmp"))
         .into_iter()
-        .filter(|e| e.starts_with(hydromuscle_testbed::fmu_archive::UNPACK_PREFIX))
+        .filter(|e| e.starts_with(hydromuscle_testbed::fmu::archive::UNPACK_PREFIX))
         .collect();
     assert_eq!(unpacked, Vec::<String>::new());
 }
 
-/// Issue 12, item 9. Symptom: a killed run left its unpacked archive in the temp folder
+/// Symptom: a killed run left its unpacked archive in the temp folder
 /// for good. Cause: only the import's destructor removed it. Fix: each unpack folder has a
 /// lock beside it; the next import removes folders whose lock no process holds.
 #[test]
 fn a_killed_run_s_unpacked_archive_is_removed_by_the_next_run() {
-    use hydromuscle_testbed::fmu_archive::{UNPACK_PREFIX, clean_stale_unpacked};
+    use hydromuscle_testbed::fmu::archive::{UNPACK_PREFIX, clean_stale_unpacked};
     let dir = scratch("stale_unpack");
     let tmp = dir.join("tmp");
     // what a kill -9 leaves: the folder and its (no longer locked) lock file
@@ -594,7 +595,7 @@ fn a_killed_run_s_unpacked_archive_is_removed_by_the_next_run() {
     );
 }
 
-/// Issue 12, item 11. Symptom: `duration = 1e300` ran for ever, writing 36 MB a minute.
+/// Symptom: `duration = 1e300` ran for ever, writing 36 MB a minute.
 /// Cause: no bound on a run's length. Fix: durations beyond 600 s and outputs beyond 256
 /// MB are refused unless the scenario raises them with `[limits]`.
 #[test]
@@ -647,7 +648,7 @@ fn an_unbounded_run_is_refused_unless_the_scenario_raises_the_limit() {
     assert!(e.contains("output_every"), "{e}");
 }
 
-/// Issue 12, item 12. Symptom: `dt` and initial-angle errors named neither the scenario
+/// Symptom: `dt` and initial-angle errors named neither the scenario
 /// file nor its key. Cause: the rig's own errors went out as they were. Fix: the schema
 /// checks `dt`'s domain, and the run wraps the rig's refusals with the file and the key.
 #[test]
@@ -670,7 +671,7 @@ fn dt_and_initial_angle_errors_name_the_file_and_the_key() {
     }
 }
 
-/// Issue 12, item 12. Symptom: `run ch3_step_pi` (a name `list` prints) failed with "cannot
+/// Symptom: `run ch3_step_pi` (a name `list` prints) failed with "cannot
 /// read ch3_step_pi", and `list` failed outside the repository root. Cause: both took
 /// paths relative to the working directory only. Fix: names resolve in ./scenarios, then
 /// the shipped folder; `list` defaults to the same.
@@ -707,7 +708,7 @@ fn list_and_run_by_name_work_from_another_directory() {
     );
 }
 
-/// Issue 12, item 12. Symptom: `--camera top` without `--video` was silently ignored.
+/// Symptom: `--camera top` without `--video` was silently ignored.
 /// Cause: the render options were only read when a video was asked for. Fix: rendering
 /// options on a run that renders nothing are refused, naming them.
 #[test]
@@ -729,7 +730,7 @@ fn render_options_without_a_video_are_refused() {
     }
 }
 
-/// Issue 12, item 12. Symptom: a scenario set the load twice (`load_mass` for the rig,
+/// Symptom: a scenario set the load twice (`load_mass` for the rig,
 /// `"arm.load_mass"` for the FMU) and nothing checked they agree. Fix: `load_mass` and
 /// `initial_angle_deg` set the FMU's `arm.load_mass` / `arm.initial_angle`; a disagreeing
 /// `driver.parameters` entry is refused, naming both.
@@ -764,7 +765,7 @@ fn a_load_given_twice_must_agree() {
     hydromuscle_testbed::scenario::Scenario::from_file(&p).unwrap();
 }
 
-/// Issue 12, item 12. Symptom: a file that could not be written was reported as "cannot
+/// Symptom: a file that could not be written was reported as "cannot
 /// read". Fix: writes fail with "cannot write <path>".
 #[test]
 fn a_folder_that_cannot_be_written_says_write() {
@@ -784,7 +785,7 @@ fn a_folder_that_cannot_be_written_says_write() {
     );
 }
 
-/// Issue 12, item 16. Symptom: `summary.json`'s rise and settling keys did not say their
+/// Symptom: `summary.json`'s rise and settling keys did not say their
 /// definitions (Table 3.2 has several rise times; settling bands of 2 % and 5 % are both
 /// usual). Fix: every summary carries `definitions`, one sentence per measured key, the
 /// window included.

@@ -2,7 +2,7 @@
 //! missing model descriptions and missing platform binaries are rejected by name.
 
 use hydromuscle_testbed::TestbedError;
-use hydromuscle_testbed::fmu_archive::{FmiVersion, platform_folder, unpack};
+use hydromuscle_testbed::fmu::archive::{FmiVersion, platform_folder, unpack};
 use std::io::Write;
 use std::path::PathBuf;
 use zip::write::SimpleFileOptions;
@@ -167,13 +167,13 @@ fn shared_library(dir: &std::path::Path, source: &str) -> Vec<u8> {
     std::fs::read(&so).unwrap()
 }
 
-/// Issue 12, item 10. Symptom: an archive whose library lacks the FMI functions panicked
+/// Symptom: an archive whose library lacks the FMI functions panicked
 /// inside the `fmi` crate (exit 101) at the first call. Cause: the crate loads symbols
 /// lazily and unwraps. Fix: the binary's export table is read (without loading it) and
 /// the missing functions are named before the import.
 #[test]
 fn a_library_without_the_fmi_functions_is_refused_naming_them() {
-    use hydromuscle_testbed::fmu_driver::{FmuDriver, FmuDriverOptions};
+    use hydromuscle_testbed::fmu::driver::{FmuDriver, FmuDriverOptions};
     let dir = scratch("no_symbols");
     let lib = shared_library(
         &dir,
@@ -213,7 +213,7 @@ fn a_library_without_the_fmi_functions_is_refused_naming_them() {
     assert!(e.contains("not a shared library"), "{e}");
 }
 
-/// Issue 12, item 10. Symptom: a modelDescription.xml in another encoding was reported as
+/// Symptom: a modelDescription.xml in another encoding was reported as
 /// missing. Fix: a present but non-UTF-8 file is reported as such.
 #[test]
 fn a_non_utf8_model_description_is_reported_as_such() {
@@ -230,7 +230,7 @@ fn a_non_utf8_model_description_is_reported_as_such() {
     );
 }
 
-/// Issue 12, item 10. Symptom: a second `modelDescription.xml` entry silently won. Fix:
+/// Symptom: a second `modelDescription.xml` entry silently won. Fix:
 /// two entries unpacking to one path are refused, naming both.
 #[test]
 fn a_duplicate_model_description_entry_is_refused() {
@@ -280,7 +280,7 @@ fn a_duplicate_model_description_entry_is_refused() {
     }
 }
 
-/// Issue 12, item 10. Symptom: an entry that is a file where another needs a folder failed
+/// Symptom: an entry that is a file where another needs a folder failed
 /// with "cannot read /tmp/..." (a temporary path, and "read" for a write). Fix: the clash
 /// is refused up front naming both entries; a write that fails names the entry and says
 /// "write".

@@ -7,8 +7,8 @@
 //! folder). Without them these tests fail with that instruction, so they are ignored by
 //! default: run `cargo test -p hydromuscle-testbed -- --ignored` after building the FMU.
 
-use hydromuscle_testbed::fmu_archive::FmiVersion;
-use hydromuscle_testbed::fmu_driver::{FmuDriver, FmuDriverOptions, ParamValue};
+use hydromuscle_testbed::fmu::archive::FmiVersion;
+use hydromuscle_testbed::fmu::driver::{FmuDriver, FmuDriverOptions, ParamValue};
 use hydromuscle_testbed::*;
 use std::path::PathBuf;
 
@@ -142,7 +142,7 @@ fn analytic_yoke_rig_agrees_with_the_fmu_built_in_arm() {
 }
 
 fn rig_against_the_built_in_arm(yoke: YokeModel) {
-    use hydromuscle_testbed::reduced_arm::ReducedArm;
+    use hydromuscle_testbed::rig::reduced_arm::ReducedArm;
     let load = 4.54;
     let seconds = 8.0;
     let rig = Rig::thesis(RigOptions {
@@ -224,7 +224,7 @@ fn the_driver_reads_the_fmus_motor_unit_plumbing() {
     );
 }
 
-/// Issue 12, item 12. Symptom: `setting recruitment.mode: Error`, the FMU's own reason
+/// Symptom: `setting recruitment.mode: Error`, the FMU's own reason
 /// dropped. Cause: no FMI logger was listened to. Fix: the FMU's last logged message
 /// (through the `fmi` crate's logger callbacks) is appended to a failed call's status.
 #[test]
@@ -248,7 +248,7 @@ fn a_refused_parameter_says_the_fmu_s_reason() {
     }
 }
 
-/// Issue 12, item 13. Symptom: a 3-unit rig's plots listed MU4-MU6 and drew a non-existent
+/// Symptom: a 3-unit rig's plots listed MU4-MU6 and drew a non-existent
 /// MU6 at 0 V. Cause: the driver reported every `unit[k]` channel the model description
 /// declares (up to 6). Fix: only the motor units the FMU plumbs (the SEM: one).
 #[test]
@@ -269,7 +269,7 @@ fn only_the_bundle_s_motor_units_are_reported() {
     }
 }
 
-/// Issue 12, item 9. Symptom: a killed run left its unpacked archive in the temp folder.
+/// Symptom: a killed run left its unpacked archive in the temp folder.
 /// Fix: the next run removes unpack folders whose lock no process holds.
 #[test]
 #[ignore = "needs the packaged archives (scripts/build-fmu.sh)"]
@@ -321,7 +321,7 @@ fn a_killed_fmu_run_leaves_no_unpacked_archive_after_the_next_run() {
                     .unwrap()
                     .file_name()
                     .to_string_lossy()
-                    .starts_with(hydromuscle_testbed::fmu_archive::UNPACK_PREFIX)
+                    .starts_with(hydromuscle_testbed::fmu::archive::UNPACK_PREFIX)
             })
             .count()
     };

@@ -3,7 +3,7 @@
 //! R^2 cos^2 theta), conserves T + V - F R sin theta without damping, loses it with damping,
 //! and keeps its pivot and yoke closed.
 
-use hydromuscle_testbed::reduced_arm::ReducedArm;
+use hydromuscle_testbed::rig::reduced_arm::ReducedArm;
 use hydromuscle_testbed::*;
 
 struct Run {
@@ -218,7 +218,7 @@ fn joint_damping_dissipates_energy() {
 /// The solver substeps (`RigOptions::solver_iterations`) against the analytic pendulum:
 /// rapier integrates each substep of dt / n on its own, so the angle error is first order
 /// in the substep: twice the default's substeps halve it. The default takes 2 (rapier's
-/// is 4: the substeps are most of the step's cost, issue 15); its error stays within the
+/// is 4: the substeps are most of the step's cost); its error stays within the
 /// pendulum tests' 1e-3 rad and it keeps pivot and yoke closed.
 #[test]
 fn angle_error_is_first_order_in_the_solver_substep() {

@@ -6,12 +6,12 @@
 
 use hydromuscle_render::Image;
 use hydromuscle_testbed::Result;
-use hydromuscle_testbed::frames::{FRAMES_FILE, RECORD_FPS};
-use hydromuscle_testbed::observer::{RunObserver, StepView};
-use hydromuscle_testbed::replay::Replay;
+use hydromuscle_testbed::run::frames::{FRAMES_FILE, RECORD_FPS};
+use hydromuscle_testbed::run::observer::{RunObserver, StepView};
 use hydromuscle_testbed::scenario::{DriverSpec, Scenario};
-use hydromuscle_testbed::scene::CameraPreset;
-use hydromuscle_testbed::video::{VideoOptions, VideoRecorder};
+use hydromuscle_testbed::view::recorder::{VideoOptions, VideoRecorder};
+use hydromuscle_testbed::view::replay::Replay;
+use hydromuscle_testbed::view::rig_scene::CameraPreset;
 use std::path::{Path, PathBuf};
 
 fn out_dir(name: &str) -> PathBuf {

@@ -98,7 +98,7 @@ fn the_collider_free_rig_swings_as_the_one_with_disabled_colliders_would() {
 /// collision group that excludes itself (`RIG_COLLISION_GROUPS`): they touch what a user
 /// adds to the world, never each other.
 #[test]
-fn issue_collide_option_blew_up() {
+fn the_collide_option_keeps_the_rig_together() {
     let (mut kept, mut out) = (rig(true), rig(false));
     assert!(
         !kept.world.colliders.is_empty(),

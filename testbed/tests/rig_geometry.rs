@@ -1,4 +1,4 @@
-//! The rig reproduces the seed's geometry: strains at -40 / -25 / +5 deg, F = m g L / R,
+//! The rig reproduces the thesis's geometry: strains at -40 / -25 / +5 deg, F = m g L / R,
 //! opposite fiber pairs per motor unit; loading errors name the file.
 
 use hydromuscle_testbed::rig::{THESIS_SIDECAR, THESIS_URDF};

@@ -1,9 +1,9 @@
-//! Run-folder plots (issue 4): a scenario run writes PNGs of the figure's size beside
+//! Run-folder plots: a scenario run writes PNGs of the figure's size beside
 //! timeseries.csv and summary.json, and they show data (not only background).
 
-use hydromuscle_testbed::plot::{Figure, Panel, Series};
-use hydromuscle_testbed::run_plots::RUN_PLOTS;
+use hydromuscle_testbed::run::plots::RUN_PLOTS;
 use hydromuscle_testbed::scenario::Scenario;
+use hydromuscle_testbed::view::plot::{Figure, Panel, Series};
 use std::path::Path;
 
 /// (width, height, RGBA pixels) of a PNG.
@@ -63,7 +63,7 @@ fn a_constant_tension_run_writes_tracking_and_tension_plots() {
         // the motor units in colour
         let dark = px
             .chunks(4)
-            .filter(|p| (p[0], p[1], p[2]) == hydromuscle_testbed::palette::MEASURED)
+            .filter(|p| (p[0], p[1], p[2]) == hydromuscle_testbed::view::palette::MEASURED)
             .count();
         assert!(dark > 60, "{name}: no data pixels ({dark})");
     }
@@ -133,13 +133,13 @@ fn count(px: &[u8], c: (u8, u8, u8)) -> usize {
     px.chunks(4).filter(|p| (p[0], p[1], p[2]) == c).count()
 }
 
-/// Issue 12, item 13. Symptom: a 3-unit rig's plots listed MU4-MU6, a non-existent MU6 was
+/// Symptom: a 3-unit rig's plots listed MU4-MU6, a non-existent MU6 was
 /// drawn at 0 V over the real traces, and MU1 was red in one plot and blue in the next.
 /// Cause: every `unit<k>` column was plotted, and colours went by position. Fix: only the
 /// bundle's motor units are drawn, each in its palette colour everywhere.
 #[test]
 fn only_existing_motor_units_are_drawn_each_in_its_own_colour() {
-    use hydromuscle_testbed::palette::{BUNDLE, motor_unit};
+    use hydromuscle_testbed::view::palette::{BUNDLE, motor_unit};
     let out = tempfile::tempdir().unwrap();
     // a time series as an FMU that declares six units' channels would have written it,
     // for a bundle of 3 units x 2 fibers
@@ -175,7 +175,7 @@ fn only_existing_motor_units_are_drawn_each_in_its_own_colour() {
         text.push('\n');
     }
     std::fs::write(out.path().join("timeseries.csv"), text).unwrap();
-    let written = hydromuscle_testbed::run_plots::write_run_plots(out.path(), "t", 2).unwrap();
+    let written = hydromuscle_testbed::run::plots::write_run_plots(out.path(), "t", 2).unwrap();
     let (_, _, tensions) = decode(&out.path().join("tensions.png"));
     let (_, _, pressures) = decode(&out.path().join("pressures.png"));
     let (_, _, valves) = decode(&out.path().join("valves.png"));
@@ -198,7 +198,7 @@ fn only_existing_motor_units_are_drawn_each_in_its_own_colour() {
     assert!(count(&tensions, BUNDLE) > 50, "the bundle's total");
 }
 
-/// Issue 12, item 13. Symptom: legends covered the data. Fix: the legend sits in a column
+/// Symptom: legends covered the data. Fix: the legend sits in a column
 /// right of the plotting area: a series filling the whole panel leaves the legend's
 /// column free of its colour except the legend glyph.
 #[test]

@@ -2,7 +2,7 @@
 //! bundle tension F = (m g L + M_a) / R (the load's m g L / R, 578 N at 4.54 kg, plus the
 //! arm's own moment M_a over R) holds the arm, and 1 % less or more lets it fall or lift.
 
-use hydromuscle_testbed::reduced_arm::ReducedArm;
+use hydromuscle_testbed::rig::reduced_arm::ReducedArm;
 use hydromuscle_testbed::*;
 
 const LOADS: [f64; 5] = [0.0, 2.27, 4.54, 6.80, 9.07];
@@ -31,7 +31,7 @@ fn static_tension_holds_every_load_within_one_percent() {
             })
             .unwrap();
             let f = ReducedArm::from_rig(&rig).holding_tension();
-            // the load's part is the seed's m g L / R, the rest the arm's own weight
+            // the load's part is the thesis's m g L / R, the rest the arm's own weight
             let arm_part = f - rig.sidecar().static_tension(m, rig.gravity());
             assert!(arm_part > 100.0 && arm_part < 150.0, "{arm_part} N");
             // exact tension: the arm stays (drift over 0.5 s well below 0.01 deg)

@@ -9,8 +9,8 @@
 use hydromuscle_render::Image;
 use hydromuscle_testbed::rig::{Rig, RigOptions};
 use hydromuscle_testbed::scenario::Scenario;
-use hydromuscle_testbed::scene::{CameraPreset, SceneBuilder};
-use hydromuscle_testbed::video::{VideoOptions, VideoRecorder};
+use hydromuscle_testbed::view::recorder::{VideoOptions, VideoRecorder};
+use hydromuscle_testbed::view::rig_scene::{CameraPreset, SceneBuilder};
 use std::path::{Path, PathBuf};
 
 fn out_dir(name: &str) -> PathBuf {
@@ -212,7 +212,7 @@ fn lift_through_the_fmu_renders_an_mp4_and_frames() {
 
 #[test]
 fn a_unit_s_fibers_change_colour_with_its_pressure_and_only_there() {
-    use hydromuscle_testbed::scene::FrameInfo;
+    use hydromuscle_testbed::view::rig_scene::FrameInfo;
     let tb = held_rig();
     let options = VideoOptions {
         frames_dir: Some(out_dir("pressure_colour")),
@@ -295,7 +295,7 @@ fn a_unit_s_fibers_change_colour_with_its_pressure_and_only_there() {
     );
 }
 
-/// Issue 12, item 14. Symptom: the default camera showed the six-fiber bundle at about
+/// Symptom: the default camera showed the six-fiber bundle at about
 /// 50 x 140 px of a 1280 x 720 frame, with the overlay over the rig. Cause: one whole-rig
 /// view, overlay on top. Fix: the default `side` layout puts the whole rig in the left 60
 /// % and a close-up of the bundle (the `bundle` camera) in a framed inset on the right,
@@ -306,7 +306,7 @@ fn a_unit_s_fibers_change_colour_with_its_pressure_and_only_there() {
 /// and the overlay region overlaps neither the inset nor the rig.
 #[test]
 fn the_default_view_shows_the_bundle_large_and_off_the_overlay() {
-    use hydromuscle_testbed::scene::FrameInfo;
+    use hydromuscle_testbed::view::rig_scene::FrameInfo;
     let tb = held_rig();
     let (w, h) = (1280u32, 720u32);
     let dir = out_dir("default_view");
@@ -396,7 +396,7 @@ fn the_default_view_shows_the_bundle_large_and_off_the_overlay() {
     assert!(q[0] < rx as f32, "the load at {q:?} is under the overlay");
 }
 
-/// Issue 12, item 14 (the side layout at small sizes). Symptom: at 320 x 240 the side
+/// Symptom: at 320 x 240 the side
 /// layout's overlay column was too narrow and its lines were cut ("unit pressures 4."),
 /// the inset a thumbnail. Fix: a frame whose right column cannot hold the overlay's lines
 /// is drawn with the `wide` camera (one whole-rig view, overlay top left), said by

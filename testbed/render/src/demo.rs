@@ -6,7 +6,7 @@
 //! as the cylinder model says (constant braid length, Eq 1.8-1.10); the others keep
 //! their rest length between end caps that are closer than that, so they bow outward.
 //!
-//! The arm kinematics is the seed's reduced model, x = R (sin theta - sin theta_0)
+//! The arm kinematics is the thesis's reduced model, x = R (sin theta - sin theta_0)
 //! (Eq 3.2), with theta_0 = -40 deg (fibers at full length).
 
 use glam::Vec3;
@@ -42,7 +42,7 @@ pub struct Rig {
     pub supply_pa: f32,
 }
 
-/// The rig as the seed describes it (chapter 2 and sec 3.4.1).
+/// The rig as the thesis describes it (chapter 2 and sec 3.4.1).
 pub const RIG: Rig = Rig {
     lever_arm: 0.0356,
     theta0: -40.0 * std::f32::consts::PI / 180.0,
@@ -199,6 +199,29 @@ pub fn unit_of_fiber(i: usize) -> usize {
 pub fn demo_scene(state: &DemoState) -> Scene {
     let rig = RIG;
     let th = state.arm_angle;
+    let mut bodies = frame_and_caps(th);
+    bodies.extend(arm_bodies(th));
+    let eps = rig.strain(th);
+    Scene {
+        bodies,
+        fibers: demo_fibers(state),
+        pressure_scale: PressureScale {
+            max_pa: rig.supply_pa,
+        },
+        floor: Some(Floor {
+            height: rig.floor_height,
+            half_size: 0.6,
+            colour: colours::FLOOR,
+        }),
+        background: colours::BACKGROUND,
+        overlay: demo_overlay(state, eps),
+    }
+}
+
+/// The frame (base plate, column, top beam), the end caps and the elbow shaft with the
+/// arm at `th` rad.
+fn frame_and_caps(th: f32) -> Vec<Body> {
+    let rig = RIG;
     let bx = rig.bundle_x();
     let zu = rig.upper_attach_z();
     let zl = rig.lower_attach_z(th);
@@ -210,7 +233,7 @@ pub fn demo_scene(state: &DemoState) -> Scene {
     let post_x = -0.03;
     let beam_z = zu + rig.upper_cap_thickness + 0.012;
     let post_top = beam_z + 0.012;
-    let mut bodies = vec![
+    vec![
         body(
             "base plate",
             Shape::Box {
@@ -270,7 +293,15 @@ pub fn demo_scene(state: &DemoState) -> Scene {
             Pose::between([0.0, -0.03, 0.0], [0.0, post_y, 0.0]),
             colours::FRAME,
         ),
-    ];
+    ]
+}
+
+/// The tendon, the arm, its counterweight and the load at `th` rad.
+fn arm_bodies(th: f32) -> Vec<Body> {
+    let rig = RIG;
+    let bx = rig.bundle_x();
+    let zl = rig.lower_attach_z(th);
+    let mut bodies = Vec::new();
     let attach = rig.arm_point(rig.lever_arm, th);
     bodies.push(body(
         "tendon",
@@ -316,10 +347,17 @@ pub fn demo_scene(state: &DemoState) -> Scene {
         Pose::at(rig.load_centre(th)),
         colours::LOAD,
     ));
+    bodies
+}
 
+/// The six fibers: taut in the recruited units, buckled at l0 in the others, each
+/// coloured by its unit's pressure.
+fn demo_fibers(state: &DemoState) -> Vec<Fiber> {
+    let rig = RIG;
+    let th = state.arm_angle;
     let eps = rig.strain(th);
     let r_taut = rig.fiber_radius(eps);
-    let fibers = (0..6)
+    (0..6)
         .map(|i| {
             let unit = unit_of_fiber(i);
             let (a, b) = rig.fiber_anchors(i, th);
@@ -338,52 +376,44 @@ pub fn demo_scene(state: &DemoState) -> Scene {
                 )
             }
         })
-        .collect();
+        .collect()
+}
 
+/// The overlay: the title, the time, the angle and reference, the strain `eps`, the
+/// recruitment level and the unit pressures.
+fn demo_overlay(state: &DemoState, eps: f32) -> Overlay {
+    let th = state.arm_angle;
     let p = state.unit_pressures;
-    Scene {
-        bodies,
-        fibers,
-        pressure_scale: PressureScale {
-            max_pa: rig.supply_pa,
-        },
-        floor: Some(Floor {
-            height: fl,
-            half_size: 0.6,
-            colour: colours::FLOOR,
-        }),
-        background: colours::BACKGROUND,
-        overlay: Overlay {
-            lines: vec![
-                "hydromuscle demo rig (no physics)".into(),
-                format!("t = {:6.3} s", state.time_s),
-            ],
-            rows: vec![
-                (
-                    "arm angle".into(),
-                    format!(
-                        "{:+6.1}° (ref {:+6.1}°)",
-                        th.to_degrees(),
-                        state.reference_angle.to_degrees()
-                    ),
+    Overlay {
+        lines: vec![
+            "hydromuscle demo rig (no physics)".into(),
+            format!("t = {:6.3} s", state.time_s),
+        ],
+        rows: vec![
+            (
+                "arm angle".into(),
+                format!(
+                    "{:+6.1}° (ref {:+6.1}°)",
+                    th.to_degrees(),
+                    state.reference_angle.to_degrees()
                 ),
-                ("strain".into(), format!("{:5.1} %", 100.0 * eps)),
-                (
-                    "recruitment level".into(),
-                    format!("{} of 3", state.recruited_units),
+            ),
+            ("strain".into(), format!("{:5.1} %", 100.0 * eps)),
+            (
+                "recruitment level".into(),
+                format!("{} of 3", state.recruited_units),
+            ),
+            (
+                "unit pressures".into(),
+                format!(
+                    "{:.2} / {:.2} / {:.2} bar",
+                    p[0] / 1e5,
+                    p[1] / 1e5,
+                    p[2] / 1e5
                 ),
-                (
-                    "unit pressures".into(),
-                    format!(
-                        "{:.2} / {:.2} / {:.2} bar",
-                        p[0] / 1e5,
-                        p[1] / 1e5,
-                        p[2] / 1e5
-                    ),
-                ),
-            ],
-            legend: Some("unit pressure".into()),
-        },
+            ),
+        ],
+        legend: Some("unit pressure".into()),
     }
 }
 

@@ -28,7 +28,7 @@ use crate::mesh::{LevelOfDetail, MeshBuilder, Vertex};
 use crate::overlay::OverlayPainter;
 pub use crate::readback::FRAMES_IN_FLIGHT;
 use crate::readback::{Readback, copy_rows};
-use crate::scene::{FiberColour, Scene};
+use crate::scene::{FiberColour, Scene, Srgb};
 
 /// Colour format of the render target: 8-bit sRGB, so lighting is done in linear
 /// light and the read-back bytes are ready for PNG and video.
@@ -199,26 +199,8 @@ impl Renderer {
     }
 
     /// Sets up a renderer on an existing device.
-    pub fn with_context(gpu: GpuContext, mut settings: RenderSettings) -> Result<Renderer> {
-        let max = gpu.device.limits().max_texture_dimension_2d;
-        for (name, v) in [("width", settings.width), ("height", settings.height)] {
-            if v == 0 || v > max {
-                return Err(invalid(name, format!("must be 1..={max} pixels, got {v}")));
-            }
-        }
-        if !matches!(settings.msaa_samples, 1 | 4) {
-            return Err(invalid(
-                "msaa_samples",
-                format!("must be 1 or 4, got {}", settings.msaa_samples),
-            ));
-        }
-        let features = gpu.adapter.get_texture_format_features(COLOUR_FORMAT);
-        if settings.msaa_samples > 1
-            && !features.flags.sample_count_supported(settings.msaa_samples)
-        {
-            settings.msaa_samples = 1;
-        }
-        settings.fxaa_stage = settings.fxaa_stage.resolve(gpu.info.device_type);
+    pub fn with_context(gpu: GpuContext, settings: RenderSettings) -> Result<Renderer> {
+        let settings = checked_settings(&gpu, settings)?;
         let gpu_fxaa = settings.fxaa && settings.fxaa_stage == FxaaStage::Gpu;
         let device = &gpu.device;
         let mut stats = RenderStats::default();
@@ -229,146 +211,8 @@ impl Renderer {
         } else {
             COLOUR_FORMAT
         };
-
-        let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("scene shader"),
-            source: wgpu::ShaderSource::Wgsl(include_str!("shader.wgsl").into()),
-        });
-        let bgl = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("globals layout"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Uniform,
-                    has_dynamic_offset: false,
-                    min_binding_size: None,
-                },
-                count: None,
-            }],
-        });
-        stats.buffer_allocations += 1;
-        let globals = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("globals"),
-            contents: bytemuck::bytes_of(&Globals::zeroed_value()),
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-        });
-        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("globals"),
-            layout: &bgl,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
-                resource: globals.as_entire_binding(),
-            }],
-        });
-        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("scene layout"),
-            bind_group_layouts: &[Some(&bgl)],
-            immediate_size: 0,
-        });
-        let attributes = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x4];
-        // the rig's shapes and the floor (its own, cheaper entry points: `shader.wgsl`)
-        let pipeline_of = |label, vs, fs: &str| {
-            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some(label),
-                layout: Some(&layout),
-                vertex: wgpu::VertexState {
-                    module: &shader,
-                    entry_point: Some(vs),
-                    compilation_options: Default::default(),
-                    buffers: &[Some(wgpu::VertexBufferLayout {
-                        array_stride: std::mem::size_of::<Vertex>() as u64,
-                        step_mode: wgpu::VertexStepMode::Vertex,
-                        attributes: &attributes,
-                    })],
-                },
-                primitive: wgpu::PrimitiveState {
-                    topology: wgpu::PrimitiveTopology::TriangleList,
-                    front_face: wgpu::FrontFace::Ccw,
-                    cull_mode: Some(wgpu::Face::Back),
-                    ..Default::default()
-                },
-                depth_stencil: Some(wgpu::DepthStencilState {
-                    format: DEPTH_FORMAT,
-                    depth_write_enabled: Some(true),
-                    depth_compare: Some(wgpu::CompareFunction::Less),
-                    stencil: Default::default(),
-                    bias: Default::default(),
-                }),
-                multisample: wgpu::MultisampleState {
-                    count: settings.msaa_samples,
-                    mask: !0,
-                    alpha_to_coverage_enabled: false,
-                },
-                fragment: Some(wgpu::FragmentState {
-                    module: &shader,
-                    entry_point: Some(fs),
-                    compilation_options: Default::default(),
-                    targets: &[Some(wgpu::ColorTargetState {
-                        format: target_format,
-                        blend: None,
-                        write_mask: wgpu::ColorWrites::ALL,
-                    })],
-                }),
-                multiview_mask: None,
-                cache: None,
-            })
-        };
-        let pipeline = pipeline_of(
-            "scene pipeline",
-            "vs_main",
-            if gpu_fxaa { "fs_encoded" } else { "fs_main" },
-        );
-        let floor_pipeline = pipeline_of(
-            "floor pipeline",
-            "vs_floor",
-            if gpu_fxaa {
-                "fs_floor_encoded"
-            } else {
-                "fs_floor"
-            },
-        );
-
-        let size = wgpu::Extent3d {
-            width: settings.width,
-            height: settings.height,
-            depth_or_array_layers: 1,
-        };
-        let texture = |label, samples, format, usage| {
-            device.create_texture(&wgpu::TextureDescriptor {
-                label: Some(label),
-                size,
-                mip_level_count: 1,
-                sample_count: samples,
-                dimension: wgpu::TextureDimension::D2,
-                format,
-                usage,
-                view_formats: &[],
-            })
-        };
-        let msaa_view = (settings.msaa_samples > 1).then(|| {
-            texture(
-                "msaa colour",
-                settings.msaa_samples,
-                target_format,
-                wgpu::TextureUsages::RENDER_ATTACHMENT,
-            )
-            .create_view(&Default::default())
-        });
-        let resolve = texture(
-            "resolved colour",
-            1,
-            target_format,
-            wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-        );
-        let resolve_view = resolve.create_view(&Default::default());
-        let depth_view = texture(
-            "depth",
-            settings.msaa_samples,
-            DEPTH_FORMAT,
-            wgpu::TextureUsages::RENDER_ATTACHMENT,
-        )
-        .create_view(&Default::default());
+        let pipelines = Pipelines::new(device, &settings, target_format, gpu_fxaa, &mut stats);
+        let targets = Targets::new(device, &settings, target_format);
         stats.buffer_allocations += Readback::BUFFERS;
         let readback = Readback::new(device, settings.width, settings.height);
         let vertices = Growable::new(
@@ -391,16 +235,16 @@ impl Renderer {
         Ok(Renderer {
             gpu,
             settings,
-            pipeline,
-            floor_pipeline,
-            globals,
-            bind_group,
-            msaa_view,
+            pipeline: pipelines.scene,
+            floor_pipeline: pipelines.floor,
+            globals: pipelines.globals,
+            bind_group: pipelines.bind_group,
+            msaa_view: targets.msaa_view,
             fxaa,
             cpu_fxaa,
-            resolve,
-            resolve_view,
-            depth_view,
+            resolve: targets.resolve,
+            resolve_view: targets.resolve_view,
+            depth_view: targets.depth_view,
             readback,
             vertices,
             indices,
@@ -496,9 +340,28 @@ impl Renderer {
         let started = Instant::now();
         self.build_mesh(scene, camera);
         let (w, h) = (self.settings.width, self.settings.height);
-        let device = &self.gpu.device;
-        let queue = &self.gpu.queue;
+        self.upload(camera, w, h);
+        let (device, queue) = (&self.gpu.device, &self.gpu.queue);
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("frame"),
+        });
+        self.record_scene_pass(&mut encoder, scene.background);
+        if let Some(f) = &self.fxaa {
+            f.record(&mut encoder, &self.resolve_view);
+        }
+        self.readback.record_copy(&mut encoder, &self.resolve);
+        let index = queue.submit(Some(encoder.finish()));
+        self.readback
+            .submitted(index, &scene.overlay, scene.pressure_scale.max_pa);
+        self.stats.last_triangles = (self.mesh.indices.len() / 3) as u64;
+        self.stats.submit_time += started.elapsed();
+        Ok(())
+    }
 
+    /// Writes the frame's globals (the camera's projection, the key light, the eye) and
+    /// its mesh into their buffers.
+    fn upload(&mut self, camera: &Camera, w: u32, h: u32) {
+        let (device, queue) = (&self.gpu.device, &self.gpu.queue);
         let eye = Vec3::from(camera.eye);
         let globals = Globals {
             view_proj: camera.view_proj(w as f32 / h as f32).to_cols_array_2d(),
@@ -521,10 +384,14 @@ impl Renderer {
             bytemuck::cast_slice(&self.mesh.indices),
             &mut self.stats,
         );
+    }
 
+    /// Records the scene's pass, cleared to `background`: the rig's shapes, then the
+    /// floor.
+    fn record_scene_pass(&self, encoder: &mut wgpu::CommandEncoder, background: Srgb) {
         // the clear colour: linear light into an sRGB target, the encoded values into
         // the FXAA pass's UNORM input
-        let bg = scene.background;
+        let bg = background;
         let channel = |c: f32| {
             if self.fxaa.is_some() {
                 c as f64
@@ -532,79 +399,64 @@ impl Renderer {
                 crate::mesh::srgb_to_linear(c) as f64
             }
         };
-        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-            label: Some("frame"),
-        });
-        {
-            // where the scene lands: the MSAA texture (resolved into the next stage), the
-            // FXAA input, or the read-back texture itself
-            let after_scene = match &self.fxaa {
-                Some(f) => f.input_view(),
-                None => &self.resolve_view,
-            };
-            let (view, resolve_target) = match &self.msaa_view {
-                Some(m) => (m, Some(after_scene)),
-                None => (after_scene, None),
-            };
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("scene"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view,
-                    depth_slice: None,
-                    resolve_target,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color {
-                            r: channel(bg[0]),
-                            g: channel(bg[1]),
-                            b: channel(bg[2]),
-                            a: 1.0,
-                        }),
-                        // with MSAA the samples are resolved and need not be kept;
-                        // without it the pass draws straight into the next stage
-                        store: if self.msaa_view.is_some() {
-                            wgpu::StoreOp::Discard
-                        } else {
-                            wgpu::StoreOp::Store
-                        },
-                    },
-                })],
-                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: &self.depth_view,
-                    depth_ops: Some(wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(1.0),
-                        store: wgpu::StoreOp::Discard,
+        // where the scene lands: the MSAA texture (resolved into the next stage), the
+        // FXAA input, or the read-back texture itself
+        let after_scene = match &self.fxaa {
+            Some(f) => f.input_view(),
+            None => &self.resolve_view,
+        };
+        let (view, resolve_target) = match &self.msaa_view {
+            Some(m) => (m, Some(after_scene)),
+            None => (after_scene, None),
+        };
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("scene"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view,
+                depth_slice: None,
+                resolve_target,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color {
+                        r: channel(bg[0]),
+                        g: channel(bg[1]),
+                        b: channel(bg[2]),
+                        a: 1.0,
                     }),
-                    stencil_ops: None,
+                    // with MSAA the samples are resolved and need not be kept;
+                    // without it the pass draws straight into the next stage
+                    store: if self.msaa_view.is_some() {
+                        wgpu::StoreOp::Discard
+                    } else {
+                        wgpu::StoreOp::Store
+                    },
+                },
+            })],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: &self.depth_view,
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(1.0),
+                    store: wgpu::StoreOp::Discard,
                 }),
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
-            if !self.mesh.indices.is_empty() {
-                pass.set_bind_group(0, &self.bind_group, &[]);
-                pass.set_vertex_buffer(0, self.vertices.buffer.slice(..));
-                pass.set_index_buffer(self.indices.buffer.slice(..), wgpu::IndexFormat::Uint32);
-                let (floor, end) = (self.floor_start as u32, self.mesh.indices.len() as u32);
-                if floor > 0 {
-                    pass.set_pipeline(&self.pipeline);
-                    pass.draw_indexed(0..floor, 0, 0..1);
-                }
-                if end > floor {
-                    pass.set_pipeline(&self.floor_pipeline);
-                    pass.draw_indexed(floor..end, 0, 0..1);
-                }
+                stencil_ops: None,
+            }),
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        if !self.mesh.indices.is_empty() {
+            pass.set_bind_group(0, &self.bind_group, &[]);
+            pass.set_vertex_buffer(0, self.vertices.buffer.slice(..));
+            pass.set_index_buffer(self.indices.buffer.slice(..), wgpu::IndexFormat::Uint32);
+            let (floor, end) = (self.floor_start as u32, self.mesh.indices.len() as u32);
+            if floor > 0 {
+                pass.set_pipeline(&self.pipeline);
+                pass.draw_indexed(0..floor, 0, 0..1);
+            }
+            if end > floor {
+                pass.set_pipeline(&self.floor_pipeline);
+                pass.draw_indexed(floor..end, 0, 0..1);
             }
         }
-        if let Some(f) = &self.fxaa {
-            f.record(&mut encoder, &self.resolve_view);
-        }
-        self.readback.record_copy(&mut encoder, &self.resolve);
-        let index = queue.submit(Some(encoder.finish()));
-        self.readback
-            .submitted(index, &scene.overlay, scene.pressure_scale.max_pa);
-        self.stats.last_triangles = (self.mesh.indices.len() / 3) as u64;
-        self.stats.submit_time += started.elapsed();
-        Ok(())
     }
 
     /// Waits for the oldest frame in flight, copies it into `out` (resized to the
@@ -655,6 +507,245 @@ impl Renderer {
         self.floor_start = m.indices.len();
         if let Some(f) = &scene.floor {
             m.add_floor(f.height, f.half_size, f.colour);
+        }
+    }
+}
+
+/// `settings` checked against the device (sizes within its limit, MSAA 1 or 4) and
+/// resolved: MSAA 4 falls back to 1 where the colour format cannot take it, the FXAA stage
+/// follows the device type.
+fn checked_settings(gpu: &GpuContext, mut settings: RenderSettings) -> Result<RenderSettings> {
+    let max = gpu.device.limits().max_texture_dimension_2d;
+    for (name, v) in [("width", settings.width), ("height", settings.height)] {
+        if v == 0 || v > max {
+            return Err(invalid(name, format!("must be 1..={max} pixels, got {v}")));
+        }
+    }
+    if !matches!(settings.msaa_samples, 1 | 4) {
+        return Err(invalid(
+            "msaa_samples",
+            format!("must be 1 or 4, got {}", settings.msaa_samples),
+        ));
+    }
+    let features = gpu.adapter.get_texture_format_features(COLOUR_FORMAT);
+    if settings.msaa_samples > 1 && !features.flags.sample_count_supported(settings.msaa_samples) {
+        settings.msaa_samples = 1;
+    }
+    settings.fxaa_stage = settings.fxaa_stage.resolve(gpu.info.device_type);
+    Ok(settings)
+}
+
+/// The scene's and the floor's pipelines and their globals' uniform buffer.
+struct Pipelines {
+    scene: wgpu::RenderPipeline,
+    floor: wgpu::RenderPipeline,
+    globals: wgpu::Buffer,
+    bind_group: wgpu::BindGroup,
+}
+
+impl Pipelines {
+    fn new(
+        device: &wgpu::Device,
+        settings: &RenderSettings,
+        target_format: wgpu::TextureFormat,
+        gpu_fxaa: bool,
+        stats: &mut RenderStats,
+    ) -> Pipelines {
+        let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("scene shader"),
+            source: wgpu::ShaderSource::Wgsl(include_str!("shader.wgsl").into()),
+        });
+        let bgl = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("globals layout"),
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: false,
+                    min_binding_size: None,
+                },
+                count: None,
+            }],
+        });
+        stats.buffer_allocations += 1;
+        let globals = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("globals"),
+            contents: bytemuck::bytes_of(&Globals::zeroed_value()),
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+        });
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("globals"),
+            layout: &bgl,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: globals.as_entire_binding(),
+            }],
+        });
+        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("scene layout"),
+            bind_group_layouts: &[Some(&bgl)],
+            immediate_size: 0,
+        });
+        // the rig's shapes and the floor (its own, cheaper entry points: `shader.wgsl`)
+        let pipeline_of = |label, vs, fs| {
+            PipelineSpec {
+                label,
+                vs,
+                fs,
+                samples: settings.msaa_samples,
+                format: target_format,
+            }
+            .build(device, &layout, &shader)
+        };
+        let scene = pipeline_of(
+            "scene pipeline",
+            "vs_main",
+            if gpu_fxaa { "fs_encoded" } else { "fs_main" },
+        );
+        let floor = pipeline_of(
+            "floor pipeline",
+            "vs_floor",
+            if gpu_fxaa {
+                "fs_floor_encoded"
+            } else {
+                "fs_floor"
+            },
+        );
+        Pipelines {
+            scene,
+            floor,
+            globals,
+            bind_group,
+        }
+    }
+}
+
+/// One render pipeline of `shader.wgsl`: its entry points, samples and target format.
+struct PipelineSpec<'a> {
+    label: &'a str,
+    vs: &'a str,
+    fs: &'a str,
+    samples: u32,
+    format: wgpu::TextureFormat,
+}
+
+impl PipelineSpec<'_> {
+    /// Triangle lists of [`Vertex`], back faces culled, depth-tested, no blending.
+    fn build(
+        &self,
+        device: &wgpu::Device,
+        layout: &wgpu::PipelineLayout,
+        shader: &wgpu::ShaderModule,
+    ) -> wgpu::RenderPipeline {
+        let attributes = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x4];
+        device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some(self.label),
+            layout: Some(layout),
+            vertex: wgpu::VertexState {
+                module: shader,
+                entry_point: Some(self.vs),
+                compilation_options: Default::default(),
+                buffers: &[Some(wgpu::VertexBufferLayout {
+                    array_stride: std::mem::size_of::<Vertex>() as u64,
+                    step_mode: wgpu::VertexStepMode::Vertex,
+                    attributes: &attributes,
+                })],
+            },
+            primitive: wgpu::PrimitiveState {
+                topology: wgpu::PrimitiveTopology::TriangleList,
+                front_face: wgpu::FrontFace::Ccw,
+                cull_mode: Some(wgpu::Face::Back),
+                ..Default::default()
+            },
+            depth_stencil: Some(wgpu::DepthStencilState {
+                format: DEPTH_FORMAT,
+                depth_write_enabled: Some(true),
+                depth_compare: Some(wgpu::CompareFunction::Less),
+                stencil: Default::default(),
+                bias: Default::default(),
+            }),
+            multisample: wgpu::MultisampleState {
+                count: self.samples,
+                mask: !0,
+                alpha_to_coverage_enabled: false,
+            },
+            fragment: Some(wgpu::FragmentState {
+                module: shader,
+                entry_point: Some(self.fs),
+                compilation_options: Default::default(),
+                targets: &[Some(wgpu::ColorTargetState {
+                    format: self.format,
+                    blend: None,
+                    write_mask: wgpu::ColorWrites::ALL,
+                })],
+            }),
+            multiview_mask: None,
+            cache: None,
+        })
+    }
+}
+
+/// The render targets: the MSAA colour (with MSAA), the resolved colour the read-back
+/// copies, and the depth.
+struct Targets {
+    msaa_view: Option<wgpu::TextureView>,
+    resolve: wgpu::Texture,
+    resolve_view: wgpu::TextureView,
+    depth_view: wgpu::TextureView,
+}
+
+impl Targets {
+    fn new(
+        device: &wgpu::Device,
+        settings: &RenderSettings,
+        target_format: wgpu::TextureFormat,
+    ) -> Targets {
+        let size = wgpu::Extent3d {
+            width: settings.width,
+            height: settings.height,
+            depth_or_array_layers: 1,
+        };
+        let texture = |label, samples, format, usage| {
+            device.create_texture(&wgpu::TextureDescriptor {
+                label: Some(label),
+                size,
+                mip_level_count: 1,
+                sample_count: samples,
+                dimension: wgpu::TextureDimension::D2,
+                format,
+                usage,
+                view_formats: &[],
+            })
+        };
+        let msaa_view = (settings.msaa_samples > 1).then(|| {
+            texture(
+                "msaa colour",
+                settings.msaa_samples,
+                target_format,
+                wgpu::TextureUsages::RENDER_ATTACHMENT,
+            )
+            .create_view(&Default::default())
+        });
+        let resolve = texture(
+            "resolved colour",
+            1,
+            target_format,
+            wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+        );
+        let resolve_view = resolve.create_view(&Default::default());
+        let depth_view = texture(
+            "depth",
+            settings.msaa_samples,
+            DEPTH_FORMAT,
+            wgpu::TextureUsages::RENDER_ATTACHMENT,
+        )
+        .create_view(&Default::default());
+        Targets {
+            msaa_view,
+            resolve,
+            resolve_view,
+            depth_view,
         }
     }
 }

@@ -710,7 +710,7 @@ fn backend_selection_follows_wgpu_backend() {
     }
 }
 
-/// Issue 12, item 14. Symptom: dark (and light) seams ran along the fiber tubes, on the
+/// Symptom: dark (and light) seams ran along the fiber tubes, on the
 /// rim facing the light. Cause: the fragment shader flipped every normal that tipped away
 /// from the viewer (a two-sided rule, pointless with back faces culled), so the rim of a
 /// tube, whose interpolated normals tip just past the silhouette, was lit as its far side.

@@ -4,7 +4,7 @@
 
 use super::fold::RigPart;
 use crate::error::{Result, TestbedError, non_negative};
-use crate::sidecar::MuscleSidecar;
+use crate::rig::sidecar::MuscleSidecar;
 use rapier3d::glamx::DVec3;
 use rapier3d::prelude::*;
 
@@ -65,11 +65,11 @@ pub struct RigBodies {
 ///     },
 /// )?;
 /// assert_eq!(rig.fiber_count(), 6);
-/// // the load's part of the static tension is the seed's m g L / R = 578 N; with the
+/// // the load's part of the static tension is the thesis's m g L / R = 578 N; with the
 /// // arm's own moment it is the tension that holds the arm, shared by the six fibers
 /// let load_part = rig.sidecar().static_tension(rig.load_mass(), rig.gravity());
 /// assert!((load_part - 578.0).abs() < 5.0, "{load_part} N");
-/// let f = hydromuscle_testbed::reduced_arm::ReducedArm::from_rig(&rig).holding_tension();
+/// let f = hydromuscle_testbed::rig::reduced_arm::ReducedArm::from_rig(&rig).holding_tension();
 /// assert!(f > load_part);
 /// let mut chords = Vec::new();
 /// for _ in 0..200 {

@@ -1,7 +1,7 @@
 //! The elbow as the rig models it ([`ElbowJoint`]): a revolute joint of rapier's
 //! reduced-coordinate multibody (the default: the fixed frame as root, the arm its one
 //! degree of freedom) or an impulse revolute joint between the fixed frame and the arm as
-//! a free rigid body (issue 15: the multibody's mass matrix, forward kinematics and
+//! a free rigid body (the multibody's mass matrix, forward kinematics and
 //! acceleration updates are ~6 k of rapier's ~37 k instructions per step for this
 //! one-DOF arm; the impulse joint solves five locked axes instead).
 //!
@@ -19,7 +19,7 @@
 //!   implicit, d dt added to its mass matrix: 0.0026 N m s/rad against the arm's ~1 kg m^2
 //!   changes the step by 1e-6 relative).
 //!
-//! Measured (issue 15, `tests/pendulum.rs`, `fmu_end_to_end`): rapier's step 40.8 k ->
+//! Measured (`tests/pendulum.rs`, `fmu_end_to_end`): rapier's step 40.8 k ->
 //! 33.9 k instructions, the rig's whole step 44.6 k -> 39.2 k; in free motion it follows
 //! the multibody elbow within 6e-6 rad over 0.5 s (pivot 1.5e-7 m), and the FMU lift
 //! follows the FMU's built-in arm at 0.137 deg RMS as the multibody's does. It is not the

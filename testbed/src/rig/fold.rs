@@ -15,7 +15,7 @@
 //! of the source URDF, its host and its pose in the host's frame, so that the rig can
 //! place attachment points, the yoke and the load in the host bodies.
 
-use crate::sidecar::MuscleSidecar;
+use crate::rig::sidecar::MuscleSidecar;
 use rapier3d::glamx::{DQuat, DVec3, EulerRot};
 use rapier3d::prelude::*;
 use rapier3d_urdf::urdf_rs::{self, JointType, Robot};
@@ -122,6 +122,60 @@ impl Folded {
 /// ([`host_mass_properties`]). Links are visited from the roots down, so a joint list in
 /// any order works.
 pub(super) fn fold_fixed_links(source: &Robot) -> Folded {
+    let (placement, order) = place_links(source);
+    let mut robot = Robot {
+        name: source.name.clone(),
+        links: Vec::new(),
+        joints: Vec::new(),
+        materials: source.materials.clone(),
+    };
+    let mut collision_sources = Vec::new();
+    let mut index: HashMap<String, usize> = HashMap::new();
+    for link in &source.links {
+        if placement
+            .get(&link.name)
+            .is_some_and(|p| p.host == link.name)
+        {
+            index.insert(link.name.clone(), robot.links.len());
+            robot.links.push(urdf_rs::Link {
+                name: link.name.clone(),
+                inertial: link.inertial.clone(),
+                visual: Vec::new(),
+                collision: Vec::new(),
+            });
+            collision_sources.push(Vec::new());
+        }
+    }
+    move_geometry(
+        source,
+        &placement,
+        &order,
+        &index,
+        &mut robot,
+        &mut collision_sources,
+    );
+    for &j in &order {
+        let joint = &source.joints[j];
+        if joint.joint_type == JointType::Fixed {
+            continue;
+        }
+        let parent = &placement[&joint.parent.link];
+        let mut joint = joint.clone();
+        joint.parent.link = parent.host.clone();
+        joint.origin = parent.pose.compose_urdf(&joint.origin);
+        robot.joints.push(joint);
+    }
+    Folded {
+        robot,
+        placement,
+        collision_sources,
+    }
+}
+
+/// Where every link of `source` lands (a link on a fixed joint on its parent's host, at
+/// the composed pose; any other link is its own host), and the joints from the roots to
+/// the leaves.
+fn place_links(source: &Robot) -> (HashMap<String, Placement>, Vec<usize>) {
     let children: HashMap<&str, Vec<usize>> =
         source
             .joints
@@ -174,30 +228,20 @@ pub(super) fn fold_fixed_links(source: &Robot) -> Folded {
             stack.push(child);
         }
     }
-    let mut robot = Robot {
-        name: source.name.clone(),
-        links: Vec::new(),
-        joints: Vec::new(),
-        materials: source.materials.clone(),
-    };
-    let mut collision_sources = Vec::new();
-    let mut index: HashMap<String, usize> = HashMap::new();
-    for link in &source.links {
-        if placement
-            .get(&link.name)
-            .is_some_and(|p| p.host == link.name)
-        {
-            index.insert(link.name.clone(), robot.links.len());
-            robot.links.push(urdf_rs::Link {
-                name: link.name.clone(),
-                inertial: link.inertial.clone(),
-                visual: Vec::new(),
-                collision: Vec::new(),
-            });
-            collision_sources.push(Vec::new());
-        }
-    }
-    // own geometry first, then that of the folded links in tree order
+    (placement, order)
+}
+
+/// The collision and visual geometry of every link moved onto its host (`index`: host
+/// name to its link in `robot`): the hosts' own first, then that of the folded links in
+/// tree order; each collision's source link recorded.
+fn move_geometry(
+    source: &Robot,
+    placement: &HashMap<String, Placement>,
+    order: &[usize],
+    index: &HashMap<String, usize>,
+    robot: &mut Robot,
+    collision_sources: &mut [Vec<String>],
+) {
     let mut sources: Vec<&str> = source
         .links
         .iter()
@@ -229,22 +273,6 @@ pub(super) fn fold_fixed_links(source: &Robot) -> Folded {
             v.origin = place.pose.compose_urdf(&v.origin);
             robot.links[h].visual.push(v);
         }
-    }
-    for &j in &order {
-        let joint = &source.joints[j];
-        if joint.joint_type == JointType::Fixed {
-            continue;
-        }
-        let parent = &placement[&joint.parent.link];
-        let mut joint = joint.clone();
-        joint.parent.link = parent.host.clone();
-        joint.origin = parent.pose.compose_urdf(&joint.origin);
-        robot.joints.push(joint);
-    }
-    Folded {
-        robot,
-        placement,
-        collision_sources,
     }
 }
 

@@ -5,8 +5,8 @@
 //! the colliders leave rapier's collider set once the rig is built: a disabled collider
 //! still cost the step its pose update, its broad-phase proxy and its narrow-phase graph
 //! node (2.4 k of 44.6 k instructions per step, callgrind, 18 Dec 2026). The shapes stay
-//! here for what needs geometry: the buckled fibers' obstacles (`buckling.rs`) and the
-//! renderer's scene (`scene.rs`). The URDF loader gives colliders density 0 and a
+//! here for what needs geometry: the buckled fibers' obstacles (`rig/buckling.rs`) and the
+//! renderer's scene (`view/rig_scene.rs`). The URDF loader gives colliders density 0 and a
 //! disabled collider adds no mass in rapier, so each body's mass properties are set
 //! explicitly to what they were with its colliders attached (kg, m, kg m^2): the step
 //! moves exactly the same bodies.

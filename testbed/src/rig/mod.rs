@@ -38,18 +38,24 @@
 //!   joint on the free arm (with the analytic yoke);
 //! - `elbow_model.rs`: [`ElbowJoint`] and the impulse elbow's state;
 //! - `attachments.rs`: [`Chord`]s of the fibers and the tensions applied at their ends;
-//!   `attachment_cache.rs`: the attachment points where their bodies keep still.
+//!   `attachment_cache.rs`: the attachment points where their bodies keep still;
+//! - `sidecar.rs`: the muscle sidecar ([`sidecar::MuscleSidecar`]);
+//! - `reduced_arm.rs`: the rig reduced to the elbow angle ([`reduced_arm::ReducedArm`]);
+//! - `buckling.rs`: the buckled shapes of slack fibers ([`buckling::BundleShaper`]).
 
 mod attachment_cache;
 mod attachments;
 mod bodies;
+pub mod buckling;
 mod elbow;
 mod elbow_model;
 mod fold;
 mod geometry;
 mod motion;
 mod options;
+pub mod reduced_arm;
 mod shape;
+pub mod sidecar;
 mod urdf;
 mod yoke;
 mod yoke_model;

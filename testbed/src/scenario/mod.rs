@@ -41,22 +41,29 @@
 //! yoke = "analytic"          # or "joint": how the Scotch yoke is closed (rig/yoke.rs)
 //! ```
 //!
-//! Two files, one way round:
+//! Three files, one way round:
 //!
 //! - `schema.rs`, the scenario: what a scenario file is ([`Scenario`], [`DriverSpec`]),
 //!   its defaults and the domain of every value ([`Scenario::from_file`],
 //!   [`Scenario::validate`]: errors name the file, the line and the value), and [`list`]
 //!   of a folder's scenario files. It knows nothing of running one.
+//! - `driver.rs`, the driver a [`DriverSpec`] names opened on a rig
+//!   ([`DriverSpec::open`]: constant tensions on the rig's bundle layout, or the FMU), for
+//!   `run` and `bench` alike.
 //! - `run.rs`, the run ([`Scenario::run`], [`Scenario::run_observed`]): the rig and its
-//!   driver stepped for the scenario's duration, every step shown to the frame log and an
-//!   optional [`crate::observer::RunObserver`]; the run folder `<out>/<name>/` gets
-//!   `timeseries.csv`, `frames.csv` ([`crate::frames`]), `summary.json` ([`RunSummary`],
-//!   with the measurements of [`crate::measure`]) and the PNG plots
-//!   ([`crate::run_plots`]). It reads the scenario.
+//!   driver stepped for the scenario's duration, every step shown to its observers
+//!   ([`crate::run::observer::Observers`]: the time series, the frame log, an optional
+//!   caller's observer, the measurements); the run folder `<out>/<name>/` gets
+//!   `timeseries.csv` ([`crate::run::timeseries`]), `frames.csv` ([`crate::run::frames`]),
+//!   `summary.json` ([`RunSummary`], with the measurements of
+//!   [`crate::run::measurements`]) and the PNG plots ([`crate::run::plots`]). It reads the
+//!   scenario.
 
+mod driver;
 mod run;
 mod schema;
 
+pub use driver::{DriverContext, RigDriver, constant_tension};
 pub use run::{RunOutcome, RunSummary};
 pub use schema::{
     DT_RANGE, DriverSpec, Limits, MAX_DURATION_S, MAX_OUTPUT_MB, RIG_PARAMETERS, RigSpec,

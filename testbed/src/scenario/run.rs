@@ -1,29 +1,33 @@
 //! The run of a scenario: the rig and its driver stepped for the scenario's duration, each
 //! step shown to the frame log and an optional [`RunObserver`], and the run folder
 //! `<out>/<name>/` written: `timeseries.csv` (every `output_every` steps), `frames.csv`
-//! ([`crate::frames`]), `summary.json` ([`RunSummary`], measured over `measure_from ..
-//! duration` with [`crate::measure`]) and the PNG plots ([`crate::run_plots`]).
+//! ([`crate::run::frames`]), `summary.json` ([`RunSummary`], measured over `measure_from ..
+//! duration` with [`crate::run::measure`]) and the PNG plots ([`crate::run::plots`]).
 //!
 //! The folder is claimed, written in a staging folder and put in place whole
-//! ([`crate::run_folder::RunFolder`]). A run stops early on SIGINT / SIGTERM
-//! ([`crate::interrupt`]: `"status": "interrupted"`) or on an error after its first step
+//! ([`crate::run::folder::RunFolder`]). A run stops early on SIGINT / SIGTERM
+//! ([`crate::run::interrupt`]: `"status": "interrupted"`) or on an error after its first step
 //! (`"status": "failed"`, with the error): either way the folder holds the run up to there,
 //! marked. An error before the first step (a bad archive, a refused parameter) leaves no
 //! folder.
 
-use super::schema::{DriverSpec, Scenario, param_value};
-use crate::driver::{ConstantTension, MuscleDriver};
+use super::driver::DriverContext;
+use super::schema::{DriverSpec, Scenario};
+use crate::driver::MuscleDriver;
 use crate::error::{Result, TestbedError};
-use crate::fmu_archive::FmiVersion;
-use crate::fmu_driver::{FmuDriver, FmuDriverOptions, ParamValue};
-use crate::measure::{SineResponse, StepResponse, sine_response, step_response};
-use crate::observer::{RunObserver, StepView};
-use crate::reduced_arm::ReducedArm;
+use crate::fmu::driver::ParamValue;
+use crate::rig::reduced_arm::ReducedArm;
 use crate::rig::{Rig, RigOptions, YokeModel};
-use crate::run_folder::{RunFolder, RunStatus};
+use crate::run::folder::{RunFolder, RunStatus};
+use crate::run::frames::{FrameLog, FrameLogMeta, RECORD_FPS};
+use crate::run::interrupt;
+use crate::run::measure::{SineResponse, StepResponse};
+use crate::run::measurements::{Measured, Measurements};
+use crate::run::observer::{Observers, OnError, RunObserver, StepView};
+use crate::run::plots::write_run_plots;
+use crate::run::timeseries::TimeseriesWriter;
 use crate::testbed::Testbed;
 use serde::{Deserialize, Serialize};
-use std::io::Write;
 use std::path::Path;
 
 /// What a run measured.
@@ -130,7 +134,19 @@ impl Scenario {
         folder: &RunFolder,
         observer: Option<&mut dyn RunObserver>,
     ) -> Result<RunOutcome> {
-        let mut rig = Rig::thesis(RigOptions {
+        let rig = self.open_rig()?;
+        let static_tension = ReducedArm::from_rig(&rig).holding_tension();
+        let tb = self
+            .driver
+            .open(rig, &self.driver_context(static_tension))
+            .map_err(|e| self.driver_error(e))?;
+        self.run_with(tb, folder.staging(), static_tension, observer)
+    }
+
+    /// The scenario's rig; an error names the scenario key that gave the rig the value it
+    /// refuses.
+    fn open_rig(&self) -> Result<Rig> {
+        Rig::thesis(RigOptions {
             dt: self.dt,
             load_mass: Some(self.load_mass),
             initial_angle: Some(self.initial_angle_deg.to_radians()),
@@ -138,7 +154,6 @@ impl Scenario {
             ..RigOptions::default()
         })
         .map_err(|e| {
-            // name the scenario key that gave the rig the value it refuses
             let key = match &e {
                 TestbedError::Invalid { name, .. } => match name.as_str() {
                     "theta" | "initial_angle" => {
@@ -154,275 +169,221 @@ impl Scenario {
                 Some(k) => self.key_error(&k, e),
                 None => e,
             }
-        })?;
-        let static_tension = ReducedArm::from_rig(&rig).holding_tension();
-        let dir = folder.staging();
-        match &self.driver {
-            DriverSpec::Constant {
-                tension_fraction,
-                active_units,
-            } => {
-                let s = rig.sidecar();
-                let driver = ConstantTension::recruited(
-                    tension_fraction * static_tension,
-                    s.fiber_count(),
-                    s.bundle.fibers_per_unit,
-                    *active_units,
-                    s.bundle.active_length,
-                )
-                .map_err(|e| self.key_error("driver", e))?;
-                self.run_with(Testbed::new(rig, driver)?, dir, static_tension, observer)
-            }
-            DriverSpec::Fmu {
-                archive,
-                fmi_version,
-                parameters,
-            } => {
-                let version = if *fmi_version == 2 {
-                    FmiVersion::Fmi2
-                } else {
-                    FmiVersion::Fmi3
-                };
-                let parameters = parameters
-                    .iter()
-                    .filter(|(k, _)| !super::schema::RIG_PARAMETERS.contains(&k.as_str()))
-                    .map(|(k, v)| param_value(k, v).map(|p| (k.clone(), p)))
-                    .collect::<Result<Vec<_>>>()?;
-                let options = FmuDriverOptions {
-                    version,
-                    parameters,
-                    // one source of truth: the rig's load and pose (validate refuses a
-                    // disagreeing driver.parameters entry)
-                    rig_parameters: self
-                        .rig_parameters()
-                        .iter()
-                        .map(|(k, v, _)| (k.to_string(), ParamValue::Real(*v)))
-                        .collect(),
-                    instance_name: self.name.clone(),
-                    external_plant: true,
-                };
-                let mut driver =
-                    FmuDriver::open(&self.base_dir.join(archive), rig.fiber_count(), &options)
-                        .map_err(|e| match &e {
-                            TestbedError::Fmu { message, .. } if message.starts_with("setting") => {
-                                self.key_error("driver.parameters", e)
-                            }
-                            _ => e,
-                        })?;
-                // The FMU's plumbing of the fibers into motor units (the SEM is one unit
-                // of six) is the rig's too: the scene colours and the plots follow it.
-                let per_unit = driver.fibers_per_unit()?;
-                rig.regroup_motor_units(per_unit, "the FMU's bundle layout")?;
-                self.run_with(Testbed::new(rig, driver)?, dir, static_tension, observer)
-            }
+        })
+    }
+
+    /// What the driver opens with: the archive's folder, the holding tension, the
+    /// scenario's name and its rig's load and pose, one source of truth for the FMU's
+    /// `arm.load_mass` and `arm.initial_angle` (validate refuses a disagreeing
+    /// `driver.parameters` entry).
+    fn driver_context(&self, static_tension: f64) -> DriverContext {
+        DriverContext {
+            base_dir: self.base_dir.clone(),
+            static_tension,
+            instance_name: self.name.clone(),
+            rig_parameters: self
+                .rig_parameters()
+                .iter()
+                .map(|(k, v, _)| (k.to_string(), ParamValue::Real(*v)))
+                .collect(),
         }
     }
 
+    /// A driver's refusal named by the scenario key behind it: the constant driver's
+    /// layout (`driver`), a start value the FMU refused (`driver.parameters`).
+    fn driver_error(&self, e: TestbedError) -> TestbedError {
+        match (&self.driver, &e) {
+            (DriverSpec::Constant { .. }, _) => self.key_error("driver", e),
+            (DriverSpec::Fmu { .. }, TestbedError::Fmu { message, .. })
+                if message.starts_with("setting") =>
+            {
+                self.key_error("driver.parameters", e)
+            }
+            _ => e,
+        }
+    }
+
+    /// Build, tee the observers, step, view, after-step, finish. The measurements take
+    /// each step before its view (which shows their totals since t = 0) and their window
+    /// after the observers (a step a watcher stopped is not measured).
     fn run_with<D: MuscleDriver>(
         &self,
         mut tb: Testbed<D>,
         dir: &Path,
         static_tension: f64,
-        mut observer: Option<&mut dyn RunObserver>,
+        observer: Option<&mut dyn RunObserver>,
     ) -> Result<RunOutcome> {
-        let n = tb.rig().fiber_count();
-        let csv_path = dir.join("timeseries.csv");
-        let io = TestbedError::write(&csv_path);
-        let mut csv = std::io::BufWriter::new(
-            std::fs::File::create(&csv_path).map_err(TestbedError::write(&csv_path))?,
-        );
-        let mut header = String::from("time_s,angle_deg,rate_deg_s,bundle_tension_N");
-        for k in 1..=n {
-            header.push_str(&format!(
-                ",fiber{k}_tension_N,fiber{k}_own_length_m,fiber{k}_chord_m,fiber{k}_slack"
-            ));
-        }
         let channels = tb.driver().channels();
-        for c in &channels {
-            header.push(',');
-            header.push_str(c);
-        }
-        writeln!(csv, "{header}").map_err(TestbedError::write(&csv_path))?;
-        let find = |name: &str| channels.iter().position(|c| c == name);
-        let (i_ref, i_level, i_ps, i_qs) = (
-            find("reference_rad"),
-            find("recruitment_level"),
-            find("supply_pressure_Pa"),
-            find("supply_flow_m3_s"),
-        );
         let mut values = vec![0.0; channels.len()];
-        let lever = tb.rig().sidecar().arm.lever_arm;
-        let dt = tb.rig().dt();
-        let steps = (self.duration / dt).round() as usize;
-        let (mut lo, mut hi, mut sum_f, mut yoke, mut pivot) =
-            (f64::MAX, f64::MIN, 0.0, 0.0f64, 0.0f64);
-        let (mut work, mut fluid, mut err2, mut measured) = (0.0, 0.0, 0.0, 0usize);
-        let (mut work_all, mut fluid_all) = (0.0, 0.0);
-        let mut levels: Vec<usize> = Vec::new();
-        let (mut win_t, mut win_angle, mut win_ref) = (Vec::new(), Vec::new(), Vec::new());
-        // frames.csv: what a render of this run afterwards needs (crate::replay)
-        let mut frame_log = crate::frames::FrameLog::create(
-            dir,
-            crate::frames::FrameLogMeta {
-                name: self.name.clone(),
-                load_mass: self.load_mass,
-                dt,
-                initial_angle: self.initial_angle_deg.to_radians(),
-                supply_pressure: self.supply_pressure(),
-                fps: crate::frames::RECORD_FPS,
-                fibers: n,
-                fibers_per_unit: Some(tb.rig().sidecar().bundle.fibers_per_unit),
-                yoke: Some(tb.rig().yoke_model()),
-            },
-        )?;
+        let mut measurements = Measurements::new(tb.rig(), &channels, self.measure_from);
+        let fibers = tb.rig().fiber_count();
+        let mut timeseries = TimeseriesWriter::create(dir, fibers, &channels, self.output_every)?;
+        let mut frames = FrameLog::create(dir, self.frame_log_meta(tb.rig()))?;
+        let mut observers = Observers::new()
+            .with(&mut frames, OnError::Abort)
+            .with_some(observer, OnError::MarkFailed)
+            .with(&mut timeseries, OnError::Abort);
         let start = std::time::Instant::now();
-        let (mut status, mut failure, mut done) = (RunStatus::Complete, None, 0usize);
-        for k in 0..steps {
-            if crate::interrupt::requested() {
-                status = RunStatus::Interrupted;
+        let mut end = RunEnd::default();
+        for k in 0..(self.duration / tb.rig().dt()).round() as usize {
+            if !step(&mut tb, k, &mut values, &mut end)? {
                 break;
             }
-            if let Err(e) = tb.step() {
-                if k == 0 {
-                    return Err(e);
-                }
-                status = RunStatus::Failed;
-                failure = Some(e);
+            measurements.advance(tb.rig(), tb.outputs(), &values);
+            let view = self.view(&tb, &channels, &values, &measurements);
+            if let Some(e) = observers.after_step(&view)? {
+                end.stop(Stop::Failed(e));
                 break;
             }
-            done = k + 1;
-            if !channels.is_empty()
-                && let Err(e) = tb.driver_mut().read_channels(&mut values)
-            {
-                status = RunStatus::Failed;
-                failure = Some(e);
-                break;
-            }
-            let r = tb.rig();
-            let (theta, rate) = (r.arm_angle(), r.arm_rate());
-            let th = theta.to_degrees();
-            lo = lo.min(th);
-            hi = hi.max(th);
-            let total: f64 = tb.outputs().iter().map(|o| o.tension).sum();
-            sum_f += total;
-            yoke = yoke.max(r.yoke_error().abs());
-            pivot = pivot.max(r.pivot_error());
-            if rate > 0.0 {
-                work_all += total * lever * theta.cos() * rate * dt;
-            }
-            if let (Some(p), Some(q)) = (i_ps, i_qs) {
-                fluid_all += values[p] * values[q] * dt;
-            }
-            let view = StepView {
-                name: &self.name,
-                time: tb.time(),
-                rig: r,
-                chords: tb.chords(),
-                outputs: tb.outputs(),
-                channels: &channels,
-                values: &values,
-                work_so_far: work_all,
-                fluid_energy_so_far: fluid_all,
-            };
-            frame_log.after_step(&view)?;
-            if let Some(obs) = observer.as_deref_mut()
-                && let Err(e) = obs.after_step(&view)
-            {
-                status = RunStatus::Failed;
-                failure = Some(e);
-                break;
-            }
-            if tb.time() > self.measure_from + 0.5 * dt {
-                measured += 1;
-                if rate > 0.0 {
-                    work += total * lever * theta.cos() * rate * dt;
-                }
-                if let (Some(p), Some(q)) = (i_ps, i_qs) {
-                    fluid += values[p] * values[q] * dt;
-                }
-                if let Some(i) = i_ref {
-                    err2 += (values[i] - theta).powi(2);
-                    win_t.push(tb.time());
-                    win_angle.push(theta);
-                    win_ref.push(values[i]);
-                }
-                if let Some(i) = i_level {
-                    let l = values[i].max(0.0).round() as usize;
-                    if levels.len() <= l {
-                        levels.resize(l + 1, 0);
-                    }
-                    levels[l] += 1;
-                }
-            }
-            if (k + 1) % self.output_every == 0 {
-                let mut row = format!(
-                    "{:.6},{:.6},{:.6},{:.4}",
-                    tb.time(),
-                    th,
-                    rate.to_degrees(),
-                    total
-                );
-                for (o, c) in tb.outputs().iter().zip(tb.chords()) {
-                    row.push_str(&format!(
-                        ",{:.4},{:.7},{:.7},{}",
-                        o.tension, o.own_length, c.length, o.slack as u8
-                    ));
-                }
-                for v in &values {
-                    row.push_str(&format!(",{v:.8e}"));
-                }
-                writeln!(csv, "{row}").map_err(TestbedError::write(&csv_path))?;
-            }
+            measurements.after_step(&view)?;
         }
-        csv.flush().map_err(io)?;
-        let steps = done;
-        frame_log.finish()?;
+        observers.end()?;
         let wall = start.elapsed().as_secs_f64();
-        let has_fluid = i_ps.is_some() && i_qs.is_some();
-        let summary = RunSummary {
+        let measured = measurements.measured(end.steps, self.sine_frequency());
+        let summary = self.summary(&tb, &end, measured, static_tension, wall);
+        self.write_outputs(dir, &summary, tb.rig())?;
+        Ok(RunOutcome {
+            summary,
+            error: end.failure,
+        })
+    }
+
+    /// What `frames.csv` says about this run of `rig`.
+    fn frame_log_meta(&self, rig: &Rig) -> FrameLogMeta {
+        FrameLogMeta {
             name: self.name.clone(),
-            status,
-            error: failure.as_ref().map(ToString::to_string),
+            load_mass: self.load_mass,
+            dt: rig.dt(),
+            initial_angle: self.initial_angle_deg.to_radians(),
+            supply_pressure: self.supply_pressure(),
+            fps: RECORD_FPS,
+            fibers: rig.fiber_count(),
+            fibers_per_unit: Some(rig.sidecar().bundle.fibers_per_unit),
+            yoke: Some(rig.yoke_model()),
+        }
+    }
+
+    /// The view of the step `tb` just took.
+    fn view<'a, D: MuscleDriver>(
+        &'a self,
+        tb: &'a Testbed<D>,
+        channels: &'a [String],
+        values: &'a [f64],
+        measurements: &Measurements,
+    ) -> StepView<'a> {
+        StepView {
+            name: &self.name,
+            time: tb.time(),
+            rig: tb.rig(),
+            chords: tb.chords(),
+            outputs: tb.outputs(),
+            channels,
+            values,
+            work_so_far: measurements.work_so_far(),
+            fluid_energy_so_far: measurements.fluid_energy_so_far(),
+        }
+    }
+
+    /// The summary of a run that ended as `end` after `wall` s.
+    fn summary<D: MuscleDriver>(
+        &self,
+        tb: &Testbed<D>,
+        end: &RunEnd,
+        m: Measured,
+        static_tension: f64,
+        wall: f64,
+    ) -> RunSummary {
+        RunSummary {
+            name: self.name.clone(),
+            status: end.status,
+            error: end.failure.as_ref().map(ToString::to_string),
             duration: self.duration,
-            steps,
+            steps: end.steps,
             simulated_time: tb.time(),
             wall_time: wall,
-            steps_per_second: steps as f64 / wall.max(1e-12),
-            angle_range_deg: [lo, hi],
-            mean_tension: sum_f / steps.max(1) as f64,
+            steps_per_second: end.steps as f64 / wall.max(1e-12),
+            angle_range_deg: m.angle_range_deg,
+            mean_tension: m.mean_tension,
             static_tension,
             yoke: self.rig.yoke,
-            max_yoke_error: yoke,
-            max_pivot_error: pivot,
+            max_yoke_error: m.max_yoke_error,
+            max_pivot_error: m.max_pivot_error,
             measure_from: self.measure_from,
-            positive_work: work,
-            fluid_energy: has_fluid.then_some(fluid),
-            efficiency: (has_fluid && fluid > 0.0).then(|| work / fluid),
-            rms_tracking_error_deg: i_ref
-                .map(|_| (err2 / measured.max(1) as f64).sqrt().to_degrees()),
-            time_in_level_percent: i_level.map(|_| {
-                levels
-                    .iter()
-                    .map(|&c| 100.0 * c as f64 / measured.max(1) as f64)
-                    .collect()
-            }),
-            sine_response: self
-                .sine_frequency()
-                .and_then(|f| sine_response(&win_t, &win_angle, &win_ref, f)),
-            step_response: step_response(&win_t, &win_angle, &win_ref),
-            definitions: crate::measure::definitions(self.measure_from),
-        };
+            positive_work: m.positive_work,
+            fluid_energy: m.fluid_energy,
+            efficiency: m.efficiency,
+            rms_tracking_error_deg: m.rms_tracking_error_deg,
+            time_in_level_percent: m.time_in_level_percent,
+            sine_response: m.sine_response,
+            step_response: m.step_response,
+            definitions: crate::run::measure::definitions(self.measure_from),
+        }
+    }
+
+    /// `summary.json` and (unless [`Scenario::no_plots`]) the plots of the run of `rig`.
+    fn write_outputs(&self, dir: &Path, summary: &RunSummary, rig: &Rig) -> Result<()> {
         let json_path = dir.join("summary.json");
-        let json = serde_json::to_string_pretty(&summary)
+        let json = serde_json::to_string_pretty(summary)
             .map_err(|e| TestbedError::invalid("summary", e, "cannot serialise"))?;
         std::fs::write(&json_path, json).map_err(TestbedError::write(&json_path))?;
         if !self.no_plots {
-            let per_unit = tb.rig().sidecar().bundle.fibers_per_unit;
-            crate::run_plots::write_run_plots(dir, &self.name, per_unit)?;
+            write_run_plots(dir, &self.name, rig.sidecar().bundle.fibers_per_unit)?;
         }
-        Ok(RunOutcome {
-            summary,
-            error: failure,
-        })
+        Ok(())
     }
+}
+
+/// Why a run stopped before its duration.
+enum Stop {
+    /// SIGINT / SIGTERM.
+    Interrupted,
+    /// An error after the first step.
+    Failed(TestbedError),
+}
+
+/// How a run ended: its status, the error of a failed one and the steps it took.
+#[derive(Default)]
+struct RunEnd {
+    status: RunStatus,
+    failure: Option<TestbedError>,
+    steps: usize,
+}
+
+impl RunEnd {
+    fn stop(&mut self, stop: Stop) {
+        (self.status, self.failure) = match stop {
+            Stop::Interrupted => (RunStatus::Interrupted, None),
+            Stop::Failed(e) => (RunStatus::Failed, Some(e)),
+        };
+    }
+}
+
+/// Step `k` of `tb`, then the driver's channels into `values`, counted in `end`. `Err`:
+/// the first step failed (the run leaves no folder); `false`: the run stops here (a
+/// signal came, or a later step or the channels failed; `end` says which).
+fn step<D: MuscleDriver>(
+    tb: &mut Testbed<D>,
+    k: usize,
+    values: &mut [f64],
+    end: &mut RunEnd,
+) -> Result<bool> {
+    if interrupt::requested() {
+        end.stop(Stop::Interrupted);
+        return Ok(false);
+    }
+    match tb.step() {
+        Err(e) if k == 0 => return Err(e),
+        Err(e) => {
+            end.stop(Stop::Failed(e));
+            return Ok(false);
+        }
+        Ok(()) => end.steps = k + 1,
+    }
+    if !values.is_empty()
+        && let Err(e) = tb.driver_mut().read_channels(values)
+    {
+        end.stop(Stop::Failed(e));
+        return Ok(false);
+    }
+    Ok(true)
 }

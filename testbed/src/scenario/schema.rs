@@ -3,7 +3,7 @@
 //! line and the value. Nothing here runs a scenario.
 
 use crate::error::{Result, TestbedError, non_negative, positive};
-use crate::fmu_driver::ParamValue;
+use crate::fmu::driver::ParamValue;
 use crate::rig::YokeModel;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -173,7 +173,7 @@ pub struct Scenario {
     /// The scenario file (errors of the run name it; empty for a scenario built in code).
     #[serde(skip)]
     pub file: PathBuf,
-    /// Skip the run folder's PNG plots ([`crate::run_plots`]); set by `--no-plots`.
+    /// Skip the run folder's PNG plots ([`crate::run::plots`]); set by `--no-plots`.
     #[serde(skip)]
     pub no_plots: bool,
 }
@@ -333,7 +333,8 @@ impl Scenario {
         let fibers = 6.0;
         let channels = 6.0 + 2.0 * 6.0;
         let ts = rows * 16.0 * (4.0 + 4.0 * fibers + channels);
-        let frames = self.duration * crate::frames::RECORD_FPS * 24.0 * (7.0 + 3.0 * fibers + 6.0);
+        let frames =
+            self.duration * crate::run::frames::RECORD_FPS * 24.0 * (7.0 + 3.0 * fibers + 6.0);
         (ts + frames).min(u64::MAX as f64) as u64
     }
 

@@ -166,8 +166,29 @@ pub fn unpack(archive: &Path, target: &Path) -> Result<UnpackedFmu> {
         path: archive.to_path_buf(),
         source,
     })?;
-    // the zip reader keeps one entry per name (the last): look for repeated names in the
-    // central directory itself first
+    refuse_repeated_names(archive)?;
+    let mut zip = zip::ZipArchive::new(file)
+        .map_err(|e| fmu_err(archive, format!("not a zip archive: {e}")))?;
+    // check every entry before writing anything
+    let entries = checked_entries(archive, &mut zip)?;
+    refuse_files_needed_as_folders(archive, &entries)?;
+    std::fs::create_dir_all(target).map_err(TestbedError::write(target))?;
+    for entry in entries {
+        write_entry(archive, target, &mut zip, entry)?;
+    }
+    check_unpacked(target).map_err(|e| match e {
+        TestbedError::Fmu { message, .. } => fmu_err(archive, message),
+        other => other,
+    })
+}
+
+/// An archive entry checked for unpacking: its index, its path in the target folder,
+/// whether it is a folder, and its name.
+type Entry = (usize, PathBuf, bool, String);
+
+/// The zip reader keeps one entry per name (the last): refuses repeated names in the
+/// central directory itself.
+fn refuse_repeated_names(archive: &Path) -> Result<()> {
     if let Some(names) = central_directory_names(archive) {
         let mut seen = std::collections::HashSet::new();
         for n in &names {
@@ -182,9 +203,12 @@ pub fn unpack(archive: &Path, target: &Path) -> Result<UnpackedFmu> {
             }
         }
     }
-    let mut zip = zip::ZipArchive::new(file)
-        .map_err(|e| fmu_err(archive, format!("not a zip archive: {e}")))?;
-    // check every entry before writing anything
+    Ok(())
+}
+
+/// Every entry of `zip`, each refused if its path escapes, it is a symbolic link, the
+/// archive unpacks too large, or another entry unpacks to the same path.
+fn checked_entries(archive: &Path, zip: &mut zip::ZipArchive<std::fs::File>) -> Result<Vec<Entry>> {
     let mut total: u64 = 0;
     let mut entries = Vec::with_capacity(zip.len());
     let mut seen: std::collections::HashMap<PathBuf, String> = std::collections::HashMap::new();
@@ -222,8 +246,12 @@ pub fn unpack(archive: &Path, target: &Path) -> Result<UnpackedFmu> {
         }
         entries.push((i, rel, entry.is_dir(), name));
     }
-    // a file entry that another entry needs as a folder
-    for (_, rel, is_dir, name) in &entries {
+    Ok(entries)
+}
+
+/// Refuses a file entry that another entry needs as a folder.
+fn refuse_files_needed_as_folders(archive: &Path, entries: &[Entry]) -> Result<()> {
+    for (_, rel, is_dir, name) in entries {
         if *is_dir {
             continue;
         }
@@ -237,47 +265,49 @@ pub fn unpack(archive: &Path, target: &Path) -> Result<UnpackedFmu> {
             ));
         }
     }
-    std::fs::create_dir_all(target).map_err(TestbedError::write(target))?;
-    for (i, rel, is_dir, name) in entries {
-        let out = target.join(&rel);
-        let write = |e: std::io::Error| {
-            fmu_err(
-                archive,
-                format!(
-                    "entry `{name}`: cannot write it into the unpack folder {}: {e}",
-                    target.display()
-                ),
-            )
-        };
-        if is_dir {
-            std::fs::create_dir_all(&out).map_err(write)?;
-            continue;
-        }
-        if let Some(parent) = out.parent() {
-            std::fs::create_dir_all(parent).map_err(write)?;
-        }
-        let mut entry = zip
-            .by_index(i)
-            .map_err(|e| fmu_err(archive, format!("entry {}: {e}", rel.display())))?;
-        let size = entry.size();
-        let mut bytes = Vec::with_capacity(size as usize);
-        // read at most the declared size + 1 so that a lying header cannot bomb us
-        (&mut entry)
-            .take(size + 1)
-            .read_to_end(&mut bytes)
-            .map_err(|e| fmu_err(archive, format!("entry {}: {e}", rel.display())))?;
-        if bytes.len() as u64 != size {
-            return Err(fmu_err(
-                archive,
-                format!("entry {} is larger than its header says", rel.display()),
-            ));
-        }
-        std::fs::write(&out, &bytes).map_err(write)?;
+    Ok(())
+}
+
+/// Writes one checked entry into `target`, reading at most its declared size.
+fn write_entry(
+    archive: &Path,
+    target: &Path,
+    zip: &mut zip::ZipArchive<std::fs::File>,
+    (i, rel, is_dir, name): Entry,
+) -> Result<()> {
+    let out = target.join(&rel);
+    let write = |e: std::io::Error| {
+        fmu_err(
+            archive,
+            format!(
+                "entry `{name}`: cannot write it into the unpack folder {}: {e}",
+                target.display()
+            ),
+        )
+    };
+    if is_dir {
+        return std::fs::create_dir_all(&out).map_err(write);
     }
-    check_unpacked(target).map_err(|e| match e {
-        TestbedError::Fmu { message, .. } => fmu_err(archive, message),
-        other => other,
-    })
+    if let Some(parent) = out.parent() {
+        std::fs::create_dir_all(parent).map_err(write)?;
+    }
+    let mut entry = zip
+        .by_index(i)
+        .map_err(|e| fmu_err(archive, format!("entry {}: {e}", rel.display())))?;
+    let size = entry.size();
+    let mut bytes = Vec::with_capacity(size as usize);
+    // read at most the declared size + 1 so that a lying header cannot bomb us
+    (&mut entry)
+        .take(size + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| fmu_err(archive, format!("entry {}: {e}", rel.display())))?;
+    if bytes.len() as u64 != size {
+        return Err(fmu_err(
+            archive,
+            format!("entry {} is larger than its header says", rel.display()),
+        ));
+    }
+    std::fs::write(&out, &bytes).map_err(write)
 }
 
 /// Checks an unpacked archive: model description, version, identifier, binary.

@@ -191,7 +191,7 @@ impl MuscleSidecar {
         self.stroke(theta) / self.bundle.active_length
     }
 
-    /// The load's part of the static bundle tension, F = m g L / R, N (the seed's 578 N at
+    /// The load's part of the static bundle tension, F = m g L / R, N (the thesis's 578 N at
     /// 4.54 kg, 1157 N at 9.07 kg); the arm's own moment adds to it
     /// (`ReducedArm::holding_tension`).
     pub fn static_tension(&self, mass: f64, gravity: f64) -> f64 {

@@ -1,5 +1,5 @@
 //! Where the frames of a recorded run are drawn and written: the renderer of the whole
-//! view, the bundle inset of the [`crate::scene::CameraPreset::Side`] layout, the MP4
+//! view, the bundle inset of the [`crate::view::rig_scene::CameraPreset::Side`] layout, the MP4
 //! writer and the PNG snapshots ([`FrameSink`]), either on the run's thread or on a
 //! render thread of their own behind a one-frame queue ([`SinkThread`]), so that the
 //! physics of the next frame runs while this one renders (on GL, wgpu draws and reads
@@ -11,11 +11,11 @@ use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
 use crate::error::{Result, TestbedError};
-use crate::scene::SIDE_FRACTION;
+use crate::view::rig_scene::SIDE_FRACTION;
 use hydromuscle_render::overlay::OverlayPainter;
 use hydromuscle_render::{Camera, Image, Overlay, RenderSettings, Renderer, Scene, VideoWriter};
 
-/// The bundle close-up of the [`crate::scene::CameraPreset::Side`] layout and where the overlay goes.
+/// The bundle close-up of the [`crate::view::rig_scene::CameraPreset::Side`] layout and where the overlay goes.
 pub(crate) struct Inset {
     pub(crate) renderer: Renderer,
     pub(crate) image: Image,
@@ -158,7 +158,7 @@ pub(crate) struct FrameSink {
     pub(crate) image: Image,
     pub(crate) writer: Option<VideoWriter>,
     pub(crate) pngs: Vec<PathBuf>,
-    /// Keep the frame after it goes to the MP4 (for [`crate::video::VideoRecorder::last_frame`]):
+    /// Keep the frame after it goes to the MP4 (for [`crate::view::recorder::VideoRecorder::last_frame`]):
     /// the pixels are copied to the encoder; otherwise they move there and the next frame
     /// is drawn into a recycled buffer ([`VideoWriter::push_owned`]), one copy of the frame
     /// less per frame on the render thread.

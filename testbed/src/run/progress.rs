@@ -3,7 +3,7 @@
 //! Nothing is drawn when stderr is not a terminal (logs, CI, pipes) or when `quiet`.
 
 use crate::error::Result;
-use crate::observer::{RunObserver, StepView};
+use crate::run::observer::{RunObserver, StepView};
 use indicatif::{MultiProgress, ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 /// The bars of one invocation of the CLI.

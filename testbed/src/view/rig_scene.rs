@@ -9,15 +9,15 @@
 //!   model's radius r = r0 sqrt(1 - (l / l0)^2 cos^2 alpha0) / sin alpha0 (Eq 1.8-1.10,
 //!   constant braid length) at the driver's own length l, blending to r0 at the fittings;
 //!   a fiber the driver reports slack follows the testbed's buckled polyline
-//!   ([`crate::buckling`]). Each is coloured by the gauge pressure of its motor unit
+//!   ([`crate::rig::buckling`]). Each is coloured by the gauge pressure of its motor unit
 //!   (fiber i is in unit i / fibers_per_unit).
 //! - **Overlay**: time, reference and measured angle (deg), recruitment level, unit
 //!   pressures (bar), supply power P_S Q_S (W) and the efficiency so far (Eq 2.16:
 //!   positive mechanical work over supplied fluid energy since t = 0).
 
-use crate::buckling::{BucklingParams, BundleShaper, braid_radius};
 use crate::driver::FiberOutput;
 use crate::error::{Result, TestbedError};
+use crate::rig::buckling::{BucklingParams, BundleShaper, braid_radius};
 use crate::rig::{Chord, Rig, RigPart};
 use hydromuscle_render::demo::colours;
 use hydromuscle_render::{
@@ -34,7 +34,7 @@ pub enum CameraPreset {
     /// The default: the side view of the whole rig in the left [`SIDE_FRACTION`] of the
     /// frame, with a close-up of the bundle (the [`CameraPreset::Bundle`] view) inset on
     /// the right above the overlay, so the fibers read clearly at any size
-    /// ([`crate::video`] composes it).
+    /// ([`crate::view::recorder`] composes it).
     Side,
     /// Side view of the whole rig along +y filling the frame, the arm swinging in the
     /// image plane (Fig 2.11), the overlay top left; no inset.
@@ -476,7 +476,7 @@ mod tests {
             ..RigOptions::default()
         })
         .unwrap();
-        let f = crate::reduced_arm::ReducedArm::from_rig(&rig).holding_tension();
+        let f = crate::rig::reduced_arm::ReducedArm::from_rig(&rig).holding_tension();
         let d = ConstantTension::recruited(f, 6, 2, 1, rig.sidecar().bundle.active_length).unwrap();
         assert_eq!(d.fiber_count(), 6);
         let mut tb = Testbed::new(rig, d).unwrap();
@@ -558,7 +558,7 @@ mod tests {
         assert_eq!(tb.outputs().iter().filter(|o| o.slack).count(), 4);
     }
 
-    /// Issue 12, item 14. Symptom: the buckling demo (constant tensions, no pressures)
+    /// Symptom: the buckling demo (constant tensions, no pressures)
     /// showed "unit pressures -" in the overlay while its fibers were drawn in the colour
     /// of 8.3 bar, under a pressure colour bar. Cause: a missing unit pressure fell back
     /// to the supply's colour. Fix: without pressures the fibers take fixed taut / slack

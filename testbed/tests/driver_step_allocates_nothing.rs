@@ -1,18 +1,18 @@
-//! The co-simulation step allocates nothing on the testbed's side (issue 15: the driver
+//! The co-simulation step allocates nothing on the testbed's side (the driver
 //! glue around the FMU call is O(1) and allocation-free), counted by a global allocator
 //! wrapped around the system's (per thread). What rapier's `PhysicsWorld::step` allocates
 //! for its own workspaces (~13 small allocations per step of this rig, nalgebra's dynamic
 //! matrices of the multibody) is rapier's and not counted: the glue around it is.
 //!
-//! Symptom (issue 15): the FMU driver cloned the archive's path (a heap `PathBuf`) on
+//! Symptom: the FMU driver cloned the archive's path (a heap `PathBuf`) on
 //! every step, only to name it in an error that almost never comes. Cause: the error
 //! closure captured an owned copy so that it could outlive the borrow of the backend.
 //! Fix: the closure borrows the path and the time (split borrows); the error path alone
 //! formats. The FMU's own allocations (its binary has its own allocator) are not counted
 //! here; its `doStep` is allocation-free by the FMU crate's tests.
 
-use hydromuscle_testbed::fmu_archive::FmiVersion;
-use hydromuscle_testbed::fmu_driver::{FmuDriver, FmuDriverOptions, ParamValue};
+use hydromuscle_testbed::fmu::archive::FmiVersion;
+use hydromuscle_testbed::fmu::driver::{FmuDriver, FmuDriverOptions, ParamValue};
 use hydromuscle_testbed::*;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
@@ -103,7 +103,7 @@ fn glue_allocations<D: MuscleDriver>(rig: &mut Rig, driver: &mut D) -> usize {
 fn the_step_glue_with_constant_tensions_allocates_nothing() {
     let mut rig = rig();
     let n = rig.fiber_count();
-    let f = reduced_arm::ReducedArm::from_rig(&rig).holding_tension() / n as f64;
+    let f = rig::reduced_arm::ReducedArm::from_rig(&rig).holding_tension() / n as f64;
     let rest = rig.sidecar().bundle.active_length;
     let mut driver = ConstantTension::new(vec![f; n], rest).unwrap();
     assert_eq!(glue_allocations(&mut rig, &mut driver), 0);

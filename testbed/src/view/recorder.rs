@@ -1,10 +1,10 @@
 //! Rendering a run while it goes: [`VideoRecorder`] watches a scenario run
-//! ([`crate::observer::RunObserver`]) and, once every 1/fps s of simulated time, builds the
-//! scene of the rig ([`crate::scene::SceneBuilder`]), renders it off-screen and pushes it
+//! ([`crate::run::observer::RunObserver`]) and, once every 1/fps s of simulated time, builds the
+//! scene of the rig ([`crate::view::rig_scene::SceneBuilder`]), renders it off-screen and pushes it
 //! to an H.264 MP4 (encoded on its own thread) and/or writes PNG snapshots.
 //!
 //! The default camera ([`CameraPreset::Side`]) composes three parts: the whole rig in the
-//! left [`crate::scene::SIDE_FRACTION`] of the frame, a close-up of the bundle rendered by a
+//! left [`crate::view::rig_scene::SIDE_FRACTION`] of the frame, a close-up of the bundle rendered by a
 //! second renderer into the right column (so the fibers, their swelling and buckling read
 //! clearly: at 720p the fibers take ~190 x 270 px there, ~70 x 145 px in the whole-rig
 //! view), and the overlay under the inset, off the rig (its font down to 80 % where the
@@ -19,10 +19,10 @@
 //! frame just pushed.
 
 use crate::error::{Result, TestbedError};
-use crate::frame_sink::{FrameSink, Inset, Job, SinkThread};
-use crate::observer::{RunObserver, StepView};
 use crate::rig::Rig;
-use crate::scene::{CameraPreset, FrameInfo, SceneBuilder};
+use crate::run::observer::{RunObserver, StepView};
+use crate::view::frame_sink::{FrameSink, Inset, Job, SinkThread};
+use crate::view::rig_scene::{CameraPreset, FrameInfo, SceneBuilder};
 use hydromuscle_render::{
     Antialiasing, Image, RenderSettings, Renderer, VideoSettings, VideoStats, VideoWriter,
 };
@@ -413,7 +413,7 @@ impl VideoRecorder {
 impl VideoRecorder {
     /// Renders one frame of the rig in its present pose and hands it to the MP4 and the
     /// PNG folder (a PNG when one is due at `info.time`): the frame clock's work, shared
-    /// by a live run and a render from a run folder ([`crate::replay`]). With
+    /// by a live run and a render from a run folder ([`crate::view::replay`]). With
     /// [`VideoOptions::overlap`] the frame is queued to the render thread.
     pub fn push_frame(
         &mut self,

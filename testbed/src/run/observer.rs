@@ -1,15 +1,18 @@
 //! The observer contract of a run: after every step the run ([`crate::scenario`]) shows a
-//! [`StepView`] to a [`RunObserver`]. The frame log ([`crate::frames`]), the video recorder
-//! ([`crate::video`]) and the progress bar ([`crate::progress`]) implement it; [`Tee`]
-//! shows one run to two of them.
+//! [`StepView`] to each [`RunObserver`] of its [`Observers`], in order, and calls
+//! [`RunObserver::end`] after the last step. The time series
+//! ([`crate::run::timeseries`]), the frame log ([`crate::run::frames`]), the measurements
+//! ([`crate::run::measurements`]), the video recorder ([`crate::view::recorder`]) and the
+//! progress bar ([`crate::run::progress`]) implement it; [`Tee`] shows one run to two of
+//! them.
 //!
 //! This file imports nothing from the run, so an observer depends on the contract only,
 //! never on the orchestrator that calls it.
 
 use crate::driver::FiberOutput;
-use crate::error::Result;
+use crate::error::{Result, TestbedError};
 use crate::rig::{Chord, Rig};
-use crate::scene::FrameInfo;
+use crate::view::rig_scene::FrameInfo;
 
 /// What a run shows an observer after each step (e.g. the video recorder).
 #[derive(Clone, Copy)]
@@ -81,6 +84,74 @@ impl StepView<'_> {
 pub trait RunObserver {
     /// Called after every step.
     fn after_step(&mut self, view: &StepView<'_>) -> Result<()>;
+
+    /// Called once after the last step (e.g. to flush a file); nothing by default.
+    fn end(&mut self) -> Result<()> {
+        Ok(())
+    }
+}
+
+/// What an observer's error does to the run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum OnError {
+    /// The run stops with the error and leaves no run folder: the run's own files
+    /// (`timeseries.csv`, `frames.csv`), whose failed write leaves nothing worth keeping.
+    Abort,
+    /// The run stops, marked `failed`, and keeps its folder with the run up to there: a
+    /// watcher of the run (the video recorder, a progress bar).
+    MarkFailed,
+}
+
+/// The observers of one run, in the order they see each step: adding one is one
+/// [`Observers::with`].
+#[derive(Default)]
+pub struct Observers<'a> {
+    list: Vec<(&'a mut dyn RunObserver, OnError)>,
+}
+
+impl<'a> Observers<'a> {
+    /// No observers.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// `observer` after those already in, its error handled as `on_error` says.
+    pub fn with(mut self, observer: &'a mut dyn RunObserver, on_error: OnError) -> Self {
+        self.list.push((observer, on_error));
+        self
+    }
+
+    /// As [`Observers::with`], when there is one.
+    pub fn with_some<'b: 'a>(
+        self,
+        observer: Option<&'a mut (dyn RunObserver + 'b)>,
+        on_error: OnError,
+    ) -> Self {
+        match observer {
+            Some(o) => self.with(o, on_error),
+            None => self,
+        }
+    }
+
+    /// Shows `view` to each observer in order. `Err`: an [`OnError::Abort`] observer
+    /// failed; `Ok(Some(e))`: an [`OnError::MarkFailed`] one did. Either way the observers
+    /// after it did not see the step.
+    pub fn after_step(&mut self, view: &StepView<'_>) -> Result<Option<TestbedError>> {
+        for (o, on_error) in &mut self.list {
+            if let Err(e) = o.after_step(view) {
+                return match on_error {
+                    OnError::Abort => Err(e),
+                    OnError::MarkFailed => Ok(Some(e)),
+                };
+            }
+        }
+        Ok(None)
+    }
+
+    /// Ends each observer, the last added first.
+    pub fn end(&mut self) -> Result<()> {
+        self.list.iter_mut().rev().try_for_each(|(o, _)| o.end())
+    }
 }
 
 /// Two observers of one run, called in order (e.g. the video recorder and a bar).
@@ -96,12 +167,16 @@ impl RunObserver for Tee<'_> {
         self.first.after_step(view)?;
         self.second.after_step(view)
     }
+
+    fn end(&mut self) -> Result<()> {
+        self.first.end()?;
+        self.second.end()
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::error::TestbedError;
     use crate::rig::RigOptions;
 
     /// Writes its tag and the step's time into a shared log; fails at `fail_at` s.

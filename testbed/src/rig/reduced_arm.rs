@@ -107,7 +107,7 @@ impl ReducedArm {
 
     /// Bundle tension that holds the arm at any angle (the arm-fixed bodies' COM on the
     /// arm axis, z_a = 0): `g (M_a x_a + m_c R) / R`, N. With the load alone (the arm's own
-    /// moment and the carriage balanced) this is the seed's `m g L / R` (578 N at 4.54 kg).
+    /// moment and the carriage balanced) this is the thesis's `m g L / R` (578 N at 4.54 kg).
     pub fn holding_tension(&self) -> f64 {
         self.gravity * (self.arm_mass * self.arm_com_x + self.carriage_mass * self.lever_arm)
             / self.lever_arm

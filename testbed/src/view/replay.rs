@@ -1,14 +1,15 @@
 //! Rendering a run afterwards from its run folder: the frame log `frames.csv`
-//! ([`crate::frames`]) gives each frame's elbow angle and carriage coordinate, from which
+//! ([`crate::run::frames`]) gives each frame's elbow angle and carriage coordinate, from which
 //! the thesis rig (URDF + sidecar) is posed; the chords follow from the posed end caps,
-//! the buckled shapes of slack fibers from the recorded own lengths ([`crate::buckling`]),
+//! the buckled shapes of slack fibers from the recorded own lengths ([`crate::rig::buckling`]),
 //! and the overlay from the recorded figures. The frames match those a live `--video`
 //! run renders at the same instants.
 
 use crate::error::Result;
-use crate::frames::{FrameRecord, RecordedRun};
 use crate::rig::{Chord, Rig};
-use crate::video::{VideoOptions, VideoRecorder, VideoSummary};
+use crate::run::frames::FrameRecord;
+use crate::run::recorded::RecordedRun;
+use crate::view::recorder::{VideoOptions, VideoRecorder, VideoSummary};
 use std::path::Path;
 
 /// A recorded run with the rig it is drawn on.
@@ -47,7 +48,7 @@ impl Replay {
 
     /// Renders the recorded frames `picks` (from [`RecordedRun::frames_for`]) into
     /// `recorder` (MP4 and/or PNGs as its options say), calling `on_frame(done, total)`
-    /// after each; stops early on SIGINT / SIGTERM ([`crate::interrupt`]), leaving the
+    /// after each; stops early on SIGINT / SIGTERM ([`crate::run::interrupt`]), leaving the
     /// recorder to finish the MP4 with the frames so far.
     pub fn render(
         &mut self,
@@ -56,7 +57,7 @@ impl Replay {
         on_frame: &mut dyn FnMut(usize, usize),
     ) -> Result<()> {
         for (k, &i) in picks.iter().enumerate() {
-            if crate::interrupt::requested() {
+            if crate::run::interrupt::requested() {
                 break;
             }
             let (rig, chords, record) = self.pose(i)?;

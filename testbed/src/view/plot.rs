@@ -3,7 +3,7 @@
 //! y axis label (with units) and a legend of labelled series in a column right of the
 //! plotting area (never over the data). Lines are clipped to their panel's ranges, so a
 //! spike beyond a fixed range ends at the frame instead of crossing titles and axes.
-//! Colours come from [`crate::palette`]: a series given a role colour ([`Series::rgb`])
+//! Colours come from [`crate::view::palette`]: a series given a role colour ([`Series::rgb`])
 //! keeps it in every figure.
 //!
 //! Text uses the DejaVu Sans Mono embedded in the renderer
@@ -11,7 +11,7 @@
 //! font registry), so plotting needs no system fonts.
 //!
 //! ```no_run
-//! use hydromuscle_testbed::plot::{Figure, Panel, Series};
+//! use hydromuscle_testbed::view::plot::{Figure, Panel, Series};
 //! let t: Vec<f64> = (0..100).map(|k| k as f64 * 0.01).collect();
 //! let fig = Figure::new("demo", "time (s)").panel(
 //!     Panel::new("angle (deg)").series(Series::line("angle", t.iter().map(|&t| (t, t.sin())))),
@@ -20,6 +20,8 @@
 //! ```
 
 use crate::error::{Result, TestbedError};
+use plotters::coord::cartesian::Cartesian2d;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use std::path::Path;
 use std::sync::OnceLock;
@@ -27,9 +29,9 @@ use std::sync::OnceLock;
 /// The font family every chart's text uses (registered from the embedded TTF).
 const FAMILY: &str = "sans-serif";
 
-/// The colours of successive series without a role ([`crate::palette::GENERAL`]).
+/// The colours of successive series without a role ([`crate::view::palette::GENERAL`]).
 pub const PALETTE: [RGBColor; 8] = {
-    let g = crate::palette::GENERAL;
+    let g = crate::view::palette::GENERAL;
     let mut out = [RGBColor(0, 0, 0); 8];
     let mut i = 0;
     while i < 8 {
@@ -63,8 +65,8 @@ pub struct Series {
     pub mark: Mark,
     /// Palette index override (default: the series' position in its panel).
     pub color: Option<usize>,
-    /// A role colour ([`crate::palette`]); wins over `color`.
-    pub rgb: Option<crate::palette::Rgb>,
+    /// A role colour ([`crate::view::palette`]); wins over `color`.
+    pub rgb: Option<crate::view::palette::Rgb>,
 }
 
 impl Series {
@@ -109,9 +111,9 @@ impl Series {
         self
     }
 
-    /// The same series in a role colour of [`crate::palette`] (a motor unit, a scheme, a
+    /// The same series in a role colour of [`crate::view::palette`] (a motor unit, a scheme, a
     /// controller, the reference, ...).
-    pub fn rgb(mut self, colour: crate::palette::Rgb) -> Self {
+    pub fn rgb(mut self, colour: crate::view::palette::Rgb) -> Self {
         self.rgb = Some(colour);
         self
     }
@@ -282,105 +284,133 @@ impl Figure {
         )
         .map_err(|e| de(&e))?;
         let areas = body.split_evenly((self.panels.len(), 1));
-        // one legend column for all panels, as wide as the longest label
+        let legend_w = self.legend_width();
+        for (i, (area, panel)) in areas.iter().zip(&self.panels).enumerate() {
+            let last = i + 1 == self.panels.len();
+            self.draw_panel(path, area, panel, last, x_range, legend_w)?;
+        }
+        root.present().map_err(|e| de(&e))?;
+        Ok(())
+    }
+
+    /// One legend column for all panels, as wide as the longest label (none without
+    /// labels), px.
+    fn legend_width(&self) -> Option<u32> {
         let label_px = |l: &str| 40 + (l.chars().count() as f64 * 8.5).ceil() as u32;
-        let legend_w = self
-            .panels
+        self.panels
             .iter()
             .flat_map(|p| &p.series)
             .filter(|s| !s.label.is_empty())
             .map(|s| label_px(&s.label))
             .max()
-            .map(|w| (w + 16).max(120).min(self.width / 3));
-        for (i, (area, panel)) in areas.iter().zip(&self.panels).enumerate() {
-            let y_range = match panel.y_range {
-                Some(r) => checked_range("y range", r).map_err(&fail)?,
-                None => padded(data_range(&panel.series, |pt| pt.1), 0.05).ok_or_else(|| {
-                    fail(format!(
-                        "panel '{}' of figure '{}' has no finite points",
-                        panel.y_label, self.title
-                    ))
-                })?,
-            };
-            let (plot_area, legend_area) = match legend_w {
-                Some(lw) => {
-                    let (a, b) = area.split_horizontally(area.dim_in_pixel().0 - lw);
-                    (a, Some(b))
-                }
-                None => (area.clone(), None),
-            };
-            let last = i + 1 == self.panels.len();
-            let mut chart = ChartBuilder::on(&plot_area)
-                .margin_left(10)
-                .margin_right(if legend_area.is_some() { 8 } else { 20 })
-                .margin_top(6)
-                .margin_bottom(6)
-                .x_label_area_size(if last { 44 } else { 24 })
-                .y_label_area_size(78)
-                .build_cartesian_2d(x_range.0..x_range.1, y_range.0..y_range.1)
-                .map_err(|e| de(&e))?;
-            let mut mesh = chart.configure_mesh();
-            mesh.y_desc(panel.y_label.as_str())
-                .label_style((FAMILY, 14))
-                .axis_desc_style((FAMILY, 15))
-                .max_light_lines(4)
-                .light_line_style(RGBColor(240, 240, 240))
-                .bold_line_style(RGBColor(210, 210, 210));
-            if last {
-                mesh.x_desc(self.x_label.as_str());
+            .map(|w| (w + 16).max(120).min(self.width / 3))
+    }
+
+    /// Draws `panel` into `area` (the x axis labelled when it is the `last`), its legend
+    /// in a column `legend_w` px wide.
+    fn draw_panel(
+        &self,
+        path: &Path,
+        area: &DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>,
+        panel: &Panel,
+        last: bool,
+        x_range: (f64, f64),
+        legend_w: Option<u32>,
+    ) -> Result<()> {
+        let fail = |message: String| TestbedError::Plot {
+            path: path.to_path_buf(),
+            message,
+        };
+        let de = |e: &dyn std::fmt::Display| fail(e.to_string());
+        let y_range = match panel.y_range {
+            Some(r) => checked_range("y range", r).map_err(&fail)?,
+            None => padded(data_range(&panel.series, |pt| pt.1), 0.05).ok_or_else(|| {
+                fail(format!(
+                    "panel '{}' of figure '{}' has no finite points",
+                    panel.y_label, self.title
+                ))
+            })?,
+        };
+        let (plot_area, legend_area) = match legend_w {
+            Some(lw) => {
+                let (a, b) = area.split_horizontally(area.dim_in_pixel().0 - lw);
+                (a, Some(b))
             }
-            mesh.draw().map_err(|e| de(&e))?;
-            let bounds = (x_range, y_range);
-            let mut legend = Vec::new();
-            for (k, s) in panel.series.iter().enumerate() {
-                let color = s.colour_at(k);
-                let pts: Vec<(f64, f64)> = s
-                    .points
-                    .iter()
-                    .copied()
-                    .filter(|(x, y)| x.is_finite() && y.is_finite())
-                    .collect();
-                let style = color.stroke_width(2);
-                match s.mark {
-                    Mark::Points => {
-                        let inside = pts.into_iter().filter(|p| inside(*p, bounds));
-                        chart
-                            .draw_series(inside.map(|p| Circle::new(p, 4, color.filled())))
-                            .map_err(|e| de(&e))?;
-                    }
-                    Mark::Line | Mark::Step | Mark::Dashed => {
-                        let line = if s.mark == Mark::Step {
-                            staircase(&pts)
-                        } else {
-                            pts
-                        };
-                        for run in clip_polyline(&line, bounds) {
-                            if s.mark == Mark::Dashed {
-                                chart
-                                    .draw_series(DashedLineSeries::new(run, 8, 5, style))
-                                    .map_err(|e| de(&e))?;
-                            } else {
-                                chart
-                                    .draw_series(LineSeries::new(run, style))
-                                    .map_err(|e| de(&e))?;
-                            }
-                        }
-                    }
-                }
-                if !s.label.is_empty() {
-                    legend.push((s.label.as_str(), s.mark, color));
-                }
-            }
-            if let (Some(la), false) = (legend_area, legend.is_empty()) {
-                draw_legend(&la, &legend, panel.legend).map_err(|e| de(&e))?;
+            None => (area.clone(), None),
+        };
+        let mut chart = ChartBuilder::on(&plot_area)
+            .margin_left(10)
+            .margin_right(if legend_area.is_some() { 8 } else { 20 })
+            .margin_top(6)
+            .margin_bottom(6)
+            .x_label_area_size(if last { 44 } else { 24 })
+            .y_label_area_size(78)
+            .build_cartesian_2d(x_range.0..x_range.1, y_range.0..y_range.1)
+            .map_err(|e| de(&e))?;
+        let mut mesh = chart.configure_mesh();
+        mesh.y_desc(panel.y_label.as_str())
+            .label_style((FAMILY, 14))
+            .axis_desc_style((FAMILY, 15))
+            .max_light_lines(4)
+            .light_line_style(RGBColor(240, 240, 240))
+            .bold_line_style(RGBColor(210, 210, 210));
+        if last {
+            mesh.x_desc(self.x_label.as_str());
+        }
+        mesh.draw().map_err(|e| de(&e))?;
+        let mut legend = Vec::new();
+        for (k, s) in panel.series.iter().enumerate() {
+            let color = s.colour_at(k);
+            draw_series(&mut chart, s, color, (x_range, y_range)).map_err(|e| de(&e))?;
+            if !s.label.is_empty() {
+                legend.push((s.label.as_str(), s.mark, color));
             }
         }
-        root.present().map_err(|e| de(&e))?;
+        if let (Some(la), false) = (legend_area, legend.is_empty()) {
+            draw_legend(&la, &legend, panel.legend).map_err(|e| de(&e))?;
+        }
         Ok(())
     }
 }
 
 /// Draws the legend entries (label, mark, colour) into `area`, top- or bottom-aligned.
+/// Draws the finite points of `s` in `color`, clipped to `bounds`.
+fn draw_series<DB: DrawingBackend>(
+    chart: &mut ChartContext<'_, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    s: &Series,
+    color: RGBColor,
+    bounds: ((f64, f64), (f64, f64)),
+) -> std::result::Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let pts: Vec<(f64, f64)> = s
+        .points
+        .iter()
+        .copied()
+        .filter(|(x, y)| x.is_finite() && y.is_finite())
+        .collect();
+    let style = color.stroke_width(2);
+    match s.mark {
+        Mark::Points => {
+            let inside = pts.into_iter().filter(|p| inside(*p, bounds));
+            chart.draw_series(inside.map(|p| Circle::new(p, 4, color.filled())))?;
+        }
+        Mark::Line | Mark::Step | Mark::Dashed => {
+            let line = if s.mark == Mark::Step {
+                staircase(&pts)
+            } else {
+                pts
+            };
+            for run in clip_polyline(&line, bounds) {
+                if s.mark == Mark::Dashed {
+                    chart.draw_series(DashedLineSeries::new(run, 8, 5, style))?;
+                } else {
+                    chart.draw_series(LineSeries::new(run, style))?;
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
 fn draw_legend<DB: DrawingBackend>(
     area: &DrawingArea<DB, plotters::coord::Shift>,
     entries: &[(&str, Mark, RGBColor)],
@@ -555,7 +585,7 @@ mod tests {
         );
     }
 
-    /// Issue 12, item 13. Symptom: spikes ran through the titles and below the axes of a
+    /// Symptom: spikes ran through the titles and below the axes of a
     /// panel with a fixed range. Cause: plotters draws lines beyond the plotting area.
     /// Fix: lines are clipped to the panel's ranges.
     #[test]

@@ -1,11 +1,11 @@
 //! [`FmuDriver`]: the `HydraulicMuscleBundle` FMU as a [`MuscleDriver`], imported through
 //! the `fmi` crate 0.8 (FMI 3.0 by default, FMI 2.0 selectable), in external-plant mode.
 //!
-//! The archive is unpacked by [`crate::fmu_archive::unpack`] (which rejects escaping
+//! The archive is unpacked by [`crate::fmu::archive::unpack`] (which rejects escaping
 //! entries and missing binaries) into a temporary folder the import owns (locked, so that a
 //! killed run's folder is removed by the next one), and the binary's exports are checked
-//! before it is loaded ([`crate::fmu_archive::check_exports`]). A failed FMI call's error
-//! carries the FMU's own last logged message ([`crate::fmu_log`]). Per step the
+//! before it is loaded ([`crate::fmu::archive::check_exports`]). A failed FMI call's error
+//! carries the FMU's own last logged message ([`crate::fmu::logger`]). Per step the
 //! driver writes `angle`, `angular_rate`, `fiber[k].chord_input` and
 //! `fiber[k].chord_rate_input`, calls `doStep`, and reads `fiber[k].tension`,
 //! `fiber[k].own_length` and `fiber[k].slack` (names are looked up in the model
@@ -14,8 +14,9 @@
 
 use crate::driver::{DriverInputs, FiberOutput, MuscleDriver};
 use crate::error::{Result, TestbedError};
-use crate::fmu_archive::{FmiVersion, UnpackLock, check_exports, unpack, unpack_folder};
-use crate::fmu_log;
+use crate::fmu::archive::{FmiVersion, UnpackLock, check_exports, unpack, unpack_folder};
+use crate::fmu::logger;
+use crate::run::timeseries::columns;
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation as _, Common as _};
 use fmi::fmi3::import::Fmi3Import;
@@ -143,12 +144,11 @@ impl Channels {
             add(n, col.to_string());
         }
         for k in 1..=units.min(12) {
-            for (f, col) in [
-                ("pressure", "pressure_Pa"),
-                ("valve_command", "valve_command_V"),
-            ] {
-                add(&format!("unit[{k}].{f}"), format!("unit{k}_{col}"));
-            }
+            add(&format!("unit[{k}].pressure"), columns::unit_pressure(k));
+            add(
+                &format!("unit[{k}].valve_command"),
+                columns::unit_valve_command(k),
+            );
         }
         c.reals = vec![0.0; c.real_refs.len()];
         c.ints = vec![0; c.int_refs.len()];
@@ -166,152 +166,24 @@ fn err(archive: &Path, message: impl Into<String>) -> TestbedError {
 impl FmuDriver {
     /// Unpacks, imports and initialises `archive` for a bundle of `fibers` fibers.
     pub fn open(archive: &Path, fibers: usize, options: &FmuDriverOptions) -> Result<Self> {
-        fmu_log::install();
+        logger::install();
         let (dir, unpack_lock) = unpack_folder()?;
-        let unpacked = unpack(archive, dir.path())?;
-        check_exports(&unpacked).map_err(|e| match e {
-            TestbedError::Fmu { message, .. } => err(archive, message),
-            other => other,
-        })?;
-        if unpacked.version != options.version {
-            return Err(err(
-                archive,
-                format!(
-                    "is {:?}, {:?} was asked for",
-                    unpacked.version, options.version
-                ),
-            ));
-        }
-        let xml =
-            std::fs::read_to_string(dir.path().join("modelDescription.xml")).map_err(|source| {
-                TestbedError::Io {
-                    path: dir.path().join("modelDescription.xml"),
-                    source,
-                }
-            })?;
-        let external = options.external_plant;
-        let mut params = vec![
-            (
-                "plant.mode".to_string(),
-                ParamValue::Integer(if external { 0 } else { 1 }),
-            ),
-            (
-                "plant.external_chords".to_string(),
-                ParamValue::Boolean(external),
-            ),
-        ];
-        let xml_names = |name: &str| xml.contains(&format!("name=\"{name}\""));
-        params.extend(
-            options
-                .rig_parameters
-                .iter()
-                .filter(|(n, _)| xml_names(n))
-                .cloned(),
-        );
-        params.extend(options.parameters.iter().cloned());
-        let fmi_err = |what: &str, e: &dyn std::fmt::Display| err(archive, format!("{what}: {e}"));
-        // the FMU's own reason for a refused call, logged through the FMI logger
-        let why = |e: &dyn std::fmt::Debug, mark: u64| fmu_log::with_reason(e, mark);
-        let names: std::collections::HashMap<String, u32>;
-        let (backend, refs) = match options.version {
-            FmiVersion::Fmi2 => {
-                let import = Fmi2Import::new(dir, &xml)
-                    .map_err(|e| fmi_err("parsing the FMI 2 model description", &e))?;
-                let md = import.model_description();
-                let vr = |name: &str| -> Result<u32> {
-                    md.model_variables
-                        .variables
-                        .iter()
-                        .find(|v| v.name == name)
-                        .map(|v| v.value_reference)
-                        .ok_or_else(|| err(archive, format!("no variable `{name}`")))
-                };
-                let refs = Self::refs(fibers, &vr)?;
-                names = md
-                    .model_variables
-                    .variables
-                    .iter()
-                    .map(|v| (v.name.clone(), v.value_reference))
-                    .collect();
-                let typed: Vec<(u32, ParamValue)> = params
-                    .iter()
-                    .map(|(n, v)| vr(n).map(|r| (r, v.clone())))
-                    .collect::<Result<_>>()?;
-                let m = fmu_log::mark();
-                let mut inst = import
-                    .instantiate_cs(&options.instance_name, false, false)
-                    .map_err(|e| fmi_err("instantiating", &why(&e, m)))?;
-                for ((r, v), (name, _)) in typed.iter().zip(&params) {
-                    let m = fmu_log::mark();
-                    let status = match v {
-                        ParamValue::Real(x) => inst.set_real(&[*r], &[*x]).map(|_| ()),
-                        ParamValue::Integer(x) => inst.set_integer(&[*r], &[*x]).map(|_| ()),
-                        ParamValue::Boolean(x) => inst.set_boolean(&[*r], &[*x as i32]).map(|_| ()),
-                    };
-                    status.map_err(|e| fmi_err(&format!("setting `{name}`"), &why(&e, m)))?;
-                }
-                let m = fmu_log::mark();
-                inst.setup_experiment(None, 0.0, None)
-                    .map_err(|e| fmi_err("setupExperiment", &why(&e, m)))?;
-                inst.enter_initialization_mode()
-                    .map_err(|e| fmi_err("enterInitializationMode", &why(&e, m)))?;
-                inst.exit_initialization_mode()
-                    .map_err(|e| fmi_err("exitInitializationMode", &why(&e, m)))?;
-                (
-                    Backend::Fmi2 {
-                        inst: Box::new(inst),
-                        _import: Box::new(import),
-                    },
-                    refs,
-                )
-            }
-            FmiVersion::Fmi3 => {
-                let import = Fmi3Import::new(dir, &xml)
-                    .map_err(|e| fmi_err("parsing the FMI 3 model description", &e))?;
-                let md = import.model_description();
-                let vr = |name: &str| -> Result<u32> {
-                    md.model_variables
-                        .find_by_name(name)
-                        .map(|v| v.value_reference())
-                        .ok_or_else(|| err(archive, format!("no variable `{name}`")))
-                };
-                let refs = Self::refs(fibers, &vr)?;
-                names = md
-                    .model_variables
-                    .iter_abstract()
-                    .map(|v| (v.name().to_string(), v.value_reference()))
-                    .collect();
-                let typed: Vec<(u32, ParamValue)> = params
-                    .iter()
-                    .map(|(n, v)| vr(n).map(|r| (r, v.clone())))
-                    .collect::<Result<_>>()?;
-                let m = fmu_log::mark();
-                let mut inst = import
-                    .instantiate_cs(&options.instance_name, false, false, false, false, &[])
-                    .map_err(|e| fmi_err("instantiating", &why(&e, m)))?;
-                for ((r, v), (name, _)) in typed.iter().zip(&params) {
-                    let m = fmu_log::mark();
-                    let status = match v {
-                        ParamValue::Real(x) => inst.set_float64(&[*r], &[*x]).map(|_| ()),
-                        ParamValue::Integer(x) => inst.set_int32(&[*r], &[*x]).map(|_| ()),
-                        ParamValue::Boolean(x) => inst.set_boolean(&[*r], &[*x]).map(|_| ()),
-                    };
-                    status.map_err(|e| fmi_err(&format!("setting `{name}`"), &why(&e, m)))?;
-                }
-                let m = fmu_log::mark();
-                inst.enter_initialization_mode(None, 0.0, None)
-                    .map_err(|e| fmi_err("enterInitializationMode", &why(&e, m)))?;
-                inst.exit_initialization_mode()
-                    .map_err(|e| fmi_err("exitInitializationMode", &why(&e, m)))?;
-                (
-                    Backend::Fmi3 {
-                        inst: Box::new(inst),
-                        _import: Box::new(import),
-                    },
-                    refs,
-                )
-            }
+        let xml = unpack_checked(archive, dir.path(), options.version)?;
+        let params = start_values(options, &xml);
+        let opened = match options.version {
+            FmiVersion::Fmi2 => open_fmi2(dir, &xml, archive, fibers, &params, options)?,
+            FmiVersion::Fmi3 => open_fmi3(dir, &xml, archive, fibers, &params, options)?,
         };
+        Self::assemble(opened, archive, fibers, unpack_lock)
+    }
+
+    /// The driver of an initialised instance, its channels resolved.
+    fn assemble(
+        (backend, refs, names): Opened,
+        archive: &Path,
+        fibers: usize,
+        unpack_lock: UnpackLock,
+    ) -> Result<Self> {
         let mut real_in_refs = vec![refs.angle, refs.rate];
         real_in_refs.extend(&refs.chord);
         real_in_refs.extend(&refs.chord_rate);
@@ -432,14 +304,179 @@ impl FmuDriver {
     }
 }
 
+/// An initialised instance: its backend, the value references of the per-step
+/// variables, and every variable's value reference by name.
+type Opened = (Backend, Refs, std::collections::HashMap<String, u32>);
+
+/// Unpacks `archive` into `dir`, checks its binary's exports and its FMI version against
+/// `version`, and returns its model description.
+fn unpack_checked(archive: &Path, dir: &Path, version: FmiVersion) -> Result<String> {
+    let unpacked = unpack(archive, dir)?;
+    check_exports(&unpacked).map_err(|e| match e {
+        TestbedError::Fmu { message, .. } => err(archive, message),
+        other => other,
+    })?;
+    if unpacked.version != version {
+        return Err(err(
+            archive,
+            format!("is {:?}, {:?} was asked for", unpacked.version, version),
+        ));
+    }
+    let md = dir.join("modelDescription.xml");
+    std::fs::read_to_string(&md).map_err(|source| TestbedError::Io { path: md, source })
+}
+
+/// The start values set before initialisation, in order: the plant mode, the rig's
+/// parameters the model description names, then the caller's.
+fn start_values(options: &FmuDriverOptions, xml: &str) -> Vec<(String, ParamValue)> {
+    let external = options.external_plant;
+    let mut params = vec![
+        (
+            "plant.mode".to_string(),
+            ParamValue::Integer(if external { 0 } else { 1 }),
+        ),
+        (
+            "plant.external_chords".to_string(),
+            ParamValue::Boolean(external),
+        ),
+    ];
+    let xml_names = |name: &str| xml.contains(&format!("name=\"{name}\""));
+    params.extend(
+        options
+            .rig_parameters
+            .iter()
+            .filter(|(n, _)| xml_names(n))
+            .cloned(),
+    );
+    params.extend(options.parameters.iter().cloned());
+    params
+}
+
+/// An FMI call's error, with the FMU's own logged reason since `mark`.
+fn fmi_err(archive: &Path, what: &str, e: &dyn std::fmt::Debug, mark: u64) -> TestbedError {
+    err(archive, format!("{what}: {}", logger::with_reason(e, mark)))
+}
+
+/// Imports, instantiates, parameterises and initialises an FMI 2 archive.
+fn open_fmi2(
+    dir: tempfile::TempDir,
+    xml: &str,
+    archive: &Path,
+    fibers: usize,
+    params: &[(String, ParamValue)],
+    options: &FmuDriverOptions,
+) -> Result<Opened> {
+    let import = Fmi2Import::new(dir, xml)
+        .map_err(|e| err(archive, format!("parsing the FMI 2 model description: {e}")))?;
+    let md = import.model_description();
+    let vr = |name: &str| -> Result<u32> {
+        md.model_variables
+            .variables
+            .iter()
+            .find(|v| v.name == name)
+            .map(|v| v.value_reference)
+            .ok_or_else(|| err(archive, format!("no variable `{name}`")))
+    };
+    let refs = FmuDriver::refs(fibers, &vr)?;
+    let names = md
+        .model_variables
+        .variables
+        .iter()
+        .map(|v| (v.name.clone(), v.value_reference))
+        .collect();
+    let typed: Vec<(u32, ParamValue)> = params
+        .iter()
+        .map(|(n, v)| vr(n).map(|r| (r, v.clone())))
+        .collect::<Result<_>>()?;
+    let m = logger::mark();
+    let mut inst = import
+        .instantiate_cs(&options.instance_name, false, false)
+        .map_err(|e| fmi_err(archive, "instantiating", &e, m))?;
+    for ((r, v), (name, _)) in typed.iter().zip(params) {
+        let m = logger::mark();
+        let status = match v {
+            ParamValue::Real(x) => inst.set_real(&[*r], &[*x]).map(|_| ()),
+            ParamValue::Integer(x) => inst.set_integer(&[*r], &[*x]).map(|_| ()),
+            ParamValue::Boolean(x) => inst.set_boolean(&[*r], &[*x as i32]).map(|_| ()),
+        };
+        status.map_err(|e| fmi_err(archive, &format!("setting `{name}`"), &e, m))?;
+    }
+    let m = logger::mark();
+    inst.setup_experiment(None, 0.0, None)
+        .map_err(|e| fmi_err(archive, "setupExperiment", &e, m))?;
+    inst.enter_initialization_mode()
+        .map_err(|e| fmi_err(archive, "enterInitializationMode", &e, m))?;
+    inst.exit_initialization_mode()
+        .map_err(|e| fmi_err(archive, "exitInitializationMode", &e, m))?;
+    let backend = Backend::Fmi2 {
+        inst: Box::new(inst),
+        _import: Box::new(import),
+    };
+    Ok((backend, refs, names))
+}
+
+/// Imports, instantiates, parameterises and initialises an FMI 3 archive.
+fn open_fmi3(
+    dir: tempfile::TempDir,
+    xml: &str,
+    archive: &Path,
+    fibers: usize,
+    params: &[(String, ParamValue)],
+    options: &FmuDriverOptions,
+) -> Result<Opened> {
+    let import = Fmi3Import::new(dir, xml)
+        .map_err(|e| err(archive, format!("parsing the FMI 3 model description: {e}")))?;
+    let md = import.model_description();
+    let vr = |name: &str| -> Result<u32> {
+        md.model_variables
+            .find_by_name(name)
+            .map(|v| v.value_reference())
+            .ok_or_else(|| err(archive, format!("no variable `{name}`")))
+    };
+    let refs = FmuDriver::refs(fibers, &vr)?;
+    let names = md
+        .model_variables
+        .iter_abstract()
+        .map(|v| (v.name().to_string(), v.value_reference()))
+        .collect();
+    let typed: Vec<(u32, ParamValue)> = params
+        .iter()
+        .map(|(n, v)| vr(n).map(|r| (r, v.clone())))
+        .collect::<Result<_>>()?;
+    let m = logger::mark();
+    let mut inst = import
+        .instantiate_cs(&options.instance_name, false, false, false, false, &[])
+        .map_err(|e| fmi_err(archive, "instantiating", &e, m))?;
+    for ((r, v), (name, _)) in typed.iter().zip(params) {
+        let m = logger::mark();
+        let status = match v {
+            ParamValue::Real(x) => inst.set_float64(&[*r], &[*x]).map(|_| ()),
+            ParamValue::Integer(x) => inst.set_int32(&[*r], &[*x]).map(|_| ()),
+            ParamValue::Boolean(x) => inst.set_boolean(&[*r], &[*x]).map(|_| ()),
+        };
+        status.map_err(|e| fmi_err(archive, &format!("setting `{name}`"), &e, m))?;
+    }
+    let m = logger::mark();
+    inst.enter_initialization_mode(None, 0.0, None)
+        .map_err(|e| fmi_err(archive, "enterInitializationMode", &e, m))?;
+    inst.exit_initialization_mode()
+        .map_err(|e| fmi_err(archive, "exitInitializationMode", &e, m))?;
+    let backend = Backend::Fmi3 {
+        inst: Box::new(inst),
+        _import: Box::new(import),
+    };
+    Ok((backend, refs, names))
+}
+
 /// FMU outputs reported as channels when the archive has them: (FMU name, channel name).
+/// The channel names are `timeseries.csv`'s ([`columns`]).
 pub const FMU_CHANNELS: [(&str, &str); 6] = [
-    ("reference.angle", "reference_rad"),
-    ("recruitment.level", "recruitment_level"),
-    ("supply.rail_pressure", "supply_pressure_Pa"),
-    ("supply.flow", "supply_flow_m3_s"),
-    ("power.fluid", "fluid_power_W"),
-    ("power.mechanical", "mechanical_power_W"),
+    ("reference.angle", columns::REFERENCE),
+    ("recruitment.level", columns::RECRUITMENT_LEVEL),
+    ("supply.rail_pressure", columns::SUPPLY_PRESSURE),
+    ("supply.flow", columns::SUPPLY_FLOW),
+    ("power.fluid", columns::FLUID_POWER),
+    ("power.mechanical", columns::MECHANICAL_POWER),
 ];
 
 impl MuscleDriver for FmuDriver {
@@ -499,11 +536,11 @@ impl MuscleDriver for FmuDriver {
         // per step: no allocation, no lookup (the value references were resolved at
         // `open`); the error path alone formats
         let (archive, time) = (&self.archive, self.time);
-        let mark = fmu_log::mark();
+        let mark = logger::mark();
         let e = |what: &str, x: &dyn std::fmt::Debug| {
             err(
                 archive,
-                format!("{what} at t = {time} s: {}", fmu_log::with_reason(x, mark)),
+                format!("{what} at t = {time} s: {}", logger::with_reason(x, mark)),
             )
         };
         let (slack, slack_fmi2) = (&mut self.slack, &mut self.slack_fmi2);

@@ -1,7 +1,7 @@
 //! Ctrl-C and `kill`: [`install`] (the command line calls it once) turns SIGINT and
 //! SIGTERM into a request that runs see through [`requested`] after each step; they stop
 //! there, finish their MP4, write `summary.json` with `"status": "interrupted"` and the
-//! simulated time reached, and put their run folder in place ([`crate::run_folder`]). A
+//! simulated time reached, and put their run folder in place ([`crate::run::folder`]). A
 //! second signal while they do ends the process at once (exit code 130); the next run
 //! cleans up what that leaves.
 //!
