@@ -7,7 +7,6 @@
 //!   `--video` rendered while they run;
 //! - `render`: a run folder rendered afterwards from its frames.csv;
 //! - `hold`: the equilibrium tension at each thesis load and angle against m g L / R.
-
 //!
 //! This file is the command line only: what each subcommand does is
 //! `hydromuscle_testbed::commands` and `hydromuscle_testbed::bench`.
