@@ -17,7 +17,7 @@ fn chords_at(theta_deg: f64) -> Vec<Chord> {
 }
 
 #[test]
-fn fibers_are_at_full_length_at_theta0_and_reach_the_seed_strains() {
+fn fibers_are_at_full_length_at_theta0_and_reach_the_thesis_strains() {
     let l0 = 0.1778;
     for c in chords_at(-40.0) {
         assert!((c.length - l0).abs() < 2e-6, "{}", c.length);
