@@ -10,7 +10,7 @@ use hydromuscle_models::physics::calibration::Bladder;
 use hydromuscle_models::studies::bladder_numbers::{BladderNumbers, bladder_muscles, muscle_of};
 use hydromuscle_models::studies::quasi_static::{CycleResult, QuasiStaticMuscle};
 use hydromuscle_models::units::{P_ATM, bar, to_bar};
-use hydromuscle_testbed::plot::{Figure, Panel, Series};
+use hydromuscle_testbed::view::plot::{Figure, Panel, Series};
 use std::path::Path;
 
 /// The qualitative claims of chapter 1 the tests assert.
