@@ -248,7 +248,7 @@ impl<M: FmuModel> Instance<M> {
         self.check_state(call, mask::GET)?;
         // One pass checks every reference and type (nothing is read before all are
         // valid); the read pass below indexes the same table without checking again.
-        // Per value: one bounds-checked index and a match, no allocation (issue 15).
+        // Per value: one bounds-checked index and a match, no allocation.
         let table = self.table();
         let mut outputs = false;
         for &vr in vrs {

@@ -9,7 +9,7 @@ use crate::instance::Instance;
 use crate::model::FmuModel;
 use crate::model_description::instantiation_token;
 use crate::types::*;
-use crate::variables::{Causality, VarType};
+use crate::variables::{Causality, VarType, Variable};
 
 /// A time series: column names (first is `time`) and rows.
 #[derive(Clone, Debug, PartialEq)]
@@ -54,8 +54,6 @@ pub fn run<M: FmuModel>(
     record_every: usize,
     params: &[(&str, f64)],
 ) -> Result<Series, String> {
-    let table = M::table();
-    let start = M::DEFAULT_EXPERIMENT.start;
     let name = CString::new("reference").unwrap();
     let token = CString::new(instantiation_token::<M>()).unwrap();
     let callbacks = fmi2CallbackFunctions {
@@ -78,95 +76,107 @@ pub fn run<M: FmuModel>(
         if c.is_null() {
             return Err("fmi2Instantiate failed".into());
         }
-        let inst = &mut *(c as *mut Instance<M>);
-        let check = |s: fmi2Status, what: &str, inst: &Instance<M>| {
-            if s == FMI2_OK {
-                Ok(())
-            } else {
-                Err(format!("{what}: {}", inst.last_error()))
-            }
-        };
-        let result = (|| {
-            for (n, v) in params {
-                let var = table.by_name(n).ok_or(format!("no variable {n}"))?;
-                let s = match var.ty {
-                    VarType::Real { .. } => Fmi2::<M>::fmi2SetReal(c, &var.vr, 1, v),
-                    VarType::Integer => Fmi2::<M>::fmi2SetInteger(c, &var.vr, 1, &(*v as i32)),
-                    VarType::Boolean => {
-                        Fmi2::<M>::fmi2SetBoolean(c, &var.vr, 1, &((*v != 0.0) as i32))
-                    }
-                };
-                check(s, n, inst)?;
-            }
-            check(
-                Fmi2::<M>::fmi2SetupExperiment(c, 0, 0.0, start, 1, stop),
-                "setup",
-                inst,
-            )?;
-            check(
-                Fmi2::<M>::fmi2EnterInitializationMode(c),
-                "enter init",
-                inst,
-            )?;
-            check(Fmi2::<M>::fmi2ExitInitializationMode(c), "exit init", inst)?;
-            let outs: Vec<_> = table
-                .variables()
-                .iter()
-                .filter(|v| v.causality == Causality::Output)
-                .collect();
-            let mut names = vec!["time".to_string()];
-            names.extend(outs.iter().map(|v| v.name.clone()));
-            let mut rows = Vec::new();
-            let record = |t: f64, rows: &mut Vec<Vec<f64>>| -> Result<(), String> {
-                let mut row = vec![t];
-                for v in &outs {
-                    let x = match v.ty {
-                        VarType::Real { .. } => {
-                            let mut x = 0.0;
-                            check(Fmi2::<M>::fmi2GetReal(c, &v.vr, 1, &mut x), &v.name, inst)?;
-                            x
-                        }
-                        VarType::Integer => {
-                            let mut x = 0;
-                            check(
-                                Fmi2::<M>::fmi2GetInteger(c, &v.vr, 1, &mut x),
-                                &v.name,
-                                inst,
-                            )?;
-                            x as f64
-                        }
-                        VarType::Boolean => {
-                            let mut x = 0;
-                            check(
-                                Fmi2::<M>::fmi2GetBoolean(c, &v.vr, 1, &mut x),
-                                &v.name,
-                                inst,
-                            )?;
-                            x as f64
-                        }
-                    };
-                    row.push(x);
-                }
-                rows.push(row);
-                Ok(())
-            };
-            let n = ((stop - start) / step).round() as usize;
-            record(start, &mut rows)?;
-            // Communication points t_k = t_0 + k step and steps h_k = t_(k+1) - t_k, as
-            // fmpy computes them (h_k differs from `step` in the last bits): the model's
-            // iterative solves make results depend on those bits.
-            for k in 0..n {
-                let t = start + k as f64 * step;
-                let t_next = start + (k + 1) as f64 * step;
-                check(Fmi2::<M>::fmi2DoStep(c, t, t_next - t, 1), "doStep", inst)?;
-                if (k + 1) % record_every == 0 {
-                    record(t_next, &mut rows)?;
-                }
-            }
-            check(Fmi2::<M>::fmi2Terminate(c), "terminate", inst)?;
-            Ok(Series { names, rows })
-        })();
+        let result = experiment::<M>(c, stop, step, record_every, params);
         Fmi2::<M>::fmi2FreeInstance(c);
         result
+    }
+}
+
+/// `Ok` for `fmi2OK`, otherwise the instance's last error after `what`.
+///
+/// # Safety
+/// `c` is a live instance of `M`.
+unsafe fn check<M: FmuModel>(c: fmi2Component, s: fmi2Status, what: &str) -> Result<(), String> {
+    if s == FMI2_OK {
+        Ok(())
+    } else {
+        let inst = unsafe { &*(c as *const Instance<M>) };
+        Err(format!("{what}: {}", inst.last_error()))
+    }
+}
+
+/// The experiment of [`run`] on the instance `c`: sets the parameters, initialises,
+/// steps and records, terminates.
+///
+/// # Safety
+/// `c` is a live, freshly instantiated instance of `M`.
+unsafe fn experiment<M: FmuModel>(
+    c: fmi2Component,
+    stop: f64,
+    step: f64,
+    record_every: usize,
+    params: &[(&str, f64)],
+) -> Result<Series, String> {
+    let table = M::table();
+    let start = M::DEFAULT_EXPERIMENT.start;
+    unsafe {
+        for (n, v) in params {
+            let var = table.by_name(n).ok_or(format!("no variable {n}"))?;
+            let s = match var.ty {
+                VarType::Real { .. } => Fmi2::<M>::fmi2SetReal(c, &var.vr, 1, v),
+                VarType::Integer => Fmi2::<M>::fmi2SetInteger(c, &var.vr, 1, &(*v as i32)),
+                VarType::Boolean => Fmi2::<M>::fmi2SetBoolean(c, &var.vr, 1, &((*v != 0.0) as i32)),
+            };
+            check::<M>(c, s, n)?;
+        }
+        let setup = Fmi2::<M>::fmi2SetupExperiment(c, 0, 0.0, start, 1, stop);
+        check::<M>(c, setup, "setup")?;
+        check::<M>(c, Fmi2::<M>::fmi2EnterInitializationMode(c), "enter init")?;
+        check::<M>(c, Fmi2::<M>::fmi2ExitInitializationMode(c), "exit init")?;
+        let outs: Vec<_> = table
+            .variables()
+            .iter()
+            .filter(|v| v.causality == Causality::Output)
+            .collect();
+        let mut names = vec!["time".to_string()];
+        names.extend(outs.iter().map(|v| v.name.clone()));
+        let record = |t: f64| -> Result<Vec<f64>, String> {
+            let mut row = vec![t];
+            for v in &outs {
+                row.push(output::<M>(c, v)?);
+            }
+            Ok(row)
+        };
+        let n = ((stop - start) / step).round() as usize;
+        let mut rows = vec![record(start)?];
+        // Communication points t_k = t_0 + k step and steps h_k = t_(k+1) - t_k, as
+        // fmpy computes them (h_k differs from `step` in the last bits): the model's
+        // iterative solves make results depend on those bits.
+        for k in 0..n {
+            let t = start + k as f64 * step;
+            let t_next = start + (k + 1) as f64 * step;
+            check::<M>(c, Fmi2::<M>::fmi2DoStep(c, t, t_next - t, 1), "doStep")?;
+            if (k + 1) % record_every == 0 {
+                rows.push(record(t_next)?);
+            }
+        }
+        check::<M>(c, Fmi2::<M>::fmi2Terminate(c), "terminate")?;
+        Ok(Series { names, rows })
+    }
+}
+
+/// The value of output `v` (an integer or boolean as a real).
+///
+/// # Safety
+/// `c` is a live instance of `M`.
+unsafe fn output<M: FmuModel>(c: fmi2Component, v: &Variable<M::Access>) -> Result<f64, String> {
+    unsafe {
+        match v.ty {
+            VarType::Real { .. } => {
+                let mut x = 0.0;
+                check::<M>(c, Fmi2::<M>::fmi2GetReal(c, &v.vr, 1, &mut x), &v.name)?;
+                Ok(x)
+            }
+            VarType::Integer => {
+                let mut x = 0;
+                check::<M>(c, Fmi2::<M>::fmi2GetInteger(c, &v.vr, 1, &mut x), &v.name)?;
+                Ok(x as f64)
+            }
+            VarType::Boolean => {
+                let mut x = 0;
+                check::<M>(c, Fmi2::<M>::fmi2GetBoolean(c, &v.vr, 1, &mut x), &v.name)?;
+                Ok(x as f64)
+            }
+        }
     }
 }

@@ -19,6 +19,11 @@
 //!
 //! `model_description.rs` generates both modelDescription.xml files and the
 //! instantiation token from the table; `instance.rs` reads and writes through it.
+//!
+//! A row also says which value of `hydromuscle_models` it stands for, by the name the
+//! models' errors give it (`.models("bundle.geometry.l0")` on `bundle.l0`): the table
+//! renames an error's name into the variable the user set ([`VariableTable::fmi_name`]),
+//! so that no hand-kept list repeats the variable names.
 
 /// FMI causality.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -134,6 +139,66 @@ impl Value {
     }
 }
 
+/// A parameter that is a field of a model's parameters `P`: its getter and setter by
+/// type (a row's access key for it; `bundle::params` writes them with `real!(valve.cv)`).
+pub enum Field<P> {
+    /// A real field.
+    Real(fn(&P) -> f64, fn(&mut P, f64)),
+    /// An integer field.
+    Int(fn(&P) -> i32, fn(&mut P, i32)),
+    /// A boolean field.
+    Bool(fn(&P) -> bool, fn(&mut P, bool)),
+}
+
+impl<P> Clone for Field<P> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+
+impl<P> Copy for Field<P> {}
+
+impl<P> std::fmt::Debug for Field<P> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Field::Real(..) => "Field::Real",
+            Field::Int(..) => "Field::Int",
+            Field::Bool(..) => "Field::Bool",
+        })
+    }
+}
+
+impl<P> Field<P> {
+    /// The field's value in `p`.
+    pub fn get(self, p: &P) -> Value {
+        match self {
+            Field::Real(g, _) => Value::Real(g(p)),
+            Field::Int(g, _) => Value::Integer(g(p)),
+            Field::Bool(g, _) => Value::Boolean(g(p)),
+        }
+    }
+
+    /// Writes `v` into `p`; `false` (and nothing written) if `v` is of another type.
+    pub fn set(self, p: &mut P, v: Value) -> bool {
+        match (self, v) {
+            (Field::Real(_, s), Value::Real(x)) => s(p, x),
+            (Field::Int(_, s), Value::Integer(x)) => s(p, x),
+            (Field::Bool(_, s), Value::Boolean(x)) => s(p, x),
+            _ => return false,
+        }
+        true
+    }
+}
+
+/// A name the models' errors give the value a variable stands for.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ModelsName {
+    /// The models' name (`bundle.geometry.l0`, `chords[3]`).
+    pub path: String,
+    /// What an error shows instead; `None`: the variable's name.
+    pub shown: Option<String>,
+}
+
 /// One FMI variable; `A` is the model's key for it.
 #[derive(Clone, Debug)]
 pub struct Variable<A> {
@@ -153,8 +218,13 @@ pub struct Variable<A> {
     pub min: Option<f64>,
     /// Largest allowed value, checked on every set.
     pub max: Option<f64>,
-    /// Description, with the seed equation or section where one applies.
+    /// Description, with the thesis's equation or section where one applies.
     pub description: String,
+    /// The names the models' errors give the value it stands for (not in the XML).
+    pub models: Vec<ModelsName>,
+    /// For an input the model can derive instead of reading (a chord from the arm
+    /// angle): what an error names the value while it is derived (not in the XML).
+    pub when_derived: Option<String>,
     /// How the model reads and writes it.
     pub access: A,
 }
@@ -201,6 +271,8 @@ impl<A> Variable<A> {
             min: None,
             max: None,
             description: String::new(),
+            models: Vec::new(),
+            when_derived: None,
             access,
         }
     }
@@ -271,6 +343,30 @@ impl<A> Variable<A> {
         self
     }
 
+    /// The models' name of the value it stands for (`bundle.geometry.l0`): an error
+    /// naming it names this variable.
+    pub fn models(self, path: impl Into<String>) -> Self {
+        self.push_models(path.into(), None)
+    }
+
+    /// A models' name whose errors show `shown` (a part of this variable, e.g. the pair
+    /// of gains at one level, or one of a list of thresholds).
+    pub fn models_as(self, path: impl Into<String>, shown: impl Into<String>) -> Self {
+        self.push_models(path.into(), Some(shown.into()))
+    }
+
+    fn push_models(mut self, path: String, shown: Option<String>) -> Self {
+        self.models.push(ModelsName { path, shown });
+        self
+    }
+
+    /// What an error names the value while the model derives it instead of reading
+    /// this input.
+    pub fn when_derived(mut self, shown: impl Into<String>) -> Self {
+        self.when_derived = Some(shown.into());
+        self
+    }
+
     /// The same row with another model's access key (a model that serves some of
     /// another model's variables with the same meaning).
     pub fn map_access<B>(self, f: impl FnOnce(A) -> B) -> Variable<B> {
@@ -284,6 +380,8 @@ impl<A> Variable<A> {
             min: self.min,
             max: self.max,
             description: self.description,
+            models: self.models,
+            when_derived: self.when_derived,
             access: f(self.access),
         }
     }
@@ -338,6 +436,22 @@ impl<A> VariableTable<A> {
         self.vars.iter().find(|v| v.name == name)
     }
 
+    /// The variable the models' name `path` stands for, and what an error shows for it:
+    /// its name, the part its row gives ([`Variable::models_as`]) or, where `derived`
+    /// and the row has one, the name of the derived value ([`Variable::when_derived`]).
+    /// `None`: no row names `path`.
+    pub fn fmi_name(&self, path: &str, derived: bool) -> Option<(&Variable<A>, String)> {
+        self.vars.iter().find_map(|v| {
+            let m = v.models.iter().find(|m| m.path == path)?;
+            let shown = match (&v.when_derived, &m.shown) {
+                (Some(d), _) if derived => d.clone(),
+                (_, Some(s)) => s.clone(),
+                _ => v.name.clone(),
+            };
+            Some((v, shown))
+        })
+    }
+
     /// The unit called `name`.
     pub fn unit(&self, name: &str) -> Option<&'static UnitDef> {
         self.units.iter().find(|u| u.name == name)
@@ -356,12 +470,22 @@ impl<A> VariableTable<A> {
     }
 
     /// What is wrong with the table, one line each (empty when it is sound): reals of
-    /// units the table does not have, repeated names or declared type names, settable
-    /// variables without a start value, start values of another type than the variable.
+    /// units the table does not have, repeated names, models' names or declared type
+    /// names, settable variables without a start value, start values of another type
+    /// than the variable.
     pub fn problems(&self) -> Vec<String> {
         let mut out = Vec::new();
         let mut names = std::collections::HashSet::new();
+        let mut paths = std::collections::HashSet::new();
         for v in &self.vars {
+            for m in &v.models {
+                if !paths.insert(m.path.as_str()) {
+                    out.push(format!(
+                        "{}: the models' name `{}` is repeated",
+                        v.name, m.path
+                    ));
+                }
+            }
             if let VarType::Real { unit } = v.ty
                 && self.unit(unit).is_none()
             {
@@ -459,5 +583,37 @@ mod tests {
             "{p}"
         );
         assert!(p.contains("declared type `Time` is repeated"), "{p}");
+    }
+
+    #[test]
+    fn models_names_find_their_variable_and_repeats_are_problems() {
+        let rows = vec![
+            param("bundle.l0", 0).unit("m").models("bundle.geometry.l0"),
+            param("gain", 1).models_as("gains[0]", "level[1].gain"),
+            input("chord_input", 2)
+                .unit("m")
+                .models("chords[0]")
+                .when_derived("chord (derived)"),
+        ];
+        let t = VariableTable::new(UNITS, rows, |a| Value::Real(a as f64));
+        let shown = |path: &str, derived: bool| t.fmi_name(path, derived).map(|(_, s)| s);
+        assert_eq!(
+            shown("bundle.geometry.l0", true).as_deref(),
+            Some("bundle.l0")
+        );
+        assert_eq!(shown("gains[0]", false).as_deref(), Some("level[1].gain"));
+        assert_eq!(shown("chords[0]", false).as_deref(), Some("chord_input"));
+        assert_eq!(shown("chords[0]", true).as_deref(), Some("chord (derived)"));
+        assert_eq!(shown("elsewhere", false), None);
+        assert_eq!(t.fmi_name("chords[0]", false).unwrap().0.vr, 2);
+        let twice = vec![param("a", 0).models("x"), param("b", 1).models("x")];
+        let t = VariableTable::new(UNITS, twice, |_| Value::Real(0.0));
+        assert!(
+            t.problems()
+                .iter()
+                .any(|p| p == "b: the models' name `x` is repeated"),
+            "{:?}",
+            t.problems()
+        );
     }
 }

@@ -1,14 +1,20 @@
 //! The FMU's default parameters are the models crate's chapter 2 lift (sec 2.6.1) in the
-//! shipped scenarios' configuration (issue 11 part 4): silicone bundle, 3 units x 2
-//! fibers, rig pump, 4.54 kg, variable recruitment with the seed's thresholds and the
-//! rig's pressure filter, the hardware gain set's per-level PI tuning for the load, the
-//! seed's control options, start-up ramp then the 1/4 Hz sine.
+//! shipped scenarios' configuration: silicone bundle, 3 units x 2 fibers, rig pump,
+//! 4.54 kg, variable recruitment with the thesis's thresholds and the rig's pressure
+//! filter, the hardware gain set's per-level PI tuning for the load, the thesis's control
+//! options, start-up ramp then the 1/4 Hz sine.
 
 use hydromuscle_fmu::bundle::{FmuParams, HydraulicMuscleBundle};
 use hydromuscle_models::recruitment::RecruitmentParams;
-use hydromuscle_models::studies::rig_gains::GainSet;
-use hydromuscle_models::studies::system_presets::{RIG_PRESSURE_FILTER, rig_recruitment};
+use hydromuscle_models::rig::gains::GainSet;
+use hydromuscle_models::rig::system_presets::{RIG_PRESSURE_FILTER, rig_recruitment};
 use hydromuscle_models::system::SystemParams;
+
+/// `p` edited by `edit`.
+fn with(mut p: FmuParams, edit: impl FnOnce(&mut FmuParams)) -> FmuParams {
+    edit(&mut p);
+    p
+}
 
 const HW: GainSet = GainSet::HardwareUltimateGain;
 
@@ -23,10 +29,9 @@ fn defaults_are_the_chapter2_lift_at_4_54_kg_with_variable_recruitment() {
 
 #[test]
 fn sem_mode_puts_all_fibers_on_one_valve_like_the_models_sem() {
-    let p = FmuParams {
-        recruitment_mode: 0,
-        ..FmuParams::default()
-    };
+    let p = with(FmuParams::default(), |q| {
+        q.recruitment.mode = 0;
+    });
     let ours = p.system_params().unwrap();
     let theirs = SystemParams::chapter2_lift(4.54, RecruitmentParams::Sem).unwrap();
     assert_eq!(ours.bundle, theirs.bundle);
@@ -49,10 +54,9 @@ fn fmu_run_equals_the_bare_system_run() {
     .unwrap();
     let last = run.rows.last().unwrap();
     let col = |n: &str| last[run.names.iter().position(|c| c == n).unwrap()];
-    let p = FmuParams {
-        controller_mode: 2,
-        ..FmuParams::default()
-    };
+    let p = with(FmuParams::default(), |q| {
+        q.controller.mode = 2;
+    });
     let mut s = System::new(p.system_params().unwrap()).unwrap();
     for _ in 0..steps {
         s.advance(1e-3).unwrap();
@@ -78,11 +82,10 @@ fn fmu_run_equals_the_bare_system_run() {
 #[test]
 fn prefill_parameters_map_onto_the_recruitment_thresholds() {
     use hydromuscle_models::recruitment::RecruitmentThresholds;
-    let p = FmuParams {
-        prefill_threshold: 0.7,
-        prefill_pressure: 0.2,
-        ..FmuParams::default()
-    };
+    let p = with(FmuParams::default(), |q| {
+        q.recruitment.prefill_threshold = 0.7;
+        q.recruitment.prefill_pressure = 0.2;
+    });
     let mut th = RecruitmentThresholds::seed(3).with_prefill(0.7);
     th.prefill_pressure = 0.2;
     th.pressure_filter = RIG_PRESSURE_FILTER;
@@ -90,10 +93,9 @@ fn prefill_parameters_map_onto_the_recruitment_thresholds() {
         p.system_params().unwrap().recruitment,
         RecruitmentParams::Variable(th)
     );
-    let bad = FmuParams {
-        prefill_threshold: 1.5,
-        ..FmuParams::default()
-    };
+    let bad = with(FmuParams::default(), |q| {
+        q.recruitment.prefill_threshold = 1.5;
+    });
     let e = hydromuscle_models::system::System::new(bad.system_params().unwrap())
         .unwrap_err()
         .to_string();
@@ -109,12 +111,11 @@ fn gain_source_1_is_the_chapter2_lift_tuning_for_the_load() {
         (9.07, 1, RecruitmentParams::seed_variable(3)),
         (2.27, 0, RecruitmentParams::Sem),
     ] {
-        let p = FmuParams {
-            load_mass: load,
-            recruitment_mode: mode,
-            gain_source: 1,
-            ..FmuParams::default()
-        };
+        let p = with(FmuParams::default(), |q| {
+            q.arm.load_mass = load;
+            q.recruitment.mode = mode;
+            q.controller.gain_source = 1;
+        });
         let ours = p.system_params().unwrap();
         let theirs = SystemParams::chapter2_lift_with_gains(load, rec, HW).unwrap();
         assert_eq!(ours.controller, theirs.controller, "{load} kg");
@@ -133,22 +134,20 @@ fn gain_source_2_is_the_chapter3_tuning_for_the_controller() {
         (1, ControllerKind::PiFeedforward),
         (2, ControllerKind::PiPFeedforward),
     ] {
-        let p = FmuParams {
-            recruitment_mode: 0,
-            supply_pressure: 7.6e5,
-            controller_mode: mode,
-            gain_source: 2,
-            ..FmuParams::default()
-        };
+        let p = with(FmuParams::default(), |q| {
+            q.recruitment.mode = 0;
+            q.supply.pressure = 7.6e5;
+            q.controller.mode = mode;
+            q.controller.gain_source = 2;
+        });
         let ours = p.system_params().unwrap();
         let theirs =
             SystemParams::chapter3_with_gains(kind, ReferenceParams::External, HW).unwrap();
         assert_eq!(ours.controller, theirs.controller, "{kind:?}");
         if mode > 0 {
-            let one = FmuParams {
-                gain_source: 1,
-                ..p
-            };
+            let one = with(p.clone(), |q| {
+                q.controller.gain_source = 1;
+            });
             assert_eq!(one.system_params().unwrap().controller, ours.controller);
         }
     }
@@ -157,37 +156,33 @@ fn gain_source_2_is_the_chapter3_tuning_for_the_controller() {
 #[test]
 fn gain_source_errors_name_the_parameter() {
     let bad = |p: FmuParams| p.system_params().unwrap_err().to_string();
-    let e = bad(FmuParams {
-        gain_source: 3,
-        ..FmuParams::default()
-    });
+    let e = bad(with(FmuParams::default(), |q| {
+        q.controller.gain_source = 3;
+    }));
     assert!(e.contains("controller.gain_source"), "{e}");
-    let e = bad(FmuParams {
-        anti_windup: 2,
-        ..FmuParams::default()
-    });
+    let e = bad(with(FmuParams::default(), |q| {
+        q.controller.anti_windup = 2;
+    }));
     assert!(e.contains("controller.anti_windup"), "{e}");
-    let e = bad(FmuParams {
-        feedforward_entry: 5,
-        ..FmuParams::default()
-    });
+    let e = bad(with(FmuParams::default(), |q| {
+        q.controller.feedforward_entry = 5;
+    }));
     assert!(e.contains("controller.feedforward_entry"), "{e}");
 }
 
 /// `controller.gain_set` = 1 (the default) gives the models' hardware gain set
-/// (`studies::rig_gains`), 0 the simulated tuning: the same controllers as
+/// (`rig::gains`), 0 the simulated tuning: the same controllers as
 /// `SystemParams::chapter2_lift_with_gains`, and the cascade's outer loop scaled by `r`
 /// with the inner gain kept; an unknown code is an error naming the parameter.
 #[test]
 fn gain_set_1_is_the_models_hardware_ultimate_gain_set() {
     use hydromuscle_models::control::ControllerParams;
-    use hydromuscle_models::studies::rig_gains::GainSet;
-    assert_eq!(FmuParams::default().gain_set, 1);
+    use hydromuscle_models::rig::gains::GainSet;
+    assert_eq!(FmuParams::default().controller.gain_set, 1);
     for (code, set) in [(0, GainSet::SimulatedTuning), (1, HW)] {
-        let p = FmuParams {
-            gain_set: code,
-            ..FmuParams::default()
-        };
+        let p = with(FmuParams::default(), |q| {
+            q.controller.gain_set = code;
+        });
         let ours = p.system_params().unwrap();
         let theirs =
             SystemParams::chapter2_lift_with_gains(4.54, RecruitmentParams::seed_variable(3), set)
@@ -196,11 +191,10 @@ fn gain_set_1_is_the_models_hardware_ultimate_gain_set() {
     }
     let r = GainSet::HardwareUltimateGain.ratio().unwrap();
     let cascade = |gain_set| {
-        FmuParams {
-            gain_set,
-            controller_mode: 2,
-            ..FmuParams::default()
-        }
+        with(FmuParams::default(), |q| {
+            q.controller.gain_set = gain_set;
+            q.controller.mode = 2;
+        })
         .controller(&RecruitmentParams::seed_variable(3))
         .unwrap()
     };
@@ -213,10 +207,9 @@ fn gain_set_1_is_the_models_hardware_ultimate_gain_set() {
         }
         other => panic!("not cascades: {other:?}"),
     }
-    let bad = FmuParams {
-        gain_set: 2,
-        ..FmuParams::default()
-    };
+    let bad = with(FmuParams::default(), |q| {
+        q.controller.gain_set = 2;
+    });
     let e = bad.system_params().unwrap_err().to_string();
     assert!(e.contains("controller.gain_set"), "{e}");
 }
@@ -237,10 +230,9 @@ fn gain_set_parameter_reaches_the_run() {
     };
     let hw = angle(&[]);
     let sim = angle(&[("controller.gain_set", 0.0)]);
-    let p = FmuParams {
-        gain_set: 1,
-        ..FmuParams::default()
-    };
+    let p = with(FmuParams::default(), |q| {
+        q.controller.gain_set = 1;
+    });
     let mut s = System::new(p.system_params().unwrap()).unwrap();
     for _ in 0..steps {
         s.advance(1e-3).unwrap();
@@ -255,26 +247,24 @@ fn gain_set_parameter_reaches_the_run() {
 #[test]
 fn gain_set_scales_the_preset_tuning_of_each_gain_source() {
     use hydromuscle_models::control::ControllerParams;
-    use hydromuscle_models::studies::rig_gains::GainSet;
+    use hydromuscle_models::rig::gains::GainSet;
     let hw = GainSet::HardwareUltimateGain;
-    let p = FmuParams {
-        gain_source: 1,
-        gain_set: 1,
-        recruitment_mode: 0,
-        load_mass: 6.80,
-        ..FmuParams::default()
-    };
+    let p = with(FmuParams::default(), |q| {
+        q.controller.gain_source = 1;
+        q.controller.gain_set = 1;
+        q.recruitment.mode = 0;
+        q.arm.load_mass = 6.80;
+    });
     let theirs = SystemParams::chapter2_lift_with_gains(6.80, RecruitmentParams::Sem, hw).unwrap();
     assert_eq!(p.system_params().unwrap().controller, theirs.controller);
     let r = hw.ratio().unwrap();
     let c3 = |gain_set| {
-        FmuParams {
-            gain_source: 2,
-            gain_set,
-            controller_mode: 2,
-            recruitment_mode: 0,
-            ..FmuParams::default()
-        }
+        with(FmuParams::default(), |q| {
+            q.controller.gain_source = 2;
+            q.controller.gain_set = gain_set;
+            q.controller.mode = 2;
+            q.recruitment.mode = 0;
+        })
         .system_params()
         .unwrap()
         .controller

@@ -1,41 +1,44 @@
-//! `controller.mode` = 4: the MPC that plans the recruitment shifts (issue 16) in the
-//! FMU: its parameters reach the models' law, the built-in arm lifts under it, and bad
+//! `controller.mode` = 4: the MPC that plans the recruitment shifts (beyond the thesis)
+//! in the FMU: its parameters reach the models' law, the built-in arm lifts under it, and bad
 //! weights, horizon, steps, rate and load estimate are errors naming the FMU parameter.
 
 use hydromuscle_fmu::bundle::FmuParams;
 use hydromuscle_models::control::ControllerParams;
 use hydromuscle_models::system::System;
 
+/// `p` edited by `edit`.
+fn with(mut p: FmuParams, edit: impl FnOnce(&mut FmuParams)) -> FmuParams {
+    edit(&mut p);
+    p
+}
+
 fn mpc() -> FmuParams {
-    FmuParams {
-        controller_mode: 4,
-        ..FmuParams::default()
-    }
+    with(FmuParams::default(), |q| {
+        q.controller.mode = 4;
+    })
 }
 
 #[test]
 fn mode_4_is_the_mpc_with_the_fmu_parameters_and_it_lifts_the_arm() {
-    let p = FmuParams {
-        mpc_energy_weight: 2e-5,
-        mpc_horizon: 0.5,
-        mpc_steps: 10,
-        mpc_load_factor: 1.1,
-        ..mpc()
-    };
+    let p = with(mpc(), |q| {
+        q.mpc.energy_weight = 2e-5;
+        q.mpc.horizon = 0.5;
+        q.mpc.steps = 10;
+        q.mpc.load_factor = 1.1;
+    });
     let sp = p.system_params().unwrap();
     let ControllerParams::Mpc(m) = &sp.controller else {
         panic!("mode 4 is not the MPC: {:?}", sp.controller.name());
     };
     assert_eq!((m.energy_weight, m.horizon, m.steps), (2e-5, 0.5, 10));
-    assert!((m.model.load_mass - 1.1 * p.load_mass).abs() < 1e-12);
+    assert!((m.model.load_mass - 1.1 * p.arm.load_mass).abs() < 1e-12);
     // the arm's own moment is known to the model by default, 0 with
     // controller.mpc.arm_weight_known off
     assert!((m.model.arm_weight_torque - sp.arm.arm_moment()).abs() < 1e-12);
     assert!(m.model.arm_weight_torque > 0.0);
-    let unknown = FmuParams {
-        mpc_arm_weight_known: false,
-        ..mpc()
-    };
+    let unknown = with(mpc(), |q| {
+        q.mpc.arm_weight_known = false;
+    });
     let ControllerParams::Mpc(u) = unknown.system_params().unwrap().controller else {
         panic!("mode 4 is not the MPC");
     };
@@ -58,59 +61,51 @@ fn bad_mpc_parameters_are_errors_naming_the_fmu_parameter() {
     let cases = [
         (
             "controller.mpc.energy_weight",
-            FmuParams {
-                mpc_energy_weight: -1.0,
-                ..mpc()
-            },
+            with(mpc(), |q| {
+                q.mpc.energy_weight = -1.0;
+            }),
         ),
         (
             "controller.mpc.shift_weight",
-            FmuParams {
-                mpc_shift_weight: f64::NAN,
-                ..mpc()
-            },
+            with(mpc(), |q| {
+                q.mpc.shift_weight = f64::NAN;
+            }),
         ),
         (
             "controller.mpc.horizon",
-            FmuParams {
-                mpc_horizon: 0.0,
-                ..mpc()
-            },
+            with(mpc(), |q| {
+                q.mpc.horizon = 0.0;
+            }),
         ),
         (
             "controller.mpc.steps",
-            FmuParams {
-                mpc_steps: 1,
-                ..mpc()
-            },
+            with(mpc(), |q| {
+                q.mpc.steps = 1;
+            }),
         ),
         (
             "controller.mpc.steps",
-            FmuParams {
-                mpc_steps: -3,
-                ..mpc()
-            },
+            with(mpc(), |q| {
+                q.mpc.steps = -3;
+            }),
         ),
         (
             "controller.mpc.period",
-            FmuParams {
-                mpc_period: 0.5,
-                ..mpc()
-            },
+            with(mpc(), |q| {
+                q.mpc.period = 0.5;
+            }),
         ),
         (
             "controller.mpc.load_factor",
-            FmuParams {
-                mpc_load_factor: 0.0,
-                ..mpc()
-            },
+            with(mpc(), |q| {
+                q.mpc.load_factor = 0.0;
+            }),
         ),
         (
             "controller.mode",
-            FmuParams {
-                controller_mode: 7,
-                ..mpc()
-            },
+            with(mpc(), |q| {
+                q.controller.mode = 7;
+            }),
         ),
     ];
     for (name, p) in cases {

@@ -1,5 +1,5 @@
 //! Restored states of `MuscleArm` and `RecruitmentController` are checked as the
-//! bundle's are (`issue_corrupted_state_is_refused.rs`): a corrupted but well-formed
+//! bundle's are (`corrupted_state_is_refused.rs`): a corrupted but well-formed
 //! serialized state is refused by `DeserializeFMUState` with a message naming the part
 //! (`FmuModel::validate_state`: the arm valid, built from the state's parameters, on the
 //! stop its flag says; the controller's state machine and law built from its

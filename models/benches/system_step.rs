@@ -11,7 +11,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use hydromuscle_models::control::ControllerKind;
 use hydromuscle_models::physics::bundle::{Bundle, BundleInputs};
 use hydromuscle_models::recruitment::RecruitmentParams;
-use hydromuscle_models::studies::rig_gains;
+use hydromuscle_models::rig::gains as rig_gains;
 use hydromuscle_models::system::{System, SystemParams};
 
 fn setup() -> System {

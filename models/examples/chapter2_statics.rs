@@ -6,11 +6,11 @@
 
 use hydromuscle_models::Result;
 use hydromuscle_models::physics::calibration::silicone_bundle_force;
+use hydromuscle_models::rig::recruitment_statics::{RecruitmentLevelStatics, RigLever};
 use hydromuscle_models::studies::operating_efficiency::{
     average_operating_efficiency, levels_for_average_efficiency,
 };
 use hydromuscle_models::studies::recruitment_efficiency::{Actuation, RecruitmentStudy};
-use hydromuscle_models::studies::recruitment_statics::{RecruitmentLevelStatics, RigLever};
 use hydromuscle_models::units::{deg, psi};
 
 fn kpa(p: Option<f64>) -> String {

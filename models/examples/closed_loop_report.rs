@@ -1,19 +1,19 @@
 //! Prints the closed-loop reproduction of sec 2.6 (Table 2.2, Fig 2.15-2.16) and sec 3.5
 //! (Fig 3.8-3.13, Table 3.2) with the built-in arm and the preset's tuned gains, beside
-//! the thesis's numbers, for both gain sets (`studies::rig_gains`): the simulated
+//! the thesis's numbers, for both gain sets (`rig::gains`): the simulated
 //! Tyreus-Luyben tuning and the hardware ultimate gain (the chapter 3 PI's `K_u,hw`
 //! identified from Fig 3.11's -11 dB at 1 Hz, every other loop derived from it as
-//! `studies::rig_gains` describes).
+//! `rig::gains` describes).
 //! Lifts via `lift::run_lift`, the future-work options, then the chapter 3 sweep.
 //! `cargo run --release -p hydromuscle-models --example closed_loop_report`
 use hydromuscle_models::control::ControllerKind;
 use hydromuscle_models::physics::supply::{SupplyModel, SupplyParams};
 use hydromuscle_models::recruitment::{RecruitmentParams, RecruitmentThresholds};
 use hydromuscle_models::reference::{SineReference, SmoothStepReference};
+use hydromuscle_models::rig::gains::{self as rig_gains, GainSet};
 use hydromuscle_models::studies::frequency_response::tracking_point;
 use hydromuscle_models::studies::lift::{LiftOptions, run_lift};
 use hydromuscle_models::studies::operating_efficiency::average_operating_efficiency;
-use hydromuscle_models::studies::rig_gains::{self, GainSet};
 use hydromuscle_models::studies::step_response::smooth_step_response;
 use hydromuscle_models::system::SystemParams;
 use hydromuscle_models::units::{bar, deg, psi};

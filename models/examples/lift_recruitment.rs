@@ -9,7 +9,7 @@
 //! report's lifts use: its shift counts are those of the ten-times-stiffer loops (README,
 //! Known limits); `shift_trace --gains hardware` traces the other set.
 use hydromuscle_models::recruitment::RecruitmentParams;
-use hydromuscle_models::studies::system_presets::STARTUP_RAMP;
+use hydromuscle_models::rig::system_presets::STARTUP_RAMP;
 use hydromuscle_models::system::{System, SystemParams};
 
 struct Row {

@@ -13,9 +13,10 @@
 use std::hint::black_box;
 
 use hydromuscle_models::control::{ControlInputs, Controller, ReferenceSample};
+use hydromuscle_models::rig::mpc_model::MpcKnowledge;
 use hydromuscle_models::studies::lift::LiftOptions;
 use hydromuscle_models::studies::mpc_recruitment::{
-    CHAPTER3_SINES, ComparisonCase, LiftController, MpcKnowledge, chapter3_sine, lift_system,
+    CHAPTER3_SINES, ComparisonCase, LiftController, chapter3_sine, lift_system,
 };
 
 /// Wall-clock cost of one PI-P + FF sample (the hardware gain set at 6.80 kg), s.

@@ -14,7 +14,7 @@
 //! about ten times stiffer and shift far more often (README, Known limits). Bad values are
 //! refused with the flag and the value, never replaced by a default.
 use hydromuscle_models::recruitment::{RecruitmentParams, RecruitmentThresholds};
-use hydromuscle_models::studies::rig_gains::GainSet;
+use hydromuscle_models::rig::gains::GainSet;
 use hydromuscle_models::system::{System, SystemParams};
 
 const USAGE: &str = "\

@@ -7,8 +7,8 @@
 //! `cargo run --release -p hydromuscle-models --example table_3_2_options [-- limited]`
 use hydromuscle_models::control::{ControlOptions, ControllerKind};
 use hydromuscle_models::reference::{ReferenceParams, SineReference};
+use hydromuscle_models::rig::gains::GainSet;
 use hydromuscle_models::studies::frequency_response::tracking_point;
-use hydromuscle_models::studies::rig_gains::GainSet;
 use hydromuscle_models::studies::step_response::{rested_eq_3_9, smooth_step_response_with};
 use hydromuscle_models::system::SystemParams;
 use hydromuscle_signal::StepClock;

@@ -13,9 +13,9 @@
 //! (unit 3: 27.7 against 19.0 for units 1 and 2, the refill from its vented, buckled
 //! `V(0)` at each RL2 -> RL3 upshift): 63.9 % against 56.7 %.
 use hydromuscle_models::recruitment::RecruitmentParams;
+use hydromuscle_models::rig::gains::GainSet;
+use hydromuscle_models::rig::system_presets::rig_recruitment;
 use hydromuscle_models::studies::lift::{LIFT_PERIOD, LiftOptions, lift_params};
-use hydromuscle_models::studies::rig_gains::GainSet;
-use hydromuscle_models::studies::system_presets::rig_recruitment;
 use hydromuscle_models::system::System;
 
 fn run(load: f64, rec: RecruitmentParams, name: &str) {

@@ -477,7 +477,7 @@ impl System {
     /// contacts that yield by a fraction of a milliradian under load, which must not pull
     /// the fibers past their full stretch (the braid takes the load there; regression
     /// test `built_in_arm_on_its_stop_does_not_overstretch_a_tight_braid` in
-    /// fmu/tests/issue_error_names_what_the_user_set.rs).
+    /// fmu/tests/error_names_what_the_user_set.rs).
     fn chords_at_stroke(&mut self, x: f64, xd: f64) {
         let l0 = Self::rest_length(&self.params.bundle);
         let mut chord = l0 - x;

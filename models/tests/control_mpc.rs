@@ -9,12 +9,11 @@ use hydromuscle_models::control::{
 };
 use hydromuscle_models::recruitment::RecruitmentParams;
 use hydromuscle_models::reference::ReferenceParams;
+use hydromuscle_models::rig::gains::{GainSet, chapter3_controller_with};
+use hydromuscle_models::rig::mpc_model::{MpcKnowledge, rig_mpc_model};
+use hydromuscle_models::rig::system_presets::STARTUP_RAMP;
 use hydromuscle_models::studies::lift::{LiftOptions, lift_params, measure_lift};
-use hydromuscle_models::studies::mpc_recruitment::{
-    LiftController, MpcKnowledge, lift_system, rig_mpc_model,
-};
-use hydromuscle_models::studies::rig_gains::{GainSet, chapter3_controller_with};
-use hydromuscle_models::studies::system_presets::STARTUP_RAMP;
+use hydromuscle_models::studies::mpc_recruitment::{LiftController, lift_system};
 use hydromuscle_models::system::{System, SystemParams};
 use hydromuscle_models::units::deg;
 

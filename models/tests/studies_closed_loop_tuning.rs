@@ -1,7 +1,8 @@
 //! The simulated Tyreus-Luyben tuning of the rig (`models/src/studies/closed_loop_tuning.rs`):
 //! rerunning it reproduces the preset `controller_gains`.
 
-use hydromuscle_models::studies::{closed_loop_tuning, rig_gains};
+use hydromuscle_models::rig::gains as rig_gains;
+use hydromuscle_models::studies::closed_loop_tuning;
 
 /// Rerunning the simulated Tyreus-Luyben tuning reproduces the gains stored in the
 /// preset (within 2 %: the search's bracket tolerance is 1 %).

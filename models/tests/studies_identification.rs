@@ -5,8 +5,8 @@ use hydromuscle_models::error::ModelError;
 use hydromuscle_models::physics::calibration::silicone_bundle_force;
 use hydromuscle_models::physics::force::StrainCorrection;
 use hydromuscle_models::physics::geometry::MuscleGeometry;
+use hydromuscle_models::rig::recruitment_statics::RigLever;
 use hydromuscle_models::studies::identification::*;
-use hydromuscle_models::studies::recruitment_statics::RigLever;
 use hydromuscle_models::units::{
     bar, cv_from_lpm_per_v_sqrt_bar, cv_to_lpm_per_v_sqrt_bar, deg, psi,
 };

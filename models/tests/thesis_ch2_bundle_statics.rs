@@ -3,7 +3,7 @@
 
 use hydromuscle_models::physics::calibration::silicone_bundle_force;
 use hydromuscle_models::physics::force::ForceBranch;
-use hydromuscle_models::studies::recruitment_statics::{RecruitmentLevelStatics, RigLever};
+use hydromuscle_models::rig::recruitment_statics::{RecruitmentLevelStatics, RigLever};
 use hydromuscle_models::units::{deg, psi};
 
 /// Supply pressure of chapter 2, 827 kPa (120 psi).

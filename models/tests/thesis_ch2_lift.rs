@@ -8,9 +8,9 @@ mod common;
 use common::run;
 use hydromuscle_models::physics::supply::{SupplyModel, SupplyParams};
 use hydromuscle_models::recruitment::{RecruitmentParams, RecruitmentThresholds};
+use hydromuscle_models::rig::gains::GainSet;
 use hydromuscle_models::studies::lift::{LiftMetrics, LiftOptions, run_lift};
 use hydromuscle_models::studies::operating_efficiency::average_operating_efficiency;
-use hydromuscle_models::studies::rig_gains::GainSet;
 use hydromuscle_models::system::{System, SystemParams};
 use hydromuscle_models::units::{bar, psi};
 
@@ -30,7 +30,7 @@ fn lift(load: f64, rec: RecruitmentParams, o: &LiftOptions) -> LiftMetrics {
     m
 }
 
-/// The shipped scenarios' configuration: the hardware gain set (`studies::rig_gains`).
+/// The shipped scenarios' configuration: the hardware gain set (`rig::gains`).
 fn rig() -> LiftOptions {
     LiftOptions {
         gain_set: GainSet::HardwareUltimateGain,

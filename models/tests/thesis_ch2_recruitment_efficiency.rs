@@ -4,10 +4,10 @@
 //! and the exact ratios the thesis derives (VR = 3x SEM in RL1, 1.5x in RL2, equal in RL3).
 
 use hydromuscle_models::physics::calibration::silicone_bundle_force;
+use hydromuscle_models::rig::recruitment_statics::{RecruitmentLevelStatics, RigLever};
 use hydromuscle_models::studies::recruitment_efficiency::{
     Actuation, LiftEfficiency, RecruitmentStudy,
 };
-use hydromuscle_models::studies::recruitment_statics::{RecruitmentLevelStatics, RigLever};
 use hydromuscle_models::units::{deg, psi};
 
 fn study(threshold_fraction: f64) -> RecruitmentStudy {

@@ -18,10 +18,10 @@ use common::run;
 use hydromuscle_models::control::{ControlOptions, ControllerKind, ReferenceSample};
 use hydromuscle_models::recruitment::RecruitmentParams;
 use hydromuscle_models::reference::{ReferenceParams, SineReference, SmoothStepReference};
+use hydromuscle_models::rig::gains as rig_gains;
 use hydromuscle_models::studies::frequency_response::{
     PlantResponseSetup, TrackingPoint, plant_response, tracking_point,
 };
-use hydromuscle_models::studies::rig_gains;
 use hydromuscle_models::studies::step_response::smooth_step_response;
 use hydromuscle_models::system::{System, SystemParams};
 use hydromuscle_models::units::deg;
@@ -234,7 +234,7 @@ fn pi_step_is_faster_than_the_thesis_0_88_s_rise() {
 /// settling (~2.5 s) shorter than 7.52 s. So the simulated plant's dynamics are
 /// consistent with the rig's closed loop; what the simulation does not reproduce is the
 /// rig's ultimate-gain test (10x lower `K_u` in hardware; see `studies::frequency_response`).
-/// `GainSet::HardwareUltimateGain` (`studies::rig_gains`) makes this a selectable gain set
+/// `GainSet::HardwareUltimateGain` (`rig::gains`) makes this a selectable gain set
 /// with `K_u,hw` identified from the -11 dB point; `tests/thesis_ch3_hardware_gains.rs` pins what it
 /// predicts for the other figures.
 #[test]

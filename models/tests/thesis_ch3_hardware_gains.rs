@@ -1,4 +1,4 @@
-//! The hardware gain set (`studies::rig_gains`, `studies::hardware_ultimate`): the rig's
+//! The hardware gain set (`rig::gains`, `studies::hardware_ultimate`): the rig's
 //! ultimate-gain test of the chapter 3 PI, `K_u,hw` identified from ONE thesis figure
 //! point (Fig 3.11: the PI's -11 dB at 1 Hz) at the period `P_u,hw`, and every other
 //! loop derived from it (chapter 2 loops by their plant's integrator gain, the cascade's
@@ -16,14 +16,14 @@ use hydromuscle_models::control::tuning::tyreus_luyben_pi;
 use hydromuscle_models::control::{ControllerParams, PiGains};
 use hydromuscle_models::recruitment::RecruitmentParams;
 use hydromuscle_models::reference::{ReferenceParams, SineReference};
+use hydromuscle_models::rig::gains::{self as rig_gains, GainSet, HardwareReference};
+use hydromuscle_models::rig::system_presets::rig_recruitment;
 use hydromuscle_models::studies::frequency_response::{TrackingPoint, tracking_point};
 use hydromuscle_models::studies::hardware_ultimate::{
     HARDWARE_PERIOD, HardwareTargets, identify_gain_on, pi_point_on,
 };
 use hydromuscle_models::studies::lift::{LiftMetrics, LiftOptions, lift_params, measure_lift};
-use hydromuscle_models::studies::rig_gains::{self, GainSet, HardwareReference};
 use hydromuscle_models::studies::step_response::{rested_eq_3_9, smooth_step_response};
-use hydromuscle_models::studies::system_presets::rig_recruitment;
 use hydromuscle_models::system::SystemParams;
 use hydromuscle_models::units::deg;
 use hydromuscle_signal::StepMetrics;

@@ -14,11 +14,11 @@ use crate::band::{Row, Stated};
 use crate::error::{ReportError, Result};
 use hydromuscle_models::control::ControllerKind;
 use hydromuscle_models::reference::ReferenceParams;
+use hydromuscle_models::rig::gains::GainSet;
 use hydromuscle_models::studies::disturbance_rejection::{
     LoadStep, LoadStepResponse, SupplyDrop, SupplyDropResponse, load_step_response,
     supply_drop_response,
 };
-use hydromuscle_models::studies::rig_gains::GainSet;
 use hydromuscle_models::system::SystemParams;
 use hydromuscle_signal::DisturbanceMetrics;
 use hydromuscle_signal::Trace;

@@ -11,10 +11,10 @@ use crate::error::Result;
 use crate::ledger::Kind;
 use hydromuscle_models::control::ControllerKind;
 use hydromuscle_models::reference::{ReferenceParams, SineReference};
+use hydromuscle_models::rig::gains::GainSet;
+use hydromuscle_models::rig::recruitment_statics::RigLever;
+use hydromuscle_models::rig::system_presets::STARTUP_RAMP;
 use hydromuscle_models::studies::identification::{BraidAngleEstimate, braid_angle_from_arm_angle};
-use hydromuscle_models::studies::recruitment_statics::RigLever;
-use hydromuscle_models::studies::rig_gains::GainSet;
-use hydromuscle_models::studies::system_presets::STARTUP_RAMP;
 use hydromuscle_models::system::{System, SystemParams};
 
 /// Runs the lift (PI + feedforward, hardware gain set, one 1/8 Hz cycle of the chapter 2

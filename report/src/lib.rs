@@ -308,7 +308,7 @@ impl Report {
              chapter 3, about ten times what the thesis's PI response implies, and no \
              plausible unstated plant parameter closes that gap \
              (`examples/plant_sensitivity`). The scenarios therefore run the *hardware \
-             ultimate-gain* set (`controller.gain_set` = 1, models `studies::rig_gains`, \
+             ultimate-gain* set (`controller.gain_set` = 1, models `rig::gains`, \
              preset `hardware_gains`): the rig's ultimate point of the chapter 3 PI, Ku_hw \
              identified from one thesis point (PI at 1 Hz: -11 dB, Fig 3.11; the `fitted` \
              row `ch3.pi.magnitude_1hz`) at Pu_hw, every other loop derived from it \

@@ -11,10 +11,10 @@
 
 use crate::error::{ReportError, Result};
 use crate::section::Section;
+use hydromuscle_models::rig::mpc_model::MpcKnowledge;
 use hydromuscle_models::studies::lift::LiftOptions;
 use hydromuscle_models::studies::mpc_recruitment::{
-    CHAPTER3_SINES, ComparisonCase, ComparisonRow, LiftController, MpcKnowledge, chapter3_sine,
-    trace_cycle,
+    CHAPTER3_SINES, ComparisonCase, ComparisonRow, LiftController, chapter3_sine, trace_cycle,
 };
 use hydromuscle_testbed::plot::{Figure, Legend, Panel, Series};
 use std::path::Path;

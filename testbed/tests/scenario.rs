@@ -207,7 +207,7 @@ fn sem_and_chapter3_scenarios_run_all_six_fibers_on_one_valve() {
         let source = if s.name.starts_with("ch2_") { 1 } else { 2 };
         assert_eq!(int("controller.gain_source"), Some(source), "{}", s.name);
         // the thesis's rig: Tyreus-Luyben from the hardware ultimate gain (models
-        // studies::rig_gains, identified once from Fig 3.11)
+        // rig::gains, identified once from Fig 3.11)
         assert_eq!(int("controller.gain_set"), Some(1), "{}", s.name);
     }
     assert_eq!(checked, 37);

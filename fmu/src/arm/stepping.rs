@@ -124,9 +124,7 @@ impl FmuModel for MuscleArm {
         let n = (p.fibers.max(0) as usize).min(MAX_FIBERS);
         match a {
             ArmAccess::Time => Value::Real(0.0),
-            ArmAccess::Real(g, _) => Value::Real(g(p)),
-            ArmAccess::Int(g, _) => Value::Integer(g(p)),
-            ArmAccess::Bool(g, _) => Value::Boolean(g(p)),
+            ArmAccess::Param(f) => f.get(p),
             ArmAccess::In(ArmInput::Tension) => Value::Real(self.tension),
             ArmAccess::In(ArmInput::FiberTension(i)) => Value::Real(self.fiber_tensions[i]),
             ArmAccess::Out(o) => {
@@ -159,16 +157,7 @@ impl FmuModel for MuscleArm {
 
     fn set(&mut self, a: ArmAccess, v: Value, _running: bool) -> Result<()> {
         match (a, v) {
-            (ArmAccess::Real(_, s), Value::Real(x)) => {
-                s(&mut self.params, x);
-                self.params_dirty = true;
-            }
-            (ArmAccess::Int(_, s), Value::Integer(x)) => {
-                s(&mut self.params, x);
-                self.params_dirty = true;
-            }
-            (ArmAccess::Bool(_, s), Value::Boolean(x)) => {
-                s(&mut self.params, x);
+            (ArmAccess::Param(f), v) if f.set(&mut self.params, v) => {
                 self.params_dirty = true;
             }
             (ArmAccess::In(ArmInput::Tension), Value::Real(x)) => self.tension = x,
@@ -273,10 +262,10 @@ impl FmuModel for MuscleArm {
         let p = &self.params;
         format!(
             "load {} kg at {} m, R = {} m, theta_0 = {:.2} deg, {} fibers of l0 = {} m, tension from {}",
-            p.load_mass,
-            p.load_distance,
-            p.lever_arm,
-            p.theta0.to_degrees(),
+            p.arm.load_mass,
+            p.arm.load_distance,
+            p.arm.lever_arm,
+            p.arm.theta0.to_degrees(),
             p.fibers,
             p.l0,
             if p.per_fiber {

@@ -5,8 +5,8 @@
 
 use crate::arm::params::ArmFmuParams;
 use crate::bundle::config::MAX_FIBERS;
-use crate::bundle::variables as bundle_rows;
-use crate::variables::{Causality, Variable, independent, input, output, param};
+use crate::bundle::params::arm;
+use crate::variables::{Field, Variable, independent, input, output, param};
 
 /// An input of the arm.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -57,12 +57,8 @@ pub enum ArmOutput {
 pub enum ArmAccess {
     /// The independent variable.
     Time,
-    /// A real parameter.
-    Real(fn(&ArmFmuParams) -> f64, fn(&mut ArmFmuParams, f64)),
-    /// An integer parameter.
-    Int(fn(&ArmFmuParams) -> i32, fn(&mut ArmFmuParams, i32)),
-    /// A boolean parameter.
-    Bool(fn(&ArmFmuParams) -> bool, fn(&mut ArmFmuParams, bool)),
+    /// A parameter field.
+    Param(Field<ArmFmuParams>),
     /// An input.
     In(ArmInput),
     /// An output.
@@ -71,23 +67,8 @@ pub enum ArmAccess {
 
 macro_rules! rp {
     ($field:ident) => {
-        ArmAccess::Real(|p| p.$field, |p, x| p.$field = x)
+        ArmAccess::Param(Field::Real(|p| p.$field, |p, x| p.$field = x))
     };
-}
-
-/// The access key of an arm parameter the bundle archive shares.
-fn shared(name: &str) -> Option<ArmAccess> {
-    Some(match name {
-        "arm.load_mass" => rp!(load_mass),
-        "arm.load_distance" => rp!(load_distance),
-        "arm.lever_arm" => rp!(lever_arm),
-        "arm.theta0" => rp!(theta0),
-        "arm.arm_inertia" => rp!(arm_inertia),
-        "arm.arm_mass" => rp!(arm_mass),
-        "arm.arm_com_distance" => rp!(arm_com_distance),
-        "arm.initial_angle" => rp!(initial_angle),
-        _ => return None,
-    })
 }
 
 /// Every row of the arm's table.
@@ -98,17 +79,11 @@ pub fn rows() -> Vec<Variable<ArmAccess>> {
             .description("Simulation time"),
     ];
     // The arm parameters the bundle archive has (its built-in arm): the same rows.
-    for row in bundle_rows::rows() {
-        if row.causality == Causality::Parameter && row.name.starts_with("arm.") {
-            let access = shared(&row.name).unwrap_or_else(|| {
-                panic!(
-                    "the bundle's arm parameter `{}` has no field in ArmFmuParams",
-                    row.name
-                )
-            });
-            v.push(row.map_access(|_| access));
-        }
-    }
+    v.extend(
+        arm::rows::<ArmFmuParams>()
+            .into_iter()
+            .map(|r| r.map_access(ArmAccess::Param)),
+    );
     v.extend([
         param("arm.viscous_damping", rp!(viscous_damping))
             .fixed()
@@ -130,12 +105,12 @@ pub fn rows() -> Vec<Variable<ArmAccess>> {
             .unit("m")
             .range(1e-3, 2.0)
             .description("Full (active) fiber length l0: each chord is l0 - x (sec 2.2.1: 17.78 cm)"),
-        param("bundle.fibers", ArmAccess::Int(|p| p.fibers, |p, x| p.fibers = x))
+        param("bundle.fibers", ArmAccess::Param(Field::Int(|p| p.fibers, |p, x| p.fibers = x)))
             .fixed()
             .integer()
             .range(1.0, MAX_FIBERS as f64)
             .description("Number of fibers whose chords are output (and whose tensions are summed with tension.per_fiber)"),
-        param("tension.per_fiber", ArmAccess::Bool(|p| p.per_fiber, |p, x| p.per_fiber = x))
+        param("tension.per_fiber", ArmAccess::Param(Field::Bool(|p| p.per_fiber, |p, x| p.per_fiber = x)))
             .fixed()
             .boolean()
             .description("true: the arm is pulled by the sum of the fiber[k].tension inputs; false: by the bundle.tension input"),

@@ -3,21 +3,8 @@
 //! `System`).
 
 use crate::bundle::params::FmuParams;
-
-/// Per-level controller gains.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Gain {
-    /// PI proportional gain, V/rad (modes 0, 1).
-    PiKp,
-    /// PI integral gain, V/(rad s) (modes 0, 1).
-    PiKi,
-    /// Outer PI proportional gain, Pa/rad (mode 2).
-    OuterKp,
-    /// Outer PI integral gain, Pa/(rad s) (mode 2).
-    OuterKi,
-    /// Inner proportional gain, V/Pa (mode 2).
-    Inner,
-}
+pub use crate::bundle::params::level_gains::Gain;
+use crate::variables::Field;
 
 /// An input.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -110,40 +97,12 @@ pub enum Output {
 pub enum Access {
     /// The independent variable.
     Time,
-    /// A real parameter; `tunable` ones are applied to a running system.
-    Real(fn(&FmuParams) -> f64, fn(&mut FmuParams, f64)),
-    /// An integer parameter.
-    Int(fn(&FmuParams) -> i32, fn(&mut FmuParams, i32)),
-    /// A boolean parameter.
-    Bool(fn(&FmuParams) -> bool, fn(&mut FmuParams, bool)),
+    /// A parameter field; `tunable` ones are applied to a running system.
+    Param(Field<FmuParams>),
     /// A per-level gain (level index 0-based).
     LevelGain(Gain, usize),
     /// An input.
     In(Input),
     /// An output.
     Out(Output),
-}
-
-impl Gain {
-    /// The gain at recruitment level `i` (0-based).
-    pub fn of(self, p: &FmuParams, i: usize) -> f64 {
-        match self {
-            Gain::PiKp => p.pi_kp[i],
-            Gain::PiKi => p.pi_ki[i],
-            Gain::OuterKp => p.outer_kp[i],
-            Gain::OuterKi => p.outer_ki[i],
-            Gain::Inner => p.inner[i],
-        }
-    }
-
-    /// The gain at recruitment level `i` (0-based), to write.
-    pub fn of_mut(self, p: &mut FmuParams, i: usize) -> &mut f64 {
-        match self {
-            Gain::PiKp => &mut p.pi_kp[i],
-            Gain::PiKi => &mut p.pi_ki[i],
-            Gain::OuterKp => &mut p.outer_kp[i],
-            Gain::OuterKi => &mut p.outer_ki[i],
-            Gain::Inner => &mut p.inner[i],
-        }
-    }
 }

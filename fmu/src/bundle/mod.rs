@@ -5,11 +5,11 @@
 //! | file | content |
 //! |---|---|
 //! | `config.rs` | name, description, default experiment, array limits |
-//! | `names.rs` | the models' parameter paths in errors renamed to the FMI variables the user set |
-//! | `params.rs` | [`FmuParams`], the flat parameter set, and the `SystemParams` built from it |
+//! | `names.rs` | the models' parameter paths in errors renamed to the FMI variables the user set (from the table) |
+//! | `params/` | [`FmuParams`], one file per parameter group (`geometry`, `force`, ..., `arm`): its fields, defaults, build step and rows; the `SystemParams` built from them |
 //! | `access.rs` | [`Access`]: how each variable reaches the parameters, inputs and outputs |
 //! | `units.rs` | the units of the variables, with display units |
-//! | `variables.rs` | the rows of the variable table, written with the row builder |
+//! | `variables.rs` | the rows of the variable table: `time`, the parameter groups' rows, the inputs and outputs |
 //! | `stepping.rs` | [`HydraulicMuscleBundle`]: the `FmuModel` implementation (get/set, initialise, step) |
 //! | `documentation.html` | the model's part of documentation/index.html |
 

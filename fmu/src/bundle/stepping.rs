@@ -19,7 +19,7 @@ use crate::bundle::config::{
 use crate::bundle::names::fmu_error;
 use crate::bundle::params::FmuParams;
 use crate::bundle::units::UNITS;
-use crate::bundle::variables::rows;
+use crate::bundle::variables::{REFERENCE_OUTPUTS, rows};
 use crate::model::{DefaultExperiment, FmuModel};
 use crate::variables::{Value, VariableTable};
 
@@ -56,11 +56,11 @@ impl HydraulicMuscleBundle {
     pub fn new() -> Self {
         let params = FmuParams::default();
         Self {
-            angle: params.initial_angle,
+            angle: params.arm.initial_angle,
             rate: 0.0,
-            reference_angle: params.initial_angle,
+            reference_angle: params.arm.initial_angle,
             reference_rate: 0.0,
-            chords: vec![params.l0; MAX_FIBERS],
+            chords: vec![params.geometry.l0; MAX_FIBERS],
             chord_rates: vec![0.0; MAX_FIBERS],
             valve_commands: vec![VENT_COMMAND; MAX_UNITS],
             level_input: 1,
@@ -86,7 +86,7 @@ impl HydraulicMuscleBundle {
     /// Whether the fibers' chords are the `fiber[k].chord_input` inputs (external plant
     /// with external chords) rather than derived from the arm angle.
     fn chords_are_inputs(&self) -> bool {
-        self.params.external_chords && self.params.plant_mode == 0
+        self.params.plant.chords_are_inputs()
     }
 
     fn apply_inputs(&mut self) -> Result<()> {
@@ -127,18 +127,7 @@ impl FmuModel for HydraulicMuscleBundle {
     const DEFAULT_EXPERIMENT: DefaultExperiment = DEFAULT_EXPERIMENT;
     const EVENTS: &'static str = "recruitment-level shifts";
     const DOCUMENTATION_HTML: &'static str = include_str!("documentation.html");
-    const REFERENCE_OUTPUTS: &'static [&'static str] = &[
-        "arm.angle",
-        "reference.angle",
-        "recruitment.level",
-        "bundle.tension",
-        "unit[1].pressure",
-        "unit[2].pressure",
-        "unit[3].pressure",
-        "supply.rail_pressure",
-        "power.fluid",
-        "energy.positive_work",
-    ];
+    const REFERENCE_OUTPUTS: &'static [&'static str] = REFERENCE_OUTPUTS;
     const MIN_STEP: f64 = hydromuscle_models::system::MIN_STEP;
     const MAX_STEP: f64 = MAX_STEP;
 
@@ -158,9 +147,7 @@ impl FmuModel for HydraulicMuscleBundle {
         let at = |v: &Vec<f64>, i: usize| v.get(i).copied().unwrap_or(0.0);
         match a {
             Access::Time => Value::Real(o.time),
-            Access::Real(g, _) => Value::Real(g(&self.params)),
-            Access::Int(g, _) => Value::Integer(g(&self.params)),
-            Access::Bool(g, _) => Value::Boolean(g(&self.params)),
+            Access::Param(f) => f.get(&self.params),
             Access::LevelGain(g, i) => Value::Real(g.of(&self.params, i)),
             Access::In(Input::Level) => Value::Integer(self.level_input),
             Access::In(i) => Value::Real(match i {
@@ -224,16 +211,7 @@ impl FmuModel for HydraulicMuscleBundle {
     /// running system at once.
     fn set(&mut self, a: Access, v: Value, running: bool) -> Result<()> {
         match (a, v) {
-            (Access::Real(_, s), Value::Real(x)) => {
-                s(&mut self.params, x);
-                self.params_dirty = true;
-            }
-            (Access::Int(_, s), Value::Integer(x)) => {
-                s(&mut self.params, x);
-                self.params_dirty = true;
-            }
-            (Access::Bool(_, s), Value::Boolean(x)) => {
-                s(&mut self.params, x);
+            (Access::Param(f), v) if f.set(&mut self.params, v) => {
                 self.params_dirty = true;
             }
             (Access::LevelGain(g, i), Value::Real(x)) => {
@@ -255,11 +233,8 @@ impl FmuModel for HydraulicMuscleBundle {
                     Input::ChordRate(k) => self.chord_rates[k] = x,
                     Input::ValveCommand(u) => self.valve_commands[u] = x,
                     Input::Level => {
-                        return Err(error::out_of_range(
-                            "recruitment.level_input",
-                            x,
-                            "is an integer",
-                        ));
+                        let e = error::out_of_range("recruitment_level", x, "is an integer");
+                        return Err(fmu_error(e, self.chords_are_inputs()));
                     }
                 }
                 self.inputs_dirty = true;
@@ -326,12 +301,12 @@ impl FmuModel for HydraulicMuscleBundle {
         let s = |m: i32, names: &[&str]| names.get(m as usize).copied().unwrap_or("?").to_string();
         format!(
             "{} units x {} fibers, {}, plant {}, P_S = {} Pa, load {} kg",
-            p.units,
-            p.fibers_per_unit,
+            p.geometry.units,
+            p.geometry.fibers_per_unit,
             p.describe_modes(),
-            s(p.plant_mode, &["external", "built-in arm"]),
-            p.supply_pressure,
-            p.load_mass
+            s(p.plant.mode, &["external", "built-in arm"]),
+            p.supply.pressure,
+            p.arm.load_mass
         )
     }
 

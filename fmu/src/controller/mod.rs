@@ -12,8 +12,8 @@
 //!
 //! | file | content |
 //! |---|---|
-//! | `mod.rs` | name, description, default experiment, the parameters it shares |
-//! | `variables.rs` | the access keys and the rows of the table |
+//! | `mod.rs` | name, description, default experiment |
+//! | `variables.rs` | the access keys, the parameters it shares with the bundle archive, and the rows of the table |
 //! | `stepping.rs` | [`RecruitmentController`]: the `FmuModel` implementation |
 //! | `documentation.html` | the model's part of documentation/index.html |
 
@@ -23,7 +23,9 @@ pub mod variables;
 use crate::model::DefaultExperiment;
 
 pub use stepping::RecruitmentController;
-pub use variables::{ControllerAccess, ControllerInput, ControllerOutput};
+pub use variables::{
+    ControllerAccess, ControllerInput, ControllerOutput, SHARED_PARAMETERS, shares,
+};
 
 /// Model name and FMI model identifier.
 pub const MODEL_NAME: &str = "RecruitmentController";
@@ -37,40 +39,3 @@ pub const DEFAULT_EXPERIMENT: DefaultExperiment = DefaultExperiment {
     stop: 6.0,
     step: 0.001,
 };
-
-/// The bundle archive's parameters this archive shares: the layout and the values the
-/// laws use (feedforward geometry and flow gain, supply pressure), recruitment,
-/// controller, reference, and the arm values the tuning and the start-up ramp use.
-pub const SHARED_PARAMETERS: &[&str] = &[
-    "bundle.units",
-    "bundle.fibers_per_unit",
-    "bundle.r0",
-    "bundle.l0",
-    "bundle.alpha0",
-    "supply.model",
-    "supply.pressure",
-    "valve.cv",
-    "recruitment.mode",
-    "recruitment.fixed_level",
-    "recruitment.upshift_fraction",
-    "recruitment.post_downshift_fraction",
-    "recruitment.min_dwell",
-    "recruitment.prefill_threshold",
-    "recruitment.prefill_pressure",
-    "controller.mode",
-    "controller.gain_source",
-    "controller.gain_set",
-    "controller.period",
-    "arm.load_mass",
-    "arm.lever_arm",
-    "arm.theta0",
-    "arm.initial_angle",
-];
-
-/// Whether the bundle parameter `name` is one this archive shares (the list above, the
-/// per-level gains and the reference).
-pub fn shares(name: &str) -> bool {
-    SHARED_PARAMETERS.contains(&name)
-        || name.starts_with("controller.level[")
-        || name.starts_with("reference.")
-}

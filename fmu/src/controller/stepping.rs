@@ -25,7 +25,7 @@ use crate::bundle::{Access, FmuParams};
 use crate::controller::variables::{ControllerAccess, ControllerInput, ControllerOutput, rows};
 use crate::controller::{DEFAULT_EXPERIMENT, MODEL_DESCRIPTION, MODEL_NAME};
 use crate::model::{DefaultExperiment, FmuModel};
-use crate::variables::{Value, VariableTable};
+use crate::variables::{Causality, Value, VariableTable};
 
 /// The model behind one `RecruitmentController` instance.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -45,11 +45,11 @@ impl Default for RecruitmentController {
     fn default() -> Self {
         let params = FmuParams::default();
         Self {
-            angle: params.initial_angle,
-            reference_angle: params.initial_angle,
+            angle: params.arm.initial_angle,
+            reference_angle: params.arm.initial_angle,
             reference_rate: 0.0,
             pressures: vec![0.0; MAX_UNITS],
-            supply_pressure: params.supply_pressure,
+            supply_pressure: params.supply.pressure,
             params,
             control: None,
             time: 0.0,
@@ -77,22 +77,15 @@ impl RecruitmentController {
     }
 }
 
-/// Names the FMI input of a measurement the models' controller refused.
+/// Names the FMI input of a measurement the models' controller refused (the input rows
+/// name the models' measurements they stand for).
 fn rename_input(e: ModelError) -> ModelError {
-    let map = |name: &str| -> String {
-        if let Some(rest) = name.strip_prefix("unit_pressures[")
-            && let Ok(u) = rest.trim_end_matches(']').parse::<usize>()
-        {
-            return format!("unit[{}].pressure", u + 1);
-        }
-        match name {
-            "supply_pressure" => "supply.rail_pressure".to_string(),
-            other => other.to_string(),
-        }
-    };
     match e {
         ModelError::NotFinite { name, value } => ModelError::NotFinite {
-            name: map(&name),
+            name: RecruitmentController::table()
+                .fmi_name(&name, false)
+                .filter(|(v, _)| v.causality == Causality::Input)
+                .map_or(name, |(_, shown)| shown),
             value,
         },
         other => other,
@@ -132,9 +125,7 @@ impl FmuModel for RecruitmentController {
         match a {
             ControllerAccess::Time => Value::Real(self.time),
             ControllerAccess::Param(p) => match p {
-                Access::Real(g, _) => Value::Real(g(&self.params)),
-                Access::Int(g, _) => Value::Integer(g(&self.params)),
-                Access::Bool(g, _) => Value::Boolean(g(&self.params)),
+                Access::Param(f) => f.get(&self.params),
                 Access::LevelGain(g, i) => Value::Real(g.of(&self.params, i)),
                 _ => Value::Real(0.0),
             },
@@ -184,9 +175,7 @@ impl FmuModel for RecruitmentController {
             }
             (ControllerAccess::Param(p), v) => {
                 match (p, v) {
-                    (Access::Real(_, s), Value::Real(x)) => s(&mut self.params, x),
-                    (Access::Int(_, s), Value::Integer(x)) => s(&mut self.params, x),
-                    (Access::Bool(_, s), Value::Boolean(x)) => s(&mut self.params, x),
+                    (Access::Param(f), v) if f.set(&mut self.params, v) => {}
                     (Access::LevelGain(g, i), Value::Real(x)) => *g.of_mut(&mut self.params, i) = x,
                     _ => {
                         return Err(error::out_of_range(
@@ -307,10 +296,10 @@ impl FmuModel for RecruitmentController {
         let p = &self.params;
         format!(
             "{} units x {} fibers, {}, period {} s",
-            p.units,
-            p.fibers_per_unit,
+            p.geometry.units,
+            p.geometry.fibers_per_unit,
             p.describe_modes(),
-            p.control_period
+            p.controller.period
         )
     }
 }

@@ -6,7 +6,6 @@
 use crate::bundle::Access;
 use crate::bundle::config::MAX_UNITS;
 use crate::bundle::variables as bundle_rows;
-use crate::controller::shares;
 use crate::variables::{Causality, Variable, independent, input, output};
 
 /// An input of the controller.
@@ -60,6 +59,43 @@ pub enum ControllerAccess {
     Out(ControllerOutput),
 }
 
+/// The bundle archive's parameters this archive shares: the layout and the values the
+/// laws use (feedforward geometry and flow gain, supply pressure), recruitment,
+/// controller, reference, and the arm values the tuning and the start-up ramp use.
+pub const SHARED_PARAMETERS: &[&str] = &[
+    "bundle.units",
+    "bundle.fibers_per_unit",
+    "bundle.r0",
+    "bundle.l0",
+    "bundle.alpha0",
+    "supply.model",
+    "supply.pressure",
+    "valve.cv",
+    "recruitment.mode",
+    "recruitment.fixed_level",
+    "recruitment.upshift_fraction",
+    "recruitment.post_downshift_fraction",
+    "recruitment.min_dwell",
+    "recruitment.prefill_threshold",
+    "recruitment.prefill_pressure",
+    "controller.mode",
+    "controller.gain_source",
+    "controller.gain_set",
+    "controller.period",
+    "arm.load_mass",
+    "arm.lever_arm",
+    "arm.theta0",
+    "arm.initial_angle",
+];
+
+/// Whether the bundle parameter `name` is one this archive shares (the list above, the
+/// per-level gains and the reference).
+pub fn shares(name: &str) -> bool {
+    SHARED_PARAMETERS.contains(&name)
+        || name.starts_with("controller.level[")
+        || name.starts_with("reference.")
+}
+
 /// Every row of the controller's table.
 pub fn rows() -> Vec<Variable<ControllerAccess>> {
     let mut v = vec![
@@ -107,6 +143,7 @@ pub fn rows() -> Vec<Variable<ControllerAccess>> {
                 ControllerAccess::In(ControllerInput::Pressure(u)),
             )
             .unit("Pa")
+            .models(format!("unit_pressures[{u}]"))
             .description(format!(
                 "Measured gauge pressure of motor unit {k} (the bundle output of the same name)"
             )),
@@ -116,6 +153,7 @@ pub fn rows() -> Vec<Variable<ControllerAccess>> {
         input("supply.rail_pressure", ControllerAccess::In(ControllerInput::SupplyPressure))
             .unit("Pa")
             .min(0.0)
+            .models("supply_pressure")
             .description("Measured supply rail pressure; the recruitment thresholds are fractions of it (sec 2.5.4); while it is 0 the level is held"),
     );
     fn out(name: impl Into<String>, o: ControllerOutput) -> Variable<ControllerAccess> {

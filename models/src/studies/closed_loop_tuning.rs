@@ -1,6 +1,6 @@
 //! The simulated Tyreus-Luyben test on the closed loop with the built-in arm
 //! (sec 2.5.2, 2.5.3, 3.3.1), and the rig's runs of it that produce the preset
-//! `controller_gains` ([`crate::studies::rig_gains`]).
+//! `controller_gains` ([`crate::rig::gains`]).
 //!
 //! The thesis tuned its PI gains in hardware: from the ultimate gain `K_u` and period
 //! `P_u` of the P-only loop, `K_c = K_u / 3.2`, `tau_I = 2.2 P_u`
@@ -24,7 +24,7 @@ use crate::reference::ReferenceParams;
 use crate::system::{PlantMode, System, SystemParams};
 use crate::units;
 
-use super::rig_gains::{CHAPTER3_TUNING_ANGLE, rig_feedforward, rig_inner_gain, tuning_angle};
+use crate::rig::gains::{CHAPTER3_TUNING_ANGLE, rig_feedforward, rig_inner_gain, tuning_angle};
 
 /// Settings of the simulated ultimate-gain test on the closed loop with the built-in
 /// arm ([`tune_closed_loop`]).

@@ -28,7 +28,7 @@ use crate::system::{PlantMode, System, SystemParams};
 use crate::units;
 
 use super::frequency_response::tracking_point;
-use super::system_presets::STARTUP_RAMP;
+use crate::rig::system_presets::STARTUP_RAMP;
 
 /// A load step during a hold.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -220,7 +220,7 @@ pub fn supply_drop_response(base: &SystemParams, drop: &SupplyDrop) -> Result<Su
 mod tests {
     use super::*;
     use crate::control::ControllerKind;
-    use crate::studies::rig_gains::GainSet;
+    use crate::rig::gains::GainSet;
 
     fn pi() -> SystemParams {
         SystemParams::chapter3_with_gains(

@@ -43,7 +43,7 @@ use crate::error::{self, ModelError, Result};
 use crate::reference::{ReferenceParams, SineReference};
 use crate::system::{PlantMode, System, SystemParams};
 
-use super::system_presets::STARTUP_RAMP;
+use crate::rig::system_presets::STARTUP_RAMP;
 
 /// One point of the plant's open-loop response.
 #[derive(Clone, Copy, Debug, PartialEq)]

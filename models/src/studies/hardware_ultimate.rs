@@ -1,5 +1,5 @@
 //! The hardware gain set's two identified numbers
-//! ([`crate::studies::rig_gains::GainSet::HardwareUltimateGain`]): the rig's ultimate
+//! ([`crate::rig::gains::GainSet::HardwareUltimateGain`]): the rig's ultimate
 //! gain `K_u,hw` and period `P_u,hw` of the chapter 3 PI loop, the hardware test whose
 //! Tyreus-Luyben gains (sec 3.3.1, `K_c = K_u / 3.2`, `tau_I = 2.2 P_u`) are the PI of
 //! Fig 3.8 and 3.11. The thesis reports neither.

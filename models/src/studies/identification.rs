@@ -19,10 +19,10 @@
 use nalgebra::{Matrix2, Matrix3, Vector2, Vector3};
 use serde::{Deserialize, Serialize};
 
-use super::recruitment_statics::RigLever;
 use crate::error::{self, ModelError, Result};
 use crate::physics::force::{ForceCorrection, ForceLaw, StrainCorrection};
 use crate::physics::geometry::{MuscleGeometry, NEUTRAL_BRAID_ANGLE};
+use crate::rig::recruitment_statics::RigLever;
 
 /// Estimated effective initial braid angle.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

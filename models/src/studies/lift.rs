@@ -25,8 +25,8 @@ use crate::physics::supply::SupplyParams;
 use crate::recruitment::RecruitmentParams;
 use crate::system::{System, SystemParams};
 
-use super::rig_gains::{GainSet, chapter2_pi_with};
-use super::system_presets::STARTUP_RAMP;
+use crate::rig::gains::{GainSet, chapter2_pi_with};
+use crate::rig::system_presets::STARTUP_RAMP;
 
 /// Options of a lift run.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

@@ -1,29 +1,25 @@
-//! Studies (layer 4, the top): everything that builds and runs a
-//! [`System`](crate::system::System) or reproduces a figure of the thesis, and the
-//! presets those runs use.
+//! Studies (layer 5, the top): everything that builds and runs a
+//! [`System`](crate::system::System) or reproduces a figure of the thesis, on the rig's
+//! configuration ([`crate::rig`]: its set-ups, tuned gains and the MPC's model).
 //!
-//! - the rig's set-ups per chapter ([`system_presets`]: `SystemParams::chapter2_lift`,
-//!   `SystemParams::chapter3`, the start-up ramp) and their tuned gains ([`rig_gains`]:
-//!   the simulated tuning and the hardware ultimate gain's, selected by
-//!   [`rig_gains::GainSet`]);
 //! - chapter 1: the Instron cycle of one muscle ([`quasi_static`]);
-//! - chapter 2: recruitment-level statics of the bundle on the rig
-//!   ([`recruitment_statics`]), the quasi-static efficiency studies
-//!   ([`recruitment_efficiency`]), the average operating efficiency of Eq 2.1-2.6
-//!   ([`operating_efficiency`]), the lift of sec 2.6 ([`lift`]);
+//! - chapter 2: the quasi-static efficiency studies ([`recruitment_efficiency`], on the
+//!   rig's recruitment-level statics, [`crate::rig::recruitment_statics`]), the average
+//!   operating efficiency of Eq 2.1-2.6 ([`operating_efficiency`]), the lift of sec 2.6
+//!   ([`lift`]);
 //! - chapter 3: tracking Bode points and the plant's response ([`frequency_response`]),
 //!   Table 3.2's step response ([`step_response`]) and disturbance rejection
 //!   ([`disturbance_rejection`]: a load step during a hold), the simulated Tyreus-Luyben
 //!   test ([`closed_loop_tuning`]) and the hardware gain set's identified ultimate point
-//!   ([`hardware_ultimate`]), each loop's integrator gain ([`plant_gain`]);
+//!   ([`hardware_ultimate`]);
 //! - least-squares identification of the braid angle, `c_v` and the force constants
 //!   ([`identification`]);
 //! - the one calibration of the rig's unstated parameters (the arm's own moment, the
 //!   bundle's force constants), fitted by a stated rule to Table 2.2, the SEM average,
 //!   the 827 kPa capacity and Fig 2.5's free strain ([`rig_calibration`]).
 //!
-//! Rule: a file here may import from every layer below and from other studies, never
-//! the other way round.
+//! Rule: a file here may import from every layer below (the rig included) and from other
+//! studies, never the other way round: nothing below, and not the FMU, imports a study.
 
 pub mod closed_loop_tuning;
 pub mod disturbance_rejection;
@@ -33,11 +29,7 @@ pub mod identification;
 pub mod lift;
 pub mod mpc_recruitment;
 pub mod operating_efficiency;
-pub mod plant_gain;
 pub mod quasi_static;
 pub mod recruitment_efficiency;
-pub mod recruitment_statics;
 pub mod rig_calibration;
-pub mod rig_gains;
 pub mod step_response;
-pub mod system_presets;

@@ -20,7 +20,7 @@ use serde::{Deserialize, Serialize};
 use crate::error::{self, Result};
 use crate::units;
 
-use super::recruitment_statics::{RecruitmentLevelStatics, RigLever};
+use crate::rig::recruitment_statics::{RecruitmentLevelStatics, RigLever};
 
 /// How the bundle is actuated.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]

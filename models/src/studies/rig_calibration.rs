@@ -75,9 +75,9 @@ use crate::units;
 
 use super::hardware_ultimate::{self, HardwareTargets};
 use super::lift::{LiftOptions, measure_lift};
-use super::recruitment_statics::{RecruitmentLevelStatics, RigLever};
-use super::rig_gains::HardwareReference;
-use super::system_presets::rig_recruitment;
+use crate::rig::gains::HardwareReference;
+use crate::rig::recruitment_statics::{RecruitmentLevelStatics, RigLever};
+use crate::rig::system_presets::rig_recruitment;
 
 /// The five loads of sec 2.6.1, kg.
 pub const LOADS: [f64; 5] = [0.0, 2.27, 4.54, 6.80, 9.07];

@@ -23,7 +23,7 @@ use crate::error::{self, Result};
 use crate::reference::{ReferenceParams, SmoothStepReference};
 use crate::system::{System, SystemParams};
 
-use super::system_presets::STARTUP_RAMP;
+use crate::rig::system_presets::STARTUP_RAMP;
 
 /// Eq 3.9 after the rig's start-up ramp: the seed's step with its 5.4 s of rest at the
 /// initial angle kept (midpoint at [`STARTUP_RAMP`] + 5.4 s; module docs).

@@ -1,4 +1,5 @@
-//! Regression tests for issue 12, item 7.
+//! Regression tests: the arm's stops hold and the unit lines' relief valves bound the
+//! pressure.
 //!
 //! Symptom: the built-in arm's stops were overrun by about 15 deg at a 50 MPa supply;
 //! unit pressures reached 31 bar on the 8.27 bar rail in the default experiment.
@@ -30,9 +31,9 @@ fn max_of(run: &simulate::Series, name: &str) -> f64 {
 
 /// The default experiment as it was when the symptom was seen: the simulated (stiff)
 /// gains (`controller.gain_set` = 0) with the model's earlier control limits
-/// (`ControlOptions::limited`). Since issue 11 the FMU's default is the hardware gain set
-/// with the seed's options, under which nothing opens (the test below).
-const ISSUE_12_CONFIGURATION: [(&str, f64); 4] = [
+/// (`ControlOptions::limited`). The FMU's default is the hardware gain set with the
+/// thesis's options, under which nothing opens (the test below).
+const SYMPTOM_CONFIGURATION: [(&str, f64); 4] = [
     ("controller.gain_set", 0.0),
     ("controller.anti_windup", 1.0),
     ("controller.pressure_saturation_hold", 1.0),
@@ -47,7 +48,7 @@ fn a_relief_valve_in_each_unit_line_bounds_the_default_experiments_pressures() {
         1,
         &[
             &[("valve.relief_pressure", RELIEF)][..],
-            &ISSUE_12_CONFIGURATION,
+            &SYMPTOM_CONFIGURATION,
         ]
         .concat(),
     )
@@ -57,9 +58,9 @@ fn a_relief_valve_in_each_unit_line_bounds_the_default_experiments_pressures() {
         "it opens"
     );
     // Without relief valves (the default) the same run drives a caught unit far above
-    // the rail (about 31 bar before issue 11), and none is booked.
+    // the rail (about 31 bar before the hardware gain set became the default), and none is booked.
     let bare =
-        simulate::run::<HydraulicMuscleBundle>(16.0, 1e-3, 1, &ISSUE_12_CONFIGURATION).unwrap();
+        simulate::run::<HydraulicMuscleBundle>(16.0, 1e-3, 1, &SYMPTOM_CONFIGURATION).unwrap();
     assert_eq!(max_of(&bare, "energy.unit_relief_loss"), 0.0);
     for u in 1..=3 {
         let name = format!("unit[{u}].pressure");
@@ -70,8 +71,8 @@ fn a_relief_valve_in_each_unit_line_bounds_the_default_experiments_pressures() {
             p_bare / 1e5
         );
         // The override is cracking plus the flow the caught arm drives over the relief's
-        // gain: it stays within 20 % of cracking (10.5 bar before issue 11 gave the arm
-        // its own 4.50 N m weight, 12.2 bar since), and it takes away at least half of
+        // gain: it stays within 20 % of cracking (10.5 bar before the arm had its own
+        // 4.50 N m weight, 12.2 bar since), and it takes away at least half of
         // the pressure rise above cracking the bare unit line sees.
         assert!(p < 1.2 * RELIEF, "unit {u}: {:.2} bar", p / 1e5);
         if p_bare > RELIEF {
@@ -137,7 +138,7 @@ fn the_relief_never_opens_in_the_shipped_scenarios() {
         let name = path.file_name().unwrap().to_string_lossy();
         eprintln!("{name}: peak unit pressure {:.2} bar", peak / 1e5);
         if params.contains(&("controller.mode", 4.0)) {
-            // Beyond the thesis (issue 16): the MPC drives a unit above the 150 psi
+            // Beyond the thesis: the MPC drives a unit above the 150 psi
             // estimate (11.7 bar at 6.80 kg), so its results would change with a relief
             // valve in the unit lines; it is the one shipped scenario that does.
             assert!(peak > RELIEF, "{name}: {:.2} bar", peak / 1e5);

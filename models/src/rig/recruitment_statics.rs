@@ -11,7 +11,8 @@
 //! `arm`): the bundle pulls along a vertical line at `R` from the elbow, so the stroke
 //! is `x = R (sin th - sin th0)` (Eq 3.2) and the tension that balances a load `m` at
 //! `L` and the arm's own moment `M_a` is `F = (m g L + M_a) / R` for every angle
-//! (DESIGN.md, rig numbers; the load's part `m g L / R` is the seed's 578 N at 4.54 kg).
+//! (the rig's numbers, preset `arm_rig`; the load's part `m g L / R` is the thesis's 578 N
+//! at 4.54 kg, sec 3.2).
 
 use serde::{Deserialize, Serialize};
 
@@ -38,8 +39,8 @@ pub struct RigLever {
 
 impl RigLever {
     /// The thesis's rig from preset `arm_rig` ([`ArmParams::rig`]): `R` = 35.6 mm,
-    /// `theta_0` = -40 deg, `L` = 0.46 m (derived in DESIGN.md from -25..+5 deg =
-    /// 4.4..14.6 % strain and 578 N at 4.54 kg) and the arm's own moment.
+    /// `theta_0` = -40 deg, `L` = 0.46 m (derived from -25..+5 deg = 4.4..14.6 %
+    /// strain, sec 2.6.1, and 578 N at 4.54 kg, sec 3.2) and the arm's own moment.
     pub fn thesis_arm() -> Result<Self> {
         Ok(Self::from_arm(&ArmParams::rig(0.0)?))
     }

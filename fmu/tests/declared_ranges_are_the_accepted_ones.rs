@@ -1,4 +1,4 @@
-//! Regression tests for issue 12, item 5.
+//! Regression tests: the declared ranges are the accepted ones.
 //!
 //! Symptom: once the parameters were inconsistent (`arm.initial_angle = 1.57`, or more
 //! fibers than the FMU has variables for), every getter in initialisation mode failed,

@@ -1,5 +1,5 @@
 //! The rig set-ups of the thesis's chapters as [`SystemParams`] presets (an `impl`
-//! block of `SystemParams` kept here, with the studies, so that `system.rs` does not
+//! block of `SystemParams` kept here, in the rig layer, so that `system.rs` does not
 //! depend on the tuned-gain presets): the chapter 2 lift (sec 2.6.1) and the chapter 3
 //! rig (sec 3.2), each from rest on the lower stop with a [`STARTUP_RAMP`].
 
@@ -13,20 +13,20 @@ use crate::reference::{ReferenceParams, SineReference};
 use crate::system::{CommandSource, PlantMode, SystemParams};
 use crate::units;
 
-use super::rig_gains::{GainSet, chapter2_pi_with, chapter3_controller_with};
+use super::gains::{GainSet, chapter2_pi_with, chapter3_controller_with};
 
 /// Time constant of the low-pass filter on the unit pressures the recruitment state
 /// machine reads in the rig's configuration (the shipped scenarios and the FMU's
-/// default), s. A departure from the seed, whose machine reads the measured pressures
+/// default), s. A departure from the thesis, whose machine reads the measured pressures
 /// as they are: the simulated oil column (no air, stiff hoses) rings in milliseconds
 /// after a shift (the post-downshift bounce, the catch-up surge of a unit that goes taut:
-/// `recruitment` module docs) where the rig's measured pressures did not, and the seed's
+/// `recruitment` module docs) where the rig's measured pressures did not, and the thesis's
 /// unfiltered machine then shifts 6 times per cycle at 4.54 kg instead of twice
 /// (Fig 2.15 b). 20 ms (8 Hz) is slower than those transients and fast beside the
 /// 1/4 Hz task; `RecruitmentThresholds::seed` keeps the unfiltered machine.
 pub const RIG_PRESSURE_FILTER: f64 = 0.02;
 
-/// The rig's recruitment for `n_levels` levels: the seed's orderly thresholds (90 % up,
+/// The rig's recruitment for `n_levels` levels: the thesis's orderly thresholds (90 % up,
 /// 80 % post-downshift) read through [`RIG_PRESSURE_FILTER`].
 pub fn rig_recruitment(n_levels: usize) -> RecruitmentParams {
     let mut t = RecruitmentThresholds::seed(n_levels);
@@ -43,7 +43,7 @@ impl SystemParams {
     /// [`STARTUP_RAMP`] to the bottom of the lift: silicone bundle of 3 motor units x 2 fibers on
     /// the 827 kPa rig pump (SEM: the same six fibers on one valve), the arm with
     /// `load_mass` kg, the 1/4 Hz sine from -25 to +5 deg, PI with the preset's
-    /// Tyreus-Luyben gains for this load and recruitment ([`crate::studies::rig_gains`]).
+    /// Tyreus-Luyben gains for this load and recruitment ([`crate::rig::gains`]).
     pub fn chapter2_lift(load_mass: f64, recruitment: RecruitmentParams) -> Result<Self> {
         Self::chapter2_lift_with_gains(load_mass, recruitment, GainSet::SimulatedTuning)
     }
@@ -82,7 +82,7 @@ impl SystemParams {
 
     /// The chapter 3 rig (sec 3.2): the six fibers on one valve (SEM), an ideal 7.6 bar
     /// supply (sec 3.3.2: "averaged 7.6 bar"), 4.54 kg, the controller `kind` with the
-    /// preset's tuned gains ([`crate::studies::rig_gains`]), tracking `reference` after a
+    /// preset's tuned gains ([`crate::rig::gains`]), tracking `reference` after a
     /// [`STARTUP_RAMP`] from rest on the lower stop (an external reference is not ramped).
     pub fn chapter3(kind: ControllerKind, reference: ReferenceParams) -> Result<Self> {
         Self::chapter3_with_gains(kind, reference, GainSet::SimulatedTuning)

@@ -1,7 +1,7 @@
 //! The integrator gain of one of the rig's loops (Eq 3.1-3.5): valve voltage -> arm
 //! angle rate at an operating point, `K = K_q / (dV/dtheta)`. Below ~16 Hz the
 //! simulated plant is this integrator (`studies::frequency_response`); the hardware gain
-//! set scales each loop's ultimate gain by it ([`crate::studies::rig_gains`]).
+//! set scales each loop's ultimate gain by it ([`crate::rig::gains`]).
 
 use crate::error::Result;
 use crate::physics::arm::ArmParams;

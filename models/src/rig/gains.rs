@@ -29,11 +29,11 @@
 //!   unmodelled lag that limits the reference loop limits it, so it oscillates at
 //!   `P_u,hw` and at the gain that brings its plant's integrator gain
 //!   `K = K_q / (dV/dtheta)` (Eq 3.3-3.5 at its operating point,
-//!   [`crate::studies::plant_gain::integrator_gain`]) to the reference loop's:
+//!   [`crate::rig::plant_gain::integrator_gain`]) to the reference loop's:
 //!   `K_u = K_u,hw K_ref / K` ([`HardwareReference`]). (The simulated per-level tests are
 //!   bounded by the arm's gravity return instead and give RL2 half RL1's gain, the reverse
 //!   of the plant's; scaled alike they halved the gain at every RL1 -> RL2 upshift and the
-//!   seed's machine shifted back within 20 ms.)
+//!   thesis's machine shifted back within 20 ms.)
 //!
 //! There is no per-figure or per-loop factor: everything else the set predicts (the
 //! bandwidth, Table 3.2, the chapter 2 lifts) is a prediction, checked in

@@ -1,4 +1,4 @@
-//! Regression tests for the step and clock bounds (issue 12, items 1 and 2).
+//! Regression tests for the step and clock bounds.
 //!
 //! Symptom: `fmi2DoStep(c, 0, 9.99e-6)` (or `h = 1e-9`) failed inside the model ("h out
 //! of range ... needs Reset") and every later call was refused; nothing bounded a step

@@ -1,4 +1,4 @@
-//! Regression test for issue 12, item 4.
+//! Regression test: a corrupted FMU state is refused.
 //!
 //! Symptom: a corrupted but well-formed serialized FMU state (a shortened upshift list, a
 //! NaN chord, an infinite sine amplitude) was accepted by `DeserializeFMUstate` and
@@ -81,14 +81,14 @@ fn a_corrupted_well_formed_state_is_refused_by_name_and_the_instance_stays_usabl
         ),
         (
             "an infinite sine amplitude",
-            corrupt(&bytes, "model.params.sine_amplitude", |v| {
+            corrupt(&bytes, "model.params.reference.sine.amplitude", |v| {
                 *v = Value::F64(f64::INFINITY)
             }),
-            "state.model.params.sine_amplitude = inf is not finite",
+            "state.model.params.reference.sine.amplitude = inf is not finite",
         ),
         (
             "a parameter outside its declared range",
-            corrupt(&bytes, "model.params.supply_pressure", |v| {
+            corrupt(&bytes, "model.params.supply.pressure", |v| {
                 *v = Value::F64(-5.0)
             }),
             "`supply.pressure` = -5 is outside its declared range",

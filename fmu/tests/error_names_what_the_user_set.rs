@@ -1,4 +1,4 @@
-//! Regression tests for issue 12, item 6: error texts.
+//! Regression tests: error texts name what the user set.
 //!
 //! Symptom: `fmuGUID Some("{nope}") does not match ...` (Rust debug formatting); an
 //! error about `fiber[1].chord_input` when the user had set `bundle.l0` or

@@ -9,7 +9,7 @@
 //! (`FmuModel::ensure_outputs`, which builds the system from the parameters) before
 //! reading any variable. Fix: `Instance::get_typed` brings it up to date only when an
 //! output is asked for (before initialisation ends an output of such a set reads with a
-//! Warning, issue 12); the invalid set is still refused at `ExitInitializationMode`,
+//! Warning); the invalid set is still refused at `ExitInitializationMode`,
 //! naming the parameter.
 
 use hydromuscle_fmu::bundle::HydraulicMuscleBundle;

@@ -1,4 +1,4 @@
-//! Regression test for issue 12, item 3.
+//! Regression test: a rejected set has no side effects.
 //!
 //! Symptom: `fmi2SetReal(c, {57, 999999}, {99.0, 1.0})` returned Error yet applied 99.0
 //! to value reference 57.
