@@ -179,12 +179,9 @@ fn main() {
 
         // The same run on the bare model (no FMI layer), to split the cost: the same
         // parameters (controller.mode = 2) as the FMU above.
-        let params = hydromuscle_fmu::bundle::FmuParams {
-            controller_mode: 2,
-            ..hydromuscle_fmu::bundle::FmuParams::default()
-        }
-        .system_params()
-        .unwrap();
+        let mut params = hydromuscle_fmu::bundle::FmuParams::default();
+        params.controller.mode = 2;
+        let params = params.system_params().unwrap();
         let mut sys = hydromuscle_models::system::System::new(params).unwrap();
         for _ in 0..warm {
             sys.advance(h).unwrap();

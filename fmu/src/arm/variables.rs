@@ -131,9 +131,17 @@ pub fn rows() -> Vec<Variable<ArmAccess>> {
             )),
         );
     }
-    fn out(name: impl Into<String>, o: ArmOutput) -> Variable<ArmAccess> {
-        output(name, ArmAccess::Out(o))
-    }
+    v.extend(outputs());
+    v
+}
+
+fn out(name: impl Into<String>, o: ArmOutput) -> Variable<ArmAccess> {
+    output(name, ArmAccess::Out(o))
+}
+
+/// The outputs: the motion, each fiber's chord, the tension, torques and energies.
+fn outputs() -> Vec<Variable<ArmAccess>> {
+    let mut v = Vec::new();
     v.extend([
         out("arm.angle", ArmOutput::Angle)
             .unit("rad")

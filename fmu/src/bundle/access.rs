@@ -1,10 +1,21 @@
-//! The bundle's access keys: how each variable of its table reaches the model's data
-//! (a parameter field of [`FmuParams`], a per-level gain, a held input, an output of the
-//! `System`).
+//! The parts of the bundle's access keys that name no parameter: a per-level gain, a
+//! held input, an output of the `System` (the key itself, [`crate::bundle::params::Access`],
+//! is beside the parameters it reaches).
 
-use crate::bundle::params::FmuParams;
-pub use crate::bundle::params::level_gains::Gain;
-use crate::variables::Field;
+/// Per-level controller gains.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Gain {
+    /// PI proportional gain, V/rad (modes 0, 1).
+    PiKp,
+    /// PI integral gain, V/(rad s) (modes 0, 1).
+    PiKi,
+    /// Outer PI proportional gain, Pa/rad (mode 2).
+    OuterKp,
+    /// Outer PI integral gain, Pa/(rad s) (mode 2).
+    OuterKi,
+    /// Inner proportional gain, V/Pa (mode 2).
+    Inner,
+}
 
 /// An input.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -90,19 +101,4 @@ pub enum Output {
     PressureReference,
     /// Tracking error.
     ControlError,
-}
-
-/// How a variable is read and written: the bundle's access key in the variable table.
-#[derive(Clone, Copy, Debug)]
-pub enum Access {
-    /// The independent variable.
-    Time,
-    /// A parameter field; `tunable` ones are applied to a running system.
-    Param(Field<FmuParams>),
-    /// A per-level gain (level index 0-based).
-    LevelGain(Gain, usize),
-    /// An input.
-    In(Input),
-    /// An output.
-    Out(Output),
 }

@@ -12,11 +12,12 @@ use hydromuscle_models::recruitment::ShiftEvent;
 use hydromuscle_models::system::{CommandSource, ExternalInputs, System, SystemOutputs};
 use serde::{Deserialize, Serialize};
 
-use crate::bundle::access::{Access, Input, Output};
+use crate::bundle::access::{Input, Output};
 use crate::bundle::config::{
     DEFAULT_EXPERIMENT, MAX_FIBERS, MAX_STEP, MAX_UNITS, MODEL_DESCRIPTION, MODEL_NAME,
 };
 use crate::bundle::names::fmu_error;
+use crate::bundle::params::Access;
 use crate::bundle::params::FmuParams;
 use crate::bundle::units::UNITS;
 use crate::bundle::variables::{REFERENCE_OUTPUTS, rows};
@@ -148,7 +149,7 @@ impl FmuModel for HydraulicMuscleBundle {
         match a {
             Access::Time => Value::Real(o.time),
             Access::Param(f) => f.get(&self.params),
-            Access::LevelGain(g, i) => Value::Real(g.of(&self.params, i)),
+            Access::LevelGain(g, i) => Value::Real(self.params.level_gains.gain(g, i)),
             Access::In(Input::Level) => Value::Integer(self.level_input),
             Access::In(i) => Value::Real(match i {
                 Input::Angle => self.angle,
@@ -215,7 +216,7 @@ impl FmuModel for HydraulicMuscleBundle {
                 self.params_dirty = true;
             }
             (Access::LevelGain(g, i), Value::Real(x)) => {
-                *g.of_mut(&mut self.params, i) = x;
+                *self.params.level_gains.gain_mut(g, i) = x;
                 self.params_dirty = true;
             }
             (Access::In(Input::Level), Value::Integer(x)) => {

@@ -8,9 +8,10 @@
 //! (`slack` false) and their inputs are ignored. Indices in names are 1-based: fiber `k`
 //! belongs to unit `(k - 1) / fibers_per_unit + 1`.
 
-use crate::bundle::access::{Access, Input, Output};
+use crate::bundle::access::{Input, Output};
 use crate::bundle::config::{MAX_FIBERS, MAX_UNITS};
 use crate::bundle::params;
+use crate::bundle::params::Access;
 use crate::variables::{Variable, independent, input, output};
 use hydromuscle_models::control::VALVE_COMMAND_LIMIT;
 

@@ -126,7 +126,7 @@ impl FmuModel for RecruitmentController {
             ControllerAccess::Time => Value::Real(self.time),
             ControllerAccess::Param(p) => match p {
                 Access::Param(f) => f.get(&self.params),
-                Access::LevelGain(g, i) => Value::Real(g.of(&self.params, i)),
+                Access::LevelGain(g, i) => Value::Real(self.params.level_gains.gain(g, i)),
                 _ => Value::Real(0.0),
             },
             ControllerAccess::In(i) => Value::Real(match i {
@@ -176,7 +176,9 @@ impl FmuModel for RecruitmentController {
             (ControllerAccess::Param(p), v) => {
                 match (p, v) {
                     (Access::Param(f), v) if f.set(&mut self.params, v) => {}
-                    (Access::LevelGain(g, i), Value::Real(x)) => *g.of_mut(&mut self.params, i) = x,
+                    (Access::LevelGain(g, i), Value::Real(x)) => {
+                        *self.params.level_gains.gain_mut(g, i) = x
+                    }
                     _ => {
                         return Err(error::out_of_range(
                             "value",

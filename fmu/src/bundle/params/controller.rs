@@ -11,8 +11,7 @@ use hydromuscle_models::rig::gains::{self, GainSet};
 use hydromuscle_models::system::CommandSource;
 use serde::{Deserialize, Serialize};
 
-use crate::bundle::access::Access;
-use crate::bundle::params::FmuParams;
+use crate::bundle::params::{Access, FmuParams};
 use crate::variables::{Variable, param};
 
 /// `controller.mode` of an external controller: each unit's valve command is an input

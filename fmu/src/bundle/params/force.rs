@@ -6,7 +6,7 @@ use hydromuscle_models::physics::bundle::BundleParams;
 use hydromuscle_models::physics::force::{ForceCorrection, ForceLaw, StrainCorrection};
 use serde::{Deserialize, Serialize};
 
-use crate::bundle::access::Access;
+use crate::bundle::params::Access;
 use crate::variables::{Variable, param};
 
 /// The constants of one branch: `kappa_F` and `kappa_eps = 1 + a exp(-b P)` (Eq 2.14).

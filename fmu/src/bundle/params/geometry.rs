@@ -6,8 +6,8 @@ use hydromuscle_models::physics::bundle::BundleParams;
 use hydromuscle_models::physics::geometry::MuscleGeometry;
 use serde::{Deserialize, Serialize};
 
-use crate::bundle::access::Access;
 use crate::bundle::config::{MAX_FIBERS, MAX_UNITS};
+use crate::bundle::params::Access;
 use crate::variables::{Variable, param};
 
 /// The layout and the fiber geometry (SI).

@@ -13,25 +13,10 @@ use hydromuscle_models::recruitment::RecruitmentParams;
 use hydromuscle_models::rig::gains::{self, GainSet};
 use serde::{Deserialize, Serialize};
 
-use crate::bundle::access::Access;
+use crate::bundle::access::Gain;
 use crate::bundle::config::MAX_UNITS;
-use crate::bundle::params::FmuParams;
+use crate::bundle::params::{Access, FmuParams};
 use crate::variables::{Variable, param};
-
-/// Per-level controller gains.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Gain {
-    /// PI proportional gain, V/rad (modes 0, 1).
-    PiKp,
-    /// PI integral gain, V/(rad s) (modes 0, 1).
-    PiKi,
-    /// Outer PI proportional gain, Pa/rad (mode 2).
-    OuterKp,
-    /// Outer PI integral gain, Pa/(rad s) (mode 2).
-    OuterKi,
-    /// Inner proportional gain, V/Pa (mode 2).
-    Inner,
-}
 
 /// The gains at each recruitment level (SI).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -78,28 +63,26 @@ impl Default for LevelGains {
     }
 }
 
-impl Gain {
-    /// The gain at recruitment level `i` (0-based).
-    pub fn of(self, p: &FmuParams, i: usize) -> f64 {
-        let g = &p.level_gains;
-        match self {
-            Gain::PiKp => g.pi_kp[i],
-            Gain::PiKi => g.pi_ki[i],
-            Gain::OuterKp => g.outer_kp[i],
-            Gain::OuterKi => g.outer_ki[i],
-            Gain::Inner => g.inner[i],
+impl LevelGains {
+    /// The gain `g` at recruitment level `i` (0-based).
+    pub fn gain(&self, g: Gain, i: usize) -> f64 {
+        match g {
+            Gain::PiKp => self.pi_kp[i],
+            Gain::PiKi => self.pi_ki[i],
+            Gain::OuterKp => self.outer_kp[i],
+            Gain::OuterKi => self.outer_ki[i],
+            Gain::Inner => self.inner[i],
         }
     }
 
-    /// The gain at recruitment level `i` (0-based), to write.
-    pub fn of_mut(self, p: &mut FmuParams, i: usize) -> &mut f64 {
-        let g = &mut p.level_gains;
-        match self {
-            Gain::PiKp => &mut g.pi_kp[i],
-            Gain::PiKi => &mut g.pi_ki[i],
-            Gain::OuterKp => &mut g.outer_kp[i],
-            Gain::OuterKi => &mut g.outer_ki[i],
-            Gain::Inner => &mut g.inner[i],
+    /// The gain `g` at recruitment level `i` (0-based), to write.
+    pub fn gain_mut(&mut self, g: Gain, i: usize) -> &mut f64 {
+        match g {
+            Gain::PiKp => &mut self.pi_kp[i],
+            Gain::PiKi => &mut self.pi_ki[i],
+            Gain::OuterKp => &mut self.outer_kp[i],
+            Gain::OuterKi => &mut self.outer_ki[i],
+            Gain::Inner => &mut self.inner[i],
         }
     }
 }

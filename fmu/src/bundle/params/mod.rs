@@ -25,7 +25,7 @@
 /// The access key of a real field of [`FmuParams`] (`real!(valve.cv)`).
 macro_rules! real {
     ($($f:ident).+) => {
-        $crate::bundle::access::Access::Param($crate::variables::Field::Real(
+        $crate::bundle::params::Access::Param($crate::variables::Field::Real(
             |p| p.$($f).+,
             |p, x| p.$($f).+ = x,
         ))
@@ -35,7 +35,7 @@ macro_rules! real {
 /// The access key of an integer field of [`FmuParams`].
 macro_rules! int {
     ($($f:ident).+) => {
-        $crate::bundle::access::Access::Param($crate::variables::Field::Int(
+        $crate::bundle::params::Access::Param($crate::variables::Field::Int(
             |p| p.$($f).+,
             |p, x| p.$($f).+ = x,
         ))
@@ -45,7 +45,7 @@ macro_rules! int {
 /// The access key of a boolean field of [`FmuParams`].
 macro_rules! flag {
     ($($f:ident).+) => {
-        $crate::bundle::access::Access::Param($crate::variables::Field::Bool(
+        $crate::bundle::params::Access::Param($crate::variables::Field::Bool(
             |p| p.$($f).+,
             |p, x| p.$($f).+ = x,
         ))
@@ -70,10 +70,25 @@ use hydromuscle_models::physics::bundle::BundleParams;
 use hydromuscle_models::system::SystemParams;
 use serde::{Deserialize, Serialize};
 
-use crate::bundle::access::Access;
-use crate::variables::Variable;
+use crate::bundle::access::{Gain, Input, Output};
+use crate::variables::{Field, Variable};
 
 pub use controller::{EXTERNAL_CONTROLLER, GainSource, MPC_CONTROLLER};
+
+/// How a variable is read and written: the bundle's access key in the variable table.
+#[derive(Clone, Copy, Debug)]
+pub enum Access {
+    /// The independent variable.
+    Time,
+    /// A parameter field; `tunable` ones are applied to a running system.
+    Param(Field<FmuParams>),
+    /// A per-level gain (level index 0-based).
+    LevelGain(Gain, usize),
+    /// An input.
+    In(Input),
+    /// An output.
+    Out(Output),
+}
 
 /// The bundle's parameters, by group (SI units); [`FmuParams::system_params`] builds the
 /// nested `SystemParams` from them.

@@ -10,8 +10,7 @@ use hydromuscle_models::physics::bundle::BundleParams;
 use hydromuscle_models::rig::mpc_model::{MpcKnowledge, rig_mpc_model};
 use serde::{Deserialize, Serialize};
 
-use crate::bundle::access::Access;
-use crate::bundle::params::FmuParams;
+use crate::bundle::params::{Access, FmuParams};
 use crate::variables::{Variable, param};
 
 /// The MPC's weights, horizon and knowledge (SI).

@@ -10,9 +10,8 @@ use hydromuscle_models::recruitment::{
 use hydromuscle_models::rig::system_presets::RIG_PRESSURE_FILTER;
 use serde::{Deserialize, Serialize};
 
-use crate::bundle::access::Access;
 use crate::bundle::config::MAX_UNITS;
-use crate::bundle::params::FmuParams;
+use crate::bundle::params::{Access, FmuParams};
 use crate::variables::{Variable, param};
 
 /// The recruitment (SI).

@@ -6,8 +6,7 @@ use hydromuscle_models::reference::{ReferenceParams, SineReference, SmoothStepRe
 use hydromuscle_models::rig::system_presets::STARTUP_RAMP;
 use serde::{Deserialize, Serialize};
 
-use crate::bundle::access::Access;
-use crate::bundle::params::FmuParams;
+use crate::bundle::params::{Access, FmuParams};
 use crate::variables::{Variable, param};
 
 /// The reference (SI); each mode's constants are kept while another mode is chosen.

@@ -5,7 +5,7 @@ use hydromuscle_models::physics::bundle::BundleParams;
 use hydromuscle_models::physics::supply::SupplyModel;
 use serde::{Deserialize, Serialize};
 
-use crate::bundle::access::Access;
+use crate::bundle::params::Access;
 use crate::variables::{Variable, param};
 
 /// The supply (SI); each model's constants are kept while another model is chosen.

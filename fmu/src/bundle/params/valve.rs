@@ -4,7 +4,7 @@
 use hydromuscle_models::physics::bundle::BundleParams;
 use serde::{Deserialize, Serialize};
 
-use crate::bundle::access::Access;
+use crate::bundle::params::Access;
 use crate::variables::{Variable, param};
 
 /// The valves (SI).
