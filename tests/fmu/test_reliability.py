@@ -132,7 +132,7 @@ def test_a_corrupted_serialized_state_is_refused_and_nothing_reaches_stderr(fmu,
     b["model"]["system"]["control"]["recruitment"]["params"]["upshift"].pop()
     corruptions.append(b)
     c = msgpack.unpackb(good, raw=False, strict_map_key=False)
-    c["model"]["params"]["sine_amplitude"] = math.inf
+    c["model"]["params"]["reference"]["sine"]["amplitude"] = math.inf
     corruptions.append(c)
     assert state["model"]["system"]["chords"][0] > 0
     for bad in corruptions:
