@@ -1,8 +1,6 @@
-//! The bundle's access keys: how each variable of its table reaches the model's data
-//! (a parameter field of [`FmuParams`], a per-level gain, a held input, an output of the
-//! `System`).
-
-use crate::bundle::params::FmuParams;
+//! The parts of the bundle's access keys that name no parameter: a per-level gain, a
+//! held input, an output of the `System` (the key itself, [`crate::bundle::params::Access`],
+//! is beside the parameters it reaches).
 
 /// Per-level controller gains.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -103,47 +101,4 @@ pub enum Output {
     PressureReference,
     /// Tracking error.
     ControlError,
-}
-
-/// How a variable is read and written: the bundle's access key in the variable table.
-#[derive(Clone, Copy, Debug)]
-pub enum Access {
-    /// The independent variable.
-    Time,
-    /// A real parameter; `tunable` ones are applied to a running system.
-    Real(fn(&FmuParams) -> f64, fn(&mut FmuParams, f64)),
-    /// An integer parameter.
-    Int(fn(&FmuParams) -> i32, fn(&mut FmuParams, i32)),
-    /// A boolean parameter.
-    Bool(fn(&FmuParams) -> bool, fn(&mut FmuParams, bool)),
-    /// A per-level gain (level index 0-based).
-    LevelGain(Gain, usize),
-    /// An input.
-    In(Input),
-    /// An output.
-    Out(Output),
-}
-
-impl Gain {
-    /// The gain at recruitment level `i` (0-based).
-    pub fn of(self, p: &FmuParams, i: usize) -> f64 {
-        match self {
-            Gain::PiKp => p.pi_kp[i],
-            Gain::PiKi => p.pi_ki[i],
-            Gain::OuterKp => p.outer_kp[i],
-            Gain::OuterKi => p.outer_ki[i],
-            Gain::Inner => p.inner[i],
-        }
-    }
-
-    /// The gain at recruitment level `i` (0-based), to write.
-    pub fn of_mut(self, p: &mut FmuParams, i: usize) -> &mut f64 {
-        match self {
-            Gain::PiKp => &mut p.pi_kp[i],
-            Gain::PiKi => &mut p.pi_ki[i],
-            Gain::OuterKp => &mut p.outer_kp[i],
-            Gain::OuterKi => &mut p.outer_ki[i],
-            Gain::Inner => &mut p.inner[i],
-        }
-    }
 }
