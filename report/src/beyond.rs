@@ -13,9 +13,9 @@ use hydromuscle_models::studies::lift::{LiftMetrics, LiftOptions, run_lift};
 use hydromuscle_models::studies::operating_efficiency::average_operating_efficiency;
 use hydromuscle_models::studies::recruitment_efficiency::{Actuation, RecruitmentStudy};
 use hydromuscle_models::units::{deg, psi};
+use hydromuscle_testbed::scenario::{DriverSpec, Scenario};
 use hydromuscle_testbed::view::palette;
 use hydromuscle_testbed::view::plot::{Figure, Legend, Panel, Series};
-use hydromuscle_testbed::scenario::{DriverSpec, Scenario};
 use std::path::Path;
 
 /// FMU value of `supply.model` for the load-sensing pump.

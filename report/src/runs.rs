@@ -3,8 +3,8 @@
 //! parallel run), each writing its run folder (timeseries.csv, summary.json, plots).
 
 use crate::error::{ReportError, Result};
-use hydromuscle_testbed::scenario::{DriverSpec, RunSummary, Scenario};
 use hydromuscle_testbed::run::timeseries::TimeSeries;
+use hydromuscle_testbed::scenario::{DriverSpec, RunSummary, Scenario};
 use std::path::{Path, PathBuf};
 
 /// A finished run: its scenario, summary and folder.
