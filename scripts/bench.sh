@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The testbed's speed beside MuJoCo's for a comparable arm (issue 4), on this machine:
+# The testbed's speed beside MuJoCo's for a comparable arm, on this machine:
 #  - `hydromuscle-testbed bench`: the rapier rig, six fibers, buckled shapes, one core,
 #    with constant tensions and with the HydraulicMuscleBundle FMU driving it (FMI 3),
 #    each with the default analytic yoke and with `--yoke joint` (the loop-closing joint),

@@ -5,13 +5,13 @@
   Frame: world = frame link, Z up, origin on the elbow axis. The arm turns about the elbow
   (joint "elbow", axis -Y so that a positive angle lifts the arm; 0 = horizontal).
 
-  Numbers the seed fixes (DESIGN.md "Rig numbers"):
+  Numbers the thesis fixes (derived here from its sec 2.6.1 and 3.2):
     R  = 35.6 mm  lever arm of the tendon pin (arm frame (R, 0, 0));
     L  = 0.46 m   load distance (link "load" at arm frame (L, 0, 0));
     theta_0 = -40 deg: every fiber at its full active length l0 = 17.78 cm (sec 3.2);
     the bundle pulls along a vertical line, so the stroke is x = R (sin theta - sin theta_0):
     4.41 % strain at -25 deg, 14.62 % at +5 deg (sec 2.6.1), and the static bundle tension is
-    F = m g L / R at every angle (575.5 N at 4.54 kg, 1149.7 N at 9.07 kg; the seed rounds
+    F = m g L / R at every angle (575.5 N at 4.54 kg, 1149.7 N at 9.07 kg; the thesis rounds
     to 578 N and 1157 N, within 0.65 %).
 
   How the lower end cap moves: it rides on a vertical guide (prismatic joint "carriage" to
@@ -33,7 +33,7 @@
     arm: aluminium bar 650 x 25.4 (y) x 58.8 (z) mm from x = -0.15 to +0.50 m:
       m = 2.622127 kg, COM x = 0.175 m: the arm's own unbalanced moment m g x = 4.500 N m,
       the number models/presets/arm_rig.toml holds (arm_mass, arm_com_distance: fitted by
-      studies::rig_calibration; the seed says the bundle lifts "the robot arm and load",
+      studies::rig_calibration; the thesis says the bundle lifts "the robot arm and load",
       sec 2.6.2, and states neither); the bar's height follows from that mass at
       aluminium's density. Ixx = m (w^2 + h^2)/12, Iyy = m (len^2 + h^2)/12,
       Izz = m (len^2 + w^2)/12. testbed/tests/arm_weight.rs checks mass, COM and the
@@ -46,7 +46,7 @@
     counterweight: steel disc r = 38.1 mm on the arm axis at x = -0.12 m, thickness
       3.48 mm, m = 0.124646 kg = (m_lower_cap + m_tendon) R / 0.12: it balances the
       carriage only (whose weight reaches the arm through the pin at R), so the bundle
-      carries m g L / R for the load (the seed's 578 N at 4.54 kg) plus the arm's own
+      carries m g L / R for the load (the thesis's 578 N at 4.54 kg) plus the arm's own
       4.500 N m over R (126.4 N) at every angle, as the FMU's built-in arm does.
     load: steel plates r = 50.8 mm stacked along y on a bolt through the arm axis at x = L
       (COM on the arm axis, so the load torque is m g L cos theta). 4.54 kg here (the
@@ -54,7 +54,7 @@
       (thickness m / (7850 pi r^2), Iyy = m r^2 / 2, Ixx = Izz = m (3 r^2 + t^2) / 12).
 
   Joint dynamics (dropped by rapier3d-urdf 0.36, read and applied by the testbed):
-    elbow: ball bearings, damping 0.002 N m s/rad, dry friction 0.01 N m (assumed: the seed
+    elbow: ball bearings, damping 0.002 N m s/rad, dry friction 0.01 N m (assumed: the thesis
       gives no figure; both are small against the 0.3 .. 41 N m load torque);
     carriage: linear bushing, damping 0.5 N s/m, dry friction 0.5 N (assumed).
   Limits: the elbow's lower stop is theta_0 = -40 deg (the braid is fully extended at the

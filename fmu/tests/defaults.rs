@@ -86,7 +86,7 @@ fn prefill_parameters_map_onto_the_recruitment_thresholds() {
         q.recruitment.prefill_threshold = 0.7;
         q.recruitment.prefill_pressure = 0.2;
     });
-    let mut th = RecruitmentThresholds::seed(3).with_prefill(0.7);
+    let mut th = RecruitmentThresholds::thesis(3).with_prefill(0.7);
     th.prefill_pressure = 0.2;
     th.pressure_filter = RIG_PRESSURE_FILTER;
     assert_eq!(
@@ -108,7 +108,7 @@ fn prefill_parameters_map_onto_the_recruitment_thresholds() {
 #[test]
 fn gain_source_1_is_the_chapter2_lift_tuning_for_the_load() {
     for (load, mode, rec) in [
-        (9.07, 1, RecruitmentParams::seed_variable(3)),
+        (9.07, 1, RecruitmentParams::thesis_variable(3)),
         (2.27, 0, RecruitmentParams::Sem),
     ] {
         let p = with(FmuParams::default(), |q| {
@@ -184,9 +184,12 @@ fn gain_set_1_is_the_models_hardware_ultimate_gain_set() {
             q.controller.gain_set = code;
         });
         let ours = p.system_params().unwrap();
-        let theirs =
-            SystemParams::chapter2_lift_with_gains(4.54, RecruitmentParams::seed_variable(3), set)
-                .unwrap();
+        let theirs = SystemParams::chapter2_lift_with_gains(
+            4.54,
+            RecruitmentParams::thesis_variable(3),
+            set,
+        )
+        .unwrap();
         assert_eq!(ours.controller, theirs.controller, "{set:?}");
     }
     let r = GainSet::HardwareUltimateGain.ratio().unwrap();
@@ -195,7 +198,7 @@ fn gain_set_1_is_the_models_hardware_ultimate_gain_set() {
             q.controller.gain_set = gain_set;
             q.controller.mode = 2;
         })
-        .controller(&RecruitmentParams::seed_variable(3))
+        .controller(&RecruitmentParams::thesis_variable(3))
         .unwrap()
     };
     match (cascade(0), cascade(1)) {

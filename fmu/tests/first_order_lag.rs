@@ -612,7 +612,7 @@ fn model_errors_at_initialisation_and_in_a_step_are_reported_and_recovered() {
     assert_eq!(f.step(0.0, 0.05), FMI3_OK);
 }
 
-/// Issue 12, item 3: when the model refuses a value of a multi-value set (here the gain
+/// When the model refuses a value of a multi-value set (here the gain
 /// while the output is held), the values applied before it are put back.
 #[test]
 fn a_model_refusal_in_a_multi_value_set_undoes_the_values_before_it() {
@@ -637,7 +637,7 @@ fn a_model_refusal_in_a_multi_value_set_undoes_the_values_before_it() {
     assert_eq!(f.step(0.0, 0.01), FMI3_OK);
 }
 
-/// Issue 12, item 4: no panic message reaches the host's stderr.
+/// No panic message reaches the host's stderr.
 ///
 /// Symptom: a contained panic (e.g. a step after a corrupted FMU state) printed a Rust
 /// panic message and backtrace on the host's stderr. Cause: the default panic hook runs

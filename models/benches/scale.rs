@@ -56,9 +56,9 @@ fn thread_cpu_ns() -> f64 {
 }
 
 fn params(units: usize, fibers_per_unit: usize) -> SystemParams {
-    let mut p = SystemParams::chapter2_lift(4.54, RecruitmentParams::seed_variable(3)).unwrap();
+    let mut p = SystemParams::chapter2_lift(4.54, RecruitmentParams::thesis_variable(3)).unwrap();
     p.bundle = p.bundle.with_layout(units, fibers_per_unit);
-    p.recruitment = RecruitmentParams::seed_variable(units);
+    p.recruitment = RecruitmentParams::thesis_variable(units);
     p
 }
 

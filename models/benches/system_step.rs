@@ -15,7 +15,7 @@ use hydromuscle_models::rig::gains as rig_gains;
 use hydromuscle_models::system::{System, SystemParams};
 
 fn setup() -> System {
-    let mut p = SystemParams::chapter2_lift(4.54, RecruitmentParams::seed_variable(3)).unwrap();
+    let mut p = SystemParams::chapter2_lift(4.54, RecruitmentParams::thesis_variable(3)).unwrap();
     p.controller =
         rig_gains::chapter3_controller(ControllerKind::PiPFeedforward, &p.bundle, &p.arm).unwrap();
     let mut s = System::new(p).unwrap();

@@ -66,7 +66,7 @@ fn lift_report(set: GainSet, rows: &mut Vec<Row>) {
     let (mut a_sem, mut a_vr) = (0.0, 0.0);
     for load in [2.27, 4.54, 6.80, 9.07] {
         let sem = run_lift(load, RecruitmentParams::Sem, &o).unwrap();
-        let vr = run_lift(load, RecruitmentParams::seed_variable(3), &o).unwrap();
+        let vr = run_lift(load, RecruitmentParams::thesis_variable(3), &o).unwrap();
         a_sem += sem.efficiency / 4.0;
         a_vr += vr.efficiency / 4.0;
         let t = &vr.time_in_level;
@@ -229,7 +229,7 @@ fn step_report(set: GainSet, rows: &mut Vec<Row>) {
 
 fn future_work() {
     println!("\nfuture direction 4: pre-filling the next unit from 70 % of P_S");
-    let pre = RecruitmentParams::Variable(RecruitmentThresholds::seed(3).with_prefill(0.7));
+    let pre = RecruitmentParams::Variable(RecruitmentThresholds::thesis(3).with_prefill(0.7));
     for set in [GainSet::SimulatedTuning, GainSet::HardwareUltimateGain] {
         let o = LiftOptions {
             gain_set: set,
@@ -262,7 +262,7 @@ fn future_work() {
     };
     for load in [2.27, 4.54, 6.80, 9.07] {
         let sem = run_lift(load, RecruitmentParams::Sem, &ls).unwrap();
-        let vr = run_lift(load, RecruitmentParams::seed_variable(3), &ls).unwrap();
+        let vr = run_lift(load, RecruitmentParams::thesis_variable(3), &ls).unwrap();
         println!(
             "{load:7.2} kg: SEM {:.3}, VR {:.3}",
             sem.efficiency, vr.efficiency
@@ -282,7 +282,7 @@ fn future_work() {
                 ..LiftOptions::default()
             };
             let load = l3 * n as f64 / 3.0;
-            vr += run_lift(load, RecruitmentParams::seed_variable(n), &o)
+            vr += run_lift(load, RecruitmentParams::thesis_variable(n), &o)
                 .unwrap()
                 .efficiency
                 / 3.0;

@@ -39,7 +39,7 @@ fn main() {
     let t0 = std::time::Instant::now();
     let base =
         SystemParams::chapter3(ControllerKind::Pi, ReferenceParams::External).expect("chapter 3");
-    let t = HardwareTargets::seed();
+    let t = HardwareTargets::thesis();
     eprintln!("scan: K_u V/rad, P_u s -> dB at 1 Hz, lag deg at 1/4 Hz");
     for period in [0.26, 0.35, 0.5, 0.7, 1.0] {
         for gain in [8.0, 10.0, 12.0] {

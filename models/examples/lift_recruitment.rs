@@ -68,7 +68,7 @@ fn main() {
     for load in [0.0, 2.27, 4.54, 6.80, 9.07] {
         for (name, rec) in [
             ("SEM", RecruitmentParams::Sem),
-            ("VR ", RecruitmentParams::seed_variable(3)),
+            ("VR ", RecruitmentParams::thesis_variable(3)),
         ] {
             let r = lift(load, rec, cycles);
             println!(

@@ -11,7 +11,7 @@ use hydromuscle_models::studies::lift::{LiftOptions, lift_params, measure_lift, 
 fn main() {
     let a: Vec<String> = std::env::args().collect();
     let arg = |i: usize, d: f64| a.get(i).and_then(|s| s.parse().ok()).unwrap_or(d);
-    let mut th = RecruitmentThresholds::seed(3);
+    let mut th = RecruitmentThresholds::thesis(3);
     th.pressure_filter = arg(1, 0.0);
     th.min_dwell = arg(2, 0.0);
     th.prefill_threshold = arg(3, 0.0);

@@ -9,7 +9,7 @@ fn main() {
     let load: f64 = a.get(1).and_then(|s| s.parse().ok()).unwrap_or(4.54);
     let t_end: f64 = a.get(2).and_then(|s| s.parse().ok()).unwrap_or(12.0);
     let stride: usize = a.get(3).and_then(|s| s.parse().ok()).unwrap_or(20);
-    let p = SystemParams::chapter2_lift(load, RecruitmentParams::seed_variable(3)).unwrap();
+    let p = SystemParams::chapter2_lift(load, RecruitmentParams::thesis_variable(3)).unwrap();
     let ps0 = p.bundle.supply.pressure;
     let mut s = System::new(p).unwrap();
     println!(

@@ -131,7 +131,7 @@ fn main() {
             level: l[2..].parse().expect("checked by parse"),
         },
         _ => {
-            let mut th = RecruitmentThresholds::seed(3);
+            let mut th = RecruitmentThresholds::thesis(3);
             th.prefill_threshold = a.prefill;
             RecruitmentParams::Variable(th)
         }

@@ -146,7 +146,7 @@ impl RecruitmentThresholds {
     }
 
     /// The thesis's thresholds (90 % up, 80 % post-downshift) for `n_levels` levels.
-    pub fn seed(n_levels: usize) -> Self {
+    pub fn thesis(n_levels: usize) -> Self {
         Self::orderly(
             n_levels,
             SEED_UPSHIFT_FRACTION,
@@ -230,8 +230,8 @@ pub enum RecruitmentParams {
 
 impl RecruitmentParams {
     /// The thesis's variable recruitment for `n_levels` levels.
-    pub fn seed_variable(n_levels: usize) -> Self {
-        Self::Variable(RecruitmentThresholds::seed(n_levels))
+    pub fn thesis_variable(n_levels: usize) -> Self {
+        Self::Variable(RecruitmentThresholds::thesis(n_levels))
     }
 
     /// Checks the parameters for a bundle of `n_units` motor units.

@@ -68,7 +68,7 @@ pub struct RecruitmentControllerParams {
     pub control_period: f64,
     /// How the angle controller handles its limits (anti-windup, pressure-saturation
     /// hold, the cascade's pressure-reference limit and feedforward entry); the default
-    /// is the thesis's reading ([`ControlOptions::seed`]).
+    /// is the thesis's reading ([`ControlOptions::thesis`]).
     #[serde(default)]
     pub control_options: ControlOptions,
     /// What the recruitment thresholds are fractions of.

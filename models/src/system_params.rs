@@ -61,7 +61,7 @@ pub struct SystemParams {
     pub controller: ControllerParams,
     /// How the controller handles its limits (anti-windup, pressure-saturation hold, the
     /// cascade's pressure-reference limit and feedforward entry); the default is the
-    /// thesis's reading ([`ControlOptions::seed`]).
+    /// thesis's reading ([`ControlOptions::thesis`]).
     #[serde(default)]
     pub control_options: ControlOptions,
     /// Reference trajectory.

@@ -133,7 +133,7 @@ fn pi_integrates_the_error_and_saturates_at_10_v_without_windup() {
 /// while the command sits at +-10 V.
 #[test]
 fn thesis_pi_winds_up_while_the_valve_is_saturated() {
-    assert_eq!(ControlOptions::default(), ControlOptions::seed());
+    assert_eq!(ControlOptions::default(), ControlOptions::thesis());
     let mut c = Controller::new(
         ControllerParams::Pi {
             gains: GainTable::uniform(PiGains { kp: 20.0, ki: 10.0 }),
@@ -357,7 +357,7 @@ proptest::proptest! {
         ];
         for (params, options) in all
             .iter()
-            .flat_map(|p| [(p.clone(), ControlOptions::seed()), (p.clone(), ControlOptions::limited())])
+            .flat_map(|p| [(p.clone(), ControlOptions::thesis()), (p.clone(), ControlOptions::limited())])
         {
             let limited = options.limit_pressure_reference;
             let mut c = Controller::with_options(params, 1e-3, options).unwrap();
@@ -405,7 +405,7 @@ fn integral_holds_while_the_pressure_is_saturated() {
         1e-3,
         ControlOptions {
             hold_at_pressure_saturation: true,
-            ..ControlOptions::seed()
+            ..ControlOptions::thesis()
         },
     )
     .unwrap();

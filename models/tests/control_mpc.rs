@@ -252,7 +252,7 @@ fn bad_mpc_parameters_name_the_parameter() {
         m.model.units = 2
     })
     .unwrap();
-    p.recruitment = RecruitmentParams::seed_variable(3);
+    p.recruitment = RecruitmentParams::thesis_variable(3);
     let e = System::new(p).unwrap_err().to_string();
     assert!(e.contains("controller.mpc.model.units"), "{e}");
 }

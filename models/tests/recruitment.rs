@@ -9,7 +9,7 @@ const PS: f64 = 827e3; // sec 2.6.1
 
 #[test]
 fn three_level_thresholds_are_the_thesis_90_40_53_percent() {
-    let t = RecruitmentThresholds::seed(3);
+    let t = RecruitmentThresholds::thesis(3);
     assert_eq!(t.upshift, vec![0.9, 0.9]);
     assert!((t.downshift[0] - 0.40).abs() < 1e-12, "RL2 -> RL1");
     assert!(
@@ -23,7 +23,7 @@ fn three_level_thresholds_are_the_thesis_90_40_53_percent() {
 #[test]
 fn n_level_rule_maps_every_downshift_to_80_percent_post_shift() {
     for n in 2..=8 {
-        let t = RecruitmentThresholds::seed(n);
+        let t = RecruitmentThresholds::thesis(n);
         assert_eq!(t.level_count(), n);
         t.validate(n).unwrap();
         for i in 2..=n {
@@ -42,7 +42,7 @@ fn n_level_rule_maps_every_downshift_to_80_percent_post_shift() {
 
 #[test]
 fn starts_in_rl1_and_shifts_at_the_thresholds() {
-    let mut m = RecruitmentMachine::new(RecruitmentParams::seed_variable(3), 3).unwrap();
+    let mut m = RecruitmentMachine::new(RecruitmentParams::thesis_variable(3), 3).unwrap();
     assert_eq!(m.level(), 1);
     // Just below 90 %: stays.
     assert!(
@@ -79,7 +79,7 @@ fn starts_in_rl1_and_shifts_at_the_thresholds() {
 
 #[test]
 fn table_2_1_valve_commands() {
-    let mut m = RecruitmentMachine::new(RecruitmentParams::seed_variable(3), 3).unwrap();
+    let mut m = RecruitmentMachine::new(RecruitmentParams::thesis_variable(3), 3).unwrap();
     let mut u = [0.0; 3];
     m.valve_commands(1.5, &mut u).unwrap();
     assert_eq!(u, [1.5, VENT_COMMAND, VENT_COMMAND]);
@@ -109,7 +109,7 @@ fn sem_is_one_level_with_every_unit_active() {
 /// threshold crossing shifts exactly once (the hysteresis absorbs the noise).
 #[test]
 fn no_chatter_with_noisy_pressures_near_the_thresholds() {
-    let mut m = RecruitmentMachine::new(RecruitmentParams::seed_variable(3), 3).unwrap();
+    let mut m = RecruitmentMachine::new(RecruitmentParams::thesis_variable(3), 3).unwrap();
     // Demand in units of "one unit at P_S": level i needs pressure F / i.
     let mut shifts = Vec::new();
     let mut seed = 12345u64;
@@ -143,17 +143,17 @@ fn no_chatter_with_noisy_pressures_near_the_thresholds() {
 
 #[test]
 fn invalid_thresholds_name_the_entry() {
-    let mut t = RecruitmentThresholds::seed(3);
+    let mut t = RecruitmentThresholds::thesis(3);
     // RL2 would shift down at 95 % and up at 90 %: no hysteresis band.
     t.downshift[0] = 0.95;
     let e = t.validate(3).unwrap_err().to_string();
     assert!(e.contains("recruitment.downshift[0]"), "{e}");
-    let e = RecruitmentThresholds::seed(3)
+    let e = RecruitmentThresholds::thesis(3)
         .validate(4)
         .unwrap_err()
         .to_string();
     assert!(e.contains("recruitment.upshift"), "{e}");
-    let mut t = RecruitmentThresholds::seed(3);
+    let mut t = RecruitmentThresholds::thesis(3);
     t.upshift[0] = f64::NAN;
     assert!(
         t.validate(3)
@@ -165,7 +165,7 @@ fn invalid_thresholds_name_the_entry() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("recruitment.level"), "{e}");
-    let mut m = RecruitmentMachine::new(RecruitmentParams::seed_variable(3), 3).unwrap();
+    let mut m = RecruitmentMachine::new(RecruitmentParams::thesis_variable(3), 3).unwrap();
     let e = m
         .update(0.0, &[0.0, f64::NAN, 0.0], PS)
         .unwrap_err()
@@ -181,7 +181,7 @@ proptest! {
         n in 2usize..6,
         ps in proptest::collection::vec(proptest::collection::vec(0.0f64..1.0, 6), 1..200),
     ) {
-        let th = RecruitmentThresholds::seed(n);
+        let th = RecruitmentThresholds::thesis(n);
         let mut m = RecruitmentMachine::new(RecruitmentParams::Variable(th.clone()), n).unwrap();
         for (k, p) in ps.iter().enumerate() {
             let p: Vec<f64> = p[..n].iter().map(|x| x * PS).collect();
@@ -205,7 +205,7 @@ proptest! {
 /// spike from shifting, while a sustained pressure still shifts.
 #[test]
 fn pressure_filter_ignores_millisecond_spikes() {
-    let mut th = RecruitmentThresholds::seed(3);
+    let mut th = RecruitmentThresholds::thesis(3);
     let mut raw = RecruitmentMachine::new(RecruitmentParams::Variable(th.clone()), 3).unwrap();
     th.pressure_filter = 0.02;
     let mut filt = RecruitmentMachine::new(RecruitmentParams::Variable(th), 3).unwrap();
@@ -238,7 +238,7 @@ fn pressure_filter_ignores_millisecond_spikes() {
 #[test]
 fn prefill_fills_the_next_unit_near_the_threshold_and_vents_it_otherwise() {
     use hydromuscle_models::recruitment::{PREFILL_GAIN, PREFILL_RELEASE_BAND};
-    let th = RecruitmentThresholds::seed(3).with_prefill(0.7);
+    let th = RecruitmentThresholds::thesis(3).with_prefill(0.7);
     let pp = th.prefill_pressure;
     let mut m = RecruitmentMachine::new(RecruitmentParams::Variable(th), 3).unwrap();
     let mut u = [0.0; 3];
@@ -288,7 +288,7 @@ fn prefill_fills_the_next_unit_near_the_threshold_and_vents_it_otherwise() {
     cmds(&m, &p, &mut u);
     assert_eq!(u, [1.0, 1.0, VENT_COMMAND]);
     // the thesis's machine has no pre-fill
-    let mut s = RecruitmentMachine::new(RecruitmentParams::seed_variable(3), 3).unwrap();
+    let mut s = RecruitmentMachine::new(RecruitmentParams::thesis_variable(3), 3).unwrap();
     s.update(0.0, &[0.85 * PS, 0.0, 0.0], PS).unwrap();
     assert!(!s.prefilling());
 }

@@ -9,7 +9,7 @@ use hydromuscle_models::recruitment_controller::{Measurements, RecruitmentContro
 use hydromuscle_models::system::{CommandSource, System, SystemParams};
 
 fn lift() -> SystemParams {
-    SystemParams::chapter2_lift(4.54, RecruitmentParams::seed_variable(3)).unwrap()
+    SystemParams::chapter2_lift(4.54, RecruitmentParams::thesis_variable(3)).unwrap()
 }
 
 #[test]

@@ -24,7 +24,7 @@ fn lag_after(eps: f64, threshold: f64, prefill: bool) -> (f64, f64, f64) {
     let (chords, rates) = (vec![l; n], vec![0.0; n]);
     let mut b = Bundle::at_rest(p, &chords).unwrap();
     let m0 = b.unit_content(1);
-    let th = RecruitmentThresholds::seed(3).with_prefill(if prefill { 0.7 } else { 0.0 });
+    let th = RecruitmentThresholds::thesis(3).with_prefill(if prefill { 0.7 } else { 0.0 });
     let mut m = RecruitmentMachine::new(RecruitmentParams::Variable(th), 3).unwrap();
     let dt = 1e-3;
     let mut u = [0.0; 3];

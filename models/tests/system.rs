@@ -47,7 +47,7 @@ fn bit_equal(a: &System, b: &System) {
 /// outputs: what the FMU's get/set/serialize state relies on.
 #[test]
 fn clone_and_serde_restore_are_bit_identical() {
-    let p = SystemParams::chapter2_lift(4.54, RecruitmentParams::seed_variable(3)).unwrap();
+    let p = SystemParams::chapter2_lift(4.54, RecruitmentParams::thesis_variable(3)).unwrap();
     let mut s = System::new(p).unwrap();
     run(&mut s, 1.3, |_| {});
     let saved = s.clone();
@@ -217,7 +217,7 @@ fn arm_bundle_coupling_conserves_energy_over_a_lift() {
 /// throttling loss from the unit pressure to tank and everything still closes.
 #[test]
 fn arm_bundle_coupling_conserves_energy_with_the_relief_valves_open() {
-    let mut p = SystemParams::chapter2_lift(4.54, RecruitmentParams::seed_variable(3)).unwrap();
+    let mut p = SystemParams::chapter2_lift(4.54, RecruitmentParams::thesis_variable(3)).unwrap();
     p.bundle.valve.relief_pressure = 150.0 * 6894.757;
     let s = lift_energy_balance(p, 16.0);
     let l = s.bundle().ledger();

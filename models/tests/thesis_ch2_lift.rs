@@ -39,7 +39,7 @@ fn rig() -> LiftOptions {
 }
 
 fn prefill(threshold: f64) -> RecruitmentParams {
-    RecruitmentParams::Variable(RecruitmentThresholds::seed(3).with_prefill(threshold))
+    RecruitmentParams::Variable(RecruitmentThresholds::thesis(3).with_prefill(threshold))
 }
 
 /// Fig 2.16: in RL1 the thesis expects variable recruitment to be about three times as
@@ -50,7 +50,7 @@ fn prefill(threshold: f64) -> RecruitmentParams {
 #[test]
 fn rl1_lift_is_about_three_times_as_efficient_as_the_sem() {
     let o = rig();
-    let vr = lift(2.27, RecruitmentParams::seed_variable(3), &o);
+    let vr = lift(2.27, RecruitmentParams::thesis_variable(3), &o);
     let sem = lift(2.27, RecruitmentParams::Sem, &o);
     // Table 2.2's 100 % RL1 within its band (+-10 %)
     assert!(vr.time_in_level[0] >= 0.9, "{vr:?}");
@@ -69,7 +69,7 @@ fn lift_efficiency_stays_below_one_at_every_load() {
     for load in [0.0, 2.27, 4.54, 6.80, 9.07] {
         for rec in [
             RecruitmentParams::Sem,
-            RecruitmentParams::seed_variable(3),
+            RecruitmentParams::thesis_variable(3),
             prefill(0.7),
         ] {
             let m = lift(load, rec, &o);
@@ -86,7 +86,7 @@ fn lift_efficiency_stays_below_one_at_every_load() {
 #[test]
 fn prefill_shortens_the_upshift_lag() {
     let o = rig();
-    let plain = lift(4.54, RecruitmentParams::seed_variable(3), &o);
+    let plain = lift(4.54, RecruitmentParams::thesis_variable(3), &o);
     let pre = lift(4.54, prefill(0.7), &o);
     eprintln!(
         "upshift lag {:.3} s -> {:.3} s; efficiency {:.3} -> {:.3}",
@@ -143,7 +143,7 @@ fn load_sensing_supply_raises_lift_efficiency() {
         (4.54, RecruitmentParams::Sem),
         (6.80, RecruitmentParams::Sem),
         (9.07, RecruitmentParams::Sem),
-        (2.27, RecruitmentParams::seed_variable(3)),
+        (2.27, RecruitmentParams::thesis_variable(3)),
     ];
     for (load, rec) in cases {
         let a = lift(load, rec.clone(), &rig);
@@ -181,7 +181,7 @@ fn more_motor_units_raise_lift_efficiency_beside_eq_2_6() {
                 ..rig()
             };
             let load = l3 * n as f64 / 3.0;
-            vr += run_lift(load, RecruitmentParams::seed_variable(n), &o)
+            vr += run_lift(load, RecruitmentParams::thesis_variable(n), &o)
                 .unwrap()
                 .efficiency
                 / 3.0;
@@ -218,7 +218,7 @@ fn bad_lift_options_name_the_option() {
     };
     let e = run_lift(4.54, RecruitmentParams::Sem, &o).unwrap_err();
     assert!(e.to_string().contains("lift.layout.units"), "{e}");
-    let mut th = RecruitmentThresholds::seed(3);
+    let mut th = RecruitmentThresholds::thesis(3);
     th.prefill_threshold = 1.5;
     let e = run_lift(
         4.54,
@@ -252,7 +252,7 @@ fn lift_recruitment_pattern_by_load_qualitatively_as_table_2_2_but_chatters() {
     let mut eta = Vec::new();
     for load in [0.0, 2.27, 4.54, 6.80, 9.07] {
         let (e_sem, _, _) = lift_cycle(load, RecruitmentParams::Sem);
-        let (e_vr, lv, shifts) = lift_cycle(load, RecruitmentParams::seed_variable(3));
+        let (e_vr, lv, shifts) = lift_cycle(load, RecruitmentParams::thesis_variable(3));
         eprintln!("{load} kg: SEM {e_sem:.3}, VR {e_vr:.3}, levels {lv:?}, {shifts} shifts");
         if load < 1.0 {
             assert!(lv[0] > 0.999 && shifts == 0, "{load} kg: RL1 only: {lv:?}");
@@ -318,7 +318,7 @@ fn lift_efficiency(load: f64, rec: RecruitmentParams) -> (f64, [f64; 3]) {
 #[test]
 fn variable_recruitment_beats_sem_efficiency_at_2_27_kg() {
     let (eta_sem, _) = lift_efficiency(2.27, RecruitmentParams::Sem);
-    let (eta_vr, lv) = lift_efficiency(2.27, RecruitmentParams::seed_variable(3));
+    let (eta_vr, lv) = lift_efficiency(2.27, RecruitmentParams::thesis_variable(3));
     eprintln!("2.27 kg: SEM {eta_sem:.3}, VR {eta_vr:.3} (levels {lv:?})");
     // Table 2.2: 100 % RL1 at 2.27 kg, within its band (+-10 %)
     assert!(lv[0] >= 0.9, "Table 2.2: 100 % RL1 at 2.27 kg: {lv:?}");

@@ -89,7 +89,7 @@ fn stored_ultimate_point_reproduces_fig_3_11_minus_11_db_at_1_hz_and_reidentifie
     let base = SystemParams::chapter3(ControllerKind::Pi, ReferenceParams::External).unwrap();
     let db = pi_point_on(&base, u, f).unwrap().amplitude_ratio_db;
     assert!((db - target).abs() < 0.3, "{db} dB at {u:?}");
-    let again = identify_gain_on(&base, &HardwareTargets::seed(), HARDWARE_PERIOD, 1e-3).unwrap();
+    let again = identify_gain_on(&base, &HardwareTargets::thesis(), HARDWARE_PERIOD, 1e-3).unwrap();
     assert!(
         (again.gain / u.gain - 1.0).abs() < 0.01,
         "{again:?} vs {u:?}"
@@ -146,7 +146,7 @@ fn gain_set_codes_round_trip_and_unknown_codes_name_the_parameter() {
     let base = SystemParams::chapter3(ControllerKind::Pi, ReferenceParams::External).unwrap();
     let t = HardwareTargets {
         magnitude_db: 10.0,
-        ..HardwareTargets::seed()
+        ..HardwareTargets::thesis()
     };
     let e = identify_gain_on(&base, &t, HARDWARE_PERIOD, 1e-3)
         .unwrap_err()
@@ -155,7 +155,7 @@ fn gain_set_codes_round_trip_and_unknown_codes_name_the_parameter() {
         e.contains("hardware.magnitude_db") && e.contains("not bracketed"),
         "{e}"
     );
-    assert!(identify_gain_on(&base, &HardwareTargets::seed(), HARDWARE_PERIOD, 0.0).is_err());
+    assert!(identify_gain_on(&base, &HardwareTargets::thesis(), HARDWARE_PERIOD, 0.0).is_err());
 }
 
 /// Prediction met, Fig 3.11 and sec 3.5: "significant overshoot at 1/8 Hz" (> 0.5 dB)

@@ -46,7 +46,7 @@ fn more_units_lift(n: usize) -> Result<(usize, f64, f64)> {
             ..LiftOptions::default()
         };
         let load = l3 * n as f64 / 3.0;
-        vr += run_lift(load, RecruitmentParams::seed_variable(n), &o)?.efficiency / 3.0;
+        vr += run_lift(load, RecruitmentParams::thesis_variable(n), &o)?.efficiency / 3.0;
         sem += run_lift(load, RecruitmentParams::Sem, &o)?.efficiency / 3.0;
     }
     Ok((n, vr, sem))
@@ -61,10 +61,10 @@ struct PrefillRow {
 
 fn prefill_lift(load: f64) -> Result<PrefillRow> {
     let o = LiftOptions::default();
-    let pre = RecruitmentParams::Variable(RecruitmentThresholds::seed(3).with_prefill(0.7));
+    let pre = RecruitmentParams::Variable(RecruitmentThresholds::thesis(3).with_prefill(0.7));
     Ok(PrefillRow {
         load,
-        plain: run_lift(load, RecruitmentParams::seed_variable(3), &o)?,
+        plain: run_lift(load, RecruitmentParams::thesis_variable(3), &o)?,
         prefilled: run_lift(load, pre, &o)?,
     })
 }

@@ -320,15 +320,15 @@ pub fn mpc_section(figures: &Path, reduced: bool) -> Result<Section> {
              model's errors are real; `mpc_load+10%` / `mpc_load-10%` misjudge the load, \
              `mpc_no_arm_weight` does not know the arm's own 4.50 N m. The lift is \
              chapter 2's (1/4 Hz, -25..+5 deg, 827 kPa rig pump, {} measured cycle(s) \
-             after the start-up ramp and one cycle); the others run the seed's variable \
+             after the start-up ramp and one cycle); the others run the thesis's variable \
              recruitment (`pi_prefill`: pre-fill from 70 %), `pi_p_ff` the chapter 3 \
              simulated tuning, `pi_p_ff_hw` the hardware ultimate-gain set of the shipped \
-             scenarios, the issue's baseline.\n\n\
+             scenarios, the baseline.\n\n\
              These rows are predictions with no thesis value (kind `{KIND}`): they are \
              not band rows and do not change the counts of predictions above or the ledger. Solve \
              times are wall clock on the machine that made this report and vary with its \
              load.\n\n{}\n\
-             Goal of issue 16 (against `{}`): {}.",
+             Goal (against `{}`): {}.",
             o.cycles,
             table(&rows),
             BASELINE.name(),
@@ -345,7 +345,7 @@ pub fn mpc_section(figures: &Path, reduced: bool) -> Result<Section> {
              {plan_changes} changes of the planned level in the cycle. With the shift \
              weight of 3e-4 rad^2 s the MPC finds one level that lifts the whole cycle \
              cheaper than shifting, so there is no buckled unit to fill and no upshift \
-             plateau (the seed's machine shifts on pressure thresholds instead). Where the \
+             plateau (the thesis's machine shifts on pressure thresholds instead). Where the \
              held level works near its supply limit the error sits at the top of the \
              cycle: the arm overshoots the reversal and wobbles on the way down, which the \
              plan's stiff-oil model does not predict.",

@@ -1,4 +1,4 @@
-"""Issue 11 part 4: `fmpy simulate` of either archive with no options runs the faithful
+"""`fmpy simulate` of either archive with no options runs the faithful
 configuration (the shipped scenarios': hardware gain set, the rig's tuning for the load),
 whose recruitment shifts about twice per reference cycle as the thesis's (Fig 2.15 b: one
 up, one down); at most 4 per cycle after the start-up ramp. (Before, the default ran the

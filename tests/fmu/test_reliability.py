@@ -1,4 +1,4 @@
-"""Issue 12 (items 1-6, 15) through fmpy, an importer loading the built binaries: bad
+"""Reliability through fmpy, an importer loading the built binaries: bad
 steps, times, multi-value sets and corrupted serialized states are refused with an
 error and the instance stays usable; getters work in initialisation mode; no Rust panic
 text reaches the host's stderr; `fmpy simulate --output-file` writes the result."""
@@ -164,7 +164,7 @@ def test_fmpy_simulate_writes_the_result_with_the_efficiency(fmu3, tmp_path):
 
 @pytest.mark.parametrize("version", [2, 3])
 def test_a_wrong_token_is_named_as_text_without_rust_debug_formatting(version, fmu2, fmu3, capfd):
-    """Item 6: the refused token is quoted as the text the importer passed (no
+    """the refused token is quoted as the text the importer passed (no
     `Some("...")`), next to the binary's own token, through fmpy's default logger."""
     path = fmu2 if version == 2 else fmu3
     md = read_model_description(path)
@@ -179,7 +179,7 @@ def test_a_wrong_token_is_named_as_text_without_rust_debug_formatting(version, f
 
 
 def test_fmpy_simulate_show_plot_serves_the_plot(fmu3, tmp_path):
-    """Item 15: `fmpy simulate --show-plot` (README) draws with plotly, which serves the
+    """`fmpy simulate --show-plot` (README) draws with plotly, which serves the
     page once to the browser webbrowser finds (BROWSER); a fetching "browser" stands in
     for one and keeps the page."""
     page = tmp_path / "plot.html"
@@ -222,7 +222,7 @@ def _readme_script():
 
 
 def test_the_readme_script_reproduces_the_report_row_of_the_testbed(tmp_path, monkeypatch):
-    """Item 15: fmu/README's script (the FMU's built-in arm through fmpy) against the
+    """fmu/README's script (the FMU's built-in arm through fmpy) against the
     testbed's run of the same scenario, the report's rows ch2.fig2_16.vr.4.54kg and
     ch2.table_2_2.4.54kg.rl1..rl3: within 1 point each (measured 0.24 points in
     efficiency, 0.1 in the level shares; the same FMU drives both, only the plant

@@ -69,7 +69,7 @@ impl FeedforwardEntry {
             c => Err(error::out_of_range(
                 name,
                 c as f64,
-                "0 (at the valve, the seed's) or 1 (into the pressure reference)",
+                "0 (at the valve, the thesis's) or 1 (into the pressure reference)",
             )),
         }
     }
@@ -108,7 +108,7 @@ pub struct ControlOptions {
 impl ControlOptions {
     /// The thesis's reading (the default): no anti-windup, no pressure-saturation hold, an
     /// unlimited pressure reference, the feedforward at the valve.
-    pub fn seed() -> Self {
+    pub fn thesis() -> Self {
         Self::default()
     }
 
@@ -245,7 +245,7 @@ impl Controller {
     /// A controller sampled every `period` s, with zero integral and the thesis's
     /// [`ControlOptions`].
     pub fn new(params: ControllerParams, period: f64) -> Result<Self> {
-        Self::with_options(params, period, ControlOptions::seed())
+        Self::with_options(params, period, ControlOptions::thesis())
     }
 
     /// A controller sampled every `period` s with `options`, zero integral.

@@ -67,7 +67,7 @@ impl AntiWindup {
             c => Err(error::out_of_range(
                 name,
                 c as f64,
-                "0 (none, the seed's) or 1 (conditional integration)",
+                "0 (none, the thesis's) or 1 (conditional integration)",
             )),
         }
     }

@@ -29,7 +29,7 @@ pub const RIG_PRESSURE_FILTER: f64 = 0.02;
 /// The rig's recruitment for `n_levels` levels: the thesis's orderly thresholds (90 % up,
 /// 80 % post-downshift) read through [`RIG_PRESSURE_FILTER`].
 pub fn rig_recruitment(n_levels: usize) -> RecruitmentParams {
-    let mut t = RecruitmentThresholds::seed(n_levels);
+    let mut t = RecruitmentThresholds::thesis(n_levels);
     t.pressure_filter = RIG_PRESSURE_FILTER;
     RecruitmentParams::Variable(t)
 }
@@ -75,7 +75,7 @@ impl SystemParams {
                 .ramped_from(start, STARTUP_RAMP),
             plant: PlantMode::BuiltInArm,
             control_period: 1e-3,
-            control_options: ControlOptions::seed(),
+            control_options: ControlOptions::thesis(),
             commands: CommandSource::Internal,
         })
     }
@@ -113,7 +113,7 @@ impl SystemParams {
             reference,
             plant: PlantMode::BuiltInArm,
             control_period: 1e-3,
-            control_options: ControlOptions::seed(),
+            control_options: ControlOptions::thesis(),
             commands: CommandSource::Internal,
         })
     }

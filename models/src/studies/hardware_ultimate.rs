@@ -44,7 +44,7 @@ pub struct HardwareTargets {
 
 impl HardwareTargets {
     /// The thesis's: -11 dB at 1 Hz (Fig 3.11), 67 deg at 1/4 Hz (Fig 3.8 a, sec 3.5.1).
-    pub fn seed() -> Self {
+    pub fn thesis() -> Self {
         Self {
             magnitude_db: -11.0,
             magnitude_frequency: 1.0,

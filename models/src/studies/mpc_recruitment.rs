@@ -83,12 +83,12 @@ pub fn lift_system(
     tune: impl FnOnce(&mut MpcParams),
 ) -> Result<SystemParams> {
     let o = LiftOptions::default();
-    let variable = RecruitmentParams::seed_variable(3);
+    let variable = RecruitmentParams::thesis_variable(3);
     let mut p = match controller {
         LiftController::PiPrefill => lift_params(
             load_mass,
             RecruitmentParams::Variable(
-                RecruitmentThresholds::seed(3).with_prefill(PREFILL_THRESHOLD),
+                RecruitmentThresholds::thesis(3).with_prefill(PREFILL_THRESHOLD),
             ),
             &o,
         )?,

@@ -364,7 +364,7 @@ pub fn tune(cal: &RigCalibration) -> Result<HardwareReference> {
     cal.apply(&mut c3)?;
     let u = hardware_ultimate::identify_gain_on(
         &c3,
-        &HardwareTargets::seed(),
+        &HardwareTargets::thesis(),
         hardware_ultimate::HARDWARE_PERIOD,
         5e-3,
     )?;

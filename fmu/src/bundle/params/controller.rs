@@ -80,7 +80,7 @@ impl Default for Controller {
 
 impl FmuParams {
     /// How the controller handles its limits (the `controller.*` options; the defaults are
-    /// the thesis's, [`ControlOptions::seed`]).
+    /// the thesis's, [`ControlOptions::thesis`]).
     pub fn control_options(&self) -> Result<ControlOptions> {
         let c = &self.controller;
         Ok(ControlOptions {
@@ -178,20 +178,20 @@ pub fn rows() -> Vec<Variable<Access>> {
             .fixed()
             .integer()
             .range(0.0, 1.0)
-            .description("0 none (the seed's PI winds up, sec 3.5.3), 1 conditional integration: the integral holds while the valve command (or the limited pressure reference) is saturated in the direction the error pushes"),
+            .description("0 none (the thesis's PI winds up, sec 3.5.3), 1 conditional integration: the integral holds while the valve command (or the limited pressure reference) is saturated in the direction the error pushes"),
         param("controller.pressure_saturation_hold", flag!(controller.pressure_saturation_hold))
             .fixed()
             .boolean()
-            .description("Hold the (outer) integral while an active unit is at 98 % of the measured supply pressure and the error asks for more force (off: the seed's)"),
+            .description("Hold the (outer) integral while an active unit is at 98 % of the measured supply pressure and the error asks for more force (off: the thesis's)"),
         param("controller.limit_pressure_reference", flag!(controller.limit_pressure_reference))
             .fixed()
             .boolean()
-            .description("Limit the cascade's pressure reference to [0, P_S] (off: the seed's, the outer PI's output is the pressure reference, sec 3.3.3)"),
+            .description("Limit the cascade's pressure reference to [0, P_S] (off: the thesis's, the outer PI's output is the pressure reference, sec 3.3.3)"),
         param("controller.feedforward_entry", int!(controller.feedforward_entry))
             .fixed()
             .integer()
             .range(0.0, 1.0)
-            .description("Where the feedforward enters the cascade: 0 added to the valve command after the inner P loop (the seed's reading of Fig 3.5), 1 added to the pressure reference as u_ff / K_P"),
+            .description("Where the feedforward enters the cascade: 0 added to the valve command after the inner P loop (the thesis's reading of Fig 3.5), 1 added to the pressure reference as u_ff / K_P"),
         param("controller.period", real!(controller.period))
             .fixed()
             .unit("s")

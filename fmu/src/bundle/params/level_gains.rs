@@ -42,7 +42,7 @@ impl Default for LevelGains {
         let b = BundleParams::silicone_bundle();
         let arm = ArmParams::rig(4.54).expect("compiled-in arm preset is valid (tested)");
         let set = GainSet::HardwareUltimateGain;
-        let pi = gains::chapter2_pi_with(4.54, &RecruitmentParams::seed_variable(b.units), set)
+        let pi = gains::chapter2_pi_with(4.54, &RecruitmentParams::thesis_variable(b.units), set)
             .expect("compiled-in gains presets are valid (tested)");
         let outer =
             match gains::chapter3_controller_with(ControllerKind::PiPFeedforward, &b, &arm, set)

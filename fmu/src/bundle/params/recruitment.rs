@@ -155,13 +155,13 @@ pub fn rows() -> Vec<Variable<Access>> {
             .unit("s")
             .min(0.0)
             .models("recruitment.min_dwell")
-            .description("Minimum time between shifts (the seed uses none)"),
+            .description("Minimum time between shifts (the thesis uses none)"),
         param("recruitment.pressure_filter", real!(recruitment.pressure_filter))
             .fixed()
             .unit("s")
             .range(0.0, 1.0)
             .models("recruitment.pressure_filter")
-            .description("Time constant of the low-pass filter on the unit pressures the recruitment machine reads (0: unfiltered, the seed's; default 0.02 s, the rig configuration: the simulated oil column rings in milliseconds after a shift where the rig's measured pressures did not)"),
+            .description("Time constant of the low-pass filter on the unit pressures the recruitment machine reads (0: unfiltered, the thesis's; default 0.02 s, the rig configuration: the simulated oil column rings in milliseconds after a shift where the rig's measured pressures did not)"),
         param("recruitment.prefill_threshold", real!(recruitment.prefill_threshold))
             .fixed()
             .unit("1")
