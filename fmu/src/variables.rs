@@ -225,6 +225,9 @@ pub struct Variable<A> {
     /// For an input the model can derive instead of reading (a chord from the arm
     /// angle): what an error names the value while it is derived (not in the XML).
     pub when_derived: Option<String>,
+    /// Whether a model that serves part of this model's parameters (the recruitment
+    /// controller on its own serves the bundle's) serves this one too (not in the XML).
+    pub shared: bool,
     /// How the model reads and writes it.
     pub access: A,
 }
@@ -273,6 +276,7 @@ impl<A> Variable<A> {
             description: String::new(),
             models: Vec::new(),
             when_derived: None,
+            shared: false,
             access,
         }
     }
@@ -367,6 +371,12 @@ impl<A> Variable<A> {
         self
     }
 
+    /// Served also by the models that share this model's parameters ([`Variable::shared`]).
+    pub fn shared(mut self) -> Self {
+        self.shared = true;
+        self
+    }
+
     /// The same row with another model's access key (a model that serves some of
     /// another model's variables with the same meaning).
     pub fn map_access<B>(self, f: impl FnOnce(A) -> B) -> Variable<B> {
@@ -382,6 +392,7 @@ impl<A> Variable<A> {
             description: self.description,
             models: self.models,
             when_derived: self.when_derived,
+            shared: self.shared,
             access: f(self.access),
         }
     }

@@ -13,7 +13,7 @@
 //! | file | content |
 //! |---|---|
 //! | `mod.rs` | name, description, default experiment |
-//! | `variables.rs` | the access keys, the parameters it shares with the bundle archive, and the rows of the table |
+//! | `variables.rs` | the access keys and the rows of the table: the bundle archive's parameter rows marked `.shared()`, then its own inputs and outputs |
 //! | `stepping.rs` | [`RecruitmentController`]: the `FmuModel` implementation |
 //! | `documentation.html` | the model's part of documentation/index.html |
 
@@ -23,9 +23,7 @@ pub mod variables;
 use crate::model::DefaultExperiment;
 
 pub use stepping::RecruitmentController;
-pub use variables::{
-    ControllerAccess, ControllerInput, ControllerOutput, SHARED_PARAMETERS, shares,
-};
+pub use variables::{ControllerAccess, ControllerInput, ControllerOutput};
 
 /// Model name and FMI model identifier.
 pub const MODEL_NAME: &str = "RecruitmentController";

@@ -59,43 +59,6 @@ pub enum ControllerAccess {
     Out(ControllerOutput),
 }
 
-/// The bundle archive's parameters this archive shares: the layout and the values the
-/// laws use (feedforward geometry and flow gain, supply pressure), recruitment,
-/// controller, reference, and the arm values the tuning and the start-up ramp use.
-pub const SHARED_PARAMETERS: &[&str] = &[
-    "bundle.units",
-    "bundle.fibers_per_unit",
-    "bundle.r0",
-    "bundle.l0",
-    "bundle.alpha0",
-    "supply.model",
-    "supply.pressure",
-    "valve.cv",
-    "recruitment.mode",
-    "recruitment.fixed_level",
-    "recruitment.upshift_fraction",
-    "recruitment.post_downshift_fraction",
-    "recruitment.min_dwell",
-    "recruitment.prefill_threshold",
-    "recruitment.prefill_pressure",
-    "controller.mode",
-    "controller.gain_source",
-    "controller.gain_set",
-    "controller.period",
-    "arm.load_mass",
-    "arm.lever_arm",
-    "arm.theta0",
-    "arm.initial_angle",
-];
-
-/// Whether the bundle parameter `name` is one this archive shares (the list above, the
-/// per-level gains and the reference).
-pub fn shares(name: &str) -> bool {
-    SHARED_PARAMETERS.contains(&name)
-        || name.starts_with("controller.level[")
-        || name.starts_with("reference.")
-}
-
 /// Every row of the controller's table.
 pub fn rows() -> Vec<Variable<ControllerAccess>> {
     let mut v = vec![
@@ -104,7 +67,7 @@ pub fn rows() -> Vec<Variable<ControllerAccess>> {
             .description("Simulation time"),
     ];
     for row in bundle_rows::rows() {
-        if row.causality != Causality::Parameter || !shares(&row.name) {
+        if row.causality != Causality::Parameter || !row.shared {
             continue;
         }
         let mut row = row.map_access(ControllerAccess::Param);

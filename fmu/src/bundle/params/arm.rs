@@ -91,7 +91,7 @@ macro_rules! arm_real {
 /// The rows of `arm.*`, reaching the group in any parameters `P` that hold it.
 pub fn rows<P: HasArm>() -> Vec<Variable<Field<P>>> {
     vec![
-        param("arm.load_mass", arm_real!(load_mass))
+        param("arm.load_mass", arm_real!(load_mass)).shared()
             .fixed()
             .unit("kg")
             .range(0.0, 100.0)
@@ -103,13 +103,13 @@ pub fn rows<P: HasArm>() -> Vec<Variable<Field<P>>> {
             .min(0.0)
             .models("arm.load_distance")
             .description("Distance of the load from the elbow (derived: 0.46 m)"),
-        param("arm.lever_arm", arm_real!(lever_arm))
+        param("arm.lever_arm", arm_real!(lever_arm)).shared()
             .fixed()
             .unit("m")
             .min(1e-4)
             .models("arm.lever_arm")
             .description("Tendon lever arm R of Eq 3.2 (derived: 35.6 mm)"),
-        param("arm.theta0", arm_real!(theta0))
+        param("arm.theta0", arm_real!(theta0)).shared()
             .fixed()
             .unit("rad")
             .range(-1.57, 0.52)
@@ -134,7 +134,7 @@ pub fn rows<P: HasArm>() -> Vec<Variable<Field<P>>> {
             .min(1e-6)
             .models("arm.arm_inertia")
             .description("Inertia of the arm itself about the elbow (the load's m L^2 is added)"),
-        param("arm.initial_angle", arm_real!(initial_angle))
+        param("arm.initial_angle", arm_real!(initial_angle)).shared()
             .fixed()
             .unit("rad")
             .range(-1.67, 0.62)

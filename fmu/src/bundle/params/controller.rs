@@ -154,7 +154,7 @@ impl FmuParams {
 
 /// The row of `controller.mode` (before the MPC's in the table).
 pub fn mode_row() -> Variable<Access> {
-    param("controller.mode", int!(controller.mode))
+    param("controller.mode", int!(controller.mode)).shared()
         .fixed()
         .integer()
         .range(0.0, 4.0)
@@ -164,12 +164,12 @@ pub fn mode_row() -> Variable<Access> {
 /// The rows of the other `controller.*` choices.
 pub fn rows() -> Vec<Variable<Access>> {
     vec![
-        param("controller.gain_source", int!(controller.gain_source))
+        param("controller.gain_source", int!(controller.gain_source)).shared()
             .fixed()
             .integer()
             .range(0.0, 2.0)
             .description("0 the controller.level[i] gains, 1 (default) the rig's tuning: with PI the preset's chapter 2 lift tuning for arm.load_mass and the recruitment mode (Tyreus-Luyben, sec 2.5.2-2.5.3), with PI+FF or PI-P+FF the chapter 3 tuning; 2 the rig preset's chapter 3 tuning for controller.mode (sec 3.3)"),
-        param("controller.gain_set", int!(controller.gain_set))
+        param("controller.gain_set", int!(controller.gain_set)).shared()
             .fixed()
             .integer()
             .range(0.0, 1.0)
@@ -192,7 +192,7 @@ pub fn rows() -> Vec<Variable<Access>> {
             .integer()
             .range(0.0, 1.0)
             .description("Where the feedforward enters the cascade: 0 added to the valve command after the inner P loop (the thesis's reading of Fig 3.5), 1 added to the pressure reference as u_ff / K_P"),
-        param("controller.period", real!(controller.period))
+        param("controller.period", real!(controller.period)).shared()
             .fixed()
             .unit("s")
             .range(1e-4, 0.1)

@@ -78,6 +78,7 @@ impl Geometry {
 pub fn rows() -> Vec<Variable<Access>> {
     vec![
         param("bundle.units", int!(geometry.units))
+            .shared()
             .fixed()
             .integer()
             .range(1.0, MAX_UNITS as f64)
@@ -86,24 +87,28 @@ pub fn rows() -> Vec<Variable<Access>> {
                 "Number of motor units N (structural; units x fibers_per_unit <= 12), sec 2.2.3",
             ),
         param("bundle.fibers_per_unit", int!(geometry.fibers_per_unit))
+            .shared()
             .fixed()
             .integer()
             .range(1.0, MAX_FIBERS as f64)
             .models("bundle.fibers_per_unit")
             .description("Fibers per motor unit k (structural), sec 2.2.3"),
         param("bundle.r0", real!(geometry.r0))
+            .shared()
             .fixed()
             .unit("m")
             .range(1e-4, 0.1)
             .models("bundle.geometry.r0")
             .description("Initial fiber radius r0 (sec 2.2.1: 6.35 mm)"),
         param("bundle.l0", real!(geometry.l0))
+            .shared()
             .fixed()
             .unit("m")
             .range(1e-3, 2.0)
             .models("bundle.geometry.l0")
             .description("Initial active fiber length l0 (sec 2.2.1: 17.78 cm)"),
         param("bundle.alpha0", real!(geometry.alpha0))
+            .shared()
             .fixed()
             .unit("rad")
             .range(1e-3, 0.954)

@@ -169,6 +169,7 @@ pub fn rows() -> Vec<Variable<Access>> {
                 format!("controller.level[{l}].{n}"),
                 Access::LevelGain(g, i),
             )
+            .shared()
             .tunable()
             .unit(unit)
             .min(0.0)

@@ -123,19 +123,19 @@ fn thresholds(row: Variable<Access>, path: &str) -> Variable<Access> {
 /// The rows of `recruitment.*` but the external level.
 pub fn rows() -> Vec<Variable<Access>> {
     vec![
-        param("recruitment.mode", int!(recruitment.mode))
+        param("recruitment.mode", int!(recruitment.mode)).shared()
             .fixed()
             .integer()
             .range(0.0, 2.0)
             .description("0 single equivalent muscle (sec 2.5.2), 1 variable recruitment (sec 2.5.4), 2 fixed level"),
-        param("recruitment.fixed_level", int!(recruitment.fixed_level))
+        param("recruitment.fixed_level", int!(recruitment.fixed_level)).shared()
             .fixed()
             .integer()
             .range(1.0, MAX_UNITS as f64)
             .models("recruitment.level")
             .description("Recruitment level held in mode 2"),
         thresholds(
-        param("recruitment.upshift_fraction", real!(recruitment.upshift_fraction))
+        param("recruitment.upshift_fraction", real!(recruitment.upshift_fraction)).shared()
             .fixed()
             .unit("1")
             .range(0.01, 1.0)
@@ -143,14 +143,14 @@ pub fn rows() -> Vec<Variable<Access>> {
             "recruitment.upshift",
         ),
         thresholds(
-        param("recruitment.post_downshift_fraction", real!(recruitment.post_downshift_fraction))
+        param("recruitment.post_downshift_fraction", real!(recruitment.post_downshift_fraction)).shared()
             .fixed()
             .unit("1")
             .range(0.01, 1.0)
             .description("Downshift from level i at this fraction x (i-1)/i of P_S (sec 2.5.4: 80 %)"),
             "recruitment.downshift",
         ),
-        param("recruitment.min_dwell", real!(recruitment.min_dwell))
+        param("recruitment.min_dwell", real!(recruitment.min_dwell)).shared()
             .fixed()
             .unit("s")
             .min(0.0)
@@ -162,13 +162,13 @@ pub fn rows() -> Vec<Variable<Access>> {
             .range(0.0, 1.0)
             .models("recruitment.pressure_filter")
             .description("Time constant of the low-pass filter on the unit pressures the recruitment machine reads (0: unfiltered, the thesis's; default 0.02 s, the rig configuration: the simulated oil column rings in milliseconds after a shift where the rig's measured pressures did not)"),
-        param("recruitment.prefill_threshold", real!(recruitment.prefill_threshold))
+        param("recruitment.prefill_threshold", real!(recruitment.prefill_threshold)).shared()
             .fixed()
             .unit("1")
             .range(0.0, 1.0)
             .models("recruitment.prefill_threshold")
             .description("Pre-fill the next unit while the effective pressure is at or above this fraction of P_S (0: off; future direction 4)"),
-        param("recruitment.prefill_pressure", real!(recruitment.prefill_pressure))
+        param("recruitment.prefill_pressure", real!(recruitment.prefill_pressure)).shared()
             .fixed()
             .unit("1")
             .range(0.0, 1.0)

@@ -63,59 +63,59 @@ impl FmuParams {
 /// The rows of `reference.*`.
 pub fn rows() -> Vec<Variable<Access>> {
     vec![
-        param("reference.mode", int!(reference.mode))
+        param("reference.mode", int!(reference.mode)).shared()
             .fixed()
             .integer()
             .range(0.0, 3.0)
             .description("0 external input, 1 sine, 2 smooth tanh step (Eq 3.9), 3 constant"),
-        param("reference.sine.offset", real!(reference.sine.offset))
+        param("reference.sine.offset", real!(reference.sine.offset)).shared()
             .tunable()
             .unit("rad")
             .models("reference.offset")
             .description("Sine reference offset (sec 2.6.1 lift: -10 deg)"),
-        param("reference.sine.amplitude", real!(reference.sine.amplitude))
+        param("reference.sine.amplitude", real!(reference.sine.amplitude)).shared()
             .tunable()
             .unit("rad")
             .models("reference.amplitude")
             .description("Sine reference amplitude (sec 2.6.1 lift: 15 deg)"),
-        param("reference.sine.frequency", real!(reference.sine.frequency))
+        param("reference.sine.frequency", real!(reference.sine.frequency)).shared()
             .tunable()
             .unit("Hz")
             .min(1e-6)
             .models("reference.frequency")
             .description("Sine reference frequency (sec 2.6.1: 1/4 Hz)"),
-        param("reference.sine.phase", real!(reference.sine.phase))
+        param("reference.sine.phase", real!(reference.sine.phase)).shared()
             .tunable()
             .unit("rad")
             .models("reference.phase")
             .description("Sine reference phase (-pi/2: start at the bottom)"),
-        param("reference.step.center", real!(reference.step.center))
+        param("reference.step.center", real!(reference.step.center)).shared()
             .tunable()
             .unit("rad")
             .models("reference.center")
             .description("Smooth step: mid angle (Eq 3.9)"),
-        param("reference.step.height", real!(reference.step.step))
+        param("reference.step.height", real!(reference.step.step)).shared()
             .tunable()
             .unit("rad")
             .models("reference.step")
             .description("Smooth step: height (Eq 3.9)"),
-        param("reference.step.time", real!(reference.step.time))
+        param("reference.step.time", real!(reference.step.time)).shared()
             .tunable()
             .unit("s")
             .models("reference.time")
             .description("Smooth step: time of the mid point (Eq 3.9)"),
-        param("reference.step.rise_time", real!(reference.step.rise_time))
+        param("reference.step.rise_time", real!(reference.step.rise_time)).shared()
             .tunable()
             .unit("s")
             .min(1e-6)
             .models("reference.rise_time")
             .description("Smooth step: rise time (Eq 3.9)"),
-        param("reference.constant", real!(reference.constant))
+        param("reference.constant", real!(reference.constant)).shared()
             .tunable()
             .unit("rad")
             .models("reference.angle")
             .description("Constant reference angle (mode 3)"),
-        param("reference.startup_ramp", real!(reference.startup_ramp))
+        param("reference.startup_ramp", real!(reference.startup_ramp)).shared()
             .tunable()
             .unit("s")
             .min(0.0)

@@ -85,12 +85,12 @@ impl Supply {
 /// The rows of `supply.*`.
 pub fn rows() -> Vec<Variable<Access>> {
     vec![
-        param("supply.model", int!(supply.model))
+        param("supply.model", int!(supply.model)).shared()
             .fixed()
             .integer()
             .range(0.0, 3.0)
             .description("Supply: 0 ideal source, 1 droop at peak flow, 2 fixed pump + relief, 3 load-sensing pump"),
-        param("supply.pressure", real!(supply.pressure))
+        param("supply.pressure", real!(supply.pressure)).shared()
             .fixed()
             .unit("Pa")
             .range(1e4, 5e7)

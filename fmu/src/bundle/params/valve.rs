@@ -50,7 +50,7 @@ impl Valve {
 /// The rows of `valve.*`.
 pub fn rows() -> Vec<Variable<Access>> {
     vec![
-        param("valve.cv", real!(valve.cv))
+        param("valve.cv", real!(valve.cv)).shared()
             .fixed()
             .unit("m3/(s.V.Pa0.5)")
             .min(1e-12)
