@@ -35,7 +35,8 @@ pub use driver::{ConstantTension, DriverInputs, FiberOutput, MuscleDriver};
 pub use error::{Result, TestbedError};
 pub use rig::sidecar::MuscleSidecar;
 pub use rig::{
-    Chord, ElbowJoint, RIG_COLLISION_GROUPS, Rig, RigOptions, RigPart, RigShape, YokeModel,
+    Chord, ElbowJoint, RIG_COLLISION_GROUPS, Rig, RigFiles, RigOptions, RigPart, RigShape,
+    YokeModel,
 };
 pub use run::observer::{RunObserver, StepView, Tee};
 pub use testbed::Testbed;

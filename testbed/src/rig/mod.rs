@@ -26,7 +26,8 @@
 //!   URDF link each collider came from);
 //! - `geometry.rs`: the rig's geometry, the colliders' shapes on their bodies, out of the
 //!   rapier world unless the rig collides (`RigOptions::collide`); `shape.rs`: [`RigShape`];
-//! - `options.rs`: [`RigOptions`];
+//! - `options.rs`: [`RigOptions`]; `files.rs`: [`RigFiles`], a rig's URDF and sidecar
+//!   files ([`Rig::open`]);
 //! - `urdf.rs`: assembly from URDF and sidecar ([`Rig::thesis`], [`Rig::from_files`],
 //!   [`Rig::from_strs`], [`THESIS_URDF`], [`THESIS_SIDECAR`]);
 //! - `motion.rs`: the coordinates theta and q and their rates, states and recorded poses,
@@ -40,6 +41,8 @@
 //! - `attachments.rs`: [`Chord`]s of the fibers and the tensions applied at their ends;
 //!   `attachment_cache.rs`: the attachment points where their bodies keep still;
 //! - `sidecar.rs`: the muscle sidecar ([`sidecar::MuscleSidecar`]);
+//!   `sidecar_checks.rs`: the sidecar checked against its URDF (links, joint types,
+//!   attachment points on their links' geometry, each fiber's fit at theta_0);
 //! - `reduced_arm.rs`: the rig reduced to the elbow angle ([`reduced_arm::ReducedArm`]);
 //! - `buckling.rs`: the buckled shapes of slack fibers ([`buckling::BundleShaper`]).
 
@@ -49,6 +52,7 @@ mod bodies;
 pub mod buckling;
 mod elbow;
 mod elbow_model;
+mod files;
 mod fold;
 mod geometry;
 mod motion;
@@ -56,6 +60,7 @@ mod options;
 pub mod reduced_arm;
 mod shape;
 pub mod sidecar;
+mod sidecar_checks;
 mod urdf;
 mod yoke;
 mod yoke_model;
@@ -63,8 +68,10 @@ mod yoke_model;
 pub use attachments::Chord;
 pub use bodies::{JointDynamics, Rig, RigBodies, load_mass_properties};
 pub use elbow_model::ElbowJoint;
+pub use files::RigFiles;
 pub use fold::RigPart;
 pub use options::RigOptions;
 pub use shape::RigShape;
+pub use sidecar_checks::{ATTACHMENT_TOLERANCE, REST_LENGTH_TOLERANCE};
 pub use urdf::{RIG_COLLISION_GROUPS, THESIS_SIDECAR, THESIS_URDF};
 pub use yoke_model::YokeModel;

@@ -393,6 +393,7 @@ impl Rig {
         options.validate()?;
         let sidecar = MuscleSidecar::from_str_at(sidecar, sidecar_path)?;
         let urdf_robot = parse_urdf(urdf, urdf_path)?;
+        super::sidecar_checks::check_against_urdf(&sidecar, sidecar_path, &urdf_robot, urdf_path)?;
         let elbow_dynamics = joint_dynamics(&urdf_robot, &sidecar.arm.joint, urdf_path)?;
         let carriage_dynamics = joint_dynamics(&urdf_robot, &sidecar.carriage.joint, urdf_path)?;
         // Fixed links ride on their parents (rig/fold.rs): fold them before rapier builds

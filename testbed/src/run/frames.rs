@@ -17,7 +17,7 @@
 
 use crate::driver::FiberOutput;
 use crate::error::{Result, TestbedError};
-use crate::rig::YokeModel;
+use crate::rig::{RigFiles, YokeModel};
 use crate::run::observer::{RunObserver, StepView};
 use crate::view::rig_scene::FrameInfo;
 use std::fmt::Write as _;
@@ -58,6 +58,10 @@ pub struct FrameLogMeta {
     /// replay rebuilds that rig; `None` in logs written before it was recorded (the
     /// default rig, [`YokeModel::default`], is rebuilt).
     pub yoke: Option<YokeModel>,
+    /// The URDF and sidecar the run's rig was built from (`# urdf = "..."`,
+    /// `# muscles = "..."`, JSON strings); `None` for the thesis's arm compiled in (no
+    /// such lines).
+    pub rig_files: Option<RigFiles>,
 }
 
 /// One recorded frame.
@@ -145,6 +149,19 @@ impl FrameLog {
                 .map(|y| format!("# yoke = {y}\n"))
                 .unwrap_or_default()
         );
+        if let Some(f) = &m.rig_files {
+            // before the column header, which the format string ends with
+            let at = h.rfind('\n').map_or(0, |i| i + 1);
+            let quoted = |p: &Path| {
+                serde_json::to_string(&p.to_string_lossy()).unwrap_or_else(|_| "\"\"".into())
+            };
+            let lines = format!(
+                "# urdf = {}\n# muscles = {}\n",
+                quoted(&f.urdf),
+                quoted(&f.muscles)
+            );
+            h.insert_str(at, &lines);
+        }
         for k in 1..=m.fibers {
             let _ = write!(
                 h,

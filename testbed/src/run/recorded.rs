@@ -3,7 +3,7 @@
 
 use crate::driver::FiberOutput;
 use crate::error::{Result, TestbedError};
-use crate::rig::{Rig, RigOptions, YokeModel};
+use crate::rig::{Rig, RigFiles, RigOptions, YokeModel};
 use crate::run::frames::{FORMAT_LINE, FRAMES_FILE, FrameLogMeta, FrameRecord, io};
 use crate::view::rig_scene::FrameInfo;
 use std::path::{Path, PathBuf};
@@ -89,22 +89,25 @@ impl RecordedRun {
         })
     }
 
-    /// The thesis rig the run used (its load, step and yoke model), to be posed frame by
+    /// The rig the run used (its files, load, step and yoke model), to be posed frame by
     /// frame.
     pub fn rig(&self) -> Result<Rig> {
-        let mut rig = Rig::thesis(RigOptions {
-            yoke: self.meta.yoke.unwrap_or_default(),
-            dt: self.meta.dt,
-            load_mass: Some(self.meta.load_mass),
-            initial_angle: Some(self.meta.initial_angle),
-            ..RigOptions::default()
-        })?;
+        let mut rig = Rig::open(
+            self.meta.rig_files.as_ref(),
+            RigOptions {
+                yoke: self.meta.yoke.unwrap_or_default(),
+                dt: self.meta.dt,
+                load_mass: Some(self.meta.load_mass),
+                initial_angle: Some(self.meta.initial_angle),
+                ..RigOptions::default()
+            },
+        )?;
         if rig.fiber_count() != self.meta.fibers {
             return Err(bad(
                 &self.path,
                 None,
                 format!(
-                    "the log has {} fibers, the thesis rig {}",
+                    "the log has {} fibers, the rig {}",
                     self.meta.fibers,
                     rig.fiber_count()
                 ),
@@ -232,6 +235,27 @@ impl Metadata<'_> {
         }
     }
 
+    /// The rig's files (`urdf` and `muscles`, JSON strings; both or neither).
+    fn rig_files(&self) -> Result<Option<RigFiles>> {
+        let path_of = |key: &str| -> Result<Option<PathBuf>> {
+            let Ok((n, v)) = self.get(key) else {
+                return Ok(None);
+            };
+            serde_json::from_str::<String>(v)
+                .map(|p| Some(PathBuf::from(p)))
+                .map_err(|e| bad(self.path, Some(n), format!("`{key}` = `{v}`: {e}")))
+        };
+        match (path_of("urdf")?, path_of("muscles")?) {
+            (Some(urdf), Some(muscles)) => Ok(Some(RigFiles { urdf, muscles })),
+            (None, None) => Ok(None),
+            _ => Err(bad(
+                self.path,
+                None,
+                "metadata `urdf` and `muscles` come together (the rig's two files)",
+            )),
+        }
+    }
+
     /// What the log says about its run; the step, supply pressure and rate must be > 0.
     fn frame_log_meta(&self) -> Result<FrameLogMeta> {
         let path = self.path;
@@ -258,6 +282,7 @@ impl Metadata<'_> {
             name,
             fibers_per_unit,
             yoke,
+            rig_files: self.rig_files()?,
             load_mass: self.number("load_mass_kg")?,
             dt: self.number("dt_s")?,
             initial_angle: self.number("initial_angle_rad")?,
@@ -452,6 +477,7 @@ mod tests {
             fibers: 2,
             fibers_per_unit: Some(2),
             yoke: Some(YokeModel::Joint),
+            rig_files: None,
         }
     }
 
@@ -603,6 +629,7 @@ mod tests {
                 fibers: 6,
                 fibers_per_unit: Some(2),
                 yoke: Some(yoke),
+                rig_files: None,
                 ..meta()
             };
             let mut log = FrameLog::create(dir.path(), meta).unwrap();

@@ -39,7 +39,13 @@
 //! ```toml
 //! [rig]
 //! yoke = "analytic"          # or "joint": how the Scotch yoke is closed (rig/yoke.rs)
+//! urdf = "my_arm.urdf"       # the robot (default: the thesis's arm, urdf/arm.urdf)
+//! muscles = "my_arm.toml"    # its muscle sidecar (default: urdf/muscles.toml)
 //! ```
+//!
+//! `urdf` and `muscles` are looked up relative to the scenario file's folder first, then
+//! the project root (`rig_files.rs`, [`Scenario::rig_files`]); the error names every path
+//! tried.
 //!
 //! Three files, one way round:
 //!
@@ -60,10 +66,12 @@
 //!   scenario.
 
 mod driver;
+mod rig_files;
 mod run;
 mod schema;
 
 pub use driver::{DriverContext, RigDriver, constant_tension};
+pub use rig_files::{PROJECT_ROOT, THESIS_RIG_FILES};
 pub use run::{RunOutcome, RunSummary};
 pub use schema::{
     DT_RANGE, DriverSpec, Limits, MAX_DURATION_S, MAX_OUTPUT_MB, RIG_PARAMETERS, RigSpec,

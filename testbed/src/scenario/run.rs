@@ -146,14 +146,14 @@ impl Scenario {
     /// The scenario's rig; an error names the scenario key that gave the rig the value it
     /// refuses.
     fn open_rig(&self) -> Result<Rig> {
-        Rig::thesis(RigOptions {
+        let options = RigOptions {
             dt: self.dt,
             load_mass: Some(self.load_mass),
             initial_angle: Some(self.initial_angle_deg.to_radians()),
             yoke: self.rig.yoke,
             ..RigOptions::default()
-        })
-        .map_err(|e| {
+        };
+        Rig::open(self.rig_files()?.as_ref(), options).map_err(|e| {
             let key = match &e {
                 TestbedError::Invalid { name, .. } => match name.as_str() {
                     "theta" | "initial_angle" => {
@@ -218,7 +218,7 @@ impl Scenario {
         let mut measurements = Measurements::new(tb.rig(), &channels, self.measure_from);
         let fibers = tb.rig().fiber_count();
         let mut timeseries = TimeseriesWriter::create(dir, fibers, &channels, self.output_every)?;
-        let mut frames = FrameLog::create(dir, self.frame_log_meta(tb.rig()))?;
+        let mut frames = FrameLog::create(dir, self.frame_log_meta(tb.rig())?)?;
         let mut observers = Observers::new()
             .with(&mut frames, OnError::Abort)
             .with_some(observer, OnError::MarkFailed)
@@ -249,8 +249,8 @@ impl Scenario {
     }
 
     /// What `frames.csv` says about this run of `rig`.
-    fn frame_log_meta(&self, rig: &Rig) -> FrameLogMeta {
-        FrameLogMeta {
+    fn frame_log_meta(&self, rig: &Rig) -> Result<FrameLogMeta> {
+        Ok(FrameLogMeta {
             name: self.name.clone(),
             load_mass: self.load_mass,
             dt: rig.dt(),
@@ -260,7 +260,8 @@ impl Scenario {
             fibers: rig.fiber_count(),
             fibers_per_unit: Some(rig.sidecar().bundle.fibers_per_unit),
             yoke: Some(rig.yoke_model()),
-        }
+            rig_files: self.rig_files()?,
+        })
     }
 
     /// The view of the step `tb` just took.

@@ -91,7 +91,7 @@ impl Default for Limits {
 }
 
 /// How the scenario builds the rapier rig (`[rig]` in a scenario file; every key optional).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RigSpec {
     /// How the Scotch yoke is closed: `"joint"` (the loop-closing impulse joint) or
@@ -99,6 +99,14 @@ pub struct RigSpec {
     /// to the elbow; `rig/yoke.rs`). Default [`YokeModel::default`].
     #[serde(default)]
     pub yoke: YokeModel,
+    /// The robot's URDF (default: the thesis's arm, `urdf/arm.urdf`); where a relative
+    /// path is looked up: [`Scenario::rig_files`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub urdf: Option<PathBuf>,
+    /// The robot's muscle sidecar (default: the thesis's, `urdf/muscles.toml`), looked up
+    /// as `urdf` is.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub muscles: Option<PathBuf>,
 }
 
 /// FMU parameters the rig dictates, one source of truth: the scenario's `load_mass` and
@@ -162,7 +170,7 @@ pub struct Scenario {
     /// Bounds on the run's length (defaults: [`MAX_DURATION_S`], [`MAX_OUTPUT_MB`]).
     #[serde(default)]
     pub limits: Limits,
-    /// How the rapier rig is built (`[rig]`: the yoke model).
+    /// How the rapier rig is built (`[rig]`: the robot's files, the yoke model).
     #[serde(default)]
     pub rig: RigSpec,
     /// The driver.
