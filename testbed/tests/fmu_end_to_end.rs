@@ -343,3 +343,65 @@ fn a_killed_fmu_run_leaves_no_unpacked_archive_after_the_next_run() {
     assert!(summary.contains("\"status\": \"complete\""));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A rig lifting `load` kg, driven by its own instance of the FMI 3 archive.
+fn lift_testbed(load: f64) -> Testbed<FmuDriver> {
+    let rig = Rig::thesis(RigOptions {
+        load_mass: Some(load),
+        ..RigOptions::default()
+    })
+    .unwrap();
+    let options = FmuDriverOptions {
+        parameters: vec![("arm.load_mass".into(), ParamValue::Real(load))],
+        ..FmuDriverOptions::default()
+    };
+    let driver = FmuDriver::open(&archive(FmiVersion::Fmi3), rig.fiber_count(), &options).unwrap();
+    Testbed::new(rig, driver).unwrap()
+}
+
+/// Angle and every fiber's tension after each step.
+type Trace = Vec<(f64, Vec<f64>)>;
+
+fn record(tb: &Testbed<FmuDriver>, trace: &mut Trace) {
+    let tensions = tb.outputs().iter().map(|o| o.tension).collect();
+    trace.push((tb.rig().arm_angle(), tensions));
+}
+
+#[test]
+#[ignore = "needs the packaged archives (scripts/build-fmu.sh)"]
+fn several_fmu_instances_in_one_process_stay_independent() {
+    // two instances of one archive with different loads, stepped in turn, as the bundles
+    // of one rig would be, against each run alone: the same values to the bit
+    let (loads, steps) = ([4.54, 2.27], 1500);
+    let alone: Vec<Trace> = loads
+        .iter()
+        .map(|&m| {
+            let mut tb = lift_testbed(m);
+            let mut trace = Vec::new();
+            for _ in 0..steps {
+                tb.step().unwrap();
+                record(&tb, &mut trace);
+            }
+            trace
+        })
+        .collect();
+    let mut pair: Vec<Testbed<FmuDriver>> = loads.iter().map(|&m| lift_testbed(m)).collect();
+    let mut together: Vec<Trace> = vec![Vec::new(), Vec::new()];
+    for _ in 0..steps {
+        for (tb, trace) in pair.iter_mut().zip(&mut together) {
+            tb.step().unwrap();
+            record(tb, trace);
+        }
+    }
+    assert_ne!(
+        alone[0], alone[1],
+        "the two loads must give two different runs"
+    );
+    for (k, (a, t)) in alone.iter().zip(&together).enumerate() {
+        let first = a.iter().zip(t).position(|(x, y)| x != y);
+        assert_eq!(
+            first, None,
+            "instance {k} differs from its run alone at step {first:?}"
+        );
+    }
+}
