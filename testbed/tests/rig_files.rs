@@ -212,7 +212,11 @@ fn a_rig_path_falls_back_to_the_project_root_and_a_missing_one_lists_every_path_
         "[rig] muscles = \"nope/muscles.toml\"",
         "scenario file's folder, then in the project root",
         &dir.path().join("nope/muscles.toml").display().to_string(),
-        "/../nope/muscles.toml",
+        &std::fs::canonicalize(urdf_dir().join(".."))
+            .unwrap()
+            .join("nope/muscles.toml")
+            .display()
+            .to_string(),
     ] {
         assert!(e.contains(needle), "`{needle}` missing from: {e}");
     }

@@ -27,7 +27,7 @@ impl Scenario {
         }
         let find = |key: &str, given: &Option<PathBuf>, thesis: &str| match given {
             Some(p) => self.locate(key, p),
-            None => Ok(Path::new(PROJECT_ROOT).join(thesis)),
+            None => Ok(project_root().join(thesis)),
         };
         Ok(Some(RigFiles {
             urdf: find("urdf", urdf, THESIS_RIG_FILES[0])?,
@@ -38,12 +38,14 @@ impl Scenario {
     /// `given` for key `[rig] <key>`: itself if absolute, else the first existing file of
     /// the scenario's folder, then the project root.
     fn locate(&self, key: &str, given: &Path) -> Result<PathBuf> {
+        // absolute, so that the error says where each one was looked for
+        let absolute = |p: PathBuf| std::path::absolute(&p).unwrap_or(p);
         let tried: Vec<PathBuf> = if given.is_absolute() {
             vec![given.to_path_buf()]
         } else {
             vec![
-                self.base_dir.join(given),
-                Path::new(PROJECT_ROOT).join(given),
+                absolute(self.base_dir.join(given)),
+                project_root().join(given),
             ]
         };
         if let Some(found) = tried.iter().find(|p| p.is_file()) {
@@ -57,8 +59,9 @@ impl Scenario {
             .join(", ");
         let message = format!(
             "[rig] {key} = \"{}\": no such file (a relative path is looked up in the \
-             scenario file's folder, then in the project root {PROJECT_ROOT}); tried {list}",
-            given.display()
+             scenario file's folder, then in the project root {}); tried {list}",
+            given.display(),
+            project_root().display()
         );
         Err(if self.file.as_os_str().is_empty() {
             TestbedError::invalid(format!("rig.{key}"), given.display(), message)
@@ -69,4 +72,9 @@ impl Scenario {
             }
         })
     }
+}
+
+/// [`PROJECT_ROOT`] without its `..`.
+fn project_root() -> PathBuf {
+    std::fs::canonicalize(PROJECT_ROOT).unwrap_or_else(|_| PathBuf::from(PROJECT_ROOT))
 }
