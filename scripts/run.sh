@@ -13,9 +13,10 @@ cargo run --release --locked -p hydromuscle-models --example chapter1
 # variable recruitment), rendered while it runs: run/ch2_lift_4.54kg_vr/ holds the
 # timeseries, the summary, plots, frames.csv, video.mp4 (1280x720, 30 fps, FXAA, on a
 # render thread beside the physics; --aa msaa4 looks a little smoother and is several
-# times dearer on llvmpipe: docs/benchmarks.md) and a PNG every 3 s.
+# times dearer on llvmpipe: docs/benchmarks.md), a PNG every 3 s and the Rerun recording
+# recording.rrd (--rerun; it prints the command that opens it).
 cargo run --release --locked -p hydromuscle-testbed -- run scenarios/ch2_lift_4.54kg_vr.toml \
-  --out run --video run/ch2_lift_4.54kg_vr/video.mp4 --png-every 3 --aa fxaa
+  --out run --video run/ch2_lift_4.54kg_vr/video.mp4 --png-every 3 --aa fxaa --rerun
 # The efficiency-tracking trade-off on Dask, reduced: 85 FMU cases of
 # studies/recruitment_tradeoff_reduced.toml on a LocalCluster (one worker per core):
 # run/tradeoff/results.parquet, figures/tradeoff.png and the report fragment. --resume:

@@ -12,14 +12,19 @@
 #  - Python: .venv with the FMI tools pinned in tests/requirements.txt (fmpy,
 #    fmu-manipulation-toolbox, libcosimpy, pytest), then the design-study engine
 #    sweep/ (`hydromuscle-sweep`: dask, distributed, pyarrow, matplotlib, tqdm pinned in
-#    sweep/requirements.txt), installed editable so the repository's code is what runs.
+#    sweep/requirements.txt), installed editable so the repository's code is what runs;
+#    then the Rerun recording writer recording/ (`python -m hydromuscle_recording`, on
+#    rerun-sdk pinned in recording/requirements.txt, which ships the native and web
+#    viewer `rerun`), editable too.
+#  - Debian: chromium (the headless browser test of the web viewer,
+#    tests/recording/test_web_viewer.py).
 #  - Rust: every crate Cargo.lock names (`cargo fetch --locked`, all workspace members
 #    and targets), so no later step depends on what an earlier build happened to
 #    download.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-debs=(libclang-dev nasm ffmpeg gcc-mingw-w64-x86-64 gcc-aarch64-linux-gnu libc6-dev-arm64-cross wine64 qemu-user)
+debs=(libclang-dev nasm ffmpeg gcc-mingw-w64-x86-64 gcc-aarch64-linux-gnu libc6-dev-arm64-cross wine64 qemu-user chromium)
 missing=()
 for p in "${debs[@]}"; do
     if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
@@ -46,6 +51,16 @@ if ! cmp -s sweep/requirements.txt .venv/sweep-requirements.installed || [ ! -x 
     .venv/bin/pip install -q --no-deps -e sweep
     cp sweep/requirements.txt .venv/sweep-requirements.installed
 fi
+if ! cmp -s recording/requirements.txt .venv/recording-requirements.installed \
+    || ! .venv/bin/python -c "import hydromuscle_recording" 2> /dev/null; then
+    echo "setup: installing recording/ (the Rerun recording writer) and recording/requirements.txt into .venv"
+    .venv/bin/python -m pip install -q -r recording/requirements.txt
+    .venv/bin/python -m pip install -q --no-deps -e recording
+    cp recording/requirements.txt .venv/recording-requirements.installed
+fi
+# the Rerun SDK and viewer send anonymous usage data unless told not to: off for this
+# machine's user (scripts and the testbed also set RERUN_ANALYTICS=0 on every call)
+RERUN_ANALYTICS=0 .venv/bin/rerun analytics disable > /dev/null 2>&1 || true
 rust_targets=(x86_64-pc-windows-gnu aarch64-unknown-linux-gnu)
 if command -v rustup > /dev/null; then
     installed="$(rustup target list --installed)"

@@ -102,6 +102,10 @@ pub enum TestbedError {
         /// What is wrong.
         message: String,
     },
+    /// The Rerun recording writer (`recording/`, on the project's `.venv`) failed or is
+    /// missing.
+    #[error("Rerun recording: {0}")]
+    Rerun(String),
     /// A muscle driver failed (an FMU error, a driver that saw bad input).
     #[error("muscle driver: {0}")]
     Driver(String),

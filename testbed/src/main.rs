@@ -6,6 +6,7 @@
 //! - `run`: scenario files to run folders (timeseries.csv, summary.json, frames.csv), with
 //!   `--video` rendered while they run;
 //! - `render`: a run folder rendered afterwards from its frames.csv;
+//! - `view`: a run folder's Rerun recording (recording.rrd), opened in the viewer;
 //! - `hold`: the equilibrium tension at each thesis load and angle against m g L / R.
 //!
 //! This file is the command line only: what each subcommand does is
@@ -185,9 +186,35 @@ enum Command {
         video: Option<PathBuf>,
         #[command(flatten)]
         frames: FrameArgs,
+        /// When each run has finished, write its Rerun recording (default
+        /// `<out>/<name>/recording.rrd`; `view` opens it).
+        #[arg(long, num_args = 0..=1, value_name = "FILE.rrd")]
+        rerun: Option<Option<PathBuf>>,
         /// No progress bars (they are drawn on stderr only when it is a terminal).
         #[arg(long, short)]
         quiet: bool,
+    },
+    /// Write a finished run's Rerun recording from its run folder (frames.csv,
+    /// timeseries.csv, summary.json; no physics) and open it: the native viewer where a
+    /// display exists, else `--web`.
+    View {
+        /// The run folder (`<out>/<scenario name>`).
+        run: PathBuf,
+        /// Write the recording here (default `<run>/recording.rrd`).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Serve the web viewer on 127.0.0.1 (prints the address; no network needed).
+        #[arg(long)]
+        web: bool,
+        /// HTTP port of the web viewer (its gRPC server takes the next one).
+        #[arg(long, default_value_t = 9090)]
+        port: u16,
+        /// Send the recording to a viewer that is already open, at this gRPC URL.
+        #[arg(long, num_args = 0..=1, default_missing_value = "rerun+http://127.0.0.1:9876/proxy")]
+        connect: Option<String>,
+        /// Only write the recording.
+        #[arg(long)]
+        no_open: bool,
     },
     /// Render a finished run afterwards from its run folder (its frames.csv).
     Render {
@@ -239,8 +266,10 @@ fn main() -> ExitCode {
         libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }
     let cli = Cli::parse();
-    if matches!(cli.command, Command::Run { .. } | Command::Render { .. })
-        && let Err(e) = interrupt::install()
+    if matches!(
+        cli.command,
+        Command::Run { .. } | Command::Render { .. } | Command::View { .. }
+    ) && let Err(e) = interrupt::install()
     {
         eprintln!("warning: {e}: Ctrl-C will stop runs without writing their summary");
     }
@@ -275,16 +304,41 @@ fn main() -> ExitCode {
             no_plots,
             video,
             frames,
+            rerun,
             quiet,
-        } => check_render_flags(&frames, &video).and_then(|()| {
-            if video.is_some() || frames.wants_frames() {
-                frames.options(video).and_then(|options| {
-                    commands::run_video(&scenarios, &out, options, no_plots, quiet)
-                })
-            } else {
-                commands::run_set(&scenarios, &out, jobs, no_plots, quiet)
-            }
-        }),
+        } => check_render_flags(&frames, &video)
+            .and_then(|()| {
+                if video.is_some() || frames.wants_frames() {
+                    frames.options(video).and_then(|options| {
+                        commands::run_video(&scenarios, &out, options, no_plots, quiet)
+                    })
+                } else {
+                    commands::run_set(&scenarios, &out, jobs, no_plots, quiet)
+                }
+            })
+            .and_then(|ended| match rerun {
+                Some(file) => {
+                    commands::record_runs(&scenarios, &out, file.as_deref()).map(|()| ended)
+                }
+                None => Ok(ended),
+            }),
+        Command::View {
+            run,
+            out,
+            web,
+            port,
+            connect,
+            no_open,
+        } => commands::view(
+            &run,
+            &commands::ViewOptions {
+                out,
+                web,
+                web_port: port,
+                connect,
+                no_open,
+            },
+        ),
         Command::Render {
             run,
             video,

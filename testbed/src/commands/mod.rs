@@ -4,17 +4,20 @@
 //! - `run.rs`: scenario files run, several in parallel, or one rendered while it runs;
 //! - `render.rs`: a run folder rendered afterwards;
 //! - `list.rs`: the scenarios of a folder;
-//! - `hold.rs`: the equilibrium tension at each thesis load and angle against m g L / R.
+//! - `hold.rs`: the equilibrium tension at each thesis load and angle against m g L / R;
+//! - `view.rs`: a run folder's Rerun recording, opened in the native or web viewer.
 
 mod hold;
 mod list;
 mod render;
 mod run;
+mod view;
 
 pub use hold::hold;
 pub use list::list;
 pub use render::render;
-pub use run::{load_scenarios, run_set, run_video};
+pub use run::{load_scenarios, record_runs, run_set, run_video};
+pub use view::{ViewOptions, record_run, view, web_command};
 
 use crate::scenario::RunSummary;
 use crate::view::recorder::VideoSummary;

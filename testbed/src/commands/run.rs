@@ -220,3 +220,22 @@ pub fn run_video(
     }
     Ok(Ended::Done)
 }
+
+/// `run --rerun [FILE]`: each finished run folder of `files` gets its Rerun recording
+/// (`<out>/<name>/recording.rrd`, or `file` for a single scenario), written from the folder
+/// the run left, so that the recording holds exactly what the folder holds.
+pub fn record_runs(files: &[PathBuf], out: &Path, file: Option<&Path>) -> Result<()> {
+    let list = load_scenarios(files, true)?;
+    if file.is_some() && list.len() != 1 {
+        return Err(TestbedError::invalid(
+            "--rerun FILE",
+            list.len(),
+            "one file holds one run: give --rerun without a file for several scenarios (each \
+             run folder gets its recording.rrd)",
+        ));
+    }
+    for s in &list {
+        super::view::record_run(&out.join(&s.name), file, &s.file)?;
+    }
+    Ok(())
+}

@@ -8,7 +8,9 @@
 //! tension, own length and slack flag (the buckled shape of a slack fiber is recomputed
 //! from them with [`crate::rig::buckling`]), each motor unit's gauge pressure and the overlay's
 //! figures: reference angle, recruitment level, supply power P_S Q_S and the efficiency so
-//! far (Eq 2.16). Numbers are written in Rust's shortest round-trip form, so a row reads
+//! far (Eq 2.16), then the positive mechanical work (Eq 2.19) and the supplied fluid energy
+//! (Eq 2.20) so far (appended after the others, so that every earlier column keeps its
+//! place). Numbers are written in Rust's shortest round-trip form, so a row reads
 //! back to the very values that were recorded; an empty cell is a value the driver does not
 //! report. The leading `# key = value` lines carry the run's metadata (pandas:
 //! `read_csv(path, comment="#")`), among them the motor-unit grouping and the yoke model
@@ -72,6 +74,9 @@ pub struct FrameRecord {
     /// The overlay's figures (its `time` is the frame's simulated time, s; its `title`
     /// the run's name).
     pub info: FrameInfo,
+    /// Positive mechanical work since t = 0 (Eq 2.19), J, and supplied fluid energy since
+    /// t = 0 (Eq 2.20), J; `None` in logs written before they were recorded.
+    pub energies: Option<[f64; 2]>,
 }
 
 /// Writes `frames.csv` while a scenario runs (a [`RunObserver`]).
@@ -154,7 +159,8 @@ impl FrameLog {
         for k in 1..=units {
             let _ = write!(h, ",unit{k}_pressure_Pa");
         }
-        h.push_str(",reference_rad,recruitment_level,supply_power_W,efficiency\n");
+        h.push_str(",reference_rad,recruitment_level,supply_power_W,efficiency");
+        h.push_str(",positive_work_J,fluid_energy_J\n");
         self.out
             .write_all(h.as_bytes())
             .map_err(TestbedError::write(&self.path))?;
@@ -196,6 +202,9 @@ impl FrameLog {
         ] {
             opt(&mut row, v);
         }
+        for k in 0..2 {
+            opt(&mut row, record.energies.map(|e| e[k]));
+        }
         row.push('\n');
         let result = self
             .out
@@ -226,6 +235,7 @@ impl RunObserver for FrameLog {
             carriage: view.rig.carriage_position(),
             outputs: view.outputs.to_vec(),
             info: view.frame_info(),
+            energies: Some([view.work_so_far, view.fluid_energy_so_far]),
         };
         self.write(&record)
     }

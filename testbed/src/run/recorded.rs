@@ -292,6 +292,8 @@ struct FrameColumns {
     units: Vec<usize>,
     /// Reference, recruitment level, supply power, efficiency.
     optional: [usize; 4],
+    /// Positive work and fluid energy so far (absent in logs written before them).
+    energies: Option<[usize; 2]>,
 }
 
 impl FrameColumns {
@@ -326,6 +328,10 @@ impl FrameColumns {
             col("supply_power_W")?,
             col("efficiency")?,
         ];
+        let energies = match (col("positive_work_J"), col("fluid_energy_J")) {
+            (Ok(w), Ok(e)) => Some([w, e]),
+            _ => None,
+        };
         Ok(Self {
             time,
             angle,
@@ -333,6 +339,7 @@ impl FrameColumns {
             fibers,
             units,
             optional,
+            energies,
         })
     }
 }
@@ -432,6 +439,13 @@ impl Row<'_> {
             carriage: self.cell(cols.carriage)?,
             outputs,
             info,
+            energies: match cols.energies {
+                Some([w, e]) => match (self.maybe(w)?, self.maybe(e)?) {
+                    (Some(w), Some(e)) => Some([w, e]),
+                    _ => None,
+                },
+                None => None,
+            },
         })
     }
 }
@@ -480,6 +494,7 @@ mod tests {
                 supply_power: Some(123.456),
                 efficiency: None,
             },
+            energies: Some([1.0 / 3.0, 2.5 + time]),
         }
     }
 

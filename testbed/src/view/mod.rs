@@ -7,6 +7,7 @@
 //!   it runs to an MP4 and PNGs (the render crate's `video.rs` is the MP4 encoder it
 //!   feeds); `frame_sink.rs`: where its frames are drawn and written;
 //! - `replay.rs`: a finished run rendered afterwards from its `frames.csv`;
+//! - `rerun_recording.rs`: a run folder as a Rerun recording (`view`, `run --rerun`);
 //! - `plot.rs`: PNG line charts in the thesis's style; `palette.rs`: one colour per thing.
 
 mod frame_sink;
@@ -14,4 +15,5 @@ pub mod palette;
 pub mod plot;
 pub mod recorder;
 pub mod replay;
+pub mod rerun_recording;
 pub mod rig_scene;
