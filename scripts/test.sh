@@ -3,7 +3,10 @@
 # then runs every Rust test, the testbed's end-to-end runs through the archives, and
 # the dynamic validation of every archive, every archive's Windows and ARM64 binaries
 # run under Wine and QEMU against the Linux one, and the importer tests under tests/
-# (fmpy, fmutool, libcosim, the SSP system).
+# (fmpy, fmutool, libcosim, the SSP system, the Rerun recordings: tests/recording/ reads
+# the 4.54 kg lift's recording back and opens the served web viewer in headless
+# Chromium, screenshots in target/tmp/web-viewer/; testbed/tests/rerun_recording.rs,
+# in the workspace's tests, compares the fibers' line strips with the frame log's shapes).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/setup.sh

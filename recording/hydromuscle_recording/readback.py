@@ -8,6 +8,7 @@ LineStrips3D:strips`.
 
 from __future__ import annotations
 
+import functools
 import json
 import os
 import sys
@@ -25,14 +26,22 @@ def entity_path(*parts: str) -> str:
     return "/" + "/".join(rr.escape_entity_path_part(p) for p in parts)
 
 
+@functools.lru_cache(maxsize=4)
+def temporal_batches(rrd: str) -> dict[str, list]:
+    """Every temporal chunk of the file, as Arrow record batches by entity path (the file
+    is read once)."""
+    out: dict[str, list] = {}
+    for chunk in rrx.RrdReader(rrd).stream():
+        if not chunk.is_static:
+            out.setdefault(chunk.entity_path, []).append(chunk.to_record_batch())
+    return out
+
+
 def read_column(rrd: str, path: str, component: str) -> tuple[list[float], list]:
     """Times (s) and values of `component` on the timeline of entity `path`, in time
     order, from every temporal chunk of that entity."""
     rows = []
-    for chunk in rrx.RrdReader(rrd).stream():
-        if chunk.entity_path != path or chunk.is_static:
-            continue
-        batch = chunk.to_record_batch()
+    for batch in temporal_batches(rrd).get(path, []):
         if component not in batch.schema.names:
             continue
         times = batch.column(TIMELINE).cast("int64").to_pylist()

@@ -49,6 +49,8 @@ UNIT_COLOURS = [
     (140, 86, 75),
 ]
 FIBER_RADIUS_M = 0.004
+# The URDF's root link, whose frame is the testbed's world frame.
+ROOT_FRAME = "frame"
 
 # (entity name, column, file, unit, scale from the column's unit)
 TIMESERIES = [
@@ -98,7 +100,7 @@ def blueprint(run: RunFolder) -> rrb.Blueprint:
                 contents=["/**", "- /series/**"],
                 # from the front (-y), the whole rig: elbow at the origin, arm along +x
                 eye_controls=rrb.EyeControls3D(
-                    position=(0.1, -1.5, 0.1), look_target=(0.05, 0.0, -0.02)
+                    position=(0.12, -1.05, 0.12), look_target=(0.08, 0.0, 0.0)
                 ),
             ),
             rrb.Vertical(
@@ -122,7 +124,8 @@ def blueprint(run: RunFolder) -> rrb.Blueprint:
             column_shares=[3, 2],
         ),
         rrb.TimePanel(timeline=TIMELINE, play_state="paused", state="expanded"),
-        collapse_panels=False,
+        rrb.BlueprintPanel(state="collapsed"),
+        rrb.SelectionPanel(state="collapsed"),
     )
 
 
@@ -166,7 +169,9 @@ def log_fibers(rec: rr.RecordingStream, run: RunFolder, shapes: Shapes) -> None:
         slack = [f.slack[i] for f in shapes.frames]
         rec.log(
             "bundle/" + rr.escape_entity_path_part(name),
-            rr.LineStrips3D.from_fields(radii=FIBER_RADIUS_M),
+            rr.LineStrips3D.from_fields(radii=FIBER_RADIUS_M, show_labels=False),
+            # points in the rig's world: the URDF's root link `frame` (elbow at the origin)
+            rr.CoordinateFrame(ROOT_FRAME),
             static=True,
         )
         columns = rr.LineStrips3D.columns(
