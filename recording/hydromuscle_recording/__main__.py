@@ -30,16 +30,24 @@ def main(argv: list[str] | None = None) -> int:
     if a.out is None and a.connect is None:
         p.error("give --out FILE.rrd and/or --connect URL")
 
-    from .run_folder import RunFolderError, read_run_folder
+    # standard input is drained first, whatever fails after: the feeding process (the
+    # testbed) must never write into a closed pipe
     from .shapes import ShapeStreamError, read_shapes
-    from .writer import log_all, make_recording
 
     started = time.perf_counter()
     try:
-        run = read_run_folder(a.run_dir)
         shapes = read_shapes(sys.stdin)
+    except ShapeStreamError as e:
+        sys.stdin.read()
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    from .run_folder import RunFolderError, read_run_folder
+    from .writer import log_all, make_recording
+
+    try:
+        run = read_run_folder(a.run_dir)
         rec = make_recording(run, shapes, a.scenario)
-    except (RunFolderError, ShapeStreamError, ValueError) as e:
+    except (RunFolderError, ValueError) as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
     partial = None

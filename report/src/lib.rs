@@ -139,6 +139,11 @@ pub fn generate(o: &Options) -> Result<Report> {
     let t_runs = Instant::now();
     let runs = runs::run_all(list, &runs_dir, o.jobs, o.verbose)?;
     let runs_wall = t_runs.elapsed().as_secs_f64();
+    // the full report's run folders get their Rerun recordings (the reduced one, CI's,
+    // leaves them out: a few seconds each)
+    if !o.reduced {
+        runs::record_all(&runs, o.jobs)?;
+    }
 
     let (s1, c1) = chapter1::chapter1(&figures)?;
     let (s2, c2) = chapter2::chapter2(&figures, &runs)?;
@@ -273,6 +278,14 @@ impl Report {
             self.total_wall,
             if o.reduced { " --reduced" } else { "" }
         ));
+        if !o.reduced {
+            s.push_str(
+                "Each run folder under `runs/` holds its Rerun recording `recording.rrd` (the \
+                 rig, every fiber and the time series on the simulation-time timeline): open \
+                 one with `hydromuscle-testbed view runs/<name>` (native viewer; `--web` \
+                 serves the web viewer on 127.0.0.1).\n\n",
+            );
+        }
         s.push_str(
             "## Band rule and kinds\n\n\
              Every number the thesis reports is a row: quantity, where it is reported, the \

@@ -103,3 +103,37 @@ pub fn find<'a>(runs: &'a [Run], name: &str) -> Result<&'a Run> {
         .find(|r| r.scenario.name == name)
         .ok_or_else(|| ReportError::invalid("run", name, "was not run"))
 }
+
+/// Writes each run folder's Rerun recording (`<dir>/recording.rrd`, the testbed's
+/// `view` writer) on `jobs` threads; `hydromuscle-testbed view <dir>` opens one.
+pub fn record_all(runs: &[Run], jobs: usize) -> Result<()> {
+    use hydromuscle_testbed::view::rerun_recording::{
+        RECORDING_FILE, RecordingTarget, write_recording,
+    };
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let failed: std::sync::Mutex<Option<ReportError>> = Default::default();
+    std::thread::scope(|scope| {
+        for _ in 0..jobs.clamp(1, runs.len().max(1)) {
+            scope.spawn(|| {
+                loop {
+                    let i = next.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+                    let Some(r) = runs.get(i) else { break };
+                    let target = RecordingTarget {
+                        file: Some(r.dir.join(RECORDING_FILE)),
+                        connect: None,
+                        scenario: Some(r.scenario.file.clone()),
+                    };
+                    if let Err(e) = write_recording(&r.dir, &target)
+                        && let Ok(mut f) = failed.lock()
+                    {
+                        f.get_or_insert(e.into());
+                    }
+                }
+            });
+        }
+    });
+    match failed.into_inner().ok().flatten() {
+        Some(e) => Err(e),
+        None => Ok(()),
+    }
+}

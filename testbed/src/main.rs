@@ -259,7 +259,9 @@ fn main() -> ExitCode {
     unsafe { hydromuscle_render::prepare_runtime_dir() };
     // A closed stdout pipe (`hydromuscle-testbed bench | head`) ends the process quietly,
     // as it ends `cat` or `grep`, instead of a "failed printing to stdout" panic from
-    // `println!`. The binary writes to no other pipe (files only; no child processes).
+    // `println!`. The only other pipe it writes to is the Rerun recording writer's standard
+    // input: the writer is checked to import first, and drains its input before it does
+    // anything else (testbed/src/view/rerun_recording.rs).
     // SAFETY: first thing in main, before any thread exists; SIG_DFL is a valid handler.
     #[cfg(unix)]
     unsafe {

@@ -109,6 +109,13 @@ fn a_recording_holds_the_frame_log_s_frames_shapes_and_time_series() {
             let (rig, chords, record) = replay.pose(i).unwrap();
             let shapes = shaper.shapes(rig, chords, &record.outputs).unwrap();
             let want = &shapes[fiber - 1];
+            if i == frames - 1 {
+                assert_eq!(
+                    want.slack,
+                    fiber > 2,
+                    "the demo's units 2 and 3 are buckled"
+                );
+            }
             let got = strips[i][0].as_array().unwrap();
             assert_eq!(got.len(), want.points.len(), "fiber {fiber} frame {i}");
             for (g, w) in got.iter().zip(&want.points) {
@@ -118,19 +125,6 @@ fn a_recording_holds_the_frame_log_s_frames_shapes_and_time_series() {
                     assert!((g - w).abs() < 1e-6, "fiber {fiber} frame {i}: {g} vs {w}");
                 }
             }
-        }
-        if fiber > 2 {
-            assert!(
-                shaper
-                    .shapes(
-                        replay.pose(frames - 1).unwrap().0,
-                        replay.pose(frames - 1).unwrap().1,
-                        &replay.run.frames[frames - 1].outputs
-                    )
-                    .unwrap()[fiber - 1]
-                    .slack,
-                "the demo's units 2 and 3 are buckled"
-            );
         }
     }
     let (times, angles) = read_back(&rrd, "series/arm.angle", "Scalars:scalars");

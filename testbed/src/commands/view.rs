@@ -108,7 +108,9 @@ pub fn web_command(file: &Path, port: u16) -> Result<Command> {
 /// Serves `file` in the web viewer until the viewer process ends (Ctrl-C).
 fn serve_web(file: &Path, port: u16) -> Result<Ended> {
     println!(
-        "web viewer: http://127.0.0.1:{port} (serving {}; Ctrl-C stops it)",
+        "web viewer: http://127.0.0.1:{port}/?url=rerun%2Bhttp%3A%2F%2F127.0.0.1%3A{}%2Fproxy \
+         (serving {}; Ctrl-C stops it)",
+        port + 1,
         file.display()
     );
     let status = web_command(file, port)?

@@ -30,7 +30,11 @@ pub fn writer_python() -> Result<PathBuf> {
     if let Some(p) = std::env::var_os("HYDROMUSCLE_PYTHON") {
         return Ok(PathBuf::from(p));
     }
-    let built = Path::new(env!("CARGO_MANIFEST_DIR")).join("../.venv/bin/python");
+    let manifest = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let built = manifest
+        .parent()
+        .unwrap_or(manifest)
+        .join(".venv/bin/python");
     let here = PathBuf::from(".venv/bin/python");
     [built.clone(), here]
         .into_iter()
@@ -102,6 +106,19 @@ fn run_writer(
     target: &RecordingTarget,
     shapes: &str,
 ) -> Result<String> {
+    // the package must be there before its input is fed (a writer that is not there
+    // would close the pipe under a write); it reads all its input before anything else
+    let probe = Command::new(python)
+        .args(["-c", "import hydromuscle_recording.shapes"])
+        .output()
+        .map_err(|e| TestbedError::Rerun(format!("writer {}: {e}", python.display())))?;
+    if !probe.status.success() {
+        return Err(TestbedError::Rerun(format!(
+            "{} has no recording/ package (run ./scripts/setup.sh): {}",
+            python.display(),
+            String::from_utf8_lossy(&probe.stderr).trim()
+        )));
+    }
     let mut cmd = Command::new(python);
     cmd.args(["-m", "hydromuscle_recording", "write"])
         .arg(run_dir)
