@@ -11,6 +11,7 @@ from __future__ import annotations
 import csv
 import os
 import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -18,7 +19,7 @@ import pytest
 from hydromuscle_recording.readback import entity_path, read_column
 
 ROOT = Path(__file__).resolve().parents[2]
-VENV_BIN = Path(os.sys.executable).parent
+VENV_BIN = Path(sys.executable).parent
 
 
 def table(path: Path) -> dict[str, list[str]]:
