@@ -494,15 +494,9 @@ impl<M: FmuModel> Instance<M> {
                 ),
             );
         }
-        let h_model = (target - self.clock_ns) as f64 * 1e-9;
-        match self.model.advance(h_model) {
-            Ok(events) => {
+        match self.advance_to(target, min_ns) {
+            Ok(()) => {
                 self.time = end;
-                self.clock_ns = target;
-                for e in events {
-                    let m = format!("t = {:.6} s: {e}", self.time);
-                    self.log(Status::Ok, "logEvents", &m);
-                }
                 Ok(())
             }
             Err(e) => {
@@ -515,6 +509,31 @@ impl<M: FmuModel> Instance<M> {
                 )
             }
         }
+    }
+}
+
+impl<M: FmuModel> Instance<M> {
+    /// Advances the model's clock to `target` ns: in whole internal steps
+    /// ([`FmuModel::internal_step`]) while more than one remains, then the rest (a rest
+    /// below `min_ns` joins the last whole step); logs each step's events at its end.
+    fn advance_to(&mut self, target: i64, min_ns: i64) -> Result<(), M::Error> {
+        let internal = self.model.internal_step().map_or(0, to_ns);
+        let internal = if internal >= min_ns { internal } else { 0 };
+        while self.clock_ns < target {
+            let left = target - self.clock_ns;
+            let step = if internal > 0 && left > internal && left - internal >= min_ns {
+                internal
+            } else {
+                left
+            };
+            let events = self.model.advance(step as f64 * 1e-9)?;
+            self.clock_ns += step;
+            for e in events {
+                let m = format!("t = {:.6} s: {e}", self.clock_ns as f64 * 1e-9);
+                self.log(Status::Ok, "logEvents", &m);
+            }
+        }
+        Ok(())
     }
 }
 

@@ -88,6 +88,16 @@ pub trait FmuModel: Default + Clone + Serialize + DeserializeOwned + 'static {
     /// parameters set so far).
     fn ensure_outputs(&mut self) -> Result<(), Self::Error>;
 
+    /// The model's internal step, s: a communication step longer than it runs as whole
+    /// internal steps on the glue's nanosecond clock, each exactly the model call of a
+    /// communication step of that length (so the results are bit for bit those of an
+    /// importer stepping at it), then the rest as one partial step (merged into the last
+    /// whole one where it is shorter than [`FmuModel::MIN_STEP`]). `None` (the default):
+    /// every communication step is one call of [`FmuModel::advance`].
+    fn internal_step(&self) -> Option<f64> {
+        None
+    }
+
     /// `DoStep`: advances by `h` s; returns messages of events to log (`logEvents`). An
     /// error puts the instance in the error state.
     fn advance(&mut self, h: f64) -> Result<Vec<String>, Self::Error>;

@@ -16,7 +16,7 @@
 //! |---|---|---|
 //! | 5 | [`studies`] | everything that runs a [`System`] to reproduce a figure or compare designs; the FMU never imports it |
 //! | 4 | [`rig`] | the configuration the shipped FMU and the scenarios run with: the rig's set-ups, tuned gains (and the integrator gain and level statics they follow from), the start-up ramp, the recruitment's pressure filter, the MPC's rig model |
-//! | 3 | [`system`], [`recruitment_controller`], [`recruitment`], [`reference`](mod@reference) | the closed loop the FMU wraps; the recruitment controller it runs at 1 kHz (state machine, angle controller, reference), which the controller FMU runs alone; the state machine and reference trajectories |
+//! | 3 | [`system`], [`window_metrics`], [`recruitment_controller`], [`recruitment`], [`reference`](mod@reference) | the closed loop the FMU wraps; the study metrics it integrates over a window; the recruitment controller it runs at 1 kHz (state machine, angle controller, reference), which the controller FMU runs alone; the state machine and reference trajectories |
 //! | 2 | [`control`] | the control laws: PI, feedforward, cascade, gain tables, Tyreus-Luyben and the ultimate-gain search |
 //! | 1 | [`physics`] | the components: geometry, force, fluid, valve, supply, fiber, motor unit, bundle, energy, arm |
 //! | 0 | [`error`], [`units`], [`presets`], [`quadrature`], [`optimize`] | the vocabulary every layer shares |
@@ -37,6 +37,7 @@ pub mod studies;
 pub mod system;
 pub mod system_params;
 pub mod units;
+pub mod window_metrics;
 
 pub use control::{ControllerKind, ControllerParams};
 pub use error::{ModelError, Result};

@@ -612,6 +612,17 @@ impl System {
         Ok(())
     }
 
+    /// Arm angle (built-in arm) or the measured angle (external plant), rad.
+    pub fn angle(&self) -> f64 {
+        self.measured_angle
+    }
+
+    /// Current recruitment level (the external one where the level is set from outside).
+    pub fn recruitment_level(&self) -> usize {
+        self.external_level
+            .unwrap_or_else(|| self.control.recruitment().level())
+    }
+
     /// Recruitment shifts since the last call (the FMU logs them).
     pub fn take_shift_events(&mut self) -> Vec<ShiftEvent> {
         self.control.take_shift_events()

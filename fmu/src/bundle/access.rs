@@ -101,4 +101,32 @@ pub enum Output {
     PressureReference,
     /// Tracking error.
     ControlError,
+    /// A metric over the `metrics.*` window.
+    Metric(Metric),
+}
+
+/// A design study's metric over the `metrics.*` window
+/// (`hydromuscle_models::window_metrics`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Metric {
+    /// Samples in the window.
+    Samples,
+    /// Positive mechanical work over the window.
+    PositiveWork,
+    /// Fluid energy from the rail over the window.
+    SupplyEnergy,
+    /// RMS tracking error.
+    RmsError,
+    /// Recruitment shifts.
+    Shifts,
+    /// Peak unit pressure.
+    PeakPressure,
+    /// Mean upshift lag.
+    UpshiftLag,
+    /// Completed upshifts.
+    Upshifts,
+    /// Unfinished upshifts.
+    UnfinishedUpshifts,
+    /// Settle time.
+    SettleTime,
 }

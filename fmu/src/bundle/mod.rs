@@ -21,7 +21,7 @@ pub mod stepping;
 pub mod units;
 pub mod variables;
 
-pub use access::{Gain, Input, Output};
+pub use access::{Gain, Input, Metric, Output};
 pub use config::{DEFAULT_EXPERIMENT, MAX_FIBERS, MAX_UNITS, MODEL_DESCRIPTION, MODEL_NAME};
 pub use params::{Access, FmuParams, GainSource};
 pub use stepping::HydraulicMuscleBundle;

@@ -10,9 +10,10 @@ use hydromuscle_models::error::{self, ModelError, Result};
 use hydromuscle_models::physics::valve::VENT_COMMAND;
 use hydromuscle_models::recruitment::ShiftEvent;
 use hydromuscle_models::system::{CommandSource, ExternalInputs, System, SystemOutputs};
+use hydromuscle_models::window_metrics::WindowMetrics;
 use serde::{Deserialize, Serialize};
 
-use crate::bundle::access::{Input, Output};
+use crate::bundle::access::{Input, Metric, Output};
 use crate::bundle::config::{
     DEFAULT_EXPERIMENT, MAX_FIBERS, MAX_STEP, MAX_UNITS, MODEL_DESCRIPTION, MODEL_NAME,
 };
@@ -41,6 +42,8 @@ pub struct HydraulicMuscleBundle {
     level_input: i32,
     system: Option<System>,
     outputs: SystemOutputs,
+    /// The study metrics over the `metrics.*` window, sampled after every step.
+    metrics: WindowMetrics,
     params_dirty: bool,
     inputs_dirty: bool,
     outputs_stale: bool,
@@ -68,6 +71,7 @@ impl HydraulicMuscleBundle {
             params,
             system: None,
             outputs: SystemOutputs::default(),
+            metrics: WindowMetrics::default(),
             params_dirty: true,
             inputs_dirty: true,
             outputs_stale: false,
@@ -88,6 +92,30 @@ impl HydraulicMuscleBundle {
     /// with external chords) rather than derived from the arm angle.
     fn chords_are_inputs(&self) -> bool {
         self.params.plant.chords_are_inputs()
+    }
+
+    /// A metric over the window (0, or -1 for an undefined settle time, without one).
+    fn metric(&self, m: Metric) -> Value {
+        let w = &self.metrics;
+        let count = |n: u64| Value::Integer(n.min(i32::MAX as u64) as i32);
+        let (lag, upshifts, unfinished) = w.upshift_lag();
+        match m {
+            Metric::Samples => count(w.samples()),
+            Metric::Shifts => count(w.shifts() as u64),
+            Metric::Upshifts => count(upshifts),
+            Metric::UnfinishedUpshifts => count(unfinished),
+            Metric::PositiveWork => Value::Real(w.positive_work()),
+            Metric::SupplyEnergy => Value::Real(w.supply_energy()),
+            Metric::RmsError => Value::Real(w.rms_error()),
+            Metric::PeakPressure => Value::Real(w.peak_pressure()),
+            Metric::UpshiftLag => Value::Real(lag),
+            Metric::SettleTime => Value::Real(
+                self.system
+                    .as_ref()
+                    .and_then(|s| w.settle_time(&s.params().reference))
+                    .unwrap_or(-1.0),
+            ),
+        }
     }
 
     fn apply_inputs(&mut self) -> Result<()> {
@@ -165,6 +193,7 @@ impl FmuModel for HydraulicMuscleBundle {
                 Output::Level => Value::Integer(o.recruitment_level as i32),
                 Output::Shifts => Value::Integer(o.shift_count as i32),
                 Output::Slack(i) => Value::Boolean(o.fiber_slack.get(i).copied().unwrap_or(false)),
+                Output::Metric(m) => self.metric(m),
                 _ => Value::Real(match out {
                     Output::Angle => o.angle,
                     Output::Rate => o.angular_rate,
@@ -199,7 +228,7 @@ impl FmuModel for HydraulicMuscleBundle {
                     Output::ControlFeedforward => o.control.feedforward,
                     Output::PressureReference => o.control.pressure_reference,
                     Output::ControlError => o.control.error,
-                    Output::Level | Output::Shifts | Output::Slack(_) => {
+                    Output::Level | Output::Shifts | Output::Slack(_) | Output::Metric(_) => {
                         unreachable!("handled above")
                     }
                 }),
@@ -271,7 +300,13 @@ impl FmuModel for HydraulicMuscleBundle {
     fn initialize(&mut self) -> Result<()> {
         let ext = self.chords_are_inputs();
         let sp = self.params.system_params().map_err(|e| fmu_error(e, ext))?;
+        let window = self
+            .params
+            .metrics
+            .window()
+            .map_err(|e| fmu_error(e, ext))?;
         self.system = Some(System::new(sp).map_err(|e| fmu_error(e, ext))?);
+        self.metrics = WindowMetrics::new(window);
         self.params_dirty = false;
         self.apply_inputs()?;
         let s = self.system.as_ref().expect("just built");
@@ -342,6 +377,12 @@ impl FmuModel for HydraulicMuscleBundle {
             })?;
         }
         let (n_units, n_fibers) = (system.bundle().unit_count(), system.bundle().fiber_count());
+        self.metrics
+            .validate(n_units)
+            .map_err(|reason| ModelError::InvalidState {
+                name: "metrics".to_string(),
+                reason,
+            })?;
         let o = &self.outputs;
         error::state_check(
             o.fiber_tension.len() == n_fibers
@@ -357,6 +398,12 @@ impl FmuModel for HydraulicMuscleBundle {
         )
     }
 
+    /// The controller period (`controller.period`): a longer communication step runs as
+    /// whole periods (fmu/README.md, "Internal step").
+    fn internal_step(&self) -> Option<f64> {
+        Some(self.params.controller.period)
+    }
+
     /// Advances by `h`; returns event messages (recruitment shifts).
     fn advance(&mut self, h: f64) -> Result<Vec<String>> {
         if self.system.is_none() {
@@ -368,6 +415,7 @@ impl FmuModel for HydraulicMuscleBundle {
         let ext = self.chords_are_inputs();
         let s = self.system.as_mut().expect("initialised");
         s.advance(h).map_err(|e| fmu_error(e, ext))?;
+        self.metrics.sample(s, h);
         // Outputs are copied out lazily, on the next get: a master that reads only a few
         // variables every step does not pay for all of them.
         self.outputs_stale = true;

@@ -8,10 +8,11 @@
 //! (`slack` false) and their inputs are ignored. Indices in names are 1-based: fiber `k`
 //! belongs to unit `(k - 1) / fibers_per_unit + 1`.
 
-use crate::bundle::access::{Input, Output};
+use crate::bundle::access::{Input, Metric, Output};
 use crate::bundle::config::{MAX_FIBERS, MAX_UNITS};
 use crate::bundle::params;
 use crate::bundle::params::Access;
+use crate::model::MAX_TIME;
 use crate::variables::{Variable, independent, input, output};
 use hydromuscle_models::control::VALVE_COMMAND_LIMIT;
 
@@ -58,7 +59,55 @@ pub fn rows() -> Vec<Variable<Access>> {
     v.extend(params::rows());
     v.extend(inputs());
     v.extend(outputs());
+    v.extend(params::metrics::rows());
+    v.extend(metric_outputs());
     v
+}
+
+/// Largest count an integer output holds.
+const MAX_COUNT: f64 = i32::MAX as f64;
+/// Bound of the energies over a window, J (far above any run's: about 1 kJ per 28 s lift).
+const MAX_ENERGY: f64 = 1e12;
+
+/// The metrics over the `metrics.*` window (0 without a window), for design studies
+/// that read a few values at the end of a run instead of sampling every step.
+fn metric_outputs() -> Vec<Variable<Access>> {
+    let m = |name: &str, x: Metric| out(format!("metrics.{name}"), Output::Metric(x));
+    let count = |name: &str, x: Metric| m(name, x).discrete().integer().range(0.0, MAX_COUNT);
+    vec![
+        count("samples", Metric::Samples)
+            .description("Samples in the metrics' window so far (one after every controller period)"),
+        m("positive_work", Metric::PositiveWork)
+            .unit("J")
+            .range(0.0, MAX_ENERGY)
+            .description("Positive mechanical work over the window (Eq 2.19): energy.positive_work at its last sample minus at the last sample before it"),
+        m("supply_energy", Metric::SupplyEnergy)
+            .unit("J")
+            .range(0.0, MAX_ENERGY)
+            .description("Fluid energy from the supply rail over the window (Eq 2.20); total efficiency Eq 2.16 / 100 = metrics.positive_work / metrics.supply_energy"),
+        m("rms_error", Metric::RmsError)
+            .unit("rad")
+            .range(0.0, 1e3)
+            .description("RMS of reference.angle - arm.angle over the window's samples, sqrt(sum e^2 dt / sum dt)"),
+        count("shifts", Metric::Shifts)
+            .description("Recruitment shifts (up and down) in the window"),
+        m("peak_unit_pressure", Metric::PeakPressure)
+            .unit("Pa")
+            .range(-1.01325e5, 1e9)
+            .description("Highest gauge pressure of any motor unit at the window's samples"),
+        m("upshift_lag", Metric::UpshiftLag)
+            .unit("s")
+            .range(0.0, MAX_TIME)
+            .description("Mean time from an upshift in the window until every fiber of each newly recruited unit is taut (sec 2.6.1: a unit needs to fill up with oil before it contributes); 0 while metrics.upshifts is 0"),
+        count("upshifts", Metric::Upshifts)
+            .description("Upshifted units of the window that became taut (the count metrics.upshift_lag averages over)"),
+        count("unfinished_upshifts", Metric::UnfinishedUpshifts)
+            .description("Upshifted units of the window derecruited before they became taut"),
+        m("settle_time", Metric::SettleTime)
+            .unit("s")
+            .range(-1.0, MAX_TIME)
+            .description("Sine reference: time after the start-up ramp until the angle stays within 5 % of the sine's peak-to-peak of its last cycle's path; smooth step: Table 3.2's 5 % settling time from the 50 % crossing of the reference; from every sample up to now (the run's end, at most the window's); -1 where not defined (other references, a sine shorter than two cycles after the ramp, a step not settled)"),
+    ]
 }
 
 /// The inputs: the external plant's, the external reference, the external controller's.

@@ -18,6 +18,7 @@
 //! | `reference.rs` | `reference.*` | `ReferenceParams` |
 //! | `plant.rs` | `plant.*` | `PlantMode` |
 //! | `arm.rs` | `arm.*` (shared with the arm archive) | `ArmParams` |
+//! | `metrics.rs` | `metrics.*` (after the outputs in the table) | the window of `WindowMetrics` |
 //!
 //! Adding a parameter is one edit in one of these files (fmu/README.md, "Adding a
 //! parameter").
@@ -58,6 +59,7 @@ pub mod fluid;
 pub mod force;
 pub mod geometry;
 pub mod level_gains;
+pub mod metrics;
 pub mod mpc;
 pub mod plant;
 pub mod recruitment;
@@ -118,6 +120,8 @@ pub struct FmuParams {
     pub plant: plant::Plant,
     /// `arm.*`.
     pub arm: arm::Arm,
+    /// `metrics.*`.
+    pub metrics: metrics::Metrics,
 }
 
 impl FmuParams {
