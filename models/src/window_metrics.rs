@@ -33,7 +33,8 @@ pub const SETTLE_BAND: f64 = 0.05;
 const TIME_TOLERANCE: f64 = 0.5e-9;
 
 /// Most samples the settle time keeps (the angle and the reference per sample): 1000 s
-/// at the 1 ms controller period, 16 MB. Longer windows report no settle time.
+/// at the 1 ms controller period, 8 MB for the angle (and as much for a smooth step's
+/// reference). Longer windows report no settle time.
 pub const MAX_HISTORY: usize = 1_000_000;
 
 /// The window the metrics integrate over, s: samples with `start < t <= end`.

@@ -1,7 +1,17 @@
 """FMU cases: one fmpy co-simulation instance of an extracted archive, reused for every
 case of a worker (``reset`` between cases, as fmpy's efficient loops do), stepping the
-built-in arm (or whatever the start values configure) to the stop time and recording
-only what the metrics need through preallocated ctypes arrays.
+built-in arm (or whatever the start values configure) to the stop time.
+
+Two ways to a case's metrics, the same numbers (tests/sweep/test_window_metrics.py):
+
+- integrated (the default, where the archive has the ``metrics.*`` window and the study
+  steps at the controller period): the FMU integrates every metric over the window
+  ``(measure_from, stop]`` and runs long communication steps as whole 1 ms internal
+  steps, bit for bit its 1 ms steps; the case is a few ``doStep`` calls of
+  :data:`CHUNK` s and one read of the window outputs;
+- per step (``per_step=True``, or an archive without the window): one ``doStep`` per
+  study step, recording what the metrics need through preallocated ctypes arrays, for
+  cases that need the time series.
 
 Works on FMI 2.0 (``FMU2Slave``) and FMI 3.0 (``FMU3Slave``) archives. Messages the FMU
 logs with status error or fatal are kept and become the case's error text.
@@ -18,6 +28,9 @@ from .errors import CaseFailure
 
 #: Wall-clock checks of the case timeout every this many steps.
 _CHECK_EVERY = 500
+
+#: Communication step of the integrated path, s (the timeout is checked between steps).
+CHUNK = 1.0
 
 
 class _Log:
@@ -141,23 +154,52 @@ class FmuSession:
 
     # --- one case -----------------------------------------------------------------
 
-    def run(self, values, stop, step, measure_from, wanted, timeout):
-        """Runs one case (start `values`, 0..`stop` at `step`) and returns its metrics."""
+    def run(self, values, stop, step, measure_from, wanted, timeout, per_step=False):
+        """Runs one case (start `values`, 0..`stop` at `step`) and returns its metrics
+        (module docs: integrated unless `per_step`)."""
         started = time.perf_counter()
+        n = int(round(stop / step))
+        if n < 1 or abs(n * step - stop) > 1e-9 * max(1.0, stop):
+            raise CaseFailure(f"stop_time {stop} s is not a whole number of steps of {step} s")
+        windowed = not per_step and "metrics.window_end" in self.vars and stop > measure_from
+        if windowed:
+            values = dict(values, **{"metrics.window_start": max(measure_from, 0.0), "metrics.window_end": stop})
         self.initialise(values, stop)
-        units = int(self.get("bundle.units"))
-        k = int(self.get("bundle.fibers_per_unit"))
-        if int(self.get("recruitment.mode")) == 0:  # the SEM: every fiber on one valve
-            units, k = 1, units * k
         ref = metrics.Reference(
             mode=int(self.get("reference.mode")),
             frequency=float(self.get("reference.sine.frequency")),
             amplitude=float(self.get("reference.sine.amplitude")),
             startup_ramp=float(self.get("reference.startup_ramp")),
         )
-        n = int(round(stop / step))
-        if n < 1 or abs(n * step - stop) > 1e-9 * max(1.0, stop):
-            raise CaseFailure(f"stop_time {stop} s is not a whole number of steps of {step} s")
+        if windowed and abs(float(self.get("controller.period")) - step) <= 1e-12:
+            return self._run_integrated(n, step, ref, measure_from, stop, wanted, started, timeout)
+        return self._run_per_step(n, step, ref, measure_from, stop, wanted, started, timeout)
+
+    def _do_step(self, t, h):
+        try:
+            self.fmu.doStep(t, h)
+        except FMICallException:
+            raise CaseFailure(f"doStep at t = {t:.6g} s: {self.log.take() or 'the FMU returned an error'}") from None
+
+    def _run_integrated(self, n, step, ref, measure_from, stop, wanted, started, timeout):
+        """The case in steps of :data:`CHUNK` (whole study steps), then the window outputs."""
+        per = max(1, int(round(CHUNK / step)))
+        j = 0
+        while j < n:
+            k = min(per, n - j)
+            self._do_step(j * step, k * step)
+            j += k
+            if time.perf_counter() - started > timeout:
+                raise CaseFailure(f"timeout: {timeout} s of wall time exceeded at t = {j * step:.6g} of {stop} s")
+        values = {x: self.get(x) for x in metrics.WINDOW_OUTPUTS}
+        return metrics.from_window(values, ref, measure_from, stop, wanted)
+
+    def _run_per_step(self, n, step, ref, measure_from, stop, wanted, started, timeout):
+        """The case one ``doStep`` per study step, sampling the trace the metrics need."""
+        units = int(self.get("bundle.units"))
+        k = int(self.get("bundle.fibers_per_unit"))
+        if int(self.get("recruitment.mode")) == 0:  # the SEM: every fiber on one valve
+            units, k = 1, units * k
         m = int(round(measure_from / step))
         rnames = ["reference.angle", "arm.angle"] + [f"unit[{u + 1}].pressure" for u in range(units)]
         inames = ["recruitment.level", "recruitment.shift_count"]

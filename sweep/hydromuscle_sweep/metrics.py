@@ -23,6 +23,11 @@ docs/architecture.md, "Design studies"):
   step (Eq 3.9): Table 3.2's 5 % settling time from the reference's 50 % crossing
   (``hydromuscle-signal``'s ``settling_time_5pct``); null otherwise or when the run is
   shorter than two cycles.
+
+Every metric of an FMU case is also integrated by the FMU itself over the window
+``metrics.window_start``/``metrics.window_end`` (its ``metrics.*`` outputs, sampled after
+every controller period); :func:`from_window` turns those outputs into the same columns,
+so a case needs a few long ``doStep`` calls instead of one per 1 ms step.
 """
 
 import math
@@ -195,4 +200,51 @@ def compute(tr, ref, measure_from, stop, work, energy, wanted):
         out["unfinished_upshifts"] = unfinished
     if "settle_time" in wanted:
         out["settle_time_s"] = settle_time(tr, ref, stop)
+    return out
+
+
+#: The FMU's window outputs (``metrics.*``) :func:`from_window` reads.
+WINDOW_OUTPUTS = (
+    "metrics.samples",
+    "metrics.positive_work",
+    "metrics.supply_energy",
+    "metrics.rms_error",
+    "metrics.shifts",
+    "metrics.peak_unit_pressure",
+    "metrics.upshift_lag",
+    "metrics.upshifts",
+    "metrics.unfinished_upshifts",
+    "metrics.settle_time",
+)
+
+
+def from_window(values, ref, measure_from, stop, wanted):
+    """The metric columns of `wanted` from the FMU's window outputs `values` (a dict of
+    :data:`WINDOW_OUTPUTS`, the window ``(measure_from, stop]``): the definitions of
+    :func:`compute`, integrated by the FMU over the same samples."""
+    bad = {k: v for k, v in values.items() if not math.isfinite(v)}
+    if bad:
+        raise CaseFailure(f"window metrics not finite: {bad}")
+    if values["metrics.samples"] < 1:
+        raise CaseFailure(f"no samples after measure_from = {measure_from} s (stop {stop} s)")
+    work, energy = values["metrics.positive_work"], values["metrics.supply_energy"]
+    out = {}
+    if "efficiency" in wanted:
+        out.update(efficiency=efficiency(work, energy), positive_work_j=float(work), supply_energy_j=float(energy))
+    if "rms_error_deg" in wanted:
+        out["rms_error_deg"] = math.degrees(values["metrics.rms_error"])
+    if "shifts_per_cycle" in wanted:
+        shifts = int(values["metrics.shifts"])
+        cycles = (stop - measure_from) * ref.frequency if ref.mode == 1 else 0.0
+        out["shifts"] = shifts
+        out["shifts_per_cycle"] = shifts / cycles if cycles > 0 else None
+    if "peak_unit_pressure" in wanted:
+        out["peak_unit_pressure_pa"] = float(values["metrics.peak_unit_pressure"])
+    if "upshift_lag" in wanted:
+        done = int(values["metrics.upshifts"])
+        out["upshift_lag_s"] = float(values["metrics.upshift_lag"]) if done > 0 else None
+        out["unfinished_upshifts"] = int(values["metrics.unfinished_upshifts"])
+    if "settle_time" in wanted:
+        st = float(values["metrics.settle_time"])
+        out["settle_time_s"] = st if st >= 0.0 else None
     return out
