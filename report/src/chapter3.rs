@@ -294,7 +294,7 @@ fn figure_step(figures: &Path, runs: &[Run]) -> Result<[Option<StepMetrics>; 3]>
         );
         let from = r.scenario.measure_from;
         let i0 = t.iter().position(|x| *x >= from).unwrap_or(0);
-        let rd: Vec<f64> = rr.iter().map(|x| x.to_degrees()).collect();
+        let rd: Vec<f64> = rr.to_vec();
         step[c] = table_3_2(&t[i0..], &y[i0..], &rd[i0..]);
         if c == 0 {
             ang = ang.series(

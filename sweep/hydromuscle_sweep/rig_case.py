@@ -80,7 +80,7 @@ def scenario_text(scenario, overrides, values, archive, name):
 def _read_series(path):
     """The columns of a run's ``timeseries.csv`` by the names its header gives them (the
     testbed's ``run/timeseries.rs`` defines them: ``time_s``, ``angle_deg``, the driver's
-    channels such as ``recruitment_level``, ``reference_rad``, ``unit<k>_pressure_Pa``,
+    channels such as ``recruitment_level``, ``reference_deg``, ``unit<k>_pressure_Pa``,
     and ``fiber<k>_slack`` per fiber)."""
     with open(path, newline="") as f:
         r = csv.reader(f)
@@ -145,8 +145,15 @@ def run_rig_case(ext, case, settings):
         amplitude=float(vals.get("reference.sine.amplitude", 0.0)),
         startup_ramp=float(vals.get("reference.startup_ramp", 4.0)),
     )
-    tr = metrics.Trace(t=t, reference=_column(ts, "reference_rad"), angle=np.radians(_column(ts, "angle_deg")), level=level, pressures=pressures, slack=slack, fibers_per_unit=fpu)
+    tr = metrics.Trace(t=t, reference=np.radians(_column(ts, "reference_deg")), angle=np.radians(_column(ts, "angle_deg")), level=level, pressures=pressures, slack=slack, fibers_per_unit=fpu)
+    for key in ("positive_work", "fluid_energy"):
+        if summary.get(key) is None:
+            why = summary.get("not_measured", {}).get(key, "not reported")
+            raise CaseFailure(f"the rig run measured no {key}: {why}")
     out = metrics.compute(tr, ref, overrides["measure_from"], overrides["duration"], summary["positive_work"], summary["fluid_energy"], set(settings["metrics"]))
+    # the summary's own figures where it has them (summary.json rounds each to its meaning)
+    if "efficiency" in out and summary.get("efficiency") is not None:
+        out["efficiency"] = float(summary["efficiency"])
     if "rms_error_deg" in out:
         out["rms_error_deg"] = float(summary["rms_tracking_error_deg"])
     return out, summary_text

@@ -49,6 +49,21 @@ from .errors import StudyError, SweepError
 from .metrics import METRIC_COLUMNS
 from .toml_lines import KeyLines
 
+# The project root (the source tree the package lives in): a scenario's relative paths
+# are looked up relative to the scenario file's folder, then relative to it, as the
+# testbed does (testbed/src/scenario/paths.rs).
+PROJECT_ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+
+def scenario_path(path, scenario_dir):
+    """The file a scenario's `path` names: as written when absolute, else the first of
+    `scenario_dir/path` and `PROJECT_ROOT/path` that exists (the first when none does,
+    so the archive's own error names it)."""
+    if os.path.isabs(path):
+        return path
+    tried = [os.path.join(scenario_dir, path), os.path.join(PROJECT_ROOT, path)]
+    return next((t for t in tried if os.path.exists(t)), tried[0])
+
 STUDY_KEYS = {"name", "description", "kind", "archive", "scenario", "stop_time", "step", "measure_from", "metrics", "timeout", "batch_size", "testbed"}
 GROUP_KEYS = {"name", "design", "samples", "seed", "fixed", "parameters"}
 TOP_KEYS = {"study", "fixed", "group"}
@@ -193,7 +208,7 @@ class Study:
         drv = self.scenario.get("driver", {})
         if drv.get("kind") != "fmu" or "archive" not in drv:
             raise self.error(p + ("scenario",), f"{rel}: its [driver] is not an FMU archive (kind = \"fmu\", archive = ...)")
-        self.scenario_archive = os.path.join(os.path.dirname(self.scenario_path), drv["archive"])
+        self.scenario_archive = scenario_path(drv["archive"], os.path.dirname(self.scenario_path))
         self.scenario_fmi_version = int(drv.get("fmi_version", 3))
 
     def _str(self, t, k, p, required=False):

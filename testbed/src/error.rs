@@ -66,6 +66,39 @@ pub enum TestbedError {
         /// What is wrong.
         message: String,
     },
+    /// A value of a scenario file is wrong where the file was parsed fine (an FMU
+    /// variable the archive lacks, an archive that is not there): the message ends with
+    /// the line and a caret under the key.
+    #[error("scenario {path}:{line}: {message}")]
+    ScenarioAt {
+        /// The scenario file.
+        path: PathBuf,
+        /// The 1-based line of the key at fault.
+        line: usize,
+        /// What is wrong, then the line with a caret.
+        message: String,
+    },
+    /// A file a key names is not where the search rule looks
+    /// ([`crate::scenario::paths`]).
+    #[error("{key} = \"{}\": {message}", path.display())]
+    NotFound {
+        /// The key that names the file (e.g. `driver.archive`).
+        key: String,
+        /// The path as written.
+        path: PathBuf,
+        /// The search rule, every path tried and how to make the file.
+        message: String,
+    },
+    /// An FMU start value names a variable the archive does not have.
+    #[error("FMU {}: no variable `{name}`{}", archive.display(), crate::suggest::did_you_mean(close))]
+    UnknownVariable {
+        /// The archive.
+        archive: PathBuf,
+        /// The name as given.
+        name: String,
+        /// The archive's closest variable names.
+        close: Vec<String>,
+    },
     /// A parameter or input value is out of its domain.
     #[error("invalid {name} = {value}: {reason}")]
     Invalid {

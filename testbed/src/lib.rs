@@ -16,7 +16,8 @@
 //!   `frames.csv`, the measurements, the progress bars), its folder and plots;
 //! - `view/`: the rig drawn (live while it runs, or afterwards from `frames.csv`) and the
 //!   charts;
-//! - `commands/` and `bench.rs`: what the command line's subcommands do and print.
+//! - `commands/` and `bench.rs`: what the command line's subcommands do and print;
+//!   `suggest.rs`: the "did you mean" of a misspelt name.
 
 #![warn(missing_docs)]
 
@@ -28,6 +29,7 @@ pub mod fmu;
 pub mod rig;
 pub mod run;
 pub mod scenario;
+pub mod suggest;
 pub mod testbed;
 pub mod view;
 

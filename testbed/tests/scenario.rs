@@ -197,8 +197,10 @@ fn sem_and_chapter3_scenarios_run_all_six_fibers_on_one_valve() {
             "{}: at rest on the stop",
             s.name
         );
-        let start = parameters["arm.initial_angle"].as_float().unwrap();
-        assert!((start.to_degrees() + 40.0).abs() < 1e-6, "{}", s.name);
+        // the load and the start pose are given once, by load_mass and initial_angle_deg
+        for k in ["arm.load_mass", "arm.initial_angle"] {
+            assert!(!parameters.contains_key(k), "{}: {k} given twice", s.name);
+        }
         let sem = int("recruitment.mode") == Some(0);
         if sem {
             assert_eq!(int("bundle.units"), Some(1), "{}: one valve", s.name);
@@ -211,4 +213,96 @@ fn sem_and_chapter3_scenarios_run_all_six_fibers_on_one_valve() {
         assert_eq!(int("controller.gain_set"), Some(1), "{}", s.name);
     }
     assert_eq!(checked, 37);
+}
+
+/// A copied scenario finds the archive: `archive = "build/fmu/..."` is looked up next to
+/// the scenario file first, then in the project root, and a misspelt FMU variable is
+/// named at its line with a caret and the variable meant.
+///
+/// Symptom: a shipped scenario copied elsewhere failed with "no such archive" though the
+/// archives were built (the path was relative to the scenario file only), and
+/// `"recruitment.mod"` got "no variable" without file, line or suggestion. Fix:
+/// `scenario::paths` (scenario folder, then project root; the error lists both) and the
+/// driver's error located in the file.
+#[test]
+fn a_copied_scenario_finds_its_archive_and_a_misspelt_variable_is_pointed_at() {
+    let src = std::fs::read_to_string(scenarios_dir().join("ch3_step_pi.toml")).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let copy = dir.path().join("copy.toml");
+    std::fs::write(
+        &copy,
+        src.replace("\"recruitment.mode\"", "\"recruitment.mod\""),
+    )
+    .unwrap();
+    let s = Scenario::from_file(&copy).unwrap();
+    let DriverSpec::Fmu { archive, .. } = &s.driver else {
+        panic!("an FMU scenario")
+    };
+    let tried = hydromuscle_testbed::scenario::paths::candidates(archive, dir.path());
+    assert_eq!(tried.len(), 2, "{tried:?}");
+    assert!(tried[0].starts_with(dir.path()), "{tried:?}");
+    if !tried[1].is_file() {
+        eprintln!("skipped the run: {} is not built", tried[1].display());
+        return;
+    }
+    let e = s.run(&dir.path().join("out")).unwrap_err().to_string();
+    let line = src
+        .lines()
+        .position(|l| l.starts_with("\"recruitment.mode\""))
+        .unwrap()
+        + 1;
+    assert!(e.contains(&format!("copy.toml:{line}:")), "{e}");
+    assert!(e.contains("did you mean `recruitment.mode`?"), "{e}");
+    assert!(
+        e.ends_with(&format!(
+            "{line} | \"recruitment.mod\" = 0\n   | {}",
+            "^".repeat(17)
+        )),
+        "{e}"
+    );
+}
+
+/// Stops a run at its first step after `at` s.
+struct StopAt(f64);
+
+impl hydromuscle_testbed::RunObserver for StopAt {
+    fn after_step(
+        &mut self,
+        view: &hydromuscle_testbed::StepView<'_>,
+    ) -> hydromuscle_testbed::Result<()> {
+        if view.time > self.0 {
+            return Err(hydromuscle_testbed::TestbedError::Driver(
+                "stopped by the test".into(),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// A run that stopped before its measured window writes its window figures as null,
+/// each with the reason, and rounds what it did measure.
+///
+/// Symptom: an interrupted run's summary.json showed `"rms_tracking_error_deg": 0.0`
+/// and `"positive_work": 0.0`, as if measured. Cause: the window's empty sums were
+/// written as they were. Fix: `Measurements::measured` gives `None` for an empty window
+/// and `not_measured` says why.
+#[test]
+fn a_run_stopped_before_its_window_writes_null_with_the_reason_not_zero() {
+    let mut s = Scenario::from_file(&scenarios_dir().join("buckling_demo_constant.toml")).unwrap();
+    s.duration = 1.0;
+    s.measure_from = 0.5;
+    s.no_plots = true;
+    let out = tempfile::tempdir().unwrap();
+    assert!(s.run_observed(out.path(), Some(&mut StopAt(0.1))).is_err());
+    let text = std::fs::read_to_string(out.path().join(&s.name).join("summary.json")).unwrap();
+    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(v["status"], "failed");
+    assert!(v["positive_work"].is_null(), "{text}");
+    let why = v["not_measured"]["positive_work"].as_str().unwrap();
+    assert!(why.contains("before its measured window"), "{why}");
+    // the constant driver reports no reference: null, with that reason
+    assert!(v["rms_tracking_error_deg"].is_null());
+    // rounded to its meaning: the simulated time to the ns
+    let t = v["simulated_time"].as_f64().unwrap();
+    assert_eq!(t, (t * 1e9).round() / 1e9, "{t}");
 }

@@ -114,16 +114,13 @@ pub fn run_set(
     }
 }
 
-/// One scenario run with its bar; prints its summary.
+/// One scenario run with its bar; prints its headline figures ([`RunSummary::headline`]).
 fn run_one(s: &Scenario, out: &Path, progress: &Progress) -> Result<Ended> {
     let mut bar = progress.run(&s.name, s.duration);
     let summary = s.run_observed(out, Some(&mut bar));
     progress.finished(bar);
     let summary = summary?;
-    println!(
-        "{}",
-        serde_json::to_string_pretty(&summary).unwrap_or_default()
-    );
+    println!("{}", summary.headline(&out.join(&summary.name)));
     if summary.status == RunStatus::Interrupted {
         say_interrupted(&summary, out);
         return Ok(Ended::Interrupted);
@@ -206,10 +203,7 @@ pub fn run_video(
         return Err(e);
     }
     let summary = outcome.summary;
-    println!(
-        "{}",
-        serde_json::to_string_pretty(&summary).unwrap_or_default()
-    );
+    println!("{}", summary.headline(&out.join(&summary.name)));
     print_video(
         &v,
         " for the whole pipeline (physics + FMU + render + encode)",

@@ -352,6 +352,30 @@ fn start_values(options: &FmuDriverOptions, xml: &str) -> Vec<(String, ParamValu
     params
 }
 
+/// The value reference of each start value's variable in `names` (the archive's); a name
+/// the archive lacks is a [`TestbedError::UnknownVariable`] with its closest names.
+fn start_refs(
+    params: &[(String, ParamValue)],
+    names: &std::collections::HashMap<String, u32>,
+    archive: &Path,
+) -> Result<Vec<(u32, ParamValue)>> {
+    params
+        .iter()
+        .map(|(n, v)| match names.get(n) {
+            Some(r) => Ok((*r, v.clone())),
+            None => {
+                let mut known: Vec<&str> = names.keys().map(String::as_str).collect();
+                known.sort_unstable();
+                Err(TestbedError::UnknownVariable {
+                    archive: archive.to_path_buf(),
+                    name: n.clone(),
+                    close: crate::suggest::close_names(n, known, 3),
+                })
+            }
+        })
+        .collect()
+}
+
 /// An FMI call's error, with the FMU's own logged reason since `mark`.
 fn fmi_err(archive: &Path, what: &str, e: &dyn std::fmt::Debug, mark: u64) -> TestbedError {
     err(archive, format!("{what}: {}", logger::with_reason(e, mark)))
@@ -384,10 +408,7 @@ fn open_fmi2(
         .iter()
         .map(|v| (v.name.clone(), v.value_reference))
         .collect();
-    let typed: Vec<(u32, ParamValue)> = params
-        .iter()
-        .map(|(n, v)| vr(n).map(|r| (r, v.clone())))
-        .collect::<Result<_>>()?;
+    let typed = start_refs(params, &names, archive)?;
     let m = logger::mark();
     let mut inst = import
         .instantiate_cs(&options.instance_name, false, false)
@@ -439,10 +460,7 @@ fn open_fmi3(
         .iter_abstract()
         .map(|v| (v.name().to_string(), v.value_reference()))
         .collect();
-    let typed: Vec<(u32, ParamValue)> = params
-        .iter()
-        .map(|(n, v)| vr(n).map(|r| (r, v.clone())))
-        .collect::<Result<_>>()?;
+    let typed = start_refs(params, &names, archive)?;
     let m = logger::mark();
     let mut inst = import
         .instantiate_cs(&options.instance_name, false, false, false, false, &[])
@@ -471,7 +489,7 @@ fn open_fmi3(
 /// FMU outputs reported as channels when the archive has them: (FMU name, channel name).
 /// The channel names are `timeseries.csv`'s ([`columns`]).
 pub const FMU_CHANNELS: [(&str, &str); 6] = [
-    ("reference.angle", columns::REFERENCE),
+    ("reference.angle", columns::REFERENCE_CHANNEL),
     ("recruitment.level", columns::RECRUITMENT_LEVEL),
     ("supply.rail_pressure", columns::SUPPLY_PRESSURE),
     ("supply.flow", columns::SUPPLY_FLOW),

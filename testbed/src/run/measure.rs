@@ -107,6 +107,23 @@ pub fn definitions(measure_from: f64) -> std::collections::BTreeMap<String, Stri
             "Eq 2.16: positive_work / fluid_energy over the window".into(),
         ),
         (
+            "time_in_level_percent",
+            "share of the window at each recruitment level, %, indexed by the level: the \
+             number of active motor units (index 0: none active; index 1 is the thesis's \
+             RL1, one unit)"
+                .into(),
+        ),
+        (
+            "shifts",
+            "recruitment level changes (up- and downshifts) in the window; shifts_per_cycle: \
+             over the window's cycles of a sine reference"
+                .into(),
+        ),
+        (
+            "not_measured",
+            "why each null figure was not measured (a figure not measured is null, never 0)".into(),
+        ),
+        (
             "sine_response",
             "least-squares fits a sin wt + b cos wt + c of angle and reference at the \
              reference frequency; phase_lag_deg > 0: the angle lags"

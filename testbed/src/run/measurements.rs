@@ -31,7 +31,7 @@ impl ChannelIndex {
     fn find(channels: &[String]) -> Self {
         let find = |name: &str| channels.iter().position(|c| c == name);
         Self {
-            reference: find(columns::REFERENCE),
+            reference: find(columns::REFERENCE_CHANNEL),
             level: find(columns::RECRUITMENT_LEVEL),
             supply_pressure: find(columns::SUPPLY_PRESSURE),
             supply_flow: find(columns::SUPPLY_FLOW),
@@ -55,6 +55,9 @@ struct Window {
     squared_error: f64,
     steps: usize,
     levels: Vec<usize>,
+    /// Level changes in the window, and the level of its latest step.
+    shifts: usize,
+    last_level: Option<usize>,
     time: Vec<f64>,
     angle: Vec<f64>,
     reference: Vec<f64>,
@@ -90,8 +93,8 @@ pub struct Measured {
     pub max_yoke_error: f64,
     /// Largest pivot drift, m.
     pub max_pivot_error: f64,
-    /// Positive mechanical work over the window, J.
-    pub positive_work: f64,
+    /// Positive mechanical work over the window, J (`None`: no step in the window).
+    pub positive_work: Option<f64>,
     /// Fluid energy over the window, J.
     pub fluid_energy: Option<f64>,
     /// Efficiency over the window.
@@ -100,10 +103,16 @@ pub struct Measured {
     pub rms_tracking_error_deg: Option<f64>,
     /// Share of the window in each recruitment level, %.
     pub time_in_level_percent: Option<Vec<f64>>,
+    /// Recruitment level changes over the window.
+    pub shifts: Option<usize>,
+    /// Shifts per cycle of a sine reference over the window.
+    pub shifts_per_cycle: Option<f64>,
     /// Sine tracking over the window.
     pub sine_response: Option<SineResponse>,
     /// Step metrics over the window.
     pub step_response: Option<StepResponse>,
+    /// Why each of the figures above that is `None` was not measured, by summary key.
+    pub not_measured: std::collections::BTreeMap<String, String>,
 }
 
 impl Measurements {
@@ -164,21 +173,25 @@ impl Measurements {
         self.fluid
     }
 
-    /// The figures of a run of `steps` steps; the sine response at `sine_frequency` Hz
-    /// when the reference is a sine.
-    pub fn measured(&self, steps: usize, sine_frequency: Option<f64>) -> Measured {
+    /// The figures of a run of `steps` steps that ended at `end_time` s; the sine
+    /// response at `sine_frequency` Hz when the reference is a sine. A figure the run
+    /// could not measure is `None`, with its reason in [`Measured::not_measured`].
+    pub fn measured(&self, steps: usize, end_time: f64, sine_frequency: Option<f64>) -> Measured {
         let w = &self.window;
+        let in_window = w.steps > 0;
         let has_fluid = self.index.supply_pressure.is_some() && self.index.supply_flow.is_some();
         let per_step = |c: usize| 100.0 * c as f64 / w.steps.max(1) as f64;
-        Measured {
+        let window_s = w.steps as f64 * self.dt;
+        let shifts = self.index.level.filter(|_| in_window).map(|_| w.shifts);
+        let m = Measured {
             angle_range_deg: self.angle_range_deg,
             mean_tension: self.tension_sum / steps.max(1) as f64,
             max_yoke_error: self.max_yoke_error,
             max_pivot_error: self.max_pivot_error,
-            positive_work: w.work,
-            fluid_energy: has_fluid.then_some(w.fluid),
-            efficiency: (has_fluid && w.fluid > 0.0).then(|| w.work / w.fluid),
-            rms_tracking_error_deg: self.index.reference.map(|_| {
+            positive_work: in_window.then_some(w.work),
+            fluid_energy: (in_window && has_fluid).then_some(w.fluid),
+            efficiency: (in_window && has_fluid && w.fluid > 0.0).then(|| w.work / w.fluid),
+            rms_tracking_error_deg: self.index.reference.filter(|_| in_window).map(|_| {
                 (w.squared_error / w.steps.max(1) as f64)
                     .sqrt()
                     .to_degrees()
@@ -186,11 +199,84 @@ impl Measurements {
             time_in_level_percent: self
                 .index
                 .level
+                .filter(|_| in_window)
                 .map(|_| w.levels.iter().map(|&c| per_step(c)).collect()),
+            shifts,
+            shifts_per_cycle: shifts
+                .zip(sine_frequency)
+                .filter(|(_, f)| *f > 0.0 && window_s > 0.0)
+                .map(|(n, f)| n as f64 / (window_s * f)),
             sine_response: sine_frequency
                 .and_then(|f| sine_response(&w.time, &w.angle, &w.reference, f)),
             step_response: step_response(&w.time, &w.angle, &w.reference),
+            not_measured: Default::default(),
+        };
+        let reasons = self.reasons(&m, end_time, has_fluid, sine_frequency.is_some());
+        Measured {
+            not_measured: reasons,
+            ..m
         }
+    }
+
+    /// Why each `None` figure of `m` (a run that ended at `end_time` s) is not measured.
+    fn reasons(
+        &self,
+        m: &Measured,
+        end_time: f64,
+        has_fluid: bool,
+        sine: bool,
+    ) -> std::collections::BTreeMap<String, String> {
+        let before = (self.window.steps == 0).then(|| {
+            format!(
+                "the run ended at t = {end_time:.3} s, before its measured window \
+                 (t > measure_from = {} s)",
+                self.measure_from
+            )
+        });
+        let why = |own: &str| before.clone().unwrap_or_else(|| own.to_string());
+        let mut r = std::collections::BTreeMap::new();
+        let mut add = |key: &str, missing: bool, own: &str| {
+            if missing {
+                r.insert(key.to_string(), why(own));
+            }
+        };
+        add("positive_work", m.positive_work.is_none(), "");
+        let no_supply = "the driver reports no supply pressure and flow";
+        add("fluid_energy", m.fluid_energy.is_none(), no_supply);
+        let no_energy = if has_fluid {
+            "no fluid energy was drawn from the supply in the window"
+        } else {
+            no_supply
+        };
+        add("efficiency", m.efficiency.is_none(), no_energy);
+        let no_reference = "the driver reports no reference angle";
+        add(
+            "rms_tracking_error_deg",
+            m.rms_tracking_error_deg.is_none(),
+            no_reference,
+        );
+        let no_level = "the driver reports no recruitment level";
+        add(
+            "time_in_level_percent",
+            m.time_in_level_percent.is_none(),
+            no_level,
+        );
+        add("shifts", m.shifts.is_none(), no_level);
+        let not_sine = if sine {
+            "no recruitment level or an empty window"
+        } else {
+            "the reference is not a sine"
+        };
+        add("shifts_per_cycle", m.shifts_per_cycle.is_none(), not_sine);
+        let no_fit = if sine {
+            "the sine fit failed (too short a window, or a flat reference)"
+        } else {
+            "the reference is not a sine"
+        };
+        add("sine_response", m.sine_response.is_none(), no_fit);
+        let no_step = "the reference does not step by more than 1 deg in the window";
+        add("step_response", m.step_response.is_none(), no_step);
+        r
     }
 }
 
@@ -221,6 +307,10 @@ impl RunObserver for Measurements {
                 w.levels.resize(l + 1, 0);
             }
             w.levels[l] += 1;
+            if w.last_level.is_some_and(|p| p != l) {
+                w.shifts += 1;
+            }
+            w.last_level = Some(l);
         }
         Ok(())
     }

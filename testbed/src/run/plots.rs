@@ -70,7 +70,7 @@ fn tracking(ts: &TimeSeries, title: &str) -> Figure {
         Series::line("measured", ts.pairs(TIME, ANGLE, 1.0).unwrap_or_default())
             .rgb(palette::MEASURED),
     );
-    if let Some(r) = ts.pairs(TIME, REFERENCE, 180.0 / std::f64::consts::PI) {
+    if let Some(r) = ts.pairs(TIME, REFERENCE, 1.0) {
         angle = angle.series(Series::dashed("reference", r).rgb(palette::REFERENCE));
     }
     let mut fig = Figure::new(format!("{title}: tracking"), "time (s)").panel(angle);

@@ -27,8 +27,12 @@ pub mod columns {
     pub const RATE: &str = "rate_deg_s";
     /// Bundle tension (sum of the fibers'), N.
     pub const BUNDLE_TENSION: &str = "bundle_tension_N";
-    /// Reference angle, rad (a driver channel).
-    pub const REFERENCE: &str = "reference_rad";
+    /// Reference angle, deg (the driver's [`REFERENCE_CHANNEL`] written in degrees, as
+    /// the elbow angle is).
+    pub const REFERENCE: &str = "reference_deg";
+    /// The driver channel of the reference angle, rad (the FMU's `reference.angle`, SI);
+    /// `timeseries.csv` writes it as [`REFERENCE`], in degrees.
+    pub const REFERENCE_CHANNEL: &str = "reference_rad";
     /// Recruitment level (a driver channel).
     pub const RECRUITMENT_LEVEL: &str = "recruitment_level";
     /// Supply rail pressure P_S, Pa (a driver channel).
@@ -81,8 +85,19 @@ pub mod columns {
                 fiber_slack(k),
             ]);
         }
-        h.extend(channels.iter().cloned());
+        h.extend(channels.iter().map(|c| column_of_channel(c).0));
         h
+    }
+
+    /// The `timeseries.csv` column of driver channel `channel` and the factor its values
+    /// are written with: the reference angle in degrees ([`REFERENCE`]), every other
+    /// channel as the driver reports it.
+    pub fn column_of_channel(channel: &str) -> (String, f64) {
+        if channel == REFERENCE_CHANNEL {
+            (REFERENCE.to_string(), 180.0 / std::f64::consts::PI)
+        } else {
+            (channel.to_string(), 1.0)
+        }
     }
 }
 
@@ -94,6 +109,8 @@ pub struct TimeseriesWriter {
     every: usize,
     steps: usize,
     row: String,
+    /// Each channel's factor into its column ([`columns::column_of_channel`]).
+    scales: Vec<f64>,
 }
 
 impl TimeseriesWriter {
@@ -116,11 +133,15 @@ impl TimeseriesWriter {
             every,
             steps: 0,
             row: String::new(),
+            scales: channels
+                .iter()
+                .map(|c| columns::column_of_channel(c).1)
+                .collect(),
         })
     }
 
     /// One row: time, angle and rate (deg), bundle tension, each fiber's figures, the
-    /// channels (`{:e}` with 8 digits).
+    /// channels (`{:e}` with 8 digits; the reference in degrees).
     fn format_row(&mut self, view: &StepView<'_>) {
         let r = &mut self.row;
         r.clear();
@@ -140,8 +161,12 @@ impl TimeseriesWriter {
                 o.tension, o.own_length, c.length, o.slack as u8
             );
         }
-        for v in view.values {
-            let _ = write!(r, ",{v:.8e}");
+        for (v, k) in view.values.iter().zip(&self.scales) {
+            let _ = if *k == 1.0 {
+                write!(r, ",{v:.8e}")
+            } else {
+                write!(r, ",{:.8e}", v * k)
+            };
         }
     }
 }

@@ -3,6 +3,7 @@
 //! length l0), or the `HydraulicMuscleBundle` FMU, whose plumbing of the fibers into motor
 //! units (the SEM: one unit of six) the rig then takes for its scene colours and plots.
 
+use super::paths::resolve_scenario_path;
 use super::schema::{DriverSpec, RIG_PARAMETERS, param_value};
 use crate::driver::{ConstantTension, DriverInputs, FiberOutput, MuscleDriver};
 use crate::error::Result;
@@ -11,6 +12,12 @@ use crate::fmu::driver::{FmuDriver, FmuDriverOptions, ParamValue};
 use crate::rig::Rig;
 use crate::testbed::Testbed;
 use std::path::PathBuf;
+
+/// The scenario key that names the FMU archive.
+pub const ARCHIVE_KEY: &str = "driver.archive";
+
+/// How to make a missing archive.
+const ARCHIVE_HINT: &str = "build the archives with scripts/build-fmu.sh (they land in build/fmu/)";
 
 /// A driver a [`DriverSpec`] opened.
 pub enum RigDriver {
@@ -23,7 +30,8 @@ pub enum RigDriver {
 /// What opening a [`DriverSpec`] needs besides the rig.
 #[derive(Clone, Debug)]
 pub struct DriverContext {
-    /// The folder the spec's archive path is relative to.
+    /// The folder of the scenario file: a relative archive path is looked up there first,
+    /// then in the project root ([`super::paths`]).
     pub base_dir: PathBuf,
     /// The static tension that holds the rig's arm and load, N (a constant driver's
     /// `tension_fraction` is of it).
@@ -54,7 +62,8 @@ impl DriverSpec {
                 parameters,
             } => {
                 let options = fmu_options(*fmi_version, parameters, context)?;
-                let path = context.base_dir.join(archive);
+                let path =
+                    resolve_scenario_path(archive, &context.base_dir, ARCHIVE_KEY, ARCHIVE_HINT)?;
                 let mut driver = FmuDriver::open(&path, rig.fiber_count(), &options)?;
                 let per_unit = driver.fibers_per_unit()?;
                 rig.regroup_motor_units(per_unit, "the FMU's bundle layout")?;

@@ -60,12 +60,16 @@
 //!   scenario.
 
 mod driver;
+pub mod paths;
 mod run;
 mod schema;
+mod summary;
+mod toml_lines;
 
 pub use driver::{DriverContext, RigDriver, constant_tension};
-pub use run::{RunOutcome, RunSummary};
+pub use run::RunOutcome;
 pub use schema::{
     DT_RANGE, DriverSpec, Limits, MAX_DURATION_S, MAX_OUTPUT_MB, RIG_PARAMETERS, RigSpec,
     SHIPPED_SCENARIOS, SUPPLY_PRESSURE_CH2, Scenario, list, resolve, scenario_dirs,
 };
+pub use summary::RunSummary;

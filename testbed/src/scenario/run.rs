@@ -13,83 +13,23 @@
 
 use super::driver::DriverContext;
 use super::schema::{DriverSpec, Scenario};
+use super::summary::RunSummary;
+use super::toml_lines::at_key;
 use crate::driver::MuscleDriver;
 use crate::error::{Result, TestbedError};
 use crate::fmu::driver::ParamValue;
 use crate::rig::reduced_arm::ReducedArm;
-use crate::rig::{Rig, RigOptions, YokeModel};
+use crate::rig::{Rig, RigOptions};
 use crate::run::folder::{RunFolder, RunStatus};
 use crate::run::frames::{FrameLog, FrameLogMeta, RECORD_FPS};
 use crate::run::interrupt;
-use crate::run::measure::{SineResponse, StepResponse};
 use crate::run::measurements::{Measured, Measurements};
 use crate::run::observer::{Observers, OnError, RunObserver, StepView};
 use crate::run::plots::write_run_plots;
 use crate::run::timeseries::TimeseriesWriter;
+use crate::suggest::did_you_mean;
 use crate::testbed::Testbed;
-use serde::{Deserialize, Serialize};
 use std::path::Path;
-
-/// What a run measured.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct RunSummary {
-    /// Scenario name.
-    pub name: String,
-    /// How the run ended: `complete`, `interrupted` (SIGINT / SIGTERM) or `failed`.
-    #[serde(default)]
-    pub status: RunStatus,
-    /// The error that stopped a failed run.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub error: Option<String>,
-    /// The scenario's duration, s (`simulated_time` is less when the run stopped early).
-    #[serde(default)]
-    pub duration: f64,
-    /// Steps taken.
-    pub steps: usize,
-    /// Simulated time reached, s.
-    pub simulated_time: f64,
-    /// Wall-clock time, s.
-    pub wall_time: f64,
-    /// Steps per wall-clock second.
-    pub steps_per_second: f64,
-    /// Smallest and largest elbow angle, deg.
-    pub angle_range_deg: [f64; 2],
-    /// Mean bundle tension, N.
-    pub mean_tension: f64,
-    /// Static tension that holds arm and load (the load's m g L / R plus the arm's own
-    /// moment over R; `ReducedArm::holding_tension`), N.
-    pub static_tension: f64,
-    /// How the rig closed the Scotch yoke (the scenario's `[rig] yoke`).
-    #[serde(default)]
-    pub yoke: YokeModel,
-    /// Largest yoke residual |q - R sin theta|, m.
-    pub max_yoke_error: f64,
-    /// Largest pivot drift, m.
-    pub max_pivot_error: f64,
-    /// Start of the measured window, s.
-    pub measure_from: f64,
-    /// Positive mechanical work over the window, W_mech = integral of F R cos(theta)
-    /// theta' dt where theta' > 0 (Eq 2.19), J.
-    pub positive_work: f64,
-    /// Fluid energy from the supply rail over the window, integral of P_S Q_S dt
-    /// (Eq 2.20), J (when the driver reports supply pressure and flow).
-    pub fluid_energy: Option<f64>,
-    /// Efficiency W_mech / E_fluid (Eq 2.16).
-    pub efficiency: Option<f64>,
-    /// RMS of reference minus angle over the window, deg (when the driver reports it).
-    pub rms_tracking_error_deg: Option<f64>,
-    /// Share of the window spent in each recruitment level, % (index = level).
-    pub time_in_level_percent: Option<Vec<f64>>,
-    /// Sine tracking over the window (when the reference is a sine): amplitude ratio and
-    /// phase lag of the angle against the reference at the reference frequency.
-    pub sine_response: Option<SineResponse>,
-    /// Step metrics over the window (when the reference steps by more than 1 deg).
-    pub step_response: Option<StepResponse>,
-    /// What the measured keys mean (rise, delay and settling time definitions, the
-    /// window, the efficiency), key by key.
-    #[serde(default)]
-    pub definitions: std::collections::BTreeMap<String, String>,
-}
 
 /// What a run gave: its summary (already in `summary.json`), and the error that stopped it
 /// when it failed after its first step.
@@ -190,10 +130,30 @@ impl Scenario {
     }
 
     /// A driver's refusal named by the scenario key behind it: the constant driver's
-    /// layout (`driver`), a start value the FMU refused (`driver.parameters`).
+    /// layout (`driver`), a start value the FMU refused (`driver.parameters`); an archive
+    /// not found or a variable it lacks at the key's line, with a caret under it.
     fn driver_error(&self, e: TestbedError) -> TestbedError {
+        let text = std::fs::read_to_string(&self.file).unwrap_or_default();
         match (&self.driver, &e) {
             (DriverSpec::Constant { .. }, _) => self.key_error("driver", e),
+            (DriverSpec::Fmu { .. }, TestbedError::NotFound { .. }) if !text.is_empty() => {
+                at_key(&self.file, &text, "driver", "archive", &e.to_string())
+            }
+            (
+                DriverSpec::Fmu { parameters, .. },
+                TestbedError::UnknownVariable {
+                    archive,
+                    name,
+                    close,
+                },
+            ) if !text.is_empty() && parameters.contains_key(name) => {
+                let file = archive.file_name().unwrap_or_default().to_string_lossy();
+                let message = format!(
+                    "driver.parameters.\"{name}\": {file} has no variable `{name}`{}",
+                    did_you_mean(close)
+                );
+                at_key(&self.file, &text, "driver.parameters", name, &message)
+            }
             (DriverSpec::Fmu { .. }, TestbedError::Fmu { message, .. })
                 if message.starts_with("setting") =>
             {
@@ -239,7 +199,7 @@ impl Scenario {
         }
         observers.end()?;
         let wall = start.elapsed().as_secs_f64();
-        let measured = measurements.measured(end.steps, self.sine_frequency());
+        let measured = measurements.measured(end.steps, tb.time(), self.sine_frequency());
         let summary = self.summary(&tb, &end, measured, static_tension, wall);
         self.write_outputs(dir, &summary, tb.rig())?;
         Ok(RunOutcome {
@@ -314,16 +274,20 @@ impl Scenario {
             efficiency: m.efficiency,
             rms_tracking_error_deg: m.rms_tracking_error_deg,
             time_in_level_percent: m.time_in_level_percent,
+            shifts: m.shifts,
+            shifts_per_cycle: m.shifts_per_cycle,
             sine_response: m.sine_response,
             step_response: m.step_response,
+            not_measured: m.not_measured,
             definitions: crate::run::measure::definitions(self.measure_from),
         }
     }
 
-    /// `summary.json` and (unless [`Scenario::no_plots`]) the plots of the run of `rig`.
+    /// `summary.json` (each figure rounded to its meaning: [`RunSummary::rounded`]) and
+    /// (unless [`Scenario::no_plots`]) the plots of the run of `rig`.
     fn write_outputs(&self, dir: &Path, summary: &RunSummary, rig: &Rig) -> Result<()> {
         let json_path = dir.join("summary.json");
-        let json = serde_json::to_string_pretty(summary)
+        let json = serde_json::to_string_pretty(&summary.rounded())
             .map_err(|e| TestbedError::invalid("summary", e, "cannot serialise"))?;
         std::fs::write(&json_path, json).map_err(TestbedError::write(&json_path))?;
         if !self.no_plots {

@@ -22,7 +22,8 @@ pub enum DriverSpec {
     },
     /// The `HydraulicMuscleBundle` FMU.
     Fmu {
-        /// Archive path, relative to the scenario file.
+        /// Archive path: absolute, or relative to the scenario file's folder, else to the
+        /// project root ([`crate::scenario::paths`]).
         archive: PathBuf,
         /// FMI version, 2 or 3.
         #[serde(default = "default_fmi")]
@@ -167,7 +168,8 @@ pub struct Scenario {
     pub rig: RigSpec,
     /// The driver.
     pub driver: DriverSpec,
-    /// Folder of the scenario file (archive paths are relative to it).
+    /// Folder of the scenario file (a relative archive path is looked up there first,
+    /// then in the project root: [`crate::scenario::paths`]).
     #[serde(skip)]
     pub base_dir: PathBuf,
     /// The scenario file (errors of the run name it; empty for a scenario built in code).
@@ -446,13 +448,15 @@ pub fn resolve(arg: &Path) -> Result<PathBuf> {
             }
         }
     }
+    let known = known_names(&dirs);
+    let close = crate::suggest::close_names(&name, known.iter().map(String::as_str), 3);
     Err(TestbedError::Io {
         path: arg.to_path_buf(),
         source: std::io::Error::new(
             std::io::ErrorKind::NotFound,
             format!(
-                "no such scenario file, nor a scenario of that name in {} (`hydromuscle-testbed \
-                 list` prints the names)",
+                "no such scenario file, nor a scenario of that name in {}{} \
+                 (`hydromuscle-testbed list` prints the names)",
                 if dirs.is_empty() {
                     "./scenarios (there is none here)".to_string()
                 } else {
@@ -460,10 +464,29 @@ pub fn resolve(arg: &Path) -> Result<PathBuf> {
                         .map(|d| d.display().to_string())
                         .collect::<Vec<_>>()
                         .join(" or ")
-                }
+                },
+                crate::suggest::did_you_mean(&close)
             ),
         ),
     })
+}
+
+/// The scenario names in `dirs`: each file's stem and its `name`.
+fn known_names(dirs: &[PathBuf]) -> Vec<String> {
+    let mut v = Vec::new();
+    for f in dirs.iter().flat_map(|d| list(d).unwrap_or_default()) {
+        if let Some(stem) = f.file_stem() {
+            v.push(stem.to_string_lossy().into_owned());
+        }
+        let text = std::fs::read_to_string(&f).unwrap_or_default();
+        if let Some(n) = toml::from_str::<toml::Table>(&text)
+            .ok()
+            .and_then(|t| t.get("name").and_then(|n| n.as_str().map(String::from)))
+        {
+            v.push(n);
+        }
+    }
+    v
 }
 
 /// Scenario files (`*.toml`) in `dir`, sorted by name.
