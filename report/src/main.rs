@@ -9,6 +9,7 @@ use std::process::ExitCode;
 #[derive(Parser)]
 #[command(
     name = "hydromuscle-report",
+    version,
     about = "Reproduction report: the thesis's experiments rerun, every reported number beside ours"
 )]
 struct Cli {

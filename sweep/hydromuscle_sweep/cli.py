@@ -14,6 +14,9 @@ from .errors import SweepError
 
 def _parser():
     p = argparse.ArgumentParser(prog="hydromuscle-sweep", description="Design studies of the HydraulicMuscleBundle FMU and the hydromuscle rig on Dask")
+    from . import __version__
+
+    p.add_argument("--version", action="version", version=f"hydromuscle-sweep {__version__}")
     sub = p.add_subparsers(dest="command", required=True)
     r = sub.add_parser("run", help="run a study file's cases (those not yet in DIR with --resume)")
     r.add_argument("study", help="study file (TOML)")

@@ -23,8 +23,13 @@ class Progress:
         if not quiet and self.tty:
             self.bar = tqdm(total=total, unit="case", file=self.stream, dynamic_ncols=True, smoothing=0.1)
 
+    def _running(self):
+        # the scheduler is polled once a second: a batch that just finished may still be
+        # counted, so never more than the cases left ("85/85 done, 13 running" was that)
+        return max(0, min(self.running, self.total - self.done))
+
     def _postfix(self):
-        return f"failed {self.failed}, running {self.running}"
+        return f"failed {self.failed}, running {self._running()}"
 
     def advance(self, ok, failed):
         """`ok` + `failed` more cases finished."""
@@ -51,7 +56,7 @@ class Progress:
         if decile > last_d or now - last_t >= 30.0 or self.done == self.total:
             rate = self.done / now if now > 0 else 0.0
             eta = (self.total - self.done) / rate if rate > 0 else float("nan")
-            print(f"sweep: {self.done}/{self.total} cases done, {self.failed} failed, {self.running} running, {now:.0f} s, ETA {eta:.0f} s", file=self.stream, flush=True)
+            print(f"sweep: {self.done}/{self.total} cases done, {self.failed} failed, {self._running()} running, {now:.0f} s, ETA {eta:.0f} s", file=self.stream, flush=True)
             self._last_line = (now, decile)
 
     def close(self):

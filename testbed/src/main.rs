@@ -23,6 +23,7 @@ use std::process::ExitCode;
 #[derive(Parser)]
 #[command(
     name = "hydromuscle-testbed",
+    version,
     about = "rapier3d testbed of the thesis's robot-arm rig"
 )]
 struct Cli {

@@ -11,11 +11,15 @@ fn main() {
     let mut out = PathBuf::from("ssp/HydraulicArm.ssp");
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
+        if a == "--version" || a == "-V" {
+            println!("hydromuscle-fmu-ssp {}", env!("CARGO_PKG_VERSION"));
+            return;
+        }
         match (a.as_str(), args.next()) {
             ("--fmu-dir", Some(v)) => fmu_dir = PathBuf::from(v),
             ("--out", Some(v)) => out = PathBuf::from(v),
             _ => {
-                eprintln!("usage: hydromuscle-fmu-ssp [--fmu-dir DIR] [--out FILE]");
+                eprintln!("usage: hydromuscle-fmu-ssp [--fmu-dir DIR] [--out FILE] [--version]");
                 std::process::exit(2);
             }
         }

@@ -79,7 +79,8 @@ fn tracking(ts: &TimeSeries, title: &str) -> Figure {
         fig = fig.panel(
             Panel::new("recruitment level")
                 .series(Series::step("RL", l).rgb(palette::BUNDLE))
-                .y_range(0.5, top + 0.5),
+                .y_range(0.5, top + 0.5)
+                .integer_ticks(),
         );
     }
     fig
@@ -108,12 +109,47 @@ fn tensions(ts: &TimeSeries, title: &str, fibers_per_unit: usize) -> Result<(Fig
         tension = tension
             .series(Series::line(format!("MU{}", u + 1), pts).rgb(palette::motor_unit(u + 1)));
     }
+    let taut = taut_peaks(ts, t, per);
+    if !taut.is_empty() {
+        tension = tension.series(Series::points("unit turns taut", taut).rgb(palette::REFERENCE));
+    }
     let fig = Figure::new(
-        format!("{title}: bundle and motor-unit tensions"),
+        format!("{title}: bundle and motor-unit tensions (peaks: a recruited unit turns taut)"),
         "time (s)",
     )
     .panel(tension);
     Ok((fig, units))
+}
+
+/// The peaks of the bundle tension at each instant a motor unit of `per` fibers turns
+/// taut (its fibers' slack flags fall to 0): (time, largest bundle tension in the 50 ms
+/// after). They are the model's, not noise: a recruited unit fills while buckled (slack)
+/// with its valve open; once its fibers reach their chord the nearly incompressible oil
+/// raises its pressure to the rail's within about 10 ms, while the unit recruited before
+/// it still holds the pressure that carried the load alone, so for some 20 ms both pull
+/// (docs/scenarios.md, "Run plots").
+fn taut_peaks(ts: &TimeSeries, t: &[f64], per: usize) -> Vec<(f64, f64)> {
+    let slack: Vec<&[f64]> = (1..)
+        .map_while(|k| ts.column(&columns::fiber_slack(k)))
+        .collect();
+    let Some(bundle) = ts.column(BUNDLE_TENSION) else {
+        return Vec::new();
+    };
+    let mut out = Vec::new();
+    for group in slack.chunks(per.max(1)) {
+        let slack_at = |i: usize| group.iter().any(|f| f[i] > 0.5);
+        for i in 1..t.len() {
+            if slack_at(i - 1) && !slack_at(i) {
+                let end = t.partition_point(|x| *x <= t[i] + 0.05);
+                let peak = bundle[i..end.max(i + 1)]
+                    .iter()
+                    .copied()
+                    .fold(f64::MIN, f64::max);
+                out.push((t[i], peak));
+            }
+        }
+    }
+    out
 }
 
 /// `panel` with a line per motor unit of `columns`, scaled by `scale`.

@@ -60,6 +60,7 @@ impl Progress {
                 "{prefix:>32} [{bar:30}] {msg} simulated, {elapsed} (eta {eta})",
             )
             .unwrap_or_else(|_| ProgressStyle::default_bar())
+            .with_key("eta", steady_eta)
             .progress_chars("=> "),
         );
         bar.set_prefix(name.to_string());
@@ -79,6 +80,7 @@ impl Progress {
                 "{prefix:>32} [{bar:30}] {pos}/{len} frames, {elapsed} (eta {eta})",
             )
             .unwrap_or_else(|_| ProgressStyle::default_bar())
+            .with_key("eta", steady_eta)
             .progress_chars("=> "),
         );
         bar.set_prefix(name.to_string());
@@ -105,6 +107,34 @@ impl Progress {
             t.finish_and_clear();
         }
     }
+}
+
+/// Wall time a bar has been running and the share it has done below which its ETA is not
+/// shown: indicatif's own estimate starts from its first few ticks (a 1.3 s run showed
+/// "eta 28m" at its start, while the FMU was loading).
+const ETA_AFTER: (f64, f64) = (0.5, 0.02);
+
+/// The remaining wall time of a bar at the mean rate since it started (elapsed x the
+/// share left over the share done), `-` until [`ETA_AFTER`].
+fn eta_text(elapsed_s: f64, fraction: f64) -> String {
+    if elapsed_s < ETA_AFTER.0 || fraction < ETA_AFTER.1 {
+        return "-".into();
+    }
+    let left = elapsed_s * (1.0 - fraction).max(0.0) / fraction;
+    let s = left.round() as u64;
+    if s >= 60 {
+        format!("{}m {:02}s", s / 60, s % 60)
+    } else {
+        format!("{s}s")
+    }
+}
+
+/// The `{eta}` of the bars ([`eta_text`]).
+fn steady_eta(state: &indicatif::ProgressState, w: &mut dyn std::fmt::Write) {
+    let _ = w.write_str(&eta_text(
+        state.elapsed().as_secs_f64(),
+        f64::from(state.fraction()),
+    ));
 }
 
 /// The bar of one run: a [`RunObserver`] that follows the simulated time.
@@ -138,6 +168,18 @@ impl RunObserver for RunProgress {
 mod tests {
     use super::*;
     use crate::scenario::Scenario;
+
+    /// Symptom: the bar of a 1.3 s run said "eta 28m" at its start. Cause: indicatif's
+    /// estimate from the first ticks, taken while the FMU loads. Fix: the mean rate since
+    /// the start, shown once the bar has run 0.5 s and done 2 %.
+    #[test]
+    fn the_eta_waits_for_a_steady_rate_then_uses_the_mean_rate() {
+        assert_eq!(eta_text(0.1, 0.001), "-");
+        assert_eq!(eta_text(2.0, 0.01), "-");
+        assert_eq!(eta_text(1.0, 0.5), "1s");
+        assert_eq!(eta_text(30.0, 0.25), "1m 30s");
+        assert_eq!(eta_text(5.0, 1.0), "0s");
+    }
 
     #[test]
     fn a_run_s_bar_follows_the_simulated_time_to_the_end() {

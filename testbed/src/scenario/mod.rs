@@ -12,11 +12,25 @@
 //!
 //! [driver]
 //! kind = "fmu"               # or "constant"
-//! archive = "../build/fmu/HydraulicMuscleBundle-fmi3.fmu"  # relative to this file
+//! archive = "build/fmu/HydraulicMuscleBundle-fmi3.fmu"  # see "Paths" below
 //! fmi_version = 3
 //! [driver.parameters]        # FMU start values: float -> Real, integer -> Integer, bool -> Boolean
 //! "recruitment.mode" = 0
+//! "reference.sine.offset" = -0.174532925  # rad: FMU variables keep their SI units
 //! ```
+//!
+//! Units: a scenario key and a `timeseries.csv` column carry their unit in their name
+//! (`initial_angle_deg`, `angle_deg`, `reference_deg`, `bundle_tension_N`); angles a user
+//! reads or writes there are in degrees. `[driver.parameters]` are FMU variables by
+//! name and keep the FMU's SI units (rad, Pa, Hz, s: the model description's `unit`s).
+//! `frames.csv` is the replay log, in SI (`angle_rad`).
+//!
+//! Paths ([`paths`]): an absolute path is taken as written; a relative one is looked up
+//! relative to the scenario file's folder first, then relative to the project root, so a
+//! shipped scenario copied anywhere still finds `build/fmu/`. A missing file's error
+//! states the rule and every path tried, at the key's line. A misspelt FMU variable is
+//! named at its line with a caret and the closest names ("did you mean"), as is a
+//! misspelt scenario name given to `run`.
 //!
 //! A `constant` driver takes `tension_fraction` (of m g L / R) and `active_units`.
 //!
@@ -57,7 +71,9 @@
 //!   `timeseries.csv` ([`crate::run::timeseries`]), `frames.csv` ([`crate::run::frames`]),
 //!   `summary.json` ([`RunSummary`], with the measurements of
 //!   [`crate::run::measurements`]) and the PNG plots ([`crate::run::plots`]). It reads the
-//!   scenario.
+//!   scenario. The summary ([`RunSummary`], `summary.rs`) writes a figure it did not
+//!   measure as `null` with the reason (`not_measured`), rounds each to its meaning, and
+//!   gives `run` its headline lines.
 
 mod driver;
 pub mod paths;

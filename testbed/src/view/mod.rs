@@ -7,9 +7,11 @@
 //!   it runs to an MP4 and PNGs (the render crate's `video.rs` is the MP4 encoder it
 //!   feeds); `frame_sink.rs`: where its frames are drawn and written;
 //! - `replay.rs`: a finished run rendered afterwards from its `frames.csv`;
-//! - `plot.rs`: PNG line charts in the thesis's style; `palette.rs`: one colour per thing.
+//! - `plot.rs`: PNG line charts in the thesis's style (`glyphs.rs`: their text, each glyph
+//!   at its bearing); `palette.rs`: one colour per thing.
 
 mod frame_sink;
+mod glyphs;
 pub mod palette;
 pub mod plot;
 pub mod recorder;

@@ -8,7 +8,8 @@
 //!
 //! Text uses the DejaVu Sans Mono embedded in the renderer
 //! (`testbed/render/assets/DejaVuSansMono.ttf`, registered with plotters' `ab_glyph`
-//! font registry), so plotting needs no system fonts.
+//! font registry), so plotting needs no system fonts; [`GlyphBackend`] draws the text,
+//! each glyph at its bearing (plotters' own text drops the bearings).
 //!
 //! ```no_run
 //! use hydromuscle_testbed::view::plot::{Figure, Panel, Series};
@@ -20,6 +21,7 @@
 //! ```
 
 use crate::error::{Result, TestbedError};
+use crate::view::glyphs::GlyphBackend;
 use plotters::coord::cartesian::Cartesian2d;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
@@ -153,6 +155,8 @@ pub struct Panel {
     pub y_range: Option<(f64, f64)>,
     /// Where the legend goes.
     pub legend: Legend,
+    /// Only whole numbers on the y axis (a count, such as the recruitment level).
+    pub integer_ticks: bool,
 }
 
 impl Panel {
@@ -163,6 +167,7 @@ impl Panel {
             series: Vec::new(),
             y_range: None,
             legend: Legend::UpperRight,
+            integer_ticks: false,
         }
     }
 
@@ -183,6 +188,30 @@ impl Panel {
         self.y_range = Some((lo, hi));
         self
     }
+
+    /// Labels only whole numbers on the y axis, one tick each (a count).
+    pub fn integer_ticks(mut self) -> Self {
+        self.integer_ticks = true;
+        self
+    }
+}
+
+/// A tick label: the value with no more digits than it has (`5`, `0.25`, `-40`, not
+/// `5.0`), in scientific notation when very small or large.
+pub fn tick_label(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return if v.is_finite() {
+            "0".into()
+        } else {
+            v.to_string()
+        };
+    }
+    if !(1e-3..1e7).contains(&v.abs()) {
+        return format!("{v:.2e}");
+    }
+    let s = format!("{v:.4}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "-0" { "0".into() } else { s.to_string() }
 }
 
 /// A figure: a title, a shared x axis and panels stacked top to bottom.
@@ -273,7 +302,7 @@ impl Figure {
             )
             .ok_or_else(|| fail(format!("figure '{}' has no finite points", self.title)))?,
         };
-        let root = BitMapBackend::new(path, (w, h)).into_drawing_area();
+        let root = GlyphBackend(BitMapBackend::new(path, (w, h))).into_drawing_area();
         let de = |e: &dyn std::fmt::Display| fail(e.to_string());
         root.fill(&WHITE).map_err(|e| de(&e))?;
         let (top, body) = root.split_vertically(Self::TITLE_HEIGHT);
@@ -311,7 +340,7 @@ impl Figure {
     fn draw_panel(
         &self,
         path: &Path,
-        area: &DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>,
+        area: &DrawingArea<GlyphBackend<BitMapBackend<'_>>, plotters::coord::Shift>,
         panel: &Panel,
         last: bool,
         x_range: (f64, f64),
@@ -348,6 +377,21 @@ impl Figure {
             .build_cartesian_2d(x_range.0..x_range.1, y_range.0..y_range.1)
             .map_err(|e| de(&e))?;
         let mut mesh = chart.configure_mesh();
+        let whole = |v: &f64| {
+            if (v - v.round()).abs() < 1e-9 {
+                tick_label(v.round())
+            } else {
+                String::new()
+            }
+        };
+        let plain = |v: &f64| tick_label(*v);
+        if panel.integer_ticks {
+            let count = (y_range.1.floor() - y_range.0.ceil()).max(0.0) as usize + 1;
+            mesh.y_labels(count.clamp(2, 12)).y_label_formatter(&whole);
+        } else {
+            mesh.y_label_formatter(&plain);
+        }
+        mesh.x_label_formatter(&plain);
         mesh.y_desc(panel.y_label.as_str())
             .label_style((FAMILY, 14))
             .axis_desc_style((FAMILY, 15))

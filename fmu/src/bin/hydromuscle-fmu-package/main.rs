@@ -58,9 +58,13 @@ fn parse_args() -> Result<Options, String> {
             "--out" => out = value("--out")?,
             "--metadata" => metadata = Some(value("--metadata")?),
             "--tested-with" => tested_with = Some(value("--tested-with")?),
+            "-V" | "--version" => {
+                println!("hydromuscle-fmu-package {}", env!("CARGO_PKG_VERSION"));
+                std::process::exit(0);
+            }
             "-h" | "--help" => {
                 println!(
-                    "usage: hydromuscle-fmu-package [--lib [TUPLE=]PATH ...] [--out DIR] [--metadata FILE] [--tested-with FILE]"
+                    "usage: hydromuscle-fmu-package [--lib [TUPLE=]PATH ...] [--out DIR] [--metadata FILE] [--tested-with FILE] [--version]"
                 );
                 std::process::exit(0);
             }
