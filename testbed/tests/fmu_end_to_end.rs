@@ -343,3 +343,58 @@ fn a_killed_fmu_run_leaves_no_unpacked_archive_after_the_next_run() {
     assert!(summary.contains("\"status\": \"complete\""));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The bundle tension's peaks at an upshift are a recruited unit turning taut (what the
+/// run plots mark and testbed/README.md explains): in the 4.54 kg lift the peak within
+/// 50 ms of the second unit's fibers reaching their chord is about twice the holding
+/// tension, and that unit's pressure is then near the rail's (the oil's stiffness).
+#[test]
+#[ignore = "needs build/fmu (scripts/build-fmu.sh)"]
+fn an_upshift_s_tension_peak_is_the_recruited_unit_turning_taut() {
+    use hydromuscle_testbed::run::timeseries::{TimeSeries, columns};
+    use hydromuscle_testbed::scenario::{DriverSpec, Scenario};
+    let file =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenarios/ch2_lift_4.54kg_vr.toml");
+    let mut s = Scenario::from_file(&file).unwrap();
+    (s.duration, s.measure_from, s.no_plots) = (6.0, 4.0, true);
+    if let DriverSpec::Fmu { archive: a, .. } = &mut s.driver {
+        *a = archive(FmiVersion::Fmi3);
+    }
+    let out = tempfile::tempdir().unwrap();
+    let summary = s.run(out.path()).unwrap();
+    let ts = TimeSeries::read(&out.path().join(&s.name).join("timeseries.csv")).unwrap();
+    let col = |n: &str| ts.column(n).unwrap();
+    let (t, slack, bundle) = (
+        col(columns::TIME),
+        col(&columns::fiber_slack(3)),
+        col(columns::BUNDLE_TENSION),
+    );
+    let (unit2, rail) = (
+        col(&columns::unit_pressure(2)),
+        col(columns::SUPPLY_PRESSURE),
+    );
+    let taut = (1..t.len())
+        .find(|&i| t[i] > 1.0 && slack[i - 1] > 0.5 && slack[i] < 0.5)
+        .expect("the second unit turns taut at the first upshift");
+    let end = t.partition_point(|x| *x <= t[taut] + 0.05);
+    let peak = (taut..end)
+        .max_by(|&a, &b| bundle[a].total_cmp(&bundle[b]))
+        .unwrap();
+    let ratio = bundle[peak] / summary.static_tension;
+    assert!(
+        (1.7..2.4).contains(&ratio),
+        "peak {} N = {ratio:.2} x holding",
+        bundle[peak]
+    );
+    assert!(
+        unit2[peak] > 0.9 * rail[peak],
+        "unit 2 at {} Pa, rail {} Pa",
+        unit2[peak],
+        rail[peak]
+    );
+    assert!(
+        t[peak] - t[taut] < 0.03,
+        "peak {} s after turning taut",
+        t[peak] - t[taut]
+    );
+}
