@@ -26,7 +26,13 @@ fn a_run_on_a_pipe_draws_no_progress_bars() {
         .unwrap();
     let (stdout, stderr) = text(&out);
     assert!(out.status.success(), "{stderr}");
-    assert!(stdout.contains("\"steps\": 500"), "{stdout}");
+    // the headline, not the whole summary: how it ended, the figures, the folder
+    assert!(stdout.contains("complete after 0.500 s"), "{stdout}");
+    assert!(
+        stdout.contains("not measured: the driver reports no reference angle"),
+        "{stdout}"
+    );
+    assert!(stdout.contains("runs/buckling_demo_constant"), "{stdout}");
     // stderr is a pipe here: indicatif draws nothing, so nothing at all is printed
     assert_eq!(stderr, "", "stderr of a piped run");
     assert!(dir.join("runs/buckling_demo_constant/frames.csv").is_file());

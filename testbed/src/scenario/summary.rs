@@ -151,16 +151,18 @@ impl RunSummary {
     pub fn headline(&self, dir: &Path) -> String {
         let why = |key: &str| {
             format!(
-                "not measured ({})",
+                "not measured: {}",
                 self.not_measured.get(key).map_or("-", String::as_str)
             )
         };
-        let efficiency = self
-            .efficiency
-            .map_or_else(|| why("efficiency"), |e| format!("{:.1} %", 100.0 * e));
-        let rms = self
-            .rms_tracking_error_deg
-            .map_or_else(|| why("rms_tracking_error_deg"), |e| format!("{e:.2} deg"));
+        let efficiency = self.efficiency.map_or_else(
+            || why("efficiency"),
+            |e| format!("{:.1} % (Eq 2.16)", 100.0 * e),
+        );
+        let rms = self.rms_tracking_error_deg.map_or_else(
+            || why("rms_tracking_error_deg"),
+            |e| format!("{e:.2} deg (reference - angle)"),
+        );
         let mut lines = vec![
             format!(
                 "{}: {} after {:.3} s simulated in {:.2} s ({:.0} steps/s)",
@@ -170,8 +172,8 @@ impl RunSummary {
                 "  window           t > {} s (measure_from)",
                 dp(self.measure_from, 9)
             ),
-            format!("  efficiency       {efficiency} (Eq 2.16)"),
-            format!("  RMS error        {rms} (reference - angle)"),
+            format!("  efficiency       {efficiency}"),
+            format!("  RMS error        {rms}"),
         ];
         if self.shifts.is_some() || self.shifts_per_cycle.is_some() {
             let per_cycle = self
