@@ -254,15 +254,13 @@ fn a_killed_run_s_unpacked_archive_is_removed_by_the_next_run() {
     assert_eq!(clean_stale_unpacked(&tmp), 1);
     assert!(!stale.exists() && live.exists());
     drop(lock);
-    // the command line cleans on start (a scenario whose archive is missing still imports)
+    // the command line cleans on start (a scenario whose archive is not a zip still
+    // imports, and fails there)
     let scenario = dir.join("lift.toml");
     let text_in = shipped("ch3_step_pi.toml");
     let line = text_in.lines().find(|l| l.starts_with("archive")).unwrap();
-    std::fs::write(
-        &scenario,
-        text_in.replace(line, "archive = \"missing.fmu\""),
-    )
-    .unwrap();
+    std::fs::write(dir.join("broken.fmu"), "not a zip").unwrap();
+    std::fs::write(&scenario, text_in.replace(line, "archive = \"broken.fmu\"")).unwrap();
     let out = exe()
         .arg("run")
         .arg(&scenario)
@@ -428,7 +426,7 @@ fn a_load_given_twice_must_agree() {
     let p = dir.join("two_loads.toml");
     std::fs::write(
         &p,
-        shipped("ch3_step_pi.toml").replace("\"arm.load_mass\" = 4.54", "\"arm.load_mass\" = 6.8"),
+        with_parameter(&shipped("ch3_step_pi.toml"), "\"arm.load_mass\" = 6.8"),
     )
     .unwrap();
     let e = hydromuscle_testbed::scenario::Scenario::from_file(&p)
@@ -440,17 +438,25 @@ fn a_load_given_twice_must_agree() {
             && e.contains("load_mass = 4.54"),
         "{e}"
     );
-    // agreeing (the shipped files) or absent is fine
+    // absent (the shipped files) or agreeing is fine
     hydromuscle_testbed::scenario::Scenario::from_file(
         &Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenarios/ch3_step_pi.toml"),
     )
     .unwrap();
     std::fs::write(
         &p,
-        shipped("ch3_step_pi.toml").replace("\"arm.load_mass\" = 4.54\n", ""),
+        with_parameter(&shipped("ch3_step_pi.toml"), "\"arm.load_mass\" = 4.54"),
     )
     .unwrap();
     hydromuscle_testbed::scenario::Scenario::from_file(&p).unwrap();
+}
+
+/// `text` with `line` added at the top of its `[driver.parameters]`.
+fn with_parameter(text: &str, line: &str) -> String {
+    text.replace(
+        "[driver.parameters]\n",
+        &format!("[driver.parameters]\n{line}\n"),
+    )
 }
 
 /// Symptom: a file that could not be written was reported as "cannot
