@@ -7,7 +7,7 @@ carry their unit in their series name; each is logged from the run folder's own 
 | entity `series/...`   | column (file)                        | unit   |
 |-----------------------|--------------------------------------|--------|
 | `arm.angle`           | `angle_deg` (timeseries.csv)         | deg    |
-| `reference.angle`     | `reference_rad` (timeseries.csv)     | deg    |
+| `reference.angle`     | `reference_deg` (timeseries.csv)     | deg    |
 | `unit[k].pressure`    | `unitk_pressure_Pa` (timeseries.csv) | Pa     |
 | `unit[k].valve_command` | `unitk_valve_command_V` (timeseries.csv) | V  |
 | `recruitment.level`   | `recruitment_level` (timeseries.csv) | units  |
@@ -26,7 +26,6 @@ before a column existed) is left out, never invented.
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
 import numpy as np
@@ -55,7 +54,7 @@ ROOT_FRAME = "frame"
 # (entity name, column, file, unit, scale from the column's unit)
 TIMESERIES = [
     ("arm.angle", "angle_deg", "timeseries", "deg", 1.0),
-    ("reference.angle", "reference_rad", "timeseries", "deg", 180.0 / math.pi),
+    ("reference.angle", "reference_deg", "timeseries", "deg", 1.0),
     ("recruitment.level", "recruitment_level", "timeseries", "units", 1.0),
     ("supply.rail_pressure", "supply_pressure_Pa", "timeseries", "Pa", 1.0),
     ("supply.flow", "supply_flow_m3_s", "timeseries", "m^3/s", 1.0),

@@ -158,7 +158,8 @@ pub fn unpack(archive: &Path, target: &Path) -> Result<UnpackedFmu> {
         return Err(TestbedError::Fmu {
             path: archive.to_path_buf(),
             message: "no such archive: build the archives with scripts/build-fmu.sh (they land \
-                      in build/fmu/; a scenario's archive path is relative to the scenario file)"
+                      in build/fmu/; a relative archive path is looked up in the scenario file's folder, \
+                      then in the project root)"
                 .into(),
         });
     }

@@ -1,17 +1,15 @@
 //! The robot a scenario names: `[rig] urdf = "PATH"` and `muscles = "PATH"` (the muscle
-//! sidecar). A relative path is looked up in the scenario file's folder first, then in the
-//! project root (the source tree this binary was built from, [`PROJECT_ROOT`]), so that
+//! sidecar), found by the rule of every path a scenario names ([`super::paths`]: the
+//! scenario file's folder first, then the project root), so that
 //! `urdf = "urdf/arm.urdf"` works from any shipped scenario and `urdf = "my_arm.urdf"`
 //! next to one's own scenario. Without either key the rig is the thesis's arm, compiled
 //! in; with one of them the other is the thesis's file of the project root.
 
+use super::paths::{PROJECT_ROOT, SEARCH_RULE, candidates};
 use super::schema::Scenario;
 use crate::error::{Result, TestbedError};
 use crate::rig::RigFiles;
 use std::path::{Path, PathBuf};
-
-/// The project root the rig files are looked up in after the scenario's folder.
-pub const PROJECT_ROOT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
 
 /// The thesis's URDF and sidecar, relative to [`PROJECT_ROOT`].
 pub const THESIS_RIG_FILES: [&str; 2] = ["urdf/arm.urdf", "urdf/muscles.toml"];
@@ -38,16 +36,7 @@ impl Scenario {
     /// `given` for key `[rig] <key>`: itself if absolute, else the first existing file of
     /// the scenario's folder, then the project root.
     fn locate(&self, key: &str, given: &Path) -> Result<PathBuf> {
-        // absolute, so that the error says where each one was looked for
-        let absolute = |p: PathBuf| std::path::absolute(&p).unwrap_or(p);
-        let tried: Vec<PathBuf> = if given.is_absolute() {
-            vec![given.to_path_buf()]
-        } else {
-            vec![
-                absolute(self.base_dir.join(given)),
-                project_root().join(given),
-            ]
-        };
+        let tried = candidates(given, &self.base_dir);
         if let Some(found) = tried.iter().find(|p| p.is_file()) {
             // absolute, so that a replay of the run finds it from any folder
             return Ok(std::fs::canonicalize(found).unwrap_or_else(|_| found.clone()));
@@ -58,8 +47,7 @@ impl Scenario {
             .collect::<Vec<_>>()
             .join(", ");
         let message = format!(
-            "[rig] {key} = \"{}\": no such file (a relative path is looked up in the \
-             scenario file's folder, then in the project root {}); tried {list}",
+            "[rig] {key} = \"{}\": no such file ({SEARCH_RULE} {}); tried {list}",
             given.display(),
             project_root().display()
         );
