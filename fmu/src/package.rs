@@ -71,6 +71,17 @@ pub fn write_archive_with<M: FmuModel>(
     out_dir: &Path,
     files: &[(String, Vec<u8>)],
 ) -> std::io::Result<PathBuf> {
+    let problems = M::table().problems();
+    if !problems.is_empty() {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            format!(
+                "{}: the variable table is not sound, no archive written:\n{}",
+                M::MODEL_NAME,
+                problems.join("\n")
+            ),
+        ));
+    }
     std::fs::create_dir_all(out_dir)?;
     let path = out_dir.join(archive_name::<M>(version));
     let file = std::fs::File::create(&path)?;

@@ -401,6 +401,17 @@ impl<A> Variable<A> {
     pub fn settable(&self) -> bool {
         matches!(self.causality, Causality::Parameter | Causality::Input)
     }
+
+    /// Whether it is a real parameter or input without both a finite `min` and `max`.
+    /// Every value inside the declared range must run (or be refused where it is set,
+    /// naming it), so every real the importer may set is bounded by what a rig can be:
+    /// there is no exception.
+    pub fn lacks_range(&self) -> bool {
+        let finite = |b: Option<f64>| b.is_some_and(f64::is_finite);
+        self.settable()
+            && matches!(self.ty, VarType::Real { .. })
+            && !(finite(self.min) && finite(self.max))
+    }
 }
 
 /// The table, indexed by value reference, with the units its reals may use.
@@ -483,12 +494,22 @@ impl<A> VariableTable<A> {
     /// What is wrong with the table, one line each (empty when it is sound): reals of
     /// units the table does not have, repeated names, models' names or declared type
     /// names, settable variables without a start value, start values of another type
-    /// than the variable.
+    /// than the variable, real parameters and inputs without a declared `min` and `max`
+    /// ([`Variable::lacks_range`]). The archives are not written while there is one.
     pub fn problems(&self) -> Vec<String> {
         let mut out = Vec::new();
         let mut names = std::collections::HashSet::new();
         let mut paths = std::collections::HashSet::new();
         for v in &self.vars {
+            if v.lacks_range() {
+                out.push(format!(
+                    "{}: a real {} needs a declared min and max (got min {:?}, max {:?})",
+                    v.name,
+                    v.causality.as_str(),
+                    v.min,
+                    v.max
+                ));
+            }
             for m in &v.models {
                 if !paths.insert(m.path.as_str()) {
                     out.push(format!(
@@ -594,6 +615,32 @@ mod tests {
             "{p}"
         );
         assert!(p.contains("declared type `Time` is repeated"), "{p}");
+    }
+
+    #[test]
+    fn a_real_parameter_or_input_without_min_and_max_is_a_problem() {
+        let rows = vec![
+            param("tau", 0).unit("s").range(1e-3, 10.0),
+            param("open", 1).unit("s").min(0.0),
+            input("u", 2),
+            input("w", 3).range(0.0, f64::INFINITY),
+            output("y", 4),
+            param("n", 5).integer().start(Value::Integer(1)),
+            param("b", 6).boolean().start(Value::Boolean(true)),
+        ];
+        let t = VariableTable::new(UNITS, rows, |a| Value::Real(a as f64));
+        let p: Vec<String> = t
+            .problems()
+            .into_iter()
+            .filter(|p| p.contains("min and max"))
+            .collect();
+        assert_eq!(p.len(), 3, "{p:?}");
+        assert_eq!(
+            p[0],
+            "open: a real parameter needs a declared min and max (got min Some(0.0), max None)"
+        );
+        assert!(p[1].starts_with("u: a real input needs"), "{p:?}");
+        assert!(p[2].starts_with("w: a real input needs"), "{p:?}");
     }
 
     #[test]

@@ -90,6 +90,7 @@ const PARTNERS: &[(&str, f64, &str, f64)] = &[
     ),
     // with the built-in arm the stroke to the upper stop must fit in bundle.l0
     ("bundle.l0", 1e-3, "plant.mode", 0.0),
+    ("arm.lever_arm", 0.5, "plant.mode", 0.0),
     // arm.initial_angle within 0.1 rad of the stops arm.theta0 and 30 deg
     ("arm.initial_angle", -1.67, "arm.theta0", -1.57),
     ("arm.theta0", 0.52, "arm.initial_angle", 0.52),

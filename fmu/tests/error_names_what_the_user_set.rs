@@ -113,10 +113,11 @@ fn a_chord_out_of_range_names_the_input_or_the_geometry() {
         FMI3_OK
     );
     f.init();
-    assert_eq!(f.set_real(vr("fiber[2].chord_input"), 10.0), FMI3_OK);
+    assert_eq!(f.set_real(vr("fiber[2].chord_input"), 1.0), FMI3_OK);
     assert_eq!(f.step(0.0, 1e-3), FMI3_ERROR);
     assert!(
-        f.last_error().contains("`fiber[2].chord_input` = 10"),
+        f.last_error()
+            .contains("`fiber[2].chord_input` = 1 is out of range"),
         "{}",
         f.last_error()
     );

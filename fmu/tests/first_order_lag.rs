@@ -106,17 +106,21 @@ impl FmuModel for Lag {
                     .description("Time constant"),
                 param("gain", Key::Gain)
                     .tunable()
+                    .range(-100.0, 100.0)
                     .description("Static gain K"),
-                param("y0", Key::Y0).fixed().description("Initial output"),
+                param("y0", Key::Y0)
+                    .fixed()
+                    .range(-100.0, 100.0)
+                    .description("Initial output"),
                 param("limit", Key::Limit)
                     .fixed()
-                    .min(0.0)
+                    .range(0.0, 1e3)
                     .description("Largest |y|"),
                 param("hold", Key::Hold)
                     .tunable()
                     .boolean()
                     .description("Hold the output"),
-                input("u", Key::U).description("Input"),
+                input("u", Key::U).range(-100.0, 100.0).description("Input"),
                 output("y", Key::Y).description("Output"),
                 output("steps", Key::Steps)
                     .discrete()

@@ -697,8 +697,9 @@ fn model_error_during_a_step_needs_reset() {
     assert_eq!(unsafe { fmi3SetBoolean(f.c, &p, 1, &true, 1) }, FMI3_OK);
     f.init();
     run_steps(&mut f, 0, 10);
-    // A chord of 10 m cannot be reached by a 17.78 cm fiber.
-    assert_eq!(f.set_real(vr("fiber[1].chord_input"), 10.0), FMI3_OK);
+    // A chord of 1 m (inside the declared range, the longest fiber's twice) cannot be
+    // reached by a 17.78 cm fiber.
+    assert_eq!(f.set_real(vr("fiber[1].chord_input"), 1.0), FMI3_OK);
     assert_eq!(f.step(0.01, H), FMI3_ERROR);
     let e = f.last_error();
     assert!(

@@ -89,11 +89,13 @@ pub fn rows() -> Vec<Variable<ArmAccess>> {
             .fixed()
             .unit("N.m.s/rad")
             .min(0.0)
+            .max(100.0)
             .description("Viscous joint damping (estimated: ball-bearing elbow)"),
         param("arm.coulomb_friction", rp!(coulomb_friction))
             .fixed()
             .unit("N.m")
             .min(0.0)
+            .max(1e3)
             .description("Coulomb joint friction torque (estimated: bearing and encoder)"),
         param("arm.upper_stop", rp!(upper_stop))
             .fixed()
@@ -116,6 +118,7 @@ pub fn rows() -> Vec<Variable<ArmAccess>> {
             .description("true: the arm is pulled by the sum of the fiber[k].tension inputs; false: by the bundle.tension input"),
         input("bundle.tension", ArmAccess::In(ArmInput::Tension))
             .unit("N")
+            .range(-1e7, 1e7)
             .description("Total tension of the bundle, held over the step (the HydraulicMuscleBundle output bundle.tension)"),
     ]);
     for i in 0..MAX_FIBERS {
@@ -126,6 +129,7 @@ pub fn rows() -> Vec<Variable<ArmAccess>> {
                 ArmAccess::In(ArmInput::FiberTension(i)),
             )
             .unit("N")
+            .range(-1e7, 1e7)
             .description(format!(
                 "Tension of fiber {k} (used with tension.per_fiber)"
             )),

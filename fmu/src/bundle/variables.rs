@@ -68,15 +68,19 @@ fn inputs() -> Vec<Variable<Access>> {
     v.extend([
         input("angle", Access::In(Input::Angle))
             .unit("rad")
+            .range(-std::f64::consts::PI, std::f64::consts::PI)
             .description("Measured arm angle (external plant)"),
         input("angular_rate", Access::In(Input::Rate))
             .unit("rad/s")
+            .range(-1e3, 1e3)
             .description("Measured arm angular rate (external plant)"),
         input("reference_angle", Access::In(Input::ReferenceAngle))
             .unit("rad")
+            .range(-std::f64::consts::PI, std::f64::consts::PI)
             .description("Desired angle (reference.mode = 0)"),
         input("reference_rate", Access::In(Input::ReferenceRate))
             .unit("rad/s")
+            .range(-1e3, 1e3)
             .description("Desired angular rate (reference.mode = 0)"),
     ]);
     for i in 0..MAX_FIBERS {
@@ -85,6 +89,7 @@ fn inputs() -> Vec<Variable<Access>> {
             input(format!("fiber[{k}].chord_input"), Access::In(Input::Chord(i)))
                 .unit("m")
                 .min(1e-6)
+                .max(4.0)
                 .models(format!("chords[{i}]"))
                 .when_derived(format!("fiber[{k}].chord{derived}"))
                 .description(format!("Chord of fiber {k}: distance between its attachment points (external plant with plant.external_chords)")),
@@ -95,6 +100,7 @@ fn inputs() -> Vec<Variable<Access>> {
                 Access::In(Input::ChordRate(i)),
             )
             .unit("m/s")
+            .range(-100.0, 100.0)
             .models(format!("chord_rates[{i}]"))
             .when_derived(format!("fiber[{k}].chord_rate{derived}"))
             .description(format!("Rate of change of the chord of fiber {k}")),

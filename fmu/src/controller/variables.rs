@@ -84,18 +84,21 @@ pub fn rows() -> Vec<Variable<ControllerAccess>> {
     v.extend([
         input("angle", ControllerAccess::In(ControllerInput::Angle))
             .unit("rad")
+            .range(-std::f64::consts::PI, std::f64::consts::PI)
             .description("Measured arm angle (the MuscleArm output arm.angle)"),
         input(
             "reference_angle",
             ControllerAccess::In(ControllerInput::ReferenceAngle),
         )
         .unit("rad")
+        .range(-std::f64::consts::PI, std::f64::consts::PI)
         .description("Desired angle (reference.mode = 0)"),
         input(
             "reference_rate",
             ControllerAccess::In(ControllerInput::ReferenceRate),
         )
         .unit("rad/s")
+        .range(-1e3, 1e3)
         .description("Desired angular rate (reference.mode = 0)"),
     ]);
     for u in 0..MAX_UNITS {
@@ -106,6 +109,7 @@ pub fn rows() -> Vec<Variable<ControllerAccess>> {
                 ControllerAccess::In(ControllerInput::Pressure(u)),
             )
             .unit("Pa")
+            .range(-1e6, 1e9)
             .models(format!("unit_pressures[{u}]"))
             .description(format!(
                 "Measured gauge pressure of motor unit {k} (the bundle output of the same name)"
@@ -116,6 +120,7 @@ pub fn rows() -> Vec<Variable<ControllerAccess>> {
         input("supply.rail_pressure", ControllerAccess::In(ControllerInput::SupplyPressure))
             .unit("Pa")
             .min(0.0)
+            .max(1e9)
             .models("supply_pressure")
             .description("Measured supply rail pressure; the recruitment thresholds are fractions of it (sec 2.5.4); while it is 0 the level is held"),
     );

@@ -101,12 +101,14 @@ pub fn rows<P: HasArm>() -> Vec<Variable<Field<P>>> {
             .fixed()
             .unit("m")
             .min(0.0)
+            .max(2.0)
             .models("arm.load_distance")
             .description("Distance of the load from the elbow (derived: 0.46 m)"),
         param("arm.lever_arm", arm_real!(lever_arm)).shared()
             .fixed()
             .unit("m")
             .min(1e-4)
+            .max(0.5)
             .models("arm.lever_arm")
             .description("Tendon lever arm R of Eq 3.2 (derived: 35.6 mm)"),
         param("arm.theta0", arm_real!(theta0)).shared()
@@ -132,6 +134,7 @@ pub fn rows<P: HasArm>() -> Vec<Variable<Field<P>>> {
             .fixed()
             .unit("kg.m2")
             .min(1e-6)
+            .max(100.0)
             .models("arm.arm_inertia")
             .description("Inertia of the arm itself about the elbow (the load's m L^2 is added)"),
         param("arm.initial_angle", arm_real!(initial_angle)).shared()

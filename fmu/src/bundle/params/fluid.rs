@@ -59,6 +59,7 @@ pub fn rows() -> Vec<Variable<Access>> {
             .fixed()
             .unit("Pa")
             .min(1e5)
+            .max(1e10)
             .models("bundle.fluid.liquid_bulk_modulus")
             .description("Bulk modulus of the pure liquid"),
         param("fluid.air_fraction", real!(fluid.air_fraction))

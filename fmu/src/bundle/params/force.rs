@@ -107,6 +107,7 @@ pub fn rows() -> Vec<Variable<Access>> {
         .fixed()
         .unit("1")
         .min(0.0)
+        .max(10.0)
         .models("bundle.force.contraction.kappa_eps.a")
         .description("a of kappa_eps = 1 + a exp(-b P), contraction branch (Eq 2.14)"),
         param(
@@ -116,6 +117,7 @@ pub fn rows() -> Vec<Variable<Access>> {
         .fixed()
         .unit("1/Pa")
         .min(0.0)
+        .max(1e-3)
         .models("bundle.force.contraction.kappa_eps.b")
         .description("b of kappa_eps = 1 + a exp(-b P), contraction branch (Eq 2.14)"),
         param("force.extension.kappa_f", real!(force.extension.kappa_f))
@@ -131,6 +133,7 @@ pub fn rows() -> Vec<Variable<Access>> {
         .fixed()
         .unit("1")
         .min(0.0)
+        .max(10.0)
         .models("bundle.force.extension.kappa_eps.a")
         .description("a of kappa_eps, extension branch"),
         param(
@@ -140,6 +143,7 @@ pub fn rows() -> Vec<Variable<Access>> {
         .fixed()
         .unit("1/Pa")
         .min(0.0)
+        .max(1e-3)
         .models("bundle.force.extension.kappa_eps.b")
         .description("b of kappa_eps, extension branch"),
         param(
@@ -149,6 +153,7 @@ pub fn rows() -> Vec<Variable<Access>> {
         .fixed()
         .unit("Pa")
         .min(1.0)
+        .max(5e7)
         .models("bundle.fiber.activation_pressure")
         .description("Activation pressure of the bladder: below it the free strain ramps to 0"),
         param(
@@ -158,6 +163,7 @@ pub fn rows() -> Vec<Variable<Access>> {
         .fixed()
         .unit("N")
         .min(0.0)
+        .max(1e3)
         .models("bundle.fiber.post_buckling_force")
         .description("Pushing force of a slack (buckled) fiber"),
     ]

@@ -129,42 +129,51 @@ impl FmuParams {
 
 /// The rows of `controller.level[i].*`, level by level.
 pub fn rows() -> Vec<Variable<Access>> {
+    // The largest gains: the valve command saturates at +-10 V and the pressure
+    // reference at the supply's largest pressure (50 MPa), so each maximum already
+    // saturates on an error of about 1 mrad (or 1 kPa for the inner gain); larger gains
+    // only make the loop a relay.
     let gains = [
         (
             Gain::PiKp,
             "pi.kp",
             "V/rad",
+            1e4,
             "PI proportional gain (modes 0, 1)",
         ),
         (
             Gain::PiKi,
             "pi.ki",
             "V/(rad.s)",
+            1e5,
             "PI integral gain (modes 0, 1)",
         ),
         (
             Gain::OuterKp,
             "outer.kp",
             "Pa/rad",
+            1e11,
             "Outer PI proportional gain, pressure reference per angle error (mode 2)",
         ),
         (
             Gain::OuterKi,
             "outer.ki",
             "Pa/(rad.s)",
+            1e12,
             "Outer PI integral gain (mode 2)",
         ),
         (
             Gain::Inner,
             "inner.kp",
             "V/Pa",
+            1e-2,
             "Inner proportional pressure gain (mode 2)",
         ),
     ];
     let mut v = Vec::new();
     for i in 0..MAX_UNITS {
         let l = i + 1;
-        for (g, n, unit, descr) in gains {
+        for (g, n, unit, max, descr) in gains {
             let row = param(
                 format!("controller.level[{l}].{n}"),
                 Access::LevelGain(g, i),
@@ -173,6 +182,7 @@ pub fn rows() -> Vec<Variable<Access>> {
             .tunable()
             .unit(unit)
             .min(0.0)
+            .max(max)
             .description(format!(
                 "{descr} at recruitment level {l} (gain table, sec 2.5.3)"
             ));

@@ -121,11 +121,13 @@ pub fn rows() -> Vec<Variable<Access>> {
             .fixed()
             .unit("rad2.s/J")
             .min(0.0)
+            .max(1.0)
             .description("MPC: weight of the fluid energy from the rail against the squared angle error (1e-5: 1 J weighs as a 1 deg error held 33 ms)"),
         param("controller.mpc.shift_weight", real!(mpc.shift_weight))
             .fixed()
             .unit("rad2.s")
             .min(0.0)
+            .max(1.0)
             .description("MPC: cost of one recruitment shift (3e-4: a 1 deg error held 1 s)"),
         param("controller.mpc.horizon", real!(mpc.horizon))
             .fixed()
@@ -146,6 +148,7 @@ pub fn rows() -> Vec<Variable<Access>> {
             .fixed()
             .unit("V/rad")
             .min(0.0)
+            .max(1e4)
             .description("MPC: inner loop on the angle's deviation from the plan, every controller.period"),
         param("controller.mpc.load_factor", real!(mpc.load_factor))
             .fixed()

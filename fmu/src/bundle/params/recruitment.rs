@@ -154,6 +154,7 @@ pub fn rows() -> Vec<Variable<Access>> {
             .fixed()
             .unit("s")
             .min(0.0)
+            .max(60.0)
             .models("recruitment.min_dwell")
             .description("Minimum time between shifts (the thesis uses none)"),
         param("recruitment.pressure_filter", real!(recruitment.pressure_filter))

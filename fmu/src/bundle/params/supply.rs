@@ -106,24 +106,28 @@ pub fn rows() -> Vec<Variable<Access>> {
             .fixed()
             .unit("m3/s")
             .min(1e-9)
+            .max(1e-2)
             .models("bundle.supply.model.rated_flow")
             .description("Flow at which the droop is reached (model 1)"),
         param("supply.pump_flow", real!(supply.pump_flow))
             .fixed()
             .unit("m3/s")
             .min(1e-9)
+            .max(1e-2)
             .models("bundle.supply.model.pump_flow")
             .description("Pump delivery (model 2)"),
         param("supply.relief_resistance", real!(supply.relief_resistance))
             .fixed()
             .unit("Pa/(m3/s)")
             .min(0.0)
+            .max(1e14)
             .models("bundle.supply.model.relief_resistance")
             .description("Relief override resistance (model 2)"),
         param("supply.load_sensing_margin", real!(supply.load_sensing_margin))
             .fixed()
             .unit("Pa")
             .min(0.0)
+            .max(5e7)
             .models("bundle.supply.model.margin")
             .description("Margin above the highest unit pressure (model 3)"),
     ]

@@ -54,6 +54,7 @@ pub fn rows() -> Vec<Variable<Access>> {
             .fixed()
             .unit("m3/(s.V.Pa0.5)")
             .min(1e-12)
+            .max(1e-6)
             .models("bundle.valve.cv")
             .description("Valve orifice coefficient c_v (Eq 3.4; sec 3.4.2: 1.34 L/min/V/sqrt(bar))"),
         param("valve.bandwidth", real!(valve.bandwidth))
@@ -66,6 +67,7 @@ pub fn rows() -> Vec<Variable<Access>> {
             .fixed()
             .unit("m3/(s.Pa)")
             .min(0.0)
+            .max(1e-6)
             .models("bundle.valve.leakage")
             .description("Laminar leakage coefficient of each metering land"),
         param("valve.relief_pressure", real!(valve.relief_pressure))
