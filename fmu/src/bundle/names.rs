@@ -22,7 +22,11 @@ pub fn fmu_name(name: &str, chords_are_inputs: bool) -> String {
 
 /// `e` with its name in the FMU's words (see [`fmu_name`]).
 pub fn fmu_error(e: ModelError, chords_are_inputs: bool) -> ModelError {
-    let map = |name: String| fmu_name(&name, chords_are_inputs);
+    renamed(e, |name| fmu_name(&name, chords_are_inputs))
+}
+
+/// `e` with the name of the value it is about rewritten by `map`.
+pub fn renamed(e: ModelError, map: impl Fn(String) -> String) -> ModelError {
     match e {
         ModelError::NotFinite { name, value } => ModelError::NotFinite {
             name: map(name),

@@ -19,6 +19,7 @@ use hydromuscle_models::system::MIN_STEP;
 use serde::{Deserialize, Serialize};
 
 use crate::bundle::config::MAX_UNITS;
+use crate::bundle::names::renamed;
 use crate::bundle::stepping::shift_message;
 use crate::bundle::units::UNITS;
 use crate::bundle::{Access, FmuParams};
@@ -62,6 +63,25 @@ impl RecruitmentController {
     /// The models' recruitment controller, once initialised.
     pub fn control(&self) -> Option<&rc::RecruitmentController> {
         self.control.as_ref()
+    }
+
+    /// The models' controller from the parameters.
+    fn build_control(&mut self) -> Result<()> {
+        let sp = self.params.system_params()?;
+        sp.validate()?;
+        let initial = ReferenceSample {
+            angle: sp.arm.initial_angle,
+            rate: 0.0,
+        };
+        let n_units = sp.bundle.units;
+        self.control = Some(rc::RecruitmentController::new(
+            sp.recruitment_controller(),
+            n_units,
+            initial,
+        )?);
+        self.time = 0.0;
+        self.params_dirty = false;
+        Ok(())
     }
 
     fn measurements(&self, n_units: usize) -> Measurements<'_> {
@@ -210,22 +230,16 @@ impl FmuModel for RecruitmentController {
         Ok(())
     }
 
+    /// Builds the controller from the parameters; an error names the variable the user
+    /// set (the rows name the models' values they stand for).
     fn initialize(&mut self) -> Result<()> {
-        let sp = self.params.system_params()?;
-        sp.validate()?;
-        let initial = ReferenceSample {
-            angle: sp.arm.initial_angle,
-            rate: 0.0,
-        };
-        let n_units = sp.bundle.units;
-        self.control = Some(rc::RecruitmentController::new(
-            sp.recruitment_controller(),
-            n_units,
-            initial,
-        )?);
-        self.time = 0.0;
-        self.params_dirty = false;
-        Ok(())
+        self.build_control().map_err(|e| {
+            renamed(e, |name| {
+                Self::table()
+                    .fmi_name(&name, false)
+                    .map_or(name.clone(), |(_, shown)| shown)
+            })
+        })
     }
 
     fn ensure_outputs(&mut self) -> Result<()> {
