@@ -150,7 +150,11 @@ fn target() -> impl Strategy<Value = (Model, u8)> {
 
 /// The real value `v` stands for in `var`'s range.
 fn real_of(var: &Var, v: Val) -> f64 {
-    let (lo, hi) = (var.min.unwrap_or(-1e3), var.max.unwrap_or(1e3));
+    // A bound not declared (none is, today) is taken a million times the other away.
+    let lo = var
+        .min
+        .unwrap_or(var.max.map_or(-1e6, |hi| hi - hi.abs().max(1.0) * 1e6));
+    let hi = var.max.unwrap_or(lo + lo.abs().max(1.0) * 1e6);
     match v {
         Val::Frac(f) if lo > 0.0 && hi / lo > 100.0 => {
             (lo.ln() + f * (hi.ln() - lo.ln())).exp().clamp(lo, hi)
