@@ -30,8 +30,8 @@
 
   Masses and inertias from the stated dimensions (density: 6061 aluminium 2700 kg/m^3,
   steel 7850 kg/m^3), about each link's centre of mass, axes of the link frame:
-    arm: aluminium bar 650 x 25.4 (y) x 58.8 (z) mm from x = -0.15 to +0.50 m:
-      m = 2.622127 kg, COM x = 0.175 m: the arm's own unbalanced moment m g x = 4.500 N m,
+    arm: aluminium bar 650 x 25.4 (y) x 86.4 (z) mm from x = -0.15 to +0.50 m:
+      m = 3.850448 kg, COM x = 0.175 m: the arm's own unbalanced moment m g x = 6.608 N m,
       the number models/presets/arm_rig.toml holds (arm_mass, arm_com_distance: fitted by
       studies::rig_calibration; the thesis says the bundle lifts "the robot arm and load",
       sec 2.6.2, and states neither); the bar's height follows from that mass at
@@ -47,7 +47,7 @@
       3.48 mm, m = 0.124646 kg = (m_lower_cap + m_tendon) R / 0.12: it balances the
       carriage only (whose weight reaches the arm through the pin at R), so the bundle
       carries m g L / R for the load (the thesis's 578 N at 4.54 kg) plus the arm's own
-      4.500 N m over R (126.4 N) at every angle, as the FMU's built-in arm does.
+      6.608 N m over R (185.6 N) at every angle, as the FMU's built-in arm does.
     load: steel plates r = 50.8 mm stacked along y on a bolt through the arm axis at x = L
       (COM on the arm axis, so the load torque is m g L cos theta). 4.54 kg here (the
       chapter 3 load); the testbed resets mass and inertia per scenario
@@ -165,12 +165,12 @@
   <link name="arm">
     <inertial>
       <origin xyz="0.175 0 0" rpy="0 0 0"/>
-      <mass value="2.622127"/>
-      <inertia ixx="0.000897038115" ixy="0" ixz="0" iyy="0.0930767995" iyz="0" izz="0.09246171"/>
+      <mass value="3.850448"/>
+      <inertia ixx="0.00260105077" ixy="0" ixz="0" iyy="0.137961909" iyz="0" izz="0.135774884"/>
     </inertial>
     <collision>
       <origin xyz="0.175 0 0" rpy="0 0 0"/>
-      <geometry><box size="0.65 0.0254 0.0588"/></geometry>
+      <geometry><box size="0.65 0.0254 0.0864"/></geometry>
     </collision>
   </link>
   <joint name="elbow" type="revolute">

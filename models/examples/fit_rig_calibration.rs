@@ -2,11 +2,13 @@
 //! constants) by the rule of `studies::rig_calibration` and prints what the fitted set
 //! measures, residual by residual, and the preset entries.
 //! `cargo run --release -p hydromuscle-models --example fit_rig_calibration [-- --evaluate]`
-//! (`--evaluate`: only measure the presets' calibration; four numbers `M_a kappa_F a b`
+//! (`--table-only`: fit Table 2.2 and the capacity without the SEM average;
+//! `--evaluate`: only measure the presets' calibration; four numbers `M_a kappa_F a b`
 //! (b in 1/bar) start from, or evaluate, that set instead).
 use hydromuscle_models::optimize::NelderMead;
 use hydromuscle_models::studies::rig_calibration::{
-    CalibrationResiduals, FIT_SETTINGS, LOADS, RigCalibration, TABLE_2_2, evaluate, fit_observed,
+    CalibrationResiduals, FIT_SETTINGS, LOADS, Objective, RigCalibration, TABLE_2_2, evaluate,
+    fit_observed,
 };
 
 fn print(r: &CalibrationResiduals) {
@@ -39,12 +41,13 @@ fn print(r: &CalibrationResiduals) {
         );
     }
     println!(
-        "  averages SEM {:.1} % (39, fitted), VR {:.1} % (57, predicted); capacity ratio {:.3}; free strain at 965 kPa {:.3}; 102 kg vertical ratio {:.2}",
+        "  averages SEM {:.1} % (39, fitted), VR {:.1} % (57, predicted); capacity ratio {:.3}; free strain at 965 kPa {:.3} (not fitted); 102 kg vertical ratio {:.2}; table cost {:.3}",
         r.sem_average(),
         r.vr_average(),
         r.capacity_ratio,
         r.free_strain_965_kpa,
-        r.vertical_lift_ratio
+        r.vertical_lift_ratio,
+        r.table_cost()
     );
     for (name, v) in r.residuals() {
         println!("  residual {name}: {v:+.3}");
@@ -82,15 +85,21 @@ fn main() {
         max_evaluations: env("FIT_MAX", FIT_SETTINGS.max_evaluations as f64) as usize,
         ..FIT_SETTINGS
     };
-    let f = fit_observed(&start, &settings, |n, r| {
+    let objective = if args.iter().any(|a| a == "--table-only") {
+        Objective::TableOnly
+    } else {
+        Objective::Rule
+    };
+    let f = fit_observed(&start, &settings, objective, |n, r| {
         let c = r.calibration;
         eprintln!(
-            "{n:4}: M {:.3} kF {:.4} a {:.4} b {:.4} -> cost {:.3} SEM {:.1} VR {:.1} ({:?})",
+            "{n:4}: M {:.3} kF {:.4} a {:.4} b {:.4} -> cost {:.3} table {:.3} SEM {:.1} VR {:.1} ({:?})",
             c.arm_moment,
             c.kappa_f,
             c.a_kappa_eps,
             c.b_kappa_eps * 1e5,
             r.cost(),
+            r.table_cost(),
             r.sem_average(),
             r.vr_average(),
             t0.elapsed()

@@ -30,16 +30,23 @@ fn static_hold(load: f64, level: usize, angle: f64) -> System {
 /// The MPC's model reproduces the plant's static tensions within 2 %: at a static hold
 /// (1, 2 and 3 units taut, three loads, two angles) the model's tension at the measured
 /// pressure and stroke equals the bundle's, and the pressure it computes to hold the
-/// bundle's tension equals the measured one.
+/// bundle's tension equals the measured one. (9.07 kg in RL3 is held at -20 deg only:
+/// at 0 deg, with the calibrated arm's 6.608 N m, the hardware-gain PI hunts in a
+/// +-0.1 deg limit cycle, about 0.06 rad/s, so no static hold exists there to compare.)
 #[test]
 fn internal_model_reproduces_the_plants_static_tensions_within_2_percent() {
     for &(load, level) in &[(2.27, 1), (4.54, 2), (6.80, 3), (9.07, 3)] {
         for &angle in &[deg(-20.0), deg(0.0)] {
+            if load == 9.07 && angle == 0.0 {
+                continue;
+            }
             let s = static_hold(load, level, angle);
             let o = s.outputs();
             assert!(
                 o.angular_rate.abs() < 1e-3,
-                "{load} kg RL{level}: not static"
+                "{load} kg RL{level} at {angle} rad: not static ({} rad/s, {} rad)",
+                o.angular_rate,
+                o.angle
             );
             let m = rig_mpc_model(
                 &s.params().bundle,

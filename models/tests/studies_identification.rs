@@ -167,10 +167,21 @@ fn silicone_truth() -> (MuscleGeometry, f64, f64, f64) {
     (g, kf, a, b)
 }
 
+/// The identifier recovers the force constants from noisy Fig 2.9-like data: for the
+/// preset's constants (a small elastic correction, a = 0.21: only the law itself, its
+/// kappa_eps(P) and free strain, is identifiable, not a and b apart) and for a strong
+/// correction of the same form (a = 1.055, b = 0.300 /bar, where a and b are recovered
+/// one by one).
 #[test]
 fn force_constants_of_the_silicone_preset_are_recovered_from_noisy_fig_2_9_data() {
-    // RL2 (4 fibers) at the 'equivalent' pressures of Fig 2.7 and one more, 1 % noise.
     let (g, kf, a, b) = silicone_truth();
+    recover(&g, kf, a, b, false);
+    recover(&g, 0.97, 1.0554, 0.3001e-5, true);
+}
+
+fn recover(g: &MuscleGeometry, kf: f64, a: f64, b: f64, each: bool) {
+    // RL2 (4 fibers) at the 'equivalent' pressures of Fig 2.7 and one more, 1 % noise.
+    let g = g.clone();
     let law = hydromuscle_models::physics::force::ForceLaw {
         kappa_f: hydromuscle_models::physics::force::ForceCorrection::Constant { kappa_f: kf },
         kappa_eps: StrainCorrection::Exponential { a, b },
@@ -201,8 +212,17 @@ fn force_constants_of_the_silicone_preset_are_recovered_from_noisy_fig_2_9_data(
     )
     .unwrap();
     assert!((est.kappa_f - kf).abs() < 0.01, "{est:?}");
-    assert!((est.a_kappa_eps - a).abs() < 0.1 * a, "{est:?}");
-    assert!((est.b_kappa_eps - b).abs() < 0.15 * b, "{est:?}");
+    if each {
+        assert!((est.a_kappa_eps - a).abs() < 0.1 * a, "{est:?}");
+        assert!((est.b_kappa_eps - b).abs() < 0.15 * b, "{est:?}");
+    }
+    for p in [psi(40.0), psi(70.0), psi(100.0), psi(140.0)] {
+        let (want, got) = (law.kappa_eps(&g, p), est.to_law().kappa_eps(&g, p));
+        assert!(
+            (got / want - 1.0).abs() < 0.02,
+            "kappa_eps at {p} Pa: {got} vs {want}"
+        );
+    }
     // the fitted law predicts the free strain at 965 kPa within half a percent strain
     let fit = est.to_law();
     assert!((fit.free_strain(&g, psi(140.0)) - law.free_strain(&g, psi(140.0))).abs() < 0.005);

@@ -205,3 +205,46 @@ fn bad_lifts_are_errors() {
     assert!(RecruitmentStudy::new(st.clone(), 0, 8e5, 0.9).is_err());
     assert!(RecruitmentStudy::new(st, 3, 8e5, 1.2).is_err());
 }
+
+/// The refill-aware simple model: a cyclic lift that releases a motor unit at the bottom
+/// of its stroke refills it from its vented volume every cycle, 2 fibers' volume change
+/// at the -25 deg strain (4.4 %, sec 2.6.1) per released unit, about 9.4 mL; a lift that
+/// keeps one level (RL1 at 0 kg, the SEM) refills nothing, and the refill only lowers
+/// the efficiency.
+#[test]
+fn released_units_cost_their_refill_volume_every_cycle() {
+    let s = study(0.9);
+    let lever = RigLever::thesis_arm().unwrap();
+    let g = &s.statics.geometry;
+    let (lo, hi) = (deg(-25.0), deg(5.0));
+    let (e1, e2) = (lever.strain(g.l0, lo), lever.strain(g.l0, hi));
+    assert!((e1 - 0.044).abs() < 0.002, "{e1}");
+    let unit = 2.0 * (g.volume(e1) - g.volume(0.0));
+    assert!((9.0e-6..9.8e-6).contains(&unit), "{unit}");
+    let mut released_somewhere = false;
+    for m in [0.0, 2.27, 4.54, 6.80, 9.07] {
+        let refill = s
+            .cycle_refill_volume(lever.tension_for_load(m), e1, e2)
+            .unwrap();
+        let k = refill / unit;
+        assert!(
+            (k - k.round()).abs() < 1e-9 && (0.0..=2.0).contains(&k),
+            "{m} kg: {k}"
+        );
+        released_somewhere |= k > 0.5;
+        let plain = s
+            .arm_lift(&lever, m, lo, hi, Actuation::VariableRecruitment)
+            .unwrap()
+            .unwrap();
+        let with = s.arm_cycle_with_refill(&lever, m, lo, hi).unwrap().unwrap();
+        let want = plain.work / (plain.fluid_energy + s.p_supply * refill);
+        assert!((with.efficiency - want).abs() < 1e-12, "{m} kg");
+        assert!(with.efficiency <= plain.efficiency, "{m} kg");
+    }
+    let at_0 = s.cycle_refill_volume(lever.tension_for_load(0.0), e1, e2);
+    assert_eq!(at_0.unwrap(), 0.0, "RL1 all the way at 0 kg");
+    assert!(
+        released_somewhere,
+        "the heavier loads shift within the stroke"
+    );
+}

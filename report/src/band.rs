@@ -15,6 +15,7 @@
 //! number, prints it, and counts as outside its band.
 
 use crate::ledger::Kind;
+use crate::reason::Reason;
 use std::fmt;
 
 /// Relative half-width of the band of a plainly stated number.
@@ -129,8 +130,12 @@ pub struct Row {
     pub ours: Ours,
     /// Decimals printed.
     pub digits: usize,
-    /// Prediction, or calibrated / fitted to this number (with the preset values it fixes).
+    /// Prediction, check, or calibrated / fitted to this number (with the preset values
+    /// it fixes).
     pub kind: Kind,
+    /// Why the row lies outside its band (printed only when it does; none given prints
+    /// `unexplained`).
+    pub reason: Option<Reason>,
 }
 
 impl Row {
@@ -152,7 +157,26 @@ impl Row {
             ours: Ours::Missing("not produced".into()),
             digits: 2,
             kind: Kind::Predicted,
+            reason: None,
         }
+    }
+
+    /// The row with `reason`, the cause it gives where it lies outside its band.
+    pub fn why(mut self, reason: Reason) -> Self {
+        self.reason = Some(reason);
+        self
+    }
+
+    /// The "why outside" cell: empty inside the band, the reason (or `unexplained`)
+    /// outside it.
+    pub fn why_outside(&self) -> String {
+        if self.inside() {
+            return String::new();
+        }
+        self.reason
+            .clone()
+            .unwrap_or(Reason::Unexplained(String::new()))
+            .render()
     }
 
     /// The row with our value `v`.
@@ -208,11 +232,11 @@ fn end(v: f64, digits: usize) -> String {
 }
 
 /// The rows as a Markdown table: quantity, figure/table, thesis value, band, ours,
-/// difference, inside band, kind, id.
+/// difference, inside band, kind, id, why outside.
 pub fn markdown_table(rows: &[Row]) -> String {
     let mut s = String::from(
-        "| quantity | figure/table | thesis | acceptance band | ours | difference | inside band | kind | id |\n\
-         |---|---|---|---|---|---|---|---|---|\n",
+        "| quantity | figure/table | thesis | acceptance band | ours | difference | inside band | kind | id | why outside |\n\
+         |---|---|---|---|---|---|---|---|---|---|\n",
     );
     for r in rows {
         let d = r.digits;
@@ -223,7 +247,7 @@ pub fn markdown_table(rows: &[Row]) -> String {
         };
         let diff = r.difference().map_or("-".into(), |x| format!("{x:+.d$}"));
         s.push_str(&format!(
-            "| {} | {} | {} | [{}, {}] | {} | {} | {} | {} | `{}` |\n",
+            "| {} | {} | {} | [{}, {}] | {} | {} | {} | {} | `{}` | {} |\n",
             r.quantity,
             r.source,
             r.thesis.describe(&r.unit, d),
@@ -233,7 +257,8 @@ pub fn markdown_table(rows: &[Row]) -> String {
             diff,
             if r.inside() { "yes" } else { "**no**" },
             r.kind.name(),
-            r.id
+            r.id,
+            r.why_outside()
         ));
     }
     s
@@ -262,8 +287,8 @@ impl Count {
     }
 }
 
-/// Rows inside their band, per kind: predictions apart from the rows calibrated or
-/// fitted to their number.
+/// Rows inside their band, per kind: predictions apart from the checks and from the
+/// rows calibrated or fitted to their number.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Tally {
     /// Predictions.
@@ -272,6 +297,8 @@ pub struct Tally {
     pub calibrated: Count,
     /// Rows a parameter was identified from.
     pub fitted: Count,
+    /// Our simulation beside a formula or simpler model on our own parameters.
+    pub check: Count,
 }
 
 impl Tally {
@@ -283,6 +310,7 @@ impl Tally {
                 Kind::Predicted => t.predicted.add(r),
                 Kind::Calibrated(_) => t.calibrated.add(r),
                 Kind::Fitted(_) => t.fitted.add(r),
+                Kind::Check => t.check.add(r),
             }
         }
         t
@@ -291,7 +319,7 @@ impl Tally {
 
 impl fmt::Display for Tally {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let (p, c, x) = (self.predicted, self.calibrated, self.fitted);
+        let (p, c, x, k) = (self.predicted, self.calibrated, self.fitted, self.check);
         write!(
             f,
             "{} of {} predictions inside their band",
@@ -306,8 +334,9 @@ impl fmt::Display for Tally {
         }
         write!(
             f,
-            "; {} of {} calibrated rows and {} of {} fitted rows reproduce their targets",
-            c.inside, c.total, x.inside, x.total
+            "; {} of {} checks agree; {} of {} calibrated rows and {} of {} fitted rows \
+             reproduce their targets",
+            k.inside, k.total, c.inside, c.total, x.inside, x.total
         )
     }
 }
@@ -370,6 +399,10 @@ mod tests {
             t.contains("| missing: the run reports no recruitment level | - | **no** |"),
             "{t}"
         );
+        // outside with no reason given: unexplained, said so
+        assert!(t.ends_with("`t.zero` | **unexplained** |\n"), "{t}");
+        let why = r.clone().why(Reason::ModelGap("no run".into()));
+        assert_eq!(why.why_outside(), "**model gap**: no run");
         let zero = r.clone().value(0.0);
         assert!(zero.inside());
     }
@@ -409,7 +442,7 @@ mod tests {
         let t = markdown_table(&rows);
         assert!(
             t.contains(
-                "| SEM average efficiency | Fig 2.16 | 39.0 % | [35.1, 42.9] | 41.0 | +2.0 | yes | predicted | `a.sem` |"
+                "| SEM average efficiency | Fig 2.16 | 39.0 % | [35.1, 42.9] | 41.0 | +2.0 | yes | predicted | `a.sem` |  |"
             ),
             "{t}"
         );
@@ -433,8 +466,8 @@ mod tests {
         assert_eq!(tally.calibrated.missing, 1);
         assert_eq!(
             tally.to_string(),
-            "1 of 1 predictions inside their band; 0 of 1 calibrated rows and 0 of 1 fitted \
-             rows reproduce their targets"
+            "1 of 1 predictions inside their band; 0 of 0 checks agree; 0 of 1 calibrated \
+             rows and 0 of 1 fitted rows reproduce their targets"
         );
     }
 }

@@ -139,6 +139,7 @@ pub fn chapter1(figures: &Path) -> Result<(Section, Chapter1Claims)> {
          (rows below, in % of full-scale output).",
     );
     s.rows = rows(&data.numbers()?);
+    s.rows.push(crate::independent::opensim_row()?);
     Ok((s, claims))
 }
 

@@ -34,23 +34,41 @@ pub struct Chapter2Claims {
 }
 
 impl Chapter2Claims {
-    /// Whether VR's efficiency exceeds SEM's at every load below the top one (a load
-    /// without both efficiencies fails it).
-    pub fn vr_beats_sem_below_top(&self) -> bool {
-        let n = self.lifts.len();
-        n > 1
-            && self.lifts[..n - 1]
+    /// Sec 2.7: the variable-recruitment average efficiency over the five loads exceeds
+    /// the SEM's ("increase actuation efficiency from 39% to 57%"); a load without both
+    /// efficiencies fails it.
+    pub fn vr_average_above_sem(&self) -> bool {
+        let avg = |k: usize| mean(self.lifts.iter().map(|x| [x.1, x.2][k]));
+        matches!((avg(0), avg(1)), (Some(s), Some(v)) if v > s)
+    }
+
+    /// Sec 2.6.2: at the loads Table 2.2 runs in RL1 and RL2 only (0, 2.27, 4.54 kg)
+    /// variable recruitment is at least as efficient as the SEM (3x in RL1, 1.5x in RL2;
+    /// in RL3 "we would expect the efficiencies to be the same", so the heavier loads
+    /// claim nothing). A load without both efficiencies fails it.
+    pub fn vr_at_least_sem_in_rl1_rl2(&self) -> bool {
+        let light: Vec<_> = self.lifts.iter().filter(|(m, _, _)| *m < 5.0).collect();
+        !light.is_empty()
+            && light
                 .iter()
-                .all(|(_, s, v)| matches!((s, v), (Some(s), Some(v)) if v > s))
+                .all(|(_, s, v)| matches!((s, v), (Some(s), Some(v)) if v >= s))
     }
 
     /// The claims as report rows of the claims table.
     pub fn claims(&self) -> Vec<Claim> {
-        vec![Claim::new(
-            "claim.ch2.vr_beats_sem_below_top",
-            "VR beats SEM at every load below the top one (ch 2)",
-            self.vr_beats_sem_below_top(),
-        )]
+        vec![
+            Claim::new(
+                "claim.ch2.vr_average_above_sem",
+                "VR's average lift efficiency is above the SEM's (sec 2.7)",
+                self.vr_average_above_sem(),
+            ),
+            Claim::new(
+                "claim.ch2.vr_at_least_sem_rl1_rl2",
+                "VR at least as efficient as the SEM at 0, 2.27 and 4.54 kg, the loads \
+                 Table 2.2 runs in RL1-RL2 only (sec 2.6.2)",
+                self.vr_at_least_sem_in_rl1_rl2(),
+            ),
+        ]
     }
 }
 
@@ -96,14 +114,14 @@ pub fn chapter2(figures: &Path, runs: &[Run]) -> Result<(Section, Chapter2Claims
     // Fig 2.10 and the model curve of Fig 2.16
     let (p_s, lever) = (psi(120.0), RigLever::thesis_arm()?);
     fig2_10(&mut s, figures, &st, p_s)?;
-    let model = model_lifts(st, p_s, &lever)?;
+    let (model, refill_model) = model_lifts(st, p_s, &lever)?;
     let LiftRuns { lifts, levels } = lift_runs(runs)?;
-    figure_2_16(figures, &lifts, &model)?;
+    figure_2_16(figures, &lifts, &model, &refill_model)?;
     let claims = Chapter2Claims { lifts };
     s.figure(
         "fig2_16_efficiency.png",
         "Fig 2.16: efficiency vs load, SEM and variable recruitment",
-        prose_2_16(&claims, &model),
+        prose_2_16(&claims, &model, &refill_model),
     );
     fig2_15(&mut s, runs)?;
 
@@ -116,6 +134,7 @@ pub fn chapter2(figures: &Path, runs: &[Run]) -> Result<(Section, Chapter2Claims
     s.rows = crate::chapter2_rows::rows(&crate::chapter2_rows::Chapter2Numbers {
         lifts: &claims.lifts,
         model: &model,
+        refill_model: &refill_model,
         levels: &levels,
         sem_lag_4_54: sem_lag,
     })?;
@@ -287,27 +306,19 @@ fn model_lifts(
     st: RecruitmentLevelStatics,
     p_s: f64,
     lever: &RigLever,
-) -> Result<Vec<LoadEfficiencies>> {
+) -> Result<(Vec<LoadEfficiencies>, Vec<(f64, Option<f64>)>)> {
     let arm = RecruitmentStudy::new(st, 3, p_s, 0.9)?;
+    let (lo, hi) = (deg(-25.0), deg(5.0));
     let mut model = Vec::new();
+    let mut refill = Vec::new();
     for (_, m) in LOADS {
-        let v = arm.arm_lift(
-            lever,
-            m,
-            deg(-25.0),
-            deg(5.0),
-            Actuation::VariableRecruitment,
-        )?;
-        let x = arm.arm_lift(
-            lever,
-            m,
-            deg(-25.0),
-            deg(5.0),
-            Actuation::SingleEquivalentMuscle,
-        )?;
+        let v = arm.arm_lift(lever, m, lo, hi, Actuation::VariableRecruitment)?;
+        let x = arm.arm_lift(lever, m, lo, hi, Actuation::SingleEquivalentMuscle)?;
         model.push((m, v.map(|v| v.efficiency), x.map(|x| x.efficiency)));
+        let r = arm.arm_cycle_with_refill(lever, m, lo, hi)?;
+        refill.push((m, r.map(|r| r.efficiency)));
     }
-    Ok(model)
+    Ok((model, refill))
 }
 
 /// The testbed lifts per load of [`LOADS`].
@@ -337,7 +348,14 @@ fn figure_2_16(
     figures: &Path,
     lifts: &[LoadEfficiencies],
     model: &[LoadEfficiencies],
+    refill: &[(f64, Option<f64>)],
 ) -> Result<()> {
+    let refill_pts: Vec<(f64, f64)> = refill
+        .iter()
+        .filter_map(|(m, e)| e.map(|e| (*m, 100.0 * e)))
+        .collect();
+    // the thesis's measured averages over the five loads (sec 2.7), across the loads
+    let stated = |v: f64| vec![(0.0, v), (9.07, v)];
     let pct = |k: usize| -> Vec<(f64, f64)> {
         lifts
             .iter()
@@ -360,6 +378,17 @@ fn figure_2_16(
             .series(Series::points("VR, testbed", pct(1)).rgb(palette::VR))
             .series(Series::dashed("SEM, model (Eq 2.21/2.18)", model_pts(0)).rgb(palette::SEM))
             .series(Series::dashed("VR, model (Eq 2.21/2.18)", model_pts(1)).rgb(palette::VR))
+            .series(
+                Series::line("VR, model + refill of released units", refill_pts).rgb(palette::VR),
+            )
+            .series(
+                Series::dashed("thesis: SEM average 39 % (sec 2.7)", stated(39.0))
+                    .rgb(palette::THESIS),
+            )
+            .series(
+                Series::line("thesis: VR average 57 % (sec 2.7)", stated(57.0))
+                    .rgb(palette::THESIS),
+            )
             .legend(Legend::LowerRight),
     )
     .save_png(&figures.join("fig2_16_efficiency.png"))?;
@@ -367,7 +396,12 @@ fn figure_2_16(
 }
 
 /// Fig 2.16's paragraph: the lifts per load, the averages against the thesis and the model.
-fn prose_2_16(claims: &Chapter2Claims, model: &[LoadEfficiencies]) -> String {
+fn prose_2_16(
+    claims: &Chapter2Claims,
+    model: &[LoadEfficiencies],
+    refill: &[(f64, Option<f64>)],
+) -> String {
+    let refill_avg = mean(refill.iter().map(|(_, e)| *e));
     let avg = |k: usize| mean(claims.lifts.iter().map(|x| [x.1, x.2][k]));
     let per_load = claims
         .lifts
@@ -387,21 +421,25 @@ fn prose_2_16(claims: &Chapter2Claims, model: &[LoadEfficiencies]) -> String {
     };
     format!(
         "Testbed lifts (Eq 2.16 with Eq 2.19/2.20 integrated over the measured cycles): \
-         {per_load}. VR beats SEM at every load below the top one (thesis: yes) — {}. \
+         {per_load}. VR at least SEM at 0, 2.27 and 4.54 kg, the RL1-RL2 loads (thesis: \
+         yes; in RL3 it expects them equal, sec 2.6.2) — {}. \
          Averages over the five loads: SEM {}, VR {} (thesis, measured: 39 %, \
          57 %; the quasi-static model of Eq 2.21/2.18: SEM {}, VR {}, so the \
-         runs lie {} the model for SEM and {} it for VR). The thesis's measured VR gain \
+         runs lie {} the model for SEM and {} it for VR; with each released unit refilled \
+         from vented every cycle, which Eq 2.18 leaves out, the model's VR average is {}: \
+         the `check` rows below). The thesis's measured VR gain \
          (+18 points) is close to its Eq 2.6 prediction (+19.4); ours is {gain}. \
          Where VR falls short, the recruitment level chatters between levels inside a \
          cycle (Table 2.2 rows: time spent in levels the thesis never enters), and each \
          upshift fills a buckled unit from the supply at full throttling loss.",
-        yes_no(claims.vr_beats_sem_below_top()),
+        yes_no(claims.vr_at_least_sem_in_rl1_rl2()),
         pct_text(avg(0)),
         pct_text(avg(1)),
         pct_text(model_avg(0)),
         pct_text(model_avg(1)),
         compare(avg(0), model_avg(0)),
         compare(avg(1), model_avg(1)),
+        pct_text(refill_avg),
     )
 }
 

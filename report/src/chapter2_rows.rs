@@ -1,9 +1,10 @@
 //! Chapter 2's comparison rows, each with its kind: Eq 2.6 (identities of a closed
 //! form), the rig's geometry and the oil (identities of the derived inputs, calibrated),
-//! the lift efficiencies of sec 2.6-2.7 and Fig 2.16 per load against the thesis's own
-//! model curve, the per-level VR/SEM ratios of sec 2.6.2, and Table 2.2 (which levels a
-//! load uses is what the bundle's force constants were chosen for; how the cycle splits
-//! between them is predicted).
+//! the lift efficiencies of sec 2.6-2.7, the per-level VR/SEM ratios of sec 2.6.2, and
+//! Table 2.2 (calibrated: the bundle's force constants and the arm's moment were fitted
+//! to its cells). The thesis's own model curve of Fig 2.16 evaluated on our presets, and
+//! its refill-aware version, are `check` rows: our simulation beside a formula on our own
+//! parameters, not a prediction of a number the thesis measured.
 
 use crate::band::{Row, Stated};
 use crate::error::Result;
@@ -51,6 +52,9 @@ pub struct Chapter2Numbers<'a> {
     /// (load kg, VR, SEM): the thesis's model of Fig 2.16 (Eq 2.21 + 2.18 + 2.9) on the
     /// presets; `None` where no level lifts the load.
     pub model: &'a [(f64, Option<f64>, Option<f64>)],
+    /// (load kg, VR): the same model with each released unit refilled from vented every
+    /// cycle (`RecruitmentStudy::arm_cycle_with_refill`).
+    pub refill_model: &'a [(f64, Option<f64>)],
     /// Share of the VR lift's cycle per level (index = level), per load.
     pub levels: &'a [Option<Vec<f64>>],
     /// SEM phase lag at 4.54 kg, deg.
@@ -95,8 +99,9 @@ fn eq26() -> Kind {
 fn which_levels() -> Kind {
     Kind::calibrated(
         "Table 2.2: the bundle's contraction constants and the arm's own moment were \
-         fitted by least squares to Table 2.2's cells with the SEM average, the 827 kPa \
-         capacity and Fig 2.5's free strain (models studies::rig_calibration)",
+         fitted by least squares to Table 2.2's 15 cells with the SEM's 39 % average (sec \
+         2.7) and sec 2.6.1's 827 kPa lifting 9.07 kg to +5 deg (models \
+         studies::rig_calibration)",
         &[
             ("silicone_bundle_force", "contraction.kappa_f"),
             ("silicone_bundle_force", "contraction.kappa_eps"),
@@ -336,30 +341,7 @@ fn average_rows(n: &Chapter2Numbers) -> Vec<Row> {
 /// and the SEM's lag at 4.54 kg.
 fn per_load_rows(n: &Chapter2Numbers) -> Vec<Row> {
     let mut rows = Vec::new();
-    // Fig 2.16 per load: the testbed against the thesis's model curve
-    for ((l, _), ((m, sem, vr), (_, model_vr, model_sem))) in
-        LOADS.iter().zip(n.lifts.iter().zip(n.model))
-    {
-        for (scheme, ours, theirs) in [("sem", sem, model_sem), ("vr", vr, model_vr)] {
-            let row = Row::new(
-                format!("ch2.fig2_16.{scheme}.{l}kg"),
-                format!(
-                    "lift efficiency {}, {m:.2} kg, vs the thesis's model",
-                    scheme.to_uppercase()
-                ),
-                "Fig 2.16 model (Eq 2.21, 2.18, 2.9), sec 2.6.2",
-                Stated::Plain(theirs.map_or(f64::NAN, |t| 100.0 * t)),
-                "%",
-            );
-            rows.push(match theirs {
-                None => row.maybe(
-                    None,
-                    "the thesis's model (Eq 2.15 at 90 % of P_S) lifts no level to +5 deg here",
-                ),
-                Some(_) => row.maybe(ours.map(|e| 100.0 * e), "the lift reports no efficiency"),
-            });
-        }
-    }
+    rows.extend(model_check_rows(n));
 
     // sec 2.6.2: VR / SEM per load, 3x in RL1, 1.5x in RL2, 1x in RL3
     for (i, ((l, _), (m, sem, vr))) in LOADS.iter().zip(n.lifts).enumerate() {
@@ -392,6 +374,49 @@ fn per_load_rows(n: &Chapter2Numbers) -> Vec<Row> {
         .maybe(n.sem_lag_4_54, "the run reports no sine fit")
         .digits(1),
     );
+    rows
+}
+
+/// Checks: the testbed lifts beside the thesis's model curve of Fig 2.16 (Eq 2.21 +
+/// 2.18 + 2.9) on our presets, and VR beside the refill-aware version of that model.
+fn model_check_rows(n: &Chapter2Numbers) -> Vec<Row> {
+    let mut rows = Vec::new();
+    let no_level = "the thesis's model (Eq 2.15 at 90 % of P_S) lifts no level to +5 deg here";
+    for (((l, _), (m, sem, vr)), ((_, model_vr, model_sem), (_, refill_vr))) in LOADS
+        .iter()
+        .zip(n.lifts)
+        .zip(n.model.iter().zip(n.refill_model))
+    {
+        for (id, scheme, what, ours, theirs) in [
+            ("fig2_16.sem", "SEM", "the thesis's model", sem, model_sem),
+            ("fig2_16.vr", "VR", "the thesis's model", vr, model_vr),
+            (
+                "fig2_16_refill.vr",
+                "VR",
+                "the thesis's model with refill",
+                vr,
+                refill_vr,
+            ),
+        ] {
+            let source = if id.contains("refill") {
+                "Fig 2.16 model (Eq 2.21, 2.18, 2.9) + released units' refill"
+            } else {
+                "Fig 2.16 model (Eq 2.21, 2.18, 2.9), sec 2.6.2"
+            };
+            let row = Row::new(
+                format!("ch2.{id}.{l}kg"),
+                format!("lift efficiency {scheme}, {m:.2} kg, vs {what}"),
+                source,
+                Stated::Plain(theirs.map_or(f64::NAN, |t| 100.0 * t)),
+                "%",
+            )
+            .kind(Kind::Check);
+            rows.push(match theirs {
+                None => row.maybe(None, no_level),
+                Some(_) => row.maybe(ours.map(|e| 100.0 * e), "the lift reports no efficiency"),
+            });
+        }
+    }
     rows
 }
 
@@ -463,6 +488,7 @@ mod tests {
         let rows = rows(&Chapter2Numbers {
             lifts: &lifts,
             model: &model,
+            refill_model: &[(0.0, Some(0.5)); 5],
             levels: &levels,
             sem_lag_4_54: None,
         })

@@ -7,7 +7,12 @@
 //!   parameter); the row shows that the calibration is still in place, it predicts
 //!   nothing;
 //! - `fitted`: one parameter was identified from this number (one row per fitted point);
-//! - `predicted`: everything else, the rows that test the model.
+//! - `check`: our simulation beside a formula or a simpler model evaluated on our own
+//!   parameters (the thesis's model curve of Fig 2.16 on the presets, an independent
+//!   implementation of the same force law): a consistency check, shown in its own table
+//!   and not counted as a prediction, since no number the thesis measured enters it;
+//! - `predicted`: everything else, the rows that test the model against what the thesis
+//!   measured or states.
 //!
 //! A calibrated or fitted row names the preset values it fixes ([`Fixes`],
 //! [`PresetKey`]); the report prints them with their current values, read from the
@@ -159,6 +164,8 @@ pub enum Kind {
     Calibrated(Fixes),
     /// One parameter was identified from this number.
     Fitted(Fixes),
+    /// Our simulation beside a formula or simpler model on our own parameters.
+    Check,
 }
 
 impl Kind {
@@ -172,19 +179,20 @@ impl Kind {
         Kind::Fitted(Fixes::new(how, keys_of(keys)))
     }
 
-    /// `predicted`, `calibrated` or `fitted`.
+    /// `predicted`, `calibrated`, `fitted` or `check`.
     pub fn name(&self) -> &'static str {
         match self {
             Kind::Predicted => "predicted",
             Kind::Calibrated(_) => "calibrated",
             Kind::Fitted(_) => "fitted",
+            Kind::Check => "check",
         }
     }
 
-    /// What the row fixes (`None` for a prediction).
+    /// What the row fixes (`None` for a prediction or a check).
     pub fn fixes(&self) -> Option<&Fixes> {
         match self {
-            Kind::Predicted => None,
+            Kind::Predicted | Kind::Check => None,
             Kind::Calibrated(f) | Kind::Fitted(f) => Some(f),
         }
     }
@@ -199,7 +207,7 @@ fn keys_of(keys: &[(&str, &str)]) -> Vec<PresetKey> {
 pub struct Entry {
     /// Row or claim id.
     pub id: String,
-    /// `predicted`, `calibrated` or `fitted`.
+    /// `predicted`, `calibrated`, `fitted` or `check`.
     pub kind: String,
     /// Inside the band (a claim: holds).
     pub inside: bool,
@@ -253,14 +261,14 @@ pub fn parse(text: &str, path: &str) -> Result<Vec<Entry>> {
             return Err(ReportError::invalid(
                 at,
                 raw.trim(),
-                "expected three fields: <id> <predicted|calibrated|fitted> <yes|no>",
+                "expected three fields: <id> <predicted|calibrated|fitted|check> <yes|no>",
             ));
         };
-        if !["predicted", "calibrated", "fitted"].contains(&kind) {
+        if !["predicted", "calibrated", "fitted", "check"].contains(&kind) {
             return Err(ReportError::invalid(
                 at,
                 kind,
-                "kind must be predicted, calibrated or fitted",
+                "kind must be predicted, calibrated, fitted or check",
             ));
         }
         let inside = match inside {

@@ -21,8 +21,11 @@ pub mod chapter3;
 pub mod disturbance;
 pub mod error;
 pub mod identification;
+pub mod independent;
 pub mod ledger;
+pub mod misses;
 pub mod mpc;
+pub mod reason;
 pub mod runs;
 pub mod section;
 pub mod tradeoff;
@@ -157,6 +160,9 @@ pub fn generate(o: &Options) -> Result<Report> {
     }
     if let Some(t) = tradeoff::tradeoff(&figures, &o.out, &o.sweep, o.verbose)? {
         sections.push(t);
+    }
+    for sec in &mut sections {
+        misses::annotate(&mut sec.rows);
     }
     let total_wall = start.elapsed().as_secs_f64();
     let report = Report {

@@ -64,8 +64,21 @@ impl Section {
                 f.caption, path, f.caption, f.paragraph
             ));
         }
-        if !self.rows.is_empty() {
-            s.push_str(&crate::band::markdown_table(&self.rows));
+        let (checks, rows): (Vec<_>, Vec<_>) = self
+            .rows
+            .iter()
+            .cloned()
+            .partition(|r| r.kind == crate::ledger::Kind::Check);
+        if !rows.is_empty() {
+            s.push_str(&crate::band::markdown_table(&rows));
+            s.push('\n');
+        }
+        if !checks.is_empty() {
+            s.push_str(
+                "**Checks** (our simulation beside a formula or a simpler model on our own \
+                 parameters; not predictions of a thesis number):\n\n",
+            );
+            s.push_str(&crate::band::markdown_table(&checks));
             s.push('\n');
         }
         s
@@ -76,7 +89,7 @@ impl Section {
 /// preset was chosen to make a claim hold).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Claim {
-    /// Stable id (`claim.ch2.vr_beats_sem_below_top`), a key of the expectation file.
+    /// Stable id (`claim.ch2.vr_average_above_sem`), a key of the expectation file.
     pub id: &'static str,
     /// The claim as the report words it.
     pub text: &'static str,
@@ -114,7 +127,7 @@ mod tests {
         assert!(md.contains("![Fig 2](runs/r/tracking.png)"));
         assert!(
             md.contains(
-                "| q | Fig 1 | 1.00 s | [0.90, 1.10] | 1.05 | +0.05 | yes | predicted | `t.q` |"
+                "| q | Fig 1 | 1.00 s | [0.90, 1.10] | 1.05 | +0.05 | yes | predicted | `t.q` |  |"
             ),
             "{md}"
         );

@@ -235,6 +235,56 @@ impl RecruitmentStudy {
         )
     }
 
+    /// Volume a cyclic variable-recruitment lift against `tension` (N) between
+    /// `eps_start` and `eps_end` spends each cycle refilling the motor units it releases,
+    /// m^3: the units active at the top of the stroke (the level of [`Self::lift`]) but
+    /// not needed at the bottom (the lowest level that holds the tension at `eps_start`
+    /// below the threshold) are vented on the way down and refilled from their vented
+    /// (slack, full-length) volume every cycle, `(i_top - i_bottom) n_unit (V(eps_start) -
+    /// V(0))` (Eq 2.9). Eq 2.18 counts only the top level's volume change over the
+    /// stroke, so the thesis's simple model leaves this out; 0 where the lift keeps one
+    /// level over the whole stroke (and for a lift no level can make).
+    pub fn cycle_refill_volume(&self, tension: f64, eps_start: f64, eps_end: f64) -> Result<f64> {
+        self.check_lift(eps_start, eps_end)?;
+        let Some(top) = self.level_for(tension, eps_end, Actuation::VariableRecruitment)? else {
+            return Ok(0.0);
+        };
+        let bottom = self
+            .statics
+            .minimum_level(top, tension, eps_start, self.threshold(), self.p_supply)?
+            .unwrap_or(top);
+        let g = &self.statics.geometry;
+        let per_unit = self.statics.active_fibers(1) as f64;
+        Ok((top - bottom) as f64 * per_unit * (g.volume(eps_start) - g.volume(0.0)))
+    }
+
+    /// The thesis's simple model of a cyclic arm lift (Eq 2.21, 2.18, 2.9, as
+    /// [`Self::arm_lift`] with variable recruitment) with the refill of the released
+    /// units added to the fluid energy: `eta = W / (P_S (dV_RL,max + V_refill))`
+    /// ([`Self::cycle_refill_volume`]). `None` if the bundle cannot lift the load.
+    pub fn arm_cycle_with_refill(
+        &self,
+        lever: &RigLever,
+        mass: f64,
+        theta1: f64,
+        theta2: f64,
+    ) -> Result<Option<LiftEfficiency>> {
+        let Some(mut lift) =
+            self.arm_lift(lever, mass, theta1, theta2, Actuation::VariableRecruitment)?
+        else {
+            return Ok(None);
+        };
+        let l0 = self.statics.geometry.l0;
+        let refill = self.cycle_refill_volume(
+            lever.tension_for_load(mass),
+            lever.strain(l0, theta1),
+            lever.strain(l0, theta2),
+        )?;
+        lift.fluid_energy += self.p_supply * refill;
+        lift.efficiency = lift.work / lift.fluid_energy;
+        Ok(Some(lift))
+    }
+
     /// Fig 2.10 (a): efficiency versus load `masses` (kg) lifted from 0 to `eps_end`.
     pub fn efficiency_vs_load(
         &self,

@@ -9,19 +9,38 @@
 //! `a_kappa_eps`, `b_kappa_eps` (the extension branch keeps its preset ratios to them).
 //!
 //! **To what.** Least squares (Nelder-Mead on the sum of squares, [`crate::optimize`])
-//! of residuals each measured in the band half-width the report accepts it with
-//! (`report::band`: a plain number +-10 %, "about" +-20 %):
-//! - Table 2.2: the share of cycle time in each recruitment level at the five loads
-//!   (15 cells, in units of 10 points of cycle time) from the closed-loop lifts of
-//!   [`crate::studies::lift`] with the hardware gain set retuned on the candidate (below);
-//! - the SEM's average lift efficiency, 39 % (sec 2.7; a plain number, +-3.9 points):
-//!   the one average fitted; the variable-recruitment average (57 %) stays a prediction;
-//! - sec 2.6.1, "827 kPa ... was able to lift the largest load to the maximum target
-//!   angle": RL3's capacity at 827 kPa and +5 deg over the 9.07 kg case's tension, arm
-//!   included, "just above" it (about 1, +-20 %);
-//! - Fig 2.5: a free strain common to the levels (true of any per-fiber force law, the
-//!   inactive fibers buckle) of about 30 % at 965 kPa (as read off the figure for the
-//!   earlier preset; the text gives no number), +-20 %.
+//! of residuals each measured in a stated scale, to numbers the thesis states and
+//! nothing else:
+//! - Table 2.2 ("Cycle time spent in each recruitment level for the five loading
+//!   conditions", sec 2.6.2):
+//!   the share of cycle time in each recruitment level at the five loads (15 cells, in
+//!   units of 10 points of cycle time, the band half-width of the table's 100 % cells)
+//!   from the closed-loop lifts of [`crate::studies::lift`] with the hardware gain set
+//!   retuned on the candidate (below);
+//! - sec 2.7, "doing the same calculation for the single equivalent muscle produces an
+//!   average efficiency of 39%": the SEM's average lift
+//!   efficiency at its value, in units of half a point ([`SEM_SCALE`]: "39%" is a whole
+//!   percent, so 38.5-39.5 % all read 39 %), so that half a point off costs as much as a
+//!   Table 2.2 cell 10 points off; the variable-recruitment average (57 %) stays a
+//!   prediction;
+//! - sec 2.6.1, "a fixed supply pressure of 827 kPa (120 psi) since this was able to
+//!   lift the largest load to the maximum target angle": RL3's capacity at 827 kPa and +5 deg over the 9.07 kg case's tension, arm
+//!   included, "just above" it (about 1, +-20 %).
+//!
+//! The free strain is not a target: the thesis says only that it "remains effectively
+//! the same across all recruitment levels" (sec 2.3.1), which any per-fiber force law
+//! gives (the inactive fibers buckle), and states no number for it.
+//!
+//! **Rule of choice, written before the predictions were looked at.** If Table 2.2's
+//! 2.27 kg row (all RL1, which wants a weak arm moment or a strong RL1) and the 39 %
+//! (which wants a heavy arm: the 0 kg lift does work only against the arm) pull apart,
+//! the set chosen is the lowest cost of the residuals above among the sets whose SEM
+//! average reads the thesis's 39 % (within [`SEM_TOLERANCE`], 0.5 point; a set outside
+//! that is rejected whatever its Table 2.2 cost); the Table-2.2-only optimum
+//! ([`Objective::TableOnly`]) is reported beside it (docs/architecture.md). A first
+//! version of this rule admitted 1 point; its optimum sat on that edge (38.0 %), which is
+//! a band edge again, so the tolerance was narrowed to the precision of "39%" (decided on
+//! the SEM average alone, before the predictions were compared).
 //!
 //! Fig 2.10 (b)'s vertical lift (102 kg in sec 2.4.3, 80 kg in its caption) asks only
 //! that the six fibers at 827 kPa lift 1000 N over the rig's strains, which the 9.07 kg
@@ -97,8 +116,9 @@ pub const SEM_AVERAGE: f64 = 39.0;
 /// The variable-recruitment average (sec 2.7), %: predicted, not fitted.
 pub const VR_AVERAGE: f64 = 57.0;
 
-/// Free strain at 965 kPa common to the levels (Fig 2.5, as read off the figure).
-pub const FREE_STRAIN_965_KPA: f64 = 0.30;
+/// Scale of the SEM average's residual, points of efficiency: half the precision of sec
+/// 2.7's "39%" (a whole percent).
+pub const SEM_SCALE: f64 = 0.5;
 
 /// Scale of a Table 2.2 residual: 10 points of cycle time (the band half-width of the
 /// table's 100 % cells).
@@ -305,7 +325,7 @@ pub struct CalibrationResiduals {
     pub vr_shifts_per_cycle: Vec<f64>,
     /// RL3's tension at 827 kPa and +5 deg over the 9.07 kg case's holding tension.
     pub capacity_ratio: f64,
-    /// Free strain at 965 kPa.
+    /// Free strain at 965 kPa (reported, not fitted: the thesis states no number).
     pub free_strain_965_kpa: f64,
     /// The six fibers' tension at 827 kPa and 14.6 % strain over 102 kg g (Fig 2.10 b,
     /// check: must be >= 1).
@@ -336,15 +356,11 @@ impl CalibrationResiduals {
         }
         r.push((
             "SEM average efficiency (sec 2.7)".to_string(),
-            (self.sem_average() - SEM_AVERAGE) / (0.1 * SEM_AVERAGE),
+            (self.sem_average() - SEM_AVERAGE) / SEM_SCALE,
         ));
         r.push((
             "RL3 capacity at 827 kPa, +5 deg / 9.07 kg case (sec 2.6.1)".to_string(),
             (self.capacity_ratio - 1.0) / 0.2,
-        ));
-        r.push((
-            "free strain at 965 kPa (Fig 2.5)".to_string(),
-            (self.free_strain_965_kpa - FREE_STRAIN_965_KPA) / (0.2 * FREE_STRAIN_965_KPA),
         ));
         r
     }
@@ -352,6 +368,53 @@ impl CalibrationResiduals {
     /// Sum of squared residuals.
     pub fn cost(&self) -> f64 {
         self.residuals().iter().map(|(_, v)| v * v).sum()
+    }
+
+    /// Sum of squared residuals without the SEM average (Table 2.2 and the capacity):
+    /// the cost of [`Objective::TableOnly`].
+    pub fn table_cost(&self) -> f64 {
+        self.residuals()
+            .iter()
+            .filter(|(n, _)| !n.starts_with("SEM average"))
+            .map(|(_, v)| v * v)
+            .sum()
+    }
+
+    /// Whether the rule of choice admits this set: the SEM average within
+    /// [`SEM_TOLERANCE`] of 39 % (module docs).
+    pub fn admissible(&self) -> bool {
+        (self.sem_average() - SEM_AVERAGE).abs() <= SEM_TOLERANCE
+    }
+}
+
+/// The rule of choice's tolerance on the SEM average, points: what still reads "39%"
+/// (module docs).
+pub const SEM_TOLERANCE: f64 = 0.5;
+
+/// What a fit minimises.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Objective {
+    /// The rule: every residual, the best set kept only among admissible ones
+    /// ([`CalibrationResiduals::admissible`]).
+    Rule,
+    /// Table 2.2 and the capacity only, every set kept (the other optimum the rule is
+    /// compared with).
+    TableOnly,
+}
+
+impl Objective {
+    fn cost(self, r: &CalibrationResiduals) -> f64 {
+        match self {
+            Objective::Rule => r.cost(),
+            Objective::TableOnly => r.table_cost(),
+        }
+    }
+
+    fn keeps(self, r: &CalibrationResiduals) -> bool {
+        match self {
+            Objective::Rule => r.admissible(),
+            Objective::TableOnly => true,
+        }
     }
 }
 
@@ -490,14 +553,15 @@ pub struct CalibrationFit {
 /// lifts fail (a level that cannot lift its load, a loop that will not oscillate) costs
 /// +infinity, so the simplex backs away from it.
 pub fn fit(start: &RigCalibration, settings: &NelderMead) -> Result<CalibrationFit> {
-    fit_observed(start, settings, |_, _| {})
+    fit_observed(start, settings, Objective::Rule, |_, _| {})
 }
 
-/// [`fit`], calling `observe(evaluation, residuals)` after every candidate that could be
-/// measured (for progress reports).
+/// [`fit`] with `objective`, calling `observe(evaluation, residuals)` after every
+/// candidate that could be measured (for progress reports).
 pub fn fit_observed<O>(
     start: &RigCalibration,
     settings: &NelderMead,
+    objective: Objective,
     mut observe: O,
 ) -> Result<CalibrationFit>
 where
@@ -514,8 +578,8 @@ where
             Ok(match evaluate(&cal) {
                 Ok(r) => {
                     observe(n, &r);
-                    let c = r.cost();
-                    if best.as_ref().is_none_or(|b| c < b.cost()) {
+                    let c = objective.cost(&r);
+                    if objective.keeps(&r) && best.as_ref().is_none_or(|b| c < objective.cost(b)) {
                         best = Some(r);
                     }
                     c
@@ -528,7 +592,7 @@ where
     )?;
     let best = best.ok_or_else(|| ModelError::Convergence {
         solver: "rig_calibration::fit".to_string(),
-        reason: "no candidate could be tuned and lifted".to_string(),
+        reason: "no candidate could be tuned and lifted with an admissible SEM average".to_string(),
     })?;
     Ok(CalibrationFit {
         best,
