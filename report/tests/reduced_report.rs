@@ -76,7 +76,15 @@ fn reduced_report_writes_its_tables_figures_and_ledger() {
     let md = std::fs::read_to_string(&r.markdown_path).unwrap();
     assert!(md.contains("## Band rule") && md.contains("| quantity | figure/table | thesis |"));
     assert!(md.contains("## Calibrated and fitted rows") && md.contains("predictions inside"));
-    assert_eq!(r.claims().len(), 9);
+    assert_eq!(r.claims().len(), 10);
+    assert!(md.contains("checks agree") && md.contains("| why outside |"));
+    // every prediction outside its band says why (a reason attached where the row is
+    // made or in report::misses; none left to the table's default)
+    for row in r.rows() {
+        if row.kind.name() == "predicted" && !row.inside() {
+            assert!(row.reason.is_some(), "{} is outside with no reason", row.id);
+        }
+    }
     // every thesis section has rows; the MPC's (beyond the thesis) has none by design:
     // its numbers have no thesis value and stay out of the tally and the ledger
     let (beyond, thesis): (Vec<_>, Vec<_>) = r
