@@ -263,7 +263,10 @@ fn lift_recruitment_pattern_by_load_qualitatively_as_table_2_2_but_chatters() {
             assert!(lv[0] > 0.5 && lv[2] < 0.02, "{load} kg: RL1: {lv:?}");
         } else if load < 5.0 {
             // both levels used (the shares are Table 2.2's calibrated rows in the report)
-            assert!(lv[0] > 0.05 && lv[1] > 0.2, "{load} kg: RL1 and RL2: {lv:?}");
+            assert!(
+                lv[0] > 0.05 && lv[1] > 0.2,
+                "{load} kg: RL1 and RL2: {lv:?}"
+            );
             assert!(lv[0] + lv[1] > 0.7, "{load} kg: mostly RL1/RL2: {lv:?}");
         } else {
             assert!(lv[1] + lv[2] > 0.6, "{load} kg: mostly RL2/RL3: {lv:?}");

@@ -299,10 +299,15 @@ impl Report {
              number holds, or the number is an identity (of an input, or of a closed-form \
              equation with no model parameter); such a row shows the calibration is in \
              place and predicts nothing. `fitted`: one parameter was identified from this \
-             number (one row per fitted point). `predicted`: everything else. The \
-             calibrated and fitted rows and the preset values they fix are listed after \
-             the claims. Where a prediction misses its band, the row says **no** and the \
-             figure's paragraph says why.\n\n",
+             number (one row per fitted point). `check`: our simulation beside a formula \
+             or a simpler model on our own parameters (the thesis's model curve on our \
+             presets, an independent implementation of the force law), in a table of its \
+             own under each section, not counted as a prediction. `predicted`: everything \
+             else, the thesis's measured or stated numbers. The calibrated and fitted rows \
+             and the preset values they fix are listed after the claims. Where a row \
+             misses its band, the row says **no** and its \"why outside\" column says \
+             why: `model gap` (the missing mechanism and the experiment that showed it), \
+             `thesis inconsistent` (with the computation) or `unexplained`.\n\n",
         );
         s.push_str(
             "## Plant and gains\n\n\
@@ -319,10 +324,12 @@ impl Report {
              identified from one thesis point (PI at 1 Hz: -11 dB, Fig 3.11; the `fitted` \
              row `ch3.pi.magnitude_1hz`) at Pu_hw, every other loop derived from it \
              (chapter 2 loops by their plant's integrator gain). The arm's own weight \
-             (preset `arm_rig`: 4.50 N m) and the bundle's contraction constants are one \
-             calibration, fitted by least squares to Table 2.2, the SEM's 39 % average \
-             (the `fitted` row `ch2.lift_efficiency_avg.sem`), the 827 kPa capacity and \
-             Fig 2.5's free strain (models `studies::rig_calibration`). With the simulated tuning (`controller.gain_set` \
+             (preset `arm_rig`: 6.608 N m) and the bundle's contraction constants are one \
+             calibration, fitted by least squares to stated numbers only: Table 2.2's 15 \
+             cells, the SEM's 39 % average at its value (the `fitted` row \
+             `ch2.lift_efficiency_avg.sem`) and sec 2.6.1's 827 kPa lifting 9.07 kg to +5 \
+             deg (models `studies::rig_calibration`; the rule, both optima and each \
+             target's residual in docs/architecture.md). With the simulated tuning (`controller.gain_set` \
              = 0) the loops are about ten times stiffer: PI lags 2 deg at 1/4 Hz and the \
              recruitment level chatters (~60 shifts per cycle at 4.54 kg; \
              `cargo run --release -p hydromuscle-models --example closed_loop_report` prints \

@@ -8,14 +8,14 @@ use crate::band::Row;
 use crate::chapter3::{CONTROLLERS, TABLE_3_2};
 use crate::reason::{Reason, second_order_settling};
 
-/// The refill of the released unit, shown by the oil budget and the check rows.
-const REFILL: &str = "each cycle the released motor unit is vented and refilled from \
-    slack (its buckled, full-length volume), about 9.4 mL per released unit per cycle \
-    (models examples/vr_oil_budget: 8.7 mL/cycle at 9.07 kg), which the thesis's simple \
-    model (Eq 2.18) leaves out (the check rows `ch2.fig2_16_refill.vr.*` show that \
-    model with the refill); and the pump's supply, which the thesis says dropped \
-    \"by about 10% at peak flow\" (sec 2.6.2) so its measured efficiencies exceed its \
-    model, is held at 827 kPa here";
+/// The VR averages: our lifts follow the thesis's own model on our presets, and the
+/// thesis's measured average lies above that model.
+const SUPPLY: &str = "our lifts follow the thesis's own simple model on these presets \
+    (Eq 2.21 + 2.18 + 2.9, the check rows `ch2.fig2_16.vr.*`: VR inside at 0, 4.54, 6.80 \
+    and 9.07 kg), and the thesis's measured 57 % lies above that model; the thesis says \
+    its pump's supply \"would drop by about 10% at peak flow conditions, resulting in \
+    less fluid energy delivered than our assumed constant supply pressure\" (sec \
+    2.6.2): the rail here is held at 827 kPa";
 
 /// Table 3.2's PI rows the identified plant does not meet: the response the shipped
 /// gains give and what was ruled out.
@@ -34,8 +34,17 @@ pub fn reason(id: &str) -> Option<Reason> {
     match id {
         "ch2.lift_efficiency_avg.vr"
         | "ch2.lift_efficiency_avg.vr_minus_sem"
-        | "ch2.lift_efficiency_avg.vr_over_sem" => gap(REFILL),
-        _ if id.starts_with("ch2.vr_over_sem.") => gap(REFILL),
+        | "ch2.lift_efficiency_avg.vr_over_sem" => gap(SUPPLY),
+        "ch2.vr_over_sem.2.27kg" => unexplained(
+            "the calibrated arm (6.608 N m, for the SEM's 39 %) puts RL1 at its capacity \
+             near +5 deg and the level toggles into RL2 (12 % of the cycle, Table 2.2: \
+             none), which costs RL2's oil",
+        ),
+        _ if id.starts_with("ch2.vr_over_sem.") => unexplained(
+            "VR is on the thesis's own model at this load (check row `ch2.fig2_16.vr.*`) \
+             but the SEM lies above it: the SEM lift overshoots the -25..+5 deg sweep and \
+             does more work than the model counts",
+        ),
         _ if id.starts_with("ch2.table_2_2.") => unexplained(
             "the calibration's residual: Table 2.2's 2.27 kg row (all RL1) and the SEM's \
              39 % pull the arm's moment apart (models studies::rig_calibration)",
