@@ -122,8 +122,12 @@ mod tests {
             "unexplained"
         );
         assert_eq!(
-            reason("ch2.vr_over_sem.6.80kg").unwrap().name(),
+            reason("ch2.lift_efficiency_avg.vr").unwrap().name(),
             "model gap"
+        );
+        assert_eq!(
+            reason("ch2.vr_over_sem.9.07kg").unwrap().name(),
+            "unexplained"
         );
         assert_eq!(reason("no.such.row"), None);
     }
