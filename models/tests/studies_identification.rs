@@ -181,7 +181,7 @@ fn force_constants_of_the_silicone_preset_are_recovered_from_noisy_fig_2_9_data(
 
 fn recover(g: &MuscleGeometry, kf: f64, a: f64, b: f64, each: bool) {
     // RL2 (4 fibers) at the 'equivalent' pressures of Fig 2.7 and one more, 1 % noise.
-    let g = g.clone();
+    let g = *g;
     let law = hydromuscle_models::physics::force::ForceLaw {
         kappa_f: hydromuscle_models::physics::force::ForceCorrection::Constant { kappa_f: kf },
         kappa_eps: StrainCorrection::Exponential { a, b },

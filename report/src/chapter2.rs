@@ -93,6 +93,9 @@ fn pct_text(v: Option<f64>) -> String {
 /// A load, kg, and two efficiencies at it (which two, in which order, each use says).
 type LoadEfficiencies = (f64, Option<f64>, Option<f64>);
 
+/// A load, kg, and one efficiency at it (`None`: no level lifts it).
+type LoadEfficiency = (f64, Option<f64>);
+
 /// Runs chapter 2's models and reads the lift runs; writes figures into `figures`.
 pub fn chapter2(figures: &Path, runs: &[Run]) -> Result<(Section, Chapter2Claims)> {
     let mut s = Section::new(
@@ -306,7 +309,7 @@ fn model_lifts(
     st: RecruitmentLevelStatics,
     p_s: f64,
     lever: &RigLever,
-) -> Result<(Vec<LoadEfficiencies>, Vec<(f64, Option<f64>)>)> {
+) -> Result<(Vec<LoadEfficiencies>, Vec<LoadEfficiency>)> {
     let arm = RecruitmentStudy::new(st, 3, p_s, 0.9)?;
     let (lo, hi) = (deg(-25.0), deg(5.0));
     let mut model = Vec::new();
