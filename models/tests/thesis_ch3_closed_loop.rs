@@ -99,9 +99,11 @@ fn spool_lag_is_the_10_hz_first_order_lag() {
 
 /// The finding of `studies::frequency_response`: small-signal, the phase crosses -180
 /// deg well above 12 Hz (the rig's implied ~0.9 Hz is not reached); at the tuning test's
-/// 3 deg amplitude the gravity-return bound breaks the response above 3 Hz.
+/// 3 deg amplitude the gravity-return bound breaks the response above 3 Hz (with the
+/// calibrated arm's 6.608 N m between 4 and 5 Hz: -155 deg at 4 Hz, -189 deg at 5 Hz;
+/// with the earlier 4.50 N m below 4 Hz).
 #[test]
-fn small_signal_phase_crossover_lies_above_12_hz_and_the_3_deg_response_breaks_at_4_hz() {
+fn small_signal_phase_crossover_lies_above_12_hz_and_the_3_deg_response_breaks_above_3_hz() {
     let base = chapter3(ControllerKind::Pi);
     let small = PlantResponseSetup::default();
     let p1 = plant_response(&base, 1.0, &small).unwrap();
@@ -118,9 +120,9 @@ fn small_signal_phase_crossover_lies_above_12_hz_and_the_3_deg_response_breaks_a
         ..small
     };
     let l2 = plant_response(&base, 2.0, &large).unwrap();
-    let l4 = plant_response(&base, 4.0, &large).unwrap();
+    let l5 = plant_response(&base, 5.0, &large).unwrap();
     assert!(l2.phase > -110.0, "3 deg, 2 Hz: {}", l2.phase);
-    assert!(l4.phase < -180.0, "3 deg, 4 Hz: {}", l4.phase);
+    assert!(l5.phase < -180.0, "3 deg, 5 Hz: {}", l5.phase);
     // the bound: m g L / I over the amplitude gives the frequency where it is reached
     let a = &base.arm;
     let alpha = a.load_mass * a.gravity * a.load_distance / a.total_inertia();
