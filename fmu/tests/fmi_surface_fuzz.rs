@@ -15,8 +15,10 @@
 //!   random value inside it) is refused at `ExitInitializationMode` naming a variable,
 //!   or runs 1 s of 1 ms steps with finite outputs.
 //!
-//! `HYDROMUSCLE_FUZZ_CASES` sets the number of cases of each property (CI: the default);
-//! the longer campaign and its figures are in docs/reliability.md.
+//! `HYDROMUSCLE_FUZZ_CASES` sets the number of cases of each property (CI: the default),
+//! `HYDROMUSCLE_FUZZ_SEED` the random stream (CI: [`CI_SEED`], so that a CI run is
+//! reproducible; every run prints its seed); the longer campaign draws new seeds, and its
+//! figures are in docs/reliability.md.
 
 mod common;
 mod fuzz;
@@ -26,7 +28,10 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use fuzz::{Inst, Model, St, Var};
 use hydromuscle_fmu::variables::{Causality, VarType};
 use proptest::prelude::*;
-use proptest::test_runner::{Config, TestCaseError, TestRunner};
+use proptest::test_runner::{Config, RngAlgorithm, TestCaseError, TestRng, TestRunner};
+
+/// The random stream of a run without `HYDROMUSCLE_FUZZ_SEED`.
+const CI_SEED: u64 = 20261225;
 
 /// Cases of each property: `HYDROMUSCLE_FUZZ_CASES`, else `default`.
 fn cases(default: u32) -> u32 {
@@ -37,12 +42,20 @@ fn cases(default: u32) -> u32 {
 }
 
 fn runner(cases: u32) -> TestRunner {
-    TestRunner::new(Config {
+    let seed = std::env::var("HYDROMUSCLE_FUZZ_SEED")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(CI_SEED);
+    eprintln!("fuzz: {cases} cases, HYDROMUSCLE_FUZZ_SEED={seed}");
+    let mut bytes = [0u8; 32];
+    bytes[..8].copy_from_slice(&seed.to_le_bytes());
+    let config = Config {
         cases,
         failure_persistence: None,
         max_shrink_iters: 256,
         ..Config::default()
-    })
+    };
+    TestRunner::new_with_rng(config, TestRng::from_seed(RngAlgorithm::ChaCha, &bytes))
 }
 
 /// A value for a settable variable.

@@ -127,9 +127,9 @@ pub fn rows<P: HasArm>() -> Vec<Variable<Field<P>>> {
         param("arm.arm_com_distance", arm_real!(arm_com_distance))
             .fixed()
             .unit("m")
-            .range(-2.0, 2.0)
+            .range(0.0, 2.0)
             .models("arm.arm_com_distance")
-            .description("Distance of the arm's centre of mass from the elbow along the arm (estimated from the rig, preset arm_rig)"),
+            .description("Distance of the arm's centre of mass from the elbow along the arm, on the load's side (estimated from the rig, preset arm_rig); at most the arm's 2 m reach; a centre of mass behind the elbow (a counterweighted arm) is outside this model: the bundle lifts the arm's weight"),
         param("arm.arm_inertia", arm_real!(arm_inertia))
             .fixed()
             .unit("kg.m2")
