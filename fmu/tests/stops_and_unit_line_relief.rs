@@ -124,6 +124,18 @@ fn the_relief_never_opens_in_the_shipped_scenarios() {
                     .collect()
             })
             .unwrap_or_default();
+        // the scenario's load and start pose, which the testbed sets as the FMU's
+        // arm.load_mass and arm.initial_angle (testbed/README.md)
+        let number = |k: &str| {
+            s.get(k)
+                .and_then(|v| v.as_float().or_else(|| v.as_integer().map(|i| i as f64)))
+        };
+        if let Some(m) = number("load_mass") {
+            params.push(("arm.load_mass".into(), m));
+        }
+        if let Some(a) = number("initial_angle_deg") {
+            params.push(("arm.initial_angle".into(), a.to_radians()));
+        }
         params.push(("valve.relief_pressure".into(), RELIEF));
         let params: Vec<(&str, f64)> = params.iter().map(|(k, v)| (k.as_str(), *v)).collect();
         let duration = s["duration"]

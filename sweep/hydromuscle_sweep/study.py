@@ -39,6 +39,7 @@ anything is submitted. Errors name the file, the line and the key.
 
 import hashlib
 import json
+import math
 import os
 import re
 import tomllib
@@ -408,7 +409,14 @@ class Study:
         if name in case.values:
             return case.values[name]
         if self.kind == "rig":
-            v = (self.scenario or {}).get("driver", {}).get("parameters", {}).get(name)
+            scenario = {**(self.scenario or {}), **case.scenario}
+            # the scenario's load and start pose set the archive's arm.load_mass and
+            # arm.initial_angle (rad), as the testbed does
+            if name == "arm.load_mass" and "load_mass" in scenario:
+                return scenario["load_mass"]
+            if name == "arm.initial_angle" and "initial_angle_deg" in scenario:
+                return math.radians(scenario["initial_angle_deg"])
+            v = scenario.get("driver", {}).get("parameters", {}).get(name)
             if v is not None:
                 return v
         return self.archive.variables[name].start
