@@ -354,8 +354,9 @@ fn analytic_yoke_matches_the_jointed_rig_with_urdf_damping_and_friction() {
 /// carriage's upper stop lowered to 10 mm (below R sin 20 deg = 12.2 mm, the elbow's own
 /// stop) a lift under twice the holding tension ends with the carriage on its stop in both
 /// yoke models, and the analytic rig's elbow on asin(10 / 35.6 mm) = 16.3 deg. (The
-/// jointed rig's loop closure opens by ~1 mm there, its elbow at ~18 deg: the impulse
-/// joint gives against the multibody's limit; printed, not bounded.)
+/// jointed rig's loop closure opens by up to ~1 mm there, its elbow at ~18 deg: the
+/// impulse joint gives against the multibody's limit; its elbow is printed, not bounded.
+/// 2500 steps: the arm's own 6.6 N m weight makes the lift to the stop take over 1.5 s.)
 #[test]
 fn analytic_yoke_maps_the_carriage_stop_to_the_elbow() {
     let urdf = hydromuscle_testbed::rig::THESIS_URDF.replace(
@@ -384,7 +385,7 @@ fn analytic_yoke_maps_the_carriage_stop_to_the_elbow() {
         let f = 2.0 * ReducedArm::from_rig(&rig).holding_tension();
         let mut tb =
             Testbed::new(rig, ConstantTension::recruited(f, 6, 2, 3, 0.1778).unwrap()).unwrap();
-        tb.run(1500).unwrap();
+        tb.run(2500).unwrap();
         let r = tb.rig();
         eprintln!(
             "{yoke:?}: carriage {:.4} m, yoke error {:.2e} m",
@@ -401,9 +402,19 @@ fn analytic_yoke_maps_the_carriage_stop_to_the_elbow() {
         joint.0.to_degrees(),
         analytic.0.to_degrees()
     );
-    for (name, (_, q)) in [("joint", joint), ("analytic", analytic)] {
-        assert!((q - 0.010).abs() < 2e-4, "{name} rig's carriage at {q} m");
-    }
+    // Both carriages reach their stop. The analytic one stops on it; the jointed one's
+    // impulse-joint loop gives against the multibody's limit by up to the ~1 mm the
+    // docs state (0.9 mm under twice the holding tension of the 6.6 N m arm).
+    assert!(
+        (analytic.1 - 0.010).abs() < 2e-4,
+        "analytic rig's carriage at {} m",
+        analytic.1
+    );
+    assert!(
+        joint.1 > 0.010 - 2e-4 && joint.1 < 0.010 + 1e-3,
+        "joint rig's carriage at {} m",
+        joint.1
+    );
     assert!(
         (analytic.0 - stop).abs() < 5e-3,
         "analytic rig at {} rad",
