@@ -102,7 +102,7 @@ pub fn rows() -> Vec<Variable<Access>> {
         param("reference.step.height", real!(reference.step.step)).shared()
             .tunable()
             .unit("rad")
-            .range(-3.14, 3.14)
+            .range(-std::f64::consts::PI, std::f64::consts::PI)
             .models("reference.step")
             .description("Smooth step: height (Eq 3.9)"),
         param("reference.step.time", real!(reference.step.time)).shared()
