@@ -8,7 +8,7 @@
 //!
 //! Text uses the DejaVu Sans Mono embedded in the renderer
 //! (`testbed/render/assets/DejaVuSansMono.ttf`, registered with plotters' `ab_glyph`
-//! font registry), so plotting needs no system fonts; [`GlyphBackend`] draws the text,
+//! font registry), so plotting needs no system fonts; `GlyphBackend` (`glyphs.rs`) draws the text,
 //! each glyph at its bearing (plotters' own text drops the bearings).
 //!
 //! ```no_run
