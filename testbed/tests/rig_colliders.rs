@@ -114,7 +114,13 @@ fn the_collide_option_keeps_the_rig_together() {
         a.is_finite() && (a - b).abs() < 1e-9,
         "collide {a} rad, without {b} rad"
     );
-    assert!((kept.arm_rate() - out.arm_rate()).abs() < 1e-9);
+    // the rate to rapier's single precision (the symptom was a departure of 1e7 rad)
+    assert!(
+        (kept.arm_rate() - out.arm_rate()).abs() < 1e-6 * out.arm_rate().abs().max(1.0),
+        "collide {} rad/s, without {} rad/s",
+        kept.arm_rate(),
+        out.arm_rate()
+    );
 }
 
 #[test]

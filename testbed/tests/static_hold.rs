@@ -31,9 +31,10 @@ fn static_tension_holds_every_load_within_one_percent() {
             })
             .unwrap();
             let f = ReducedArm::from_rig(&rig).holding_tension();
-            // the load's part is the thesis's m g L / R, the rest the arm's own weight
+            // the load's part is the thesis's m g L / R, the rest the arm's own weight: its
+            // fitted 6.608 N m (models/presets/arm_rig.toml) over R = 35.6 mm, 185.6 N
             let arm_part = f - rig.sidecar().static_tension(m, rig.gravity());
-            assert!(arm_part > 100.0 && arm_part < 150.0, "{arm_part} N");
+            assert!((arm_part - 6.608 / 0.0356).abs() < 2.0, "{arm_part} N");
             // exact tension: the arm stays (drift over 0.5 s well below 0.01 deg)
             let drift = run(m, theta, f, 500);
             assert!(
