@@ -43,7 +43,9 @@ fn lift(version: FmiVersion, seconds: f64, yoke: YokeModel) -> (Vec<(f64, f64, f
         ..FmuDriverOptions::default()
     };
     let driver = FmuDriver::open(&archive(version), rig.fiber_count(), &options).unwrap();
-    let static_tension = rig.sidecar().static_tension(load, rig.gravity());
+    // the holding tension of load and arm, (m g L + M_a) / R
+    let static_tension =
+        hydromuscle_testbed::rig::reduced_arm::ReducedArm::from_rig(&rig).holding_tension();
     let mut tb = Testbed::new(rig, driver).unwrap();
     let steps = (seconds / tb.rig().dt()).round() as usize;
     let mut trace = Vec::with_capacity(steps);
@@ -72,7 +74,7 @@ fn check(version: FmiVersion, yoke: YokeModel) {
     let last_second: Vec<_> = trace.iter().filter(|(t, _, _)| *t > 3.0).collect();
     let mean_f = last_second.iter().map(|(_, _, f)| f).sum::<f64>() / last_second.len() as f64;
     eprintln!(
-        "{version:?}, {yoke:?} yoke: angle {:.1} .. {:.1} deg, mean tension over the last second {mean_f:.0} N (m g L / R = {static_tension:.0} N)",
+        "{version:?}, {yoke:?} yoke: angle {:.1} .. {:.1} deg, mean tension over the last second {mean_f:.0} N ((m g L + M_a) / R = {static_tension:.0} N)",
         min.to_degrees(),
         max.to_degrees()
     );
